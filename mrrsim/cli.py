@@ -1,0 +1,62 @@
+"""The ``mrrsim`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+import numpy as np
+
+from mrrsim import __version__
+from mrrsim.fuzzy import ENGINES, FuzzySystem, macvicar_whelan_rule_base
+
+
+def _fuzzy_demo(args: argparse.Namespace) -> int:
+    """Print the 9-rule MacVicar-Whelan controller's output surface u(e_n, ė_n)."""
+    kind = "t1" if args.engine == "t1" else args.kind
+    rule_base = macvicar_whelan_rule_base(kind)
+    supplied = {"m": args.m, "n": args.n, "q": args.q}
+    params = {p: supplied[p] for p in ENGINES[args.engine].params}
+    system = FuzzySystem(rule_base, args.engine, **params)
+    grid = np.linspace(-1.0, 1.0, args.points)
+    e, e_dot = np.meshgrid(grid, grid)  # rows: ė_n, columns: e_n, as in Table 4.1
+    u = system.evaluate(np.stack([e, e_dot], axis=-1))
+    shown = ", ".join(f"{k} = {v:g}" for k, v in params.items())
+    print(f"9-rule {kind.upper()} TSK controller (Tables 4.1-4.2), engine {args.engine}" + (f", {shown}" if shown else ""))
+    print("u(e_n, e_dot_n): rows e_dot_n, columns e_n")
+    print("e_dot \\ e " + "".join(f"{v:8.2f}" for v in grid))
+    for value, row in zip(grid, u):
+        print(f"{value:9.2f} " + "".join(f"{v:8.3f}" for v in row))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    demo = commands.add_parser("fuzzy-demo", help="print the 9-rule controller's output surface")
+    demo.add_argument("--engine", choices=sorted(ENGINES), default="tsk5", help="inference engine (default tsk5)")
+    demo.add_argument("--kind", choices=("it2", "t1"), default="it2", help="type of the antecedent sets")
+    demo.add_argument("--m", type=float, default=0.5, help="lower-term weight of tsk4/tsk5 (default 0.5)")
+    demo.add_argument("--n", type=float, default=0.5, help="upper-term weight of tsk4/tsk5 (default 0.5)")
+    demo.add_argument("--q", type=float, default=0.5, help="weight q of tsk2/tsk3 (default 0.5)")
+    demo.add_argument("--points", type=int, default=9, help="grid points per axis on [-1, 1] (default 9)")
+    demo.set_defaults(run=_fuzzy_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    if getattr(args, "points", 2) < 2:
+        parser.error("--points must be at least 2")
+    return args.run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,70 @@
+"""Closed-form IT2 TSK inference engines (3.25)–(3.29), Nie–Tan, and the T1 weighted average (2.3).
+
+All take firing strengths of shape (..., M) and crisp rule outputs broadcastable to them, and
+return the crisp output of shape (...). Write L = Σf̲ⁱyⁱ, U = Σf̄ⁱyⁱ, S̲ = Σf̲ⁱ, S̄ = Σf̄ⁱ.
+Every IT2 engine here needs S̲ > 0 (which implies S̄ > 0) and raises
+:class:`~mrrsim.fuzzy.coverage.CoverageError` otherwise, rather than return 0 or NaN.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from mrrsim.fuzzy.coverage import require_coverage
+from mrrsim.fuzzy.membership import FloatArray
+
+
+def _lower_upper_sums(
+    f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(L, U, S̲, S̄), after checking that the lower firing strengths cover the input."""
+    f_lower, f_upper, y = (np.asarray(v, dtype=float) for v in (f_lower, f_upper, y))
+    s_lower = f_lower.sum(axis=-1)
+    require_coverage(s_lower, "lower")
+    return (f_lower * y).sum(axis=-1), (f_upper * y).sum(axis=-1), s_lower, f_upper.sum(axis=-1)
+
+
+def tsk1(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
+    """(3.25): (L + U) / (S̲ + S̄)."""
+    lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
+    return (lo + up) / (s_lo + s_up)
+
+
+def nie_tan(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
+    """Nie–Tan: Σ(f̲ⁱ + f̄ⁱ)yⁱ / Σ(f̲ⁱ + f̄ⁱ); for crisp consequents it is exactly TSK1 (3.25)."""
+    return tsk1(f_lower, f_upper, y)
+
+
+def tsk4(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: float, n: float) -> FloatArray:
+    """(3.28): (m·L + n·U) / (m·S̲ + n·S̄)."""
+    lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
+    return (m * lo + n * up) / (m * s_lo + n * s_up)
+
+
+def tsk5(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: float, n: float) -> FloatArray:
+    """(3.29), the m/n engine of Chapters 3–5 (BMM elsewhere): m·L/S̲ + n·U/S̄.
+
+    ``m`` weights the lower-firing term and ``n`` the upper one (Proposition 1). With
+    f̲ = f̄ and m + n = 1 it is the T1 output (2.3).
+    """
+    lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
+    return m * lo / s_lo + n * up / s_up
+
+
+def tsk2(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: float) -> FloatArray:
+    """(3.26): q·L/S̲ + (1 − q)·U/S̄, which is TSK5 with m = q, n = 1 − q."""
+    return tsk5(f_lower, f_upper, y, q, 1.0 - q)
+
+
+def tsk3(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: float) -> FloatArray:
+    """(3.27): (q·L + (1 − q)·U) / (q·S̲ + (1 − q)·S̄), which is TSK4 with m = q, n = 1 − q."""
+    return tsk4(f_lower, f_upper, y, q, 1.0 - q)
+
+
+def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:
+    """T1 TSK output (2.3): Σfⁱyⁱ / Σfⁱ; needs Σfⁱ > 0."""
+    f, y = np.asarray(f, dtype=float), np.asarray(y, dtype=float)
+    s = f.sum(axis=-1)
+    require_coverage(s, "lower")
+    return (f * y).sum(axis=-1) / s

@@ -1,0 +1,65 @@
+"""The registry of inference engines a :class:`~mrrsim.fuzzy.system.FuzzySystem` can use.
+
+Each entry adapts one engine to the common call ``output(f_lower, f_upper, y_left, y_right,
+**params) -> y`` and says which parameters it takes and whether it accepts interval
+consequents. A new engine is one function in its own module plus one line here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+from mrrsim.fuzzy import closed_form, type_reduction, wu_mendel
+from mrrsim.fuzzy.membership import FloatArray
+
+
+@dataclasses.dataclass(frozen=True)
+class Engine:
+    name: str
+    output: Callable[..., FloatArray]
+    params: tuple[str, ...]
+    interval_consequents: bool
+    reference: str
+    type1_only: bool = False
+
+
+def _crisp(fn: Callable[..., FloatArray]) -> Callable[..., FloatArray]:
+    return lambda f_lower, f_upper, y_left, y_right, **p: fn(f_lower, f_upper, y_left, **p)
+
+
+def _interval(fn: Callable[..., type_reduction.TypeReduced | wu_mendel.UncertaintyBounds]) -> Callable[..., FloatArray]:
+    return lambda f_lower, f_upper, y_left, y_right: fn(f_lower, f_upper, y_left, y_right).y
+
+
+ENGINES: dict[str, Engine] = {
+    e.name: e
+    for e in (
+        Engine("km", _interval(type_reduction.karnik_mendel), (), True, "Sec. 2.2, (2.22)"),
+        Engine("ekm", _interval(type_reduction.enhanced_karnik_mendel), (), True, "Wu & Mendel 2009"),
+        Engine("eiasc", _interval(type_reduction.eiasc), (), True, "Wu & Nie 2011"),
+        Engine("wu_mendel", _interval(wu_mendel.wu_mendel), (), True, "(3.5)-(3.9)"),
+        Engine("tsk1", _crisp(closed_form.tsk1), (), False, "(3.25)"),
+        Engine("tsk2", _crisp(closed_form.tsk2), ("q",), False, "(3.26)"),
+        Engine("tsk3", _crisp(closed_form.tsk3), ("q",), False, "(3.27)"),
+        Engine("tsk4", _crisp(closed_form.tsk4), ("m", "n"), False, "(3.28)"),
+        Engine("tsk5", _crisp(closed_form.tsk5), ("m", "n"), False, "(3.29)"),
+        Engine("nie_tan", _crisp(closed_form.nie_tan), (), False, "Nie & Tan 2008"),
+        Engine(
+            "t1",
+            lambda f_lower, f_upper, y_left, y_right: closed_form.weighted_average(f_lower, y_left),
+            (),
+            False,
+            "(2.3)",
+            type1_only=True,
+        ),
+    )
+}
+
+
+def resolve_engine(name: str) -> Engine:
+    """The engine called ``name``, with an error that lists the known ones."""
+    try:
+        return ENGINES[name]
+    except KeyError:
+        raise ValueError(f"unknown inference engine {name!r}; expected one of {sorted(ENGINES)}") from None

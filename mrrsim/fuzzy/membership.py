@@ -1,0 +1,277 @@
+"""Type-1 membership functions with analytic input derivatives.
+
+Every function is a frozen dataclass whose parameters are float arrays that broadcast against
+the input, so one object can stand for a *bank* of sets: ``Gaussian(mean=[-1, 0, 1],
+sigma=0.5)(x[..., None])`` evaluates three sets at once with shape ``(..., 3)``. Banks of the
+same class are concatenated with :meth:`MembershipFunction.stack`, which is how a rule base
+evaluates all of its antecedents in one vectorised call.
+
+Each class gives ``μ(x)`` and ``∂μ/∂x`` (Chapter 5's sensitivity analysis needs the latter,
+(5.19)–(5.20)). ``height`` scales the whole function; a height below 1 gives the lower
+membership function of a triangular or trapezoidal footprint of uncertainty.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import ClassVar, Self, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+class MembershipFunction:
+    """Base class: subclasses are frozen dataclasses whose fields are all parameters."""
+
+    #: Fields that ``__post_init__`` turns into broadcast float arrays.
+    _fields: ClassVar[tuple[str, ...]] = ()
+
+    def _init_arrays(self) -> None:
+        values = np.broadcast_arrays(*(np.asarray(getattr(self, f), dtype=float) for f in self._fields))
+        for name, value in zip(self._fields, values):
+            if np.any(np.isnan(value)):
+                raise ValueError(f"{type(self).__name__}.{name} must not be NaN, got {value}")
+            object.__setattr__(self, name, value.copy())
+        height = getattr(self, "height")
+        if np.any(~((height > 0) & (height <= 1))):
+            raise ValueError(f"{type(self).__name__}.height must lie in (0, 1], got {height}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        raise NotImplementedError
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        """∂μ/∂x, same shape as ``μ(x)``."""
+        raise NotImplementedError
+
+    def breakpoints(self) -> FloatArray:
+        """Finite characteristic points (feet, shoulders, means ± widths), for checking FOUs."""
+        raise NotImplementedError
+
+    def interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """A type-1 set seen as an IT2 set with no footprint: lower = upper = μ(x)."""
+        mu = self(x)
+        return mu, mu
+
+    @property
+    def size(self) -> int:
+        """Number of sets in this bank."""
+        return int(np.size(getattr(self, self._fields[0])))
+
+    @classmethod
+    def stack(cls, banks: Sequence[Self]) -> Self:
+        """One bank holding the sets of ``banks`` (all of this class), flattened in order."""
+        if not banks or any(type(b) is not cls for b in banks):
+            raise TypeError(f"{cls.__name__}.stack needs a non-empty list of {cls.__name__}")
+        return cls(**{f: np.concatenate([np.ravel(getattr(b, f)) for b in banks]) for f in cls._fields})
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Gaussian(MembershipFunction):
+    """μ(x) = h·exp(−(x − c)² / (2σ²)), the Gaussian of Chapter 5 (σ in the input's units)."""
+
+    mean: ArrayLike
+    sigma: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("mean", "sigma", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        if np.any(~(self.sigma > 0)) or np.any(~np.isfinite(self.sigma)):
+            raise ValueError(f"Gaussian.sigma must be finite and > 0, got {self.sigma}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        z = (np.asarray(x, dtype=float) - self.mean) / self.sigma
+        return self.height * np.exp(-0.5 * z * z)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        z = (np.asarray(x, dtype=float) - self.mean) / self.sigma
+        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+
+    def breakpoints(self) -> FloatArray:
+        return np.concatenate([np.ravel(self.mean + k * self.sigma) for k in (-3, -1, 0, 1, 3)])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Trapezoidal(MembershipFunction):
+    """Trapezoid with feet ``a``, ``d`` and shoulders ``b``, ``c``: 0 outside (a, d), h on [b, c].
+
+    ``a = b = -inf`` gives a left shoulder (h for every x ≤ c) and ``c = d = +inf`` a right
+    shoulder. Otherwise ``a < b ≤ c < d``. At a corner the derivative is that of the edge
+    that ``min(rise, fall)`` selects there (one of the one-sided derivatives).
+    """
+
+    a: ArrayLike
+    b: ArrayLike
+    c: ArrayLike
+    d: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        a, b, c, d = self.a, self.b, self.c, self.d
+        left, right = np.isneginf(a), np.isposinf(d)
+        ok = (left == np.isneginf(b)) & (right == np.isposinf(c)) & ~(left & right) & (b <= c)
+        ok &= left | (np.isfinite(a) & np.isfinite(b) & (a < b))
+        ok &= right | (np.isfinite(c) & np.isfinite(d) & (c < d))
+        if not np.all(ok):
+            raise ValueError(
+                "Trapezoidal needs a < b <= c < d, with a = b = -inf for a left shoulder or "
+                f"c = d = +inf for a right shoulder; got a={a}, b={b}, c={c}, d={d}"
+            )
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv_rise = np.where(left, 0.0, 1.0 / (b - a))
+            inv_fall = np.where(right, 0.0, 1.0 / (d - c))
+            # rise = x·inv_rise + rise_offset; a shoulder's edge is the constant 1.
+            object.__setattr__(self, "_inv_rise", inv_rise)
+            object.__setattr__(self, "_rise_offset", np.where(left, 1.0, -a * inv_rise))
+            object.__setattr__(self, "_inv_fall", inv_fall)
+            object.__setattr__(self, "_fall_offset", np.where(right, 1.0, d * inv_fall))
+
+    def _edges(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        x = np.asarray(x, dtype=float)
+        return x * self._inv_rise + self._rise_offset, self._fall_offset - x * self._inv_fall
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        rise, fall = self._edges(x)
+        return self.height * np.clip(np.minimum(rise, fall), 0.0, 1.0)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        rise, fall = self._edges(x)
+        t = np.minimum(rise, fall)
+        slope = np.where(rise <= fall, self._inv_rise, -self._inv_fall)
+        return self.height * np.where((t > 0) & (t < 1), slope, 0.0)
+
+    def breakpoints(self) -> FloatArray:
+        p = np.concatenate([np.ravel(v) for v in (self.a, self.b, self.c, self.d)])
+        return p[np.isfinite(p)]
+
+
+def triangular(a: ArrayLike, b: ArrayLike, c: ArrayLike, height: ArrayLike = 1.0) -> Trapezoidal:
+    """Triangle with feet ``a``, ``c`` and peak ``b`` (a trapezoid whose shoulders meet)."""
+    return Trapezoidal(a, b, b, c, height)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GeneralizedBell(MembershipFunction):
+    """μ(x) = h / (1 + |(x − c)/a|^(2b)), with width ``a`` > 0 and slope ``b`` > 0.
+
+    For b < 1/2 the function has a cusp at x = c; the derivative returned there is 0.
+    """
+
+    a: ArrayLike
+    b: ArrayLike
+    c: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        for name in ("a", "b"):
+            v = getattr(self, name)
+            if np.any(~(v > 0)) or np.any(~np.isfinite(v)):
+                raise ValueError(f"GeneralizedBell.{name} must be finite and > 0, got {v}")
+        if not np.all(np.isfinite(self.c)):
+            raise ValueError(f"GeneralizedBell.c must be finite, got {self.c}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        z = np.abs((np.asarray(x, dtype=float) - self.c) / self.a)
+        return self.height / (1.0 + z ** (2.0 * self.b))
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        u = (np.asarray(x, dtype=float) - self.c) / self.a
+        z = np.abs(u)
+        p = z ** (2.0 * self.b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dp = np.where(z > 0, 2.0 * self.b * p / np.where(z > 0, u, 1.0), 0.0)
+        return -self.height * dp / (self.a * (1.0 + p) ** 2)
+
+    def breakpoints(self) -> FloatArray:
+        return np.concatenate([np.ravel(self.c + k * self.a) for k in (-3, -1, 0, 1, 3)])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GaussianPlateau(MembershipFunction):
+    """h·exp(−d²/(2σ²)) with d the distance from x to [left_mean, right_mean].
+
+    The upper membership function of a Gaussian whose mean is uncertain in that interval
+    (1 on the interval, a Gaussian flank on either side).
+    """
+
+    left_mean: ArrayLike
+    right_mean: ArrayLike
+    sigma: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("left_mean", "right_mean", "sigma", "height")
+
+    def __post_init__(self) -> None:
+        _check_uncertain_mean(self)
+
+    def _signed_distance(self, x: ArrayLike) -> FloatArray:
+        x = np.asarray(x, dtype=float)
+        return np.minimum(x - self.left_mean, 0.0) + np.maximum(x - self.right_mean, 0.0)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(x) / self.sigma
+        return self.height * np.exp(-0.5 * z * z)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(x) / self.sigma
+        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+
+    def breakpoints(self) -> FloatArray:
+        return _uncertain_mean_breakpoints(self)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GaussianFarthestMean(MembershipFunction):
+    """h·exp(−d²/(2σ²)) with d the distance from x to the farther of the two means.
+
+    The lower membership function of a Gaussian whose mean is uncertain in
+    [left_mean, right_mean]: the minimum of the two extreme Gaussians.
+    """
+
+    left_mean: ArrayLike
+    right_mean: ArrayLike
+    sigma: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("left_mean", "right_mean", "sigma", "height")
+
+    def __post_init__(self) -> None:
+        _check_uncertain_mean(self)
+
+    def _signed_distance(self, x: ArrayLike) -> FloatArray:
+        x = np.asarray(x, dtype=float)
+        midpoint = 0.5 * (self.left_mean + self.right_mean)
+        return np.where(x < midpoint, x - self.right_mean, x - self.left_mean)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(x) / self.sigma
+        return self.height * np.exp(-0.5 * z * z)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(x) / self.sigma
+        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+
+    def breakpoints(self) -> FloatArray:
+        return _uncertain_mean_breakpoints(self)
+
+
+def _check_uncertain_mean(mf: GaussianPlateau | GaussianFarthestMean) -> None:
+    mf._init_arrays()
+    name = type(mf).__name__
+    if not (np.all(np.isfinite(mf.left_mean)) and np.all(np.isfinite(mf.right_mean))):
+        raise ValueError(f"{name} means must be finite")
+    if np.any(mf.left_mean > mf.right_mean):
+        raise ValueError(f"{name} needs left_mean <= right_mean, got {mf.left_mean} > {mf.right_mean}")
+    if np.any(~(mf.sigma > 0)) or np.any(~np.isfinite(mf.sigma)):
+        raise ValueError(f"{name}.sigma must be finite and > 0, got {mf.sigma}")
+
+
+def _uncertain_mean_breakpoints(mf: GaussianPlateau | GaussianFarthestMean) -> FloatArray:
+    return np.concatenate(
+        [np.ravel(mf.left_mean + k * mf.sigma) for k in (-3, -1, 0)]
+        + [np.ravel(mf.right_mean + k * mf.sigma) for k in (0, 1, 3)]
+    )

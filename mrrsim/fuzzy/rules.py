@@ -1,0 +1,201 @@
+"""TSK rule bases: antecedent sets per input, rules, consequents and firing intervals.
+
+Rule i reads "If x₁ is F̃ⁱ₁ and … and xₙ is F̃ⁱₙ then yⁱ = aⁱ₀ + aⁱ₁x₁ + … + aⁱₙxₙ"
+((2.1), (2.17), (3.42), (4.1)). Its lower and upper firing strengths are the t-norm of the
+lower and upper memberships, (2.18)–(2.19); a type-1 set contributes the same membership to
+both, so a rule base of T1 sets gives f̲ = f̄, the T1 firing strength (2.4).
+
+For speed, the constructor flattens every lower and upper membership function of every
+input into *atoms* and groups them by class into banks; :meth:`RuleBase.memberships` then
+costs one vectorised call per class, however many sets and inputs there are. This keeps a
+two-joint controller call in the tens of microseconds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from mrrsim.fuzzy.interval_sets import IntervalSet
+from mrrsim.fuzzy.membership import FloatArray, MembershipFunction
+from mrrsim.fuzzy.tnorm import resolve_tnorm
+
+FuzzySet = MembershipFunction | IntervalSet
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LinearConsequents:
+    """First-order TSK consequents yⁱ = aⁱ₀ + Σⱼ aⁱⱼxⱼ, (2.1) and (3.42).
+
+    ``coefficients`` has shape (M, n + 1): column 0 holds aⁱ₀, columns 1..n the aⁱⱼ. A
+    zero-order base has shape (M, 1). ``spreads``, of the same shape and ≥ 0, make the
+    coefficients intervals [a − s, a + s] (an A2-C1 system), so that rule i's output is the
+    interval yⁱ ∓ (sⁱ₀ + Σⱼ sⁱⱼ|xⱼ|); only the KM family and the Wu–Mendel bounds accept
+    those.
+    """
+
+    coefficients: ArrayLike
+    spreads: ArrayLike | None = None
+
+    def __post_init__(self) -> None:
+        a = np.array(self.coefficients, dtype=float)
+        if a.ndim != 2 or a.shape[1] < 1 or not np.all(np.isfinite(a)):
+            raise ValueError(f"consequent coefficients must be a finite (M, n + 1) array, got shape {a.shape}")
+        object.__setattr__(self, "coefficients", a)
+        if self.spreads is not None:
+            s = np.array(self.spreads, dtype=float)
+            if s.shape != a.shape or not np.all(np.isfinite(s)) or np.any(s < 0):
+                raise ValueError(f"consequent spreads must be finite, >= 0 and of shape {a.shape}")
+            object.__setattr__(self, "spreads", s)
+
+    @classmethod
+    def zero_order(cls, values: ArrayLike, spreads: ArrayLike | None = None) -> LinearConsequents:
+        """Constant rule outputs yⁱ = ``values[i]``."""
+        return cls(np.asarray(values, dtype=float)[:, None], None if spreads is None else np.asarray(spreads)[:, None])
+
+    @property
+    def n_rules(self) -> int:
+        return int(self.coefficients.shape[0])
+
+    @property
+    def n_inputs(self) -> int | None:
+        """Number of inputs the slopes expect; ``None`` for a zero-order base (any)."""
+        return None if self.order == 0 else int(self.coefficients.shape[1] - 1)
+
+    @property
+    def order(self) -> int:
+        return 0 if self.coefficients.shape[1] == 1 else 1
+
+    @property
+    def is_interval(self) -> bool:
+        return self.spreads is not None
+
+    def outputs(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Rule outputs (y_left, y_right), each of shape (..., M); the same array if crisp."""
+        a = self.coefficients
+        y = a[:, 0] if self.order == 0 else a[:, 0] + x @ a[:, 1:].T
+        if self.spreads is None:
+            return y, y
+        s = self.spreads
+        spread = s[:, 0] if self.order == 0 else s[:, 0] + np.abs(x) @ s[:, 1:].T
+        return y - spread, y + spread
+
+
+class RuleBase:
+    """A TSK rule base over ``n_inputs`` inputs.
+
+    Parameters
+    ----------
+    terms
+        For each input, its linguistic terms: T1 membership functions or :class:`IntervalSet`.
+    antecedents
+        (M, n_inputs) integers; ``antecedents[i, j]`` is the term of input j in rule i.
+    consequents
+        The rules' :class:`LinearConsequents`.
+    tnorm
+        ``"product"`` (the thesis's) or ``"minimum"``.
+    term_names
+        Optional labels per input (``("NB", "ZE", "PB")``), used in printed tables.
+    """
+
+    def __init__(
+        self,
+        terms: Sequence[Sequence[FuzzySet]],
+        antecedents: ArrayLike,
+        consequents: LinearConsequents,
+        tnorm: str = "product",
+        term_names: Sequence[Sequence[str]] | None = None,
+    ) -> None:
+        self.terms = tuple(tuple(t) for t in terms)
+        self.antecedents = np.array(antecedents, dtype=np.intp)
+        self.consequents = consequents
+        self.tnorm = tnorm
+        self._tnorm = resolve_tnorm(tnorm)
+        self.term_names = None if term_names is None else tuple(tuple(n) for n in term_names)
+        self._validate()
+        self._build_banks()
+
+    def _validate(self) -> None:
+        n, a = len(self.terms), self.antecedents
+        if n == 0 or any(len(t) == 0 for t in self.terms):
+            raise ValueError("a rule base needs at least one input, each with at least one term")
+        for j, ts in enumerate(self.terms):
+            for k, t in enumerate(ts):
+                if not isinstance(t, (MembershipFunction, IntervalSet)):
+                    raise TypeError(f"terms[{j}][{k}] must be a membership function or IntervalSet, got {t!r}")
+                size = t.size if isinstance(t, MembershipFunction) else max(t.lower.size, t.upper.size)
+                if size != 1:
+                    raise ValueError(f"terms[{j}][{k}] must be a single set, not a bank of {size}")
+        if a.ndim != 2 or a.shape[1] != n or a.shape[0] == 0:
+            raise ValueError(f"antecedents must have shape (M, {n}) with M >= 1, got {a.shape}")
+        for j, ts in enumerate(self.terms):
+            bad = (a[:, j] < 0) | (a[:, j] >= len(ts))
+            if np.any(bad):
+                i = int(np.argmax(bad))
+                raise ValueError(f"rule {i + 1} names term {a[i, j]} of input {j}, which has {len(ts)} terms")
+        c = self.consequents
+        if c.n_rules != a.shape[0]:
+            raise ValueError(f"{c.n_rules} consequents for {a.shape[0]} rules")
+        if c.n_inputs is not None and c.n_inputs != n:
+            raise ValueError(f"consequents have {c.n_inputs} slopes per rule, the rule base has {n} inputs")
+        if self.term_names is not None and [len(t) for t in self.term_names] != [len(t) for t in self.terms]:
+            raise ValueError("term_names must name every term of every input")
+
+    def _build_banks(self) -> None:
+        # Atoms: (membership function, input index); a T1 term is one atom, an IT2 term two.
+        atoms: list[tuple[MembershipFunction, int]] = []
+        term_atoms: list[list[tuple[int, int]]] = []
+        for j, ts in enumerate(self.terms):
+            row = []
+            for t in ts:
+                if isinstance(t, IntervalSet):
+                    atoms += [(t.lower, j), (t.upper, j)]
+                    row.append((len(atoms) - 2, len(atoms) - 1))
+                else:
+                    atoms.append((t, j))
+                    row.append((len(atoms) - 1, len(atoms) - 1))
+            term_atoms.append(row)
+        classes = list(dict.fromkeys(type(mf) for mf, _ in atoms))
+        order = [i for cls in classes for i, (mf, _) in enumerate(atoms) if type(mf) is cls]
+        position = np.empty(len(atoms), dtype=np.intp)
+        position[order] = np.arange(len(atoms))
+        self._banks = [
+            (
+                cls.stack([mf for mf, _ in atoms if type(mf) is cls]),
+                np.array([j for mf, j in atoms if type(mf) is cls], dtype=np.intp),
+            )
+            for cls in classes
+        ]
+        # (2, M, n): the atom holding rule i's lower (0) or upper (1) membership for input j.
+        index = np.empty((2,) + self.antecedents.shape, dtype=np.intp)
+        for i, rule in enumerate(self.antecedents):
+            for j, k in enumerate(rule):
+                index[:, i, j] = position[list(term_atoms[j][k])]
+        self._atom_index = index
+        self.is_type1 = all(isinstance(t, MembershipFunction) for ts in self.terms for t in ts)
+
+    @property
+    def n_inputs(self) -> int:
+        return len(self.terms)
+
+    @property
+    def n_rules(self) -> int:
+        return int(self.antecedents.shape[0])
+
+    def memberships(self, x: ArrayLike) -> FloatArray:
+        """Every lower and upper membership of every term, shape (..., n_atoms)."""
+        x = np.asarray(x, dtype=float)
+        parts = [bank(x[..., inputs]) for bank, inputs in self._banks]
+        return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=-1)
+
+    def firing_interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """(f̲, f̄) of every rule, each of shape (..., M), for x of shape (..., n_inputs); (2.18)–(2.19)."""
+        f = self._tnorm(self.memberships(x)[..., self._atom_index], axis=-1)
+        return f[..., 0, :], f[..., 1, :]
+
+    def rule_outputs(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """(y_left, y_right) of every rule, shape (..., M); the same array for crisp consequents."""
+        return self.consequents.outputs(np.asarray(x, dtype=float))
