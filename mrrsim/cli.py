@@ -21,7 +21,7 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
     system = FuzzySystem(rule_base, args.engine, **params)
     grid = np.linspace(-1.0, 1.0, args.points)
     e, e_dot = np.meshgrid(grid, grid)  # rows: ė_n, columns: e_n, as in Table 4.1
-    u = system.evaluate(np.stack([e, e_dot], axis=-1))
+    u = np.round(system.evaluate(np.stack([e, e_dot], axis=-1)), 3) + 0.0  # no "-0.000"
     shown = ", ".join(f"{k} = {v:g}" for k, v in params.items())
     print(f"9-rule {kind.upper()} TSK controller (Tables 4.1-4.2), engine {args.engine}" + (f", {shown}" if shown else ""))
     print("u(e_n, e_dot_n): rows e_dot_n, columns e_n")

@@ -1,0 +1,63 @@
+"""Wu–Mendel uncertainty bounds (3.5)–(3.9) contain the exact type-reduced set."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mrrsim.fuzzy import CoverageError, wu_mendel
+from oracles import brute_force_interval
+from test_type_reduction import any_box, firing_box
+
+
+@given(box=any_box())
+def test_bounds_contain_exact_interval(box):
+    """y̲_l ≤ y_l ≤ ȳ_l and y̲_r ≤ y_r ≤ ȳ_r, with [y_l, y_r] by brute force over 2^M corners."""
+    lo, up, y = box
+    y_l, y_r = brute_force_interval(lo, up, y)
+    b = wu_mendel(lo, up, y)
+    tol = 1e-10 * max(1.0, np.abs(y).max())
+    assert b.y_left_lower - tol <= y_l <= b.y_left_upper + tol
+    assert b.y_right_lower - tol <= y_r <= b.y_right_upper + tol
+
+
+@given(box=st.integers(1, 8).flatmap(firing_box), data=st.data())
+def test_bounds_contain_exact_interval_with_interval_consequents(box, data):
+    """(3.1)-(3.8) with yⁱ_l < yⁱ_r."""
+    lo, up, y = box
+    spread = np.array(data.draw(st.lists(st.floats(0, 3), min_size=len(y), max_size=len(y))))
+    y_l, y_r = brute_force_interval(lo, up, y - spread, y + spread)
+    b = wu_mendel(lo, up, y - spread, y + spread)
+    assert b.y_left_lower - 1e-10 <= y_l <= b.y_left_upper + 1e-10
+    assert b.y_right_lower - 1e-10 <= y_r <= b.y_right_upper + 1e-10
+
+
+def test_two_rule_hand_calculation():
+    """f̲ = (0.2, 0.4), f̄ = (0.6, 0.8), y = (-1, 2), worked by hand from (3.10)-(3.16).
+
+    y⁽⁰⁾ = 0.6/0.6 = 1, y⁽ᴹ⁾ = 1.0/1.4 = 5/7, so ȳ_l = 5/7 and y̲_r = max = 1.
+    D = 0.8/(0.6·1.4) = 20/21; a = 0.4·3 = 1.2, b = 0.6·3 = 1.8, ab/(a+b) = 0.72;
+    c = 0.8·3 = 2.4, d = 0.2·3 = 0.6, cd/(c+d) = 0.48.
+    y̲_l = 5/7 - (20/21)·0.72 = 1/35 and ȳ_r = 1 + (20/21)·0.48 = 51/35.
+    The exact interval is [0.2, 1.4]; taking min for y̲_r would give ȳ_r = 5/7 + 0.457 < 1.4.
+    """
+    b = wu_mendel([0.2, 0.4], [0.6, 0.8], [-1.0, 2.0])
+    assert b.y_left_lower == pytest.approx(1 / 35)
+    assert b.y_left_upper == pytest.approx(5 / 7)
+    assert b.y_right_lower == pytest.approx(1.0)
+    assert b.y_right_upper == pytest.approx(51 / 35)
+    assert b.y == pytest.approx((1 / 35 + 5 / 7 + 1 + 51 / 35) / 4)  # (3.9)
+
+
+def test_zero_denominator_corrections_are_zero():
+    """At e = ė = 0 every rule output is 0, so a + b = c + d = 0: the corrections are 0, not NaN."""
+    b = wu_mendel([0.2, 0.0, 0.5], [0.4, 0.3, 0.9], np.zeros(3))
+    assert tuple(float(v) for v in b) == (0.0, 0.0, 0.0, 0.0)
+    assert np.isfinite(b.y)
+
+
+def test_uncovered_input_raises():
+    with pytest.raises(CoverageError):
+        wu_mendel([0.0, 0.0], [0.5, 0.5], [1.0, 2.0])
