@@ -35,9 +35,9 @@ class UncertaintyBounds(NamedTuple):
 
 
 def _correction(p: FloatArray, q: FloatArray) -> FloatArray:
-    """p·q/(p + q), and 0 where p + q = 0 (p, q ≥ 0)."""
+    """p·q/(p + q), and 0 where p + q = 0 (p, q ≥ 0); as p·(q/(p + q)), so p·q cannot underflow."""
     total = p + q
-    return np.divide(p * q, total, out=np.zeros_like(total), where=total > 0)
+    return p * np.divide(q, total, out=np.zeros_like(total), where=total > 0)
 
 
 def wu_mendel(
@@ -51,7 +51,7 @@ def wu_mendel(
     s_up = fu.sum(axis=-1)
     yl_0, yl_m = (fl * yl).sum(axis=-1) / s_lo, (fu * yl).sum(axis=-1) / s_up
     yr_0, yr_m = (fu * yr).sum(axis=-1) / s_up, (fl * yr).sum(axis=-1) / s_lo
-    d = (fu - fl).sum(axis=-1) / (s_lo * s_up)
+    d = (fu - fl).sum(axis=-1) / s_lo / s_up  # not / (S̲·S̄), which can underflow
     yl_1, yl_max = yl.min(axis=-1, keepdims=True), yl.max(axis=-1, keepdims=True)
     yr_1, yr_max = yr.min(axis=-1, keepdims=True), yr.max(axis=-1, keepdims=True)
     a, b = (fl * (yl - yl_1)).sum(axis=-1), (fu * (yl_max - yl)).sum(axis=-1)
