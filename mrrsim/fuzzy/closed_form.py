@@ -19,10 +19,10 @@ def _lower_upper_sums(
     f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """(L, U, S̲, S̄), after checking that the lower firing strengths cover the input."""
-    f_lower, f_upper, y = (np.asarray(v, dtype=float) for v in (f_lower, f_upper, y))
+    f_lower, f_upper, y = np.asarray(f_lower, dtype=float), np.asarray(f_upper, dtype=float), np.asarray(y, dtype=float)
     s_lower = f_lower.sum(axis=-1)
     require_coverage(s_lower, "lower")
-    return (f_lower * y).sum(axis=-1), (f_upper * y).sum(axis=-1), s_lower, f_upper.sum(axis=-1)
+    return np.vecdot(f_lower, y), np.vecdot(f_upper, y), s_lower, f_upper.sum(axis=-1)
 
 
 def tsk1(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
@@ -67,4 +67,4 @@ def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:
     f, y = np.asarray(f, dtype=float), np.asarray(y, dtype=float)
     s = f.sum(axis=-1)
     require_coverage(s, "lower")
-    return (f * y).sum(axis=-1) / s
+    return np.vecdot(f, y) / s

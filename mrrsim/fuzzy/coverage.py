@@ -28,6 +28,8 @@ def require_coverage(total: NDArray[np.float64], bound: str) -> None:
     A total below the smallest normal float (2.2e-308) counts as zero: subnormal numbers carry
     too few digits for a centroid divided by them to mean anything.
     """
+    if total.size == 0 or total.min() >= _SMALLEST_NORMAL:  # the fast path: one reduction
+        return
     bad = ~(total >= _SMALLEST_NORMAL)
     if np.any(bad):
         indices = [tuple(int(i) for i in idx) for idx in np.argwhere(bad)]

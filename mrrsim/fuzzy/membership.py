@@ -129,6 +129,7 @@ class Trapezoidal(MembershipFunction):
             object.__setattr__(self, "_rise_offset", np.where(left, 1.0, -a * inv_rise))
             object.__setattr__(self, "_inv_fall", inv_fall)
             object.__setattr__(self, "_fall_offset", np.where(right, 1.0, d * inv_fall))
+        object.__setattr__(self, "_unit_height", bool(np.all(self.height == 1.0)))
 
     def _edges(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
         x = np.asarray(x, dtype=float)
@@ -136,7 +137,8 @@ class Trapezoidal(MembershipFunction):
 
     def __call__(self, x: ArrayLike) -> FloatArray:
         rise, fall = self._edges(x)
-        return self.height * np.clip(np.minimum(rise, fall), 0.0, 1.0)
+        mu = np.maximum(np.minimum(np.minimum(rise, fall), 1.0), 0.0)
+        return mu if self._unit_height else self.height * mu
 
     def derivative(self, x: ArrayLike) -> FloatArray:
         rise, fall = self._edges(x)

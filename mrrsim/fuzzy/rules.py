@@ -50,7 +50,9 @@ class LinearConsequents:
             if s.shape != a.shape or not np.all(np.isfinite(s)) or np.any(s < 0):
                 raise ValueError(f"consequent spreads must be finite, >= 0 and of shape {a.shape}")
             object.__setattr__(self, "spreads", s)
-
+        # Offsets and transposed slopes, sliced once here rather than on every call.
+        object.__setattr__(self, "_offsets", a[:, 0].copy())
+        object.__setattr__(self, "_slopes_t", None if a.shape[1] == 1 else a[:, 1:].T.copy())
     @classmethod
     def zero_order(cls, values: ArrayLike, spreads: ArrayLike | None = None) -> LinearConsequents:
         """Constant rule outputs yⁱ = ``values[i]``."""
@@ -75,8 +77,7 @@ class LinearConsequents:
 
     def outputs(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Rule outputs (y_left, y_right), each of shape (..., M); the same array if crisp."""
-        a = self.coefficients
-        y = a[:, 0] if self.order == 0 else a[:, 0] + x @ a[:, 1:].T
+        y = self._offsets if self._slopes_t is None else self._offsets + x @ self._slopes_t
         if self.spreads is None:
             return y, y
         s = self.spreads
