@@ -13,6 +13,7 @@ def _run(*args):
 
 
 def test_version_and_help():
+    """`mrrsim --version` prints the package version and `--help` lists the commands."""
     out = _run("--version")
     assert out.returncode == 0 and out.stdout.strip() == f"mrrsim {mrrsim.__version__}"
     out = _run("--help")
@@ -29,6 +30,7 @@ def test_fuzzy_demo_prints_table_4_1_corners_for_t1():
 
 
 def test_fuzzy_demo_rejects_bad_arguments():
+    """Bad arguments exit non-zero with a message naming the argument."""
     out = _run("fuzzy-demo", "--points", "1")
     assert out.returncode != 0 and "--points" in out.stderr
     out = _run("fuzzy-demo", "--engine", "nope")

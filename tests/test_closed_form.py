@@ -41,6 +41,7 @@ def test_nie_tan_is_tsk1_and_average_of_firings(box):
 
 
 def test_batched_shapes():
+    """(3.29) over leading batch axes (7, 3) equals the single-input call, row for row."""
     rng = np.random.default_rng(1)
     a, b = rng.random((2, 7, 3, 9))
     lo, up = np.minimum(a, b), np.maximum(a, b)
@@ -52,6 +53,7 @@ def test_batched_shapes():
 
 @pytest.mark.parametrize("engine", [tsk1, nie_tan, lambda lo, up, y: tsk5(lo, up, y, 0.5, 0.5)])
 def test_uncovered_input_raises_not_nan(engine):
+    """S̲ = 0 in (3.25)/(3.29) or Σf = 0 in (2.3): a CoverageError, never a silent 0 or NaN."""
     with pytest.raises(CoverageError, match="lower"):
         engine(np.zeros(3), np.array([0.1, 0.0, 0.2]), np.ones(3))
     with pytest.raises(CoverageError):

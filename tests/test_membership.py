@@ -77,6 +77,7 @@ def test_gaussian_hand_values():
 
 
 def test_trapezoid_and_shoulders_hand_values():
+    """Trapezoid, shoulders and triangle at hand-computed points (height 0.8 scales the trapezoid)."""
     trap = Trapezoidal(0.0, 1.0, 2.0, 4.0, height=0.8)
     assert trap([-1, 0.5, 1.5, 3.0, 5.0]).tolist() == pytest.approx([0, 0.4, 0.8, 0.4, 0])
     left = Trapezoidal(-np.inf, -np.inf, -1.0, 0.0)
@@ -87,6 +88,7 @@ def test_trapezoid_and_shoulders_hand_values():
 
 
 def test_generalized_bell_hand_values():
+    """μ = 1/(1 + |(x - c)/a|^(2b)) is 1/2 at |x - c| = a and 1 at the centre."""
     mf = GeneralizedBell(a=2.0, b=1.5, c=1.0)
     assert mf(3.0) == pytest.approx(0.5)  # |(x-c)/a| = 1
     assert mf(1.0) == pytest.approx(1.0)
@@ -118,6 +120,7 @@ def test_banks_broadcast_over_any_batch_shape():
     ],
 )
 def test_invalid_parameters_raise(make):
+    """Non-positive widths, heights outside (0, 1], unordered feet, NaN: errors at construction."""
     with pytest.raises(ValueError):
         make()
 
@@ -159,6 +162,7 @@ def test_fou_with_lower_above_upper_is_rejected():
 
 
 def test_interval_derivative():
+    """(∂μ̲/∂x, ∂μ̄/∂x) on the rising edges: height/(b - a) for each MF, as (5.19)-(5.20) use."""
     s = IntervalSet(triangular(-0.8, 0, 0.8, height=0.5), triangular(-1, 0, 1))
     d_lo, d_up = s.interval_derivative(-0.4)
     assert d_lo == pytest.approx(0.5 / 0.8) and d_up == pytest.approx(1.0)

@@ -113,5 +113,6 @@ def test_consequents_zero_order_and_interval():
     ],
 )
 def test_bad_rule_bases_raise(make, message):
+    """Each malformed rule base is refused with a message that names what is wrong."""
     with pytest.raises(ValueError, match=message):
         make([Gaussian(0.0, 1.0)])

@@ -30,6 +30,7 @@ def _system(name, rule_base=None, **kw):
 
 @pytest.mark.parametrize("name", sorted(ENGINES))
 def test_every_engine_evaluates_any_batch_shape(name):
+    """Every registered engine on inputs of shape (3, 4, 2) gives (3, 4), equal to single calls."""
     x = np.random.default_rng(2).uniform(-1, 1, size=(3, 4, 2))
     system = _system(name)
     out = system.evaluate(x)
@@ -38,6 +39,7 @@ def test_every_engine_evaluates_any_batch_shape(name):
 
 
 def test_km_family_agree_and_match_brute_force():
+    """KM, EKM and EIASC through the system equal (y_l + y_r)/2 (2.22) by brute force over 2^9 corners."""
     rb = macvicar_whelan_rule_base("it2")
     x = np.random.default_rng(3).uniform(-1, 1, size=(50, 2))
     km, ekm, eiasc = (FuzzySystem(rb, e).evaluate(x) for e in ("km", "ekm", "eiasc"))
@@ -70,6 +72,7 @@ def _narrow_base():
 
 
 def test_uncovered_input_names_the_input():
+    """Σf̲ = 0: the error gives the input value and its batch index; a NaN input is named as such."""
     system = FuzzySystem(_narrow_base(), "tsk5", m=0.5, n=0.5)
     with pytest.raises(CoverageError, match=r"input x = \[0\.75\] at batch index \(1,\)") as err:
         system.evaluate([[0.1], [0.75], [0.0]])
@@ -99,11 +102,13 @@ def test_upper_fallback_is_opt_in_and_documented_behaviour():
     ],
 )
 def test_bad_systems_raise(kwargs, message):
+    """Missing or extra engine parameters, unknown engines, T1 engine on IT2 sets: clear errors."""
     with pytest.raises(ValueError, match=message):
         FuzzySystem(macvicar_whelan_rule_base("it2"), **kwargs)
 
 
 def test_interval_consequents_need_a_km_family_engine():
+    """A2-C1 consequents go only to KM-type engines; with one rule KM returns the consequent interval's centre."""
     rb = RuleBase([[triangular(-1, 0, 1)]], [[0]], LinearConsequents([[0.0, 1.0]], spreads=[[0.1, 0.0]]))
     with pytest.raises(ValueError, match="needs crisp consequents"):
         FuzzySystem(rb, "tsk5", m=0.5, n=0.5)
@@ -112,5 +117,6 @@ def test_interval_consequents_need_a_km_family_engine():
 
 
 def test_wrong_input_width_raises():
+    """x must have n_inputs on its last axis."""
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 2\)"):
         _system("tsk5").evaluate(np.zeros((4, 3)))

@@ -153,5 +153,6 @@ def test_all_lower_zero_raises_coverage_error(reduce):
 
 
 def test_rejects_inverted_firing_interval():
+    """f̲ > f̄ is not a firing interval (2.18)-(2.19): refused."""
     with pytest.raises(ValueError, match="f_lower <= f_upper"):
         karnik_mendel([0.5, 0.2], [0.4, 0.3], [0.0, 1.0])

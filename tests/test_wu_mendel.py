@@ -59,5 +59,6 @@ def test_zero_denominator_corrections_are_zero():
 
 
 def test_uncovered_input_raises():
+    """S̲ = 0 in (3.1)-(3.2): a CoverageError, not NaN bounds."""
     with pytest.raises(CoverageError):
         wu_mendel([0.0, 0.0], [0.5, 0.5], [1.0, 2.0])

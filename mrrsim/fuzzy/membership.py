@@ -67,8 +67,26 @@ class MembershipFunction:
         return cls(**{f: np.concatenate([np.ravel(getattr(b, f)) for b in banks]) for f in cls._fields})
 
 
+class _GaussianProfile(MembershipFunction):
+    """h·exp(−z²/2) with z = d(x)/σ, for a signed distance d that each subclass defines."""
+
+    sigma: FloatArray
+    height: FloatArray
+
+    def _signed_distance(self, x: FloatArray) -> FloatArray:
+        raise NotImplementedError
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(np.asarray(x, dtype=float)) / self.sigma
+        return self.height * np.exp(-0.5 * z * z)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        z = self._signed_distance(np.asarray(x, dtype=float)) / self.sigma
+        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
-class Gaussian(MembershipFunction):
+class Gaussian(_GaussianProfile):
     """μ(x) = h·exp(−(x − c)² / (2σ²)), the Gaussian of Chapter 5 (σ in the input's units)."""
 
     mean: ArrayLike
@@ -81,13 +99,8 @@ class Gaussian(MembershipFunction):
         if np.any(~(self.sigma > 0)) or np.any(~np.isfinite(self.sigma)):
             raise ValueError(f"Gaussian.sigma must be finite and > 0, got {self.sigma}")
 
-    def __call__(self, x: ArrayLike) -> FloatArray:
-        z = (np.asarray(x, dtype=float) - self.mean) / self.sigma
-        return self.height * np.exp(-0.5 * z * z)
-
-    def derivative(self, x: ArrayLike) -> FloatArray:
-        z = (np.asarray(x, dtype=float) - self.mean) / self.sigma
-        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+    def _signed_distance(self, x: FloatArray) -> FloatArray:
+        return x - self.mean
 
     def breakpoints(self) -> FloatArray:
         return np.concatenate([np.ravel(self.mean + k * self.sigma) for k in (-3, -1, 0, 1, 3)])
@@ -195,85 +208,52 @@ class GeneralizedBell(MembershipFunction):
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class GaussianPlateau(MembershipFunction):
+class _UncertainMeanBound(_GaussianProfile):
+    """A bound of the Gaussian with fixed σ and mean uncertain in [left_mean, right_mean]."""
+
+    left_mean: ArrayLike
+    right_mean: ArrayLike
+    sigma: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("left_mean", "right_mean", "sigma", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        name = type(self).__name__
+        if not (np.all(np.isfinite(self.left_mean)) and np.all(np.isfinite(self.right_mean))):
+            raise ValueError(f"{name} means must be finite")
+        if np.any(self.left_mean > self.right_mean):
+            raise ValueError(f"{name} needs left_mean <= right_mean, got {self.left_mean} > {self.right_mean}")
+        if np.any(~(self.sigma > 0)) or np.any(~np.isfinite(self.sigma)):
+            raise ValueError(f"{name}.sigma must be finite and > 0, got {self.sigma}")
+
+    def breakpoints(self) -> FloatArray:
+        return np.concatenate(
+            [np.ravel(self.left_mean + k * self.sigma) for k in (-3, -1, 0)]
+            + [np.ravel(self.right_mean + k * self.sigma) for k in (0, 1, 3)]
+        )
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GaussianPlateau(_UncertainMeanBound):
     """h·exp(−d²/(2σ²)) with d the distance from x to [left_mean, right_mean].
 
     The upper membership function of a Gaussian whose mean is uncertain in that interval
     (1 on the interval, a Gaussian flank on either side).
     """
 
-    left_mean: ArrayLike
-    right_mean: ArrayLike
-    sigma: ArrayLike
-    height: ArrayLike = 1.0
-    _fields: ClassVar[tuple[str, ...]] = ("left_mean", "right_mean", "sigma", "height")
-
-    def __post_init__(self) -> None:
-        _check_uncertain_mean(self)
-
-    def _signed_distance(self, x: ArrayLike) -> FloatArray:
-        x = np.asarray(x, dtype=float)
+    def _signed_distance(self, x: FloatArray) -> FloatArray:
         return np.minimum(x - self.left_mean, 0.0) + np.maximum(x - self.right_mean, 0.0)
-
-    def __call__(self, x: ArrayLike) -> FloatArray:
-        z = self._signed_distance(x) / self.sigma
-        return self.height * np.exp(-0.5 * z * z)
-
-    def derivative(self, x: ArrayLike) -> FloatArray:
-        z = self._signed_distance(x) / self.sigma
-        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
-
-    def breakpoints(self) -> FloatArray:
-        return _uncertain_mean_breakpoints(self)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class GaussianFarthestMean(MembershipFunction):
+class GaussianFarthestMean(_UncertainMeanBound):
     """h·exp(−d²/(2σ²)) with d the distance from x to the farther of the two means.
 
     The lower membership function of a Gaussian whose mean is uncertain in
     [left_mean, right_mean]: the minimum of the two extreme Gaussians.
     """
 
-    left_mean: ArrayLike
-    right_mean: ArrayLike
-    sigma: ArrayLike
-    height: ArrayLike = 1.0
-    _fields: ClassVar[tuple[str, ...]] = ("left_mean", "right_mean", "sigma", "height")
-
-    def __post_init__(self) -> None:
-        _check_uncertain_mean(self)
-
-    def _signed_distance(self, x: ArrayLike) -> FloatArray:
-        x = np.asarray(x, dtype=float)
+    def _signed_distance(self, x: FloatArray) -> FloatArray:
         midpoint = 0.5 * (self.left_mean + self.right_mean)
         return np.where(x < midpoint, x - self.right_mean, x - self.left_mean)
-
-    def __call__(self, x: ArrayLike) -> FloatArray:
-        z = self._signed_distance(x) / self.sigma
-        return self.height * np.exp(-0.5 * z * z)
-
-    def derivative(self, x: ArrayLike) -> FloatArray:
-        z = self._signed_distance(x) / self.sigma
-        return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
-
-    def breakpoints(self) -> FloatArray:
-        return _uncertain_mean_breakpoints(self)
-
-
-def _check_uncertain_mean(mf: GaussianPlateau | GaussianFarthestMean) -> None:
-    mf._init_arrays()
-    name = type(mf).__name__
-    if not (np.all(np.isfinite(mf.left_mean)) and np.all(np.isfinite(mf.right_mean))):
-        raise ValueError(f"{name} means must be finite")
-    if np.any(mf.left_mean > mf.right_mean):
-        raise ValueError(f"{name} needs left_mean <= right_mean, got {mf.left_mean} > {mf.right_mean}")
-    if np.any(~(mf.sigma > 0)) or np.any(~np.isfinite(mf.sigma)):
-        raise ValueError(f"{name}.sigma must be finite and > 0, got {mf.sigma}")
-
-
-def _uncertain_mean_breakpoints(mf: GaussianPlateau | GaussianFarthestMean) -> FloatArray:
-    return np.concatenate(
-        [np.ravel(mf.left_mean + k * mf.sigma) for k in (-3, -1, 0)]
-        + [np.ravel(mf.right_mean + k * mf.sigma) for k in (0, 1, 3)]
-    )
