@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Sequence
 
 import numpy as np
@@ -31,6 +32,26 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _model(args: argparse.Namespace) -> int:
+    """Assemble the robot of a config, write its MJCF and scene, print its parameter table."""
+    from mrrsim.config import ConfigError, load_robot
+    from mrrsim.robot import RobotBuildError, parameter_table, write_model
+
+    try:
+        description = load_robot(args.config)
+        model_path, scene_path = write_model(description, Path(args.out))
+    except (ConfigError, RobotBuildError) as err:
+        print(f"mrrsim model: {err}", file=sys.stderr)
+        return 2
+    rows = parameter_table(description)
+    print(f"robot {description.name}: {len(description.modules)} modules")
+    print(f"{'module':<10} {'kind':<8} {'parameter':<20} {'value':>12}  unit")
+    for instance, kind, name, value, unit in rows:
+        print(f"{instance:<10} {kind:<8} {name:<20} {value:>12.6g}  {unit}")
+    print(f"wrote {model_path}\nwrote {scene_path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
@@ -44,6 +65,11 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--q", type=float, default=0.5, help="weight q of tsk2/tsk3 (default 0.5)")
     demo.add_argument("--points", type=int, default=9, help="grid points per axis on [-1, 1] (default 9)")
     demo.set_defaults(run=_fuzzy_demo)
+
+    model = commands.add_parser("model", help="assemble a robot config into MJCF and print its parameters")
+    model.add_argument("config", help="robot YAML (a description, or a config with a robot: key)")
+    model.add_argument("--out", default="logs/models", help="directory for <name>.xml and <name>_scene.xml")
+    model.set_defaults(run=_model)
     return parser
 
 

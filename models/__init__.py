@@ -1,0 +1,1 @@
+"""MJCF models shipped with mrrsim (data only; see README.md here)."""

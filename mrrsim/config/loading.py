@@ -1,0 +1,55 @@
+"""YAML loading and pydantic validation whose errors name the file and the key."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class ConfigError(ValueError):
+    """A config that cannot be read or does not validate; the message names file and key."""
+
+
+def read_yaml(path: str | Path) -> Any:
+    """The parsed YAML document at ``path``."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read config: {err.strerror}") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark is not None else str(path)
+        raise ConfigError(f"{where}: invalid YAML: {getattr(err, 'problem', None) or err}") from None
+
+
+def _key(loc: tuple[Any, ...]) -> str:
+    return ".".join(str(p) for p in loc) or "(top level)"
+
+
+def validate(data: Any, schema: type[M], source: str, prefix: tuple[Any, ...] = ()) -> M:
+    """``schema`` validated from ``data``; every error line reads ``source: key.path: message``."""
+    try:
+        return schema.model_validate(data)
+    except ValidationError as err:
+        lines = []
+        for e in err.errors():
+            got = "" if e["type"] == "missing" else f" (got {e['input']!r})"
+            lines.append(f"{source}: {_key(prefix + tuple(e['loc']))}: {e['msg']}{got}")
+        raise ConfigError("\n".join(lines)) from None
+
+
+def load(path: str | Path, schema: type[M], key: str | None = None) -> M:
+    """Read ``path`` and validate it as ``schema``; with ``key``, validate that sub-document,
+    or the whole document when it has no such key."""
+    data = read_yaml(path)
+    if key is not None and isinstance(data, dict) and key in data:
+        return validate(data[key], schema, str(path), (key,))
+    return validate(data, schema, str(path))

@@ -1,0 +1,40 @@
+"""Robots assembled from modules: descriptions, MJCF assembly, and model readouts.
+
+``MUJOCO_GL`` defaults to ``disable`` here: mrrsim uses dm_control only to compose MJCF, and
+its import would otherwise try to open an X display for rendering.
+"""
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+from mrrsim.robot.assembly import (  # noqa: E402
+    RobotBuildError,
+    assemble,
+    build,
+    compile_xml,
+    parameter_table,
+    to_xml,
+    write_model,
+)
+from mrrsim.robot.description import Mount, RobotDescription  # noqa: E402
+from mrrsim.robot.modules import MODULES  # noqa: E402
+from mrrsim.robot.readout import JointReadout, RobotReadout  # noqa: E402
+from mrrsim.robot.scene import scene_xml  # noqa: E402
+
+__all__ = [
+    "MODULES",
+    "JointReadout",
+    "Mount",
+    "RobotBuildError",
+    "RobotDescription",
+    "RobotReadout",
+    "assemble",
+    "build",
+    "compile_xml",
+    "parameter_table",
+    "scene_xml",
+    "to_xml",
+    "write_model",
+]
+

@@ -1,0 +1,127 @@
+"""A robot described as data: which modules, in which order, mounted how.
+
+A description lists module instances. Each one attaches to its ``parent``'s output interface
+(the previous module by default; the world for the first), optionally offset and rotated by its
+``mount``. Its ``params`` override the module file's values. Everything is validated before a
+model is built, and errors name the field (``modules.3.joint.params.gear_ratio``).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+import mujoco
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+
+from mrrsim.robot.modules import MODULES, ModuleKind
+
+_NAME = r"^[A-Za-z][A-Za-z0-9_]*$"
+_ORTHONORMAL_TOL = 1e-6
+
+
+class Mount(BaseModel):
+    """Pose of a module's input interface in its parent's output-interface frame."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Translation, m."""
+    euler_deg: tuple[float, float, float] | None = None
+    """Rotations about x, then the new y, then the new z (MuJoCo's intrinsic ``xyz``), degrees."""
+    rotation: tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]] | None = None
+    """A 3×3 rotation matrix (rows), which must be orthonormal with determinant +1."""
+
+    @model_validator(mode="after")
+    def _check(self) -> Mount:
+        if self.euler_deg is not None and self.rotation is not None:
+            raise ValueError("give either euler_deg or rotation, not both")
+        if self.rotation is not None:
+            r = np.array(self.rotation)
+            err = np.abs(r.T @ r - np.eye(3)).max()
+            if err > _ORTHONORMAL_TOL or np.linalg.det(r) < 0:
+                raise ValueError(
+                    f"rotation must be orthonormal with determinant +1 (|RᵀR - I| <= {_ORTHONORMAL_TOL}); "
+                    f"got |RᵀR - I| = {err:.3g}, det = {np.linalg.det(r):.6g}"
+                )
+        return self
+
+    def matrix(self) -> np.ndarray:
+        """The 3×3 rotation."""
+        if self.rotation is not None:
+            return np.array(self.rotation, dtype=float)
+        if self.euler_deg is None:
+            return np.eye(3)
+        out = np.eye(3)
+        for axis, angle in zip(np.eye(3), np.radians(self.euler_deg)):
+            q = np.zeros(4)
+            mujoco.mju_axisAngle2Quat(q, axis, angle)
+            r = np.zeros(9)
+            mujoco.mju_quat2Mat(r, q)
+            out = out @ r.reshape(3, 3)
+        return out
+
+    def quaternion(self) -> np.ndarray:
+        """The rotation as a unit quaternion (w, x, y, z)."""
+        q = np.zeros(4)
+        mujoco.mju_mat2Quat(q, self.matrix().ravel())
+        return q
+
+
+class _ModuleSpec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    name: str = Field(pattern=_NAME)
+    """Instance name, unique in the robot (``joint2``)."""
+    mount: Mount = Mount()
+    parent: str | None = None
+    """Instance to attach to: the previous module if omitted, ``world`` for the ground."""
+
+    @property
+    def kind(self) -> ModuleKind:
+        return MODULES[self.module]  # type: ignore[attr-defined]
+
+
+def _spec_model(kind: ModuleKind) -> type[_ModuleSpec]:
+    return create_model(
+        f"{kind.name.capitalize()}Module",
+        __base__=_ModuleSpec,
+        module=(Literal[kind.name], ...),  # type: ignore[valid-type]
+        params=(kind.params, kind.params()),
+    )
+
+
+ModuleSpec = Annotated[Union[tuple(_spec_model(k) for k in MODULES.values())], Field(discriminator="module")]  # type: ignore[valid-type]
+
+
+class RobotDescription(BaseModel):
+    """A robot assembled from modules."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    name: str = Field(pattern=_NAME)
+    modules: list[ModuleSpec] = Field(min_length=1)
+    timestep: float = Field(0.001, gt=0, le=0.1)
+    """Default physics step written into the MJCF, s (an experiment can choose its own)."""
+
+    @model_validator(mode="after")
+    def _check_tree(self) -> RobotDescription:
+        seen: dict[str, ModuleKind] = {}
+        for i, spec in enumerate(self.modules):
+            if spec.name in seen or spec.name == "world":
+                raise ValueError(f"modules.{i}.name: {spec.name!r} is used twice (or is 'world')")
+            parent = self.parent_of(i)
+            if parent != "world":
+                if parent not in seen:
+                    raise ValueError(f"modules.{i}.parent: {parent!r} is not a module listed before {spec.name!r}")
+                if not seen[parent].has_output:
+                    raise ValueError(f"modules.{i}.parent: {parent!r} is a {seen[parent].name}, which has no output interface")
+            seen[spec.name] = spec.kind
+        return self
+
+    def parent_of(self, index: int) -> str:
+        """The instance that module ``index`` attaches to, or ``"world"``."""
+        spec = self.modules[index]
+        if spec.parent is not None:
+            return spec.parent
+        return "world" if index == 0 else self.modules[index - 1].name
