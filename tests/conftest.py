@@ -7,3 +7,22 @@ settings.register_profile(
 )
 settings.register_profile("thorough", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def mrrsim_cli():
+    """Run the installed ``mrrsim`` console script, as a user would (not ``python -m``, which
+    would import the checkout's sources instead of the installed package)."""
+    script = Path(sys.executable).with_name("mrrsim")
+
+    def run(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([str(script), *args], capture_output=True, text=True, check=False)
+
+    return run

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import textwrap
 
 import mujoco
@@ -160,17 +158,14 @@ def test_mujoco_rejection_is_a_clear_error_and_writes_nothing(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-def test_mrrsim_model_command(tmp_path):
+def test_mrrsim_model_command(tmp_path, mrrsim_cli):
     """`mrrsim model CONFIG` writes the MJCF and scene and prints the parameter table."""
-    out = subprocess.run(
-        [sys.executable, "-m", "mrrsim.cli", "model", str(configs_dir() / "robots" / "perpendicular.yaml"), "--out", str(tmp_path)],
-        capture_output=True, text=True, check=False,
-    )
+    out = mrrsim_cli("model", str(configs_dir() / "robots" / "perpendicular.yaml"), "--out", str(tmp_path))
     assert out.returncode == 0, out.stderr
     assert "joint2     joint    gear_ratio" in out.stdout and "payload    payload  mass" in out.stdout
     assert mujoco.MjModel.from_xml_path(str(tmp_path / "mrr_perpendicular_scene.xml")).nu == 2
     bad = _config(tmp_path, "name: r\nmodules:\n  - {name: g, module: gripper}\n")
-    out = subprocess.run([sys.executable, "-m", "mrrsim.cli", "model", str(bad)], capture_output=True, text=True, check=False)
+    out = mrrsim_cli("model", str(bad))
     assert out.returncode == 2 and "modules.0: Input tag 'gripper'" in out.stderr
 
 
