@@ -62,3 +62,18 @@ def test_uncovered_input_raises():
     """S̲ = 0 in (3.1)-(3.2): a CoverageError, not NaN bounds."""
     with pytest.raises(CoverageError):
         wu_mendel([0.0, 0.0], [0.5, 0.5], [1.0, 2.0])
+
+
+@given(box=any_box())
+def test_crisp_output_equals_the_closed_form_3_16(box):
+    """For crisp consequents, Y_WM of (3.9) equals (3.16) as printed, written out here in full."""
+    lo, up, y = box
+    s_lo, s_up = lo.sum(), up.sum()
+    d = (up - lo).sum() / s_lo / s_up
+    y1, ym = y.min(), y.max()
+    a, b = (lo * (y - y1)).sum(), (up * (ym - y)).sum()
+    c, e = (up * (y - y1)).sum(), (lo * (ym - y)).sum()
+    left = a * b / (a + b) if a + b > 0 else 0.0
+    right = c * e / (c + e) if c + e > 0 else 0.0
+    expected = 0.5 * ((lo * y).sum() / s_lo + (up * y).sum() / s_up) - 0.25 * d * left + 0.25 * d * right
+    assert float(wu_mendel(lo, up, y).y) == pytest.approx(expected, rel=1e-9, abs=1e-9 * max(1.0, np.abs(y).max()))
