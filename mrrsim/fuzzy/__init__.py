@@ -20,7 +20,7 @@ from mrrsim.fuzzy.membership import (
     triangular,
 )
 from mrrsim.fuzzy.rules import LinearConsequents, RuleBase
-from mrrsim.fuzzy.system import FuzzySystem
+from mrrsim.fuzzy.system import FuzzySystem, Inference
 from mrrsim.fuzzy.tnorm import TNORMS, minimum, product
 from mrrsim.fuzzy.type_reduction import TypeReduced, eiasc, enhanced_karnik_mendel, karnik_mendel
 from mrrsim.fuzzy.wu_mendel import UncertaintyBounds, wu_mendel
@@ -34,6 +34,7 @@ __all__ = [
     "GaussianFarthestMean",
     "GaussianPlateau",
     "GeneralizedBell",
+    "Inference",
     "IntervalSet",
     "LinearConsequents",
     "MembershipFunction",

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -13,6 +13,14 @@ from mrrsim.fuzzy.membership import FloatArray
 from mrrsim.fuzzy.rules import RuleBase
 
 Uncovered = Literal["raise", "upper"]
+
+
+class Inference(NamedTuple):
+    """A system's output with the firing interval that produced it (for recording)."""
+
+    y: FloatArray
+    f_lower: FloatArray
+    f_upper: FloatArray
 
 
 class FuzzySystem:
@@ -46,6 +54,10 @@ class FuzzySystem:
 
     def evaluate(self, x: ArrayLike) -> FloatArray:
         """Crisp output of shape (...) for inputs x of shape (..., n_inputs)."""
+        return self.infer(x).y
+
+    def infer(self, x: ArrayLike) -> Inference:
+        """The output and the firing interval (f̲, f̄) of shape (..., M) behind it."""
         x = np.asarray(x, dtype=float)
         n = self.rule_base.n_inputs
         if x.shape[-1:] != (n,):
@@ -55,7 +67,7 @@ class FuzzySystem:
             f_lower = np.where(f_lower.sum(axis=-1, keepdims=True) > 0, f_lower, f_upper)
         y_left, y_right = self.rule_base.rule_outputs(x)
         try:
-            return self.engine.output(f_lower, f_upper, y_left, y_right, **self.params)
+            return Inference(self.engine.output(f_lower, f_upper, y_left, y_right, **self.params), f_lower, f_upper)
         except CoverageError as err:
             raise _explain(err, x) from None
 

@@ -1,0 +1,188 @@
+"""Control laws of Sec. 4.2–4.4: PD, and PD + T1/IT2 TSK fuzzy with fixed or varying consequents.
+
+Every law is batch-first: ``law(e, e_dot, dt)`` takes tracking errors of shape (B, J) (rad,
+rad/s; B runs, J joints) and returns the joint-side torque τ (B, J) in N·m with a dict of its
+components and internals, each an array with leading (B, J) or (B,) axes. State (the adapted
+Θ) lives in attributes and :meth:`ControlLaw.reset` restores it.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from mrrsim.fuzzy import ENGINES, FuzzySystem, macvicar_whelan_rule_base
+from mrrsim.fuzzy.coverage import require_coverage
+from mrrsim.fuzzy.macvicar_whelan import A1, A2
+
+FloatArray = NDArray[np.float64]
+Parts = dict[str, FloatArray]
+
+
+class ControlLaw:
+    """τ = law(e, ė): the interface every controller implements, mrrsim's or a user's."""
+
+    def reset(self, batch: int, n_joints: int) -> None:
+        """Prepare for ``batch`` runs of ``n_joints`` joints, restoring any initial state."""
+
+    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+        raise NotImplementedError
+
+
+class PD(ControlLaw):
+    """u_PD = Kp·e + Kd·ė per joint, the thesis's baseline (Sec. 4.4.1); Kp in N·m/rad, Kd in N·m·s/rad."""
+
+    def __init__(self, kp: ArrayLike, kd: ArrayLike) -> None:
+        self.kp = np.asarray(kp, dtype=float)
+        self.kd = np.asarray(kd, dtype=float)
+
+    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+        u = self.kp * e + self.kd * e_dot
+        return u, {"u_pd": u}
+
+
+class _FuzzyPD(ControlLaw):
+    """What the fuzzy laws share: the PD part and the normalised inputs e_n, ė_n ∈ [-1, 1]."""
+
+    def __init__(
+        self,
+        pd: PD,
+        sets: Literal["it2", "t1"],
+        e_scale: ArrayLike,
+        e_dot_scale: ArrayLike,
+        gain: ArrayLike,
+        m: float,
+        n: float,
+    ) -> None:
+        self.pd = pd
+        self.sets = sets
+        self.e_scale = np.asarray(e_scale, dtype=float)
+        self.e_dot_scale = np.asarray(e_dot_scale, dtype=float)
+        self.gain = np.asarray(gain, dtype=float)
+        self.m, self.n = float(m), float(n)
+        if np.any(self.e_scale <= 0) or np.any(self.e_dot_scale <= 0):
+            raise ValueError("normalisation ranges must be > 0")
+
+    def _normalised(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        """x = [e_n, ė_n] of shape (B, J, 2), clipped to [-1, 1] (Sec. 4.2.2's normalised universe)."""
+        return np.clip(np.stack([e / self.e_scale, e_dot / self.e_dot_scale], axis=-1), -1.0, 1.0)
+
+
+class FixedFuzzy(_FuzzyPD):
+    """τ = u_PD + K_u·y(e_n, ė_n), y the 9-rule TSK controller with Table 4.2's consequents.
+
+    With IT2 sets and the default engine this is (4.7): y = m Σf̲ⁱuⁱ/Σf̲ⁱ + n Σf̄ⁱuⁱ/Σf̄ⁱ. With T1
+    sets the same formula has f̲ = f̄, so y = (m + n)·T1 output: the T1 consequents scaled by
+    k = m + n, which keeps the two efforts comparable (Sec. 4.4.1). ``engine`` may name any
+    engine of :mod:`mrrsim.fuzzy` (``km``, ``ekm``, ``wu_mendel``, …), to compare type
+    reducers in closed loop; those without m and n ignore them.
+    """
+
+    def __init__(self, pd, sets, e_scale, e_dot_scale, gain, m, n, engine: str = "tsk5", **engine_params: float):
+        super().__init__(pd, sets, e_scale, e_dot_scale, gain, m, n)
+        params = dict(engine_params)
+        if ENGINES[engine].params == ("m", "n"):
+            params.update(m=self.m, n=self.n)
+        self.system = FuzzySystem(macvicar_whelan_rule_base(sets), engine, **params)
+
+    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+        u_pd, parts = self.pd(e, e_dot, dt)
+        x = self._normalised(e, e_dot)
+        inference = self.system.infer(x)
+        u_fuzzy = self.gain * inference.y
+        return u_pd + u_fuzzy, {
+            **parts,
+            "u_fuzzy": u_fuzzy,
+            "e_n": x[..., 0],
+            "e_dot_n": x[..., 1],
+            "f_lower": inference.f_lower,
+            "f_upper": inference.f_upper,
+        }
+
+
+class VaryingFuzzy(_FuzzyPD):
+    """τ = u_PD + K_u·XΘ with Θ adapted on line (Sec. 4.3.3), Θ₀ from Table 4.2.
+
+    Reading of the missing (4.28)–(4.29): with w̲ⁱ = f̲ⁱ/Σf̲ and w̄ⁱ = f̄ⁱ/Σf̄, a joint's row is
+    X = [φⁱe_n]ᵢ ⊕ [φⁱė_n]ᵢ with φⁱ = m·w̲ⁱ + n·w̄ⁱ, so that X·Θ₀ is exactly (4.7). T1 sets give
+    φⁱ = k·wⁱ. The filtered error is r = ė_n + Λe_n (4.10), in the same normalised units as X.
+
+    ``law``:
+
+    - ``"gradient"`` (default): Θ̇ = F⁻¹Xᵀr, integrated over each control period. The usual
+      adaptive law, and the one the Lyapunov argument (4.35)–(4.50) supports.
+    - ``"algebraic"``: Θ = F⁻¹Xᵀr each tick, (4.50) read literally; then u_fuzzy = XF⁻¹Xᵀr and
+      Θ₀ plays no part (Sec. 4.5 notes insensitivity to the initial parameters).
+
+    ``shared``: one Θ for all joints, as (4.25) prints it (Xᵀr then sums over joints), or one
+    Θ per joint (default False: decentralised, as "for each joint" in the text suggests).
+    """
+
+    def __init__(
+        self,
+        pd,
+        sets,
+        e_scale,
+        e_dot_scale,
+        gain,
+        m,
+        n,
+        f: ArrayLike,
+        lam: ArrayLike,
+        law: Literal["gradient", "algebraic"] = "gradient",
+        shared: bool = False,
+    ) -> None:
+        super().__init__(pd, sets, e_scale, e_dot_scale, gain, m, n)
+        if law not in ("gradient", "algebraic"):
+            raise ValueError(f"adaptation law must be 'gradient' or 'algebraic', got {law!r}")
+        self.rule_base = macvicar_whelan_rule_base(sets)
+        size = 2 * self.rule_base.n_rules
+        f = np.asarray(f, dtype=float)
+        f = np.diag(np.broadcast_to(f, (size,))) if f.ndim <= 1 else f
+        if f.shape != (size, size) or np.any(np.linalg.eigvalsh(0.5 * (f + f.T)) <= 0):
+            raise ValueError(f"F must be a positive scalar, {size} diagonal entries or a {size}×{size} positive definite matrix")
+        self.f_inv = np.linalg.inv(f)
+        self.lam = np.asarray(lam, dtype=float)
+        self.law = law
+        self.shared = shared
+        self.theta0 = np.concatenate([A1, A2])
+        self.theta: FloatArray | None = None
+
+    def reset(self, batch: int, n_joints: int) -> None:
+        shape = (batch, self.theta0.size) if self.shared else (batch, n_joints, self.theta0.size)
+        self.theta = np.broadcast_to(self.theta0, shape).copy()
+
+    def regressor(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(X, f̲, f̄): X of shape (B, J, 2M) for normalised inputs x of shape (B, J, 2)."""
+        f_lower, f_upper = self.rule_base.firing_interval(x)
+        s_lower = f_lower.sum(axis=-1, keepdims=True)
+        require_coverage(s_lower, "lower")
+        phi = self.m * f_lower / s_lower + self.n * f_upper / f_upper.sum(axis=-1, keepdims=True)
+        return np.concatenate([phi * x[..., :1], phi * x[..., 1:]], axis=-1), f_lower, f_upper
+
+    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+        if self.theta is None:
+            raise RuntimeError("call reset() before the first tick")
+        u_pd, parts = self.pd(e, e_dot, dt)
+        x = self._normalised(e, e_dot)
+        big_x, f_lower, f_upper = self.regressor(x)
+        r = x[..., 1] + self.lam * x[..., 0]
+        step = big_x * r[..., None]  # Xᵀr, per joint: (B, J, 2M)
+        if self.shared:
+            step = step.sum(axis=-2)
+        step = step @ self.f_inv.T
+        self.theta = self.theta + dt * step if self.law == "gradient" else step
+        theta = self.theta[..., None, :] if self.shared else self.theta
+        u_fuzzy = self.gain * (big_x * theta).sum(axis=-1)
+        return u_pd + u_fuzzy, {
+            **parts,
+            "u_fuzzy": u_fuzzy,
+            "e_n": x[..., 0],
+            "e_dot_n": x[..., 1],
+            "r": r,
+            "f_lower": f_lower,
+            "f_upper": f_upper,
+            "theta": self.theta.copy(),
+        }

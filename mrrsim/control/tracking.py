@@ -1,0 +1,56 @@
+"""A tracking controller as it runs on the robot: measured angles and time in, torque out.
+
+It owns the reference, the rate estimate and a control law, so it needs nothing from the
+simulator; on hardware (the thesis's DSP loop) it is used the same way::
+
+    controller = TrackingController(law, reference, period=0.01)
+    controller.reset(q_measured)             # at t = 0, angles of shape (J,) or (B, J)
+    while running:
+        tau = controller.step(t, q_measured)  # joint-side N·m, same shape as q_measured
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from mrrsim.control.laws import ControlLaw, Parts
+from mrrsim.control.rate import RateEstimator
+from mrrsim.control.reference import Reference
+
+FloatArray = NDArray[np.float64]
+
+
+class TrackingController:
+    """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė).
+
+    ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered).
+    After each :meth:`step`, :attr:`last` holds what the controller saw and computed.
+    """
+
+    def __init__(self, law: ControlLaw, reference: Reference, period: float, rate_cutoff_hz: float | None = None):
+        self.law = law
+        self.reference = reference
+        self.period = float(period)
+        self.rate = RateEstimator(period, rate_cutoff_hz)
+        self.last: Parts = {}
+        self._single = False
+
+    def reset(self, q_measured: ArrayLike, t: float = 0.0) -> None:
+        """Start at time ``t`` from angles of shape (J,) or (B, J), assuming the robot is on the reference's rate."""
+        q = np.asarray(q_measured, dtype=float)
+        self._single = q.ndim == 1
+        q = np.atleast_2d(q)
+        _, qd_ref = self.reference(t)
+        self.rate.reset(q, np.broadcast_to(qd_ref, q.shape))
+        self.law.reset(*q.shape)
+
+    def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
+        """Joint-side torque for angles measured at time ``t``."""
+        q = np.atleast_2d(np.asarray(q_measured, dtype=float))
+        q_ref, qd_ref = self.reference(t)
+        qd_est = self.rate(q)
+        e, e_dot = q_ref - q, qd_ref - qd_est
+        tau, parts = self.law(e, e_dot, self.period)
+        self.last = {"e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau, **parts}
+        return tau[0] if self._single else tau

@@ -1,0 +1,32 @@
+"""The angle sensor: an incremental encoder's quantization plus seeded Gaussian noise."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+class Encoder:
+    """q_meas = res·round(q/res) + N(0, σ²), res = 2π / counts_per_rev (output side, rad).
+
+    ``counts_per_rev`` None means no quantization; ``noise_std`` (rad) 0 means no noise. The
+    default resolution used by experiment configs, 409 600 counts per output revolution, is a
+    1024-line motor encoder read in quadrature (4096 counts) behind a 100:1 harmonic drive.
+    """
+
+    def __init__(self, counts_per_rev: float | None, noise_std: float, rng: np.random.Generator) -> None:
+        if counts_per_rev is not None and not counts_per_rev > 0:
+            raise ValueError(f"encoder counts per revolution must be > 0, got {counts_per_rev}")
+        if not noise_std >= 0:
+            raise ValueError(f"angle noise standard deviation must be >= 0, got {noise_std}")
+        self.resolution = None if counts_per_rev is None else 2 * np.pi / counts_per_rev
+        self.noise_std = float(noise_std)
+        self.rng = rng
+
+    def __call__(self, q: FloatArray) -> FloatArray:
+        out = q if self.resolution is None else self.resolution * np.round(q / self.resolution)
+        if self.noise_std > 0:
+            out = out + self.rng.normal(0.0, self.noise_std, size=np.shape(q))
+        return out
