@@ -52,6 +52,56 @@ def _model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_experiment(args: argparse.Namespace):
+    from mrrsim.config import ConfigError, load_experiment
+
+    try:
+        return load_experiment(args.config, args.set)
+    except ConfigError as err:
+        print(f"mrrsim {args.command}: {err}", file=sys.stderr)
+        return None
+
+
+def _validate(args: argparse.Namespace) -> int:
+    """Check a config without running it."""
+    config = _load_experiment(args)
+    if config is None:
+        return 2
+    print(
+        f"{args.config}: valid: {len(config.robots)} robot(s) × {len(config.controllers)} controller(s), "
+        f"{config.sim.duration:g} s at {1 / config.sim.control_period:g} Hz control, {config.sim.physics_dt * 1e3:g} ms physics"
+    )
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run an experiment suite, print its tables, and write a new run directory."""
+    from mrrsim.analysis import Window
+    from mrrsim.analysis.tables import all_tables
+    from mrrsim.experiment import run_suite
+    from mrrsim.experiment.report import results_document
+    from mrrsim.record import new_run_dir, write_run
+
+    config = _load_experiment(args)
+    if config is None:
+        return 2
+    try:
+        results = run_suite(config, progress=not args.quiet)
+    except ValueError as err:
+        print(f"mrrsim run: {err}", file=sys.stderr)
+        return 2
+    window = Window(config.window.start, config.window.end).describe()
+    table = all_tables(results, config.baseline, window)
+    directory = new_run_dir(Path(args.logs), config.name)
+    write_run(directory, config.model_dump(mode="json", by_alias=True), results_document(config, results), table)
+    print(table)
+    failed = [r for r in results if r.failure is not None]
+    for r in failed:
+        print(f"FAILED {r.robot} / {r.controller}: {r.failure}", file=sys.stderr)
+    print(f"\nwrote {directory}")
+    return 1 if failed else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
@@ -70,6 +120,18 @@ def build_parser() -> argparse.ArgumentParser:
     model.add_argument("config", help="robot YAML (a description, or a config with a robot: key)")
     model.add_argument("--out", default="logs/models", help="directory for <name>.xml and <name>_scene.xml")
     model.set_defaults(run=_model)
+
+    for name, fn, text in (
+        ("run", _run, "run an experiment config and print Tables 4.3/4.4"),
+        ("validate", _validate, "check an experiment config without running it"),
+    ):
+        sub = commands.add_parser(name, help=text)
+        sub.add_argument("config", help="experiment YAML, e.g. configs/paper.yaml")
+        sub.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)")
+        if name == "run":
+            sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
+            sub.add_argument("--quiet", action="store_true", help="no progress bar")
+        sub.set_defaults(run=fn)
     return parser
 
 

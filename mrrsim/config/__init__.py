@@ -1,6 +1,22 @@
 """Config files: pydantic schemas loaded from YAML, with errors that name the file and key."""
 
+from __future__ import annotations
+
+from pathlib import Path
+
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
+from mrrsim.config.overrides import apply_override
 from mrrsim.config.robot import load_robot, standard_robot
 
-__all__ = ["ConfigError", "load", "load_robot", "read_yaml", "standard_robot", "validate"]
+__all__ = ["ConfigError", "apply_override", "load", "load_experiment", "load_robot", "read_yaml", "standard_robot", "validate"]
+
+
+def load_experiment(path: str | Path, overrides: list[str] = ()):  # -> ExperimentConfig
+    """The experiment config at ``path`` with ``--set`` overrides, validated as one document."""
+    from mrrsim.config.experiment import ExperimentConfig
+
+    data = read_yaml(path)
+    for assignment in overrides:
+        data = apply_override(data, assignment)
+    source = str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+    return validate(data, ExperimentConfig, source)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+from typing import Callable
 
 import mujoco
 import numpy as np
@@ -77,11 +78,18 @@ def _joint_name(robot: RobotReadout, index: int) -> str:
     return f"joint {index + 1} ({robot.joints[index].module})"
 
 
-def simulate(model: mujoco.MjModel, runs: list[Run], settings: LoopSettings, threads: int = 0) -> list[Trace]:
+def simulate(
+    model: mujoco.MjModel,
+    runs: list[Run],
+    settings: LoopSettings,
+    threads: int = 0,
+    on_tick: Callable[[], None] | None = None,
+) -> list[Trace]:
     """Run every ``run`` on ``model`` for ``settings.duration`` and return their traces.
 
     The model is copied (its timestep set to ``physics_dt``); the caller's is not changed.
-    ``threads`` 0 lets MuJoCo use every CPU.
+    ``threads`` 0 lets MuJoCo use every CPU. ``on_tick`` is called after every control tick
+    (for a progress bar).
     """
     model = copy.copy(model)
     model.opt.timestep = settings.physics_dt
@@ -136,6 +144,8 @@ def simulate(model: mujoco.MjModel, runs: list[Run], settings: LoopSettings, thr
         record["tau_cmd"][k] = commands[k % len(commands)]
         record["tau"][k], record["tau_d"][k] = tau, tau_d
         batch.step(ids=np.flatnonzero(active), nstep=settings.substeps)
+        if on_tick is not None:
+            on_tick()
 
     t = np.arange(n_ticks) * period
     traces = []

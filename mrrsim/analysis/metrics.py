@@ -1,0 +1,75 @@
+"""Tracking metrics of Sec. 4.4.2: MSE (4.52) in deg², PIm, torque effort, peak error."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import NDArray
+
+from mrrsim.sim import Trace
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclasses.dataclass(frozen=True)
+class Window:
+    """The evaluation window [start, end) in seconds of simulated time; ``end`` None: to the end."""
+
+    start: float = 0.0
+    end: float | None = None
+
+    def mask(self, t: FloatArray) -> NDArray[np.bool_]:
+        return (t >= self.start - 1e-12) & (True if self.end is None else t < self.end - 1e-12)
+
+    def describe(self) -> str:
+        return f"t ∈ [{self.start:g}, {'end' if self.end is None else f'{self.end:g}'}) s"
+
+
+@dataclasses.dataclass(frozen=True)
+class Metrics:
+    """Per joint: MSE of e in deg² (4.52), max |e| in deg, RMS and peak applied τ in N·m."""
+
+    mse_deg2: FloatArray
+    max_abs_error_deg: FloatArray
+    rms_torque: FloatArray
+    peak_torque: FloatArray
+    samples: int
+
+    def as_dict(self) -> dict[str, list[float] | int]:
+        return {
+            "mse_deg2": self.mse_deg2.tolist(),
+            "max_abs_error_deg": self.max_abs_error_deg.tolist(),
+            "rms_torque_nm": self.rms_torque.tolist(),
+            "peak_torque_nm": self.peak_torque.tolist(),
+            "samples": self.samples,
+        }
+
+
+def metrics(trace: Trace, window: Window) -> Metrics:
+    """Metrics of ``trace`` over the control ticks inside ``window``.
+
+    MSE = Σeᵢ²/n over the n sampled ticks (4.52), with e in degrees: the thesis states no unit,
+    but with A = 90° only degrees fit its numbers.
+    """
+    keep = window.mask(trace.t)
+    if not keep.any():
+        raise ValueError(f"no samples in the evaluation window {window.describe()} (run length {len(trace)} ticks)")
+    e = np.degrees(trace.e[keep])
+    tau = trace.tau[keep]
+    return Metrics(
+        mse_deg2=np.mean(e**2, axis=0),
+        max_abs_error_deg=np.abs(e).max(axis=0),
+        rms_torque=np.sqrt(np.mean(tau**2, axis=0)),
+        peak_torque=np.abs(tau).max(axis=0),
+        samples=int(keep.sum()),
+    )
+
+
+def pim(mse_baseline: FloatArray, mse: FloatArray) -> FloatArray:
+    """Percentage improvement over the PD baseline, (MSE_PD − MSE_c)/MSE_PD × 100.
+
+    This is the sign Tables 4.3–4.4 use (a better controller has a positive PIm); (4.53) prints
+    the numerator the other way round.
+    """
+    return (np.asarray(mse_baseline) - np.asarray(mse)) / np.asarray(mse_baseline) * 100.0

@@ -1,0 +1,65 @@
+"""The layouts of Tables 4.3 and 4.4: MSE and PIm per joint and controller, with effort,
+beside the thesis's printed values where the robot and controller match its own."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+from mrrsim.analysis.metrics import Metrics, pim
+from mrrsim.analysis.thesis import TABLES_4_3_4_4
+
+
+class _Result(Protocol):
+    robot: str
+    controller: str
+    metrics: Metrics | None
+    failure: str | None
+
+
+def _fmt_pim(value: float | None) -> str:
+    return "–" if value is None else f"{value:.2f}"
+
+
+def results_table(results: list[_Result], robot: str, baseline: str, window: str) -> str:
+    """A Markdown table for one robot: per joint MSE (deg²) and PIm (%), RMS and peak τ (N·m),
+    and the thesis's MSE (PIm) where it printed one."""
+    rows = [r for r in results if r.robot == robot]
+    base = next((r for r in rows if r.controller == baseline), None)
+    base_mse = base.metrics.mse_deg2 if base is not None and base.metrics is not None else None
+    n_joints = next((len(r.metrics.mse_deg2) for r in rows if r.metrics is not None), 0)
+    thesis = TABLES_4_3_4_4.get(robot, {})
+    head = ["controller"]
+    for j in range(1, n_joints + 1):
+        head += [f"joint {j} MSE (deg²)", f"joint {j} PIm (%)"]
+    head += [f"RMS τ{j} (N·m)" for j in range(1, n_joints + 1)] + [f"peak τ{j} (N·m)" for j in range(1, n_joints + 1)]
+    if thesis:
+        head += [f"thesis joint {j} MSE (PIm)" for j in range(1, n_joints + 1)]
+    lines = [f"**{robot}**: MSE over {window}; PIm against {baseline}.", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [r.controller]
+        if r.metrics is None:
+            cells += [f"failed: {r.failure}"] + [""] * (len(head) - 2)
+        else:
+            m = r.metrics
+            gain = pim(base_mse, m.mse_deg2) if base_mse is not None and r.controller != baseline else [None] * n_joints
+            for j in range(n_joints):
+                cells += [f"{m.mse_deg2[j]:.4f}", _fmt_pim(None if gain[j] is None else float(gain[j]))]
+            cells += [f"{v:.3f}" for v in m.rms_torque] + [f"{v:.2f}" for v in m.peak_torque]
+            if thesis:
+                mse, p = thesis.get(r.controller, ((None,) * n_joints, (None,) * n_joints))
+                cells += ["–" if mse[j] is None else f"{mse[j]:.4f} ({_fmt_pim(p[j])})" for j in range(min(n_joints, len(mse)))]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def all_tables(results: list[_Result], baseline: str, window: str) -> str:
+    robots = list(dict.fromkeys(r.robot for r in results))
+    return "\n\n".join(results_table(results, robot, baseline, window) for robot in robots)
+
+
+def ordering(results: list[_Result], robot: str, joint: int) -> list[str]:
+    """Controllers of one robot from worst to best MSE on ``joint`` (0-based); failed runs omitted."""
+    rows = [r for r in results if r.robot == robot and r.metrics is not None]
+    return [r.controller for r in sorted(rows, key=lambda r: -float(np.asarray(r.metrics.mse_deg2)[joint]))]

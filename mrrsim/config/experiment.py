@@ -1,0 +1,188 @@
+"""The experiment config: robots × controllers, run under one loop, sensor and reference.
+
+Fields that take degrees say so in their names (``amplitude_deg``); everything else is SI.
+The controllers share one ``tuning`` block, which is Sec. 4.4.1's comparison rule made
+structural: the same Kp and Kd for all, the same m and n for T1 and IT2 (k = m + n for T1),
+one F; only Λ, the sets and the engine differ between controllers.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from mrrsim.robot import RobotDescription
+
+PerJoint = Union[float, list[float]]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, populate_by_name=True)
+
+
+class SimConfig(_Strict):
+    """Timing of the loop and the safety limits that stop a run."""
+
+    physics_dt: float = Field(0.001, gt=0, le=0.01, description="physics timestep, s")
+    control_period: float = Field(
+        0.01,
+        gt=0,
+        le=1.0,
+        description="control period, s; a whole multiple of physics_dt. Default 100 Hz: the thesis's CAN-bus and "
+        "RS-232 loop allowed 'only a low control frequency' (Sec. 4.4.1)",
+    )
+    duration: float = Field(60.0, gt=0, description="simulated time per run, s")
+    delay_ticks: int = Field(0, ge=0, le=100, description="actuation delay, whole control ticks")
+    q_limit_deg: float | None = Field(175.0, gt=0, description="a run stops if any |q| exceeds this, deg")
+    qd_limit_deg_s: float | None = Field(720.0, gt=0, description="a run stops if any |q̇| exceeds this, deg/s")
+    threads: int = Field(0, ge=0, description="physics threads for mujoco.batch; 0: all CPUs")
+
+    @model_validator(mode="after")
+    def _period_multiple(self) -> SimConfig:
+        ratio = self.control_period / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(f"control_period {self.control_period} s is not a whole multiple of physics_dt {self.physics_dt} s")
+        return self
+
+
+class SensorConfig(_Strict):
+    """The encoder and the rate estimate the controllers see."""
+
+    encoder_counts_per_rev: float | None = Field(
+        409600, gt=0, description="counts per output revolution (1024 lines × 4 × 100:1); null: no quantization"
+    )
+    noise_std_deg: float = Field(0.0, ge=0, description="Gaussian noise on the measured angle, deg")
+    rate_filter_hz: float | None = Field(None, gt=0, description="low-pass cutoff of the rate estimate, Hz; null: plain difference")
+
+
+class SineReference(_Strict):
+    """q_d = A sin(2πft) on every joint, (4.51)."""
+
+    kind: Literal["sine"] = "sine"
+    amplitude_deg: float = Field(90.0, description="A, deg")
+    frequency_hz: float = Field(0.05, gt=0, description="f, Hz")
+
+
+class SineComponent(_Strict):
+    amplitude_deg: PerJoint
+    frequency_hz: PerJoint
+    phase_deg: PerJoint = 0.0
+
+
+class MultiSineReference(_Strict):
+    """q_d = offset + Σ Aₖ sin(2πfₖt + φₖ) per joint."""
+
+    kind: Literal["multisine"]
+    components: list[SineComponent] = Field(min_length=1)
+    offset_deg: PerJoint = 0.0
+
+
+class PointToPointReference(_Strict):
+    """A minimum-jerk move from start to goal."""
+
+    kind: Literal["point_to_point"]
+    start_deg: PerJoint
+    goal_deg: PerJoint
+    move_duration: float = Field(gt=0, description="s")
+    start_time: float = Field(0.0, ge=0, description="s")
+
+
+Reference = Annotated[Union[SineReference, MultiSineReference, PointToPointReference], Field(discriminator="kind")]
+
+
+class DisturbanceConfig(_Strict):
+    """A disturbance torque τ_d (4.8) on one joint."""
+
+    kind: Literal["step", "sine", "noise"]
+    joint: int = Field(ge=1, description="joint number, from 1")
+    magnitude: float = Field(description="N·m (step size, sine amplitude, or noise standard deviation)")
+    start: float = Field(0.0, ge=0, description="s")
+    frequency_hz: float = Field(0.0, ge=0, description="for sine, Hz")
+
+
+class PayloadChangeConfig(_Strict):
+    time: float = Field(ge=0, description="s")
+    mass: float = Field(ge=0, description="new payload mass, kg")
+
+
+class TuningConfig(_Strict):
+    """The gains every controller shares (Sec. 4.4.1)."""
+
+    kp: PerJoint = Field(description="PD proportional gain, N·m/rad")
+    kd: PerJoint = Field(description="PD derivative gain, N·m·s/rad")
+    m: float = Field(0.5, description="weight of the lower term in (4.7); T1 uses k = m + n")
+    n: float = Field(0.5, description="weight of the upper term in (4.7)")
+    fuzzy_gain: PerJoint = Field(description="K_u: N·m per unit of fuzzy output")
+    e_range_deg: PerJoint = Field(description="|e| that maps to e_n = 1, deg")
+    e_dot_range_deg_s: PerJoint = Field(description="|ė| that maps to ė_n = 1, deg/s")
+    adaptation_gain: float | list[float] = Field(10.0, description="F of (4.50): a scalar (F = f·I) or 18 diagonal entries")
+
+
+class _ControllerBase(_Strict):
+    name: str = Field(min_length=1, description="label in tables, e.g. 'IT2 fixed'")
+
+
+class PDController(_ControllerBase):
+    type: Literal["pd"]
+
+
+class FixedFuzzyController(_ControllerBase):
+    type: Literal["fuzzy_fixed"]
+    sets: Literal["it2", "t1"]
+    engine: str = Field("tsk5", description="inference engine of mrrsim.fuzzy (tsk5 = (4.7))")
+    engine_params: dict[str, float] = Field(default_factory=dict, description="e.g. {q: 0.5} for tsk2/tsk3")
+
+
+class VaryingFuzzyController(_ControllerBase):
+    type: Literal["fuzzy_varying"]
+    sets: Literal["it2", "t1"]
+    lambda_: PerJoint = Field(alias="lambda", description="Λ of r = ė_n + Λe_n (diagonal)")
+    law: Literal["gradient", "algebraic"] = Field("gradient", description="reading of (4.50)")
+    shared_theta: bool = Field(False, description="one Θ for all joints, as (4.25) prints it")
+
+
+class CustomController(_ControllerBase):
+    type: Literal["custom"]
+    path: str = Field(pattern=r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$", description="'package.module:Class' of a ControlLaw")
+    params: dict[str, Any] = Field(default_factory=dict, description="keyword arguments of the class")
+
+
+Controller = Annotated[
+    Union[PDController, FixedFuzzyController, VaryingFuzzyController, CustomController], Field(discriminator="type")
+]
+
+
+class WindowConfig(_Strict):
+    start: float = Field(0.0, ge=0, description="s")
+    end: float | None = Field(None, gt=0, description="s; null: to the end of the run")
+
+
+class ExperimentConfig(_Strict):
+    """An experiment suite: every robot × every controller."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    robots: list[Union[str, RobotDescription]] = Field(
+        min_length=1, description="standard robot names (configs/robots/) or inline descriptions"
+    )
+    sim: SimConfig = SimConfig()
+    sensor: SensorConfig = SensorConfig()
+    reference: Reference = SineReference()
+    disturbances: list[DisturbanceConfig] = Field(default_factory=list)
+    payload_changes: list[PayloadChangeConfig] = Field(default_factory=list)
+    tuning: TuningConfig
+    controllers: list[Controller] = Field(min_length=1)
+    baseline: str = Field("PD", description="controller whose MSE PIm is measured against")
+    window: WindowConfig = WindowConfig()
+    seed: int = Field(0, ge=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> ExperimentConfig:
+        names = [c.name for c in self.controllers]
+        if len(set(names)) != len(names):
+            raise ValueError(f"controller names must be unique, got {names}")
+        if self.baseline not in names:
+            raise ValueError(f"baseline {self.baseline!r} is not one of the controllers {names}")
+        if self.window.end is not None and self.window.end <= self.window.start:
+            raise ValueError("window.end must be after window.start")
+        return self

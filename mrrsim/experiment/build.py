@@ -1,0 +1,131 @@
+"""From an :class:`~mrrsim.config.experiment.ExperimentConfig` to robots, controllers and runs."""
+
+from __future__ import annotations
+
+import importlib
+import math
+
+import numpy as np
+
+from mrrsim.config import standard_robot
+from mrrsim.config.experiment import (
+    Controller,
+    CustomController,
+    ExperimentConfig,
+    FixedFuzzyController,
+    MultiSineReference,
+    PDController,
+    PerJoint,
+    PointToPointReference,
+    Reference,
+    SineReference,
+    VaryingFuzzyController,
+)
+from mrrsim.control import PD, ControlLaw, FixedFuzzy, MultiSine, PointToPoint, TrackingController, VaryingFuzzy
+from mrrsim.control import Reference as ReferenceTrajectory
+from mrrsim.robot import RobotDescription
+from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run
+
+
+def per_joint(value: PerJoint, n_joints: int, key: str) -> np.ndarray:
+    """A config value given once for all joints or once per joint, as an (n_joints,) array."""
+    array = np.broadcast_to(np.asarray(value, dtype=float), (n_joints,)) if np.ndim(value) == 0 else np.asarray(value, dtype=float)
+    if array.shape != (n_joints,):
+        raise ValueError(f"{key} has {np.size(value)} values for a robot with {n_joints} joints")
+    return array.copy()
+
+
+def robot_description(item: str | RobotDescription) -> RobotDescription:
+    return standard_robot(item) if isinstance(item, str) else item
+
+
+def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
+    """The reference trajectory in radians."""
+    if isinstance(cfg, SineReference):
+        return MultiSine(
+            np.full((1, n_joints), math.radians(cfg.amplitude_deg)), np.full((1, n_joints), cfg.frequency_hz), np.zeros((1, n_joints)), 0.0
+        )
+    if isinstance(cfg, MultiSineReference):
+        comps = cfg.components
+        return MultiSine(
+            np.radians([per_joint(c.amplitude_deg, n_joints, "reference.components.amplitude_deg") for c in comps]),
+            np.array([per_joint(c.frequency_hz, n_joints, "reference.components.frequency_hz") for c in comps]),
+            np.radians([per_joint(c.phase_deg, n_joints, "reference.components.phase_deg") for c in comps]),
+            np.radians(per_joint(cfg.offset_deg, n_joints, "reference.offset_deg")),
+        )
+    assert isinstance(cfg, PointToPointReference)
+    return PointToPoint(
+        np.radians(per_joint(cfg.start_deg, n_joints, "reference.start_deg")),
+        np.radians(per_joint(cfg.goal_deg, n_joints, "reference.goal_deg")),
+        cfg.move_duration,
+        cfg.start_time,
+    )
+
+
+def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> ControlLaw:
+    """The control law a controller entry names, with the shared tuning."""
+    t = config.tuning
+    if isinstance(cfg, CustomController):
+        module, _, cls = cfg.path.partition(":")
+        try:
+            law = getattr(importlib.import_module(module), cls)(**cfg.params)
+        except (ImportError, AttributeError) as err:
+            raise ValueError(f"controller {cfg.name!r}: cannot load {cfg.path!r}: {err}") from None
+        if not callable(law) or not hasattr(law, "reset"):
+            raise ValueError(f"controller {cfg.name!r}: {cfg.path} is not a ControlLaw (needs reset() and __call__)")
+        return law
+    pd = PD(per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd"))
+    if isinstance(cfg, PDController):
+        return pd
+    common = dict(
+        pd=pd,
+        sets=cfg.sets,
+        e_scale=np.radians(per_joint(t.e_range_deg, n_joints, "tuning.e_range_deg")),
+        e_dot_scale=np.radians(per_joint(t.e_dot_range_deg_s, n_joints, "tuning.e_dot_range_deg_s")),
+        gain=per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain"),
+        m=t.m,
+        n=t.n,
+    )
+    if isinstance(cfg, FixedFuzzyController):
+        return FixedFuzzy(**common, engine=cfg.engine, **cfg.engine_params)
+    assert isinstance(cfg, VaryingFuzzyController)
+    return VaryingFuzzy(
+        **common,
+        f=np.asarray(t.adaptation_gain, dtype=float),
+        lam=per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda"),
+        law=cfg.law,
+        shared=cfg.shared_theta,
+    )
+
+
+def loop_settings(config: ExperimentConfig) -> LoopSettings:
+    s = config.sim
+    return LoopSettings(
+        duration=s.duration,
+        physics_dt=s.physics_dt,
+        control_period=s.control_period,
+        delay_ticks=s.delay_ticks,
+        q_limit=None if s.q_limit_deg is None else math.radians(s.q_limit_deg),
+        qd_limit=None if s.qd_limit_deg_s is None else math.radians(s.qd_limit_deg_s),
+    )
+
+
+def runs(config: ExperimentConfig, robot_index: int, n_joints: int) -> list[Run]:
+    """One seeded run per controller for robot ``robot_index``."""
+    ref = reference(config.reference, n_joints)
+    for d in config.disturbances:
+        if d.joint > n_joints:
+            raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
+    disturbances = tuple(Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances)
+    changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
+    out = []
+    for c_index, cfg in enumerate(config.controllers):
+        sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, robot_index, c_index]).spawn(2)
+        controller = TrackingController(
+            control_law(cfg, config, n_joints), ref, config.sim.control_period, config.sensor.rate_filter_hz
+        )
+        encoder = Encoder(
+            config.sensor.encoder_counts_per_rev, math.radians(config.sensor.noise_std_deg), np.random.default_rng(sensor_seed)
+        )
+        out.append(Run(controller, encoder, np.random.default_rng(disturbance_seed), disturbances, changes))
+    return out

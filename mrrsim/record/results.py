@@ -1,0 +1,60 @@
+"""Run directories under logs/: the resolved config, results.json with provenance, table.md."""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import platform
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import yaml
+
+import mrrsim
+
+
+def new_run_dir(root: Path, name: str) -> Path:
+    """``root/<UTC timestamp>-<name>``, created empty; a clash gets ``-2``, ``-3``, … (never reused)."""
+    stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    root.mkdir(parents=True, exist_ok=True)
+    for suffix in ["", *(f"-{i}" for i in range(2, 1000))]:
+        path = root / f"{stamp}-{name}{suffix}"
+        try:
+            path.mkdir()
+            return path
+        except FileExistsError:
+            continue
+    raise RuntimeError(f"no free run directory for {name!r} under {root}")
+
+
+def git_commit() -> str:
+    """The commit of the mrrsim checkout, or 'unknown' (an installed copy outside git)."""
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=Path(mrrsim.__file__).parent, capture_output=True, text=True, timeout=5, check=False
+        )
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return out.stdout.strip() if out.returncode == 0 else "unknown"
+
+
+def provenance(seed: int) -> dict[str, Any]:
+    return {
+        "mrrsim": mrrsim.__version__,
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+        "git_commit": git_commit(),
+        "seed": seed,
+        "utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def write_run(directory: Path, config: dict[str, Any], results: dict[str, Any], table: str) -> None:
+    """Write ``config.yaml``, ``results.json`` and ``table.md`` into ``directory``."""
+    (directory / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True))
+    (directory / "results.json").write_text(json.dumps(results, indent=2, ensure_ascii=False) + "\n")
+    (directory / "table.md").write_text(table + "\n")

@@ -1,0 +1,140 @@
+"""Experiment configs, suites, reports and the run/validate commands."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from mrrsim.analysis import TABLES_4_3_4_4, Window, metrics, pim
+from mrrsim.config import ConfigError, load_experiment
+from mrrsim.experiment import run_suite
+from mrrsim.resources import configs_dir
+from mrrsim.sim import Trace
+
+PAPER = configs_dir() / "paper.yaml"
+
+
+def _config(tmp_path, **changes):
+    data = yaml.safe_load(PAPER.read_text())
+    data.update(changes)
+    path = tmp_path / "exp.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_pim_reproduces_the_thesis_tables():
+    """PIm = (MSE_PD − MSE_c)/MSE_PD × 100 gives Tables 4.3-4.4's printed PIm from their MSEs.
+
+    One printed entry disagrees with its own MSEs: Table 4.4, T1 varying, joint 2 prints 8.34 %
+    where (0.5709 − 0.5129)/0.5709 = 10.16 %.
+    """
+    for robot, rows in TABLES_4_3_4_4.items():
+        base = rows["PD"][0]
+        for name, (mse, printed) in rows.items():
+            if name == "PD":
+                continue
+            for j in range(2):
+                value = float(pim(base, mse)[j])
+                if (robot, name, j) == ("perpendicular", "T1 varying", 1):
+                    assert value == pytest.approx(10.16, abs=0.01) and printed[j] == 8.34
+                else:
+                    assert value == pytest.approx(printed[j], abs=0.02)
+
+
+def test_metrics_by_hand_and_window():
+    """(4.52) MSE in deg², RMS and peak τ, max |e|, only over the window."""
+    t = np.arange(4) * 0.5
+    q_d = np.zeros((4, 1))
+    q = np.radians([[1.0], [2.0], [-3.0], [10.0]])
+    tau = np.array([[1.0], [-2.0], [2.0], [50.0]])
+    z = np.zeros((4, 1))
+    trace = Trace(t, q, z, q, q_d, z, tau, tau, z, {})
+    m = metrics(trace, Window(0.0, 1.5))
+    assert m.samples == 3 and m.mse_deg2[0] == pytest.approx((1 + 4 + 9) / 3)
+    assert m.max_abs_error_deg[0] == pytest.approx(3.0)
+    assert m.rms_torque[0] == pytest.approx(np.sqrt(9 / 3)) and m.peak_torque[0] == 2.0
+    with pytest.raises(ValueError, match="no samples"):
+        metrics(trace, Window(5.0, 6.0))
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"sim": {"physics_dt": 0.001, "control_period": 0.0105}}, "sim: Value error, control_period 0.0105 s is not a whole multiple"),
+        ({"sim": {"duratoin": 5}}, "sim.duratoin: Extra inputs are not permitted"),
+        ({"sim": {"duration": -1}}, "sim.duration: Input should be greater than 0"),
+        ({"baseline": "LQR"}, "baseline 'LQR' is not one of the controllers"),
+        ({"controllers": [{"name": "x", "type": "fuzzy_fixed", "sets": "t3"}]}, "controllers.0.fuzzy_fixed.sets"),
+        ({"reference": {"kind": "square"}}, "reference: Input tag 'square'"),
+        ({"robots": [{"name": "r", "modules": [{"name": "g", "module": "gripper"}]}]}, "robots.0"),
+    ],
+)
+def test_bad_configs_are_rejected_before_running(tmp_path, changes, message):
+    """Unknown keys, wrong types and out-of-range values: the file, the key and what was expected."""
+    path = _config(tmp_path, **changes)
+    with pytest.raises(ConfigError) as err:
+        load_experiment(path)
+    assert str(path) in str(err.value) and message in str(err.value)
+
+
+def test_set_overrides_go_through_validation(tmp_path):
+    config = load_experiment(PAPER, ["sim.duration=2.5", "controllers.3.engine=km", "tuning.kp=[100, 120]"])
+    assert config.sim.duration == 2.5 and config.controllers[3].engine == "km" and config.tuning.kp == [100, 120]
+    with pytest.raises(ConfigError, match=r"with --set sim.duration=-2.*sim.duration: Input should be greater than 0"):
+        load_experiment(PAPER, ["sim.duration=-2"])
+    with pytest.raises(ConfigError, match="is not an index"):
+        load_experiment(PAPER, ["controllers.9.engine=km"])
+
+
+def test_suite_runs_every_robot_and_controller_and_a_failure_does_not_stop_it():
+    """A diverging user controller is reported failed with its reason; the others complete."""
+    config = load_experiment(
+        PAPER,
+        [
+            "sim.duration=3",
+            "robots=[perpendicular]",
+            "controllers=[{name: PD, type: pd}, {name: mine, type: custom, path: 'custom_laws:Scaled', params: {gain: 300}},"
+            " {name: bad, type: custom, path: 'custom_laws:Unstable'}]",
+            "sim.q_limit_deg=120",
+        ],
+    )
+    results = run_suite(config, progress=False)
+    by_name = {r.controller: r for r in results}
+    assert by_name["PD"].failure is None and by_name["mine"].failure is None
+    assert "u_user" in by_name["mine"].trace.controller
+    assert by_name["bad"].failure is not None and "joint" in by_name["bad"].failure and by_name["bad"].metrics is None
+
+
+def test_same_seed_gives_identical_results():
+    """Determinism: the same config and seed give bit-identical traces, with sensor noise on."""
+    overrides = ["sim.duration=1", "robots=[parallel]", "sensor.noise_std_deg=0.01"]
+    a = run_suite(load_experiment(PAPER, overrides), progress=False)
+    b = run_suite(load_experiment(PAPER, overrides), progress=False)
+    c = run_suite(load_experiment(PAPER, overrides + ["seed=1"]), progress=False)
+    assert all(np.array_equal(x.trace.q, y.trace.q) for x, y in zip(a, b))
+    assert not np.array_equal(a[0].trace.q_meas, c[0].trace.q_meas)
+
+
+def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
+    """`mrrsim run` prints the tables and writes config.yaml, results.json and table.md; a second
+    run never reuses the first one's directory."""
+    args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--logs", str(tmp_path))
+    first, second = mrrsim_cli(*args), mrrsim_cli(*args)
+    assert first.returncode == 0, first.stderr
+    assert "| IT2 varying |" in first.stdout and "joint 2 PIm (%)" in first.stdout
+    dirs = sorted(tmp_path.iterdir())
+    assert len(dirs) == 2
+    results = json.loads((dirs[0] / "results.json").read_text())
+    assert results["complete"] and len(results["runs"]) == 10 and results["provenance"]["seed"] == 0
+    assert results["runs"][1]["pim_percent"] and (dirs[0] / "table.md").read_text().startswith("**parallel**")
+    assert yaml.safe_load((dirs[0] / "config.yaml").read_text())["sim"]["duration"] == 1.0
+
+
+def test_validate_command(mrrsim_cli, tmp_path):
+    ok = mrrsim_cli("validate", str(PAPER))
+    assert ok.returncode == 0 and "valid: 2 robot(s) × 5 controller(s)" in ok.stdout
+    bad = mrrsim_cli("validate", str(PAPER), "--set", "sim.delay_ticks=-1")
+    assert bad.returncode == 2 and "sim.delay_ticks: Input should be greater than or equal to 0" in bad.stderr
