@@ -102,6 +102,19 @@ def _run(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _compare(args: argparse.Namespace) -> int:
+    """Print two runs' tables side by side with the differences."""
+    from mrrsim.analysis.compare import compare_table, load_results
+
+    try:
+        a, b = load_results(args.run_a), load_results(args.run_b)
+    except (FileNotFoundError, ValueError, KeyError) as err:
+        print(f"mrrsim compare: {err}", file=sys.stderr)
+        return 2
+    print(compare_table(a, b, Path(args.run_a).name, Path(args.run_b).name))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
@@ -132,6 +145,11 @@ def build_parser() -> argparse.ArgumentParser:
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
         sub.set_defaults(run=fn)
+
+    compare = commands.add_parser("compare", help="print two runs' tables side by side, with the differences")
+    compare.add_argument("run_a", help="a run directory written by mrrsim run")
+    compare.add_argument("run_b", help="another run directory")
+    compare.set_defaults(run=_compare)
     return parser
 
 

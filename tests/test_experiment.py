@@ -138,3 +138,20 @@ def test_validate_command(mrrsim_cli, tmp_path):
     assert ok.returncode == 0 and "valid: 2 robot(s) × 5 controller(s)" in ok.stdout
     bad = mrrsim_cli("validate", str(PAPER), "--set", "sim.delay_ticks=-1")
     assert bad.returncode == 2 and "sim.delay_ticks: Input should be greater than or equal to 0" in bad.stderr
+
+
+def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
+    """`mrrsim compare A B`: MSE of both runs per joint, B − A, and PIm."""
+    for kp in ("150", "300"):
+        out = mrrsim_cli("run", str(PAPER), "--set", "sim.duration=1", "--set", "robots=[parallel]", "--set", f"tuning.kp={kp}",
+                         "--quiet", "--logs", str(tmp_path / kp))
+        assert out.returncode == 0, out.stderr
+    a, b = (next((tmp_path / kp).iterdir()) for kp in ("150", "300"))
+    out = mrrsim_cli("compare", str(a), str(b))
+    assert out.returncode == 0, out.stderr
+    row = next(line for line in out.stdout.splitlines() if line.startswith("| parallel | PD |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    mse_a, mse_b, delta = float(cells[2]), float(cells[3]), float(cells[4])
+    assert delta == pytest.approx(mse_b - mse_a, abs=1e-4) and mse_b < mse_a  # a stiffer PD tracks better
+    missing = mrrsim_cli("compare", str(a), str(tmp_path))
+    assert missing.returncode == 2 and "no results.json" in missing.stderr

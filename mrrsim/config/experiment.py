@@ -18,7 +18,7 @@ PerJoint = Union[float, list[float]]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True, populate_by_name=True)
 
 
 class SimConfig(_Strict):
@@ -161,20 +161,20 @@ class WindowConfig(_Strict):
 class ExperimentConfig(_Strict):
     """An experiment suite: every robot × every controller."""
 
-    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the run directory")
     robots: list[Union[str, RobotDescription]] = Field(
         min_length=1, description="standard robot names (configs/robots/) or inline descriptions"
     )
-    sim: SimConfig = SimConfig()
-    sensor: SensorConfig = SensorConfig()
-    reference: Reference = SineReference()
-    disturbances: list[DisturbanceConfig] = Field(default_factory=list)
-    payload_changes: list[PayloadChangeConfig] = Field(default_factory=list)
-    tuning: TuningConfig
-    controllers: list[Controller] = Field(min_length=1)
+    sim: SimConfig = Field(SimConfig(), description="loop timing and safety limits")
+    sensor: SensorConfig = Field(SensorConfig(), description="encoder and rate estimate")
+    reference: Reference = Field(SineReference(), description="reference trajectory on every joint (kind: sine, multisine, point_to_point)")
+    disturbances: list[DisturbanceConfig] = Field(default_factory=list, description="disturbance torques τ_d")
+    payload_changes: list[PayloadChangeConfig] = Field(default_factory=list, description="scheduled payload masses")
+    tuning: TuningConfig = Field(description="gains shared by every controller")
+    controllers: list[Controller] = Field(min_length=1, description="the controllers compared (type: pd, fuzzy_fixed, fuzzy_varying, custom)")
     baseline: str = Field("PD", description="controller whose MSE PIm is measured against")
-    window: WindowConfig = WindowConfig()
-    seed: int = Field(0, ge=0)
+    window: WindowConfig = Field(WindowConfig(), description="evaluation window of the metrics")
+    seed: int = Field(0, ge=0, description="seeds every random draw (noise, noisy disturbances)")
 
     @model_validator(mode="after")
     def _check(self) -> ExperimentConfig:

@@ -23,7 +23,7 @@ _ORTHONORMAL_TOL = 1e-6
 class Mount(BaseModel):
     """Pose of a module's input interface in its parent's output-interface frame."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """Translation, m."""
@@ -69,7 +69,7 @@ class Mount(BaseModel):
 
 
 class _ModuleSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
     name: str = Field(pattern=_NAME)
     """Instance name, unique in the robot (``joint2``)."""
@@ -97,7 +97,7 @@ ModuleSpec = Annotated[Union[tuple(_spec_model(k) for k in MODULES.values())], F
 class RobotDescription(BaseModel):
     """A robot assembled from modules."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
     name: str = Field(pattern=_NAME)
     modules: list[ModuleSpec] = Field(min_length=1)

@@ -12,7 +12,7 @@ from pydantic import BaseModel, ConfigDict
 class ModuleParams(BaseModel):
     """Overrides of a module's MJCF values; a field left ``None`` keeps the file's value."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
 
 @dataclasses.dataclass(frozen=True)
