@@ -121,3 +121,10 @@ def test_divergence_stops_only_that_run_and_names_time_and_joint(perpendicular):
     assert good.failure is None and len(good) == 200
     assert bad.failure is not None and "t = " in bad.failure and "joint" in bad.failure and "exceeds ±60.0°" in bad.failure
     assert len(bad) < 200
+
+
+def test_nan_torque_is_caught_not_silently_reset(perpendicular):
+    """MuJoCo would zero a NaN control silently (and reset a diverged simulation, which the loop
+    disables); the loop stops such a run and says why."""
+    (trace,) = simulate(perpendicular, [_run(Constant([np.nan, 0.0]))], LoopSettings(duration=0.5))
+    assert trace.failure == "t = 0.000 s: the controller's torque for joint 1 (joint1) is not finite"

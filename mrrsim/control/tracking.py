@@ -52,5 +52,5 @@ class TrackingController:
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est
         tau, parts = self.law(e, e_dot, self.period)
-        self.last = {"e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau, **parts}
+        self.last = {"q_d": q_ref[None], "qd_d": qd_ref[None], "e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau, **parts}
         return tau[0] if self._single else tau

@@ -7,8 +7,8 @@ motor command τ/gear and the disturbance τ_d, and advances the physics T/dt st
 command held (zero-order hold). The runs share one ``mujoco.batch.Batch``, which steps them
 on worker threads without the GIL.
 
-A run whose state turns non-finite, leaves the configured limits, or that MuJoCo flags, stops
-there: its trace ends at that tick with ``failure`` saying when and on which joint, and the
+A run whose state or commanded torque turns non-finite, or whose state leaves the configured
+limits, stops there: its trace ends at that tick with ``failure`` saying when and on which joint, and the
 other runs go on.
 """
 
@@ -93,6 +93,9 @@ def simulate(
     """
     model = copy.copy(model)
     model.opt.timestep = settings.physics_dt
+    # Without this MuJoCo silently resets a diverged simulation to its initial state, which
+    # would hide the divergence from the checks below.
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
     robot = RobotReadout.from_model(model)
     n_runs, n_joints, n_ticks, period = len(runs), robot.n_joints, settings.n_ticks, settings.control_period
     qadr, dadr, act = robot.qpos_adr, robot.dof_adr, robot.actuator_ids
@@ -108,59 +111,93 @@ def simulate(
         run.controller.reset(run.encoder(qpos[i, qadr]))
 
     record = {k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")}
-    parts: list[dict[str, list[np.ndarray]]] = [{} for _ in runs]
+    internals: list[list[dict[str, np.ndarray]]] = [[] for _ in runs]
     commands = np.zeros((settings.delay_ticks + 1, n_runs, n_joints))
     length = np.full(n_runs, n_ticks)
     failure: list[str | None] = [None] * n_runs
     active = np.ones(n_runs, dtype=bool)
+    ids = np.arange(n_runs)
     payload = _PayloadEditor(batch, model, robot)
     pending = [sorted(run.payload_changes, key=lambda c: c.time) for run in runs]
+    disturbed = any(run.disturbances for run in runs)
+    tau_d = np.zeros((n_runs, n_joints))
 
     for k in range(n_ticks):
         t = k * period
-        q, qd = qpos[:, qadr].copy(), qvel[:, dadr].copy()
-        for i in np.flatnonzero(active):
-            reason = _check(q[i], qd[i], settings, robot, batch, i)
-            if reason is not None:
-                failure[i], length[i], active[i] = f"t = {t:.3f} s: {reason}", k, False
-        if not active.any():
-            break
-        tau_d = np.zeros((n_runs, n_joints))
-        for i in np.flatnonzero(active):
+        q, qd = qpos[:, qadr], qvel[:, dadr]
+        bad = active & ~_healthy(q, qd, settings)
+        for i in np.flatnonzero(bad):
+            failure[i], length[i], active[i] = f"t = {t:.3f} s: {_reason(q[i], qd[i], settings, robot)}", k, False
+        if bad.any():
+            ids = np.flatnonzero(active)
+            if not ids.size:
+                break
+        slot = commands[k % len(commands)]
+        for i in ids:
             run = runs[i]
-            record["q_meas"][k, i] = run.encoder(q[i])
-            commands[k % len(commands), i] = run.controller.step(t, record["q_meas"][k, i])
-            for name, value in run.controller.last.items():
-                parts[i].setdefault(name, []).append(np.asarray(value)[0])
-            record["q_d"][k, i], record["qd_d"][k, i] = run.controller.reference(t)
-            tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
+            q_meas = run.encoder(q[i])
+            slot[i] = run.controller.step(t, q_meas)
+            last = run.controller.last
+            internals[i].append(last)
+            record["q_meas"][k, i], record["q_d"][k, i], record["qd_d"][k, i] = q_meas, last["q_d"][0], last["qd_d"][0]
+            if disturbed:
+                tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
             while pending[i] and pending[i][0].time <= t + 1e-12:
                 payload.set_mass(i, pending[i].pop(0).mass)
-        delayed = commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(tau_d)
+        bad = active & ~np.isfinite(slot).all(axis=1)
+        for i in np.flatnonzero(bad):  # MuJoCo would zero a NaN control silently
+            j = int(np.flatnonzero(~np.isfinite(slot[i]))[0])
+            failure[i], length[i], active[i] = f"t = {t:.3f} s: the controller's torque for {_joint_name(robot, j)} is not finite", k, False
+        if bad.any():
+            slot[bad] = 0.0
+            ids = np.flatnonzero(active)
+            if not ids.size:
+                break
+        delayed = commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
         tau = np.clip(delayed, -limit, limit)
         ctrl[:, act] = tau / gear
-        qfrc[:, dadr] = tau_d
-        record["q"][k], record["qd"][k] = q, qd
-        record["tau_cmd"][k] = commands[k % len(commands)]
-        record["tau"][k], record["tau_d"][k] = tau, tau_d
-        batch.step(ids=np.flatnonzero(active), nstep=settings.substeps)
+        if disturbed:
+            qfrc[:, dadr] = tau_d
+            record["tau_d"][k] = tau_d
+        record["q"][k], record["qd"][k], record["tau_cmd"][k], record["tau"][k] = q, qd, slot, tau
+        batch.step(ids=ids, nstep=settings.substeps)
         if on_tick is not None:
             on_tick()
 
+    if not disturbed:
+        record["tau_d"][:] = 0.0
     t = np.arange(n_ticks) * period
     traces = []
     for i in range(n_runs):
         n = int(length[i])
         fields = {name: record[name][:n, i] for name in record}
-        traces.append(Trace(t=t[:n], controller={k: np.stack(v[:n]) for k, v in parts[i].items()}, failure=failure[i], **fields))
+        controller = _stack_internals(internals[i], n)
+        traces.append(Trace(t=t[:n], controller=controller, failure=failure[i], **fields))
     return traces
 
 
-def _check(q, qd, settings: LoopSettings, robot: RobotReadout, batch: Batch, i: int) -> str | None:
-    """Why run i must stop now, or None."""
-    status = batch.error(i)
-    if status:
-        return f"MuJoCo: {status.strip()}"
+def _stack_internals(ticks: list[dict[str, np.ndarray]], n: int) -> dict[str, np.ndarray]:
+    """The first n ticks' controller internals, each stacked along a new first axis (batch row 0)."""
+    if not ticks:
+        return {}
+    return {
+        key: np.stack([np.asarray(tick[key])[0] for tick in ticks[:n]]) if n else np.empty((0,) + np.shape(np.asarray(value)[0]))
+        for key, value in ticks[0].items()
+    }
+
+
+def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
+    """Per run: every joint's state finite and inside the limits."""
+    ok = np.isfinite(q).all(axis=1) & np.isfinite(qd).all(axis=1)
+    if settings.q_limit is not None:
+        ok &= (np.abs(q) <= settings.q_limit).all(axis=1)
+    if settings.qd_limit is not None:
+        ok &= (np.abs(qd) <= settings.qd_limit).all(axis=1)
+    return ok
+
+
+def _reason(q, qd, settings: LoopSettings, robot: RobotReadout) -> str:
+    """Why a run whose state is not healthy must stop: the first offending joint."""
     for j in range(len(q)):
         if not (np.isfinite(q[j]) and np.isfinite(qd[j])):
             return f"{_joint_name(robot, j)} state is not finite (q = {q[j]}, q̇ = {qd[j]})"
@@ -168,7 +205,7 @@ def _check(q, qd, settings: LoopSettings, robot: RobotReadout, batch: Batch, i: 
             return f"{_joint_name(robot, j)} angle {math.degrees(q[j]):.1f}° exceeds ±{math.degrees(settings.q_limit):.1f}°"
         if settings.qd_limit is not None and abs(qd[j]) > settings.qd_limit:
             return f"{_joint_name(robot, j)} rate {qd[j]:.3g} rad/s exceeds ±{settings.qd_limit:.3g} rad/s"
-    return None
+    return "state outside its limits"
 
 
 class _PayloadEditor:

@@ -1,0 +1,104 @@
+"""Benchmark the closed loop: the paper suite against the bare physics floor, and per-tick
+controller latency for two joints.
+
+    python scripts/bench_loop.py [--repeats 3] [--duration 60]
+
+1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
+   100 Hz control), recording off, against
+   - the physics floor: the same models stepped the same number of steps with no controller,
+     the way the suite steps them (one mujoco.batch.Batch per configuration, same threads,
+     10 substeps per tick);
+   - serial single-threaded mj_step of the same runs.
+2. One controller tick for two joints (TrackingController.step on a (2,) angle vector):
+   each controller of the suite, and the IT2 fixed controller with TSK5 against exact KM.
+Medians over repeats; the ratios are measured side by side in one process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import time
+
+import mujoco
+import numpy as np
+from mujoco.batch import Batch
+
+from mrrsim.config import load_experiment
+from mrrsim.experiment import run_suite
+from mrrsim.experiment.build import control_law, loop_settings, reference, robot_description
+from mrrsim.control import TrackingController
+from mrrsim.resources import configs_dir
+from mrrsim.robot import build
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
+    parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
+    args = parser.parse_args()
+
+    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
+    settings = loop_settings(config)
+    models = [build(robot_description(r))[0] for r in config.robots]
+    n_runs = len(config.controllers)
+    steps = settings.n_ticks * settings.substeps
+
+    def suite():
+        run_suite(config, progress=False)
+
+    def floor():
+        for model in models:
+            batch = Batch(model, n_runs, nthread=config.sim.threads, persistent=True)
+            for _ in range(settings.n_ticks):
+                batch.step(nstep=settings.substeps)
+
+    def serial():
+        for model in models:
+            for _ in range(n_runs):
+                data = mujoco.MjData(model)
+                for _ in range(steps):
+                    mujoco.mj_step(model, data)
+
+    print(f"mujoco {mujoco.__version__}, numpy {np.__version__}, Python {platform.python_version()}, {platform.machine()}")
+    print(f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
+          f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n")
+    t_suite = _median_time(suite, args.repeats)
+    t_floor = _median_time(floor, args.repeats)
+    t_serial = _median_time(serial, max(1, args.repeats - 2))
+    print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
+    print(f"{'paper suite (mrrsim run, recording off)':<44} {t_suite:9.2f} {1.0:13.2f}")
+    print(f"{'physics floor (same Batch, no controller)':<44} {t_floor:9.2f} {t_suite / t_floor:13.2f}   target <= 2")
+    print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {t_suite / t_serial:13.2f}")
+
+    print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
+    print(f"{'controller':<28} {'µs / tick':>10}")
+    ref = reference(config.reference, 2)
+    rows = [(c.name, c) for c in config.controllers]
+    it2 = next(c for c in config.controllers if c.name == "IT2 fixed")
+    rows += [("IT2 fixed, engine tsk5", it2), ("IT2 fixed, engine km", it2.model_copy(update={"engine": "km"}))]
+    for label, cfg in rows:
+        controller = TrackingController(control_law(cfg, config, 2), ref, settings.control_period)
+        q = ref(0.0)[0] + 0.01
+
+        def ticks():
+            controller.reset(q)
+            for k in range(args.ticks):
+                controller.step(k * settings.control_period, q)
+
+        print(f"{label:<28} {_median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+
+
+if __name__ == "__main__":
+    main()
