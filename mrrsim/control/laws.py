@@ -111,10 +111,16 @@ class VaryingFuzzy(_FuzzyPD):
 
     ``law``:
 
-    - ``"gradient"`` (default): Θ̇ = F⁻¹Xᵀr, integrated over each control period. The usual
-      adaptive law, and the one the Lyapunov argument (4.35)–(4.50) supports.
-    - ``"algebraic"``: Θ = F⁻¹Xᵀr each tick, (4.50) read literally; then u_fuzzy = XF⁻¹Xᵀr and
-      Θ₀ plays no part (Sec. 4.5 notes insensitivity to the initial parameters).
+    - ``"gradient"`` (default): Θ̇ = F⁻¹Xᵀr, integrated over each control period: the usual
+      adaptive law, which starts from Table 4.2's parameters and adjusts them "in a real-time
+      process" (Sec. 4.2.3).
+    - ``"algebraic"``: Θ = F⁻¹Xᵀr each tick. This is (4.50) read literally, and what the
+      derivation asks for when it sets Xᵀr − FΘ = 0 in (4.39); then u_fuzzy = XF⁻¹Xᵀr and Θ₀
+      plays no part (Sec. 4.5 notes insensitivity to the initial parameters).
+
+    The compensator u_e of (4.22), an RBF network approximating V_m(q̇_d + Λe) (4.34), is
+    omitted, as in the thesis's experiments (Sec. 4.4.1: its magnitude is small for the
+    sinusoidal references used).
 
     ``shared``: one Θ for all joints, as (4.25) prints it (Xᵀr then sums over joints), or one
     Θ per joint (default False: decentralised, as "for each joint" in the text suggests).

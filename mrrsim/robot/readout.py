@@ -105,22 +105,11 @@ class RobotReadout:
     def n_joints(self) -> int:
         return len(self.joints)
 
-    @property
-    def qpos_adr(self) -> np.ndarray:
-        return np.array([j.qpos_adr for j in self.joints])
+    def _column(self, field: str) -> np.ndarray:
+        return np.array([getattr(j, field) for j in self.joints])
 
-    @property
-    def dof_adr(self) -> np.ndarray:
-        return np.array([j.dof_adr for j in self.joints])
-
-    @property
-    def actuator_ids(self) -> np.ndarray:
-        return np.array([j.actuator_id for j in self.joints])
-
-    @property
-    def gear(self) -> np.ndarray:
-        return np.array([j.gear for j in self.joints])
-
-    @property
-    def torque_limit(self) -> np.ndarray:
-        return np.array([j.torque_limit for j in self.joints])
+    qpos_adr = property(lambda self: self._column("qpos_adr"), doc="qpos address of each joint")
+    dof_adr = property(lambda self: self._column("dof_adr"), doc="dof address of each joint")
+    actuator_ids = property(lambda self: self._column("actuator_id"), doc="actuator id of each joint")
+    gear = property(lambda self: self._column("gear"), doc="gear ratio of each joint")
+    torque_limit = property(lambda self: self._column("torque_limit"), doc="output torque limit of each joint, N·m")

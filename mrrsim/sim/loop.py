@@ -125,11 +125,16 @@ def simulate(
     for k in range(n_ticks):
         t = k * period
         q, qd = qpos[:, qadr], qvel[:, dadr]
-        bad = active & ~_healthy(q, qd, settings)
-        for i in np.flatnonzero(bad):
-            failure[i], length[i], active[i] = f"t = {t:.3f} s: {_reason(q[i], qd[i], settings, robot)}", k, False
-        if bad.any():
-            ids = np.flatnonzero(active)
+
+        def stop(which: np.ndarray, reason: Callable[[int], str]) -> np.ndarray:
+            """Stop the runs in ``which`` at this tick; the ids of those still active."""
+            for i in np.flatnonzero(which):
+                failure[i], length[i], active[i] = f"t = {t:.3f} s: {reason(i)}", k, False
+            return np.flatnonzero(active)
+
+        unhealthy = active & ~_healthy(q, qd, settings)
+        if unhealthy.any():
+            ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
             if not ids.size:
                 break
         slot = commands[k % len(commands)]
@@ -144,13 +149,10 @@ def simulate(
                 tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
             while pending[i] and pending[i][0].time <= t + 1e-12:
                 payload.set_mass(i, pending[i].pop(0).mass)
-        bad = active & ~np.isfinite(slot).all(axis=1)
-        for i in np.flatnonzero(bad):  # MuJoCo would zero a NaN control silently
-            j = int(np.flatnonzero(~np.isfinite(slot[i]))[0])
-            failure[i], length[i], active[i] = f"t = {t:.3f} s: the controller's torque for {_joint_name(robot, j)} is not finite", k, False
-        if bad.any():
-            slot[bad] = 0.0
-            ids = np.flatnonzero(active)
+        non_finite = active & ~np.isfinite(slot).all(axis=1)
+        if non_finite.any():  # MuJoCo would zero a NaN control silently
+            ids = stop(non_finite, lambda i: f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite")
+            slot[non_finite] = 0.0
             if not ids.size:
                 break
         delayed = commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
