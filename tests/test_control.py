@@ -115,8 +115,8 @@ def test_gradient_law_updates_theta_by_f_inverse_x_transpose_r():
         if shared:
             xtr = xtr.sum(axis=1)
         theta = law.theta0 + dt * xtr / f
-        np.testing.assert_allclose(parts["theta"], theta)
         th = theta[:, None, :] if shared else theta
+        np.testing.assert_allclose(parts["theta"], np.broadcast_to(th, (3, 2, 18)))  # shared: same for both joints
         np.testing.assert_allclose(tau, GAIN * (big_x * th).sum(-1))
 
 
@@ -131,7 +131,7 @@ def test_algebraic_law_gives_x_f_inverse_x_transpose_r():
 
 
 def test_bad_adaptation_settings_raise():
-    with pytest.raises(ValueError, match="adaptation law"):
+    with pytest.raises(ValueError, match="adaptation law must be 'gradient' or 'algebraic'"):
         VaryingFuzzy(PD(0, 0), "it2", 1, 1, 1, M, N, f=1.0, lam=0.1, law="newton")
     with pytest.raises(ValueError, match="F must be"):
         VaryingFuzzy(PD(0, 0), "it2", 1, 1, 1, M, N, f=-1.0, lam=0.1)
@@ -146,3 +146,23 @@ def test_tracking_controller_standalone_like_on_the_dsp():
     assert tau.shape == (2,)
     # first tick: the rate estimate is the reference's initial rate (assumed on track)
     np.testing.assert_allclose(tau, 10.0 * q_d + 1.0 * (qd_d - sine(np.pi / 2, 0.05, 2)(0.0)[1]))
+
+
+def test_group_rows_equal_the_controllers_run_alone():
+    """A FuzzyPDGroup row is exactly its controller alone: PD (K_u = 0), fixed (4.7) and varying."""
+    from mrrsim.control import FuzzyPDGroup
+
+    e, ed = _errors()
+    pd = PD([2.0, 3.0], [0.3, 0.2])
+    group = FuzzyPDGroup(pd, ["t1", "it2", "it2"], E_SCALE, ED_SCALE, [[0.0, 0.0], [GAIN, GAIN], [GAIN, GAIN]], M, N,
+                         f=10.0, lam=[[0, 0], [0, 0], [0.01, 0.02]], adaptation=["none", "none", "gradient"], shared=[False] * 3)
+    group.reset(3, 2)
+    varying = VaryingFuzzy(pd, "it2", E_SCALE, ED_SCALE, GAIN, M, N, f=10.0, lam=[0.01, 0.02])
+    varying.reset(1, 2)
+    fixed = FixedFuzzy(pd, "it2", E_SCALE, ED_SCALE, GAIN, M, N)
+    for _ in range(3):  # a few ticks, so that the varying row's Θ has moved
+        tau, _ = group(e, ed, 0.01)
+        want_v, _ = varying(e[2:], ed[2:], 0.01)
+    np.testing.assert_allclose(tau[0], pd(e[:1], ed[:1], 0.01)[0][0], rtol=1e-12)
+    np.testing.assert_allclose(tau[1], fixed(e[1:2], ed[1:2], 0.01)[0][0], rtol=1e-12)
+    np.testing.assert_allclose(tau[2], want_v[0], rtol=1e-12)

@@ -116,3 +116,18 @@ def test_bad_rule_bases_raise(make, message):
     """Each malformed rule base is refused with a message that names what is wrong."""
     with pytest.raises(ValueError, match=message):
         make([Gaussian(0.0, 1.0)])
+
+
+def test_stack_rows_evaluates_each_row_with_its_own_sets():
+    """Row b of a stacked T1/IT2 base gives exactly the firing interval of base b alone (2.18)-(2.19)."""
+    t1, it2 = macvicar_whelan_rule_base("t1"), macvicar_whelan_rule_base("it2")
+    stacked = RuleBase.stack_rows([t1, it2, t1])
+    x = np.random.default_rng(5).uniform(-1, 1, size=(3, 2, 2))
+    lo, up = stacked.firing_interval(x)
+    for b, base in enumerate([t1, it2, t1]):
+        want_lo, want_up = base.firing_interval(x[b])
+        np.testing.assert_allclose(lo[b], want_lo, rtol=1e-15)
+        np.testing.assert_allclose(up[b], want_up, rtol=1e-15)
+    other = RuleBase([[Gaussian(0.0, 1.0)]], [[0]], LinearConsequents.zero_order([1.0]))
+    with pytest.raises(ValueError, match="differ only in their MF parameters"):
+        RuleBase.stack_rows([t1, other])

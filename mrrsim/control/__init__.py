@@ -4,7 +4,7 @@ Pure numerics: nothing here knows MuJoCo, so a controller runs the same in the s
 on a robot (see :class:`TrackingController`).
 """
 
-from mrrsim.control.laws import PD, ControlLaw, FixedFuzzy, VaryingFuzzy
+from mrrsim.control.laws import PD, ControlLaw, FixedFuzzy, FuzzyPDGroup, VaryingFuzzy
 from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import MultiSine, PointToPoint, Reference, sine
 from mrrsim.control.tracking import TrackingController
@@ -13,6 +13,7 @@ __all__ = [
     "PD",
     "ControlLaw",
     "FixedFuzzy",
+    "FuzzyPDGroup",
     "MultiSine",
     "PointToPoint",
     "RateEstimator",

@@ -8,12 +8,12 @@ components and internals, each an array with leading (B, J) or (B,) axes. State 
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mrrsim.fuzzy import ENGINES, FuzzySystem, macvicar_whelan_rule_base
+from mrrsim.fuzzy import ENGINES, FuzzySystem, RuleBase, macvicar_whelan_rule_base
 from mrrsim.fuzzy.coverage import require_coverage
 from mrrsim.fuzzy.macvicar_whelan import A1, A2
 
@@ -46,18 +46,8 @@ class PD(ControlLaw):
 class _FuzzyPD(ControlLaw):
     """What the fuzzy laws share: the PD part and the normalised inputs e_n, ė_n ∈ [-1, 1]."""
 
-    def __init__(
-        self,
-        pd: PD,
-        sets: Literal["it2", "t1"],
-        e_scale: ArrayLike,
-        e_dot_scale: ArrayLike,
-        gain: ArrayLike,
-        m: float,
-        n: float,
-    ) -> None:
+    def __init__(self, pd: PD, e_scale: ArrayLike, e_dot_scale: ArrayLike, gain: ArrayLike, m: float, n: float) -> None:
         self.pd = pd
-        self.sets = sets
         self.e_scale = np.asarray(e_scale, dtype=float)
         self.e_dot_scale = np.asarray(e_dot_scale, dtype=float)
         self.gain = np.asarray(gain, dtype=float)
@@ -81,7 +71,8 @@ class FixedFuzzy(_FuzzyPD):
     """
 
     def __init__(self, pd, sets, e_scale, e_dot_scale, gain, m, n, engine: str = "tsk5", **engine_params: float):
-        super().__init__(pd, sets, e_scale, e_dot_scale, gain, m, n)
+        super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
+        self.sets = sets
         params = dict(engine_params)
         if ENGINES[engine].params == ("m", "n"):
             params.update(m=self.m, n=self.n)
@@ -102,48 +93,60 @@ class FixedFuzzy(_FuzzyPD):
         }
 
 
-class VaryingFuzzy(_FuzzyPD):
-    """τ = u_PD + K_u·XΘ with Θ adapted on line (Sec. 4.3.3), Θ₀ from Table 4.2.
+class FuzzyPDGroup(_FuzzyPD):
+    """Rows of PD + K_u·XΘ controllers (Sec. 4.3.3) evaluated together, one row per run.
+
+    Row b has its own sets (``"it2"`` or ``"t1"``), gain K_u, Λ and adaptation, so PD
+    (K_u = 0), fixed (Θ held at Θ₀) and varying controllers of one experiment advance in one
+    vectorised call per tick. With Θ = Θ₀ from Table 4.2 the output is exactly the fixed
+    controller's (4.7).
 
     Reading of the missing (4.28)–(4.29): with w̲ⁱ = f̲ⁱ/Σf̲ and w̄ⁱ = f̄ⁱ/Σf̄, a joint's row is
     X = [φⁱe_n]ᵢ ⊕ [φⁱė_n]ᵢ with φⁱ = m·w̲ⁱ + n·w̄ⁱ, so that X·Θ₀ is exactly (4.7). T1 sets give
     φⁱ = k·wⁱ. The filtered error is r = ė_n + Λe_n (4.10), in the same normalised units as X.
 
-    ``law``:
+    ``adaptation`` per row:
 
-    - ``"gradient"`` (default): Θ̇ = F⁻¹Xᵀr, integrated over each control period: the usual
-      adaptive law, which starts from Table 4.2's parameters and adjusts them "in a real-time
-      process" (Sec. 4.2.3).
+    - ``"none"``: Θ = Θ₀ throughout (the fixed-parameter controller).
+    - ``"gradient"``: Θ̇ = F⁻¹Xᵀr, integrated over each control period: the usual adaptive
+      law, which starts from Table 4.2's parameters and adjusts them "in a real-time process"
+      (Sec. 4.2.3). mrrsim's default.
     - ``"algebraic"``: Θ = F⁻¹Xᵀr each tick. This is (4.50) read literally, and what the
       derivation asks for when it sets Xᵀr − FΘ = 0 in (4.39); then u_fuzzy = XF⁻¹Xᵀr and Θ₀
       plays no part (Sec. 4.5 notes insensitivity to the initial parameters).
 
+    ``shared`` per row: one Θ for all joints, as (4.25) prints it (Xᵀr then sums over
+    joints; ``theta`` still reports it per joint, identical across joints), or one Θ per
+    joint (False: decentralised, as "for each joint" in the text suggests).
+
     The compensator u_e of (4.22), an RBF network approximating V_m(q̇_d + Λe) (4.34), is
     omitted, as in the thesis's experiments (Sec. 4.4.1: its magnitude is small for the
     sinusoidal references used).
-
-    ``shared``: one Θ for all joints, as (4.25) prints it (Xᵀr then sums over joints), or one
-    Θ per joint (default False: decentralised, as "for each joint" in the text suggests).
     """
 
     def __init__(
         self,
-        pd,
-        sets,
-        e_scale,
-        e_dot_scale,
-        gain,
-        m,
-        n,
+        pd: PD,
+        sets: Sequence[Literal["it2", "t1"]],
+        e_scale: ArrayLike,
+        e_dot_scale: ArrayLike,
+        gain: ArrayLike,
+        m: float,
+        n: float,
         f: ArrayLike,
         lam: ArrayLike,
-        law: Literal["gradient", "algebraic"] = "gradient",
-        shared: bool = False,
+        adaptation: Sequence[Literal["none", "gradient", "algebraic"]],
+        shared: Sequence[bool],
     ) -> None:
-        super().__init__(pd, sets, e_scale, e_dot_scale, gain, m, n)
-        if law not in ("gradient", "algebraic"):
-            raise ValueError(f"adaptation law must be 'gradient' or 'algebraic', got {law!r}")
-        self.rule_base = macvicar_whelan_rule_base(sets)
+        super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
+        rows = len(sets)
+        if not (len(adaptation) == len(shared) == rows >= 1):
+            raise ValueError("sets, adaptation and shared need one entry per row")
+        for law in adaptation:
+            if law not in ("none", "gradient", "algebraic"):
+                raise ValueError(f"adaptation law must be 'none', 'gradient' or 'algebraic', got {law!r}")
+        self.sets = tuple(sets)
+        self.rule_base = RuleBase.stack_rows([macvicar_whelan_rule_base(k) for k in sets])
         size = 2 * self.rule_base.n_rules
         f = np.asarray(f, dtype=float)
         f = np.diag(np.broadcast_to(f, (size,))) if f.ndim <= 1 else f
@@ -151,14 +154,21 @@ class VaryingFuzzy(_FuzzyPD):
             raise ValueError(f"F must be a positive scalar, {size} diagonal entries or a {size}×{size} positive definite matrix")
         self.f_inv = np.linalg.inv(f)
         self.lam = np.asarray(lam, dtype=float)
-        self.law = law
-        self.shared = shared
+        self.adaptation = tuple(adaptation)
+        self._gradient = np.array([a == "gradient" for a in adaptation])[:, None, None]
+        self._algebraic = np.array([a == "algebraic" for a in adaptation])[:, None, None]
+        self._shared = np.array(shared, dtype=bool)[:, None, None]
         self.theta0 = np.concatenate([A1, A2])
         self.theta: FloatArray | None = None
 
+    @property
+    def rows(self) -> int:
+        return len(self.sets)
+
     def reset(self, batch: int, n_joints: int) -> None:
-        shape = (batch, self.theta0.size) if self.shared else (batch, n_joints, self.theta0.size)
-        self.theta = np.broadcast_to(self.theta0, shape).copy()
+        if self.rows not in (1, batch):
+            raise ValueError(f"a group of {self.rows} controller rows cannot run a batch of {batch}")
+        self.theta = np.broadcast_to(self.theta0, (batch, n_joints, self.theta0.size)).copy()
 
     def regressor(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(X, f̲, f̄): X of shape (B, J, 2M) for normalised inputs x of shape (B, J, 2)."""
@@ -175,13 +185,10 @@ class VaryingFuzzy(_FuzzyPD):
         x = self._normalised(e, e_dot)
         big_x, f_lower, f_upper = self.regressor(x)
         r = x[..., 1] + self.lam * x[..., 0]
-        step = big_x * r[..., None]  # Xᵀr, per joint: (B, J, 2M)
-        if self.shared:
-            step = step.sum(axis=-2)
-        step = step @ self.f_inv.T
-        self.theta = self.theta + dt * step if self.law == "gradient" else step
-        theta = self.theta[..., None, :] if self.shared else self.theta
-        u_fuzzy = self.gain * (big_x * theta).sum(axis=-1)
+        step = big_x * r[..., None]  # Xᵀr per joint: (B, J, 2M)
+        step = np.where(self._shared, step.sum(axis=-2, keepdims=True), step) @ self.f_inv.T
+        self.theta = np.where(self._algebraic, step, self.theta + self._gradient * (dt * step))
+        u_fuzzy = self.gain * (big_x * self.theta).sum(axis=-1)
         return u_pd + u_fuzzy, {
             **parts,
             "u_fuzzy": u_fuzzy,
@@ -192,3 +199,13 @@ class VaryingFuzzy(_FuzzyPD):
             "f_upper": f_upper,
             "theta": self.theta.copy(),
         }
+
+
+class VaryingFuzzy(FuzzyPDGroup):
+    """One varying-parameter controller: τ = u_PD + K_u·XΘ, Θ adapted from Table 4.2 (see
+    :class:`FuzzyPDGroup` for the reading of X and the two laws)."""
+
+    def __init__(self, pd, sets, e_scale, e_dot_scale, gain, m, n, f, lam, law="gradient", shared=False) -> None:
+        if law not in ("gradient", "algebraic"):
+            raise ValueError(f"adaptation law must be 'gradient' or 'algebraic', got {law!r}")
+        super().__init__(pd, [sets], e_scale, e_dot_scale, gain, m, n, f, lam, [law], [shared])

@@ -177,6 +177,51 @@ class RuleBase:
                 index[:, i, j] = position[list(term_atoms[j][k])]
         self._atom_index = index
         self.is_type1 = all(isinstance(t, MembershipFunction) for ts in self.terms for t in ts)
+        self.rows: int | None = None
+        """None for an ordinary base; B for one made by :meth:`stack_rows`."""
+
+    @classmethod
+    def stack_rows(cls, bases: Sequence[RuleBase]) -> RuleBase:
+        """One rule base whose row b evaluates with ``bases[b]``'s membership functions.
+
+        The bases must share antecedents, consequents and t-norm, and their terms the same
+        MF classes; a T1 term counts as an IT2 term with lower = upper, so T1 and IT2 versions
+        of one base stack. The result evaluates inputs of shape (B, J, n_inputs), B =
+        len(bases), in one vectorised call (several controllers of one kind in a closed loop).
+        """
+        if not bases:
+            raise ValueError("stack_rows needs at least one rule base")
+        as_interval = [
+            RuleBase(
+                [[t if isinstance(t, IntervalSet) else IntervalSet(t, t) for t in ts] for ts in b.terms],
+                b.antecedents,
+                b.consequents,
+                b.tnorm,
+                b.term_names,
+            )
+            for b in bases
+        ]
+        first = as_interval[0]
+        for b in as_interval[1:]:
+            same = (
+                np.array_equal(b.antecedents, first.antecedents)
+                and b.tnorm == first.tnorm
+                and np.array_equal(b.consequents.coefficients, first.consequents.coefficients)
+                and b.consequents.is_interval == first.consequents.is_interval
+                and [type(bank) for bank, _ in b._banks] == [type(bank) for bank, _ in first._banks]
+                and all(np.array_equal(i, j) for (_, i), (_, j) in zip(b._banks, first._banks))
+            )
+            if not same:
+                raise ValueError("stack_rows needs rule bases that differ only in their MF parameters")
+        first._banks = [
+            (
+                type(bank)(**{f: np.stack([getattr(b._banks[g][0], f) for b in as_interval])[:, None, :] for f in bank._fields}),
+                inputs,
+            )
+            for g, (bank, inputs) in enumerate(first._banks)
+        ]
+        first.rows = len(bases)
+        return first
 
     @property
     def n_inputs(self) -> int:
@@ -193,7 +238,10 @@ class RuleBase:
         return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=-1)
 
     def firing_interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(f̲, f̄) of every rule, each of shape (..., M), for x of shape (..., n_inputs); (2.18)–(2.19)."""
+        """(f̲, f̄) of every rule, each of shape (..., M), for x of shape (..., n_inputs); (2.18)–(2.19).
+
+        A row-stacked base (:meth:`stack_rows`) takes x of shape (B, J, n_inputs).
+        """
         f = self._tnorm(self.memberships(x)[..., self._atom_index], axis=-1)
         return f[..., 0, :], f[..., 1, :]
 
