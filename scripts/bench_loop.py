@@ -6,8 +6,10 @@ controller latency for two joints.
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
    100 Hz control), recording off, against
    - the physics floor: the same models stepped the same number of steps with no controller,
-     the way the suite steps them (one mujoco.batch.Batch per configuration, same threads,
-     10 substeps per tick);
+     the way the suite steps them (both configurations, which share one structure, in one
+     mujoco.batch.Batch with a model per run, same threads, 10 substeps per tick);
+   - the same Batch replaying the suite's applied torques open loop: the physics of the moving
+     robots alone, which costs more than the floor's, where nothing moves under control;
    - serial single-threaded mj_step of the same runs.
 2. One controller tick for two joints (TrackingController.step on a (2,) angle vector):
    each controller of the suite, and the IT2 fixed controller with TSK5 against exact KM.
@@ -30,7 +32,7 @@ from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import control_law, loop_settings, reference, robot_description
 from mrrsim.control import TrackingController
 from mrrsim.resources import configs_dir
-from mrrsim.robot import build
+from mrrsim.robot import RobotReadout, build
 
 
 def _median_time(fn, repeats: int) -> float:
@@ -59,10 +61,28 @@ def main() -> None:
         run_suite(config, progress=False)
 
     def floor():
-        for model in models:
-            batch = Batch(model, n_runs, nthread=config.sim.threads, persistent=True)
-            for _ in range(settings.n_ticks):
-                batch.step(nstep=settings.substeps)
+        # As the suite steps them: robots of one structure in one Batch, one model per run.
+        batch = Batch(models[0], len(models) * n_runs, nthread=config.sim.threads, persistent=True)
+        batch.set_models([m for m in models for _ in range(n_runs)])
+        for _ in range(settings.n_ticks):
+            batch.step(nstep=settings.substeps)
+
+    traces = [r.trace for r in run_suite(config, progress=False)]
+    robot = RobotReadout.from_model(models[0])
+
+    def replay():
+        # The same steps with the suite's applied torques played back open loop: the physics of
+        # the moving robots, without any controller or loop bookkeeping.
+        batch = Batch(models[0], len(traces), nthread=config.sim.threads, persistent=True)
+        batch.set_models([m for m in models for _ in range(n_runs)])
+        qpos, qvel, ctrl = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl")
+        qpos[:, robot.qpos_adr] = np.stack([tr.q[0] for tr in traces])
+        qvel[:, robot.dof_adr] = np.stack([tr.qd[0] for tr in traces])
+        batch.forward()
+        commands = np.stack([tr.tau / robot.gear for tr in traces], axis=1)
+        for k in range(settings.n_ticks):
+            ctrl[:, robot.actuator_ids] = commands[k]
+            batch.step(nstep=settings.substeps)
 
     def serial():
         for model in models:
@@ -76,10 +96,12 @@ def main() -> None:
           f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n")
     t_suite = _median_time(suite, args.repeats)
     t_floor = _median_time(floor, args.repeats)
+    t_replay = _median_time(replay, args.repeats)
     t_serial = _median_time(serial, max(1, args.repeats - 2))
     print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
     print(f"{'paper suite (mrrsim run, recording off)':<44} {t_suite:9.2f} {1.0:13.2f}")
     print(f"{'physics floor (same Batch, no controller)':<44} {t_floor:9.2f} {t_suite / t_floor:13.2f}   target <= 2")
+    print(f"{'physics replay (suite torques, open loop)':<44} {t_replay:9.2f} {t_suite / t_replay:13.2f}")
     print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {t_suite / t_serial:13.2f}")
 
     print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")

@@ -57,7 +57,10 @@ class _FuzzyPD(ControlLaw):
 
     def _normalised(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
         """x = [e_n, ė_n] of shape (B, J, 2), clipped to [-1, 1] (Sec. 4.2.2's normalised universe)."""
-        return np.clip(np.stack([e / self.e_scale, e_dot / self.e_dot_scale], axis=-1), -1.0, 1.0)
+        x = np.empty(np.shape(e) + (2,))
+        np.divide(e, self.e_scale, out=x[..., 0])
+        np.divide(e_dot, self.e_dot_scale, out=x[..., 1])
+        return np.maximum(np.minimum(x, 1.0, out=x), -1.0, out=x)
 
 
 class FixedFuzzy(_FuzzyPD):
@@ -153,11 +156,14 @@ class FuzzyPDGroup(_FuzzyPD):
         if f.shape != (size, size) or np.any(np.linalg.eigvalsh(0.5 * (f + f.T)) <= 0):
             raise ValueError(f"F must be a positive scalar, {size} diagonal entries or a {size}×{size} positive definite matrix")
         self.f_inv = np.linalg.inv(f)
+        # F = f·I (the thesis's choice) needs no matrix product on the hot path.
+        self._f_inv_scalar = float(self.f_inv[0, 0]) if np.array_equal(self.f_inv, self.f_inv[0, 0] * np.eye(size)) else None
         self.lam = np.asarray(lam, dtype=float)
         self.adaptation = tuple(adaptation)
-        self._gradient = np.array([a == "gradient" for a in adaptation])[:, None, None]
+        self._gradient = np.array([a == "gradient" for a in adaptation], dtype=float)[:, None, None]
         self._algebraic = np.array([a == "algebraic" for a in adaptation])[:, None, None]
         self._shared = np.array(shared, dtype=bool)[:, None, None]
+        self._adapts = any(a != "none" for a in adaptation)
         self.theta0 = np.concatenate([A1, A2])
         self.theta: FloatArray | None = None
 
@@ -175,8 +181,9 @@ class FuzzyPDGroup(_FuzzyPD):
         f_lower, f_upper = self.rule_base.firing_interval(x)
         s_lower = f_lower.sum(axis=-1, keepdims=True)
         require_coverage(s_lower, "lower")
-        phi = self.m * f_lower / s_lower + self.n * f_upper / f_upper.sum(axis=-1, keepdims=True)
-        return np.concatenate([phi * x[..., :1], phi * x[..., 1:]], axis=-1), f_lower, f_upper
+        phi = f_lower * (self.m / s_lower) + f_upper * (self.n / f_upper.sum(axis=-1, keepdims=True))
+        big_x = (x[..., :, None] * phi[..., None, :]).reshape(phi.shape[:-1] + (2 * phi.shape[-1],))
+        return big_x, f_lower, f_upper
 
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         if self.theta is None:
@@ -185,10 +192,14 @@ class FuzzyPDGroup(_FuzzyPD):
         x = self._normalised(e, e_dot)
         big_x, f_lower, f_upper = self.regressor(x)
         r = x[..., 1] + self.lam * x[..., 0]
-        step = big_x * r[..., None]  # Xᵀr per joint: (B, J, 2M)
-        step = np.where(self._shared, step.sum(axis=-2, keepdims=True), step) @ self.f_inv.T
-        self.theta = np.where(self._algebraic, step, self.theta + self._gradient * (dt * step))
-        u_fuzzy = self.gain * (big_x * self.theta).sum(axis=-1)
+        if self._adapts:
+            step = big_x * r[..., None]  # Xᵀr per joint: (B, J, 2M)
+            if self._shared.any():
+                step = np.where(self._shared, step.sum(axis=-2, keepdims=True), step)
+            step = step * self._f_inv_scalar if self._f_inv_scalar is not None else step @ self.f_inv.T
+            moved = self.theta + self._gradient * (dt * step)
+            self.theta = np.where(self._algebraic, step, moved) if self._algebraic.any() else moved
+        u_fuzzy = self.gain * np.vecdot(big_x, self.theta)
         return u_pd + u_fuzzy, {
             **parts,
             "u_fuzzy": u_fuzzy,

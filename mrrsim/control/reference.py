@@ -44,12 +44,12 @@ class MultiSine(Reference):
             object.__setattr__(self, name, np.broadcast_to(getattr(self, name), shape).copy())
         object.__setattr__(self, "offset", np.broadcast_to(np.asarray(self.offset, dtype=float), shape[1:]).copy())
         object.__setattr__(self, "n_joints", shape[1])
+        object.__setattr__(self, "_omega", 2 * np.pi * self.frequency)
+        object.__setattr__(self, "_rate_amplitude", self.amplitude * self._omega)
 
     def __call__(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        t = np.asarray(t, dtype=float)[..., None, None]
-        w = 2 * np.pi * self.frequency
-        arg = w * t + self.phase
-        return self.offset + (self.amplitude * np.sin(arg)).sum(-2), (self.amplitude * w * np.cos(arg)).sum(-2)
+        arg = self._omega * np.asarray(t, dtype=float)[..., None, None] + self.phase
+        return self.offset + np.add.reduce(self.amplitude * np.sin(arg), axis=-2), np.add.reduce(self._rate_amplitude * np.cos(arg), axis=-2)
 
 
 def sine(amplitude: ArrayLike, frequency: ArrayLike, n_joints: int) -> MultiSine:

@@ -21,7 +21,7 @@ from mrrsim.config.experiment import (
     SineReference,
     VaryingFuzzyController,
 )
-from mrrsim.control import PD, ControlLaw, FixedFuzzy, MultiSine, PointToPoint, TrackingController, VaryingFuzzy
+from mrrsim.control import PD, ControlLaw, FixedFuzzy, FuzzyPDGroup, MultiSine, PointToPoint, TrackingController, VaryingFuzzy
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.robot import RobotDescription
 from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run
@@ -110,20 +110,62 @@ def loop_settings(config: ExperimentConfig) -> LoopSettings:
     )
 
 
-def runs(config: ExperimentConfig, robot_index: int, n_joints: int) -> list[Run]:
-    """One seeded run per controller for robot ``robot_index``."""
+def _in_group(cfg: Controller) -> bool:
+    """Whether a controller is a row of the (4.7) family that FuzzyPDGroup evaluates together."""
+    if isinstance(cfg, (PDController, VaryingFuzzyController)):
+        return True
+    return isinstance(cfg, FixedFuzzyController) and cfg.engine == "tsk5" and not cfg.engine_params
+
+
+def _group_law(cfgs: list[Controller], config: ExperimentConfig, n_joints: int) -> FuzzyPDGroup:
+    """One law whose rows are the given PD / fixed-TSK5 / varying controllers, in order."""
+    t = config.tuning
+    gain = per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain")
+    rows = []
+    for cfg in cfgs:
+        if isinstance(cfg, PDController):
+            rows.append(("t1", np.zeros(n_joints), np.zeros(n_joints), "none", False))
+        elif isinstance(cfg, FixedFuzzyController):
+            rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False))
+        else:
+            lam = per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda")
+            rows.append((cfg.sets, gain, lam, cfg.law, cfg.shared_theta))
+    sets, gains, lams, laws, shared = zip(*rows)
+    return FuzzyPDGroup(
+        PD(per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd")),
+        list(sets),
+        np.radians(per_joint(t.e_range_deg, n_joints, "tuning.e_range_deg")),
+        np.radians(per_joint(t.e_dot_range_deg_s, n_joints, "tuning.e_dot_range_deg_s")),
+        np.array(gains),
+        t.m,
+        t.n,
+        f=np.asarray(t.adaptation_gain, dtype=float),
+        lam=np.array(lams),
+        adaptation=list(laws),
+        shared=list(shared),
+    )
+
+
+def runs(config: ExperimentConfig, robot_indices: list[int], n_joints: int) -> list[Run]:
+    """One seeded run per robot × controller, robots in ``robot_indices`` (which share one model
+    structure), ordered robot by robot. The PD, fixed-TSK5 and varying controllers of all these
+    runs share one :class:`FuzzyPDGroup` controller, one row per run, so that they cost one
+    vectorised call per tick; other controllers get a controller each."""
     ref = reference(config.reference, n_joints)
     for d in config.disturbances:
         if d.joint > n_joints:
             raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
     disturbances = tuple(Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances)
     changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
+    pairs = [(r, c) for r in robot_indices for c in range(len(config.controllers))]
+    grouped = [config.controllers[c] for _, c in pairs if _in_group(config.controllers[c])]
+    period, cutoff = config.sim.control_period, config.sensor.rate_filter_hz
+    shared = TrackingController(_group_law(grouped, config, n_joints), ref, period, cutoff) if grouped else None
     out = []
-    for c_index, cfg in enumerate(config.controllers):
-        sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, robot_index, c_index]).spawn(2)
-        controller = TrackingController(
-            control_law(cfg, config, n_joints), ref, config.sim.control_period, config.sensor.rate_filter_hz
-        )
+    for r_index, c_index in pairs:
+        cfg = config.controllers[c_index]
+        sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r_index, c_index]).spawn(2)
+        controller = shared if _in_group(cfg) else TrackingController(control_law(cfg, config, n_joints), ref, period, cutoff)
         encoder = Encoder(
             config.sensor.encoder_counts_per_rev, math.radians(config.sensor.noise_std_deg), np.random.default_rng(sensor_seed)
         )

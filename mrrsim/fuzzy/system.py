@@ -54,10 +54,13 @@ class FuzzySystem:
 
     def evaluate(self, x: ArrayLike) -> FloatArray:
         """Crisp output of shape (...) for inputs x of shape (..., n_inputs)."""
-        return self.infer(x).y
+        return self._infer(x)[0]
 
     def infer(self, x: ArrayLike) -> Inference:
         """The output and the firing interval (f̲, f̄) of shape (..., M) behind it."""
+        return Inference(*self._infer(x))
+
+    def _infer(self, x: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         x = np.asarray(x, dtype=float)
         n = self.rule_base.n_inputs
         if x.shape[-1:] != (n,):
@@ -67,7 +70,7 @@ class FuzzySystem:
             f_lower = np.where(f_lower.sum(axis=-1, keepdims=True) > 0, f_lower, f_upper)
         y_left, y_right = self.rule_base.rule_outputs(x)
         try:
-            return Inference(self.engine.output(f_lower, f_upper, y_left, y_right, **self.params), f_lower, f_upper)
+            return self.engine.output(f_lower, f_upper, y_left, y_right, **self.params), f_lower, f_upper
         except CoverageError as err:
             raise _explain(err, x) from None
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
-from typing import Callable
+from typing import Callable, Sequence
 
 import mujoco
 import numpy as np
@@ -65,7 +65,12 @@ class LoopSettings:
 
 @dataclasses.dataclass
 class Run:
-    """One simulated experiment: its controller, sensor, disturbances and plant changes."""
+    """One simulated experiment: its controller, sensor, disturbances and plant changes.
+
+    Runs that share one :class:`TrackingController` object form a group: the loop calls it
+    once per tick with their angles stacked in order of appearance (a batch-first law sees
+    one row per run), so that many runs cost one vectorised controller call.
+    """
 
     controller: TrackingController
     encoder: Encoder
@@ -79,45 +84,66 @@ def _joint_name(robot: RobotReadout, index: int) -> str:
 
 
 def simulate(
-    model: mujoco.MjModel,
+    model: mujoco.MjModel | Sequence[mujoco.MjModel],
     runs: list[Run],
     settings: LoopSettings,
     threads: int = 0,
     on_tick: Callable[[], None] | None = None,
 ) -> list[Trace]:
-    """Run every ``run`` on ``model`` for ``settings.duration`` and return their traces.
+    """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
-    The model is copied (its timestep set to ``physics_dt``); the caller's is not changed.
+    ``model`` is one model for every run, or one per run; models of different runs must share
+    their structure (as the parallel and perpendicular robots do: the same modules mounted
+    differently), since they step in one ``mujoco.batch.Batch``. The models are copied, one
+    per run, with the timestep set to ``physics_dt``; the caller's are not changed.
     ``threads`` 0 lets MuJoCo use every CPU. ``on_tick`` is called after every control tick
     (for a progress bar).
     """
-    model = copy.copy(model)
-    model.opt.timestep = settings.physics_dt
-    # Without this MuJoCo silently resets a diverged simulation to its initial state, which
-    # would hide the divergence from the checks below.
-    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
-    robot = RobotReadout.from_model(model)
+    sources = [model] * len(runs) if isinstance(model, mujoco.MjModel) else list(model)
+    if len(sources) != len(runs) or not runs:
+        raise ValueError(f"need one model per run (or one for all): {len(sources)} models for {len(runs)} runs")
+    models = [copy.copy(m) for m in sources]
+    for m in models:
+        m.opt.timestep = settings.physics_dt
+        # Without this MuJoCo silently resets a diverged simulation to its initial state, which
+        # would hide the divergence from the checks below.
+        m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
+    robot = RobotReadout.from_model(models[0])
     n_runs, n_joints, n_ticks, period = len(runs), robot.n_joints, settings.n_ticks, settings.control_period
     qadr, dadr, act = robot.qpos_adr, robot.dof_adr, robot.actuator_ids
     limit, gear = robot.torque_limit, robot.gear
 
-    batch = Batch(model, n_runs, nthread=threads, persistent=True)
+    batch = Batch(models[0], n_runs, nthread=threads, persistent=True)
+    try:
+        batch.set_models(models)
+    except ValueError as err:
+        raise ValueError(f"the runs' models do not share one structure: {err}") from None
     qpos, qvel, ctrl, qfrc = (batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
-    for i, run in enumerate(runs):  # the robot starts on its reference
-        q0, qd0 = run.controller.reference(0.0)
-        qpos[i, qadr], qvel[i, dadr] = q0, qd0
-    batch.forward()
+
+    groups: dict[int, list[int]] = {}
     for i, run in enumerate(runs):
-        run.controller.reset(run.encoder(qpos[i, qadr]))
+        groups.setdefault(id(run.controller), []).append(i)
+    members = [np.array(g) for g in groups.values()]
+    controllers = [runs[g[0]].controller for g in members]
+    row_of = np.empty(n_runs, dtype=np.intp)
+    group_of = np.empty(n_runs, dtype=np.intp)
+    for g, rows in enumerate(members):
+        group_of[rows], row_of[rows] = g, np.arange(len(rows))
+
+    for controller, rows in zip(controllers, members):  # the robots start on their reference
+        qpos[np.ix_(rows, qadr)], qvel[np.ix_(rows, dadr)] = controller.reference(0.0)
+    batch.forward()
+    for controller, rows in zip(controllers, members):
+        controller.reset(Encoder.measure_rows([runs[i].encoder for i in rows], qpos[np.ix_(rows, qadr)]))
 
     record = {k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")}
-    internals: list[list[dict[str, np.ndarray]]] = [[] for _ in runs]
+    internals: list[list[dict[str, np.ndarray]]] = [[] for _ in controllers]
     commands = np.zeros((settings.delay_ticks + 1, n_runs, n_joints))
     length = np.full(n_runs, n_ticks)
     failure: list[str | None] = [None] * n_runs
     active = np.ones(n_runs, dtype=bool)
     ids = np.arange(n_runs)
-    payload = _PayloadEditor(batch, model, robot)
+    payload = _PayloadEditor(batch, models, robot)
     pending = [sorted(run.payload_changes, key=lambda c: c.time) for run in runs]
     disturbed = any(run.disturbances for run in runs)
     tau_d = np.zeros((n_runs, n_joints))
@@ -138,13 +164,14 @@ def simulate(
             if not ids.size:
                 break
         slot = commands[k % len(commands)]
+        for g, (controller, rows) in enumerate(zip(controllers, members)):
+            q_meas = Encoder.measure_rows([runs[i].encoder for i in rows], q[rows])
+            slot[rows] = controller.step(t, q_meas)
+            last = controller.last
+            internals[g].append(last)
+            record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = q_meas, last["q_d"], last["qd_d"]
         for i in ids:
             run = runs[i]
-            q_meas = run.encoder(q[i])
-            slot[i] = run.controller.step(t, q_meas)
-            last = run.controller.last
-            internals[i].append(last)
-            record["q_meas"][k, i], record["q_d"][k, i], record["qd_d"][k, i] = q_meas, last["q_d"][0], last["qd_d"][0]
             if disturbed:
                 tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
             while pending[i] and pending[i][0].time <= t + 1e-12:
@@ -162,30 +189,29 @@ def simulate(
             qfrc[:, dadr] = tau_d
             record["tau_d"][k] = tau_d
         record["q"][k], record["qd"][k], record["tau_cmd"][k], record["tau"][k] = q, qd, slot, tau
-        batch.step(ids=ids, nstep=settings.substeps)
+        batch.step(ids=None if ids.size == n_runs else ids, nstep=settings.substeps)
         if on_tick is not None:
             on_tick()
 
     if not disturbed:
         record["tau_d"][:] = 0.0
     t = np.arange(n_ticks) * period
+    stacked = [_stack_ticks(ticks) for ticks in internals]
     traces = []
     for i in range(n_runs):
         n = int(length[i])
         fields = {name: record[name][:n, i] for name in record}
-        controller = _stack_internals(internals[i], n)
+        # Internals a group shares have one row (the reference): every run takes row 0 of those.
+        controller = {k: v[:n, row_of[i] if v.shape[1] > 1 else 0] for k, v in stacked[group_of[i]].items()}
         traces.append(Trace(t=t[:n], controller=controller, failure=failure[i], **fields))
     return traces
 
 
-def _stack_internals(ticks: list[dict[str, np.ndarray]], n: int) -> dict[str, np.ndarray]:
-    """The first n ticks' controller internals, each stacked along a new first axis (batch row 0)."""
+def _stack_ticks(ticks: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """A group's per-tick internals as arrays of shape (ticks, rows, ...)."""
     if not ticks:
         return {}
-    return {
-        key: np.stack([np.asarray(tick[key])[0] for tick in ticks[:n]]) if n else np.empty((0,) + np.shape(np.asarray(value)[0]))
-        for key, value in ticks[0].items()
-    }
+    return {key: np.stack([np.asarray(tick[key]) for tick in ticks]) for key in ticks[0]}
 
 
 def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
@@ -211,25 +237,23 @@ def _reason(q, qd, settings: LoopSettings, robot: RobotReadout) -> str:
 
 
 class _PayloadEditor:
-    """Change one run's payload mass in the batch: body mass, and inertia scaled with it."""
+    """Change one run's payload mass: its model's body mass, and inertia scaled with it."""
 
-    def __init__(self, batch: Batch, model: mujoco.MjModel, robot: RobotReadout) -> None:
-        self.batch = batch
-        if not robot.payload_geoms:
-            self.body = None
-            return
-        geom = next(iter(robot.payload_geoms.values()))
-        self.body = int(model.geom_bodyid[geom])
-        # The payload module is one box: its inertia per kg about its centre follows from its size.
-        a, b, c = (2 * model.geom_size[geom]) ** 2
-        self.inertia_per_kg = np.array([b + c, a + c, a + b]) / 12.0
-        self.mass = self.inertia = None
+    def __init__(self, batch: Batch, models: list[mujoco.MjModel], robot: RobotReadout) -> None:
+        self.batch, self.models = batch, models
+        self.body = None
+        if robot.payload_geoms:
+            geom = next(iter(robot.payload_geoms.values()))
+            self.body = int(models[0].geom_bodyid[geom])
+            # The payload module is one box: its inertia per kg about its centre follows from its size.
+            a, b, c = (2 * models[0].geom_size[geom]) ** 2
+            self.inertia_per_kg = np.array([b + c, a + c, a + b]) / 12.0
 
     def set_mass(self, run: int, mass: float) -> None:
         if self.body is None:
             raise ValueError("a payload change was scheduled, but the robot has no payload module")
-        if self.mass is None:
-            self.mass, self.inertia = self.batch.expand("body_mass"), self.batch.expand("body_inertia")
-        self.mass[run, self.body] = mass
-        self.inertia[run, self.body] = mass * self.inertia_per_kg
-        self.batch.set_const(ids=[run])
+        model = self.models[run]
+        model.body_mass[self.body] = mass
+        model.body_inertia[self.body] = mass * self.inertia_per_kg
+        mujoco.mj_setConst(model, mujoco.MjData(model))
+        self.batch.set_models(self.models)

@@ -25,6 +25,15 @@ class Encoder:
         self.noise_std = float(noise_std)
         self.rng = rng
 
+    @staticmethod
+    def measure_rows(encoders: list[Encoder], q: FloatArray) -> FloatArray:
+        """Row b of ``q`` (shape (B, J)) measured by ``encoders[b]``; one vectorised rounding
+        when no encoder adds noise and all share a resolution."""
+        first = encoders[0]
+        if all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
+            return first(q)
+        return np.stack([e(row) for e, row in zip(encoders, q)])
+
     def __call__(self, q: FloatArray) -> FloatArray:
         out = q if self.resolution is None else self.resolution * np.round(q / self.resolution)
         if self.noise_std > 0:
