@@ -106,6 +106,14 @@ def test_suite_runs_every_robot_and_controller_and_a_failure_does_not_stop_it():
     assert by_name["PD"].failure is None and by_name["mine"].failure is None
     assert "u_user" in by_name["mine"].trace.controller
     assert by_name["bad"].failure is not None and "joint" in by_name["bad"].failure and by_name["bad"].metrics is None
+    from mrrsim.analysis.tables import all_tables
+    from mrrsim.experiment.report import results_document
+
+    table = all_tables(results, "PD", "the run")
+    assert f"| bad | failed: {by_name['bad'].failure} |" in table
+    doc = results_document(config, results)
+    bad = next(r for r in doc["runs"] if r["controller"] == "bad")
+    assert bad["failed"] and bad["failure"] == by_name["bad"].failure and "mse_deg2" not in bad
 
 
 def test_same_seed_gives_identical_results():
@@ -155,3 +163,37 @@ def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
     assert delta == pytest.approx(mse_b - mse_a, abs=1e-4) and mse_b < mse_a  # a stiffer PD tracks better
     missing = mrrsim_cli("compare", str(a), str(tmp_path))
     assert missing.returncode == 2 and "no results.json" in missing.stderr
+
+
+@pytest.mark.parametrize(
+    "reference",
+    [
+        "{kind: multisine, components: [{amplitude_deg: 30, frequency_hz: 0.1}, {amplitude_deg: [5, 10], frequency_hz: 0.5, phase_deg: 90}]}",
+        "{kind: point_to_point, start_deg: 0, goal_deg: [45, -30], move_duration: 1.5, start_time: 0.2}",
+    ],
+)
+def test_references_disturbances_payload_changes_and_window_from_config(reference):
+    """Every config-only feature reaches the loop: the reference kinds, τ_d per joint, a payload
+    change, and the metrics window (stated in the table header)."""
+    config = load_experiment(
+        PAPER,
+        [
+            "sim.duration=2",
+            "robots=[perpendicular]",
+            f"reference={reference}",
+            "disturbances=[{kind: step, joint: 2, magnitude: 5.0, start: 0.5}, {kind: noise, joint: 1, magnitude: 0.5}]",
+            "payload_changes=[{time: 1.0, mass: 2.0}]",
+            "window={start: 0.5, end: 1.5}",
+        ],
+    )
+    results = run_suite(config, progress=False)
+    pd = results[0]
+    assert pd.failure is None and pd.metrics.samples == 100
+    assert np.all(pd.trace.tau_d[60:, 1] == 5.0) and np.std(pd.trace.tau_d[:, 0]) > 0.1
+    from mrrsim.experiment.build import reference as build_reference
+
+    q_d, _ = build_reference(config.reference, 2)(pd.trace.t)
+    np.testing.assert_allclose(pd.trace.q_d, q_d)
+    from mrrsim.analysis.tables import all_tables
+
+    assert "MSE over t ∈ [0.5, 1.5) s" in all_tables(results, "PD", Window(0.5, 1.5).describe())
