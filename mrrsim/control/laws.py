@@ -208,7 +208,7 @@ class FuzzyPDGroup(_FuzzyPD):
             "r": r,
             "f_lower": f_lower,
             "f_upper": f_upper,
-            "theta": self.theta.copy(),
+            "theta": self.theta,  # replaced, never modified in place, so no copy is needed
         }
 
 

@@ -38,7 +38,7 @@ class RateEstimator:
         self._fresh = True
 
     def __call__(self, q: FloatArray) -> FloatArray:
-        """The rate estimate after measuring ``q``."""
+        """The rate estimate after measuring ``q`` (a new array each call)."""
         if self._previous is None:
             raise RuntimeError("call reset() before the first measurement")
         if self._fresh:
@@ -48,4 +48,4 @@ class RateEstimator:
         difference = (q - self._previous) / self.period
         self._previous = np.array(q, dtype=float)
         self._rate = self._rate + self.alpha * (difference - self._rate)
-        return self._rate.copy()
+        return self._rate

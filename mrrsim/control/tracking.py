@@ -47,7 +47,7 @@ class TrackingController:
 
     def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
         """Joint-side torque for angles measured at time ``t``."""
-        q = np.atleast_2d(np.asarray(q_measured, dtype=float))
+        q = q_measured if isinstance(q_measured, np.ndarray) and q_measured.ndim == 2 else np.atleast_2d(np.asarray(q_measured, dtype=float))
         q_ref, qd_ref = self.reference(t)
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est

@@ -110,7 +110,7 @@ def simulate(
         m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
     robot = RobotReadout.from_model(models[0])
     n_runs, n_joints, n_ticks, period = len(runs), robot.n_joints, settings.n_ticks, settings.control_period
-    qadr, dadr, act = robot.qpos_adr, robot.dof_adr, robot.actuator_ids
+    qadr, dadr, act = (_as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
     limit, gear = robot.torque_limit, robot.gear
 
     batch = Batch(models[0], n_runs, nthread=threads, persistent=True)
@@ -123,21 +123,24 @@ def simulate(
     groups: dict[int, list[int]] = {}
     for i, run in enumerate(runs):
         groups.setdefault(id(run.controller), []).append(i)
-    members = [np.array(g) for g in groups.values()]
-    controllers = [runs[g[0]].controller for g in members]
+    members = [_as_slice(np.array(g)) for g in groups.values()]
+    controllers = [runs[g[0]].controller for g in groups.values()]
+    measure = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
     row_of = np.empty(n_runs, dtype=np.intp)
     group_of = np.empty(n_runs, dtype=np.intp)
-    for g, rows in enumerate(members):
+    for g, rows in enumerate(groups.values()):
         group_of[rows], row_of[rows] = g, np.arange(len(rows))
 
     for controller, rows in zip(controllers, members):  # the robots start on their reference
-        qpos[np.ix_(rows, qadr)], qvel[np.ix_(rows, dadr)] = controller.reference(0.0)
+        q0, qd0 = controller.reference(0.0)
+        for i in np.arange(n_runs)[rows]:
+            qpos[i, qadr], qvel[i, dadr] = q0, qd0
     batch.forward()
-    for controller, rows in zip(controllers, members):
-        controller.reset(Encoder.measure_rows([runs[i].encoder for i in rows], qpos[np.ix_(rows, qadr)]))
+    for controller, rows, sense in zip(controllers, members, measure):
+        controller.reset(sense(qpos[rows][:, qadr]))
 
     record = {k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")}
-    internals: list[list[dict[str, np.ndarray]]] = [[] for _ in controllers]
+    internals: list[dict[str, np.ndarray]] = [{} for _ in controllers]  # key -> (ticks, rows, ...)
     commands = np.zeros((settings.delay_ticks + 1, n_runs, n_joints))
     length = np.full(n_runs, n_ticks)
     failure: list[str | None] = [None] * n_runs
@@ -146,36 +149,41 @@ def simulate(
     payload = _PayloadEditor(batch, models, robot)
     pending = [sorted(run.payload_changes, key=lambda c: c.time) for run in runs]
     disturbed = any(run.disturbances for run in runs)
+    scheduled = any(pending)
     tau_d = np.zeros((n_runs, n_joints))
+
+    def stop(which: np.ndarray, reason: Callable[[int], str]) -> np.ndarray:
+        """Stop the runs in ``which`` at the current tick; the ids of those still active."""
+        for i in np.flatnonzero(which):
+            failure[i], length[i], active[i] = f"t = {t:.3f} s: {reason(i)}", k, False
+        return np.flatnonzero(active)
 
     for k in range(n_ticks):
         t = k * period
         q, qd = qpos[:, qadr], qvel[:, dadr]
-
-        def stop(which: np.ndarray, reason: Callable[[int], str]) -> np.ndarray:
-            """Stop the runs in ``which`` at this tick; the ids of those still active."""
-            for i in np.flatnonzero(which):
-                failure[i], length[i], active[i] = f"t = {t:.3f} s: {reason(i)}", k, False
-            return np.flatnonzero(active)
-
         unhealthy = active & ~_healthy(q, qd, settings)
         if unhealthy.any():
             ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
             if not ids.size:
                 break
         slot = commands[k % len(commands)]
-        for g, (controller, rows) in enumerate(zip(controllers, members)):
-            q_meas = Encoder.measure_rows([runs[i].encoder for i in rows], q[rows])
+        for g, (controller, rows, sense) in enumerate(zip(controllers, members, measure)):
+            q_meas = sense(q[rows])
             slot[rows] = controller.step(t, q_meas)
             last = controller.last
-            internals[g].append(last)
+            if not internals[g]:
+                internals[g] = {key: np.full((n_ticks,) + np.shape(v), np.nan) for key, v in last.items()}
+            for key, value in last.items():
+                internals[g][key][k] = value
             record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = q_meas, last["q_d"], last["qd_d"]
-        for i in ids:
-            run = runs[i]
-            if disturbed:
-                tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
-            while pending[i] and pending[i][0].time <= t + 1e-12:
-                payload.set_mass(i, pending[i].pop(0).mass)
+        if disturbed or scheduled:
+            for i in ids:
+                run = runs[i]
+                if disturbed:
+                    tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
+                while pending[i] and pending[i][0].time <= t + 1e-12:
+                    payload.set_mass(i, pending[i].pop(0).mass)
+            scheduled = any(pending)
         non_finite = active & ~np.isfinite(slot).all(axis=1)
         if non_finite.any():  # MuJoCo would zero a NaN control silently
             ids = stop(non_finite, lambda i: f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite")
@@ -183,7 +191,7 @@ def simulate(
             if not ids.size:
                 break
         delayed = commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
-        tau = np.clip(delayed, -limit, limit)
+        tau = np.minimum(np.maximum(delayed, -limit), limit)
         ctrl[:, act] = tau / gear
         if disturbed:
             qfrc[:, dadr] = tau_d
@@ -196,32 +204,28 @@ def simulate(
     if not disturbed:
         record["tau_d"][:] = 0.0
     t = np.arange(n_ticks) * period
-    stacked = [_stack_ticks(ticks) for ticks in internals]
     traces = []
     for i in range(n_runs):
         n = int(length[i])
         fields = {name: record[name][:n, i] for name in record}
         # Internals a group shares have one row (the reference): every run takes row 0 of those.
-        controller = {k: v[:n, row_of[i] if v.shape[1] > 1 else 0] for k, v in stacked[group_of[i]].items()}
+        controller = {key: v[:n, row_of[i] if v.shape[1] > 1 else 0] for key, v in internals[group_of[i]].items()}
         traces.append(Trace(t=t[:n], controller=controller, failure=failure[i], **fields))
     return traces
 
 
-def _stack_ticks(ticks: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
-    """A group's per-tick internals as arrays of shape (ticks, rows, ...)."""
-    if not ticks:
-        return {}
-    return {key: np.stack([np.asarray(tick[key]) for tick in ticks]) for key in ticks[0]}
+def _as_slice(index: np.ndarray) -> np.ndarray | slice:
+    """A run of consecutive indices as a slice (a view, cheaper than fancy indexing)."""
+    if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
+        return slice(int(index[0]), int(index[0]) + index.size)
+    return index
 
 
 def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
-    """Per run: every joint's state finite and inside the limits."""
-    ok = np.isfinite(q).all(axis=1) & np.isfinite(qd).all(axis=1)
-    if settings.q_limit is not None:
-        ok &= (np.abs(q) <= settings.q_limit).all(axis=1)
-    if settings.qd_limit is not None:
-        ok &= (np.abs(qd) <= settings.qd_limit).all(axis=1)
-    return ok
+    """Per run: every joint's state finite and inside the limits (NaN fails every comparison)."""
+    q_ok = np.abs(q) <= settings.q_limit if settings.q_limit is not None else np.isfinite(q)
+    qd_ok = np.abs(qd) <= settings.qd_limit if settings.qd_limit is not None else np.isfinite(qd)
+    return (q_ok & qd_ok).all(axis=1)
 
 
 def _reason(q, qd, settings: LoopSettings, robot: RobotReadout) -> str:

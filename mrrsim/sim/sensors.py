@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -26,13 +28,13 @@ class Encoder:
         self.rng = rng
 
     @staticmethod
-    def measure_rows(encoders: list[Encoder], q: FloatArray) -> FloatArray:
-        """Row b of ``q`` (shape (B, J)) measured by ``encoders[b]``; one vectorised rounding
-        when no encoder adds noise and all share a resolution."""
+    def for_rows(encoders: list[Encoder]) -> Callable[[FloatArray], FloatArray]:
+        """A function measuring row b of q (shape (B, J)) with ``encoders[b]``: one vectorised
+        rounding when no encoder adds noise and all share a resolution (or there is one)."""
         first = encoders[0]
-        if all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
-            return first(q)
-        return np.stack([e(row) for e, row in zip(encoders, q)])
+        if len(encoders) == 1 or all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
+            return first
+        return lambda q: np.stack([e(row) for e, row in zip(encoders, q)])
 
     def __call__(self, q: FloatArray) -> FloatArray:
         out = q if self.resolution is None else self.resolution * np.round(q / self.resolution)
