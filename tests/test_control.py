@@ -100,10 +100,11 @@ def test_varying_regressor_times_table_4_2_is_the_fixed_controller(sets):
     np.testing.assert_allclose(big_x @ law.theta0, _mn_by_hand(sets, x), rtol=1e-12)
 
 
-def test_gradient_law_updates_theta_by_f_inverse_x_transpose_r():
+@pytest.mark.parametrize("f", [np.linspace(1.0, 3.0, 18), 10.0], ids=["diagonal F", "F = f·I"])
+def test_gradient_law_updates_theta_by_f_inverse_x_transpose_r(f):
     """Θ̇ = F⁻¹Xᵀr (4.50, gradient reading), Euler over one period; per joint and shared."""
     e, ed = _errors()
-    dt, f, lam = 0.01, np.linspace(1.0, 3.0, 18), np.array([0.01, 0.02])
+    dt, lam = 0.01, np.array([0.01, 0.02])
     for shared in (False, True):
         law = VaryingFuzzy(PD(0, 0), "it2", E_SCALE, ED_SCALE, GAIN, M, N, f=f, lam=lam, shared=shared)
         law.reset(3, 2)

@@ -164,6 +164,8 @@ class FuzzyPDGroup(_FuzzyPD):
         self._algebraic = np.array([a == "algebraic" for a in adaptation])[:, None, None]
         self._shared = np.array(shared, dtype=bool)[:, None, None]
         self._adapts = any(a != "none" for a in adaptation)
+        self._any_shared, self._any_algebraic = bool(self._shared.any()), bool(self._algebraic.any())
+        self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (F = f·I)
         self.theta0 = np.concatenate([A1, A2])
         self.theta: FloatArray | None = None
 
@@ -193,12 +195,18 @@ class FuzzyPDGroup(_FuzzyPD):
         big_x, f_lower, f_upper = self.regressor(x)
         r = x[..., 1] + self.lam * x[..., 0]
         if self._adapts:
-            step = big_x * r[..., None]  # Xᵀr per joint: (B, J, 2M)
-            if self._shared.any():
-                step = np.where(self._shared, step.sum(axis=-2, keepdims=True), step)
-            step = step * self._f_inv_scalar if self._f_inv_scalar is not None else step @ self.f_inv.T
-            moved = self.theta + self._gradient * (dt * step)
-            self.theta = np.where(self._algebraic, step, moved) if self._algebraic.any() else moved
+            xtr = big_x * r[..., None]  # Xᵀr per joint: (B, J, 2M)
+            if self._any_shared:
+                xtr = np.where(self._shared, xtr.sum(axis=-2, keepdims=True), xtr)
+            if self._f_inv_scalar is not None and not self._any_algebraic:  # the common case, folded
+                rate = self._rates.get(dt)
+                if rate is None:
+                    rate = self._rates[dt] = self._gradient * (dt * self._f_inv_scalar)
+                self.theta = self.theta + xtr * rate
+            else:
+                step = xtr * self._f_inv_scalar if self._f_inv_scalar is not None else xtr @ self.f_inv.T
+                moved = self.theta + self._gradient * (dt * step)
+                self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
         u_fuzzy = self.gain * np.vecdot(big_x, self.theta)
         return u_pd + u_fuzzy, {
             **parts,
