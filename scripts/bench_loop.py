@@ -12,8 +12,10 @@ controller latency for two joints.
      robots alone, which costs more than the floor's, where nothing moves under control;
    - serial single-threaded mj_step of the same runs.
 2. One controller tick for two joints (TrackingController.step on a (2,) angle vector):
-   each controller of the suite, and the IT2 fixed controller with TSK5 against exact KM.
-Medians over repeats; the ratios are measured side by side in one process.
+   each controller of the suite, and the IT2 fixed controller with TSK5 against exact KM;
+   then the same two inside the loop (the parallel robot simulated with that one controller).
+Medians over repeats; the suite, the floor and the replay are interleaved in each repeat, and
+each ratio is the median of the per-repeat ratios.
 """
 
 from __future__ import annotations
@@ -94,15 +96,19 @@ def main() -> None:
     print(f"mujoco {mujoco.__version__}, numpy {np.__version__}, Python {platform.python_version()}, {platform.machine()}")
     print(f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
           f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n")
-    t_suite = _median_time(suite, args.repeats)
-    t_floor = _median_time(floor, args.repeats)
-    t_replay = _median_time(replay, args.repeats)
-    t_serial = _median_time(serial, max(1, args.repeats - 2))
+    # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
+    walls: dict[str, list[float]] = {"suite": [], "floor": [], "replay": []}
+    for _ in range(args.repeats):
+        for name, fn in (("suite", suite), ("floor", floor), ("replay", replay)):
+            walls[name].append(_median_time(fn, 1))
+    t_serial = _median_time(serial, max(1, args.repeats // 2))
+    med = {k: statistics.median(v) for k, v in walls.items()}
+    ratio = {k: statistics.median(s / o for s, o in zip(walls["suite"], v)) for k, v in walls.items()}
     print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
-    print(f"{'paper suite (mrrsim run, recording off)':<44} {t_suite:9.2f} {1.0:13.2f}")
-    print(f"{'physics floor (same Batch, no controller)':<44} {t_floor:9.2f} {t_suite / t_floor:13.2f}   target <= 2")
-    print(f"{'physics replay (suite torques, open loop)':<44} {t_replay:9.2f} {t_suite / t_replay:13.2f}")
-    print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {t_suite / t_serial:13.2f}")
+    print(f"{'paper suite (mrrsim run, recording off)':<44} {med['suite']:9.2f} {1.0:13.2f}")
+    print(f"{'physics floor (same Batch, no controller)':<44} {med['floor']:9.2f} {ratio['floor']:13.2f}   target <= 2")
+    print(f"{'physics replay (suite torques, open loop)':<44} {med['replay']:9.2f} {ratio['replay']:13.2f}")
+    print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {med['suite'] / t_serial:13.2f}")
 
     print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
     print(f"{'controller':<28} {'µs / tick':>10}")
@@ -120,6 +126,17 @@ def main() -> None:
                 controller.step(k * settings.control_period, q)
 
         print(f"{label:<28} {_median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+
+    print("\ninside the loop: the parallel robot with only the IT2 fixed controller, per control tick")
+    print(f"{'engine':<28} {'µs / tick':>10}")
+    for engine in ("tsk5", "km"):
+        only = load_experiment(
+            configs_dir() / "paper.yaml",
+            [f"sim.duration={args.duration}", "robots=[parallel]", "baseline=IT2 fixed",
+             f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]"],
+        )
+        wall = _median_time(lambda: run_suite(only, progress=False), args.repeats)
+        print(f"{engine:<28} {wall / settings.n_ticks * 1e6:10.1f}")
 
 
 if __name__ == "__main__":
