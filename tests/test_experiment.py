@@ -131,7 +131,7 @@ def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     run never reuses the first one's directory."""
     args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--logs", str(tmp_path))
     first, second = mrrsim_cli(*args), mrrsim_cli(*args)
-    assert first.returncode == 0, first.stderr
+    assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
     assert "| IT2 varying |" in first.stdout and "joint 2 PIm (%)" in first.stdout
     dirs = sorted(tmp_path.iterdir())
     assert len(dirs) == 2

@@ -3,18 +3,28 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Sequence
 
+from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
 from mrrsim.config.overrides import apply_override
 from mrrsim.config.robot import load_robot, standard_robot
 
-__all__ = ["ConfigError", "apply_override", "load", "load_experiment", "load_robot", "read_yaml", "standard_robot", "validate"]
+__all__ = [
+    "ConfigError",
+    "ExperimentConfig",
+    "apply_override",
+    "load",
+    "load_experiment",
+    "load_robot",
+    "read_yaml",
+    "standard_robot",
+    "validate",
+]
 
 
-def load_experiment(path: str | Path, overrides: list[str] = ()):  # -> ExperimentConfig
+def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
     """The experiment config at ``path`` with ``--set`` overrides, validated as one document."""
-    from mrrsim.config.experiment import ExperimentConfig
-
     data = read_yaml(path)
     for assignment in overrides:
         data = apply_override(data, assignment)
