@@ -24,7 +24,9 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
     e, e_dot = np.meshgrid(grid, grid)  # rows: ė_n, columns: e_n, as in Table 4.1
     u = np.round(system.evaluate(np.stack([e, e_dot], axis=-1)), 3) + 0.0  # no "-0.000"
     shown = ", ".join(f"{k} = {v:g}" for k, v in params.items())
-    print(f"9-rule {kind.upper()} TSK controller (Tables 4.1-4.2), engine {args.engine}" + (f", {shown}" if shown else ""))
+    print(
+        f"9-rule {kind.upper()} TSK controller (Tables 4.1-4.2), engine {args.engine}" + (f", {shown}" if shown else "")
+    )
     print("u(e_n, e_dot_n): rows e_dot_n, columns e_n")
     print("e_dot \\ e " + "".join(f"{v:8.2f}" for v in grid))
     for value, row in zip(grid, u):
@@ -140,7 +142,9 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         sub = commands.add_parser(name, help=text)
         sub.add_argument("config", help="experiment YAML, e.g. configs/paper.yaml")
-        sub.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)")
+        sub.add_argument(
+            "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
+        )
         if name == "run":
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")

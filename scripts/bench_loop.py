@@ -93,9 +93,13 @@ def main() -> None:
                 for _ in range(steps):
                     mujoco.mj_step(model, data)
 
-    print(f"mujoco {mujoco.__version__}, numpy {np.__version__}, Python {platform.python_version()}, {platform.machine()}")
-    print(f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
-          f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n")
+    print(
+        f"mujoco {mujoco.__version__}, numpy {np.__version__}, Python {platform.python_version()}, {platform.machine()}"
+    )
+    print(
+        f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
+        f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
+    )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
     walls: dict[str, list[float]] = {"suite": [], "floor": [], "replay": []}
     for _ in range(args.repeats):
@@ -132,8 +136,12 @@ def main() -> None:
     for engine in ("tsk5", "km"):
         only = load_experiment(
             configs_dir() / "paper.yaml",
-            [f"sim.duration={args.duration}", "robots=[parallel]", "baseline=IT2 fixed",
-             f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]"],
+            [
+                f"sim.duration={args.duration}",
+                "robots=[parallel]",
+                "baseline=IT2 fixed",
+                f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
+            ],
         )
         wall = _median_time(lambda: run_suite(only, progress=False), args.repeats)
         print(f"{engine:<28} {wall / settings.n_ticks * 1e6:10.1f}")

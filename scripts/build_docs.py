@@ -1,6 +1,6 @@
 """Regenerate docs/config-reference.md from the pydantic config models.
 
-    python scripts/build_docs.py
+python scripts/build_docs.py
 """
 
 from __future__ import annotations

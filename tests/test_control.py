@@ -5,7 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mrrsim.control import PD, FixedFuzzy, MultiSine, PointToPoint, RateEstimator, TrackingController, VaryingFuzzy, sine
+from mrrsim.control import (
+    PD,
+    FixedFuzzy,
+    MultiSine,
+    PointToPoint,
+    RateEstimator,
+    TrackingController,
+    VaryingFuzzy,
+    sine,
+)
 from mrrsim.fuzzy import macvicar_whelan_rule_base
 from mrrsim.fuzzy.macvicar_whelan import A1, A2
 
@@ -33,8 +42,11 @@ def test_references_rates_equal_finite_differences():
     ref = sine(np.pi / 2, 0.05, 2)
     q, qd = ref(2.5)
     assert q == pytest.approx([np.pi / 2 * np.sin(2 * np.pi * 0.05 * 2.5)] * 2)
-    refs = [ref, MultiSine([[0.3, 0.1], [0.2, 0.4]], [[0.1, 0.2], [0.5, 0.05]], [[0, 1], [2, 0]], [0.1, -0.2]),
-            PointToPoint([0.0, 1.0], [1.0, -0.5], duration=2.0, t0=0.5)]
+    refs = [
+        ref,
+        MultiSine([[0.3, 0.1], [0.2, 0.4]], [[0.1, 0.2], [0.5, 0.05]], [[0, 1], [2, 0]], [0.1, -0.2]),
+        PointToPoint([0.0, 1.0], [1.0, -0.5], duration=2.0, t0=0.5),
+    ]
     h = 1e-6
     for r in refs:
         for t in (0.3, 0.9, 1.7, 2.49):
@@ -155,8 +167,19 @@ def test_group_rows_equal_the_controllers_run_alone():
 
     e, ed = _errors()
     pd = PD([2.0, 3.0], [0.3, 0.2])
-    group = FuzzyPDGroup(pd, ["t1", "it2", "it2"], E_SCALE, ED_SCALE, [[0.0, 0.0], [GAIN, GAIN], [GAIN, GAIN]], M, N,
-                         f=10.0, lam=[[0, 0], [0, 0], [0.01, 0.02]], adaptation=["none", "none", "gradient"], shared=[False] * 3)
+    group = FuzzyPDGroup(
+        pd,
+        ["t1", "it2", "it2"],
+        E_SCALE,
+        ED_SCALE,
+        [[0.0, 0.0], [GAIN, GAIN], [GAIN, GAIN]],
+        M,
+        N,
+        f=10.0,
+        lam=[[0, 0], [0, 0], [0.01, 0.02]],
+        adaptation=["none", "none", "gradient"],
+        shared=[False] * 3,
+    )
     group.reset(3, 2)
     varying = VaryingFuzzy(pd, "it2", E_SCALE, ED_SCALE, GAIN, M, N, f=10.0, lam=[0.01, 0.02])
     varying.reset(1, 2)

@@ -14,6 +14,14 @@ def test_config_reference_is_current():
 
 def test_config_reference_covers_every_section():
     text = reference_markdown()
-    for section in ("ExperimentConfig", "SimConfig", "TuningConfig", "VaryingFuzzyController", "RobotDescription", "JointParams", "Mount"):
+    for section in (
+        "ExperimentConfig",
+        "SimConfig",
+        "TuningConfig",
+        "VaryingFuzzyController",
+        "RobotDescription",
+        "JointParams",
+        "Mount",
+    ):
         assert f"## {section}" in text
     assert "| `control_period` | float | `0.01` | > 0, ≤ 1.0 |" in text

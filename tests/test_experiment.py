@@ -63,7 +63,10 @@ def test_metrics_by_hand_and_window():
 @pytest.mark.parametrize(
     "changes, message",
     [
-        ({"sim": {"physics_dt": 0.001, "control_period": 0.0105}}, "sim: Value error, control_period 0.0105 s is not a whole multiple"),
+        (
+            {"sim": {"physics_dt": 0.001, "control_period": 0.0105}},
+            "sim: Value error, control_period 0.0105 s is not a whole multiple",
+        ),
         ({"sim": {"duratoin": 5}}, "sim.duratoin: Extra inputs are not permitted"),
         ({"sim": {"duration": -1}}, "sim.duration: Input should be greater than 0"),
         ({"baseline": "LQR"}, "baseline 'LQR' is not one of the controllers"),
@@ -151,8 +154,19 @@ def test_validate_command(mrrsim_cli, tmp_path):
 def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
     """`mrrsim compare A B`: MSE of both runs per joint, B − A, and PIm."""
     for kp in ("150", "300"):
-        out = mrrsim_cli("run", str(PAPER), "--set", "sim.duration=1", "--set", "robots=[parallel]", "--set", f"tuning.kp={kp}",
-                         "--quiet", "--logs", str(tmp_path / kp))
+        out = mrrsim_cli(
+            "run",
+            str(PAPER),
+            "--set",
+            "sim.duration=1",
+            "--set",
+            "robots=[parallel]",
+            "--set",
+            f"tuning.kp={kp}",
+            "--quiet",
+            "--logs",
+            str(tmp_path / kp),
+        )
         assert out.returncode == 0, out.stderr
     a, b = (next((tmp_path / kp).iterdir()) for kp in ("150", "300"))
     out = mrrsim_cli("compare", str(a), str(b))

@@ -118,10 +118,19 @@ def _config(tmp_path, body: str):
     "module_line, message",
     [
         ("{name: g, module: gripper}", "modules.1: Input tag 'gripper'"),
-        ("{name: p, module: payload, params: {mass: -1}}", "modules.1.payload.params.mass: Input should be greater than or equal to 0"),
-        ("{name: j, module: joint, params: {rotor_inertia: 0}}", "modules.1.joint.params.rotor_inertia: Input should be greater than 0"),
+        (
+            "{name: p, module: payload, params: {mass: -1}}",
+            "modules.1.payload.params.mass: Input should be greater than or equal to 0",
+        ),
+        (
+            "{name: j, module: joint, params: {rotor_inertia: 0}}",
+            "modules.1.joint.params.rotor_inertia: Input should be greater than 0",
+        ),
         ("{name: l, module: link, params: {mass: 0}}", "modules.1.link.params.mass: Input should be greater than 0"),
-        ("{name: j, module: joint, mount: {rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}}", "modules.1.joint.mount: Value error, rotation must be orthonormal"),
+        (
+            "{name: j, module: joint, mount: {rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}}",
+            "modules.1.joint.mount: Value error, rotation must be orthonormal",
+        ),
         ("{name: j, module: joint, params: {gear: 3}}", "modules.1.joint.params.gear: Extra inputs are not permitted"),
         ("{name: j, module: joint, parent: arm}", "'arm' is not a module listed before"),
         ("{name: base, module: joint}", "'base' is used twice"),
@@ -179,5 +188,7 @@ def test_models_readme_table_matches_module_files():
     defaults = RobotDescription.model_validate(
         {"name": "r", "modules": [{"name": k, "module": k} for k in ("base", "joint", "link", "payload")]}
     )
-    actual = {(kind, name): value for _, kind, name, value, _ in parameter_table(defaults) if name != "reflected_inertia"}
+    actual = {
+        (kind, name): value for _, kind, name, value, _ in parameter_table(defaults) if name != "reflected_inertia"
+    }
     assert table == pytest.approx(actual)

@@ -19,9 +19,17 @@ from mrrsim.fuzzy import (
 from mrrsim.fuzzy.macvicar_whelan import it2_terms
 
 # Table 4.1, rows ė = NB, ZE, PB and columns e = NB, ZE, PB; NB = -1, ZE = 0, PB = +1.
-TABLE_4_1 = {("NB", "NB"): -1, ("NB", "ZE"): -1, ("NB", "PB"): 0,
-             ("ZE", "NB"): -1, ("ZE", "ZE"): 0, ("ZE", "PB"): 1,
-             ("PB", "NB"): 0, ("PB", "ZE"): 1, ("PB", "PB"): 1}  # (ė, e) -> u
+TABLE_4_1 = {
+    ("NB", "NB"): -1,
+    ("NB", "ZE"): -1,
+    ("NB", "PB"): 0,
+    ("ZE", "NB"): -1,
+    ("ZE", "ZE"): 0,
+    ("ZE", "PB"): 1,
+    ("PB", "NB"): 0,
+    ("PB", "ZE"): 1,
+    ("PB", "PB"): 1,
+}  # (ė, e) -> u
 CENTRE = {"NB": -1.0, "ZE": 0.0, "PB": 1.0}
 # Sec. 4.2.3: rules 1-3 have e NB, 4-6 e ZE, 7-9 e PB; within each, ė NB, ZE, PB.
 RULE_TERMS = [(e, de) for e in ("NB", "ZE", "PB") for de in ("NB", "ZE", "PB")]

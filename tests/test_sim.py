@@ -29,8 +29,12 @@ class Constant(ControlLaw):
 
 def _run(law, ref=None, seed=0, **kw):
     ref = ref or sine(np.pi / 2, 0.05, 2)
-    return Run(TrackingController(law, ref, 0.01), Encoder(kw.pop("counts", None), kw.pop("noise", 0.0), np.random.default_rng(seed)),
-               np.random.default_rng(seed + 1), **kw)
+    return Run(
+        TrackingController(law, ref, 0.01),
+        Encoder(kw.pop("counts", None), kw.pop("noise", 0.0), np.random.default_rng(seed)),
+        np.random.default_rng(seed + 1),
+        **kw,
+    )
 
 
 def test_period_must_be_a_multiple_of_the_timestep():
@@ -77,10 +81,12 @@ def test_zero_order_hold_matches_stepping_mujoco_by_hand(perpendicular):
 def test_encoder_quantizes_and_noise_is_seeded(perpendicular):
     """q_meas is a multiple of 2π/counts; the same seed gives a bit-identical trace, another seed does not."""
     settings = LoopSettings(duration=0.5)
-    runs = [_run(PD([300, 300], [30, 30]), counts=4096, noise=0.0),
-            _run(PD([300, 300], [30, 30]), noise=1e-3, seed=7),
-            _run(PD([300, 300], [30, 30]), noise=1e-3, seed=7),
-            _run(PD([300, 300], [30, 30]), noise=1e-3, seed=8)]
+    runs = [
+        _run(PD([300, 300], [30, 30]), counts=4096, noise=0.0),
+        _run(PD([300, 300], [30, 30]), noise=1e-3, seed=7),
+        _run(PD([300, 300], [30, 30]), noise=1e-3, seed=7),
+        _run(PD([300, 300], [30, 30]), noise=1e-3, seed=8),
+    ]
     quantized, a, b, c = simulate(perpendicular, runs, settings)
     res = 2 * np.pi / 4096
     np.testing.assert_allclose(quantized.q_meas / res, np.round(quantized.q_meas / res), atol=1e-9)
@@ -98,8 +104,11 @@ def test_disturbance_and_payload_change_move_the_plant(perpendicular):
     ref = sine(0.0, 0.05, 2)  # hold q = 0: joint 2's link horizontal, gravity torque maximal
     base, disturbed, lighter = simulate(
         perpendicular,
-        [_run(pd(), ref), _run(pd(), ref, disturbances=(Disturbance("step", 1, 10.0, start=0.5),)),
-         _run(pd(), ref, payload_changes=(PayloadChange(0.5, 0.0),))],
+        [
+            _run(pd(), ref),
+            _run(pd(), ref, disturbances=(Disturbance("step", 1, 10.0, start=0.5),)),
+            _run(pd(), ref, payload_changes=(PayloadChange(0.5, 0.0),)),
+        ],
         settings,
     )
     assert disturbed.tau_d[60, 1] == 10.0 and disturbed.tau_d[40, 1] == 0.0
@@ -112,14 +121,21 @@ def test_disturbance_and_payload_change_move_the_plant(perpendicular):
 def test_divergence_stops_only_that_run_and_names_time_and_joint(perpendicular):
     """A destabilising controller and a tight angle limit: each run stops with when and which
     joint; a good run beside them goes on to the end."""
+
     class Unstable(ControlLaw):
         def __call__(self, e, e_dot, dt):
             return -500.0 * e - 50 * e_dot, {}
 
     settings = LoopSettings(duration=2.0, q_limit=np.radians(60))
-    good, bad = simulate(perpendicular, [_run(PD([300, 300], [30, 30]), sine(0.2, 0.05, 2)), _run(Unstable(), sine(0.2, 0.05, 2))], settings)
+    good, bad = simulate(
+        perpendicular,
+        [_run(PD([300, 300], [30, 30]), sine(0.2, 0.05, 2)), _run(Unstable(), sine(0.2, 0.05, 2))],
+        settings,
+    )
     assert good.failure is None and len(good) == 200
-    assert bad.failure is not None and "t = " in bad.failure and "joint" in bad.failure and "exceeds ±60.0°" in bad.failure
+    assert (
+        bad.failure is not None and "t = " in bad.failure and "joint" in bad.failure and "exceeds ±60.0°" in bad.failure
+    )
     assert len(bad) < 200
 
 

@@ -25,7 +25,13 @@ def compare_table(a: dict[str, Any], b: dict[str, Any], label_a: str = "A", labe
     n_joints = max((len(r.get("mse_deg2", [])) for r in [*ia.values(), *ib.values()]), default=0)
     head = ["robot", "controller"]
     for j in range(1, n_joints + 1):
-        head += [f"j{j} MSE {label_a}", f"j{j} MSE {label_b}", f"j{j} Δ MSE", f"j{j} PIm {label_a}", f"j{j} PIm {label_b}"]
+        head += [
+            f"j{j} MSE {label_a}",
+            f"j{j} MSE {label_b}",
+            f"j{j} Δ MSE",
+            f"j{j} PIm {label_a}",
+            f"j{j} PIm {label_b}",
+        ]
     lines = [
         f"{label_a}: {a['name']} (window {a['window_s']}), {label_b}: {b['name']} (window {b['window_s']}); MSE in deg², PIm in %.",
         "",

@@ -36,7 +36,12 @@ def results_table(results: list[_Result], robot: str, baseline: str, window: str
     head += [f"RMS τ{j} (N·m)" for j in range(1, n_joints + 1)] + [f"peak τ{j} (N·m)" for j in range(1, n_joints + 1)]
     if thesis:
         head += [f"thesis joint {j} MSE (PIm)" for j in range(1, n_joints + 1)]
-    lines = [f"**{robot}**: MSE over {window}; PIm against {baseline}.", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = [
+        f"**{robot}**: MSE over {window}; PIm against {baseline}.",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
     for r in rows:
         cells = [r.controller]
         if r.metrics is None:
@@ -49,7 +54,10 @@ def results_table(results: list[_Result], robot: str, baseline: str, window: str
             cells += [f"{v:.3f}" for v in m.rms_torque] + [f"{v:.2f}" for v in m.peak_torque]
             if thesis:
                 mse, p = thesis.get(r.controller, ((None,) * n_joints, (None,) * n_joints))
-                cells += ["–" if mse[j] is None else f"{mse[j]:.4f} ({_fmt_pim(p[j])})" for j in range(min(n_joints, len(mse)))]
+                cells += [
+                    "–" if mse[j] is None else f"{mse[j]:.4f} ({_fmt_pim(p[j])})"
+                    for j in range(min(n_joints, len(mse)))
+                ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

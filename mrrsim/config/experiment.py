@@ -18,7 +18,9 @@ PerJoint = Union[float, list[float]]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True, populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True, populate_by_name=True
+    )
 
 
 class SimConfig(_Strict):
@@ -42,7 +44,9 @@ class SimConfig(_Strict):
     def _period_multiple(self) -> SimConfig:
         ratio = self.control_period / self.physics_dt
         if abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise ValueError(f"control_period {self.control_period} s is not a whole multiple of physics_dt {self.physics_dt} s")
+            raise ValueError(
+                f"control_period {self.control_period} s is not a whole multiple of physics_dt {self.physics_dt} s"
+            )
         return self
 
 
@@ -53,7 +57,9 @@ class SensorConfig(_Strict):
         409600, gt=0, description="counts per output revolution (1024 lines × 4 × 100:1); null: no quantization"
     )
     noise_std_deg: float = Field(0.0, ge=0, description="Gaussian noise on the measured angle, deg")
-    rate_filter_hz: float | None = Field(None, gt=0, description="low-pass cutoff of the rate estimate, Hz; null: plain difference")
+    rate_filter_hz: float | None = Field(
+        None, gt=0, description="low-pass cutoff of the rate estimate, Hz; null: plain difference"
+    )
 
 
 class SineReference(_Strict):
@@ -116,7 +122,9 @@ class TuningConfig(_Strict):
     fuzzy_gain: PerJoint = Field(description="K_u: N·m per unit of fuzzy output")
     e_range_deg: PerJoint = Field(description="|e| that maps to e_n = 1, deg")
     e_dot_range_deg_s: PerJoint = Field(description="|ė| that maps to ė_n = 1, deg/s")
-    adaptation_gain: float | list[float] = Field(10.0, description="F of (4.50): a scalar (F = f·I) or 18 diagonal entries")
+    adaptation_gain: float | list[float] = Field(
+        10.0, description="F of (4.50): a scalar (F = f·I) or 18 diagonal entries"
+    )
 
 
 class _ControllerBase(_Strict):
@@ -167,11 +175,15 @@ class ExperimentConfig(_Strict):
     )
     sim: SimConfig = Field(SimConfig(), description="loop timing and safety limits")
     sensor: SensorConfig = Field(SensorConfig(), description="encoder and rate estimate")
-    reference: Reference = Field(SineReference(), description="reference trajectory on every joint (kind: sine, multisine, point_to_point)")
+    reference: Reference = Field(
+        SineReference(), description="reference trajectory on every joint (kind: sine, multisine, point_to_point)"
+    )
     disturbances: list[DisturbanceConfig] = Field(default_factory=list, description="disturbance torques τ_d")
     payload_changes: list[PayloadChangeConfig] = Field(default_factory=list, description="scheduled payload masses")
     tuning: TuningConfig = Field(description="gains shared by every controller")
-    controllers: list[Controller] = Field(min_length=1, description="the controllers compared (type: pd, fuzzy_fixed, fuzzy_varying, custom)")
+    controllers: list[Controller] = Field(
+        min_length=1, description="the controllers compared (type: pd, fuzzy_fixed, fuzzy_varying, custom)"
+    )
     baseline: str = Field("PD", description="controller whose MSE PIm is measured against")
     window: WindowConfig = Field(WindowConfig(), description="evaluation window of the metrics")
     seed: int = Field(0, ge=0, description="seeds every random draw (noise, noisy disturbances)")

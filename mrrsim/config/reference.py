@@ -96,7 +96,13 @@ def reference_markdown() -> str:
         lines += ["| field | type | default | bounds | meaning |", "| --- | --- | --- | --- | --- |"]
         for name, field in cls.model_fields.items():
             shown = field.alias or name
-            cells = [f"`{shown}`", _type_name(field.annotation), _default(field), _bounds(field.metadata), field.description or ""]
+            cells = [
+                f"`{shown}`",
+                _type_name(field.annotation),
+                _default(field),
+                _bounds(field.metadata),
+                field.description or "",
+            ]
             lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
         lines.append("")
     return "\n".join(lines)

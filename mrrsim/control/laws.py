@@ -154,10 +154,14 @@ class FuzzyPDGroup(_FuzzyPD):
         f = np.asarray(f, dtype=float)
         f = np.diag(np.broadcast_to(f, (size,))) if f.ndim <= 1 else f
         if f.shape != (size, size) or np.any(np.linalg.eigvalsh(0.5 * (f + f.T)) <= 0):
-            raise ValueError(f"F must be a positive scalar, {size} diagonal entries or a {size}×{size} positive definite matrix")
+            raise ValueError(
+                f"F must be a positive scalar, {size} diagonal entries or a {size}×{size} positive definite matrix"
+            )
         self.f_inv = np.linalg.inv(f)
         # F = f·I (the thesis's choice) needs no matrix product on the hot path.
-        self._f_inv_scalar = float(self.f_inv[0, 0]) if np.array_equal(self.f_inv, self.f_inv[0, 0] * np.eye(size)) else None
+        self._f_inv_scalar = (
+            float(self.f_inv[0, 0]) if np.array_equal(self.f_inv, self.f_inv[0, 0] * np.eye(size)) else None
+        )
         self.lam = np.asarray(lam, dtype=float)
         self.adaptation = tuple(adaptation)
         self._gradient = np.array([a == "gradient" for a in adaptation], dtype=float)[:, None, None]

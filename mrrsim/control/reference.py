@@ -49,7 +49,9 @@ class MultiSine(Reference):
 
     def __call__(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
         arg = self._omega * np.asarray(t, dtype=float)[..., None, None] + self.phase
-        return self.offset + np.add.reduce(self.amplitude * np.sin(arg), axis=-2), np.add.reduce(self._rate_amplitude * np.cos(arg), axis=-2)
+        return self.offset + np.add.reduce(self.amplitude * np.sin(arg), axis=-2), np.add.reduce(
+            self._rate_amplitude * np.cos(arg), axis=-2
+        )
 
 
 def sine(amplitude: ArrayLike, frequency: ArrayLike, n_joints: int) -> MultiSine:

@@ -47,10 +47,22 @@ class TrackingController:
 
     def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
         """Joint-side torque for angles measured at time ``t``."""
-        q = q_measured if isinstance(q_measured, np.ndarray) and q_measured.ndim == 2 else np.atleast_2d(np.asarray(q_measured, dtype=float))
+        q = (
+            q_measured
+            if isinstance(q_measured, np.ndarray) and q_measured.ndim == 2
+            else np.atleast_2d(np.asarray(q_measured, dtype=float))
+        )
         q_ref, qd_ref = self.reference(t)
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est
         tau, parts = self.law(e, e_dot, self.period)
-        self.last = {"q_d": q_ref[None], "qd_d": qd_ref[None], "e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau, **parts}
+        self.last = {
+            "q_d": q_ref[None],
+            "qd_d": qd_ref[None],
+            "e": e,
+            "e_dot": e_dot,
+            "qd_est": qd_est,
+            "tau": tau,
+            **parts,
+        }
         return tau[0] if self._single else tau

@@ -21,7 +21,16 @@ from mrrsim.config.experiment import (
     SineReference,
     VaryingFuzzyController,
 )
-from mrrsim.control import PD, ControlLaw, FixedFuzzy, FuzzyPDGroup, MultiSine, PointToPoint, TrackingController, VaryingFuzzy
+from mrrsim.control import (
+    PD,
+    ControlLaw,
+    FixedFuzzy,
+    FuzzyPDGroup,
+    MultiSine,
+    PointToPoint,
+    TrackingController,
+    VaryingFuzzy,
+)
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.robot import RobotDescription
 from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run
@@ -29,7 +38,11 @@ from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run
 
 def per_joint(value: PerJoint, n_joints: int, key: str) -> np.ndarray:
     """A config value given once for all joints or once per joint, as an (n_joints,) array."""
-    array = np.broadcast_to(np.asarray(value, dtype=float), (n_joints,)) if np.ndim(value) == 0 else np.asarray(value, dtype=float)
+    array = (
+        np.broadcast_to(np.asarray(value, dtype=float), (n_joints,))
+        if np.ndim(value) == 0
+        else np.asarray(value, dtype=float)
+    )
     if array.shape != (n_joints,):
         raise ValueError(f"{key} has {np.size(value)} values for a robot with {n_joints} joints")
     return array.copy()
@@ -43,7 +56,10 @@ def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
     """The reference trajectory in radians."""
     if isinstance(cfg, SineReference):
         return MultiSine(
-            np.full((1, n_joints), math.radians(cfg.amplitude_deg)), np.full((1, n_joints), cfg.frequency_hz), np.zeros((1, n_joints)), 0.0
+            np.full((1, n_joints), math.radians(cfg.amplitude_deg)),
+            np.full((1, n_joints), cfg.frequency_hz),
+            np.zeros((1, n_joints)),
+            0.0,
         )
     if isinstance(cfg, MultiSineReference):
         comps = cfg.components
@@ -155,7 +171,9 @@ def runs(config: ExperimentConfig, robot_indices: list[int], n_joints: int) -> l
     for d in config.disturbances:
         if d.joint > n_joints:
             raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
-    disturbances = tuple(Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances)
+    disturbances = tuple(
+        Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
+    )
     changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
     pairs = [(r, c) for r in robot_indices for c in range(len(config.controllers))]
     grouped = [config.controllers[c] for _, c in pairs if _in_group(config.controllers[c])]
@@ -165,9 +183,13 @@ def runs(config: ExperimentConfig, robot_indices: list[int], n_joints: int) -> l
     for r_index, c_index in pairs:
         cfg = config.controllers[c_index]
         sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r_index, c_index]).spawn(2)
-        controller = shared if _in_group(cfg) else TrackingController(control_law(cfg, config, n_joints), ref, period, cutoff)
+        controller = (
+            shared if _in_group(cfg) else TrackingController(control_law(cfg, config, n_joints), ref, period, cutoff)
+        )
         encoder = Encoder(
-            config.sensor.encoder_counts_per_rev, math.radians(config.sensor.noise_std_deg), np.random.default_rng(sensor_seed)
+            config.sensor.encoder_counts_per_rev,
+            math.radians(config.sensor.noise_std_deg),
+            np.random.default_rng(sensor_seed),
         )
         out.append(Run(controller, encoder, np.random.default_rng(disturbance_seed), disturbances, changes))
     return out

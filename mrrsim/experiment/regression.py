@@ -29,7 +29,9 @@ def current_mse() -> dict[str, dict[str, list[float]]]:
     return out
 
 
-def differences(current: dict, golden: dict, rtol: float = RTOL) -> list[tuple[str, str, int, float | None, float | None, bool]]:
+def differences(
+    current: dict, golden: dict, rtol: float = RTOL
+) -> list[tuple[str, str, int, float | None, float | None, bool]]:
     """(robot, controller, joint, golden, current, ok) for every MSE in either."""
     rows = []
     for robot in sorted(set(golden) | set(current)):
@@ -45,13 +47,16 @@ def differences(current: dict, golden: dict, rtol: float = RTOL) -> list[tuple[s
 
 def diff_table(rows: list[tuple[str, str, int, float | None, float | None, bool]]) -> str:
     """A readable table of the MSEs that moved (or all rows, marked)."""
+
     def fmt(v):
         return "missing" if v is None else f"{v:.6f}"
 
     lines = [f"{'robot':<14} {'controller':<12} joint {'golden':>12} {'current':>12} {'change':>9}"]
     for robot, name, j, g, c, ok in rows:
         change = "" if g is None or c is None else f"{(c - g) / g * 100:+.3f}%"
-        lines.append(f"{robot:<14} {name:<12} {j:>5} {fmt(g):>12} {fmt(c):>12} {change:>9}{'' if ok else '  <-- outside tolerance'}")
+        lines.append(
+            f"{robot:<14} {name:<12} {j:>5} {fmt(g):>12} {fmt(c):>12} {change:>9}{'' if ok else '  <-- outside tolerance'}"
+        )
     return "\n".join(lines)
 
 
@@ -62,7 +67,9 @@ def read_golden(path: Path) -> dict:
 def write_golden(path: Path, mse: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
-        "about": "MSE (deg²) of configs/paper.yaml with " + ", ".join(OVERRIDES) + "; refresh with scripts/update_golden.py",
+        "about": "MSE (deg²) of configs/paper.yaml with "
+        + ", ".join(OVERRIDES)
+        + "; refresh with scripts/update_golden.py",
         "rtol": RTOL,
         "mse_deg2": mse,
     }

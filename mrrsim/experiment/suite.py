@@ -29,7 +29,18 @@ class RunResult:
 
 def _structure(model) -> tuple[int, ...]:
     """What MjData's layout depends on: models with equal keys can share one Batch."""
-    return (model.nq, model.nv, model.nu, model.na, model.nbody, model.njnt, model.ngeom, model.nsite, model.neq, model.nsensordata)
+    return (
+        model.nq,
+        model.nv,
+        model.nu,
+        model.na,
+        model.nbody,
+        model.njnt,
+        model.ngeom,
+        model.nsite,
+        model.neq,
+        model.nsensordata,
+    )
 
 
 def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult]:
@@ -62,5 +73,7 @@ def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult
                         m = metrics(trace, window)
                     except ValueError as err:
                         failure = str(err)
-                by_key[r_index, c_index] = RunResult(labels[r_index], config.controllers[c_index].name, trace, m, failure)
+                by_key[r_index, c_index] = RunResult(
+                    labels[r_index], config.controllers[c_index].name, trace, m, failure
+                )
     return [by_key[r, c] for r in range(len(models)) for c in range(len(config.controllers))]

@@ -47,9 +47,7 @@ class IntervalSet:
         points = np.concatenate([self.lower.breakpoints(), self.upper.breakpoints()])
         lo, hi = points.min(), points.max()
         span = max(hi - lo, 1.0)
-        grid = np.concatenate(
-            [points, np.linspace(lo - _CHECK_REACH * span, hi + _CHECK_REACH * span, _CHECK_POINTS)]
-        )
+        grid = np.concatenate([points, np.linspace(lo - _CHECK_REACH * span, hi + _CHECK_REACH * span, _CHECK_POINTS)])
         shape = np.broadcast_shapes(np.shape(self.lower(0.0)), np.shape(self.upper(0.0)))
         grid = grid.reshape((-1,) + (1,) * len(shape))
         mu_lower, mu_upper = self.lower(grid), self.upper(grid)

@@ -53,6 +53,7 @@ class LinearConsequents:
         # Offsets and transposed slopes, sliced once here rather than on every call.
         object.__setattr__(self, "_offsets", a[:, 0].copy())
         object.__setattr__(self, "_slopes_t", None if a.shape[1] == 1 else a[:, 1:].T.copy())
+
     @classmethod
     def zero_order(cls, values: ArrayLike, spreads: ArrayLike | None = None) -> LinearConsequents:
         """Constant rule outputs yⁱ = ``values[i]``."""
@@ -215,7 +216,9 @@ class RuleBase:
                 raise ValueError("stack_rows needs rule bases that differ only in their MF parameters")
         first._banks = [
             (
-                type(bank)(**{f: np.stack([getattr(b._banks[g][0], f) for b in as_interval])[:, None, :] for f in bank._fields}),
+                type(bank)(
+                    **{f: np.stack([getattr(b._banks[g][0], f) for b in as_interval])[:, None, :] for f in bank._fields}
+                ),
                 inputs,
             )
             for g, (bank, inputs) in enumerate(first._banks)

@@ -37,7 +37,9 @@ class FuzzySystem:
       still raise.
     """
 
-    def __init__(self, rule_base: RuleBase, engine: str = "tsk5", *, uncovered: Uncovered = "raise", **params: ArrayLike):
+    def __init__(
+        self, rule_base: RuleBase, engine: str = "tsk5", *, uncovered: Uncovered = "raise", **params: ArrayLike
+    ):
         spec = resolve_engine(engine)
         if set(params) != set(spec.params):
             raise ValueError(f"engine {engine!r} takes parameters {list(spec.params)}, got {sorted(params)}")

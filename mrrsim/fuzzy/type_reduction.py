@@ -172,8 +172,6 @@ def enhanced_karnik_mendel(
     return _reduce(f_lower, f_upper, y_left, y_right, _ekm)
 
 
-def eiasc(
-    f_lower: ArrayLike, f_upper: ArrayLike, y_left: ArrayLike, y_right: ArrayLike | None = None
-) -> TypeReduced:
+def eiasc(f_lower: ArrayLike, f_upper: ArrayLike, y_left: ArrayLike, y_right: ArrayLike | None = None) -> TypeReduced:
     """EIASC type reduction (Wu & Nie, 2011); same result as :func:`karnik_mendel`."""
     return _reduce(f_lower, f_upper, y_left, y_right, _eiasc)

@@ -37,4 +37,3 @@ __all__ = [
     "to_xml",
     "write_model",
 ]
-

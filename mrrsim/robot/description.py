@@ -115,7 +115,9 @@ class RobotDescription(BaseModel):
                 if parent not in seen:
                     raise ValueError(f"modules.{i}.parent: {parent!r} is not a module listed before {spec.name!r}")
                 if not seen[parent].has_output:
-                    raise ValueError(f"modules.{i}.parent: {parent!r} is a {seen[parent].name}, which has no output interface")
+                    raise ValueError(
+                        f"modules.{i}.parent: {parent!r} is a {seen[parent].name}, which has no output interface"
+                    )
             seen[spec.name] = spec.kind
         return self
 

@@ -45,7 +45,9 @@ class PayloadChange:
     mass: float
 
 
-def disturbance_torque(disturbances: tuple[Disturbance, ...], n_joints: int, t: float, rng: np.random.Generator) -> FloatArray:
+def disturbance_torque(
+    disturbances: tuple[Disturbance, ...], n_joints: int, t: float, rng: np.random.Generator
+) -> FloatArray:
     """Σ τ_d of every disturbance at time t, shape (J,)."""
     tau = np.zeros(n_joints)
     for d in disturbances:

@@ -139,7 +139,10 @@ def simulate(
     for controller, rows, sense in zip(controllers, members, measure):
         controller.reset(sense(qpos[rows][:, qadr]))
 
-    record = {k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")}
+    record = {
+        k: np.full((n_ticks, n_runs, n_joints), np.nan)
+        for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")
+    }
     internals: list[dict[str, np.ndarray]] = [{} for _ in controllers]  # key -> (ticks, rows, ...)
     commands = np.zeros((settings.delay_ticks + 1, n_runs, n_joints))
     length = np.full(n_runs, n_ticks)
@@ -175,7 +178,11 @@ def simulate(
                 internals[g] = {key: np.full((n_ticks,) + np.shape(v), np.nan) for key, v in last.items()}
             for key, value in last.items():
                 internals[g][key][k] = value
-            record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = q_meas, last["q_d"], last["qd_d"]
+            record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = (
+                q_meas,
+                last["q_d"],
+                last["qd_d"],
+            )
         if disturbed or scheduled:
             for i in ids:
                 run = runs[i]
@@ -186,11 +193,18 @@ def simulate(
             scheduled = any(pending)
         non_finite = active & ~np.isfinite(slot).all(axis=1)
         if non_finite.any():  # MuJoCo would zero a NaN control silently
-            ids = stop(non_finite, lambda i: f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite")
+            ids = stop(
+                non_finite,
+                lambda i: (
+                    f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite"
+                ),
+            )
             slot[non_finite] = 0.0
             if not ids.size:
                 break
-        delayed = commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
+        delayed = (
+            commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
+        )
         tau = np.minimum(np.maximum(delayed, -limit), limit)
         ctrl[:, act] = tau / gear
         if disturbed:

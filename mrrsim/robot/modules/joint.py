@@ -21,7 +21,9 @@ from mrrsim.robot.modules._kind import ModuleKind, ModuleParams, Parameter
 
 class JointParams(ModuleParams):
     gear_ratio: float | None = Field(None, gt=0, description="harmonic-drive reduction N (output turns 1/N)")
-    rotor_inertia: float | None = Field(None, gt=0, description="motor rotor + wave generator inertia, kg·m², motor side")
+    rotor_inertia: float | None = Field(
+        None, gt=0, description="motor rotor + wave generator inertia, kg·m², motor side"
+    )
     damping: float | None = Field(None, ge=0, description="viscous friction at the output, N·m·s/rad")
     friction: float | None = Field(None, ge=0, description="Coulomb friction at the output, N·m")
     torque_limit: float | None = Field(None, gt=0, description="output torque limit, N·m")
@@ -73,7 +75,9 @@ JOINT = ModuleKind(
     parameters=(
         Parameter("gear_ratio", "-", lambda part: float(_motor(part).gear[0])),
         Parameter("rotor_inertia", "kg·m²", lambda part: _scalar(_motor(part).armature)),
-        Parameter("reflected_inertia", "kg·m²", lambda part: _scalar(_motor(part).armature) * float(_motor(part).gear[0]) ** 2),
+        Parameter(
+            "reflected_inertia", "kg·m²", lambda part: _scalar(_motor(part).armature) * float(_motor(part).gear[0]) ** 2
+        ),
         Parameter("damping", "N·m·s/rad", lambda part: _scalar(_hinge(part).damping)),
         Parameter("friction", "N·m", lambda part: _scalar(_hinge(part).frictionloss)),
         Parameter("torque_limit", "N·m", lambda part: float(_hinge(part).actuatorfrcrange[1])),
