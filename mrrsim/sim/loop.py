@@ -79,6 +79,10 @@ class Run:
     payload_changes: tuple[PayloadChange, ...] = ()
 
 
+#: Controller outputs that the Trace records in its own fields.
+_IN_TRACE = frozenset({"q_d", "qd_d", "tau"})
+
+
 def _joint_name(robot: RobotReadout, index: int) -> str:
     return f"joint {index + 1} ({robot.joints[index].module})"
 
@@ -174,10 +178,12 @@ def simulate(
             q_meas = sense(q[rows])
             slot[rows] = controller.step(t, q_meas)
             last = controller.last
-            if not internals[g]:
-                internals[g] = {key: np.full((n_ticks,) + np.shape(v), np.nan) for key, v in last.items()}
-            for key, value in last.items():
-                internals[g][key][k] = value
+            if not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
+                internals[g] = {
+                    key: np.full((n_ticks,) + np.shape(v), np.nan) for key, v in last.items() if key not in _IN_TRACE
+                }
+            for key, buffer in internals[g].items():
+                buffer[k] = last[key]
             record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = (
                 q_meas,
                 last["q_d"],

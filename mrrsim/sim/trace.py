@@ -18,7 +18,8 @@ class Trace:
     the reference; ``e = q_d − q`` and ``e_dot = q̇_d − q̇`` the true errors; ``tau_cmd`` the
     controller's output, ``tau`` the torque applied after delay and saturation, ``tau_d`` the
     disturbance. ``controller`` holds the controller's components and internals
-    (``u_pd``, ``u_fuzzy``, ``f_lower``, ``theta``, …), each with the tick as first axis.
+    (``u_pd``, ``u_fuzzy``, ``e``, ``e_dot``, ``qd_est`` as it measured them, ``f_lower``,
+    ``theta``, …), each with the tick as first axis.
     ``failure`` is None, or why and when the run stopped early.
     """
 
