@@ -169,6 +169,7 @@ class FuzzyPDGroup(_FuzzyPD):
         self._shared = np.array(shared, dtype=bool)[:, None, None]
         self._adapts = any(a != "none" for a in adaptation)
         self._any_shared, self._any_algebraic = bool(self._shared.any()), bool(self._algebraic.any())
+        self._weights = np.array([[self.m], [self.n]])  # against the (lower, upper) axis of the firing
         self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (F = f·I)
         self.theta0 = np.concatenate([A1, A2])
         self.theta: FloatArray | None = None
@@ -184,17 +185,17 @@ class FuzzyPDGroup(_FuzzyPD):
 
     def regressor(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(X, f̲, f̄): X of shape (B, J, 2M) for normalised inputs x of shape (B, J, 2)."""
-        f_lower, f_upper = self.rule_base.firing_interval(x)
-        s_lower = f_lower.sum(axis=-1, keepdims=True)
-        require_coverage(s_lower, "lower")
-        phi = f_lower * (self.m / s_lower) + f_upper * (self.n / f_upper.sum(axis=-1, keepdims=True))
+        f = self.rule_base.firing(x)  # (B, J, 2, M): lower, upper
+        totals = f.sum(axis=-1, keepdims=True)
+        require_coverage(totals[..., 0, :], "lower")
+        phi = np.add.reduce(f / totals * self._weights, axis=-2)  # m·w̲ + n·w̄
         big_x = (x[..., :, None] * phi[..., None, :]).reshape(phi.shape[:-1] + (2 * phi.shape[-1],))
-        return big_x, f_lower, f_upper
+        return big_x, f[..., 0, :], f[..., 1, :]
 
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         if self.theta is None:
             raise RuntimeError("call reset() before the first tick")
-        u_pd, parts = self.pd(e, e_dot, dt)
+        u_pd = self.pd.kp * e + self.pd.kd * e_dot
         x = self._normalised(e, e_dot)
         big_x, f_lower, f_upper = self.regressor(x)
         r = x[..., 1] + self.lam * x[..., 0]
@@ -213,7 +214,7 @@ class FuzzyPDGroup(_FuzzyPD):
                 self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
         u_fuzzy = self.gain * np.vecdot(big_x, self.theta)
         return u_pd + u_fuzzy, {
-            **parts,
+            "u_pd": u_pd,
             "u_fuzzy": u_fuzzy,
             "e_n": x[..., 0],
             "e_dot_n": x[..., 1],

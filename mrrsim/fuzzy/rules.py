@@ -245,8 +245,12 @@ class RuleBase:
 
         A row-stacked base (:meth:`stack_rows`) takes x of shape (B, J, n_inputs).
         """
-        f = self._tnorm(self.memberships(x)[..., self._atom_index], axis=-1)
+        f = self.firing(x)
         return f[..., 0, :], f[..., 1, :]
+
+    def firing(self, x: ArrayLike) -> FloatArray:
+        """f̲ and f̄ stacked, shape (..., 2, M): [..., 0, :] lower, [..., 1, :] upper."""
+        return self._tnorm(self.memberships(x)[..., self._atom_index], axis=-1)
 
     def rule_outputs(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(y_left, y_right) of every rule, shape (..., M); the same array for crisp consequents."""
