@@ -66,8 +66,15 @@ def _load_experiment(args: argparse.Namespace):
 
 def _validate(args: argparse.Namespace) -> int:
     """Check a config without running it."""
+    from mrrsim.experiment.suite import plan
+
     config = _load_experiment(args)
     if config is None:
+        return 2
+    try:
+        plan(config)  # builds the robots and controllers, so that errors pydantic cannot see show too
+    except ValueError as err:
+        print(f"mrrsim validate: {args.config}: {err}", file=sys.stderr)
         return 2
     print(
         f"{args.config}: valid: {len(config.robots)} robot(s) × {len(config.controllers)} controller(s), "

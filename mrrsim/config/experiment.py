@@ -12,6 +12,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from mrrsim.fuzzy import ENGINES
 from mrrsim.robot import RobotDescription
 
 PerJoint = Union[float, list[float]]
@@ -138,7 +139,7 @@ class PDController(_ControllerBase):
 class FixedFuzzyController(_ControllerBase):
     type: Literal["fuzzy_fixed"]
     sets: Literal["it2", "t1"]
-    engine: str = Field("tsk5", description="inference engine of mrrsim.fuzzy (tsk5 = (4.7))")
+    engine: Literal[tuple(ENGINES)] = Field("tsk5", description="inference engine of mrrsim.fuzzy (tsk5 = (4.7))")  # type: ignore[valid-type]
     engine_params: dict[str, float] = Field(default_factory=dict, description="e.g. {q: 0.5} for tsk2/tsk3")
 
 

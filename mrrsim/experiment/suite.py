@@ -10,7 +10,7 @@ from mrrsim.analysis import Metrics, Window, metrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.build import loop_settings, robot_description, runs
 from mrrsim.robot import RobotReadout, build
-from mrrsim.sim import Trace, simulate
+from mrrsim.sim import Run, Trace, simulate
 
 
 @dataclasses.dataclass
@@ -43,6 +43,41 @@ def _structure(model) -> tuple[int, ...]:
     )
 
 
+@dataclasses.dataclass
+class SuiteBatch:
+    """One lock-step batch of a suite: robots of one model structure, all their runs."""
+
+    robot_indices: list[int]
+    models: list  # one MjModel per run
+    runs: list[Run]
+    pairs: list[tuple[int, int]]  # (robot index, controller index) per run
+
+
+def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
+    """Everything a suite needs before it simulates: robot labels, and its batches with their
+    models and controllers built. Any error in the config that pydantic cannot see (an unknown
+    engine, a per-joint list of the wrong length, a user controller that does not import)
+    surfaces here, before anything runs."""
+    descriptions = [robot_description(item) for item in config.robots]
+    labels = [item if isinstance(item, str) else item.name for item in config.robots]
+    models = [build(d)[0] for d in descriptions]
+    families: dict[tuple[int, ...], list[int]] = {}
+    for r_index, model in enumerate(models):
+        families.setdefault(_structure(model), []).append(r_index)
+    batches = []
+    for robot_indices in families.values():
+        n_joints = RobotReadout.from_model(models[robot_indices[0]]).n_joints
+        batches.append(
+            SuiteBatch(
+                robot_indices,
+                [models[r] for r in robot_indices for _ in config.controllers],
+                runs(config, robot_indices, n_joints),
+                [(r, c) for r in robot_indices for c in range(len(config.controllers))],
+            )
+        )
+    return labels, batches
+
+
 def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult]:
     """Every robot × controller of ``config``, in config order.
 
@@ -51,22 +86,13 @@ def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult
     """
     settings = loop_settings(config)
     window = Window(config.window.start, config.window.end)
-    descriptions = [robot_description(item) for item in config.robots]
-    labels = [item if isinstance(item, str) else item.name for item in config.robots]
-    models = [build(d)[0] for d in descriptions]
-    families: dict[tuple[int, ...], list[int]] = {}
-    for r_index, model in enumerate(models):
-        families.setdefault(_structure(model), []).append(r_index)
+    labels, batches = plan(config)
     by_key: dict[tuple[int, int], RunResult] = {}
-    with tqdm(total=settings.n_ticks * len(families), unit="tick", disable=not progress, desc=config.name) as bar:
-        for robot_indices in families.values():
-            n_joints = RobotReadout.from_model(models[robot_indices[0]]).n_joints
-            bar.set_postfix_str(", ".join(descriptions[r].name for r in robot_indices))
-            plan = runs(config, robot_indices, n_joints)
-            run_models = [models[r] for r in robot_indices for _ in config.controllers]
-            traces = simulate(run_models, plan, settings, config.sim.threads, on_tick=bar.update)
-            pairs = [(r, c) for r in robot_indices for c in range(len(config.controllers))]
-            for (r_index, c_index), trace in zip(pairs, traces):
+    with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
+        for batch in batches:
+            bar.set_postfix_str(", ".join(labels[r] for r in batch.robot_indices))
+            traces = simulate(batch.models, batch.runs, settings, config.sim.threads, on_tick=bar.update)
+            for (r_index, c_index), trace in zip(batch.pairs, traces):
                 failure, m = trace.failure, None
                 if failure is None:
                     try:
@@ -76,4 +102,4 @@ def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult
                 by_key[r_index, c_index] = RunResult(
                     labels[r_index], config.controllers[c_index].name, trace, m, failure
                 )
-    return [by_key[r, c] for r in range(len(models)) for c in range(len(config.controllers))]
+    return [by_key[r, c] for r in range(len(labels)) for c in range(len(config.controllers))]
