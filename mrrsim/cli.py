@@ -88,7 +88,7 @@ def _run(args: argparse.Namespace) -> int:
     from mrrsim.analysis import Window
     from mrrsim.analysis.tables import all_tables
     from mrrsim.experiment import run_suite
-    from mrrsim.experiment.report import results_document
+    from mrrsim.experiment.report import results_document, write_run_figures
     from mrrsim.record import new_run_dir, write_run
 
     config = _load_experiment(args)
@@ -103,11 +103,12 @@ def _run(args: argparse.Namespace) -> int:
     table = all_tables(results, config.baseline, window)
     directory = new_run_dir(Path(args.logs), config.name)
     write_run(directory, config.model_dump(mode="json", by_alias=True), results_document(config, results), table)
+    figures = [] if args.no_figures else write_run_figures(config, results, directory)
     print(table)
     failed = [r for r in results if r.failure is not None]
     for r in failed:
         print(f"FAILED {r.robot} / {r.controller}: {r.failure}", file=sys.stderr)
-    print(f"\nwrote {directory}")
+    print(f"\nwrote {directory}" + (f" ({len(figures)} figures)" if figures else ""))
     return 1 if failed else 0
 
 
@@ -155,6 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "run":
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
+            sub.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
         sub.set_defaults(run=fn)
 
     compare = commands.add_parser("compare", help="print two runs' tables side by side, with the differences")

@@ -133,7 +133,7 @@ def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     """`mrrsim run` prints the tables and writes config.yaml, results.json and table.md; a second
     run never reuses the first one's directory."""
     args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--logs", str(tmp_path))
-    first, second = mrrsim_cli(*args), mrrsim_cli(*args)
+    first, second = mrrsim_cli(*args), mrrsim_cli(*args, "--no-figures")
     assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
     assert "| IT2 varying |" in first.stdout and "joint 2 PIm (%)" in first.stdout
     dirs = sorted(tmp_path.iterdir())
@@ -142,6 +142,13 @@ def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     assert results["complete"] and len(results["runs"]) == 10 and results["provenance"]["seed"] == 0
     assert results["runs"][1]["pim_percent"] and (dirs[0] / "table.md").read_text().startswith("**parallel**")
     assert yaml.safe_load((dirs[0] / "config.yaml").read_text())["sim"]["duration"] == 1.0
+    # Figs. 4.5-4.8/4.10-4.13 (2 robots × 2 joints × T1/IT2), Appendix B (2 × 2), Θ(t) (2 × 2).
+    pngs = sorted(p.name for p in dirs[0].glob("*.png"))
+    assert (
+        len(pngs) == 16 and "effort_perpendicular_joint2_it2.png" in pngs and "theta_parallel_it2_varying.png" in pngs
+    )
+    assert all((dirs[0] / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+    assert not list(dirs[1].glob("*.png"))
 
 
 def test_validate_command(mrrsim_cli, tmp_path):
@@ -164,6 +171,7 @@ def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
             "--set",
             f"tuning.kp={kp}",
             "--quiet",
+            "--no-figures",
             "--logs",
             str(tmp_path / kp),
         )

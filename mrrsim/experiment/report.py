@@ -1,13 +1,17 @@
-"""results.json: every run's metrics and PIm, the window, the baseline and provenance."""
+"""What a run leaves behind: results.json (metrics, PIm, window, baseline, provenance) and figures."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from mrrsim.analysis import pim
-from mrrsim.config.experiment import ExperimentConfig
+from mrrsim.config.experiment import ExperimentConfig, VaryingFuzzyController
 from mrrsim.experiment.suite import RunResult
 from mrrsim.record import provenance
+from mrrsim.record.figures import write_figures
 
 
 def results_document(config: ExperimentConfig, results: list[RunResult], complete: bool = True) -> dict[str, Any]:
@@ -32,3 +36,32 @@ def results_document(config: ExperimentConfig, results: list[RunResult], complet
         "provenance": provenance(config.seed),
         "runs": runs,
     }
+
+
+def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:
+    """The thesis's figures (efforts, errors, Θ(t)) for every robot of the suite, into ``directory``."""
+    families: dict[str, list[str]] = {"T1": [], "IT2": []}
+    varying = set()
+    for c in config.controllers:
+        sets = getattr(c, "sets", None)
+        if sets is not None:
+            families[sets.upper()].append(c.name)
+        if isinstance(c, VaryingFuzzyController):
+            varying.add(c.name)
+    paths = []
+    for robot in dict.fromkeys(r.robot for r in results):
+        rows = [r for r in results if r.robot == robot and len(r.trace)]
+        if not rows:
+            continue
+        t = max((r.trace.t for r in rows), key=len)
+        paths += write_figures(
+            directory,
+            robot,
+            t,
+            {r.controller: r.trace.tau for r in rows},
+            {r.controller: np.degrees(r.trace.e) for r in rows},
+            families,
+            config.baseline,
+            {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
+        )
+    return paths

@@ -1,0 +1,110 @@
+"""The thesis's figures for a run, as PNG files (matplotlib, no display needed).
+
+- Figs. 4.5–4.8 and 4.10–4.13: control effort τ of PD against the T1 controllers, and of PD
+  against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<family>.png``);
+- Appendix B: the position errors of all controllers, per joint (``errors_<robot>_joint<j>.png``);
+- the adapted consequent parameters Θ(t) of each varying-parameter controller
+  (``theta_<robot>_<controller>.png``).
+
+The functions take plain arrays (time, and one series per controller), so that the same
+drawing serves traces in memory and, later, traces read back from recordings.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; never open a window
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from numpy.typing import NDArray  # noqa: E402
+
+FloatArray = NDArray[np.float64]
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_").lower()
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def series_figure(path: Path, t: FloatArray, series: dict[str, FloatArray], title: str, ylabel: str) -> Path:
+    """One plot of several named time series against t (s)."""
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    for name, values in series.items():
+        ax.plot(t[: len(values)], values, label=name, linewidth=1.0)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    return _save(fig, path)
+
+
+def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str) -> Path:
+    """Θ(t) per joint: the 2M consequent parameters [a¹₁ … aᴹ₁, a¹₂ … aᴹ₂] (4.27), shape (T, J, 2M)."""
+    n_joints, size = theta.shape[1], theta.shape[2]
+    fig, axes = plt.subplots(n_joints, 1, figsize=(8, 2.8 * n_joints), squeeze=False, sharex=True)
+    for j, ax in enumerate(axes[:, 0]):
+        for p in range(size):
+            rule, which = p % (size // 2) + 1, 1 + p // (size // 2)
+            ax.plot(t[: len(theta)], theta[:, j, p], linewidth=0.8, label=f"a{rule}_{which}")
+        ax.set_ylabel(f"joint {j + 1}: Θ")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(loc="upper right", fontsize=6, ncol=6)
+    axes[-1, 0].set_xlabel("time (s)")
+    return _save(fig, path)
+
+
+def write_figures(
+    directory: Path,
+    robot: str,
+    t: FloatArray,
+    torque: dict[str, FloatArray],
+    error_deg: dict[str, FloatArray],
+    families: dict[str, list[str]],
+    baseline: str,
+    theta: dict[str, FloatArray],
+) -> list[Path]:
+    """All figures of one robot. ``torque`` and ``error_deg`` map controller names to (T, J)
+    arrays; ``families`` maps ``"T1"``/``"IT2"`` to controller names; ``theta`` maps the varying
+    controllers to their (T, J, 2M) parameters."""
+    paths = []
+    n_joints = next(iter(torque.values())).shape[1]
+    for j in range(n_joints):
+        for family, names in families.items():
+            shown = {n: torque[n][:, j] for n in [baseline, *names] if n in torque}
+            if len(shown) > 1:
+                paths.append(
+                    series_figure(
+                        directory / f"effort_{_slug(robot)}_joint{j + 1}_{family.lower()}.png",
+                        t,
+                        shown,
+                        f"Control effort of {baseline} and {family} controllers, joint {j + 1}: {robot}",
+                        "τ (N·m)",
+                    )
+                )
+        paths.append(
+            series_figure(
+                directory / f"errors_{_slug(robot)}_joint{j + 1}.png",
+                t,
+                {n: e[:, j] for n, e in error_deg.items()},
+                f"Position errors, joint {j + 1}: {robot}",
+                "e (deg)",
+            )
+        )
+    for name, values in theta.items():
+        paths.append(
+            theta_figure(directory / f"theta_{_slug(robot)}_{_slug(name)}.png", t, values, f"Θ(t) of {name}: {robot}")
+        )
+    return paths
