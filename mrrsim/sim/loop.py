@@ -168,8 +168,8 @@ def simulate(
     for k in range(n_ticks):
         t = k * period
         q, qd = qpos[:, qadr], qvel[:, dadr]
-        unhealthy = active & ~_healthy(q, qd, settings)
-        if unhealthy.any():
+        unhealthy = active & ~_healthy(q, qd, settings) if not _all_healthy(q, qd, settings) else None
+        if unhealthy is not None and unhealthy.any():
             ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
             if not ids.size:
                 break
@@ -197,8 +197,8 @@ def simulate(
                 while pending[i] and pending[i][0].time <= t + 1e-12:
                     payload.set_mass(i, pending[i].pop(0).mass)
             scheduled = any(pending)
-        non_finite = active & ~np.isfinite(slot).all(axis=1)
-        if non_finite.any():  # MuJoCo would zero a NaN control silently
+        non_finite = None if np.isfinite(slot.sum()) else active & ~np.isfinite(slot).all(axis=1)
+        if non_finite is not None and non_finite.any():  # MuJoCo would zero a NaN control silently
             ids = stop(
                 non_finite,
                 lambda i: (
@@ -239,6 +239,13 @@ def _as_slice(index: np.ndarray) -> np.ndarray | slice:
     if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
         return slice(int(index[0]), int(index[0]) + index.size)
     return index
+
+
+def _all_healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> bool:
+    """The fast path of :func:`_healthy`: every run healthy (NaN fails every comparison)."""
+    q_ok = np.abs(q).max() <= settings.q_limit if settings.q_limit is not None else np.isfinite(q.sum())
+    qd_ok = np.abs(qd).max() <= settings.qd_limit if settings.qd_limit is not None else np.isfinite(qd.sum())
+    return bool(q_ok and qd_ok)
 
 
 def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
