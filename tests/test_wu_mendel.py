@@ -73,7 +73,7 @@ def test_crisp_output_equals_the_closed_form_3_16(box):
     y1, ym = y.min(), y.max()
     a, b = (lo * (y - y1)).sum(), (up * (ym - y)).sum()
     c, e = (up * (y - y1)).sum(), (lo * (ym - y)).sum()
-    left = a * b / (a + b) if a + b > 0 else 0.0
-    right = c * e / (c + e) if c + e > 0 else 0.0
+    left = a * (b / (a + b)) if a + b > 0 else 0.0  # a·b/(a+b), in an order that cannot underflow
+    right = c * (e / (c + e)) if c + e > 0 else 0.0
     expected = 0.5 * ((lo * y).sum() / s_lo + (up * y).sum() / s_up) - 0.25 * d * left + 0.25 * d * right
     assert float(wu_mendel(lo, up, y).y) == pytest.approx(expected, rel=1e-9, abs=1e-9 * max(1.0, np.abs(y).max()))
