@@ -2,7 +2,11 @@ import os
 
 from hypothesis import HealthCheck, settings
 
-settings.register_profile("default", max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# CI must be deterministic (a red CI lands nothing), so the default profile draws the same
+# examples every run; "thorough" (HYPOTHESIS_PROFILE=thorough) explores afresh, ten times as many.
+settings.register_profile(
+    "default", max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 settings.register_profile("thorough", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
