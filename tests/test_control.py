@@ -190,3 +190,14 @@ def test_group_rows_equal_the_controllers_run_alone():
     np.testing.assert_allclose(tau[0], pd(e[:1], ed[:1], 0.01)[0][0], rtol=1e-12)
     np.testing.assert_allclose(tau[1], fixed(e[1:2], ed[1:2], 0.01)[0][0], rtol=1e-12)
     np.testing.assert_allclose(tau[2], want_v[0], rtol=1e-12)
+
+
+def test_it2_controller_tends_to_t1_as_the_footprint_vanishes():
+    """Sec. 4.2.1: removing the FOUs turns the IT2 TSK controller (4.7) into the T1 one (weight k = m + n)."""
+    e, ed = _errors()
+    t1, _ = FixedFuzzy(PD(0, 0), "t1", E_SCALE, ED_SCALE, GAIN, M, N)(e, ed, 0.01)
+    gaps = []
+    for fou in (0.2, 0.02, 0.002):
+        it2, _ = FixedFuzzy(PD(0, 0), "it2", E_SCALE, ED_SCALE, GAIN, M, N, fou=fou)(e, ed, 0.01)
+        gaps.append(np.abs(it2 - t1).max())
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 1e-2 * GAIN

@@ -126,6 +126,9 @@ class TuningConfig(_Strict):
     adaptation_gain: float | list[float] = Field(
         10.0, description="F of (4.50): a scalar (F = f·I) or 18 diagonal entries"
     )
+    fou_half_width: float = Field(
+        0.2, gt=0, lt=0.5, description="IT2 sets' footprint: every foot blurred by ± this, on the normalised universe"
+    )
 
 
 class _ControllerBase(_Strict):

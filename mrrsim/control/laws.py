@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from mrrsim.fuzzy import ENGINES, FuzzySystem, RuleBase, macvicar_whelan_rule_base
 from mrrsim.fuzzy.coverage import require_coverage
-from mrrsim.fuzzy.macvicar_whelan import A1, A2
+from mrrsim.fuzzy.macvicar_whelan import A1, A2, FOU_HALF_WIDTH
 
 FloatArray = NDArray[np.float64]
 Parts = dict[str, FloatArray]
@@ -73,13 +73,25 @@ class FixedFuzzy(_FuzzyPD):
     reducers in closed loop; those without m and n ignore them.
     """
 
-    def __init__(self, pd, sets, e_scale, e_dot_scale, gain, m, n, engine: str = "tsk5", **engine_params: float):
+    def __init__(
+        self,
+        pd,
+        sets,
+        e_scale,
+        e_dot_scale,
+        gain,
+        m,
+        n,
+        engine: str = "tsk5",
+        fou: float = FOU_HALF_WIDTH,
+        **engine_params: float,
+    ):
         super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
         self.sets = sets
         params = dict(engine_params)
         if ENGINES[engine].params == ("m", "n"):
             params.update(m=self.m, n=self.n)
-        self.system = FuzzySystem(macvicar_whelan_rule_base(sets), engine, **params)
+        self.system = FuzzySystem(macvicar_whelan_rule_base(sets, fou=fou), engine, **params)
 
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         u_pd, parts = self.pd(e, e_dot, dt)
@@ -140,6 +152,7 @@ class FuzzyPDGroup(_FuzzyPD):
         lam: ArrayLike,
         adaptation: Sequence[Literal["none", "gradient", "algebraic"]],
         shared: Sequence[bool],
+        fou: float = FOU_HALF_WIDTH,
     ) -> None:
         super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
         rows = len(sets)
@@ -149,7 +162,7 @@ class FuzzyPDGroup(_FuzzyPD):
             if law not in ("none", "gradient", "algebraic"):
                 raise ValueError(f"adaptation law must be 'none', 'gradient' or 'algebraic', got {law!r}")
         self.sets = tuple(sets)
-        self.rule_base = RuleBase.stack_rows([macvicar_whelan_rule_base(k) for k in sets])
+        self.rule_base = RuleBase.stack_rows([macvicar_whelan_rule_base(k, fou=fou) for k in sets])
         size = 2 * self.rule_base.n_rules
         f = np.asarray(f, dtype=float)
         f = np.diag(np.broadcast_to(f, (size,))) if f.ndim <= 1 else f
@@ -229,7 +242,9 @@ class VaryingFuzzy(FuzzyPDGroup):
     """One varying-parameter controller: τ = u_PD + K_u·XΘ, Θ adapted from Table 4.2 (see
     :class:`FuzzyPDGroup` for the reading of X and the two laws)."""
 
-    def __init__(self, pd, sets, e_scale, e_dot_scale, gain, m, n, f, lam, law="gradient", shared=False) -> None:
+    def __init__(
+        self, pd, sets, e_scale, e_dot_scale, gain, m, n, f, lam, law="gradient", shared=False, fou=FOU_HALF_WIDTH
+    ) -> None:
         if law not in ("gradient", "algebraic"):
             raise ValueError(f"adaptation law must be 'gradient' or 'algebraic', got {law!r}")
-        super().__init__(pd, [sets], e_scale, e_dot_scale, gain, m, n, f, lam, [law], [shared])
+        super().__init__(pd, [sets], e_scale, e_dot_scale, gain, m, n, f, lam, [law], [shared], fou)

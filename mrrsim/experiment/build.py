@@ -103,7 +103,7 @@ def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> Con
         n=t.n,
     )
     if isinstance(cfg, FixedFuzzyController):
-        return FixedFuzzy(**common, engine=cfg.engine, **cfg.engine_params)
+        return FixedFuzzy(**common, engine=cfg.engine, fou=t.fou_half_width, **cfg.engine_params)
     assert isinstance(cfg, VaryingFuzzyController)
     return VaryingFuzzy(
         **common,
@@ -111,6 +111,7 @@ def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> Con
         lam=per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda"),
         law=cfg.law,
         shared=cfg.shared_theta,
+        fou=t.fou_half_width,
     )
 
 
@@ -159,6 +160,7 @@ def _group_law(cfgs: list[Controller], config: ExperimentConfig, n_joints: int) 
         lam=np.array(lams),
         adaptation=list(laws),
         shared=list(shared),
+        fou=t.fou_half_width,
     )
 
 

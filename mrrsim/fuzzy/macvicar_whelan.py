@@ -55,10 +55,13 @@ def it2_terms(fou: float = FOU_HALF_WIDTH) -> tuple[IntervalSet, IntervalSet, In
     )
 
 
-def macvicar_whelan_rule_base(kind: Literal["it2", "t1"] = "it2", tnorm: str = "product") -> RuleBase:
-    """The 9-rule base over x = [e_n, ė_n] with Table 4.2's first-order consequents."""
+def macvicar_whelan_rule_base(
+    kind: Literal["it2", "t1"] = "it2", tnorm: str = "product", fou: float = FOU_HALF_WIDTH
+) -> RuleBase:
+    """The 9-rule base over x = [e_n, ė_n] with Table 4.2's first-order consequents; ``fou`` is
+    the IT2 sets' footprint half-width (ignored for T1)."""
     if kind == "it2":
-        terms = it2_terms()
+        terms = it2_terms(fou)
     elif kind == "t1":
         terms = t1_terms()
     else:
