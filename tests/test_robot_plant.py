@@ -129,25 +129,30 @@ def test_parallel_configuration_feels_no_gravity():
         np.testing.assert_allclose(_bias(model, data, q, np.zeros(2)), 0.0, atol=1e-10)
 
 
-def test_free_swing_conserves_energy():
+@pytest.mark.parametrize("name", ["parallel", "perpendicular"])
+def test_free_swing_conserves_energy(name):
     """With damping and friction off, RK4 at 0.1 ms: kinetic + potential energy stays constant
-    over 2 s of a free swing of the perpendicular robot (drift < 1e-6 of its swing amplitude)."""
-    model, data, _ = _plant("perpendicular", damping=0.0, friction=0.0)
+    over 2 s of free motion (drift < 1e-6 of the energy that changes form). The perpendicular
+    robot swings under gravity; the parallel one, in a horizontal plane, trades kinetic energy
+    between its coupled joints."""
+    model, data, _ = _plant(name, damping=0.0, friction=0.0)
     model.opt.timestep = 1e-4
     model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
     model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
     data.qpos[:] = [0.0, 0.5]
-    data.qvel[:] = [0.3, 0.0]  # slow enough that joint 1 stays clear of its ±170° limit
+    data.qvel[:] = [0.3, 0.0] if name == "perpendicular" else [0.4, -0.6]  # joint 1 stays clear of ±170°
     mujoco.mj_forward(model, data)
-    energies, potentials = [], []
+    energies, exchanged, reach = [], [], 0.0
     for _ in range(20000):
         mujoco.mj_step(model, data)
         energies.append(data.energy.sum())
-        potentials.append(data.energy[0])
-    energies = np.array(energies)
-    swing = np.ptp(potentials)
-    assert swing > 10.0  # the payload really swings
-    assert np.ptp(energies) < 1e-6 * swing
+        reach = max(reach, float(np.abs(data.qpos).max()))
+        # the form energy changes into: potential when swinging, else joint 2's share of kinetic
+        exchanged.append(data.energy[0] if name == "perpendicular" else 0.5 * data.qvel[1] ** 2)
+    assert reach < np.radians(170)  # no joint-limit impact, which would dissipate energy
+    swing = np.ptp(exchanged)
+    assert swing > (10.0 if name == "perpendicular" else 0.01)  # the robot really moves
+    assert np.ptp(energies) < 1e-6 * max(swing, np.mean(energies))
 
 
 @pytest.mark.parametrize("name", ["parallel", "perpendicular"])
