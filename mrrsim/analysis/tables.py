@@ -65,9 +65,3 @@ def results_table(results: list[_Result], robot: str, baseline: str, window: str
 def all_tables(results: list[_Result], baseline: str, window: str) -> str:
     robots = list(dict.fromkeys(r.robot for r in results))
     return "\n\n".join(results_table(results, robot, baseline, window) for robot in robots)
-
-
-def ordering(results: list[_Result], robot: str, joint: int) -> list[str]:
-    """Controllers of one robot from worst to best MSE on ``joint`` (0-based); failed runs omitted."""
-    rows = [r for r in results if r.robot == robot and r.metrics is not None]
-    return [r.controller for r in sorted(rows, key=lambda r: -float(np.asarray(r.metrics.mse_deg2)[joint]))]
