@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from typing import Protocol
 
-import numpy as np
 
 from mrrsim.analysis.metrics import Metrics, pim
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
