@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from mrrsim.fuzzy import ENGINES
 from mrrsim.robot import RobotDescription
+from mrrsim.sim.loop import substeps_per_period
 
 PerJoint = Union[float, list[float]]
 
@@ -43,11 +44,7 @@ class SimConfig(_Strict):
 
     @model_validator(mode="after")
     def _period_multiple(self) -> SimConfig:
-        ratio = self.control_period / self.physics_dt
-        if abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise ValueError(
-                f"control_period {self.control_period} s is not a whole multiple of physics_dt {self.physics_dt} s"
-            )
+        substeps_per_period(self.control_period, self.physics_dt)
         return self
 
 

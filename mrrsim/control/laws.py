@@ -38,8 +38,11 @@ class PD(ControlLaw):
         self.kp = np.asarray(kp, dtype=float)
         self.kd = np.asarray(kd, dtype=float)
 
+    def torque(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        return self.kp * e + self.kd * e_dot
+
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
-        u = self.kp * e + self.kd * e_dot
+        u = self.torque(e, e_dot)
         return u, {"u_pd": u}
 
 
@@ -208,7 +211,7 @@ class FuzzyPDGroup(_FuzzyPD):
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         if self.theta is None:
             raise RuntimeError("call reset() before the first tick")
-        u_pd = self.pd.kp * e + self.pd.kd * e_dot
+        u_pd = self.pd.torque(e, e_dot)
         x = self._normalised(e, e_dot)
         big_x, f_lower, f_upper = self.regressor(x)
         r = x[..., 1] + self.lam * x[..., 0]

@@ -30,6 +30,7 @@ from mrrsim.control import (
     PointToPoint,
     TrackingController,
     VaryingFuzzy,
+    sine,
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.robot import RobotDescription
@@ -55,12 +56,7 @@ def robot_description(item: str | RobotDescription) -> RobotDescription:
 def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
     """The reference trajectory in radians."""
     if isinstance(cfg, SineReference):
-        return MultiSine(
-            np.full((1, n_joints), math.radians(cfg.amplitude_deg)),
-            np.full((1, n_joints), cfg.frequency_hz),
-            np.zeros((1, n_joints)),
-            0.0,
-        )
+        return sine(math.radians(cfg.amplitude_deg), cfg.frequency_hz, n_joints)
     if isinstance(cfg, MultiSineReference):
         comps = cfg.components
         return MultiSine(
@@ -90,29 +86,38 @@ def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> Con
         if not callable(law) or not hasattr(law, "reset"):
             raise ValueError(f"controller {cfg.name!r}: {cfg.path} is not a ControlLaw (needs reset() and __call__)")
         return law
-    pd = PD(per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd"))
+    common = _shared_tuning(config, n_joints)
     if isinstance(cfg, PDController):
-        return pd
-    common = dict(
-        pd=pd,
+        return common["pd"]
+    if isinstance(cfg, FixedFuzzyController):
+        return FixedFuzzy(**common, sets=cfg.sets, engine=cfg.engine, **cfg.engine_params)
+    assert isinstance(cfg, VaryingFuzzyController)
+    return VaryingFuzzy(
+        **common,
         sets=cfg.sets,
+        f=np.asarray(t.adaptation_gain, dtype=float),
+        lam=_lambda(cfg, n_joints),
+        law=cfg.law,
+        shared=cfg.shared_theta,
+    )
+
+
+def _shared_tuning(config: ExperimentConfig, n_joints: int) -> dict:
+    """The tuning every PD/fuzzy controller of a suite shares (Sec. 4.4.1), as law arguments."""
+    t = config.tuning
+    return dict(
+        pd=PD(per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd")),
         e_scale=np.radians(per_joint(t.e_range_deg, n_joints, "tuning.e_range_deg")),
         e_dot_scale=np.radians(per_joint(t.e_dot_range_deg_s, n_joints, "tuning.e_dot_range_deg_s")),
         gain=per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain"),
         m=t.m,
         n=t.n,
-    )
-    if isinstance(cfg, FixedFuzzyController):
-        return FixedFuzzy(**common, engine=cfg.engine, fou=t.fou_half_width, **cfg.engine_params)
-    assert isinstance(cfg, VaryingFuzzyController)
-    return VaryingFuzzy(
-        **common,
-        f=np.asarray(t.adaptation_gain, dtype=float),
-        lam=per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda"),
-        law=cfg.law,
-        shared=cfg.shared_theta,
         fou=t.fou_half_width,
     )
+
+
+def _lambda(cfg: VaryingFuzzyController, n_joints: int) -> np.ndarray:
+    return per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda")
 
 
 def loop_settings(config: ExperimentConfig) -> LoopSettings:
@@ -136,8 +141,8 @@ def _in_group(cfg: Controller) -> bool:
 
 def _group_law(cfgs: list[Controller], config: ExperimentConfig, n_joints: int) -> FuzzyPDGroup:
     """One law whose rows are the given PD / fixed-TSK5 / varying controllers, in order."""
-    t = config.tuning
-    gain = per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain")
+    common = _shared_tuning(config, n_joints)
+    gain = common.pop("gain")
     rows = []
     for cfg in cfgs:
         if isinstance(cfg, PDController):
@@ -145,22 +150,16 @@ def _group_law(cfgs: list[Controller], config: ExperimentConfig, n_joints: int) 
         elif isinstance(cfg, FixedFuzzyController):
             rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False))
         else:
-            lam = per_joint(cfg.lambda_, n_joints, f"controllers[{cfg.name}].lambda")
-            rows.append((cfg.sets, gain, lam, cfg.law, cfg.shared_theta))
+            rows.append((cfg.sets, gain, _lambda(cfg, n_joints), cfg.law, cfg.shared_theta))
     sets, gains, lams, laws, shared = zip(*rows)
     return FuzzyPDGroup(
-        PD(per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd")),
-        list(sets),
-        np.radians(per_joint(t.e_range_deg, n_joints, "tuning.e_range_deg")),
-        np.radians(per_joint(t.e_dot_range_deg_s, n_joints, "tuning.e_dot_range_deg_s")),
-        np.array(gains),
-        t.m,
-        t.n,
-        f=np.asarray(t.adaptation_gain, dtype=float),
+        **common,
+        sets=list(sets),
+        gain=np.array(gains),
+        f=np.asarray(config.tuning.adaptation_gain, dtype=float),
         lam=np.array(lams),
         adaptation=list(laws),
         shared=list(shared),
-        fou=t.fou_half_width,
     )
 
 

@@ -30,6 +30,16 @@ from mrrsim.sim.sensors import Encoder
 from mrrsim.sim.trace import Trace
 
 
+def substeps_per_period(control_period: float, physics_dt: float) -> int:
+    """Physics steps per control period; an error unless the period is a whole multiple of the step."""
+    if not (physics_dt > 0 and control_period > 0):
+        raise ValueError("physics_dt and control_period must be > 0")
+    ratio = control_period / physics_dt
+    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+        raise ValueError(f"control_period {control_period} s is not a whole multiple of physics_dt {physics_dt} s")
+    return int(round(ratio))
+
+
 @dataclasses.dataclass(frozen=True)
 class LoopSettings:
     """Timing and safety limits of a run. ``control_period`` must be a whole multiple of ``physics_dt``."""
@@ -44,19 +54,15 @@ class LoopSettings:
     """|q̇| above this (rad/s) stops the run."""
 
     def __post_init__(self) -> None:
-        if not (self.physics_dt > 0 and self.control_period > 0 and self.duration > 0):
-            raise ValueError("physics_dt, control_period and duration must be > 0")
-        ratio = self.control_period / self.physics_dt
-        if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-            raise ValueError(
-                f"control_period {self.control_period} s is not a whole multiple of physics_dt {self.physics_dt} s"
-            )
+        if not self.duration > 0:
+            raise ValueError("duration must be > 0")
+        substeps_per_period(self.control_period, self.physics_dt)
         if self.delay_ticks < 0:
             raise ValueError(f"delay_ticks must be >= 0, got {self.delay_ticks}")
 
     @property
     def substeps(self) -> int:
-        return int(round(self.control_period / self.physics_dt))
+        return substeps_per_period(self.control_period, self.physics_dt)
 
     @property
     def n_ticks(self) -> int:
@@ -144,9 +150,9 @@ def simulate(
         controller.reset(sense(qpos[rows][:, qadr]))
 
     record = {
-        k: np.full((n_ticks, n_runs, n_joints), np.nan)
-        for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau", "tau_d")
+        k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau")
     }
+    record["tau_d"] = np.zeros((n_ticks, n_runs, n_joints))
     internals: list[dict[str, np.ndarray]] = [{} for _ in controllers]  # key -> (ticks, rows, ...)
     commands = np.zeros((settings.delay_ticks + 1, n_runs, n_joints))
     length = np.full(n_runs, n_ticks)
@@ -168,7 +174,8 @@ def simulate(
     for k in range(n_ticks):
         t = k * period
         q, qd = qpos[:, qadr], qvel[:, dadr]
-        unhealthy = active & ~_healthy(q, qd, settings) if not _all_healthy(q, qd, settings) else None
+        healthy = _healthy(q, qd, settings)
+        unhealthy = None if healthy.all() else active & ~healthy
         if unhealthy is not None and unhealthy.any():
             ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
             if not ids.size:
@@ -221,8 +228,6 @@ def simulate(
         if on_tick is not None:
             on_tick()
 
-    if not disturbed:
-        record["tau_d"][:] = 0.0
     t = np.arange(n_ticks) * period
     traces = []
     for i in range(n_runs):
@@ -239,13 +244,6 @@ def _as_slice(index: np.ndarray) -> np.ndarray | slice:
     if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
         return slice(int(index[0]), int(index[0]) + index.size)
     return index
-
-
-def _all_healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> bool:
-    """The fast path of :func:`_healthy`: every run healthy (NaN fails every comparison)."""
-    q_ok = np.abs(q).max() <= settings.q_limit if settings.q_limit is not None else np.isfinite(q.sum())
-    qd_ok = np.abs(qd).max() <= settings.qd_limit if settings.qd_limit is not None else np.isfinite(qd.sum())
-    return bool(q_ok and qd_ok)
 
 
 def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
