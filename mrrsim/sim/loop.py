@@ -99,6 +99,8 @@ def simulate(
     settings: LoopSettings,
     threads: int = 0,
     on_tick: Callable[[], None] | None = None,
+    on_block: Callable[[list[Trace]], None] | None = None,
+    block_ticks: int = 1000,
 ) -> list[Trace]:
     """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
@@ -108,7 +110,16 @@ def simulate(
     per run, with the timestep set to ``physics_dt``; the caller's are not changed.
     ``threads`` 0 lets MuJoCo use every CPU. ``on_tick`` is called after every control tick
     (for a progress bar).
+
+    ``on_block`` receives the new ticks of every run (one :class:`Trace` per run, in order, each
+    holding ticks ``[start, stop)`` of the run, empty once it has stopped) every ``block_ticks``
+    ticks, and once more when the loop ends, however it ends: an exception or a
+    ``KeyboardInterrupt`` mid-run first hands every completed tick to ``on_block`` and then
+    propagates. That is what lets a recorder stream a run to disk and leave it readable when the
+    run is interrupted.
     """
+    if block_ticks < 1:
+        raise ValueError(f"block_ticks must be >= 1, got {block_ticks}")
     sources = [model] * len(runs) if isinstance(model, mujoco.MjModel) else list(model)
     if len(sources) != len(runs) or not runs:
         raise ValueError(f"need one model per run (or one for all): {len(sources)} models for {len(runs)} runs")
@@ -171,72 +182,95 @@ def simulate(
             failure[i], length[i], active[i] = f"t = {t:.3f} s: {reason(i)}", k, False
         return np.flatnonzero(active)
 
-    for k in range(n_ticks):
-        t = k * period
-        q, qd = qpos[:, qadr], qvel[:, dadr]
-        healthy = _healthy(q, qd, settings)
-        unhealthy = None if healthy.all() else active & ~healthy
-        if unhealthy is not None and unhealthy.any():
-            ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
-            if not ids.size:
-                break
-        slot = commands[k % len(commands)]
-        for g, (controller, rows, sense) in enumerate(zip(controllers, members, measure)):
-            q_meas = sense(q[rows])
-            slot[rows] = controller.step(t, q_meas)
-            last = controller.last
-            if not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
-                internals[g] = {
-                    key: np.full((n_ticks,) + np.shape(v), np.nan) for key, v in last.items() if key not in _IN_TRACE
-                }
-            for key, buffer in internals[g].items():
-                buffer[k] = last[key]
-            record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = (
-                q_meas,
-                last["q_d"],
-                last["qd_d"],
-            )
-        if disturbed or scheduled:
-            for i in ids:
-                run = runs[i]
-                if disturbed:
-                    tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
-                while pending[i] and pending[i][0].time <= t + 1e-12:
-                    payload.set_mass(i, pending[i].pop(0).mass)
-            scheduled = any(pending)
-        non_finite = None if np.isfinite(slot.sum()) else active & ~np.isfinite(slot).all(axis=1)
-        if non_finite is not None and non_finite.any():  # MuJoCo would zero a NaN control silently
-            ids = stop(
-                non_finite,
-                lambda i: (
-                    f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite"
-                ),
-            )
-            slot[non_finite] = 0.0
-            if not ids.size:
-                break
-        delayed = (
-            commands[(k - settings.delay_ticks) % len(commands)] if k >= settings.delay_ticks else np.zeros_like(slot)
-        )
-        tau = np.minimum(np.maximum(delayed, -limit), limit)
-        ctrl[:, act] = tau / gear
-        if disturbed:
-            qfrc[:, dadr] = tau_d
-            record["tau_d"][k] = tau_d
-        record["q"][k], record["qd"][k], record["tau_cmd"][k], record["tau"][k] = q, qd, slot, tau
-        batch.step(ids=None if ids.size == n_runs else ids, nstep=settings.substeps)
-        if on_tick is not None:
-            on_tick()
+    t_ticks = np.arange(n_ticks) * period
 
-    t = np.arange(n_ticks) * period
-    traces = []
-    for i in range(n_runs):
-        n = int(length[i])
-        fields = {name: record[name][:n, i] for name in record}
-        # Internals a group shares have one row (the reference): every run takes row 0 of those.
-        controller = {key: v[:n, row_of[i] if v.shape[1] > 1 else 0] for key, v in internals[group_of[i]].items()}
-        traces.append(Trace(t=t[:n], controller=controller, failure=failure[i], **fields))
-    return traces
+    def traces_of(start: int, stop: int) -> list[Trace]:
+        """Every run's ticks [start, stop), cut at the tick where the run stopped."""
+        out = []
+        for i in range(n_runs):
+            span = slice(start, max(start, min(stop, int(length[i]))))
+            fields = {name: record[name][span, i] for name in record}
+            # Internals a group shares have one row (the reference): every run takes row 0 of those.
+            controller = {key: v[span, row_of[i] if v.shape[1] > 1 else 0] for key, v in internals[group_of[i]].items()}
+            ended = failure[i] if length[i] <= stop else None
+            out.append(Trace(t=t_ticks[span], controller=controller, failure=ended, **fields))
+        return out
+
+    done = flushed = 0  # ticks completely recorded; ticks handed to on_block
+
+    def flush() -> None:
+        nonlocal flushed
+        if on_block is not None and done > flushed:
+            start, flushed = flushed, done
+            on_block(traces_of(start, done))
+
+    try:
+        for k in range(n_ticks):
+            t = k * period
+            q, qd = qpos[:, qadr], qvel[:, dadr]
+            healthy = _healthy(q, qd, settings)
+            unhealthy = None if healthy.all() else active & ~healthy
+            if unhealthy is not None and unhealthy.any():
+                ids = stop(unhealthy, lambda i: _reason(q[i], qd[i], settings, robot))
+                if not ids.size:
+                    break
+            slot = commands[k % len(commands)]
+            for g, (controller, rows, sense) in enumerate(zip(controllers, members, measure)):
+                q_meas = sense(q[rows])
+                slot[rows] = controller.step(t, q_meas)
+                last = controller.last
+                if not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
+                    internals[g] = {
+                        key: np.full((n_ticks,) + np.shape(v), np.nan)
+                        for key, v in last.items()
+                        if key not in _IN_TRACE
+                    }
+                for key, buffer in internals[g].items():
+                    buffer[k] = last[key]
+                record["q_meas"][k, rows], record["q_d"][k, rows], record["qd_d"][k, rows] = (
+                    q_meas,
+                    last["q_d"],
+                    last["qd_d"],
+                )
+            if disturbed or scheduled:
+                for i in ids:
+                    run = runs[i]
+                    if disturbed:
+                        tau_d[i] = disturbance_torque(run.disturbances, n_joints, t, run.rng)
+                    while pending[i] and pending[i][0].time <= t + 1e-12:
+                        payload.set_mass(i, pending[i].pop(0).mass)
+                scheduled = any(pending)
+            non_finite = None if np.isfinite(slot.sum()) else active & ~np.isfinite(slot).all(axis=1)
+            if non_finite is not None and non_finite.any():  # MuJoCo would zero a NaN control silently
+                ids = stop(
+                    non_finite,
+                    lambda i: (
+                        f"the controller's torque for {_joint_name(robot, int(np.flatnonzero(~np.isfinite(slot[i]))[0]))} is not finite"
+                    ),
+                )
+                slot[non_finite] = 0.0
+                if not ids.size:
+                    break
+            delayed = (
+                commands[(k - settings.delay_ticks) % len(commands)]
+                if k >= settings.delay_ticks
+                else np.zeros_like(slot)
+            )
+            tau = np.minimum(np.maximum(delayed, -limit), limit)
+            ctrl[:, act] = tau / gear
+            if disturbed:
+                qfrc[:, dadr] = tau_d
+                record["tau_d"][k] = tau_d
+            record["q"][k], record["qd"][k], record["tau_cmd"][k], record["tau"][k] = q, qd, slot, tau
+            done = k + 1
+            batch.step(ids=None if ids.size == n_runs else ids, nstep=settings.substeps)
+            if on_tick is not None:
+                on_tick()
+            if done - flushed >= block_ticks:
+                flush()
+    finally:
+        flush()
+    return traces_of(0, n_ticks)
 
 
 def _as_slice(index: np.ndarray) -> np.ndarray | slice:
