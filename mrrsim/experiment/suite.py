@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
+import itertools
+from typing import Callable, Iterator
 
 from tqdm import tqdm
 
@@ -53,13 +56,18 @@ class SuiteBatch:
     pairs: list[tuple[int, int]]  # (robot index, controller index) per run
 
 
+def robot_labels(config: ExperimentConfig) -> list[str]:
+    """Each robot's label: the standard robot's name, or an inline robot's name."""
+    return [item if isinstance(item, str) else item.name for item in config.robots]
+
+
 def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     """Everything a suite needs before it simulates: robot labels, and its batches with their
     models and controllers built. Any error in the config that pydantic cannot see (an unknown
     engine, a per-joint list of the wrong length, a user controller that does not import)
     surfaces here, before anything runs."""
     descriptions = [robot_description(item) for item in config.robots]
-    labels = [item if isinstance(item, str) else item.name for item in config.robots]
+    labels = robot_labels(config)
     models = [build(d)[0] for d in descriptions]
     families: dict[tuple[int, ...], list[int]] = {}
     for r_index, model in enumerate(models):
@@ -78,20 +86,31 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     return labels, batches
 
 
-def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult]:
-    """Every robot × controller of ``config``, in config order.
+def run_batches(
+    config: ExperimentConfig,
+    progress: bool = True,
+    on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
+    block_ticks: int = 1000,
+    planned: tuple[list[str], list[SuiteBatch]] | None = None,
+) -> Iterator[list[RunResult]]:
+    """Simulate the suite batch by batch, yielding each batch's results as it finishes.
 
-    Robots that share a model structure (the parallel and perpendicular robots do) run in one
-    lock-step batch, with their PD and TSK controllers in one vectorised controller group.
+    ``on_block(batch, traces)`` receives every ``block_ticks`` ticks of the batch's runs while
+    they run (see :func:`~mrrsim.sim.simulate`), so that a recorder can stream them; a caller
+    that is interrupted keeps the batches already yielded. ``planned`` is :func:`plan`'s result,
+    for a caller that planned first to report config errors before anything runs.
     """
     settings = loop_settings(config)
     window = Window(config.window.start, config.window.end)
-    labels, batches = plan(config)
-    by_key: dict[tuple[int, int], RunResult] = {}
+    labels, batches = plan(config) if planned is None else planned
     with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
         for batch in batches:
             bar.set_postfix_str(", ".join(labels[r] for r in batch.robot_indices))
-            traces = simulate(batch.models, batch.runs, settings, config.sim.threads, on_tick=bar.update)
+            sink = None if on_block is None else functools.partial(on_block, batch)
+            traces = simulate(
+                batch.models, batch.runs, settings, config.sim.threads, bar.update, sink, block_ticks=block_ticks
+            )
+            results = []
             for (r_index, c_index), trace in zip(batch.pairs, traces):
                 failure, m = trace.failure, None
                 if failure is None:
@@ -99,7 +118,23 @@ def run_suite(config: ExperimentConfig, progress: bool = True) -> list[RunResult
                         m = metrics(trace, window)
                     except ValueError as err:
                         failure = str(err)
-                by_key[r_index, c_index] = RunResult(
-                    labels[r_index], config.controllers[c_index].name, trace, m, failure
-                )
-    return [by_key[r, c] for r in range(len(labels)) for c in range(len(config.controllers))]
+                results.append(RunResult(labels[r_index], config.controllers[c_index].name, trace, m, failure))
+            yield results
+
+
+def run_suite(
+    config: ExperimentConfig,
+    progress: bool = True,
+    on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
+    block_ticks: int = 1000,
+) -> list[RunResult]:
+    """Every robot × controller of ``config``, in config order.
+
+    Robots that share a model structure (the parallel and perpendicular robots do) run in one
+    lock-step batch, with their PD and TSK controllers in one vectorised controller group.
+    """
+    order = {
+        (label, c.name): i for i, (label, c) in enumerate(itertools.product(robot_labels(config), config.controllers))
+    }
+    done = [r for results in run_batches(config, progress, on_block, block_ticks) for r in results]
+    return sorted(done, key=lambda r: order[r.robot, r.controller])
