@@ -84,32 +84,125 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    """Run an experiment suite, print its tables, and write a new run directory."""
+    """Run an experiment suite, recording every run, print its tables, and write a new run directory.
+
+    The recordings stream to disk as the suite runs. An interruption (Ctrl-C, SIGINT) or an
+    error mid-run still finishes every recording up to the last tick and writes results.json
+    marked incomplete, with how far each unfinished run got.
+    """
     from mrrsim.analysis import Window
     from mrrsim.analysis.tables import all_tables
-    from mrrsim.experiment import run_suite
+    from mrrsim.experiment.recording import SuiteRecorder
     from mrrsim.experiment.report import results_document, write_run_figures
+    from mrrsim.experiment.suite import plan, run_batches
     from mrrsim.record import new_run_dir, write_run
 
     config = _load_experiment(args)
     if config is None:
         return 2
     try:
-        results = run_suite(config, progress=not args.quiet)
+        planned = plan(config)
     except ValueError as err:
         print(f"mrrsim run: {err}", file=sys.stderr)
         return 2
-    window = Window(config.window.start, config.window.end).describe()
-    table = all_tables(results, config.baseline, window)
     directory = new_run_dir(Path(args.logs), config.name)
-    write_run(directory, config.model_dump(mode="json", by_alias=True), results_document(config, results), table)
+    record = not args.no_record
+    recorder = SuiteRecorder(
+        directory, config, mcap=record and config.record.mcap, rerun=record and config.record.rerun
+    )
+    results, stopped = [], None
+    try:
+        for batch in run_batches(config, not args.quiet, recorder, config.record.block_ticks, planned):
+            results += batch
+    except KeyboardInterrupt:
+        stopped = "interrupted (SIGINT)"
+    except BaseException as err:
+        stopped = f"stopped by {type(err).__name__}: {err}"
+        raise
+    finally:
+        recorder.close(complete=stopped is None)
+        unfinished = {
+            key: f"{stopped} at t = {t:.2f} s; recorded up to there" for key, t in recorder.recorded_until().items()
+        }
+        window = Window(config.window.start, config.window.end).describe()
+        table = all_tables(results, config.baseline, window) if results else "(no run finished)"
+        document = results_document(config, results, complete=stopped is None, unfinished=unfinished)
+        write_run(directory, config.model_dump(mode="json", by_alias=True), document, table)
+    if stopped is not None:
+        print(f"\nmrrsim run: {stopped}; partial recordings and results in {directory}", file=sys.stderr)
+        return 130
     figures = [] if args.no_figures else write_run_figures(config, results, directory)
     print(table)
     failed = [r for r in results if r.failure is not None]
     for r in failed:
         print(f"FAILED {r.robot} / {r.controller}: {r.failure}", file=sys.stderr)
-    print(f"\nwrote {directory}" + (f" ({len(figures)} figures)" if figures else ""))
+    made = [f"{len(figures)} figures"] if figures else []
+    made += [f"{len(recorder.paths)} recordings"] if recorder.paths else []
+    print(f"\nwrote {directory}" + (f" ({', '.join(made)})" if made else ""))
     return 1 if failed else 0
+
+
+def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
+    directory = Path(args.run_dir)
+    if not directory.is_dir():
+        print(f"mrrsim {args.command}: {directory} is not a directory", file=sys.stderr)
+        return None
+    paths = sorted(directory.glob(f"*{suffix}"))
+    if not paths:
+        print(
+            f"mrrsim {args.command}: {directory} holds no {suffix} recordings (was it run with --no-record?)",
+            file=sys.stderr,
+        )
+        return None
+    return paths
+
+
+def _view(args: argparse.Namespace) -> int:
+    """Open the Rerun viewer on every .rrd of a run directory."""
+    import subprocess
+
+    paths = _recordings(args, ".rrd")
+    if paths is None:
+        return 2
+    command = [sys.executable, "-m", "rerun", *map(str, paths)]
+    if args.dry_run:
+        print(" ".join(command))
+        return 0
+    return subprocess.run(command, check=False).returncode
+
+
+def _plot(args: argparse.Namespace) -> int:
+    """Re-draw a run's figures from its MCAP recordings alone."""
+    from pydantic import ValidationError
+
+    from mrrsim.config.experiment import ExperimentConfig
+    from mrrsim.experiment.report import write_run_figures
+    from mrrsim.experiment.suite import RunResult, robot_labels
+    from mrrsim.record.reader import read_run
+
+    paths = _recordings(args, ".mcap")
+    if paths is None:
+        return 2
+    try:
+        runs = [read_run(p) for p in paths]
+        config = ExperimentConfig.model_validate(runs[0].config)
+    except (ValueError, ValidationError) as err:
+        print(f"mrrsim plot: {err}", file=sys.stderr)
+        return 2
+    order = {
+        (robot, c.name): i
+        for i, (robot, c) in enumerate((r, c) for r in robot_labels(config) for c in config.controllers)
+    }
+    runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
+    results = [RunResult(r.robot, r.controller, r.trace, None, r.trace.failure) for r in runs]
+    out = Path(args.out) if args.out else Path(args.run_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    figures = write_run_figures(config, results, out)
+    partial = [f"{r.robot} / {r.controller}" for r in runs if not r.complete]
+    if partial:
+        print(f"note: incomplete recordings (interrupted runs): {', '.join(partial)}", file=sys.stderr)
+    print(f"re-drew {len(figures)} figures from {len(runs)} recordings into {out}")
+    return 0
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -157,7 +250,18 @@ def build_parser() -> argparse.ArgumentParser:
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
             sub.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+            sub.add_argument("--no-record", action="store_true", help="skip the MCAP and Rerun recordings")
         sub.set_defaults(run=fn)
+
+    view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
+    view.add_argument("run_dir", help="a run directory written by mrrsim run")
+    view.add_argument("--dry-run", action="store_true", help="print the viewer command instead of running it")
+    view.set_defaults(run=_view)
+
+    plot = commands.add_parser("plot", help="re-draw a run's figures from its MCAP recordings alone")
+    plot.add_argument("run_dir", help="a run directory written by mrrsim run")
+    plot.add_argument("--out", help="directory for the PNGs (default: the run directory)")
+    plot.set_defaults(run=_plot)
 
     compare = commands.add_parser("compare", help="print two runs' tables side by side, with the differences")
     compare.add_argument("run_a", help="a run directory written by mrrsim run")

@@ -167,6 +167,19 @@ class WindowConfig(_Strict):
     end: float | None = Field(None, gt=0, description="s; null: to the end of the run")
 
 
+class RecordConfig(_Strict):
+    """What ``mrrsim run`` records of every run, besides results.json and the tables (``--no-record``: nothing)."""
+
+    mcap: bool = Field(True, description="one .mcap per run: every channel at the control rate, for Foxglove")
+    rerun: bool = Field(True, description="one .rrd per run: time series and the 3D robot, for Rerun")
+    pose_decimation: int = Field(
+        1, ge=1, description="link poses every this many control ticks (MCAP FrameTransforms, Rerun's 3D robot)"
+    )
+    block_ticks: int = Field(
+        1000, ge=1, description="control ticks handed to the recorders at a time (bounds what an interruption can lose)"
+    )
+
+
 class ExperimentConfig(_Strict):
     """An experiment suite: every robot × every controller."""
 
@@ -188,6 +201,7 @@ class ExperimentConfig(_Strict):
     baseline: str = Field("PD", description="controller whose MSE PIm is measured against")
     window: WindowConfig = Field(WindowConfig(), description="evaluation window of the metrics")
     seed: int = Field(0, ge=0, description="seeds every random draw (noise, noisy disturbances)")
+    record: RecordConfig = Field(RecordConfig(), description="recordings of every run: MCAP, Rerun")
 
     @model_validator(mode="after")
     def _check(self) -> ExperimentConfig:

@@ -2,22 +2,39 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
 from mrrsim.analysis import pim
 from mrrsim.config.experiment import ExperimentConfig, VaryingFuzzyController
-from mrrsim.experiment.suite import RunResult
+from mrrsim.experiment.suite import RunResult, robot_labels
 from mrrsim.record import provenance
 from mrrsim.record.figures import write_figures
 
 
-def results_document(config: ExperimentConfig, results: list[RunResult], complete: bool = True) -> dict[str, Any]:
+def results_document(
+    config: ExperimentConfig,
+    results: list[RunResult],
+    complete: bool = True,
+    unfinished: Mapping[tuple[str, str], str] | None = None,
+) -> dict[str, Any]:
+    """results.json: every run's metrics and PIm, in config order.
+
+    An interrupted suite passes ``complete=False`` and, for each (robot, controller) without a
+    result, why it did not finish; those runs appear as failed with that reason."""
     baselines = {r.robot: r.metrics for r in results if r.controller == config.baseline and r.metrics is not None}
+    by_key = {(r.robot, r.controller): r for r in results}
     runs = []
-    for r in results:
+    for robot, controller in itertools.product(robot_labels(config), (c.name for c in config.controllers)):
+        r = by_key.get((robot, controller))
+        if r is None:
+            reason = (unfinished or {}).get((robot, controller))
+            if reason is not None:
+                runs.append({"robot": robot, "controller": controller, "failed": True, "failure": reason})
+            continue
         entry: dict[str, Any] = {"robot": r.robot, "controller": r.controller, "failed": r.failure is not None}
         if r.failure is not None:
             entry["failure"] = r.failure

@@ -1,5 +1,5 @@
-"""Recording: run directories, results.json and tables (MCAP and Rerun follow)."""
+"""Recording: run directories, results.json and tables, MCAP and Rerun files, figures."""
 
-from mrrsim.record.results import new_run_dir, provenance, write_run
+from mrrsim.record.results import new_run_dir, provenance, slug, write_run
 
-__all__ = ["new_run_dir", "provenance", "write_run"]
+__all__ = ["new_run_dir", "provenance", "slug", "write_run"]

@@ -12,7 +12,6 @@ drawing serves traces in memory and, later, traces read back from recordings.
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import matplotlib
@@ -23,11 +22,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+from mrrsim.record.results import slug  # noqa: E402
+
 FloatArray = NDArray[np.float64]
-
-
-def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_").lower()
 
 
 def _save(fig, path: Path) -> Path:
@@ -87,7 +84,7 @@ def write_figures(
             if len(shown) > 1:
                 paths.append(
                     series_figure(
-                        directory / f"effort_{_slug(robot)}_joint{j + 1}_{family.lower()}.png",
+                        directory / f"effort_{slug(robot)}_joint{j + 1}_{family.lower()}.png",
                         t,
                         shown,
                         f"Control effort of {baseline} and {family} controllers, joint {j + 1}: {robot}",
@@ -96,7 +93,7 @@ def write_figures(
                 )
         paths.append(
             series_figure(
-                directory / f"errors_{_slug(robot)}_joint{j + 1}.png",
+                directory / f"errors_{slug(robot)}_joint{j + 1}.png",
                 t,
                 {n: e[:, j] for n, e in error_deg.items()},
                 f"Position errors, joint {j + 1}: {robot}",
@@ -105,6 +102,6 @@ def write_figures(
         )
     for name, values in theta.items():
         paths.append(
-            theta_figure(directory / f"theta_{_slug(robot)}_{_slug(name)}.png", t, values, f"Θ(t) of {name}: {robot}")
+            theta_figure(directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) of {name}: {robot}")
         )
     return paths

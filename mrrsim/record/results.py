@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import platform
+import re
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -14,6 +15,11 @@ import numpy as np
 import yaml
 
 import mrrsim
+
+
+def slug(text: str) -> str:
+    """A file-name-safe lower-case form of a label: ``"IT2 fixed"`` -> ``"it2_fixed"``."""
+    return re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_").lower()
 
 
 def new_run_dir(root: Path, name: str) -> Path:

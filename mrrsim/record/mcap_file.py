@@ -1,0 +1,135 @@
+"""One run's MCAP file, written as the run goes, readable in Foxglove and by Rerun.
+
+Channels (log time = simulated time, ns):
+
+- ``/joint_state``, ``/control``, ``/controller``: JSON messages with a JSON Schema, one per
+  control tick per group (:mod:`mrrsim.record.channels`), so that Foxglove's Plot panel plots
+  paths such as ``/joint_state.q[0]``;
+- ``/tf``: ``foxglove.FrameTransform`` (Protobuf, Foxglove's well-known schema), the world pose of
+  each link frame (:mod:`mrrsim.record.poses`) every ``pose_decimation`` ticks, which Foxglove's
+  3D panel and Rerun's MCAP import both decode.
+
+Metadata records: ``run`` (robot, controller, control period, joint and link names), ``config``
+(the resolved experiment config as JSON), ``versions`` (mrrsim, mujoco, numpy, Python, git commit,
+seed), and, on close, ``end`` (complete or not, ticks, failure). Chunks are zstd-compressed and
+the summary section carries statistics (message counts per channel). The writer is Foxglove's
+SDK (Rust), because the pure-Python ``mcap`` writer costs several microseconds a message and
+would alone exceed the recording budget; ``mcap``'s reader reads the files back.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import foxglove
+import numpy as np
+import orjson
+from foxglove.channels import FrameTransformChannel
+from foxglove.mcap import MCAPWriteOptions
+from foxglove.messages import FrameTransform, Quaternion, Timestamp, Vector3
+
+from mrrsim.record.channels import channel_fields, json_schema
+from mrrsim.record.poses import LinkFrames, LinkPoses
+from mrrsim.sim import Trace
+
+TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
+TF_TOPIC = "/tf"
+WORLD = "world"
+
+
+def _json_messages(fields: dict[str, np.ndarray]) -> list[bytes]:
+    """One JSON object per tick, with each series encoded for the whole block in one orjson call.
+
+    orjson writes each float64 as the shortest repr that round-trips, so values read back
+    exactly; NaN and ±inf, which JSON cannot hold, become null. The block's nested array is cut
+    into its per-tick elements at the separators between them (``,`` for a scalar per tick,
+    ``],[`` for a vector, ``]],[[`` for a matrix), which no number contains, and the elements are
+    spliced into a per-tick template: no Python float is ever made.
+    """
+    if not len(next(iter(fields.values()))):
+        return []
+    template, pieces = [], []
+    for name, values in fields.items():
+        depth = values.ndim - 1  # nesting of one tick's value
+        encoded = orjson.dumps(np.ascontiguousarray(values), option=orjson.OPT_SERIALIZE_NUMPY)
+        pieces.append(encoded[depth + 1 : -(depth + 1)].split(b"]" * depth + b"," + b"[" * depth))
+        template.append(b'"%s":%s%%b%s' % (name.encode(), b"[" * depth, b"]" * depth))
+    line = b"{" + b",".join(template) + b"}"
+    return [line % parts for parts in zip(*pieces)]
+
+
+class McapRecorder:
+    """Streams one run's Trace blocks into ``path`` (which must not exist)."""
+
+    def __init__(self, path: Path, frames: LinkFrames, metadata: dict[str, dict[str, str]]) -> None:
+        self.path, self.frames = Path(path), frames
+        self.context = foxglove.Context()
+        # zstd level 1 on the logging thread: full-precision floats compress poorly, and on the
+        # paper suite the default level 3 costs twice the time for files 6 % smaller, while
+        # compressing on other threads takes CPU from the physics.
+        self.writer = foxglove.open_mcap(
+            self.path,
+            context=self.context,
+            writer_options=MCAPWriteOptions(compression_level=1, compression_threads=0),
+        )
+        for name, record in metadata.items():
+            self.writer.write_metadata(name, record)
+        self.channels: dict[str, foxglove.Channel] = {}
+        self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
+        self.ticks, self.failure, self.closed = 0, None, False
+
+    def _channel(self, group: str, fields: dict[str, np.ndarray]) -> foxglove.Channel:
+        channel = self.channels.get(group)
+        if channel is None:
+            schema = foxglove.Schema(
+                name=f"mrrsim.{group}", encoding="jsonschema", data=orjson.dumps(json_schema(group, fields))
+            )
+            channel = self.channels[group] = foxglove.Channel(
+                TOPICS[group], schema=schema, message_encoding="json", context=self.context
+            )
+        return channel
+
+    def extend(self, trace: Trace, poses: LinkPoses) -> None:
+        """Append the ticks of ``trace`` (a block of the run, in time order) and the link poses."""
+        if trace.failure is not None:
+            self.failure = trace.failure
+        if not len(trace):
+            return
+        stamps = np.rint(trace.t * 1e9).astype(np.int64).tolist()
+        for group, fields in channel_fields(trace).items():
+            if not fields:
+                continue
+            log = self._channel(group, fields).log
+            for stamp, message in zip(stamps, _json_messages(fields)):
+                log(message, log_time=stamp)
+        self._log_poses(poses)
+        self.ticks += len(trace)
+
+    def _log_poses(self, poses: LinkPoses) -> None:
+        log = self.tf.log
+        stamps = np.rint(poses.t * 1e9).astype(np.int64).tolist()
+        for stamp, p_links, q_links in zip(stamps, poses.pos.tolist(), poses.quat.tolist()):
+            sec, nsec = divmod(stamp, 1_000_000_000)
+            for name, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, p_links, q_links):
+                log(
+                    FrameTransform(
+                        timestamp=Timestamp(sec=sec, nsec=nsec),
+                        parent_frame_id=WORLD,
+                        child_frame_id=name,
+                        translation=Vector3(x=x, y=y, z=z),
+                        rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
+                    ),
+                    log_time=stamp,
+                )
+
+    def close(self, complete: bool) -> None:
+        """Write the ``end`` metadata and finish the file (summary, statistics); idempotent."""
+        if self.closed:
+            return
+        self.closed = True
+        end: dict[str, Any] = {"complete": str(complete).lower(), "ticks": str(self.ticks)}
+        if self.failure is not None:
+            end["failure"] = self.failure
+        self.writer.write_metadata("end", end)
+        self.writer.close()

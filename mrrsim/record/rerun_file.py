@@ -1,0 +1,148 @@
+"""One run's Rerun recording (``.rrd``), written in bulk columns as the run goes.
+
+Each run gets its own file holding one recording (application ``mrrsim``, recording id naming
+the run), so that an interrupted run closes its own file and ``rerun a.rrd b.rrd …`` opens any
+set of runs side by side. On the ``sim_time`` timeline (s), per joint ``j``:
+
+- ``/joint{j}/position``: q, q_d, q_meas (rad); ``/joint{j}/rate``: q̇, q̇_d (rad/s);
+- ``/joint{j}/error``: e (rad); ``/joint{j}/error_rate``: ė (rad/s);
+- ``/joint{j}/torque``: τ applied, τ commanded, τ_d and the parts u_PD, u_Fuzzy, … (N·m);
+- ``/joint{j}/controller``: the controller's scalar internals (its e, ė, q̇ estimate, normalised
+  inputs, r); ``/joint{j}/f_lower``, ``/joint{j}/f_upper``, ``/joint{j}/theta``: one series per rule
+  or parameter;
+- ``/robot``: the MJCF geoms drawn as boxes, cylinders, capsules and ellipsoids under their link
+  frames ``/robot/<link>``, whose transforms are sent every ``pose_decimation`` ticks.
+
+A default blueprint lays out the 3D robot beside per-joint plots of q against q_d, e and τ.
+Everything is sent with ``send_columns``: one call per entity per block of ticks.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from mrrsim.record.channels import channel_fields
+from mrrsim.record.poses import BASE, LinkFrames, LinkPoses
+from mrrsim.sim import Trace
+
+TIMELINE = "sim_time"
+APPLICATION = "mrrsim"
+_PLOTS = {"position": ("q", "q_d", "q_meas"), "rate": ("qd", "qd_d"), "error": ("e",), "error_rate": ("e_dot",)}
+
+
+def entity_series(trace: Trace) -> dict[str, tuple[list[str], np.ndarray]]:
+    """Entity (below ``/joint{j}``) -> (series names, values (T, J, S)) for one block."""
+    groups = channel_fields(trace)
+    state, control, internals = groups["joint_state"], groups["control"], groups["controller"]
+    out = {plot: (list(names), np.stack([state[n] for n in names], axis=-1)) for plot, names in _PLOTS.items()}
+    out["torque"] = (list(control), np.stack(list(control.values()), axis=-1))
+    scalars = {k: v for k, v in internals.items() if v.ndim == 2}
+    if scalars:
+        out["controller"] = (list(scalars), np.stack(list(scalars.values()), axis=-1))
+    for name, v in internals.items():
+        if v.ndim > 2:
+            flat = v.reshape(len(v), v.shape[1], -1)
+            out[name] = ([f"{name}[{i}]" for i in range(flat.shape[2])], flat)
+    return out
+
+
+def blueprint(n_joints: int) -> rrb.Blueprint:
+    """The 3D robot on the left; per joint, q against q_d, e and the torques on the right."""
+    columns = [
+        rrb.Vertical(
+            rrb.TimeSeriesView(origin=f"/joint{j}/position", name=f"joint {j}: q, q_d (rad)"),
+            rrb.TimeSeriesView(origin=f"/joint{j}/error", name=f"joint {j}: e (rad)"),
+            rrb.TimeSeriesView(origin=f"/joint{j}/torque", name=f"joint {j}: τ and its parts (N·m)"),
+        )
+        for j in range(1, n_joints + 1)
+    ]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/robot", name="robot"), rrb.Horizontal(*columns), column_shares=[2, 3]
+        ),
+        collapse_panels=False,
+    )
+
+
+def _xyzw(wxyz: np.ndarray) -> np.ndarray:
+    return np.roll(wxyz, -1, axis=-1)
+
+
+def _log_geoms(rec: rr.RecordingStream, frames: LinkFrames) -> None:
+    """The MJCF geoms, static, each under its link frame (mesh and plane geoms are not drawn)."""
+    rec.log("/robot", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    for geom in frames.geoms:
+        path = f"/robot/{geom.link}/{geom.name.replace('/', '_')}"
+        size, colors = geom.size, [np.round(geom.rgba * 255).astype(np.uint8)]
+        if geom.type == mujoco.mjtGeom.mjGEOM_BOX:
+            shape = rr.Boxes3D(half_sizes=[size], colors=colors, fill_mode="solid")
+        elif geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:  # both centred, along z
+            shape = rr.Cylinders3D(lengths=[2 * size[1]], radii=[size[0]], colors=colors, fill_mode="solid")
+        elif geom.type == mujoco.mjtGeom.mjGEOM_CAPSULE:  # Rerun's runs from 0 to length along z
+            shape = rr.Capsules3D(
+                lengths=[2 * size[1]],
+                radii=[size[0]],
+                translations=[[0, 0, -size[1]]],
+                colors=colors,
+                fill_mode="solid",
+            )
+        elif geom.type in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_ELLIPSOID):
+            half = [size[0]] * 3 if geom.type == mujoco.mjtGeom.mjGEOM_SPHERE else size
+            shape = rr.Ellipsoids3D(half_sizes=[half], colors=colors, fill_mode="solid")
+        else:
+            continue
+        rec.log(path, rr.Transform3D(translation=geom.pos, quaternion=_xyzw(geom.quat)), static=True)
+        rec.log(path, shape, static=True)
+
+
+class RerunRecorder:
+    """Streams one run's Trace blocks into ``path`` as recording ``recording_id``."""
+
+    def __init__(self, path: Path, frames: LinkFrames, recording_id: str, name: str) -> None:
+        self.path, self.frames = Path(path), frames
+        self.rec = rr.RecordingStream(APPLICATION, recording_id=recording_id, send_properties=False)
+        self.rec.save(self.path, default_blueprint=blueprint(len(self.frames.names)))
+        self.rec.send_recording_name(name)
+        _log_geoms(self.rec, self.frames)
+        self.named: set[str] = set()
+        self.ticks, self.failure, self.closed = 0, None, False
+
+    def extend(self, trace: Trace, poses: LinkPoses) -> None:
+        """Append the ticks of ``trace`` (a block of the run, in time order) and the link poses."""
+        if trace.failure is not None:
+            self.failure = trace.failure
+        if not len(trace):
+            return
+        send, time = self.rec.send_columns, [rr.TimeColumn(TIMELINE, duration=trace.t)]
+        for entity, (names, values) in entity_series(trace).items():
+            for j in range(values.shape[1]):
+                path = f"/joint{j + 1}/{entity}"
+                if path not in self.named:
+                    self.rec.log(path, rr.SeriesLines(names=names), static=True)
+                    self.named.add(path)
+                column = values[:, j, 0] if values.shape[2] == 1 else values[:, j]
+                send(path, indexes=time, columns=rr.Scalars.columns(scalars=column))
+        if len(poses.t):
+            posed = [rr.TimeColumn(TIMELINE, duration=poses.t)]
+            for i, link in enumerate(self.frames.names):
+                send(
+                    f"/robot/{link}",
+                    indexes=posed,
+                    columns=rr.Transform3D.columns(translation=poses.pos[:, i], quaternion=_xyzw(poses.quat[:, i])),
+                )
+        self.ticks += len(trace)
+
+    def close(self, complete: bool) -> None:
+        """Record whether the run completed, flush and close the file; idempotent."""
+        if self.closed:
+            return
+        self.closed = True
+        end = {"complete": complete, "ticks": self.ticks, "failure": self.failure or ""}
+        self.rec.send_property("end", rr.AnyValues(**end))
+        self.rec.flush()
+        self.rec.disconnect()
