@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -94,7 +95,7 @@ def _run(args: argparse.Namespace) -> int:
     from mrrsim.analysis.tables import all_tables
     from mrrsim.experiment.recording import SuiteRecorder
     from mrrsim.experiment.report import results_document, write_run_figures
-    from mrrsim.experiment.suite import plan, run_batches
+    from mrrsim.experiment.suite import plan, robot_labels, run_batches
     from mrrsim.record import new_run_dir, write_run
 
     config = _load_experiment(args)
@@ -121,8 +122,12 @@ def _run(args: argparse.Namespace) -> int:
         raise
     finally:
         recorder.close(complete=stopped is None)
+        until = recorder.recorded_until()
         unfinished = {
-            key: f"{stopped} at t = {t:.2f} s; recorded up to there" for key, t in recorder.recorded_until().items()
+            key: f"{stopped} at t = {until[key]:.2f} s; recorded up to there"
+            if key in until
+            else f"{stopped} before it started"
+            for key in itertools.product(robot_labels(config), (c.name for c in config.controllers))
         }
         window = Window(config.window.start, config.window.end).describe()
         table = all_tables(results, config.baseline, window) if results else "(no run finished)"

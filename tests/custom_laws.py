@@ -23,4 +23,21 @@ class Unstable(ControlLaw):
         return -400.0 * e, {}
 
 
-__all__ = ["Scaled", "Unstable", "np"]
+class FailsAfter(ControlLaw):
+    """A PD law that raises RuntimeError on call ``calls + 1``: a run stopped by an error mid-run."""
+
+    def __init__(self, calls: int) -> None:
+        self.calls, self.made = calls, 0
+
+    def reset(self, batch: int, n_joints: int) -> None:
+        self.made = 0
+
+    def __call__(self, e, e_dot, dt):
+        self.made += 1
+        if self.made > self.calls:
+            raise RuntimeError(f"law failed on call {self.made}")
+        u = 150.0 * e + 15.0 * e_dot
+        return u, {"u_pd": u}
+
+
+__all__ = ["FailsAfter", "Scaled", "Unstable", "np"]

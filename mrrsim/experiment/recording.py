@@ -13,6 +13,7 @@ from pathlib import Path
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import SuiteBatch, robot_labels
 from mrrsim.record import provenance, slug
+from mrrsim.record.interrupts import deferred_interrupt
 from mrrsim.record.run_recorder import RunRecorder
 from mrrsim.sim import Trace
 
@@ -65,8 +66,9 @@ class SuiteRecorder:
         return opened
 
     def __call__(self, batch: SuiteBatch, traces: list[Trace]) -> None:
-        for recorder, trace in zip(self._open(batch), traces):
-            recorder.extend(trace)
+        with deferred_interrupt():  # every run gets the whole block, or none does
+            for recorder, trace in zip(self._open(batch), traces):
+                recorder.extend(trace)
 
     def recorded_until(self) -> dict[tuple[str, str], float]:
         """(robot, controller) -> time of the last tick recorded, s, for every run that started."""
@@ -77,5 +79,6 @@ class SuiteRecorder:
         return [p for r in self.recorders.values() for p in r.paths]
 
     def close(self, complete: bool) -> None:
-        for recorder in self.recorders.values():
-            recorder.close(complete)
+        with deferred_interrupt():
+            for recorder in self.recorders.values():
+                recorder.close(complete)

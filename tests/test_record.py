@@ -1,0 +1,337 @@
+"""Recordings read back by their own tools: MCAP with the ``mcap`` reader (and Protobuf decoding
+by ``mcap-protobuf-support`` and Rerun), ``.rrd`` with Rerun's ``RrdReader``; values against
+the Trace the loop returned, poses against ``mujoco.mj_kinematics``."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import rerun.chunk
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+from mrrsim.config import load_experiment
+from mrrsim.experiment import run_suite
+from mrrsim.experiment.recording import SuiteRecorder, recording_stem
+from mrrsim.record.poses import LinkFrames
+from mrrsim.record.reader import read_run
+from mrrsim.resources import configs_dir
+from mrrsim.robot import RobotReadout
+
+PAPER = configs_dir() / "paper.yaml"
+TESTS = Path(__file__).parent
+TRACE_FIELDS = ("t", "q", "qd", "q_meas", "q_d", "qd_d", "tau", "tau_cmd", "tau_d")
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """The paper suite for 1.5 s, recorded in blocks of 37 ticks (so blocks end mid-second)
+    with link poses every 2nd tick."""
+    directory = tmp_path_factory.mktemp("run")
+    config = load_experiment(PAPER, ["sim.duration=1.5", "record.pose_decimation=2"])
+    recorder = SuiteRecorder(directory, config)
+    results = run_suite(config, progress=False, on_block=recorder, block_ticks=37)
+    recorder.close(complete=True)
+    return config, results, directory
+
+
+def _kinematics(model, q):
+    """World positions and wxyz quaternions of the joints' bodies at angles q, by MuJoCo."""
+    robot, data = RobotReadout.from_model(model), mujoco.MjData(model)
+    bodies = [model.jnt_bodyid[j.joint_id] for j in robot.joints]
+    pos, quat = [], []
+    for angles in q:
+        data.qpos[[j.qpos_adr for j in robot.joints]] = angles
+        mujoco.mj_kinematics(model, data)
+        pos.append(data.xpos[bodies].copy())
+        quat.append(data.xquat[bodies].copy())
+    return np.array(pos), np.array(quat)
+
+
+def _models(config, results):
+    from mrrsim.experiment.suite import plan
+
+    _, batches = plan(config)
+    by_key = {}
+    for batch in batches:
+        for model, (r, c) in zip(batch.models, batch.pairs):
+            by_key[config.robots[r], config.controllers[c].name] = model
+    return [by_key[r.robot, r.controller] for r in results]
+
+
+def test_every_mcap_has_its_channels_counts_and_the_traces_values(recorded):
+    config, results, directory = recorded
+    for result in results:
+        trace, path = result.trace, Path(f"{recording_stem(directory, result.robot, result.controller)}.mcap")
+        n = len(trace)
+        with path.open("rb") as stream:
+            reader = make_reader(stream)
+            summary = reader.get_summary()
+            topics = {c.id: c.topic for c in summary.channels.values()}
+            counts = {topics[i]: k for i, k in summary.statistics.channel_message_counts.items()}
+            assert counts == {"/joint_state": n, "/control": n, "/controller": n, "/tf": 2 * math.ceil(n / 2)}
+            schemas = {c.topic: summary.schemas[c.schema_id] for c in summary.channels.values()}
+            assert schemas["/tf"].name == "foxglove.FrameTransform" and schemas["/tf"].encoding == "protobuf"
+            for topic in ("/joint_state", "/control", "/controller"):
+                assert schemas[topic].encoding == "jsonschema"
+                schema = json.loads(schemas[topic].data)
+                assert schema["type"] == "object" and "properties" in schema
+            assert {c.compression for c in summary.chunk_indexes} == {"zstd"}
+            messages = {t: [] for t in ("/joint_state", "/control", "/controller")}
+            for _, channel, message in reader.iter_messages(topics=list(messages)):
+                messages[channel.topic].append((message.log_time, json.loads(message.data)))
+        state = messages["/joint_state"]
+        assert [stamp for stamp, _ in state] == [round(t * 1e9) for t in trace.t]
+        for name in ("t", "q", "qd", "q_meas", "q_d", "qd_d", "e", "e_dot"):
+            np.testing.assert_array_equal(np.array([m[name] for _, m in state]), getattr(trace, name), err_msg=name)
+        control = [m for _, m in messages["/control"]]
+        for name in ("tau", "tau_cmd", "tau_d", "u_pd", "u_fuzzy"):
+            want = getattr(trace, name) if name.startswith("tau") else trace.controller[name]
+            np.testing.assert_array_equal(np.array([m[name] for m in control]), want, err_msg=name)
+        internals = [m for _, m in messages["/controller"]]
+        for name in ("f_lower", "f_upper", "theta", "e", "qd_est"):
+            np.testing.assert_array_equal(np.array([m[name] for m in internals]), trace.controller[name], err_msg=name)
+        assert np.array([m["theta"] for m in internals]).shape == (n, 2, 18)
+
+
+def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recorded):
+    config, results, directory = recorded
+    models = _models(config, results)
+    for result, model in list(zip(results, models))[::4]:  # both robots, several controllers
+        path = Path(f"{recording_stem(directory, result.robot, result.controller)}.mcap")
+        q = result.trace.q[::2]  # pose_decimation = 2
+        want_pos, want_quat = _kinematics(model, q)
+        with path.open("rb") as stream:
+            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+            decoded = [(m.log_time, d) for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"])]
+        assert len(decoded) == 2 * len(q)
+        for k in range(len(q)):
+            for link in range(2):
+                stamp, tf = decoded[2 * k + link]
+                assert stamp == round(result.trace.t[2 * k] * 1e9)
+                assert tf.parent_frame_id == "world" and tf.child_frame_id == f"joint{link + 1}"
+                assert tf.timestamp.seconds * 10**9 + tf.timestamp.nanos == stamp
+                got = [tf.translation.x, tf.translation.y, tf.translation.z]
+                np.testing.assert_allclose(got, want_pos[k, link], atol=1e-12)
+                r = tf.rotation
+                np.testing.assert_allclose([r.w, r.x, r.y, r.z], want_quat[k, link], atol=1e-12)
+        # Rerun's own MCAP import turns them into Transform3D.
+        store = rerun.chunk.McapReader(path).stream().collect()
+        chunks = [c.to_record_batch() for c in store.stream() if c.entity_path == "/tf" and c.num_rows > 1]
+        assert chunks and "Transform3D:translation" in chunks[0].schema.names
+        translations = np.concatenate(
+            [np.array(b.column("Transform3D:translation").to_pylist()).reshape(-1, 3) for b in chunks]
+        )
+        assert len(translations) == 2 * len(q)
+        np.testing.assert_allclose(translations, want_pos.reshape(-1, 3), atol=1e-6)
+
+
+def test_mcap_metadata_holds_the_config_and_versions(recorded):
+    config, results, directory = recorded
+    path = Path(f"{recording_stem(directory, results[0].robot, results[0].controller)}.mcap")
+    with path.open("rb") as stream:
+        metadata = {m.name: m.metadata for m in make_reader(stream).iter_metadata()}
+    assert json.loads(metadata["config"]["json"]) == config.model_dump(mode="json", by_alias=True)
+    assert metadata["versions"]["mujoco"] == mujoco.__version__ and "git_commit" in metadata["versions"]
+    assert metadata["run"]["robot"] == results[0].robot and metadata["run"]["controller"] == results[0].controller
+    assert metadata["end"] == {"complete": "true", "ticks": str(len(results[0].trace))}
+
+
+def _rrd(path: Path) -> tuple[rerun.chunk.RrdReader, dict[str, list]]:
+    reader = rerun.chunk.RrdReader(path)
+    chunks: dict[str, list] = {}
+    for chunk in reader.stream().collect().stream():
+        chunks.setdefault(chunk.entity_path, []).append(chunk.to_record_batch())
+    return reader, chunks
+
+
+def _series(batches, component: str) -> tuple[np.ndarray, np.ndarray]:
+    """(sim_time ns, values) of one temporal component, in time order."""
+    rows = [b for b in batches if "sim_time" in b.schema.names and component in b.schema.names]
+    stamps = np.concatenate([b.column("sim_time").cast("int64").to_numpy() for b in rows])
+    values = np.concatenate([np.array(b.column(component).to_pylist(), dtype=float) for b in rows])
+    order = np.argsort(stamps, kind="stable")
+    return stamps[order], values[order]
+
+
+def test_every_rrd_has_its_entities_and_the_traces_values(recorded):
+    config, results, directory = recorded
+    models = _models(config, results)
+    for result, model in zip(results, models):
+        trace = result.trace
+        reader, chunks = _rrd(Path(f"{recording_stem(directory, result.robot, result.controller)}.rrd"))
+        assert [r.application_id for r in reader.recordings()] == ["mrrsim"] and reader.blueprints()
+        for j in (1, 2):
+            for entity in ("position", "rate", "error", "error_rate", "torque", "controller", "f_lower", "theta"):
+                assert f"/joint{j}/{entity}" in chunks, entity
+            stamps, position = _series(chunks[f"/joint{j}/position"], "Scalars:scalars")
+            np.testing.assert_array_equal(stamps, np.rint(trace.t * 1e9).astype(np.int64))
+            np.testing.assert_array_equal(position, np.stack([trace.q, trace.q_d, trace.q_meas], -1)[:, j - 1])
+            _, error = _series(chunks[f"/joint{j}/error"], "Scalars:scalars")
+            np.testing.assert_array_equal(error[:, 0], trace.e[:, j - 1])
+            _, torque = _series(chunks[f"/joint{j}/torque"], "Scalars:scalars")
+            parts = [trace.tau, trace.tau_cmd, trace.tau_d, trace.controller["u_pd"], trace.controller["u_fuzzy"]]
+            np.testing.assert_array_equal(torque, np.stack(parts, -1)[:, j - 1])
+            _, theta = _series(chunks[f"/joint{j}/theta"], "Scalars:scalars")
+            np.testing.assert_array_equal(theta, trace.controller["theta"][:, j - 1])
+        # The 3D robot: every MJCF geom under its link, and the links' poses every 2nd tick.
+        frames = LinkFrames.from_model(model)
+        geoms = {f"/robot/{g.link}/{g.name.replace('/', '_')}" for g in frames.geoms}
+        assert geoms <= set(chunks) and len(geoms) == model.ngeom
+        want_pos, _ = _kinematics(model, trace.q[::2])
+        for link in (0, 1):
+            stamps, translation = _series(chunks[f"/robot/joint{link + 1}"], "Transform3D:translation")
+            np.testing.assert_array_equal(stamps, np.rint(trace.t[::2] * 1e9).astype(np.int64))
+            np.testing.assert_allclose(translation.reshape(-1, 3), want_pos[:, link], atol=1e-6)  # stored as float32
+
+
+def test_read_run_gives_back_the_trace_exactly(recorded):
+    config, results, directory = recorded
+    for result in results:
+        back = read_run(Path(f"{recording_stem(directory, result.robot, result.controller)}.mcap"))
+        assert back.complete and (back.robot, back.controller) == (result.robot, result.controller)
+        for name in TRACE_FIELDS:
+            np.testing.assert_array_equal(getattr(back.trace, name), getattr(result.trace, name), err_msg=name)
+        assert back.trace.controller.keys() == result.trace.controller.keys()
+        for name, values in result.trace.controller.items():
+            np.testing.assert_array_equal(back.trace.controller[name], values, err_msg=name)
+
+
+def test_link_poses_match_mujoco_on_every_standard_robot():
+    """The vectorised kinematics against mj_kinematics, over random angles on three robots."""
+    from mrrsim.config import standard_robot
+    from mrrsim.robot import build
+
+    rng = np.random.default_rng(3)
+    for name in ("parallel", "perpendicular", "three_joint"):
+        model = build(standard_robot(name))[0]
+        frames = LinkFrames.from_model(model)
+        q = rng.uniform(-np.pi, np.pi, (50, len(frames.names)))
+        pos, quat = frames.poses(model, q)
+        want_pos, want_quat = _kinematics(model, q)
+        np.testing.assert_allclose(pos, want_pos, atol=1e-12)
+        np.testing.assert_allclose(quat, want_quat, atol=1e-12)
+
+
+def _cli(*args: str, **popen) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(TESTS), "RERUN_ANALYTICS": "0"}
+    script = Path(sys.executable).with_name("mrrsim")
+    return subprocess.Popen(
+        [str(script), *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen
+    )
+
+
+def _check_partial(directory: Path, reason: str) -> dict[str, int]:
+    """Every recording finished and readable, holding the same ticks t_k = k·T from 0; results.json
+    incomplete with the interruption as each run's failure. Returns ticks per run."""
+    document = json.loads((directory / "results.json").read_text())
+    assert document["complete"] is False
+    assert all(r["failed"] and reason in r["failure"] for r in document["runs"]) and document["runs"]
+    ticks = {}
+    for path in sorted(directory.glob("*.mcap")):
+        run = read_run(path)
+        n = len(run.trace)
+        assert not run.complete and run.metadata["end"]["ticks"] == str(n) and n > 0
+        np.testing.assert_allclose(run.trace.t, np.arange(n) * 0.01, atol=1e-12)
+        with path.open("rb") as stream:
+            summary = make_reader(stream).get_summary()  # the summary section was written
+        assert summary.statistics.message_count == 3 * n + 2 * n
+        _, chunks = _rrd(path.with_suffix(".rrd"))
+        stamps, position = _series(chunks["/joint1/position"], "Scalars:scalars")
+        np.testing.assert_array_equal(position[:, 0], run.trace.q[:, 0])
+        entry = next(
+            r for r in document["runs"] if recording_stem(directory, r["robot"], r["controller"]).name == path.stem
+        )
+        assert f"t = {run.trace.t[-1]:.2f} s" in entry["failure"]
+        ticks[path.stem] = n
+    assert len(ticks) == len(document["runs"])
+    return ticks
+
+
+def test_an_exception_mid_run_leaves_finished_recordings_up_to_it(tmp_path):
+    """A user law that raises on its 41st call: every run's files hold exactly ticks 0-39, equal
+    to the same runs made without the failure."""
+    controllers = (
+        "controllers=[{name: PD, type: pd}, {name: flaky, type: custom, path: 'custom_laws:FailsAfter',"
+        " params: {calls: 40}}]"
+    )
+    sets = ["sim.duration=2", "robots=[parallel]", controllers, "record.block_ticks=16"]
+    process = _cli("run", str(PAPER), "--quiet", "--logs", str(tmp_path), *sum((["--set", s] for s in sets), []))
+    _, err = process.communicate(timeout=300)
+    assert process.returncode != 0 and "RuntimeError" in err
+    (directory,) = tmp_path.iterdir()
+    ticks = _check_partial(directory, "RuntimeError")
+    assert set(ticks.values()) == {40}
+    sys.path.insert(0, str(TESTS))
+    try:
+        clean = run_suite(
+            load_experiment(PAPER, ["sim.duration=0.4", "robots=[parallel]", controllers.replace("40", "1000")]),
+            progress=False,
+        )
+    finally:
+        sys.path.remove(str(TESTS))
+    for result in clean:
+        back = read_run(Path(f"{recording_stem(directory, result.robot, result.controller)}.mcap"))
+        for name in TRACE_FIELDS:
+            np.testing.assert_array_equal(getattr(back.trace, name), getattr(result.trace, name), err_msg=name)
+
+
+def test_sigint_mid_run_leaves_finished_recordings_and_incomplete_results(tmp_path):
+    process = _cli(
+        "run",
+        str(PAPER),
+        "--quiet",
+        "--logs",
+        str(tmp_path),
+        "--set",
+        "sim.duration=600",
+        "--set",
+        "record.block_ticks=50",
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list(tmp_path.glob("*/*.mcap")):
+        time.sleep(0.05)
+    assert list(tmp_path.glob("*/*.mcap")), "the run never started recording"
+    time.sleep(0.5)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    (directory,) = tmp_path.iterdir()
+    ticks = _check_partial(directory, "interrupted (SIGINT)")
+    assert len(set(ticks.values())) == 1 and next(iter(ticks.values())) < 60000
+
+
+def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_recordings_alone(tmp_path, mrrsim_cli):
+    common = ("run", str(PAPER), "--quiet", "--set", "sim.duration=1")
+    bare = mrrsim_cli(*common, "--logs", str(tmp_path / "bare"), "--no-record")
+    assert bare.returncode == 0, bare.stderr
+    (bare_dir,) = (tmp_path / "bare").iterdir()
+    assert not list(bare_dir.glob("*.mcap")) and not list(bare_dir.glob("*.rrd"))
+    assert mrrsim_cli("plot", str(bare_dir)).returncode == 2
+
+    full = mrrsim_cli(*common, "--logs", str(tmp_path / "full"))
+    assert full.returncode == 0, full.stderr
+    (run_dir,) = (tmp_path / "full").iterdir()
+    figures = sorted(p.name for p in run_dir.glob("*.png"))
+    assert len(figures) == 16 and len(list(run_dir.glob("*.mcap"))) == len(list(run_dir.glob("*.rrd"))) == 10
+    for name in ("results.json", "config.yaml", "table.md"):  # the recordings alone
+        (run_dir / name).unlink()
+    out = mrrsim_cli("plot", str(run_dir), "--out", str(tmp_path / "again"))
+    assert out.returncode == 0, out.stderr
+    assert sorted(p.name for p in (tmp_path / "again").glob("*.png")) == figures
+    for name in figures:  # the same data drawn the same way gives the same bytes
+        assert (tmp_path / "again" / name).read_bytes() == (run_dir / name).read_bytes(), name
+
+    view = mrrsim_cli("view", str(run_dir), "--dry-run")
+    assert view.returncode == 0 and "-m rerun" in view.stdout and view.stdout.count(".rrd") == 10
+    assert mrrsim_cli("view", str(tmp_path / "nowhere")).returncode == 2
