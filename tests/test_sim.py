@@ -144,3 +144,50 @@ def test_nan_torque_is_caught_not_silently_reset(perpendicular):
     disables); the loop stops such a run and says why."""
     (trace,) = simulate(perpendicular, [_run(Constant([np.nan, 0.0]))], LoopSettings(duration=0.5))
     assert trace.failure == "t = 0.000 s: the controller's torque for joint 1 (joint1) is not finite"
+
+
+def _joined(blocks: list[list], run: int, field: str) -> np.ndarray:
+    return np.concatenate([getattr(block[run], field) for block in blocks])
+
+
+def test_on_block_streams_every_tick_once_and_stops_with_a_failing_run(perpendicular):
+    """Blocks of 7 ticks, joined, are the returned traces; a run that diverges gets empty blocks
+    after its last tick and its failure from the block it stopped in."""
+
+    class Unstable(ControlLaw):
+        def __call__(self, e, e_dot, dt):
+            return -500.0 * e - 50 * e_dot, {}
+
+    blocks: list[list] = []
+    settings = LoopSettings(duration=1.0, q_limit=np.radians(60))
+    runs = [_run(PD([300, 300], [30, 30]), sine(0.2, 0.05, 2)), _run(Unstable(), sine(0.2, 0.05, 2))]
+    good, bad = simulate(perpendicular, runs, settings, on_block=blocks.append, block_ticks=7)
+    assert [len(b[0]) for b in blocks] == [7] * 14 + [2]
+    for i, trace in enumerate((good, bad)):
+        for field in ("t", "q", "qd", "q_meas", "q_d", "tau_cmd", "tau"):
+            np.testing.assert_array_equal(_joined(blocks, i, field), getattr(trace, field), err_msg=field)
+    stopped_in = len(bad) // 7
+    assert all(b[1].failure is None for b in blocks[:stopped_in])
+    assert all(b[1].failure == bad.failure and len(b[1]) == 0 for b in blocks[stopped_in + 1 :])
+    with pytest.raises(ValueError, match="block_ticks"):
+        simulate(perpendicular, runs, settings, on_block=blocks.append, block_ticks=0)
+
+
+def test_an_exception_mid_run_first_hands_on_every_completed_tick(perpendicular):
+    """A law that raises on its 24th call: on_block has received exactly ticks 0-22, then the
+    exception propagates."""
+
+    class Breaks(ControlLaw):
+        calls = 0
+
+        def __call__(self, e, e_dot, dt):
+            Breaks.calls += 1
+            if Breaks.calls == 24:
+                raise RuntimeError("broken")
+            return 300 * e + 30 * e_dot, {}
+
+    blocks: list[list] = []
+    with pytest.raises(RuntimeError, match="broken"):
+        simulate(perpendicular, [_run(Breaks())], LoopSettings(duration=1.0), on_block=blocks.append, block_ticks=10)
+    np.testing.assert_allclose(_joined(blocks, 0, "t"), np.arange(23) * 0.01)
+    assert [len(b[0]) for b in blocks] == [10, 10, 3]
