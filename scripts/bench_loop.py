@@ -5,6 +5,9 @@ controller latency for two joints.
 
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
    100 Hz control), recording off, against
+   - the same suite recording every channel at the control rate, as ``mrrsim run`` does by
+     default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
+     directory;
    - the physics floor: the same models stepped the same number of steps with no controller,
      the way the suite steps them (both configurations, which share one structure, in one
      mujoco.batch.Batch with a model per run, same threads, 10 substeps per tick);
@@ -14,8 +17,8 @@ controller latency for two joints.
 2. One controller tick for two joints (TrackingController.step on a (2,) angle vector):
    each controller of the suite, and the IT2 fixed controller with TSK5 against exact KM;
    then the same two inside the loop (the parallel robot simulated with that one controller).
-Medians over repeats; the suite, the floor and the replay are interleaved in each repeat, and
-each ratio is the median of the per-repeat ratios.
+Medians over repeats; the suite, the recorded suite, the floor and the replay are interleaved in
+each repeat, and each ratio is the median of the per-repeat ratios.
 """
 
 from __future__ import annotations
@@ -23,7 +26,9 @@ from __future__ import annotations
 import argparse
 import platform
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -31,6 +36,7 @@ from mujoco.batch import Batch
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
+from mrrsim.experiment.recording import SuiteRecorder
 from mrrsim.experiment.build import control_law, loop_settings, reference, robot_description
 from mrrsim.control import TrackingController
 from mrrsim.resources import configs_dir
@@ -61,6 +67,12 @@ def main() -> None:
 
     def suite():
         run_suite(config, progress=False)
+
+    def recorded():
+        with tempfile.TemporaryDirectory() as directory:
+            recorder = SuiteRecorder(Path(directory), config)
+            run_suite(config, progress=False, on_block=recorder, block_ticks=config.record.block_ticks)
+            recorder.close(complete=True)
 
     def floor():
         # As the suite steps them: robots of one structure in one Batch, one model per run.
@@ -101,15 +113,20 @@ def main() -> None:
         f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
     )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
-    walls: dict[str, list[float]] = {"suite": [], "floor": [], "replay": []}
+    walls: dict[str, list[float]] = {"suite": [], "recorded": [], "floor": [], "replay": []}
     for _ in range(args.repeats):
-        for name, fn in (("suite", suite), ("floor", floor), ("replay", replay)):
+        for name, fn in (("suite", suite), ("recorded", recorded), ("floor", floor), ("replay", replay)):
             walls[name].append(_median_time(fn, 1))
     t_serial = _median_time(serial, max(1, args.repeats // 2))
     med = {k: statistics.median(v) for k, v in walls.items()}
     ratio = {k: statistics.median(s / o for s, o in zip(walls["suite"], v)) for k, v in walls.items()}
     print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
     print(f"{'paper suite (mrrsim run, recording off)':<44} {med['suite']:9.2f} {1.0:13.2f}")
+    recorded_ratio = statistics.median(r / s for r, s in zip(walls["recorded"], walls["suite"]))
+    print(
+        f"{'paper suite, recording on (MCAP + .rrd)':<44} {med['recorded']:9.2f} {1 / recorded_ratio:13.2f}"
+        f"   recorded / off = {recorded_ratio:.2f}, target <= 2"
+    )
     print(f"{'physics floor (same Batch, no controller)':<44} {med['floor']:9.2f} {ratio['floor']:13.2f}   target <= 2")
     print(f"{'physics replay (suite torques, open loop)':<44} {med['replay']:9.2f} {ratio['replay']:13.2f}")
     print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {med['suite'] / t_serial:13.2f}")

@@ -224,7 +224,7 @@ def test_link_poses_match_mujoco_on_every_standard_robot():
 
 
 def _cli(*args: str, **popen) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": str(TESTS), "RERUN_ANALYTICS": "0"}
+    env = {**os.environ, "PYTHONPATH": str(TESTS)}
     script = Path(sys.executable).with_name("mrrsim")
     return subprocess.Popen(
         [str(script), *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen
