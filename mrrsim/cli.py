@@ -194,10 +194,8 @@ def _plot(args: argparse.Namespace) -> int:
     except (ValueError, ValidationError) as err:
         print(f"mrrsim plot: {err}", file=sys.stderr)
         return 2
-    order = {
-        (robot, c.name): i
-        for i, (robot, c) in enumerate((r, c) for r in robot_labels(config) for c in config.controllers)
-    }
+    pairs = itertools.product(robot_labels(config), (c.name for c in config.controllers))
+    order = {pair: i for i, pair in enumerate(pairs)}  # config order, as mrrsim run drew them
     runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
     results = [RunResult(r.robot, r.controller, r.trace, None, r.trace.failure) for r in runs]
     out = Path(args.out) if args.out else Path(args.run_dir)

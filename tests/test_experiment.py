@@ -73,6 +73,8 @@ def test_metrics_by_hand_and_window():
         ({"controllers": [{"name": "x", "type": "fuzzy_fixed", "sets": "t3"}]}, "controllers.0.fuzzy_fixed.sets"),
         ({"reference": {"kind": "square"}}, "reference: Input tag 'square'"),
         ({"robots": [{"name": "r", "modules": [{"name": "g", "module": "gripper"}]}]}, "robots.0"),
+        ({"robots": ["parallel", "parallel"]}, "robot names must be unique"),
+        ({"record": {"pose_decimation": 0}}, "record.pose_decimation: Input should be greater than or equal to 1"),
     ],
 )
 def test_bad_configs_are_rejected_before_running(tmp_path, changes, message):

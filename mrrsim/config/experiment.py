@@ -176,7 +176,7 @@ class RecordConfig(_Strict):
         1, ge=1, description="link poses every this many control ticks (MCAP FrameTransforms, Rerun's 3D robot)"
     )
     block_ticks: int = Field(
-        1000, ge=1, description="control ticks handed to the recorders at a time (bounds what an interruption can lose)"
+        1000, ge=1, description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)"
     )
 
 
@@ -208,6 +208,9 @@ class ExperimentConfig(_Strict):
         names = [c.name for c in self.controllers]
         if len(set(names)) != len(names):
             raise ValueError(f"controller names must be unique, got {names}")
+        robots = [r if isinstance(r, str) else r.name for r in self.robots]
+        if len(set(robots)) != len(robots):  # they name the tables' sections and the recordings
+            raise ValueError(f"robot names must be unique, got {robots}")
         if self.baseline not in names:
             raise ValueError(f"baseline {self.baseline!r} is not one of the controllers {names}")
         if self.window.end is not None and self.window.end <= self.window.start:

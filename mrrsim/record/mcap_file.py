@@ -9,7 +9,7 @@ Channels (log time = simulated time, ns):
   each link frame (:mod:`mrrsim.record.poses`) every ``pose_decimation`` ticks, which Foxglove's
   3D panel and Rerun's MCAP import both decode.
 
-Metadata records: ``run`` (robot, controller, control period, joint and link names), ``config``
+Metadata records: ``run`` (robot, controller, control period, experiment name), ``config``
 (the resolved experiment config as JSON), ``versions`` (mrrsim, mujoco, numpy, Python, git commit,
 seed), and, on close, ``end`` (complete or not, ticks, failure). Chunks are zstd-compressed and
 the summary section carries statistics (message counts per channel). The writer is Foxglove's

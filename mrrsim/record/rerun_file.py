@@ -27,7 +27,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from mrrsim.record.channels import channel_fields
-from mrrsim.record.poses import BASE, LinkFrames, LinkPoses
+from mrrsim.record.poses import LinkFrames, LinkPoses
 from mrrsim.sim import Trace
 
 TIMELINE = "sim_time"
@@ -62,10 +62,7 @@ def blueprint(n_joints: int) -> rrb.Blueprint:
         for j in range(1, n_joints + 1)
     ]
     return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="/robot", name="robot"), rrb.Horizontal(*columns), column_shares=[2, 3]
-        ),
-        collapse_panels=False,
+        rrb.Horizontal(rrb.Spatial3DView(origin="/robot", name="robot"), rrb.Horizontal(*columns), column_shares=[2, 3])
     )
 
 
