@@ -131,6 +131,7 @@ def simulate(
         m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
     robot = RobotReadout.from_model(models[0])
     n_runs, n_joints, n_ticks, period = len(runs), robot.n_joints, settings.n_ticks, settings.control_period
+    substeps = settings.substeps
     qadr, dadr, act = (_as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
     limit, gear = robot.torque_limit, robot.gear
 
@@ -263,7 +264,7 @@ def simulate(
                 record["tau_d"][k] = tau_d
             record["q"][k], record["qd"][k], record["tau_cmd"][k], record["tau"][k] = q, qd, slot, tau
             done = k + 1
-            batch.step(ids=None if ids.size == n_runs else ids, nstep=settings.substeps)
+            batch.step(ids=None if ids.size == n_runs else ids, nstep=substeps)
             if on_tick is not None:
                 on_tick()
             if done - flushed >= block_ticks:
