@@ -176,7 +176,9 @@ class RecordConfig(_Strict):
         1, ge=1, description="link poses every this many control ticks (MCAP FrameTransforms, Rerun's 3D robot)"
     )
     block_ticks: int = Field(
-        1000, ge=1, description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)"
+        3000,
+        ge=1,
+        description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)",
     )
 
 

@@ -90,7 +90,7 @@ def run_batches(
     config: ExperimentConfig,
     progress: bool = True,
     on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
-    block_ticks: int = 1000,
+    block_ticks: int = 3000,
     planned: tuple[list[str], list[SuiteBatch]] | None = None,
 ) -> Iterator[list[RunResult]]:
     """Simulate the suite batch by batch, yielding each batch's results as it finishes.
@@ -126,7 +126,7 @@ def run_suite(
     config: ExperimentConfig,
     progress: bool = True,
     on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
-    block_ticks: int = 1000,
+    block_ticks: int = 3000,
 ) -> list[RunResult]:
     """Every robot × controller of ``config``, in config order.
 

@@ -100,9 +100,11 @@ class McapRecorder:
         for group, fields in channel_fields(trace).items():
             if not fields:
                 continue
-            log = self._channel(group, fields).log
+            # The channel's Rust side directly: the Python wrapper's checks for dict messages cost
+            # a microsecond a message, a tenth of the recording's budget.
+            log = self._channel(group, fields).base.log
             for stamp, message in zip(stamps, _json_messages(fields)):
-                log(message, log_time=stamp)
+                log(message, stamp, None)
         self._log_poses(poses)
         self.ticks += len(trace)
 

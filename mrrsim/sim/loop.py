@@ -100,7 +100,7 @@ def simulate(
     threads: int = 0,
     on_tick: Callable[[], None] | None = None,
     on_block: Callable[[list[Trace]], None] | None = None,
-    block_ticks: int = 1000,
+    block_ticks: int = 3000,
 ) -> list[Trace]:
     """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
