@@ -221,6 +221,23 @@ def test_link_poses_match_mujoco_on_every_standard_robot():
         want_pos, want_quat = _kinematics(model, q)
         np.testing.assert_allclose(pos, want_pos, atol=1e-12)
         np.testing.assert_allclose(quat, want_quat, atol=1e-12)
+        # Each drawn geom, placed by its link's pose and its pose in the link, is where MuJoCo has it.
+        data = mujoco.MjData(model)
+        data.qpos[frames.qpos_adr] = q[0]
+        mujoco.mj_kinematics(model, data)
+        index = {name: i for i, name in enumerate(frames.names)}
+        for geom in frames.geoms:
+            g = model.geom(geom.name).id
+            if geom.link == "base":
+                link_pos, link_mat = np.zeros(3), np.eye(3)
+            else:
+                link_pos, link_mat = pos[0, index[geom.link]], np.empty(9)
+                mujoco.mju_quat2Mat(link_mat, quat[0, index[geom.link]])
+                link_mat = link_mat.reshape(3, 3)
+            geom_mat = np.empty(9)
+            mujoco.mju_quat2Mat(geom_mat, geom.quat)
+            np.testing.assert_allclose(link_pos + link_mat @ geom.pos, data.geom_xpos[g], atol=1e-12)
+            np.testing.assert_allclose(link_mat @ geom_mat.reshape(3, 3), data.geom_xmat[g].reshape(3, 3), atol=1e-12)
 
 
 def _cli(*args: str, **popen) -> subprocess.Popen:
