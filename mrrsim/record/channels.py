@@ -25,6 +25,8 @@ import numpy as np
 from mrrsim.sim import Trace
 
 GROUPS = ("joint_state", "control", "controller")
+Groups = dict[str, dict[str, np.ndarray]]
+"""Group -> series name -> array with the tick as first axis."""
 _JOINT_STATE = ("q", "qd", "q_meas", "q_d", "qd_d")
 _CONTROL = ("tau", "tau_cmd", "tau_d")
 _DERIVED = ("e", "e_dot")
@@ -55,7 +57,7 @@ DESCRIPTIONS = {
 }
 
 
-def channel_fields(trace: Trace) -> dict[str, dict[str, np.ndarray]]:
+def channel_fields(trace: Trace) -> Groups:
     """Group -> series name -> array with the tick as first axis (``t`` is (T,), joints (T, J, …))."""
     joint_state = {"t": trace.t, **{k: getattr(trace, k) for k in _JOINT_STATE + _DERIVED}}
     parts = {k: v for k, v in trace.controller.items() if k.startswith("u_")}
@@ -67,7 +69,7 @@ def channel_fields(trace: Trace) -> dict[str, dict[str, np.ndarray]]:
     }
 
 
-def trace_from_channels(groups: dict[str, dict[str, np.ndarray]], failure: str | None = None) -> Trace:
+def trace_from_channels(groups: Groups, failure: str | None = None) -> Trace:
     """The Trace whose :func:`channel_fields` are ``groups`` (the derived errors are dropped)."""
     joint_state, control = groups["joint_state"], groups["control"]
     controller = {k: v for k, v in control.items() if k not in _CONTROL}

@@ -29,9 +29,8 @@ from foxglove.channels import FrameTransformChannel
 from foxglove.mcap import MCAPWriteOptions
 from foxglove.messages import FrameTransform, Quaternion, Timestamp, Vector3
 
-from mrrsim.record.channels import channel_fields, json_schema
+from mrrsim.record.channels import Groups, json_schema
 from mrrsim.record.poses import LinkFrames, LinkPoses
-from mrrsim.sim import Trace
 
 TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
 TF_TOPIC = "/tf"
@@ -77,7 +76,7 @@ class McapRecorder:
             self.writer.write_metadata(name, record)
         self.channels: dict[str, foxglove.Channel] = {}
         self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
-        self.ticks, self.failure, self.closed = 0, None, False
+        self.closed = False
 
     def _channel(self, group: str, fields: dict[str, np.ndarray]) -> foxglove.Channel:
         channel = self.channels.get(group)
@@ -90,14 +89,10 @@ class McapRecorder:
             )
         return channel
 
-    def extend(self, trace: Trace, poses: LinkPoses) -> None:
-        """Append the ticks of ``trace`` (a block of the run, in time order) and the link poses."""
-        if trace.failure is not None:
-            self.failure = trace.failure
-        if not len(trace):
-            return
-        stamps = np.rint(trace.t * 1e9).astype(np.int64).tolist()
-        for group, fields in channel_fields(trace).items():
+    def extend(self, t: np.ndarray, groups: Groups, poses: LinkPoses) -> None:
+        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses."""
+        stamps = np.rint(t * 1e9).astype(np.int64).tolist()
+        for group, fields in groups.items():
             if not fields:
                 continue
             # The channel's Rust side directly: the Python wrapper's checks for dict messages cost
@@ -106,7 +101,6 @@ class McapRecorder:
             for stamp, message in zip(stamps, _json_messages(fields)):
                 log(message, stamp, None)
         self._log_poses(poses)
-        self.ticks += len(trace)
 
     def _log_poses(self, poses: LinkPoses) -> None:
         log = self.tf.log
@@ -125,13 +119,13 @@ class McapRecorder:
                     log_time=stamp,
                 )
 
-    def close(self, complete: bool) -> None:
+    def close(self, complete: bool, ticks: int, failure: str | None) -> None:
         """Write the ``end`` metadata and finish the file (summary, statistics); idempotent."""
         if self.closed:
             return
         self.closed = True
-        end: dict[str, Any] = {"complete": str(complete).lower(), "ticks": str(self.ticks)}
-        if self.failure is not None:
-            end["failure"] = self.failure
+        end: dict[str, Any] = {"complete": str(complete).lower(), "ticks": str(ticks)}
+        if failure is not None:
+            end["failure"] = failure
         self.writer.write_metadata("end", end)
         self.writer.close()

@@ -26,18 +26,16 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from mrrsim.record.channels import channel_fields
+from mrrsim.record.channels import Groups
 from mrrsim.record.poses import LinkFrames, LinkPoses
-from mrrsim.sim import Trace
 
 TIMELINE = "sim_time"
 APPLICATION = "mrrsim"
 _PLOTS = {"position": ("q", "q_d", "q_meas"), "rate": ("qd", "qd_d"), "error": ("e",), "error_rate": ("e_dot",)}
 
 
-def entity_series(trace: Trace) -> dict[str, tuple[list[str], np.ndarray]]:
-    """Entity (below ``/joint{j}``) -> (series names, values (T, J, S)) for one block."""
-    groups = channel_fields(trace)
+def entity_series(groups: Groups) -> dict[str, tuple[list[str], np.ndarray]]:
+    """Entity (below ``/joint{j}``) -> (series names, values (T, J, S)) for one block's groups."""
     state, control, internals = groups["joint_state"], groups["control"], groups["controller"]
     out = {plot: (list(names), np.stack([state[n] for n in names], axis=-1)) for plot, names in _PLOTS.items()}
     out["torque"] = (list(control), np.stack(list(control.values()), axis=-1))
@@ -107,16 +105,12 @@ class RerunRecorder:
         self.rec.send_recording_name(name)
         _log_geoms(self.rec, self.frames)
         self.named: set[str] = set()
-        self.ticks, self.failure, self.closed = 0, None, False
+        self.closed = False
 
-    def extend(self, trace: Trace, poses: LinkPoses) -> None:
-        """Append the ticks of ``trace`` (a block of the run, in time order) and the link poses."""
-        if trace.failure is not None:
-            self.failure = trace.failure
-        if not len(trace):
-            return
-        send, time = self.rec.send_columns, [rr.TimeColumn(TIMELINE, duration=trace.t)]
-        for entity, (names, values) in entity_series(trace).items():
+    def extend(self, t: np.ndarray, groups: Groups, poses: LinkPoses) -> None:
+        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses."""
+        send, time = self.rec.send_columns, [rr.TimeColumn(TIMELINE, duration=t)]
+        for entity, (names, values) in entity_series(groups).items():
             for j in range(values.shape[1]):
                 path = f"/joint{j + 1}/{entity}"
                 if path not in self.named:
@@ -132,14 +126,13 @@ class RerunRecorder:
                     indexes=posed,
                     columns=rr.Transform3D.columns(translation=poses.pos[:, i], quaternion=_xyzw(poses.quat[:, i])),
                 )
-        self.ticks += len(trace)
 
-    def close(self, complete: bool) -> None:
+    def close(self, complete: bool, ticks: int, failure: str | None) -> None:
         """Record whether the run completed, flush and close the file; idempotent."""
         if self.closed:
             return
         self.closed = True
-        end = {"complete": complete, "ticks": self.ticks, "failure": self.failure or ""}
+        end = {"complete": complete, "ticks": ticks, "failure": failure or ""}
         self.rec.send_property("end", rr.AnyValues(**end))
         self.rec.flush()
         self.rec.disconnect()

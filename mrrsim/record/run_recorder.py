@@ -6,6 +6,7 @@ from pathlib import Path
 
 import mujoco
 
+from mrrsim.record.channels import channel_fields
 from mrrsim.record.mcap_file import McapRecorder
 from mrrsim.record.poses import LinkFrames, block_poses
 from mrrsim.record.rerun_file import RerunRecorder
@@ -35,7 +36,7 @@ class RunRecorder:
             self.writers.append(McapRecorder(Path(f"{stem}.mcap"), self.frames, metadata))
         if rerun:
             self.writers.append(RerunRecorder(Path(f"{stem}.rrd"), self.frames, recording_id, name))
-        self.ticks = 0
+        self.ticks, self.failure = 0, None
         self.t_end = 0.0
         """Time of the last tick recorded, s."""
 
@@ -44,20 +45,25 @@ class RunRecorder:
         return [Path(w.path) for w in self.writers]
 
     def extend(self, trace: Trace) -> None:
+        """Append a block of the run's Trace (in time order; empty once the run has stopped)."""
+        if trace.failure is not None:
+            self.failure = trace.failure
+        if not len(trace):
+            return
         if self.writers:
+            groups = channel_fields(trace)
             poses = block_poses(self.frames, self.model, trace, self.ticks, self.pose_decimation)
             for writer in self.writers:
-                writer.extend(trace, poses)
-        if len(trace):
-            self.ticks += len(trace)
-            self.t_end = float(trace.t[-1])
+                writer.extend(trace.t, groups, poses)
+        self.ticks += len(trace)
+        self.t_end = float(trace.t[-1])
 
     def close(self, complete: bool) -> None:
         """Finish every file, even if one of them fails to close."""
         errors = []
         for writer in self.writers:
             try:
-                writer.close(complete)
+                writer.close(complete, self.ticks, self.failure)
             except Exception as err:  # noqa: BLE001 - close the others, then report
                 errors.append(err)
         if errors:
