@@ -147,6 +147,34 @@ def _run(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _stability(args: argparse.Namespace) -> int:
+    """Analyse a stability case of Chapter 3: print its tables beside the thesis's, draw its plots."""
+    from mrrsim.config import ConfigError, apply_override, read_yaml, validate
+    from mrrsim.config.stability import SisoStabilityCase
+    from mrrsim.record import new_run_dir
+    from mrrsim.stability.siso_case import analyse, report_text, write_plots
+
+    try:
+        data = read_yaml(args.config)
+        for assignment in args.set:
+            data = apply_override(data, assignment)
+        kind = data.get("kind") if isinstance(data, dict) else None
+        if kind != "siso":
+            raise ConfigError(f"{args.config}: kind: {kind!r} is not a stability case mrrsim runs yet (only 'siso')")
+        case = validate(data, SisoStabilityCase, str(args.config))
+        report = analyse(case)
+    except (ConfigError, ValueError) as err:
+        print(f"mrrsim stability: {err}", file=sys.stderr)
+        return 2
+    text = report_text(report)
+    directory = new_run_dir(Path(args.logs), f"stability-{case.name}")
+    (directory / "report.md").write_text(text + "\n")
+    plots = write_plots(report, directory)
+    print(text)
+    print(f"\nwrote {directory} ({len(plots)} figures)")
+    return 0
+
+
 def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     directory = Path(args.run_dir)
     if not directory.is_dir():
@@ -255,6 +283,14 @@ def build_parser() -> argparse.ArgumentParser:
             sub.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
             sub.add_argument("--no-record", action="store_true", help="skip the MCAP and Rerun recordings")
         sub.set_defaults(run=fn)
+
+    stability = commands.add_parser("stability", help="LMI stability analysis of a Chapter 3 case")
+    stability.add_argument("config", help="stability YAML, e.g. configs/stability/case_a.yaml")
+    stability.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
+    )
+    stability.add_argument("--logs", default="logs", help="directory that receives the report directory")
+    stability.set_defaults(run=_stability)
 
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")

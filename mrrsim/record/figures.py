@@ -34,16 +34,32 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def series_figure(path: Path, t: FloatArray, series: dict[str, FloatArray], title: str, ylabel: str) -> Path:
-    """One plot of several named time series against t (s)."""
+def series_figure(
+    path: Path, t: FloatArray, series: dict[str, FloatArray], title: str, ylabel: str, xlabel: str = "time (s)"
+) -> Path:
+    """One plot of several named series against t (time in s, or a sample index with ``xlabel``)."""
     fig, ax = plt.subplots(figsize=(8, 3.6))
     for name, values in series.items():
         ax.plot(t[: len(values)], values, label=name, linewidth=1.0)
-    ax.set_xlabel("time (s)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
+    return _save(fig, path)
+
+
+def region_figure(
+    path: Path, x: FloatArray, y: FloatArray, regions: dict[str, np.ndarray], xlabel: str, ylabel: str, title: str
+) -> Path:
+    """Where on an (x, y) grid each named boolean region (shape (len(y), len(x))) holds, side by side."""
+    fig, axes = plt.subplots(1, len(regions), figsize=(4.2 * len(regions), 3.8), squeeze=False, sharey=True)
+    for ax, (name, region) in zip(axes[0], regions.items()):
+        ax.pcolormesh(x, y, region.astype(float), cmap="Greens", vmin=0, vmax=1.25, shading="nearest")
+        ax.set_title(f"{name}: {int(region.sum())}/{region.size}", fontsize=9)
+        ax.set_xlabel(xlabel)
+    axes[0, 0].set_ylabel(ylabel)
+    fig.suptitle(title, fontsize=10)
     return _save(fig, path)
 
 

@@ -1,0 +1,110 @@
+"""A common P ≻ 0 for a set of LMIs: solved with cvxpy, or checked for a given P with numpy.
+
+Every LMI here is homogeneous in P (each is L(P) ≻ 0 with L linear), so P is normalised by
+trace(P) = 1 and the solver maximises the smallest eigenvalue t over P and every symmetrised
+L(P): the LMIs hold with a common P exactly when t > 0, and t is the margin of the binding one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable, Sequence
+
+import cvxpy as cp
+import numpy as np
+
+Matrix = np.ndarray | cp.Expression
+
+
+@dataclasses.dataclass(frozen=True)
+class Lmi:
+    """One condition ``build(P) ≻ 0``; ``build`` is linear in P and works on numpy arrays and on
+    cvxpy expressions alike."""
+
+    name: str
+    build: Callable[[Matrix], Matrix]
+
+
+@dataclasses.dataclass(frozen=True)
+class Certificate:
+    """The answer for one set of LMIs: a common P (trace 1) and every LMI's margin.
+
+    ``status`` is ``"feasible"``, ``"infeasible"`` (the solver found the best margin ≤ 0: no
+    common P exists) or ``"solver failure: …"`` (no answer either way)."""
+
+    status: str
+    P: np.ndarray | None
+    margins: dict[str, float]
+    """LMI name -> smallest eigenvalue of its symmetrised matrix at P (and ``"P"`` for P itself)."""
+    solver_status: str = ""
+
+    @property
+    def feasible(self) -> bool:
+        return self.status == "feasible"
+
+    @property
+    def binding(self) -> str | None:
+        """The LMI with the smallest margin."""
+        return min(self.margins, key=self.margins.get) if self.margins else None
+
+
+def _symmetric(matrix: Matrix) -> Matrix:
+    return (matrix + matrix.T) / 2
+
+
+def margins(lmis: Sequence[Lmi], P: np.ndarray) -> dict[str, float]:
+    """Smallest eigenvalue of P and of each symmetrised ``build(P)``, for a given P."""
+    P = np.asarray(P, dtype=float)
+    out = {"P": float(np.linalg.eigvalsh(_symmetric(P))[0])}
+    for lmi in lmis:
+        out[lmi.name] = float(np.linalg.eigvalsh(_symmetric(np.asarray(lmi.build(P), dtype=float)))[0])
+    return out
+
+
+def check(lmis: Sequence[Lmi], P: np.ndarray, tol: float = 0.0) -> Certificate:
+    """Whether a given P (for example the thesis's) satisfies every LMI, without solving."""
+    P = np.asarray(P, dtype=float)
+    if P.ndim != 2 or P.shape[0] != P.shape[1]:
+        raise ValueError(f"P must be a square matrix, got shape {P.shape}")
+    found = margins(lmis, P)
+    return Certificate("feasible" if min(found.values()) > tol else "infeasible", P, found, "checked")
+
+
+class LmiProblem:
+    """The cvxpy problem for a set of LMIs, built once. LMIs whose matrices hold cvxpy
+    Parameters (DPP) are re-solved for new parameter values without being rebuilt; ``check``
+    gives the same LMIs with plain numbers, against which each answer's margins are computed."""
+
+    def __init__(self, lmis: Sequence[Lmi], size: int, solver: str = "CLARABEL") -> None:
+        if not lmis:
+            raise ValueError("no LMIs to solve")
+        self.lmis, self.solver = list(lmis), solver
+        self.P = cp.Variable((size, size), symmetric=True)
+        self.t = cp.Variable()
+        constraints = [cp.trace(self.P) == 1, self.P >> self.t * np.eye(size)]
+        for lmi in self.lmis:
+            matrix = _symmetric(lmi.build(self.P))
+            constraints.append(matrix >> self.t * np.eye(matrix.shape[0]))
+        self.problem = cp.Problem(cp.Maximize(self.t), constraints)
+
+    def solve(self, check: Sequence[Lmi] | None = None, tol: float = 1e-9) -> Certificate:
+        """The common P of largest margin (trace P = 1), or why there is none. The verdict comes
+        from the margins recomputed with numpy at the solver's P, so a solver's inaccuracy cannot
+        turn an infeasible set into a certificate."""
+        try:
+            self.problem.solve(solver=self.solver)
+        except cp.error.SolverError as err:
+            return Certificate(f"solver failure: {err}", None, {}, "error")
+        status = self.problem.status
+        if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE, cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE):
+            return Certificate(f"solver failure: status {status}", None, {}, str(status))
+        if self.P.value is None:
+            return Certificate(f"solver failure: status {status}", None, {}, str(status))
+        value = _symmetric(self.P.value)
+        found = margins(self.lmis if check is None else check, value)
+        return Certificate("feasible" if min(found.values()) > tol else "infeasible", value, found, str(status))
+
+
+def solve(lmis: Sequence[Lmi], size: int, solver: str = "CLARABEL", tol: float = 1e-9) -> Certificate:
+    """The common P of largest margin (trace P = 1) for LMIs with plain numbers, or why there is none."""
+    return LmiProblem(lmis, size, solver).solve(tol=tol)

@@ -1,0 +1,243 @@
+"""The SISO IT2 TSK A2-C0 loop of Sec. 3.3: plant and controller rules, the closed loop, and
+two stability certificates for it.
+
+Plant rule i (3.60): xⁱ(k+1) = Σⱼ aⁱⱼ x(k−j+1) + bⁱ u(k); controller rule l (3.54):
+uˡ = Σⱼ cˡⱼ x(k−j+1); u(k) = m′Σv̲ˡuˡ/Σv̲ˡ + n′Σv̄ˡuˡ/Σv̄ˡ (3.55) and x(k+1) = mΣf̲ⁱxⁱ/Σf̲ⁱ +
+nΣf̄ⁱxⁱ/Σf̄ⁱ (3.62). The state is the delay line x(k) = [x(k), …, x(k−n+1)].
+
+- :func:`thesis_lmis`: (3.85)–(3.87) with the coefficient sets (3.78), (3.80), (3.82), as the
+  thesis states them, from its closed-loop matrix (3.69).
+- :func:`vertex_lmis`: the loop itself. Substituting (3.55) into (3.62) gives a first row
+  (mΣw̲ⁱaⁱ + nΣw̄ⁱaⁱ) + (mΣw̲ⁱbⁱ + nΣw̄ⁱbⁱ)(m′Σv̲ˡcˡ + n′Σv̄ˡcˡ) (normalised weights) above exact
+  shift rows. It is multilinear in the four weight vectors, each on a simplex, so C(x) is a
+  convex combination of the M²Q² vertex matrices C_ijlq (first row m aⁱ + n aʲ + (m bⁱ + n bʲ)
+  (m′cˡ + n′c^q)), and one P with C_vᵀPC_v − P ≺ 0 at every vertex (posed through the Schur
+  complement) makes V = xᵀPx decrease along every trajectory: global asymptotic stability.
+
+(3.69) and the loop agree in the first row but not below it: (3.69) weights each shift row of
+(3.66) by m + n + (m + n)(m′ + n′) instead of 1, so its C is the loop's only when that sum is 1
+(:func:`thesis_closed_loop` against :func:`closed_loop`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+
+import cvxpy as cp
+import numpy as np
+
+from mrrsim.stability.lmi import Certificate, Lmi, LmiProblem, Matrix
+
+
+def companion(first_row: np.ndarray) -> np.ndarray:
+    """The n×n matrix of (3.66): ``first_row`` above a sub-diagonal of ones (the delay line)."""
+    row = np.asarray(first_row, dtype=float)
+    out = np.zeros((row.size, row.size))
+    out[0] = row
+    out[1:, :-1] = np.eye(row.size - 1)
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class SisoLoop:
+    """Plant rules (a: (M, n), b: (M,)) and controller rules (c: (Q, n)) of an A2-C0 loop."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+
+    def __post_init__(self) -> None:
+        a, b, c = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (self.a, self.b, self.c))
+        if a.ndim != 2 or c.ndim != 2:
+            raise ValueError(f"a and c must be (rules, order) arrays, got shapes {a.shape} and {c.shape}")
+        if b.shape != (a.shape[0],):
+            raise ValueError(f"b needs one gain per plant rule: {b.shape} for {a.shape[0]} rules")
+        if c.shape[1] != a.shape[1]:
+            raise ValueError(f"plant order {a.shape[1]} and controller order {c.shape[1]} differ")
+        if a.shape[1] < 1 or not (np.isfinite(a).all() and np.isfinite(b).all() and np.isfinite(c).all()):
+            raise ValueError("the rule coefficients must be finite")
+        object.__setattr__(self, "a", a)
+        object.__setattr__(self, "b", b)
+        object.__setattr__(self, "c", c)
+
+    @property
+    def order(self) -> int:
+        return self.a.shape[1]
+
+    @property
+    def A(self) -> np.ndarray:
+        """A_i of (3.66), (M, n, n)."""
+        return np.stack([companion(row) for row in self.a])
+
+    @property
+    def B(self) -> np.ndarray:
+        """B_{i,l} of (3.66), (M, Q, n, n): first row bⁱ·cˡ."""
+        return np.stack([np.stack([companion(bi * cl) for cl in self.c]) for bi in self.b])
+
+
+def coefficient_sets(m: float, n: float, mp: float, np_: float) -> tuple[list[float], list[float], list[float]]:
+    """a (3.78), b (3.80) and c (3.82), every member (equal values included, so that the lists
+    keep their length whatever m, n, m′ and n′ are)."""
+    a = [m * m, m * n, n * n]
+    b = [m * m * mp, m * n * mp, m * m * np_, m * n * np_, n * n * mp, n * n * np_]
+    c = [
+        m * m * mp * mp,
+        n * n * np_ * np_,
+        m * m * mp * np_,
+        m * n * mp * np_,
+        m * m * np_ * np_,
+        m * n * np_ * np_,
+        m * n * mp * mp,
+        n * n * mp * mp,
+        n * n * mp * np_,
+    ]
+    return a, b, c
+
+
+def thesis_lmis(
+    loop: SisoLoop, m: float, n: float, mp: float, np_: float, coefficients: tuple[list, list, list] | None = None
+) -> list[Lmi]:
+    """(3.85)–(3.87) for all i, j ≤ M and l, q ≤ Q, with (3.87)'s second term as Bⱼ,qᵀPBᵢ,ₗ (the
+    symmetric part of (3.81); the thesis prints Bⱼ,ₗᵀPBᵢ,q). ``coefficients`` replaces the sets
+    a, b, c (for cvxpy Parameters, see :class:`TuningSearch`)."""
+    A, B = loop.A, loop.B
+    a_set, b_set, c_set = coefficient_sets(m, n, mp, np_) if coefficients is None else coefficients
+    M, Q = B.shape[:2]
+    out = []
+    for i, j in itertools.combinations_with_replacement(range(M), 2):
+        for k, a in enumerate(a_set):
+            out.append(
+                Lmi(
+                    f"(3.85) i={i + 1} j={j + 1} a{k + 1}",
+                    lambda P, i=i, j=j, a=a: P - 18 * a * (A[j].T @ P @ A[i] + A[i].T @ P @ A[j]),
+                )
+            )
+    for i, j, l in itertools.product(range(M), range(M), range(Q)):
+        for k, b in enumerate(b_set):
+            out.append(
+                Lmi(
+                    f"(3.86) i={i + 1} j={j + 1} l={l + 1} b{k + 1}",
+                    lambda P, i=i, j=j, l=l, b=b: (
+                        P
+                        - 9 * b * (B[j, l].T @ P @ A[i] + A[i].T @ P @ B[j, l])
+                        - 9 * b * (A[j].T @ P @ B[i, l] + B[i, l].T @ P @ A[j])
+                    ),
+                )
+            )
+    pairs = list(itertools.product(range(M), range(Q)))
+    for (i, l), (j, q) in itertools.combinations_with_replacement(pairs, 2):
+        for k, c in enumerate(c_set):
+            out.append(
+                Lmi(
+                    f"(3.87) i={i + 1} l={l + 1} j={j + 1} q={q + 1} c{k + 1}",
+                    lambda P, i=i, l=l, j=j, q=q, c=c: P - 18 * c * (B[i, l].T @ P @ B[j, q] + B[j, q].T @ P @ B[i, l]),
+                )
+            )
+    return out
+
+
+def vertex_parts(loop: SisoLoop, m: float, n: float) -> dict[tuple[int, int, int, int], tuple[np.ndarray, ...]]:
+    """C_ijlq = C0 + m′·E1 + n′·E2 at each vertex: the loop's closed-loop matrix when the lower
+    plant weight sits on rule i, the upper on rule j, the lower controller weight on rule l and
+    the upper on rule q. C0 = companion(m aⁱ + n aʲ); E1, E2 hold only the first rows
+    (m bⁱ + n bʲ) cˡ and (m bⁱ + n bʲ) c^q."""
+    out = {}
+    M, Q = len(loop.b), len(loop.c)
+    for i, j, l, q in itertools.product(range(M), range(M), range(Q), range(Q)):
+        gain = m * loop.b[i] + n * loop.b[j]
+        E1, E2 = np.zeros((loop.order,) * 2), np.zeros((loop.order,) * 2)
+        E1[0], E2[0] = gain * loop.c[l], gain * loop.c[q]
+        out[i, j, l, q] = (companion(m * loop.a[i] + n * loop.a[j]), E1, E2)
+    return out
+
+
+def vertex_matrices(
+    loop: SisoLoop, m: float, n: float, mp: float, np_: float
+) -> dict[tuple[int, int, int, int], np.ndarray]:
+    """The vertex matrices C_ijlq at given (m′, n′)."""
+    return {v: C0 + mp * E1 + np_ * E2 for v, (C0, E1, E2) in vertex_parts(loop, m, n).items()}
+
+
+def _schur(P: Matrix, C: Matrix) -> Matrix:
+    """[[P, CᵀP], [PC, P]] ≻ 0 ⇔ P ≻ 0 and CᵀPC − P ≺ 0."""
+    if isinstance(P, np.ndarray) and isinstance(C, np.ndarray):
+        return np.block([[P, C.T @ P], [P @ C, P]])
+    return cp.bmat([[P, C.T @ P], [P @ C, P]])
+
+
+def vertex_lmis(loop: SisoLoop, m: float, n: float, mp, np_) -> list[Lmi]:
+    """The sound certificate: C_vᵀPC_v − P ≺ 0 at all M²Q² vertices (Schur form). ``mp`` and
+    ``np_`` may be cvxpy Parameters: C_v is affine in them, so the LMIs stay DPP."""
+    return [
+        Lmi(f"vertex i={i + 1} j={j + 1} l={l + 1} q={q + 1}", lambda P, C=C0 + mp * E1 + np_ * E2: _schur(P, C))
+        for (i, j, l, q), (C0, E1, E2) in vertex_parts(loop, m, n).items()
+    ]
+
+
+class TuningSearch:
+    """Feasibility of one certificate over many (m′, n′): the cvxpy problem is built once with
+    Parameters (DPP) and re-solved at each point. ``certificate`` is ``"vertex"`` (the loop's,
+    sound) or ``"thesis"`` ((3.85)–(3.87))."""
+
+    def __init__(
+        self, loop: SisoLoop, m: float, n: float, certificate: str = "vertex", solver: str = "CLARABEL"
+    ) -> None:
+        if certificate not in ("vertex", "thesis"):
+            raise ValueError(f"certificate must be 'vertex' or 'thesis', got {certificate!r}")
+        self.loop, self.m, self.n, self.certificate = loop, m, n, certificate
+        self.mp, self.np_ = cp.Parameter(), cp.Parameter()
+        if certificate == "vertex":
+            lmis = vertex_lmis(loop, m, n, self.mp, self.np_)
+        else:
+            sizes = [len(s) for s in coefficient_sets(m, n, 1.0, 1.0)]
+            self.coefficients = tuple([cp.Parameter() for _ in range(k)] for k in sizes)
+            lmis = thesis_lmis(loop, m, n, 1.0, 1.0, self.coefficients)
+        self.problem = LmiProblem(lmis, loop.order, solver)
+
+    def lmis(self, mp: float, np_: float) -> list[Lmi]:
+        """The same LMIs with plain numbers at (m′, n′)."""
+        build = vertex_lmis if self.certificate == "vertex" else thesis_lmis
+        return build(self.loop, self.m, self.n, mp, np_)
+
+    def solve(self, mp: float, np_: float) -> Certificate:
+        self.mp.value, self.np_.value = mp, np_
+        if self.certificate == "thesis":
+            for params, values in zip(self.coefficients, coefficient_sets(self.m, self.n, mp, np_)):
+                for param, value in zip(params, values):
+                    param.value = value
+        return self.problem.solve(check=self.lmis(mp, np_))
+
+
+def _normalised(weights: np.ndarray) -> np.ndarray:
+    weights = np.asarray(weights, dtype=float)
+    total = weights.sum()
+    if not total > 0:
+        raise ValueError("firing strengths must not all be zero")
+    return weights / total
+
+
+def closed_loop(
+    loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
+) -> np.ndarray:
+    """C(x) of the loop itself at given firing strengths: (3.55) substituted into (3.62)."""
+    wl, wu, vl, vu = (_normalised(w) for w in (f_lower, f_upper, v_lower, v_upper))
+    gain = m * wl @ loop.b + n * wu @ loop.b
+    row = m * wl @ loop.a + n * wu @ loop.a + gain * (mp * vl @ loop.c + np_ * vu @ loop.c)
+    return companion(row)
+
+
+def thesis_closed_loop(
+    loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
+) -> np.ndarray:
+    """C of (3.69) at given firing strengths: the weighted sum of A_i and B_{i,l} as printed."""
+    wl, wu, vl, vu = (_normalised(w) for w in (f_lower, f_upper, v_lower, v_upper))
+    A, B = loop.A, loop.B
+    return (
+        m * np.einsum("i,ikj->kj", wl, A)
+        + n * np.einsum("i,ikj->kj", wu, A)
+        + m * mp * np.einsum("i,l,ilkj->kj", wl, vl, B)
+        + m * np_ * np.einsum("i,l,ilkj->kj", wl, vu, B)
+        + n * mp * np.einsum("i,l,ilkj->kj", wu, vl, B)
+        + n * np_ * np.einsum("i,l,ilkj->kj", wu, vu, B)
+    )

@@ -1,0 +1,195 @@
+"""Run a SISO stability case (Sec. 3.3, Example 1 case a): both certificates at the thesis's
+tunings and over a grid of (m′, n′), the thesis's own P checked against each, falsification
+beside every certificate, and the responses of Fig. 3.3."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from mrrsim.config.stability import IT2Gaussian, SisoStabilityCase
+from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
+from mrrsim.stability.lmi import Certificate, check, solve
+from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
+from mrrsim.stability.siso_sim import Falsification, SisoSets, falsify_rules, falsify_weights, simulate
+
+
+def _set(g: IT2Gaussian) -> IntervalSet:
+    return gaussian_uncertain_std(g.mean, g.sigma_lower, g.sigma_upper)
+
+
+def loop_and_sets(case: SisoStabilityCase) -> tuple[SisoLoop, SisoSets]:
+    loop = SisoLoop(np.array(case.a), np.array(case.b), np.array(case.c))
+    sets = SisoSets(
+        plant=[[_set(g) for g in rule] for rule in case.plant_sets],
+        controller=[[_set(g) for g in rule] for rule in case.controller_sets],
+    )
+    return loop, sets
+
+
+@dataclasses.dataclass
+class TuningResult:
+    mp: float
+    np_: float
+    thesis: Certificate
+    """(3.85)–(3.87) solved."""
+    vertex: Certificate
+    """The loop's vertex LMIs solved."""
+    thesis_P_thesis: Certificate | None
+    """The thesis's printed P against (3.85)–(3.87)."""
+    thesis_P_vertex: Certificate | None
+    """The thesis's printed P against the vertex LMIs."""
+    falsified_thesis_form: Falsification | None
+    """The (3.85)–(3.87) P on (3.69)'s loop, with random weights."""
+    falsified_thesis_on_loop: Falsification | None
+    """The same P on the loop itself, with random weights."""
+    falsified_vertex: Falsification | None
+    """The vertex P on the loop itself, with random weights, and on the rules' own loop."""
+    falsified_rules: Falsification | None
+
+
+@dataclasses.dataclass
+class SisoReport:
+    case: SisoStabilityCase
+    tunings: list[TuningResult]
+    grid_mp: np.ndarray | None
+    grid_np: np.ndarray | None
+    grid_thesis: np.ndarray | None
+    """Feasible under (3.85)–(3.87), (n′ points, m′ points)."""
+    grid_vertex: np.ndarray | None
+    responses: dict[str, np.ndarray]
+
+
+def analyse(case: SisoStabilityCase) -> SisoReport:
+    loop, sets = loop_and_sets(case)
+    m, n, box = case.m, case.n, case.state_box
+    rng = np.random.default_rng(case.seed)
+    tunings = []
+    for point in case.tuning:
+        mp, np_ = point.mp, point.np_
+        th_lmis, vx_lmis = thesis_lmis(loop, m, n, mp, np_), vertex_lmis(loop, m, n, mp, np_)
+        thesis, vertex = solve(th_lmis, loop.order), solve(vx_lmis, loop.order)
+        P_t = None if point.thesis_P is None else np.array(point.thesis_P)
+        tunings.append(
+            TuningResult(
+                mp,
+                np_,
+                thesis,
+                vertex,
+                None if P_t is None else check(th_lmis, P_t),
+                None if P_t is None else check(vx_lmis, P_t),
+                falsify_weights(loop, thesis.P, m, n, mp, np_, box, rng, form=thesis_closed_loop)
+                if thesis.feasible
+                else None,
+                falsify_weights(loop, thesis.P, m, n, mp, np_, box, rng) if thesis.feasible else None,
+                falsify_weights(loop, vertex.P, m, n, mp, np_, box, rng) if vertex.feasible else None,
+                falsify_rules(loop, sets, vertex.P, m, n, mp, np_, box, rng, trajectories=50)
+                if vertex.feasible
+                else None,
+            )
+        )
+    grid_mp = grid_np = grid_thesis = grid_vertex = None
+    if case.grid is not None:
+        grid_mp = np.linspace(*case.grid.mp, case.grid.points)
+        grid_np = np.linspace(*case.grid.np_, case.grid.points)
+        searches = {name: TuningSearch(loop, m, n, name) for name in ("thesis", "vertex")}
+        found = {
+            name: np.array([[search.solve(mp, np_).feasible for mp in grid_mp] for np_ in grid_np])
+            for name, search in searches.items()
+        }
+        grid_thesis, grid_vertex = found["thesis"], found["vertex"]
+    responses = {
+        f"m′ = {p.mp:g}, n′ = {p.np_:g}": simulate(loop, sets, m, n, p.mp, p.np_, case.history, case.steps)
+        for p in case.tuning
+    }
+    return SisoReport(case, tunings, grid_mp, grid_np, grid_thesis, grid_vertex, responses)
+
+
+def _matrix(P: np.ndarray | None) -> str:
+    if P is None:
+        return "–"
+    return "[" + "; ".join(" ".join(f"{v:.3f}" for v in row) for row in P) + "]"
+
+
+def _verdict(c: Certificate | None) -> str:
+    if c is None:
+        return "–"
+    margin = min(c.margins.values()) if c.margins else float("nan")
+    return f"{c.status} (margin {margin:.3g}, binding {c.binding})" if c.margins else c.status
+
+
+def _falsified(f: Falsification | None) -> str:
+    if f is None:
+        return "–"
+    verdict = "V fell at every step" if f.passed else f"V rose at {f.violations} steps"
+    return f"{verdict} (max V⁺/V {f.worst_ratio:.3f}, {f.trajectories} runs × {f.steps} steps)"
+
+
+def report_text(report: SisoReport) -> str:
+    """Table 3.1 beside ours, the thesis's P under both sets of LMIs, falsification, the grid."""
+    case = report.case
+    lines = [
+        f"## {case.title or case.name}",
+        "",
+        f"m = {case.m:g}, n = {case.n:g}; states in {list(case.state_box)}",
+        "",
+    ]
+    lines += [
+        "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for t, point in zip(report.tunings, case.tuning):
+        P_t = None if point.thesis_P is None else np.array(point.thesis_P)
+        ours = t.thesis.P
+        if ours is not None and P_t is not None:
+            ours = ours * (P_t[0, 0] / ours[0, 0])
+        lines.append(
+            f"| {t.mp:g} | {t.np_:g} | {_matrix(P_t)} | {t.thesis.status} | {_matrix(ours)} | "
+            f"{_verdict(t.thesis_P_thesis)} | {t.vertex.status} | {_verdict(t.thesis_P_vertex)} |"
+        )
+    lines += ["", "Falsification (random initial states in the box; random firing strengths redrawn every step):", ""]
+    lines += [
+        "| m′ | n′ | (3.85)–(3.87) P on (3.69)'s loop | same P on the loop itself | vertex P on the loop itself | vertex P on the rules' loop |",
+        "|---|---|---|---|---|---|",
+    ]
+    for t in report.tunings:
+        lines.append(
+            f"| {t.mp:g} | {t.np_:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
+            f"{_falsified(t.falsified_vertex)} | {_falsified(t.falsified_rules)} |"
+        )
+    if report.grid_thesis is not None:
+        total = report.grid_thesis.size
+        lines += [
+            "",
+            f"Over a {len(report.grid_mp)} × {len(report.grid_np)} grid of m′ ∈ [{report.grid_mp[0]:g}, {report.grid_mp[-1]:g}], "
+            f"n′ ∈ [{report.grid_np[0]:g}, {report.grid_np[-1]:g}]: (3.85)–(3.87) feasible at "
+            f"{int(report.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(report.grid_vertex.sum())}/{total}; "
+            f"both at {int((report.grid_thesis & report.grid_vertex).sum())}.",
+        ]
+    return "\n".join(lines)
+
+
+def write_plots(report: SisoReport, directory: Path) -> list[Path]:
+    """Fig. 3.3's responses, and the certified (m′, n′) region under each certificate."""
+    from mrrsim.record.figures import region_figure, series_figure
+
+    case = report.case
+    k = np.arange(1, len(next(iter(report.responses.values()))) + 1, dtype=float)
+    paths = [
+        series_figure(directory / f"{case.name}_response.png", k, report.responses, case.title or case.name, "x(k)")
+    ]
+    if report.grid_thesis is not None:
+        paths.append(
+            region_figure(
+                directory / f"{case.name}_certified.png",
+                report.grid_mp,
+                report.grid_np,
+                {"(3.85)–(3.87)": report.grid_thesis, "vertex LMIs of the loop": report.grid_vertex},
+                "m′",
+                "n′",
+                f"(m′, n′) certified: {case.name}",
+            )
+        )
+    return paths

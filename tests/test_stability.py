@@ -1,0 +1,181 @@
+"""Stability of the SISO IT2 TSK loop (Sec. 3.3): matrices against the thesis's printed ones,
+the closed loop against (3.55) and (3.62) written out, certificates against Lyapunov theory,
+the thesis's own P, and falsification by simulation."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_discrete_lyapunov
+
+from mrrsim.config import read_yaml, validate
+from mrrsim.config.stability import SisoStabilityCase
+from mrrsim.resources import configs_dir
+from mrrsim.stability import (
+    SisoLoop,
+    TuningSearch,
+    check,
+    closed_loop,
+    solve,
+    thesis_closed_loop,
+    thesis_lmis,
+    vertex_lmis,
+)
+from mrrsim.stability.lmi import Lmi
+from mrrsim.stability.siso import vertex_matrices
+from mrrsim.stability.siso_case import loop_and_sets
+from mrrsim.stability.siso_sim import falsify_rules, falsify_weights, firing_interval, simulate
+
+CASE_A = SisoLoop(a=[[2.3, -2.0], [1.5, -1.0]], b=[0.7, 0.01], c=[[-0.9, -1.08], [1.4, -2.1]])
+TABLE_3_1 = {
+    (0.2, 0.2): [[24.691, -23.500], [-23.500, 44.044]],
+    (0.32, 0.32): [[21.279, -20.197], [-20.197, 37.998]],
+    (0.45, 0.38): [[16.645, -15.745], [-15.745, 29.746]],
+}
+
+
+def test_matrices_are_the_thesis_3_128_to_3_130():
+    """A_i and B_il of (3.66) against the printed (3.128)-(3.130) (3 decimals). The printed B12 is
+    b²c¹ and B21 is b¹c², the other way round from (3.66)'s labels."""
+    np.testing.assert_allclose(CASE_A.A, [[[2.3, -2], [1, 0]], [[1.5, -1], [1, 0]]])
+    B = CASE_A.B
+    np.testing.assert_allclose(B[0, 0], [[-0.63, -0.756], [1, 0]], atol=5e-4)
+    np.testing.assert_allclose(B[1, 0], [[-0.009, -0.011], [1, 0]], atol=5e-4)  # printed as B12
+    np.testing.assert_allclose(B[0, 1], [[0.980, -1.470], [1, 0]], atol=5e-4)  # printed as B21
+    np.testing.assert_allclose(B[1, 1], [[0.014, -0.021], [1, 0]], atol=5e-4)
+
+
+def _one_step_by_hand(loop, m, n, mp, np_, fl, fu, vl, vu, x):
+    """(3.55) into (3.62), written out: the loop's next state from the rules."""
+    rules_u = loop.c @ x
+    u = mp * (vl @ rules_u) / vl.sum() + np_ * (vu @ rules_u) / vu.sum()
+    rules_x = loop.a @ x + loop.b * u
+    return m * (fl @ rules_x) / fl.sum() + n * (fu @ rules_x) / fu.sum()
+
+
+def test_closed_loop_is_the_rules_substituted_and_3_69_differs_below_the_first_row():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        m, n, mp, np_ = rng.uniform(0.05, 1.0, 4)
+        fl, fu, vl, vu = (rng.uniform(0.01, 1, 2) for _ in range(4))
+        x = rng.normal(size=2)
+        C = closed_loop(CASE_A, m, n, mp, np_, fl, fu, vl, vu)
+        assert (C @ x)[0] == pytest.approx(_one_step_by_hand(CASE_A, m, n, mp, np_, fl, fu, vl, vu, x), rel=1e-12)
+        np.testing.assert_array_equal(C[1], [1.0, 0.0])  # the delay line shifts exactly
+        T = thesis_closed_loop(CASE_A, m, n, mp, np_, fl, fu, vl, vu)
+        np.testing.assert_allclose(T[0], C[0], rtol=1e-12)
+        # (3.69) weights every shift row by m + n + (m + n)(m′ + n′), not by 1.
+        np.testing.assert_allclose(T[1], [(m + n) * (1 + mp + np_), 0.0], rtol=1e-12)
+    # ... so the two agree only where that weight is 1.
+    m = n = 0.25
+    mp, np_ = 0.6, 0.4
+    w = [np.array([0.3, 0.7])] * 4
+    np.testing.assert_allclose(thesis_closed_loop(CASE_A, m, n, mp, np_, *w), closed_loop(CASE_A, m, n, mp, np_, *w))
+
+
+def test_closed_loop_is_the_convex_combination_of_the_vertex_matrices():
+    rng = np.random.default_rng(1)
+    vertices = vertex_matrices(CASE_A, 0.1, 0.1, 0.3, 0.7)
+    for _ in range(20):
+        wl, wu, vl, vu = (rng.dirichlet(np.ones(2)) for _ in range(4))
+        combined = sum(wl[i] * wu[j] * vl[l] * vu[q] * C for (i, j, l, q), C in vertices.items())
+        np.testing.assert_allclose(closed_loop(CASE_A, 0.1, 0.1, 0.3, 0.7, wl, wu, vl, vu), combined, atol=1e-14)
+
+
+def test_vertex_certificate_agrees_with_lyapunov_theory_on_a_single_vertex():
+    """With one plant and one controller rule the loop is linear: a P exists iff ρ(C) < 1."""
+    for gain, stable in ((-0.3, True), (0.5, False)):
+        loop = SisoLoop(a=[[1.2, -0.5]], b=[1.0], c=[[gain, 0.0]])
+        C = vertex_matrices(loop, 0.5, 0.5, 0.5, 0.5)[0, 0, 0, 0]
+        assert (max(abs(np.linalg.eigvals(C))) < 1) == stable
+        found = solve(vertex_lmis(loop, 0.5, 0.5, 0.5, 0.5), 2)
+        assert found.feasible == stable
+        if stable:  # the discrete Lyapunov equation's P passes the checker too
+            P = solve_discrete_lyapunov(C.T, np.eye(2))
+            assert check(vertex_lmis(loop, 0.5, 0.5, 0.5, 0.5), P).feasible
+        else:
+            assert found.status == "infeasible" and min(found.margins.values()) <= 0
+
+
+def test_checker_margins_are_the_smallest_eigenvalues():
+    P = np.array([[2.0, 0.5], [0.5, 1.0]])
+    lmis = [Lmi("shifted", lambda P: P - 0.5 * np.eye(2) if isinstance(P, np.ndarray) else P - 0.5 * np.eye(2))]
+    found = check(lmis, P)
+    assert found.margins["P"] == pytest.approx(np.linalg.eigvalsh(P)[0])
+    assert found.margins["shifted"] == pytest.approx(np.linalg.eigvalsh(P)[0] - 0.5)
+    with pytest.raises(ValueError, match="square"):
+        check(lmis, np.ones((2, 3)))
+
+
+def test_the_thesis_p_satisfies_its_lmis_but_not_the_loop():
+    """Table 3.1's P pass (3.85)-(3.87), as the thesis says; on the loop itself V = xᵀPx rises
+    (falsified by simulation), while the vertex certificate's P makes it fall everywhere."""
+    rng = np.random.default_rng(2)
+    for (mp, np_), P in TABLE_3_1.items():
+        P = np.array(P)
+        assert check(thesis_lmis(CASE_A, 0.1, 0.1, mp, np_), P).feasible
+        assert not check(vertex_lmis(CASE_A, 0.1, 0.1, mp, np_), P).feasible
+        on_3_69 = falsify_weights(CASE_A, P, 0.1, 0.1, mp, np_, (-3, 1), rng, form=thesis_closed_loop, trajectories=40)
+        on_loop = falsify_weights(CASE_A, P, 0.1, 0.1, mp, np_, (-3, 1), rng, trajectories=40)
+        assert on_3_69.passed and not on_loop.passed
+        vertex = solve(vertex_lmis(CASE_A, 0.1, 0.1, mp, np_), 2)
+        assert vertex.feasible and falsify_weights(CASE_A, vertex.P, 0.1, 0.1, mp, np_, (-3, 1), rng).passed
+
+
+def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
+    for mp, np_ in TABLE_3_1:
+        found = solve(thesis_lmis(CASE_A, 0.1, 0.1, mp, np_), 2)
+        assert found.feasible and found.P is not None and np.trace(found.P) == pytest.approx(1)
+        assert min(found.margins.values()) > 0 and found.binding in found.margins
+        assert len(found.margins) == 1 + 3 * 3 + 8 * 6 + 10 * 9
+
+
+def test_dpp_search_gives_the_same_verdicts_as_solving_afresh():
+    for certificate, build in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
+        search = TuningSearch(CASE_A, 0.1, 0.1, certificate)
+        for mp, np_ in itertools.product((0.176, 0.35, 0.5), (0.149, 0.7, 1.299)):
+            assert search.solve(mp, np_).feasible == solve(build(CASE_A, 0.1, 0.1, mp, np_), 2).feasible
+    with pytest.raises(ValueError, match="certificate"):
+        TuningSearch(CASE_A, 0.1, 0.1, "lucky")
+
+
+def test_solver_failure_is_told_apart_from_infeasibility():
+    failed = solve(vertex_lmis(CASE_A, 0.1, 0.1, 0.2, 0.2), 2, solver="NO_SUCH_SOLVER")
+    assert failed.status.startswith("solver failure") and not failed.feasible and failed.P is None
+    infeasible = solve(vertex_lmis(CASE_A, 0.1, 0.1, 0.5, 1.299), 2)
+    assert infeasible.status == "infeasible"
+
+
+def test_bad_loops_are_rejected():
+    with pytest.raises(ValueError, match="one gain per plant rule"):
+        SisoLoop(a=[[1.0, 0.0]], b=[1.0, 2.0], c=[[0.1, 0.1]])
+    with pytest.raises(ValueError, match="order"):
+        SisoLoop(a=[[1.0, 0.0]], b=[1.0], c=[[0.1, 0.1, 0.1]])
+    with pytest.raises(ValueError, match="finite"):
+        SisoLoop(a=[[np.nan, 0.0]], b=[1.0], c=[[0.1, 0.1]])
+
+
+def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsification():
+    case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
+    loop, sets = loop_and_sets(case)
+    lower, upper = firing_interval(sets.plant, np.array([0.5, -1.0]))
+    assert (lower <= upper).all() and (lower > 0).all()
+    x = simulate(loop, sets, case.m, case.n, 0.2, 0.2, case.history, 40)
+    assert x[:2].tolist() == [0.1, 0.01] and abs(x[-5:]).max() < 1e-6  # Fig. 3.3: settles within ~15 samples
+    P = solve(vertex_lmis(loop, case.m, case.n, 0.2, 0.2), 2).P
+    result = falsify_rules(loop, sets, P, case.m, case.n, 0.2, 0.2, case.state_box, np.random.default_rng(3), 30)
+    assert result.passed and result.worst_ratio < 1
+
+
+def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cli):
+    out = mrrsim_cli(
+        "stability", str(configs_dir() / "stability" / "case_a.yaml"), "--logs", str(tmp_path), "--set", "grid.points=3"
+    )
+    assert out.returncode == 0, out.stderr
+    assert "| 0.2 | 0.2 | [24.691 -23.500; -23.500 44.044] | feasible |" in out.stdout
+    (directory,) = tmp_path.iterdir()
+    assert {p.name for p in directory.iterdir()} == {"report.md", "case_a_response.png", "case_a_certified.png"}
+    bad = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]")
+    assert bad.returncode == 2 and "b has 1 gains for 2 plant rules" in bad.stderr and "Traceback" not in bad.stderr
