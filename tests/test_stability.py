@@ -179,3 +179,87 @@ def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cl
     assert {p.name for p in directory.iterdir()} == {"report.md", "case_a_response.png", "case_a_certified.png"}
     bad = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]")
     assert bad.returncode == 2 and "b has 1 gains for 2 plant rules" in bad.stderr and "Traceback" not in bad.stderr
+
+
+# --- Sec. 3.4: T1 TS plant, IT2 TS controller --------------------------------------------
+
+from mrrsim.stability.mimo import (  # noqa: E402
+    TsLoop,
+    continuous_lmis,
+    discrete_lmis,
+    reduced_closed_loop,
+    reduced_set,
+    vertex_set,
+)
+from mrrsim.stability.mimo import closed_loop as ts_closed_loop  # noqa: E402
+
+PENDULUM_A = [[[0, 1], [17.3118, 0]], [[0, 1], [9.3696, 0]]]
+PENDULUM_B = [[0, -0.1765], [0, -0.0052]]
+P_3_138 = np.array([[0.6219, 0.0852], [0.0852, 0.0324]])
+
+
+def _random_ts(rng, r=3, n=2):
+    return TsLoop(A=rng.normal(size=(r, n, n)), b=rng.normal(size=(r, n)), F=rng.normal(size=(r, n)))
+
+
+def test_g_and_the_reduced_set_of_3_110_and_3_114():
+    rng = np.random.default_rng(4)
+    for r in (2, 3):
+        loop = _random_ts(rng, r)
+        G = loop.G(0.3, 0.8)
+        for i, j, l in itertools.product(range(r), repeat=3):
+            by_hand = loop.A[i] + 0.3 * loop.b[i] @ loop.F[j] + 0.8 * loop.b[i] @ loop.F[l]
+            np.testing.assert_allclose(G[i, j, l], by_hand, atol=1e-12)
+        H = reduced_set(loop, 0.3, 0.8)
+        assert len(H) == r * (r * r + 1) // 2 and len(vertex_set(loop, 0.3, 0.8)) == r**3
+        # The H_t see m′ and n′ only through m′ + n′.
+        for a, b in zip(H.values(), reduced_set(loop, 0.9, 0.2).values()):
+            np.testing.assert_allclose(a, b, atol=1e-12)
+
+
+def test_the_reduced_set_reproduces_3_108_only_for_symmetric_weights():
+    rng = np.random.default_rng(5)
+    loop = _random_ts(rng)
+    q, wl, wu = (rng.uniform(0.05, 1, 3) for _ in range(3))
+    exact = ts_closed_loop(loop, 0.4, 0.7, q, wl, wu)
+    G, g = loop.G(0.4, 0.7), np.einsum("i,j,l->ijl", q / q.sum(), wl / wl.sum(), wu / wu.sum())
+    np.testing.assert_allclose(exact, np.einsum("ijl,ijlnk->nk", g, G), atol=1e-12)  # a convex combination
+    assert not np.allclose(reduced_closed_loop(loop, 0.4, 0.7, q, wl, wu), exact)  # IT2 weights: (3.117) ≠ (3.108)
+    even = np.ones(3)
+    np.testing.assert_allclose(
+        reduced_closed_loop(loop, 0.4, 0.7, even, even, even), ts_closed_loop(loop, 0.4, 0.7, even, even, even)
+    )
+
+
+def test_ts_lmis_agree_with_lyapunov_theory_on_one_rule():
+    for gain, stable in ((-2.0, True), (1.0, False)):
+        loop = TsLoop(A=[[[0.0, 1.0], [-1.0, -0.5]]], b=[[0.0, 1.0]], F=[[gain, gain]])
+        H = vertex_set(loop, 0.5, 0.5)
+        assert (np.linalg.eigvals(H["G111"]).real.max() < 0) == stable
+        assert solve(continuous_lmis(H), 2).feasible == stable
+        D = {k: np.eye(2) + 0.05 * v for k, v in H.items()}  # Euler discretisation: Schur iff Hurwitz for small steps
+        assert solve(discrete_lmis(D), 2).feasible == stable
+
+
+def test_case_b_p_3_138_fits_the_reduced_set_with_the_pole_placed_gain():
+    """(3.136) prints f² = [2551.6, 0.7640]; pole placement at e1 = e2 = −2 (as the text says) needs
+    [2551.6, 764.0]. With that gain the thesis's P (3.138) satisfies the reduced continuous LMIs
+    (3.137) and our own P is close to it; with the printed one it does not. The sound vertex set
+    is infeasible: its vertex G211 (plant rule 2 under controller rule 1) is itself unstable."""
+    printed = TsLoop(A=PENDULUM_A, b=PENDULUM_B, F=[[120.6667, 22.6667], [2551.6, 0.7640]])
+    placed = TsLoop(A=PENDULUM_A, b=PENDULUM_B, F=[[120.6667, 22.6667], [2551.6, 764.0]])
+    np.testing.assert_allclose(np.linalg.eigvals(placed.A[1] + placed.b[1] @ placed.F[1]).real, [-2, -2], atol=0.25)
+    assert not check(continuous_lmis(reduced_set(printed, 1.0, 0.9)), P_3_138).feasible
+    assert check(continuous_lmis(reduced_set(placed, 1.0, 0.9)), P_3_138).feasible
+    ours = solve(continuous_lmis(reduced_set(placed, 1.0, 0.9)), 2)
+    np.testing.assert_allclose(ours.P * P_3_138[0, 0] / ours.P[0, 0], P_3_138, atol=0.006)
+    vertices = vertex_set(placed, 1.0, 0.9)
+    assert np.linalg.eigvals(vertices["G211"]).real.max() > 0
+    assert solve(continuous_lmis(vertices), 2).status == "infeasible"
+
+
+def test_bad_ts_loops_are_rejected():
+    with pytest.raises(ValueError, match="square"):
+        TsLoop(A=np.zeros((2, 2, 3)), b=np.zeros((2, 2)), F=np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="inputs"):
+        TsLoop(A=np.zeros((2, 2, 2)), b=np.zeros((2, 2)), F=np.zeros((3, 2)))
