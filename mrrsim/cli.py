@@ -149,27 +149,20 @@ def _run(args: argparse.Namespace) -> int:
 
 def _stability(args: argparse.Namespace) -> int:
     """Analyse a stability case of Chapter 3: print its tables beside the thesis's, draw its plots."""
-    from mrrsim.config import ConfigError, apply_override, read_yaml, validate
-    from mrrsim.config.stability import SisoStabilityCase
+    from mrrsim.config import ConfigError, apply_override, read_yaml
     from mrrsim.record import new_run_dir
-    from mrrsim.stability.siso_case import analyse, report_text, write_plots
+    from mrrsim.stability.cases import run_case, write_case
 
     try:
         data = read_yaml(args.config)
         for assignment in args.set:
             data = apply_override(data, assignment)
-        kind = data.get("kind") if isinstance(data, dict) else None
-        if kind != "siso":
-            raise ConfigError(f"{args.config}: kind: {kind!r} is not a stability case mrrsim runs yet (only 'siso')")
-        case = validate(data, SisoStabilityCase, str(args.config))
-        report = analyse(case)
+        name, text, report, module = run_case(data, str(args.config))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim stability: {err}", file=sys.stderr)
         return 2
-    text = report_text(report)
-    directory = new_run_dir(Path(args.logs), f"stability-{case.name}")
-    (directory / "report.md").write_text(text + "\n")
-    plots = write_plots(report, directory)
+    directory = new_run_dir(Path(args.logs), f"stability-{name}")
+    plots = write_case(name, text, report, module, directory)
     print(text)
     print(f"\nwrote {directory} ({len(plots)} figures)")
     return 0

@@ -171,14 +171,24 @@ def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsifi
 
 def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cli):
     out = mrrsim_cli(
-        "stability", str(configs_dir() / "stability" / "case_a.yaml"), "--logs", str(tmp_path), "--set", "grid.points=3"
+        "stability",
+        str(configs_dir() / "stability" / "case_a.yaml"),
+        "--logs",
+        str(tmp_path / "a"),
+        "--set",
+        "grid.points=3",
     )
     assert out.returncode == 0, out.stderr
     assert "| 0.2 | 0.2 | [24.691 -23.500; -23.500 44.044] | feasible |" in out.stdout
-    (directory,) = tmp_path.iterdir()
+    pendulum = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_b.yaml"), "--logs", str(tmp_path / "b"))
+    assert pendulum.returncode == 0 and "| IT2 | 0.52 / 0.82 | 0.49 / 0.90 |" in pendulum.stdout, pendulum.stderr
+    assert len(list((tmp_path / "b").glob("*/*.png"))) == 3
+    (directory,) = (tmp_path / "a").iterdir()
     assert {p.name for p in directory.iterdir()} == {"report.md", "case_a_response.png", "case_a_certified.png"}
     bad = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]")
     assert bad.returncode == 2 and "b has 1 gains for 2 plant rules" in bad.stderr and "Traceback" not in bad.stderr
+    unknown = mrrsim_cli("stability", str(configs_dir() / "paper.yaml"))
+    assert unknown.returncode == 2 and "is not a stability case" in unknown.stderr
 
 
 # --- Sec. 3.4: T1 TS plant, IT2 TS controller --------------------------------------------
@@ -263,3 +273,59 @@ def test_bad_ts_loops_are_rejected():
         TsLoop(A=np.zeros((2, 2, 3)), b=np.zeros((2, 2)), F=np.zeros((2, 3)))
     with pytest.raises(ValueError, match="inputs"):
         TsLoop(A=np.zeros((2, 2, 2)), b=np.zeros((2, 2)), F=np.zeros((3, 2)))
+
+
+# --- Example 1 case b: the inverted pendulum ------------------------------------------------
+
+from scipy.linalg import expm  # noqa: E402
+from scipy.optimize import brentq  # noqa: E402
+
+from mrrsim.config.stability import PendulumCase  # noqa: E402
+from mrrsim.stability.pendulum import Pendulum, memberships, respond  # noqa: E402
+from mrrsim.stability.pendulum_case import analyse as analyse_pendulum  # noqa: E402
+
+
+def test_nonlinear_controller_places_the_linearised_poles_at_e1_e2():
+    """Central differences of the closed loop (3.132)+(3.133) at the origin: eigenvalues e1, e2."""
+    plant, h = Pendulum(), 1e-6
+    f = lambda x: plant.derivative(x, plant.nonlinear_control(x, -2.0, -3.0))  # noqa: E731
+    J = np.column_stack([(f(np.eye(2)[k] * h) - f(-np.eye(2)[k] * h)) / (2 * h) for k in range(2)])
+    np.testing.assert_allclose(sorted(np.linalg.eigvals(J).real), [-3.0, -2.0], atol=1e-5)
+
+
+def test_memberships_partition_and_bracket():
+    for x1 in np.linspace(-1.5, 1.5, 31):
+        lower, upper = memberships(x1, 0.0)
+        np.testing.assert_allclose(lower, upper)
+        assert lower.sum() == pytest.approx(1.0)
+        lower, upper = memberships(x1, 0.2)
+        assert (lower <= upper + 1e-15).all() and (lower >= 0).all() and (upper <= 1).all()
+
+
+def test_rise_and_settling_times_against_the_linearised_solution():
+    """At 1 mrad the linear controller's loop is linear: x₁(t) and the 90 %/10 % crossings match
+    expm of the linearisation, root-found independently."""
+    plant, F = Pendulum(), np.array([120.6667, 22.6667])
+    response = respond(plant, lambda x: float(F @ x), 0.001, duration=6.0)
+    a, m, l, g = plant.a, plant.m, plant.l, plant.g
+    D = 4 * l / 3 - a * m * l
+    K = np.array([[0.0, 1.0], [(g - a * F[0]) / D, -a * F[1] / D]])
+    x1 = lambda t: (expm(K * t) @ [0.001, 0.0])[0]  # noqa: E731
+    for t in (0.5, 1.0, 2.0):
+        assert response.x1[int(round(t / 0.001))] == pytest.approx(x1(t), rel=1e-4)
+    t90, t10 = brentq(lambda t: x1(t) - 0.0009, 0, 3), brentq(lambda t: x1(t) - 0.0001, 0, 6)
+    assert response.rise == pytest.approx(t10 - t90, abs=2e-3)
+    assert response.settling == pytest.approx(brentq(lambda t: x1(t) - 0.00002, 1, 6), abs=2e-3)
+
+
+def test_case_b_reproduces_table_3_2_qualitatively():
+    """The linear controller loses the pendulum beyond 0.7854 rad; T1, nonlinear and IT2 hold it
+    at every angle; the IT2 controller rises faster than T1 everywhere (the thesis's claim)."""
+    case = validate(read_yaml(configs_dir() / "stability" / "case_b.yaml"), PendulumCase, "case_b")
+    report = analyse_pendulum(case)
+    linear, t1, nonlinear, it2 = (report.responses[k] for k in ("linear", "T1", "nonlinear", "IT2"))
+    assert [r.stable for r in linear] == [True, False, False]
+    assert all(r.stable for r in t1 + nonlinear + it2)
+    assert all(b.rise < a.rise for a, b in zip(t1, it2))
+    assert linear[0].rise == pytest.approx(1.72, abs=0.05)  # the thesis's linear rise time
+    assert report.reduced.feasible and report.thesis_P_reduced.feasible and not report.vertex.feasible

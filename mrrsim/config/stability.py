@@ -1,7 +1,7 @@
 """Stability configs (``configs/stability/*.yaml``): a loop of Sec. 3.3 and what to ask of it.
 
-Only the SISO A2-C0 loop (Sec. 3.3, Example 1 case a) has a schema so far; the MIMO TS loops
-of Sec. 3.4 (cases b–d) follow.
+So far: the SISO A2-C0 loop (Sec. 3.3, Example 1 case a) and the inverted pendulum under a
+T1 TS plant model and an IT2 TS controller (Sec. 3.4, case b); cases c and d follow.
 """
 
 from __future__ import annotations
@@ -84,4 +84,42 @@ class SisoStabilityCase(_Strict):
                 len(point.thesis_P) != order or any(len(r) != order for r in point.thesis_P)
             ):
                 raise ValueError(f"thesis_P of (m′, n′) = ({point.mp}, {point.np_}) must be {order}×{order}")
+        return self
+
+
+class TransientRow(_Strict):
+    """One controller's rise and settling times as the thesis prints them (null: unstable)."""
+
+    controller: Literal["linear", "T1", "nonlinear", "IT2"]
+    times: list[tuple[float, float] | None] = Field(description="(t_r, t_s) per initial angle, s; null: unstable")
+
+
+class PendulumCase(_Strict):
+    """The inverted pendulum of Example 1 case b: a T1 TS model (3.134)–(3.135) with gains
+    (3.136), an IT2 TS controller (3.104), continuous-time LMIs (3.137), and (3.131)–(3.133)."""
+
+    kind: Literal["pendulum"]
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    title: str = ""
+    A: list[list[list[float]]] = Field(description="plant rule matrices A_i")
+    b: list[list[float]] = Field(description="plant rule input vectors b_i")
+    F: list[list[float]] = Field(description="controller rule gains f^j (u = f^j x)")
+    mp: float = Field(gt=0, description="m′ (3.104)")
+    np_: float = Field(gt=0, alias="np", description="n′ (3.104)")
+    thesis_P: list[list[float]] | None = Field(None, description="the thesis's P (3.138)")
+    spread: float = Field(0.2, ge=0, lt=1, description="relative width of the IT2 sets' footprint (Fig. 3.5)")
+    e1: float = Field(-2.0, lt=0, description="closed-loop eigenvalue of the nonlinear controller (3.133)")
+    e2: float = Field(-2.0, lt=0, description="closed-loop eigenvalue of the nonlinear controller (3.133)")
+    initial_angles: list[float] = Field(min_length=1, description="x₁(0), rad")
+    duration: float = Field(6.0, gt=0, description="simulated time, s")
+    thesis_table: list[TransientRow] = Field(default_factory=list, description="Table 3.2 as printed")
+    seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")
+
+    @model_validator(mode="after")
+    def _shapes(self) -> PendulumCase:
+        if len(self.A) != len(self.b) or len(self.A) != len(self.F):
+            raise ValueError(f"A, b and F need one entry per rule: {len(self.A)}, {len(self.b)}, {len(self.F)}")
+        for row in self.thesis_table:
+            if len(row.times) != len(self.initial_angles):
+                raise ValueError(f"thesis_table row {row.controller} needs one entry per initial angle")
         return self

@@ -48,6 +48,23 @@ class Certificate:
         return min(self.margins, key=self.margins.get) if self.margins else None
 
 
+@dataclasses.dataclass(frozen=True)
+class Falsification:
+    """Whether V = xᵀPx fell at every step of every simulated trajectory (or, for a continuous
+    loop, whether V̇ < 0 at every sampled state: then ``steps`` is 1)."""
+
+    trajectories: int
+    steps: int
+    violations: int
+    worst_ratio: float
+    """Discrete: the largest V(x(k+1)) / V(x(k)), below 1 when no step violated. Continuous:
+    the largest V̇ / V, below 0 when no sample violated."""
+
+    @property
+    def passed(self) -> bool:
+        return self.violations == 0
+
+
 def _symmetric(matrix: Matrix) -> Matrix:
     return (matrix + matrix.T) / 2
 

@@ -19,11 +19,12 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+from typing import Callable
 
 import cvxpy as cp
 import numpy as np
 
-from mrrsim.stability.lmi import Lmi, Matrix
+from mrrsim.stability.lmi import Falsification, Lmi, Matrix
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,3 +133,27 @@ def discrete_lmis(matrices: dict[str, np.ndarray]) -> list[Lmi]:
 def continuous_lmis(matrices: dict[str, np.ndarray]) -> list[Lmi]:
     """HᵀP + PH ≺ 0 for every H (3.137)."""
     return [Lmi(f"continuous {name}", lambda P, H=H: -(H.T @ P + P @ H)) for name, H in matrices.items()]
+
+
+def falsify_continuous(
+    loop: TsLoop,
+    P: np.ndarray,
+    mp: float,
+    np_: float,
+    box: np.ndarray,
+    rng: np.random.Generator,
+    weights: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None,
+    samples: int = 5000,
+) -> Falsification:
+    """V̇ = xᵀ(CᵀP + PC)x at random states in ``box`` ((n, 2) bounds), with C of (3.108) at random
+    firing strengths or, given ``weights(x) -> (q, w̲, w̄)``, at the membership functions' own."""
+    violations, worst = 0, -np.inf
+    r = loop.rules
+    for _ in range(samples):
+        x = rng.uniform(box[:, 0], box[:, 1])
+        q, wl, wu = weights(x) if weights is not None else (rng.dirichlet(np.ones(r)) for _ in range(3))
+        C = closed_loop(loop, mp, np_, q, wl, wu)
+        ratio = float(x @ (C.T @ P + P @ C) @ x) / float(x @ P @ x)
+        worst = max(worst, ratio)
+        violations += ratio >= 0
+    return Falsification(samples, 1, int(violations), float(worst))

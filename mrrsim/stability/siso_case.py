@@ -11,9 +11,9 @@ import numpy as np
 
 from mrrsim.config.stability import IT2Gaussian, SisoStabilityCase
 from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
-from mrrsim.stability.lmi import Certificate, check, solve
+from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
-from mrrsim.stability.siso_sim import Falsification, SisoSets, falsify_rules, falsify_weights, simulate
+from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, simulate
 
 
 def _set(g: IT2Gaussian) -> IntervalSet:

@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from mrrsim.fuzzy import IntervalSet
+from mrrsim.stability.lmi import Falsification
 from mrrsim.stability.siso import SisoLoop, closed_loop
 
 
@@ -51,21 +52,6 @@ def simulate(
         C = closed_loop(loop, m, n, mp, np_, fl, fu, vl, vu)
         x.append(float(C[0] @ state))
     return np.array(x)
-
-
-@dataclasses.dataclass(frozen=True)
-class Falsification:
-    """Whether V = xᵀPx fell at every step of every simulated trajectory."""
-
-    trajectories: int
-    steps: int
-    violations: int
-    worst_ratio: float
-    """Largest V(x(k+1)) / V(x(k)) seen; below 1 when no step violated."""
-
-    @property
-    def passed(self) -> bool:
-        return self.violations == 0
 
 
 def falsify_weights(

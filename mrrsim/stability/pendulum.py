@@ -1,0 +1,126 @@
+"""Example 1, case study b: the inverted pendulum on a cart, (3.131)–(3.133), under four
+controllers, simulated with ``scipy.integrate.solve_ivp``.
+
+The T1 TS model (3.134)–(3.135) and its gains (3.136) come from Tanaka and Wang's design
+[141]. Controllers: linear u = f¹x; T1 TS u = Σw_jf^jx/Σw_j; the nonlinear controller (3.133);
+IT2 TS u = m′Σw̲_jf^jx/Σw̲_j + n′Σw̄_jf^jx/Σw̄_j (3.104). Fig. 3.5's MFs are not in the text;
+:func:`memberships` documents the choice.
+
+Transient measures, for a regulation from x₁(0) to 0: the **rise time** is the time from the
+first |x₁| ≤ 0.9|x₁(0)| to the first |x₁| ≤ 0.1|x₁(0)|; the **settling time** is the last time
+|x₁| is outside 2 % of |x₁(0)|. A run that leaves |x₁| < π/2 or has not settled by the end is
+``unstable``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+HALF_PI = math.pi / 2
+
+
+@dataclasses.dataclass(frozen=True)
+class Pendulum:
+    """(3.131)–(3.132) with the thesis's values: m = 2 kg, M = 8 kg, 2l = 1 m, g = 9.81 m/s²."""
+
+    m: float = 2.0
+    M: float = 8.0
+    l: float = 0.5
+    g: float = 9.81
+
+    @property
+    def a(self) -> float:
+        return 1.0 / (self.m + self.M)
+
+    def derivative(self, x: np.ndarray, u: float) -> np.ndarray:
+        x1, x2 = x
+        a, m, l, g = self.a, self.m, self.l, self.g
+        num = g * math.sin(x1) - a * m * l * x2 * x2 * math.sin(2 * x1) / 2 - a * math.cos(x1) * u
+        return np.array([x2, num / (4 * l / 3 - a * m * l * math.cos(x1) ** 2)])
+
+    def nonlinear_control(self, x: np.ndarray, e1: float = -2.0, e2: float = -2.0) -> float:
+        """(3.133): linearised at x₁ = 0 it places the closed-loop poles at e1 and e2."""
+        x1, x2 = x
+        a, m, l, g = self.a, self.m, self.l, self.g
+        sec = 1 / math.cos(x1)
+        return (
+            g / a * math.tan(x1)
+            + 4 * l * e1 * e2 / (3 * a) * math.log(sec + math.tan(x1))
+            - e1 * e2 * m * l * math.sin(x1)
+            - (e1 + e2) * x2 / a * (4 * l / 3 * sec - a * m * l * math.cos(x1))
+        )
+
+
+def memberships(x1: float, spread: float) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper grades of "about 0" and "about ±π/2" on x₁ (rad).
+
+    Chosen for Fig. 3.5: the T1 sets are the triangle μ₀ = max(0, 1 − |x₁|/(π/2)) and its
+    complement μ₁ = 1 − μ₀ (a partition of unity on |x₁| ≤ π/2); the IT2 sets widen and narrow
+    the triangle by ``spread``: upper μ̄₀ uses half-width (1 + spread)·π/2, lower μ̲₀ uses
+    (1 − spread)·π/2, and "about ±π/2" takes the complements (μ̲₁ = 1 − μ̄₀, μ̄₁ = 1 − μ̲₀).
+    ``spread`` = 0 gives the T1 sets."""
+    r = abs(x1)
+    upper0 = max(0.0, 1 - r / ((1 + spread) * HALF_PI))
+    lower0 = max(0.0, 1 - r / ((1 - spread) * HALF_PI)) if spread < 1 else 0.0
+    return np.array([lower0, 1 - upper0]), np.array([upper0, 1 - lower0])
+
+
+def ts_control(F: np.ndarray, mp: float, np_: float, spread: float) -> Callable[[np.ndarray], float]:
+    """u = m′Σw̲_jF_jx/Σw̲_j + n′Σw̄_jF_jx/Σw̄_j (3.104); with spread 0 and m′ + n′ = 1, T1's (3.102)."""
+
+    def control(x: np.ndarray) -> float:
+        lower, upper = memberships(x[0], spread)
+        rules = F @ x
+        return mp * (lower @ rules) / lower.sum() + np_ * (upper @ rules) / upper.sum()
+
+    return control
+
+
+@dataclasses.dataclass(frozen=True)
+class Response:
+    t: np.ndarray
+    x1: np.ndarray
+    rise: float | None
+    settling: float | None
+
+    @property
+    def stable(self) -> bool:
+        return self.settling is not None
+
+
+def respond(
+    plant: Pendulum, control: Callable[[np.ndarray], float], x1_0: float, duration: float = 6.0, dt: float = 0.001
+) -> Response:
+    """x₁(t) from (x₁(0), 0) under ``control``, and its rise and settling times (None: unstable)."""
+
+    def fall(t, x):  # the pendulum has fallen: the model's cos x₁ terms break down past ±π/2
+        return HALF_PI - abs(x[0])
+
+    fall.terminal = True
+    solution = solve_ivp(
+        lambda t, x: plant.derivative(x, control(x)),
+        (0.0, duration),
+        [x1_0, 0.0],
+        method="RK45",
+        max_step=dt * 10,
+        rtol=1e-8,
+        atol=1e-10,
+        dense_output=True,
+        events=fall,
+    )
+    t = np.arange(0.0, solution.t[-1], dt)
+    x1 = solution.sol(t)[0]
+    if solution.status == 1:
+        return Response(t, x1, None, None)
+    size = abs(x1_0)
+    below90, below10 = np.flatnonzero(np.abs(x1) <= 0.9 * size), np.flatnonzero(np.abs(x1) <= 0.1 * size)
+    rise = float(t[below10[0]] - t[below90[0]]) if below10.size and below90.size else None
+    outside = np.flatnonzero(np.abs(x1) > 0.02 * size)
+    settled = outside.size == 0 or outside[-1] < len(t) - 1
+    settling = float(t[outside[-1] + 1]) if settled and outside.size else (0.0 if settled else None)
+    return Response(t, x1, rise, settling)
