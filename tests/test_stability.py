@@ -328,4 +328,63 @@ def test_case_b_reproduces_table_3_2_qualitatively():
     assert all(r.stable for r in t1 + nonlinear + it2)
     assert all(b.rise < a.rise for a, b in zip(t1, it2))
     assert linear[0].rise == pytest.approx(1.72, abs=0.05)  # the thesis's linear rise time
-    assert report.reduced.feasible and report.thesis_P_reduced.feasible and not report.vertex.feasible
+    assert report.certificates.reduced.feasible and report.certificates.thesis_P_reduced.feasible
+    assert not report.certificates.vertex.feasible
+
+
+# --- Example 2, cases c and d ---------------------------------------------------------------
+
+from mrrsim.config.stability import TsCase  # noqa: E402
+from mrrsim.stability import car_case, chua_case  # noqa: E402
+
+CHECK_3_144 = {  # HᵀPH − P as the thesis prints them, by the H they belong to
+    "G111": [[-85.369, -3.659], [-3.659, -1.125]],
+    "(G112+G121)/2": [[-8.077, 1.650], [1.650, -0.765]],
+    "(G122+G211)/2": [[-68.788, -4.033], [-4.033, -0.765]],
+    "(G212+G221)/2": [[-123.637, -9.714], [-9.714, -0.765]],
+    "G222": [[-48.296, -4.325], [-4.325, -0.3880]],
+}
+
+
+def _ts_case(name: str) -> TsCase:
+    return validate(read_yaml(configs_dir() / "stability" / f"{name}.yaml"), TsCase, name)
+
+
+def test_case_c_reproduces_3_142_to_3_144():
+    """Our H_t are the printed ones (H5's second row aside, see the config), and the thesis's P
+    gives exactly its printed HᵀPH − P (3.144) for all five."""
+    case = _ts_case("case_c")
+    report = car_case.analyse(case)
+    H, P = report.certificates.H, np.array(case.thesis_P)
+    for name, printed in case.thesis_H.items():
+        rows = slice(0, 1) if name == "G222" else slice(None)
+        np.testing.assert_allclose(H[name][rows], np.array(printed)[rows], atol=1.5e-4)
+    for name, printed in CHECK_3_144.items():
+        np.testing.assert_allclose(H[name].T @ P @ H[name] - P, printed, atol=2e-3)
+    assert report.certificates.thesis_P_reduced.feasible and report.certificates.reduced.feasible
+    for run in report.runs.values():  # both controllers bring the car to x₀ = x₁ = 0 within the limit
+        assert run.settling is not None and np.abs(run.u).max() <= np.pi / 3 + 1e-12
+
+
+def test_case_d_p_3_150_and_both_controllers_stop_the_oscillation():
+    case = _ts_case("case_d")
+    report = chua_case.analyse(case)
+    c = report.certificates
+    assert c.thesis_P_reduced.feasible and c.reduced.feasible
+    np.testing.assert_allclose(c.reduced.P * case.thesis_P[0][0] / c.reduced.P[0, 0], case.thesis_P, atol=0.06)
+    for run in report.runs.values():
+        before = run.x[(run.t > 10) & (run.t < case.control_on), 0]
+        assert np.ptp(before) > 5  # oscillating before the switch-on (Fig. 3.14)
+        assert abs(run.x[-1]).max() < 1e-3 and run.settling is not None
+    assert report.runs["IT2"].settling < report.runs["T1"].settling  # the thesis's ordering
+
+
+def test_chua_resistor_is_the_piecewise_line_of_3_148():
+    assert chua_case.resistor(0.5) == pytest.approx(-1.0)
+    assert chua_case.resistor(1.0) == pytest.approx(-2.0) and chua_case.resistor(-1.0) == pytest.approx(2.0)
+    assert chua_case.resistor(3.0) == pytest.approx(0.1 * 3 - 2.1)  # slope Gb outside ±E, continuous at E
+    assert chua_case.sector_slopes(np.array(case_d_A()))[0] == pytest.approx(-2.0, abs=1e-3)
+
+
+def case_d_A():
+    return _ts_case("case_d").A

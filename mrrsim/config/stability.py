@@ -1,7 +1,8 @@
 """Stability configs (``configs/stability/*.yaml``): a loop of Sec. 3.3 and what to ask of it.
 
-So far: the SISO A2-C0 loop (Sec. 3.3, Example 1 case a) and the inverted pendulum under a
-T1 TS plant model and an IT2 TS controller (Sec. 3.4, case b); cases c and d follow.
+The SISO A2-C0 loop (Sec. 3.3, Example 1 case a); under a T1 TS plant model and an IT2 TS
+controller (Sec. 3.4): the inverted pendulum (case b), the model car (case c) and Chua's
+circuit (case d).
 """
 
 from __future__ import annotations
@@ -122,4 +123,39 @@ class PendulumCase(_Strict):
         for row in self.thesis_table:
             if len(row.times) != len(self.initial_angles):
                 raise ValueError(f"thesis_table row {row.controller} needs one entry per initial angle")
+        return self
+
+
+class TsCase(_Strict):
+    """A T1 TS plant model under an IT2 TS controller (Sec. 3.4): the car of Example 2 case c
+    (discrete, (3.118)) or Chua's circuit of case d (continuous, (3.137))."""
+
+    kind: Literal["car", "chua"]
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    title: str = ""
+    A: list[list[list[float]]] = Field(description="plant rule matrices A_i")
+    b: list[list[list[float]]] = Field(description="plant rule input matrices b_i (n × inputs)")
+    F: list[list[list[float]]] = Field(description="controller rule gains F_j (inputs × n)")
+    mp: float = Field(description="m′ (3.104)")
+    np_: float = Field(alias="np", description="n′ (3.104)")
+    thesis_P: list[list[float]] | None = Field(None, description="the thesis's P")
+    thesis_H: dict[str, list[list[float]]] | None = Field(
+        None, description="the thesis's printed H_t by the G's they pair (e.g. '(G112+G121)/2'), to compare"
+    )
+    spread: float = Field(0.2, ge=0, lt=1, description="width of the IT2 sets' footprint")
+    initial: list[float] = Field(description="initial state x(0)")
+    duration: float = Field(gt=0, description="simulated time: s (chua) or steps (car)")
+    steering_limit: float | None = Field(None, gt=0, description="car: |u| limit, rad")
+    control_on: float = Field(0.0, ge=0, description="chua: time the controllers are switched on, s")
+    thesis_transients: dict[str, tuple[float, float]] = Field(
+        default_factory=dict, description="controller -> (t_r, t_s) as the thesis prints them, s"
+    )
+    seed: int = Field(0, ge=0)
+
+    @model_validator(mode="after")
+    def _shapes(self) -> TsCase:
+        if not (len(self.A) == len(self.b) == len(self.F)):
+            raise ValueError(f"A, b and F need one entry per rule: {len(self.A)}, {len(self.b)}, {len(self.F)}")
+        if len(self.initial) != len(self.A[0]):
+            raise ValueError(f"initial needs {len(self.A[0])} states")
         return self

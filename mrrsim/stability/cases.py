@@ -9,13 +9,15 @@ from typing import Any
 from pydantic import BaseModel
 
 from mrrsim.config import ConfigError, validate
-from mrrsim.config.stability import PendulumCase, SisoStabilityCase
-from mrrsim.stability import pendulum_case, siso_case
+from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
+from mrrsim.stability import car_case, chua_case, pendulum_case, siso_case
 
 #: kind -> (config schema, module with analyse(case), report_text(report), write_plots(report, dir))
 CASES: dict[str, tuple[type[BaseModel], ModuleType]] = {
     "siso": (SisoStabilityCase, siso_case),
     "pendulum": (PendulumCase, pendulum_case),
+    "car": (TsCase, car_case),
+    "chua": (TsCase, chua_case),
 }
 
 

@@ -135,25 +135,28 @@ def continuous_lmis(matrices: dict[str, np.ndarray]) -> list[Lmi]:
     return [Lmi(f"continuous {name}", lambda P, H=H: -(H.T @ P + P @ H)) for name, H in matrices.items()]
 
 
-def falsify_continuous(
+def falsify(
     loop: TsLoop,
     P: np.ndarray,
     mp: float,
     np_: float,
     box: np.ndarray,
     rng: np.random.Generator,
+    continuous: bool,
     weights: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None,
     samples: int = 5000,
 ) -> Falsification:
-    """V̇ = xᵀ(CᵀP + PC)x at random states in ``box`` ((n, 2) bounds), with C of (3.108) at random
-    firing strengths or, given ``weights(x) -> (q, w̲, w̄)``, at the membership functions' own."""
+    """At random states in ``box`` ((n, 2) bounds), with C of (3.108) at random firing strengths
+    or, given ``weights(x) -> (q, w̲, w̄)``, at the membership functions' own: continuous,
+    V̇/V = xᵀ(CᵀP + PC)x / xᵀPx must be < 0; discrete, V(Cx)/V(x) must be < 1."""
     violations, worst = 0, -np.inf
     r = loop.rules
     for _ in range(samples):
         x = rng.uniform(box[:, 0], box[:, 1])
         q, wl, wu = weights(x) if weights is not None else (rng.dirichlet(np.ones(r)) for _ in range(3))
         C = closed_loop(loop, mp, np_, q, wl, wu)
-        ratio = float(x @ (C.T @ P + P @ C) @ x) / float(x @ P @ x)
+        v = float(x @ P @ x)
+        ratio = float(x @ (C.T @ P + P @ C) @ x) / v if continuous else float((C @ x) @ P @ (C @ x)) / v
         worst = max(worst, ratio)
-        violations += ratio >= 0
+        violations += ratio >= (0.0 if continuous else 1.0)
     return Falsification(samples, 1, int(violations), float(worst))

@@ -56,17 +56,17 @@ class Pendulum:
         )
 
 
-def memberships(x1: float, spread: float) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper grades of "about 0" and "about ±π/2" on x₁ (rad).
+def memberships(x1: float, spread: float, half_width: float = HALF_PI) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper grades of "about 0" and "about ±``half_width``" on an angle (rad).
 
-    Chosen for Fig. 3.5: the T1 sets are the triangle μ₀ = max(0, 1 − |x₁|/(π/2)) and its
-    complement μ₁ = 1 − μ₀ (a partition of unity on |x₁| ≤ π/2); the IT2 sets widen and narrow
-    the triangle by ``spread``: upper μ̄₀ uses half-width (1 + spread)·π/2, lower μ̲₀ uses
-    (1 − spread)·π/2, and "about ±π/2" takes the complements (μ̲₁ = 1 − μ̄₀, μ̄₁ = 1 − μ̲₀).
+    Chosen for Figs. 3.5 and 3.9: the T1 sets are the triangle μ₀ = max(0, 1 − |x|/w) and its
+    complement μ₁ = 1 − μ₀ (a partition of unity on |x| ≤ w); the IT2 sets widen and narrow
+    the triangle by ``spread``: upper μ̄₀ uses half-width (1 + spread)·w, lower μ̲₀ uses
+    (1 − spread)·w, and "about ±w" takes the complements (μ̲₁ = 1 − μ̄₀, μ̄₁ = 1 − μ̲₀).
     ``spread`` = 0 gives the T1 sets."""
     r = abs(x1)
-    upper0 = max(0.0, 1 - r / ((1 + spread) * HALF_PI))
-    lower0 = max(0.0, 1 - r / ((1 - spread) * HALF_PI)) if spread < 1 else 0.0
+    upper0 = max(0.0, 1 - r / ((1 + spread) * half_width))
+    lower0 = max(0.0, 1 - r / ((1 - spread) * half_width)) if spread < 1 else 0.0
     return np.array([lower0, 1 - upper0]), np.array([upper0, 1 - lower0])
 
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from mrrsim.config.stability import PendulumCase
-from mrrsim.stability.lmi import Certificate, Falsification, check, solve
-from mrrsim.stability.mimo import TsLoop, continuous_lmis, falsify_continuous, reduced_set, vertex_set
+from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import HALF_PI, Pendulum, Response, memberships, respond, ts_control
+from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
 
 CONTROLLERS = ("linear", "T1", "nonlinear", "IT2")
 
@@ -19,21 +19,13 @@ CONTROLLERS = ("linear", "T1", "nonlinear", "IT2")
 @dataclasses.dataclass
 class PendulumReport:
     case: PendulumCase
-    reduced: Certificate
-    vertex: Certificate
-    thesis_P_reduced: Certificate | None
-    thesis_P_vertex: Certificate | None
-    falsified: dict[str, Falsification]
+    certificates: TsCertificates
     responses: dict[str, list[Response]]
 
 
 def analyse(case: PendulumCase) -> PendulumReport:
     loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
-    reduced_lmis = continuous_lmis(reduced_set(loop, case.mp, case.np_))
-    vertex_lmis = continuous_lmis(vertex_set(loop, case.mp, case.np_))
-    reduced, vertex = solve(reduced_lmis, loop.order), solve(vertex_lmis, loop.order)
     P_t = None if case.thesis_P is None else np.array(case.thesis_P)
-    rng = np.random.default_rng(case.seed)
     box = np.array([[-HALF_PI, HALF_PI], [-3.0, 3.0]])
 
     def own_weights(x):
@@ -41,13 +33,7 @@ def analyse(case: PendulumCase) -> PendulumReport:
         lower, upper = memberships(x[0], case.spread)
         return plant, lower, upper
 
-    falsified = {}
-    for label, cert in (("reduced-set P", reduced), ("vertex P", vertex), ("thesis P", None)):
-        P = P_t if cert is None else cert.P
-        if P is None or (cert is not None and not cert.feasible):
-            continue
-        falsified[f"{label}, random weights"] = falsify_continuous(loop, P, case.mp, case.np_, box, rng)
-        falsified[f"{label}, the MFs' weights"] = falsify_continuous(loop, P, case.mp, case.np_, box, rng, own_weights)
+    certificates = certify(loop, case.mp, case.np_, P_t, True, box, np.random.default_rng(case.seed), own_weights)
     plant, F = Pendulum(), np.array(case.F)
     controls = {
         "linear": lambda x: float(F[0] @ x),
@@ -59,19 +45,7 @@ def analyse(case: PendulumCase) -> PendulumReport:
         name: [respond(plant, control, x0, case.duration) for x0 in case.initial_angles]
         for name, control in controls.items()
     }
-    return PendulumReport(
-        case,
-        reduced,
-        vertex,
-        None if P_t is None else check(reduced_lmis, P_t),
-        None if P_t is None else check(vertex_lmis, P_t),
-        falsified,
-        responses,
-    )
-
-
-def _matrix(P) -> str:
-    return "–" if P is None else "[" + "; ".join(" ".join(f"{v:.4f}" for v in row) for row in P) + "]"
+    return PendulumReport(case, certificates, responses)
 
 
 def _times(r: Response | None) -> str:
@@ -82,40 +56,7 @@ def _times(r: Response | None) -> str:
 
 def report_text(report: PendulumReport) -> str:
     case = report.case
-    thesis_P = None if case.thesis_P is None else np.array(case.thesis_P)
-    ours = report.reduced.P
-    if ours is not None and thesis_P is not None:
-        ours = ours * thesis_P[0, 0] / ours[0, 0]
-    lines = [f"## {case.title or case.name}", "", f"m′ = {case.mp:g}, n′ = {case.np_:g}", ""]
-    lines += [
-        "| certificate | LMIs | feasible | P (scaled to the thesis's P₁₁) | thesis P (3.138) satisfies them |",
-        "|---|---|---|---|---|",
-    ]
-    margin = lambda c: "–" if c is None else f"{c.status} (margin {min(c.margins.values()):.3g}, binding {c.binding})"  # noqa: E731
-    lines.append(
-        f"| thesis: reduced set H_t (3.114), (3.137) | {len(report.reduced.margins) - 1} | {report.reduced.status} | "
-        f"{_matrix(ours)} | {margin(report.thesis_P_reduced)} |"
-    )
-    vx = report.vertex.P if report.vertex.feasible else None
-    lines.append(
-        f"| sound: all G_ijl, (3.137) | {len(report.vertex.margins) - 1 if report.vertex.margins else '–'} | {report.vertex.status} | "
-        f"{_matrix(vx)} | {margin(report.thesis_P_vertex)} |"
-    )
-    lines += [
-        "",
-        f"Thesis P (3.138): {_matrix(thesis_P)}",
-        "",
-        "Falsification (V̇ = xᵀ(CᵀP + PC)x at random states, |x₁| < π/2, |x₂| < 3):",
-        "",
-    ]
-    for name, f in report.falsified.items():
-        verdict = "V̇ < 0 everywhere sampled" if f.passed else f"V̇ ≥ 0 at {f.violations}/{f.trajectories} samples"
-        lines.append(f"- {name}: {verdict} (max V̇/V {f.worst_ratio:.3g})")
-    if not report.vertex.feasible:
-        lines.append(
-            "- The sound condition certifies nothing here (a vertex G_ijl is itself unstable); that is no proof "
-            "of instability: the responses below stay bounded."
-        )
+    lines = [f"## {case.title or case.name}", ""] + certificate_lines(report.certificates)
     thesis = {row.controller: row.times for row in case.thesis_table}
     header = " | ".join(f"x₁(0) = {x0:g}: ours t_r / t_s | thesis" for x0 in case.initial_angles)
     lines += ["", "Table 3.2, rise / settling times (s): rise 90 % → 10 % of x₁(0), settling into 2 % of x₁(0)", ""]

@@ -1,0 +1,156 @@
+"""Example 2, case study d: Chua's circuit (3.145)–(3.148) under T1 and IT2 TS controllers
+switched on at 30 s, and the certificates (3.137) for m′ = n′ = 0.8.
+
+The plant simulated is the circuit itself (``solve_ivp``); the LMIs use the T1 TS model
+(3.149). The circuit's values are the ones (3.149) implies, which differ from the printed ones
+in two places: A_i's first row (1/C₁)(−1/R − G_i, 1/R, 0) and second row (1/C₂)(1/R, −1/R, 1)
+= (0.7143, −0.7143, 0.5) need 1/R = 1.4286 S (the thesis prints R = 1.4286: it is the
+conductance; R = 0.7 Ω) and C₂ = 2 (the thesis prints 0.2); C₁ = 0.1, L = 1/7 and Ga = −2 agree.
+With the printed values the uncontrolled circuit settles to an equilibrium near 2.6 V instead of
+oscillating as Fig. 3.14 shows.
+
+Fig. 3.13's sets M1, M2 on x₁ are not in the text. Chosen: the sector weights of the model,
+M1 = clip((G₂ − g(x₁)/x₁)/(G₂ − G₁), 0, 1) and M2 = 1 − M1, where G₁ = Ga = −2 and G₂ ≈ −0.23
+are the resistor slopes A1 and A2 imply (G_i = −C₁(A_i[0, 0] + A_i[0, 1])): an exact sector
+model for |x₁| ≤ 6.35. The IT2 sets move M1 by ∓``spread`` (lower, upper, clipped) and M2 takes
+the complements.
+
+Transients, measured from the switch-on time t₀ on x₁: rise from 90 % to 10 % of |x₁(t₀)|,
+settling into 2 % of |x₁(t₀)|, both in seconds after t₀.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from mrrsim.config.stability import TsCase
+from mrrsim.stability.mimo import TsLoop
+from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
+
+R, R0, C1, C2, L, GA, GB, E = 0.7, 0.0, 0.1, 2.0, 1 / 7, -2.0, 0.1, 1.0
+
+
+def resistor(v: float) -> float:
+    """g(v_c1) of (3.148)."""
+    if v >= E:
+        return GB * v + (GA - GB) * E
+    if v <= -E:
+        return GB * v - (GA - GB) * E
+    return GA * v
+
+
+def circuit(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """(3.145)–(3.147)."""
+    v1, v2, i = x
+    return np.array(
+        [
+            (1 / C1) * ((v2 - v1) / R - resistor(v1)) + u[0],
+            (1 / C2) * ((v1 - v2) / R + i) + u[1],
+            (1 / L) * (-v2 - R0 * i) + u[2],
+        ]
+    )
+
+
+def sector_slopes(A: np.ndarray) -> tuple[float, float]:
+    """G₁, G₂ from A_i's first row (1/C₁)(−1/R − G_i, 1/R, 0)."""
+    return tuple(float(-C1 * (row[0] + row[1])) for row in A[:, 0])
+
+
+def memberships(x1: float, slopes: tuple[float, float], spread: float) -> tuple[np.ndarray, np.ndarray]:
+    g1, g2 = slopes
+    ratio = GA if abs(x1) < 1e-12 else resistor(x1) / x1
+    m1 = float(np.clip((g2 - ratio) / (g2 - g1), 0.0, 1.0))
+    lower1, upper1 = max(0.0, m1 - spread), min(1.0, m1 + spread)
+    return np.array([lower1, 1 - upper1]), np.array([upper1, 1 - lower1])
+
+
+@dataclasses.dataclass
+class ChuaRun:
+    t: np.ndarray
+    x: np.ndarray
+    rise: float | None
+    settling: float | None
+
+
+def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> ChuaRun:
+    slopes = sector_slopes(loop.A)
+
+    def rhs(t, x):
+        if t < case.control_on:
+            return circuit(x, np.zeros(3))
+        lower, upper = memberships(x[0], slopes, spread)
+        rules = np.einsum("jpn,n->jp", loop.F, x)
+        return circuit(x, mp * (lower @ rules) / lower.sum() + np_ * (upper @ rules) / upper.sum())
+
+    t = np.arange(0.0, case.duration, 0.001)
+    solution = solve_ivp(rhs, (0.0, case.duration), case.initial, t_eval=t, rtol=1e-9, atol=1e-11, max_step=0.005)
+    x = solution.y.T
+    after = t >= case.control_on
+    t0, x1 = t[after][0], x[after, 0]
+    size = abs(x1[0])
+    below90, below10 = np.flatnonzero(np.abs(x1) <= 0.9 * size), np.flatnonzero(np.abs(x1) <= 0.1 * size)
+    rise = float(t[after][below10[0]] - t[after][below90[0]]) if below10.size and below90.size else None
+    outside = np.flatnonzero(np.abs(x1) > 0.02 * size)
+    settling = float(t[after][outside[-1] + 1] - t0) if outside.size and outside[-1] < len(x1) - 1 else None
+    return ChuaRun(t, x, rise, settling)
+
+
+@dataclasses.dataclass
+class ChuaReport:
+    case: TsCase
+    certificates: TsCertificates
+    runs: dict[str, ChuaRun]
+
+
+def analyse(case: TsCase) -> ChuaReport:
+    loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
+    slopes = sector_slopes(loop.A)
+    box = np.array([[-3.0, 3.0], [-1.0, 1.0], [-4.0, 4.0]])
+
+    def own_weights(x):
+        return (memberships(x[0], slopes, 0.0)[0], *memberships(x[0], slopes, case.spread))
+
+    P_t = None if case.thesis_P is None else np.array(case.thesis_P)
+    certificates = certify(loop, case.mp, case.np_, P_t, True, box, np.random.default_rng(case.seed), own_weights)
+    runs = {"T1": run(loop, case, 1.0, 0.0, 0.0), "IT2": run(loop, case, case.mp, case.np_, case.spread)}
+    return ChuaReport(case, certificates, runs)
+
+
+def report_text(report: ChuaReport) -> str:
+    case = report.case
+    lines = [f"## {case.title or case.name}", ""] + certificate_lines(report.certificates)
+    lines += ["", f"Transients of x₁ after the switch-on at t = {case.control_on:g} s (s):", ""]
+    lines += ["| controller | ours t_r | ours t_s | thesis t_r | thesis t_s |", "|---|---|---|---|---|"]
+    for name, r in report.runs.items():
+        thesis = case.thesis_transients.get(name)
+        fmt = lambda v: "–" if v is None else f"{v:.2f}"  # noqa: E731
+        lines.append(
+            f"| {name} | {fmt(r.rise)} | {fmt(r.settling)} | {fmt(thesis and thesis[0])} | {fmt(thesis and thesis[1])} |"
+        )
+    return "\n".join(lines)
+
+
+def write_plots(report: ChuaReport, directory: Path) -> list[Path]:
+    """Figs. 3.14–3.15: x₁(t) under both controllers, whole run and after the switch-on."""
+    from mrrsim.record.figures import series_figure
+
+    case, runs = report.case, report.runs
+    t = next(iter(runs.values())).t
+    title = case.title or case.name
+    zoom = (t >= case.control_on) & (t <= case.control_on + 2.0)
+    return [
+        series_figure(
+            directory / f"{case.name}_x1.png", t, {n: r.x[:, 0] for n, r in runs.items()}, title, "x₁ = v_c1 (V)"
+        ),
+        series_figure(
+            directory / f"{case.name}_x1_after.png",
+            t[zoom],
+            {n: r.x[zoom, 0] for n, r in runs.items()},
+            f"{title}: after the switch-on",
+            "x₁ = v_c1 (V)",
+        ),
+    ]
