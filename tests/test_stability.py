@@ -388,3 +388,57 @@ def test_chua_resistor_is_the_piecewise_line_of_3_148():
 
 def case_d_A():
     return _ts_case("case_d").A
+
+
+# --- Proposition 1, bounds, Algorithm 2 -----------------------------------------------------
+
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from mrrsim.fuzzy import wu_mendel, wu_mendel_weights  # noqa: E402
+from mrrsim.stability.bounds import tuning_bounds  # noqa: E402
+from mrrsim.stability.siso_case import algorithm2, ise  # noqa: E402
+
+
+@given(st.integers(2, 8), st.integers(0, 2**31))
+def test_proposition_1_wu_mendel_output_is_m_lower_plus_n_upper(rules, seed):
+    """Y_WM (the fuzzy core's Wu–Mendel bounds) equals m(x)Y̲ + n(x)Ȳ with Proposition 1's m, n."""
+    rng = np.random.default_rng(seed)
+    upper = rng.uniform(0.05, 1, rules)
+    lower = upper * rng.uniform(0.1, 1, rules)
+    y = rng.normal(size=rules)
+    m, n = wu_mendel_weights(lower, upper, y)
+    mixed = m * (lower @ y) / lower.sum() + n * (upper @ y) / upper.sum()
+    assert float(mixed) == pytest.approx(float(wu_mendel(lower, upper, y).y), rel=1e-9, abs=1e-12)
+    same_m, same_n = wu_mendel_weights(upper, upper, y)  # no uncertainty: m = n = ½
+    assert float(same_m) == pytest.approx(0.5) and float(same_n) == pytest.approx(0.5)
+
+
+def test_tuning_bounds_contain_every_sampled_m_and_n_and_tighten_with_the_tolerance():
+    case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
+    loop, sets = loop_and_sets(case)
+    loose, tight = (tuning_bounds(loop.c, sets.controller, case.state_box, 21, tol) for tol in (0.01, 0.05))
+    assert loose.excluded < tight.excluded
+    assert loose.m[0] <= tight.m[0] <= tight.m[1] <= loose.m[1]
+    rng = np.random.default_rng(6)
+    for state in rng.uniform(*case.state_box, size=(200, 2)):
+        lower, upper = firing_interval(sets.controller, state)
+        y = loop.c @ state
+        if min(abs(lower @ y / lower.sum()), abs(upper @ y / upper.sum())) > 0.3:  # far from the excluded zeros
+            m, n = wu_mendel_weights(lower, upper, y)
+            assert loose.m[0] - 0.05 <= m <= loose.m[1] + 0.05 and loose.n[0] - 0.05 <= n <= loose.n[1] + 0.05
+
+
+def test_algorithm2_picks_the_feasible_point_of_least_ise():
+    case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
+    loop, sets = loop_and_sets(case)
+    grid_mp, grid_np = np.array([0.2, 0.45]), np.array([0.2, 1.299])
+    feasible, best = algorithm2(loop, sets, case, "vertex", grid_mp, grid_np)
+    expected = {
+        (mp, np_): ise(simulate(loop, sets, case.m, case.n, mp, np_, case.history, case.steps))
+        for r, np_ in enumerate(grid_np)
+        for k, mp in enumerate(grid_mp)
+        if solve(vertex_lmis(loop, case.m, case.n, mp, np_), 2).feasible
+    }
+    assert int(feasible.sum()) == len(expected) and 0 < len(expected) < 4
+    assert (best[0], best[1]) == min(expected, key=expected.get)

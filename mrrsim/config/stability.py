@@ -60,7 +60,10 @@ class SisoStabilityCase(_Strict):
     controller_sets: list[list[IT2Gaussian]] = Field(description="antecedent set of each controller rule")
     state_box: tuple[float, float] = Field(description="bounds on the states, for falsification and bounds")
     tuning: list[TuningPoint] = Field(min_length=1, description="the (m′, n′) of the thesis's table")
-    grid: Grid | None = Field(None, description="compare the certificates over this (m′, n′) grid")
+    grid: Grid | None = Field(None, description="compare the certificates over this (m′, n′) grid (Algorithm 2)")
+    thesis_bounds: tuple[tuple[float, float], tuple[float, float]] | None = Field(
+        None, description="the thesis's bounds on m′ and n′, to print beside ours"
+    )
     history: list[float] = Field(description="initial samples x(1), x(2), … for the response plot")
     steps: int = Field(30, ge=1, description="samples simulated after the initial ones")
     seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")

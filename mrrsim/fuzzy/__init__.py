@@ -23,7 +23,7 @@ from mrrsim.fuzzy.rules import LinearConsequents, RuleBase
 from mrrsim.fuzzy.system import FuzzySystem, Inference
 from mrrsim.fuzzy.tnorm import TNORMS, minimum, product
 from mrrsim.fuzzy.type_reduction import TypeReduced, eiasc, enhanced_karnik_mendel, karnik_mendel
-from mrrsim.fuzzy.wu_mendel import UncertaintyBounds, wu_mendel
+from mrrsim.fuzzy.wu_mendel import UncertaintyBounds, wu_mendel, wu_mendel_weights
 
 __all__ = [
     "CoverageError",
@@ -61,4 +61,5 @@ __all__ = [
     "tsk5",
     "weighted_average",
     "wu_mendel",
+    "wu_mendel_weights",
 ]

@@ -59,3 +59,23 @@ def wu_mendel(
     yl_upper = np.minimum(yl_0, yl_m)
     yr_lower = np.maximum(yr_0, yr_m)
     return UncertaintyBounds(yl_upper - d * _correction(a, b), yl_upper, yr_lower, yr_lower + d * _correction(c, e))
+
+
+def wu_mendel_weights(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """The m(x) and n(x) of Proposition 1, (3.30)–(3.37), for crisp consequents y.
+
+    With Y̲ = Σf̲y/Σf̲ and Ȳ = Σf̄y/Σf̄, Y_WM = (½ + g₁)Y̲ + (½ + g₂)Ȳ (3.35), where
+    g₁Y̲ = −¼·D·ab/(a + b) and g₂Ȳ = ¼·D·cd/(c + d) are the corrections of (3.7)–(3.8). Returns
+    m = ½ + g₁ and n = ½ + g₂ (NaN where Y̲ or Ȳ is 0, where they are undefined)."""
+    fl, fu, yv = (np.asarray(v, dtype=float) for v in (f_lower, f_upper, y))
+    s_lo, s_up = fl.sum(axis=-1), fu.sum(axis=-1)
+    require_coverage(s_lo, "lower")
+    low, up = (fl * yv).sum(axis=-1) / s_lo, (fu * yv).sum(axis=-1) / s_up
+    d = (fu - fl).sum(axis=-1) / s_lo / s_up
+    y1, ym = yv.min(axis=-1, keepdims=True), yv.max(axis=-1, keepdims=True)
+    ab = _correction((fl * (yv - y1)).sum(axis=-1), (fu * (ym - yv)).sum(axis=-1))
+    cd = _correction((fu * (yv - y1)).sum(axis=-1), (fl * (ym - yv)).sum(axis=-1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        m = 0.5 - 0.25 * d * ab / np.where(low == 0, np.nan, low)
+        n = 0.5 + 0.25 * d * cd / np.where(up == 0, np.nan, up)
+    return m, n

@@ -11,6 +11,7 @@ import numpy as np
 
 from mrrsim.config.stability import IT2Gaussian, SisoStabilityCase
 from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
+from mrrsim.stability.bounds import TuningBounds, tuning_bounds
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
 from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, simulate
@@ -50,15 +51,42 @@ class TuningResult:
     falsified_rules: Falsification | None
 
 
+def ise(x: np.ndarray) -> float:
+    """Algorithm 2's transient criterion: the sum of squared outputs Σx(k)² of the response."""
+    return float(np.sum(np.square(x)))
+
+
+def algorithm2(
+    loop: SisoLoop, sets: SisoSets, case: SisoStabilityCase, certificate: str, grid_mp: np.ndarray, grid_np: np.ndarray
+) -> tuple[np.ndarray, tuple[float, float, float] | None]:
+    """Algorithm 2 over a uniform grid (not the thesis's 5 % geometric steps, which never pass
+    through a negative bound): feasibility of ``certificate`` at every (m′, n′), one DPP problem
+    re-solved, and the feasible point of least :func:`ise` from ``case.history``. Returns the
+    feasibility map (n′ rows, m′ columns) and (m′, n′, ISE), or None if nothing is feasible."""
+    search = TuningSearch(loop, case.m, case.n, certificate)
+    feasible = np.array([[search.solve(mp, np_).feasible for mp in grid_mp] for np_ in grid_np])
+    scored = [
+        (float(mp), float(np_), ise(simulate(loop, sets, case.m, case.n, mp, np_, case.history, case.steps)))
+        for r, np_ in enumerate(grid_np)
+        for k, mp in enumerate(grid_mp)
+        if feasible[r, k]
+    ]
+    return feasible, (min(scored, key=lambda item: item[2]) if scored else None)
+
+
 @dataclasses.dataclass
 class SisoReport:
     case: SisoStabilityCase
+    bounds: dict[str, TuningBounds]
+    """"controller" / "plant" at each exclusion tolerance, e.g. "controller, tol 1 %"."""
     tunings: list[TuningResult]
     grid_mp: np.ndarray | None
     grid_np: np.ndarray | None
     grid_thesis: np.ndarray | None
     """Feasible under (3.85)–(3.87), (n′ points, m′ points)."""
     grid_vertex: np.ndarray | None
+    choice: dict[str, tuple[float, float, float]]
+    """Algorithm 2's choice per certificate: (m′, n′, ISE) of the feasible point of least ISE."""
     responses: dict[str, np.ndarray]
 
 
@@ -90,21 +118,26 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
                 else None,
             )
         )
+    bounds = {}
+    for tol in (0.01, 0.05):
+        bounds[f"controller, tol {tol:.0%}"] = tuning_bounds(loop.c, sets.controller, box, tol=tol)
+        bounds[f"plant, tol {tol:.0%}"] = tuning_bounds(loop.a, sets.plant, box, tol=tol)
     grid_mp = grid_np = grid_thesis = grid_vertex = None
+    choice = {}
     if case.grid is not None:
         grid_mp = np.linspace(*case.grid.mp, case.grid.points)
         grid_np = np.linspace(*case.grid.np_, case.grid.points)
-        searches = {name: TuningSearch(loop, m, n, name) for name in ("thesis", "vertex")}
-        found = {
-            name: np.array([[search.solve(mp, np_).feasible for mp in grid_mp] for np_ in grid_np])
-            for name, search in searches.items()
-        }
+        found = {}
+        for name in ("thesis", "vertex"):
+            found[name], best = algorithm2(loop, sets, case, name, grid_mp, grid_np)
+            if best is not None:
+                choice[name] = best
         grid_thesis, grid_vertex = found["thesis"], found["vertex"]
     responses = {
         f"m′ = {p.mp:g}, n′ = {p.np_:g}": simulate(loop, sets, m, n, p.mp, p.np_, case.history, case.steps)
         for p in case.tuning
     }
-    return SisoReport(case, tunings, grid_mp, grid_np, grid_thesis, grid_vertex, responses)
+    return SisoReport(case, bounds, tunings, grid_mp, grid_np, grid_thesis, grid_vertex, choice, responses)
 
 
 def _matrix(P: np.ndarray | None) -> str:
@@ -137,6 +170,21 @@ def report_text(report: SisoReport) -> str:
         "",
     ]
     lines += [
+        "Bounds (3.94)–(3.97) and (3.38)–(3.41), by Proposition 1 over a 41-point grid per state; points where Y̲ or Ȳ "
+        "is within tol of 0 (of the largest rule output) are left out, since g₁, g₂ ∝ 1/Y there:",
+        "",
+        "| system, tol | m (or m′) | n (or n′) | points left out |",
+        "|---|---|---|---|",
+    ]
+    for name, b in report.bounds.items():
+        lines.append(
+            f"| {name} | [{b.m[0]:.3f}, {b.m[1]:.3f}] | [{b.n[0]:.3f}, {b.n[1]:.3f}] | {b.excluded}/{b.points} |"
+        )
+    if case.thesis_bounds is not None:
+        (a, b), (c, d) = case.thesis_bounds
+        lines.append(f"| controller, thesis | [{a:g}, {b:g}] | [{c:g}, {d:g}] | – |")
+    lines.append("")
+    lines += [
         "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -168,6 +216,11 @@ def report_text(report: SisoReport) -> str:
             f"{int(report.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(report.grid_vertex.sum())}/{total}; "
             f"both at {int((report.grid_thesis & report.grid_vertex).sum())}.",
         ]
+        for name, (mp, np_, value) in report.choice.items():
+            lines.append(
+                f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
+                f"Σx(k)² from the initial samples is m′ = {mp:.3f}, n′ = {np_:.3f} (Σx² = {value:.5f})."
+            )
     return "\n".join(lines)
 
 
