@@ -153,6 +153,18 @@ def _stability(args: argparse.Namespace) -> int:
     from mrrsim.record import new_run_dir
     from mrrsim.stability.cases import run_case, write_case
 
+    if args.uub:
+        from mrrsim.stability.uub import experiment_uub, uub_text
+
+        config = _load_experiment(args)
+        if config is None:
+            return 2
+        try:
+            print(uub_text(experiment_uub(config, args.epsilon), args.epsilon))
+        except ValueError as err:
+            print(f"mrrsim stability: {err}", file=sys.stderr)
+            return 2
+        return 0
     try:
         data = read_yaml(args.config)
         for assignment in args.set:
@@ -278,11 +290,19 @@ def build_parser() -> argparse.ArgumentParser:
         sub.set_defaults(run=fn)
 
     stability = commands.add_parser("stability", help="LMI stability analysis of a Chapter 3 case")
-    stability.add_argument("config", help="stability YAML, e.g. configs/stability/case_a.yaml")
+    stability.add_argument(
+        "config", help="stability YAML, e.g. configs/stability/case_a.yaml (with --uub: experiment YAML)"
+    )
     stability.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
     )
     stability.add_argument("--logs", default="logs", help="directory that receives the report directory")
+    stability.add_argument(
+        "--uub",
+        action="store_true",
+        help="CONFIG is an experiment config: evaluate Chapter 4's UUB condition (4.47)-(4.49)",
+    )
+    stability.add_argument("--epsilon", type=float, default=0.0, help="ε_N of (4.48) for --uub, N·m (default 0)")
     stability.set_defaults(run=_stability)
 
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")

@@ -442,3 +442,51 @@ def test_algorithm2_picks_the_feasible_point_of_least_ise():
     }
     assert int(feasible.sum()) == len(expected) and 0 < len(expected) < 4
     assert (best[0], best[1]) == min(expected, key=expected.get)
+
+
+# --- Chapter 4's UUB condition ----------------------------------------------------------------
+
+import mujoco  # noqa: E402
+
+from mrrsim.config import standard_robot  # noqa: E402
+from mrrsim.robot import build  # noqa: E402
+from mrrsim.robot.bounds import DynamicsBounds, dynamics_bounds  # noqa: E402
+from mrrsim.stability.uub import uub  # noqa: E402
+
+
+def test_uub_a_and_b_by_hand():
+    """(4.47)-(4.48) with round numbers: A = −10 + 2·2 + 1 = −5, B = 2·2 + 1·1 + 0.5 + 3 + 0.1 + 0.2 = 8.8."""
+    result = uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [20.0, 20.0], [10.0, 10.0], 1.0, 2.0, 0.1, 0.2)
+    assert result.A == pytest.approx(-5.0) and result.B == pytest.approx(8.8) and result.bounded
+    assert result.R == pytest.approx(1.76) and result.error_bound == pytest.approx(0.88)
+    unbounded = uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [200.0, 200.0], [10.0, 10.0], 1.0, 2.0)
+    assert not unbounded.bounded and unbounded.R is None
+    with pytest.raises(ValueError, match="positive"):
+        uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [20.0, 0.0], [10.0, 10.0], 1.0, 2.0)
+
+
+def test_dynamics_bounds_hold_at_random_poses_and_match_the_model():
+    """‖M(q)‖ ≤ M_B and ‖G(q)‖ ≤ G_B at random q; gravity is 0 with vertical axes (parallel) and at
+    least the payload's m·g·L = 6.8·9.81·0.35 N·m with horizontal ones (perpendicular)."""
+    rng = np.random.default_rng(7)
+    for name in ("parallel", "perpendicular"):
+        model = build(standard_robot(name))[0]
+        b = dynamics_bounds(model, points=13)
+        data, full = mujoco.MjData(model), np.zeros((model.nv, model.nv))
+        for q in rng.uniform(-np.pi, np.pi, (30, 2)):
+            data.qpos[:], data.qvel[:] = q, 0.0
+            mujoco.mj_forward(model, data)
+            mujoco.mj_fullM(model, data, full)
+            assert np.linalg.norm(full, 2) <= b.M_B * 1.02 and np.linalg.norm(data.qfrc_bias) <= b.G_B * 1.02 + 1e-9
+        assert b.F_B == pytest.approx(model.dof_damping.max())
+        assert b.K_B == pytest.approx(np.linalg.norm(model.dof_frictionloss))
+        if name == "parallel":
+            assert b.G_B == pytest.approx(0.0, abs=1e-9)
+        else:
+            assert b.G_B >= 6.8 * 9.81 * 0.35
+
+
+def test_uub_command_reports_both_robots(mrrsim_cli):
+    out = mrrsim_cli("stability", "--uub", str(configs_dir() / "paper.yaml"))
+    assert out.returncode == 0, out.stderr
+    assert "| parallel |" in out.stdout and "| perpendicular |" in out.stdout and "A (4.47)" in out.stdout
