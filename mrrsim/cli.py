@@ -154,7 +154,7 @@ def _stability(args: argparse.Namespace) -> int:
     from mrrsim.stability.cases import run_case, write_case
 
     if args.uub:
-        from mrrsim.stability.uub import experiment_uub, uub_text
+        from mrrsim.experiment.uub import experiment_uub, uub_text
 
         config = _load_experiment(args)
         if config is None:

@@ -490,3 +490,31 @@ def test_uub_command_reports_both_robots(mrrsim_cli):
     out = mrrsim_cli("stability", "--uub", str(configs_dir() / "paper.yaml"))
     assert out.returncode == 0, out.stderr
     assert "| parallel |" in out.stdout and "| perpendicular |" in out.stdout and "A (4.47)" in out.stdout
+
+
+# --- Algorithm 1 ------------------------------------------------------------------------------
+
+from mrrsim.fuzzy.identification import algorithm1, least_squares, regressors  # noqa: E402
+
+
+def test_algorithm1_recovers_a_plant_up_to_the_scale_of_m_and_n():
+    """Data from case a's plant rule sets with affine consequents, m = 0.3, n = 0.6: Algorithm 1
+    finds zero error at the true ratio m/(m+n) with the true θ, and the same zero error at twice
+    (m, n) with θ/2 — only the ratio is identifiable."""
+    case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
+    _, sets = loop_and_sets(case)
+    rng = np.random.default_rng(8)
+    x = rng.uniform(*case.state_box, size=(300, 2))
+    firing = [firing_interval(sets.plant, s) for s in x]
+    fl, fu = np.array([f[0] for f in firing]), np.array([f[1] for f in firing])
+    theta = np.array([0.5, -0.2, 2.3, 1.5, -2.0, -1.0])  # [a¹₀, a²₀, a¹₁, a²₁, a¹₂, a²₂]
+    phi_l, phi_u = regressors(fl, fu, x)
+    y = (0.3 * phi_l + 0.6 * phi_u) @ theta
+    m, n, found, error, errors = algorithm1(phi_l, phi_u, y, np.linspace(0.1, 0.5, 5), np.linspace(0.2, 1.0, 5))
+    assert error < 1e-20 and m / (m + n) == pytest.approx(1 / 3)
+    np.testing.assert_allclose(found * (m / 0.3), theta, rtol=1e-8)
+    doubled, doubled_error = least_squares(phi_l, phi_u, y, 0.6, 1.2)
+    assert doubled_error < 1e-20 and np.allclose(doubled, theta / 2)
+    assert errors.max() > 1e-3  # a wrong ratio does not fit
+    with pytest.raises(ValueError, match="firing strengths"):
+        regressors(fl, fu[:, :1], x)

@@ -1,0 +1,71 @@
+"""Chapter 4's UUB condition for an experiment config: each robot's dynamics bounds, its PD
+tuning, reference and disturbances through :func:`mrrsim.stability.uub.uub` (4.46)–(4.49)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mrrsim.config.experiment import ExperimentConfig
+from mrrsim.experiment.build import per_joint, reference, robot_description
+from mrrsim.experiment.suite import robot_labels
+from mrrsim.robot import RobotReadout, build
+from mrrsim.robot.bounds import DynamicsBounds, dynamics_bounds
+from mrrsim.stability.uub import UubResult, uub
+
+
+def experiment_uub(config: ExperimentConfig, epsilon: float = 0.0) -> list[tuple[str, DynamicsBounds, UubResult]]:
+    """(robot label, bounds, result) for every robot of an experiment config, with its shared PD
+    tuning, its reference (rates and accelerations sampled at the control period over the run)
+    and its disturbances (D_B: per joint the sum of |magnitude|, 3σ for noise)."""
+    out = []
+    for label, item in zip(robot_labels(config), config.robots):
+        model = build(robot_description(item))[0]
+        n_joints = RobotReadout.from_model(model).n_joints
+        ref = reference(config.reference, n_joints)
+        dt = config.sim.control_period
+        t = np.arange(0.0, config.sim.duration + dt, dt)
+        rates = np.array([ref(x)[1] for x in t])
+        accelerations = np.gradient(rates, dt, axis=0)
+        torque = np.zeros(n_joints)
+        for d in config.disturbances:
+            if d.joint <= n_joints:
+                torque[d.joint - 1] += abs(d.magnitude) * (3.0 if d.kind == "noise" else 1.0)
+        bounds = dynamics_bounds(model)
+        result = uub(
+            bounds,
+            per_joint(config.tuning.kp, n_joints, "tuning.kp"),
+            per_joint(config.tuning.kd, n_joints, "tuning.kd"),
+            float(np.linalg.norm(rates, axis=1).max()),
+            float(np.linalg.norm(accelerations, axis=1).max()),
+            float(np.linalg.norm(torque)),
+            epsilon,
+        )
+        out.append((label, bounds, result))
+    return out
+
+
+def uub_text(rows: list[tuple[str, DynamicsBounds, UubResult]], epsilon: float) -> str:
+    lines = [
+        "## Chapter 4's UUB condition, (4.46)–(4.49)",
+        "",
+        f"K_PD = diag(Kd), Λ = diag(Kp/Kd); ε_N = {epsilon:g} N·m. Bounds over every joint's full turn.",
+        "",
+        "| robot | M_B (kg·m²) | V_B (kg·m²) | F_B (N·m·s/rad) | K_B (N·m) | G_B (N·m) | ‖q̇_d‖ max (rad/s) | ‖q̈_d‖ max (rad/s²) | A (4.47) | B (4.48) | A < 0 | R = −B/A (rad/s) | ‖e‖ bound (deg) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for label, b, r in rows:
+        radius = "–" if r.R is None else f"{r.R:.4g}"
+        error = "–" if r.error_bound is None else f"{np.degrees(r.error_bound):.4g}"
+        lines.append(
+            f"| {label} | {b.M_B:.4g} | {b.V_B:.4g} | {b.F_B:.4g} | {b.K_B:.4g} | {b.G_B:.4g} | {r.qd_max:.4g} | "
+            f"{r.qdd_max:.4g} | {r.A:.4g} | {r.B:.4g} | {'yes' if r.bounded else 'no'} | {radius} | {error} |"
+        )
+    for label, b, r in rows:
+        if not r.bounded:
+            lam = (r.K_PD_min - b.F_B) / b.M_B
+            lines.append(
+                f"- {label}: A ≥ 0, so (4.49) certifies nothing for this tuning. At this Kd it would hold with "
+                f"Λ = Kp/Kd < (Kd_min − F_B)/M_B = {lam:.4g} 1/s, i.e. Kp < {lam * r.K_PD_min:.4g} N·m/rad. The "
+                "condition is sufficient only: the simulated loop tracks regardless (mrrsim run)."
+            )
+    return "\n".join(lines)
