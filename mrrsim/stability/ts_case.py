@@ -9,7 +9,16 @@ from typing import Callable
 import numpy as np
 
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
-from mrrsim.stability.mimo import TsLoop, continuous_lmis, discrete_lmis, falsify, reduced_set, vertex_set
+from mrrsim.stability.mimo import (
+    TsLoop,
+    closed_loop,
+    continuous_lmis,
+    discrete_lmis,
+    falsify,
+    reduced_closed_loop,
+    reduced_set,
+    vertex_set,
+)
 
 
 @dataclasses.dataclass
@@ -27,6 +36,8 @@ class TsCertificates:
     """The reduced set (3.114)."""
     G: dict[str, np.ndarray]
     """The vertex set: every G_ijl (3.110)."""
+    pairing_error: float
+    """Largest |entry| of (3.117)'s matrix minus (3.108)'s, at the MFs' weights over random states."""
 
 
 def certify(
@@ -41,6 +52,11 @@ def certify(
 ) -> TsCertificates:
     lmis = continuous_lmis if continuous else discrete_lmis
     H, G = reduced_set(loop, mp, np_), vertex_set(loop, mp, np_)
+    pairing_error = 0.0
+    for x in rng.uniform(box[:, 0], box[:, 1], size=(500, len(box))):
+        weights = own_weights(x)
+        exact = closed_loop(loop, mp, np_, *weights)
+        pairing_error = max(pairing_error, float(np.abs(reduced_closed_loop(loop, mp, np_, *weights) - exact).max()))
     reduced_lmis, vertex_lmis = lmis(H), lmis(G)
     reduced, vertex = solve(reduced_lmis, loop.order), solve(vertex_lmis, loop.order)
     falsified = {}
@@ -65,6 +81,7 @@ def certify(
         falsified,
         H,
         G,
+        pairing_error,
     )
 
 
@@ -98,6 +115,9 @@ def certificate_lines(c: TsCertificates) -> list[str]:
         f"{matrix_text(vertex)} | {verdict(c.thesis_P_vertex)} |"
     )
     lines += [
+        "",
+        f"(3.117) against (3.108) at the MFs' own weights over 500 random states: largest entry difference "
+        f"{c.pairing_error:.3g} (they agree only where g_ijl = g_ilj and g_ijj = g_jii).",
         "",
         f"Thesis P: {matrix_text(c.thesis_P)}",
         "",
