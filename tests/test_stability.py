@@ -417,7 +417,9 @@ def test_proposition_1_wu_mendel_output_is_m_lower_plus_n_upper(rules, seed):
 def test_tuning_bounds_contain_every_sampled_m_and_n_and_tighten_with_the_tolerance():
     case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
     loop, sets = loop_and_sets(case)
-    loose, tight = (tuning_bounds(loop.c, sets.controller, case.state_box, 21, tol) for tol in (0.01, 0.05))
+    box = np.array([case.state_box] * 2)
+    firing = lambda x: firing_interval(sets.controller, x)  # noqa: E731
+    loose, tight = (tuning_bounds(loop.c, firing, box, 21, tol) for tol in (0.01, 0.05))
     assert loose.excluded < tight.excluded
     assert loose.m[0] <= tight.m[0] <= tight.m[1] <= loose.m[1]
     rng = np.random.default_rng(6)
@@ -427,6 +429,8 @@ def test_tuning_bounds_contain_every_sampled_m_and_n_and_tighten_with_the_tolera
         if min(abs(lower @ y / lower.sum()), abs(upper @ y / upper.sum())) > 0.3:  # far from the excluded zeros
             m, n = wu_mendel_weights(lower, upper, y)
             assert loose.m[0] - 0.05 <= m <= loose.m[1] + 0.05 and loose.n[0] - 0.05 <= n <= loose.n[1] + 0.05
+    with pytest.raises(ValueError, match="box"):
+        tuning_bounds(loop.c, firing, np.array([[1.0, -1.0], [0.0, 1.0]]))
 
 
 def test_algorithm2_picks_the_feasible_point_of_least_ise():

@@ -146,6 +146,12 @@ class TsCase(_Strict):
         None, description="the thesis's printed H_t by the G's they pair (e.g. '(G112+G121)/2'), to compare"
     )
     spread: float = Field(0.2, ge=0, lt=1, description="width of the IT2 sets' footprint")
+    state_box: list[tuple[float, float]] | None = Field(
+        None, description="car: [low, high] per state, over which the bounds on m′ and n′ are estimated"
+    )
+    thesis_bounds: tuple[tuple[float, float], tuple[float, float]] | None = Field(
+        None, description="the thesis's bounds on m′ and n′, to print beside ours"
+    )
     initial: list[float] = Field(description="initial state x(0)")
     duration: float = Field(gt=0, description="simulated time: s (chua) or steps (car)")
     steering_limit: float | None = Field(None, gt=0, description="car: |u| limit, rad")

@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-from typing import Sequence
+from typing import Callable
 
 import numpy as np
 
-from mrrsim.fuzzy import IntervalSet, wu_mendel_weights
-from mrrsim.stability.siso_sim import firing_interval
+from mrrsim.fuzzy import wu_mendel_weights
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,21 +29,24 @@ class TuningBounds:
 
 def tuning_bounds(
     coefficients: np.ndarray,
-    sets: Sequence[Sequence[IntervalSet]],
-    box: tuple[float, float],
+    firing: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    box: np.ndarray,
     points: int = 41,
     tol: float = 1e-3,
 ) -> TuningBounds:
-    """m and n bounds of a system with rules yⁱ = coefficientsⁱ·x over x ∈ box^order.
+    """m and n bounds of a system with rule outputs yⁱ = coefficientsⁱ·x and lower and upper
+    firing strengths ``firing(x)``, over the box ((order, 2) bounds, one row per state).
 
     ``tol`` is relative to the largest |rule output| on the grid."""
-    order = coefficients.shape[1]
-    axis = np.linspace(*box, points)
-    ms, ns, excluded = [], [], 0
-    states = [np.array(s) for s in itertools.product(axis, repeat=order)]
+    box = np.atleast_2d(np.asarray(box, dtype=float))
+    if box.shape != (coefficients.shape[1], 2) or not (box[:, 0] < box[:, 1]).all():
+        raise ValueError(f"box must hold [low, high] with low < high for each of {coefficients.shape[1]} states")
+    axes = [np.linspace(low, high, points) for low, high in box]
+    states = [np.array(s) for s in itertools.product(*axes)]
     scale = max(float(np.abs(coefficients @ s).max()) for s in states) or 1.0
+    ms, ns, excluded = [], [], 0
     for state in states:
-        lower, upper = firing_interval(sets, state)
+        lower, upper = firing(state)
         y = coefficients @ state
         low, up = lower @ y / lower.sum(), upper @ y / upper.sum()
         if abs(low) < tol * scale or abs(up) < tol * scale:
@@ -56,3 +58,8 @@ def tuning_bounds(
     if not ms:
         raise ValueError("every grid point was left out: the outputs vanish on the whole box")
     return TuningBounds((min(ms), max(ms)), (min(ns), max(ns)), len(states), excluded)
+
+
+def inside(bounds: TuningBounds, m: float, n: float) -> bool:
+    """Whether (m, n) lies within the bounds."""
+    return bounds.m[0] <= m <= bounds.m[1] and bounds.n[0] <= n <= bounds.n[1]

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from mrrsim.config.stability import TsCase
+from mrrsim.stability.bounds import TuningBounds, tuning_bounds
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import memberships
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify, matrix_text
@@ -69,6 +70,8 @@ class CarReport:
     case: TsCase
     certificates: TsCertificates
     runs: dict[str, CarRun]
+    bounds: dict[str, TuningBounds]
+    """The controller's m′, n′ bounds (3.94)–(3.97) at two tolerances (see mrrsim.stability.bounds)."""
 
 
 def analyse(case: TsCase) -> CarReport:
@@ -81,12 +84,31 @@ def analyse(case: TsCase) -> CarReport:
     P_t = None if case.thesis_P is None else np.array(case.thesis_P)
     certificates = certify(loop, case.mp, case.np_, P_t, False, box, np.random.default_rng(case.seed), own_weights)
     runs = {"T1": run(loop, case, 1.0, 0.0, 0.0), "IT2": run(loop, case, case.mp, case.np_, case.spread)}
-    return CarReport(case, certificates, runs)
+    bounds = {}
+    if case.state_box is not None:
+        gains = loop.F[:, 0, :]  # one input: the rule outputs are u^j = f^j·x
+        for tol in (0.01, 0.05):
+            bounds[f"controller, tol {tol:.0%}"] = tuning_bounds(
+                gains, lambda x: memberships(x[0], case.spread, math.pi), np.array(case.state_box), tol=tol
+            )
+    return CarReport(case, certificates, runs, bounds)
 
 
 def report_text(report: CarReport) -> str:
     case, c = report.case, report.certificates
-    lines = [f"## {case.title or case.name}", ""] + certificate_lines(c)
+    lines = [f"## {case.title or case.name}", ""]
+    if report.bounds:
+        lines += ["Bounds on m′, n′ (3.94)–(3.97) over the state box (see case a for the method):", ""]
+        lines += ["| tol | m′ | n′ | points left out |", "|---|---|---|---|"]
+        for name, b in report.bounds.items():
+            lines.append(
+                f"| {name} | [{b.m[0]:.3f}, {b.m[1]:.3f}] | [{b.n[0]:.3f}, {b.n[1]:.3f}] | {b.excluded}/{b.points} |"
+            )
+        if case.thesis_bounds is not None:
+            (lo_m, hi_m), (lo_n, hi_n) = case.thesis_bounds
+            lines.append(f"| thesis | [{lo_m:g}, {hi_m:g}] | [{lo_n:g}, {hi_n:g}] | – |")
+        lines.append("")
+    lines += certificate_lines(c)
     if case.thesis_H is not None:
         lines += ["", "H_t (3.142), ours against the thesis's:", ""]
         lines += ["| H | ours | thesis | max difference |", "|---|---|---|---|"]

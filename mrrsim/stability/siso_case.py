@@ -11,10 +11,10 @@ import numpy as np
 
 from mrrsim.config.stability import IT2Gaussian, SisoStabilityCase
 from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
-from mrrsim.stability.bounds import TuningBounds, tuning_bounds
+from mrrsim.stability.bounds import TuningBounds, inside, tuning_bounds
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
-from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, simulate
+from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, firing_interval, simulate
 
 
 def _set(g: IT2Gaussian) -> IntervalSet:
@@ -119,9 +119,12 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
             )
         )
     bounds = {}
+    states = np.array([box] * loop.order)
     for tol in (0.01, 0.05):
-        bounds[f"controller, tol {tol:.0%}"] = tuning_bounds(loop.c, sets.controller, box, tol=tol)
-        bounds[f"plant, tol {tol:.0%}"] = tuning_bounds(loop.a, sets.plant, box, tol=tol)
+        for name, coefficients, rules in (("controller", loop.c, sets.controller), ("plant", loop.a, sets.plant)):
+            bounds[f"{name}, tol {tol:.0%}"] = tuning_bounds(
+                coefficients, lambda x, rules=rules: firing_interval(rules, x), states, tol=tol
+            )
     grid_mp = grid_np = grid_thesis = grid_vertex = None
     choice = {}
     if case.grid is not None:
@@ -183,7 +186,14 @@ def report_text(report: SisoReport) -> str:
     if case.thesis_bounds is not None:
         (a, b), (c, d) = case.thesis_bounds
         lines.append(f"| controller, thesis | [{a:g}, {b:g}] | [{c:g}, {d:g}] | – |")
-    lines.append("")
+    notes = []
+    for point in case.tuning:
+        outside = [
+            n for n, b in report.bounds.items() if n.startswith("controller") and not inside(b, point.mp, point.np_)
+        ]
+        if outside:
+            notes.append(f"- (m′, n′) = ({point.mp:g}, {point.np_:g}) lies outside our bounds ({', '.join(outside)}).")
+    lines += ["", *notes, ""] if notes else [""]
     lines += [
         "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
         "|---|---|---|---|---|---|---|---|",
