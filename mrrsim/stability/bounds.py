@@ -63,3 +63,18 @@ def tuning_bounds(
 def inside(bounds: TuningBounds, m: float, n: float) -> bool:
     """Whether (m, n) lies within the bounds."""
     return bounds.m[0] <= m <= bounds.m[1] and bounds.n[0] <= n <= bounds.n[1]
+
+
+def bounds_table(
+    bounds: dict[str, TuningBounds], thesis: tuple[tuple[float, float], tuple[float, float]] | None
+) -> list[str]:
+    """Markdown rows: each estimate (with the points left out) and the thesis's bounds, if given."""
+    lines = ["| system, tol | m (or m′) | n (or n′) | points left out |", "|---|---|---|---|"]
+    for name, b in bounds.items():
+        lines.append(
+            f"| {name} | [{b.m[0]:.3f}, {b.m[1]:.3f}] | [{b.n[0]:.3f}, {b.n[1]:.3f}] | {b.excluded}/{b.points} |"
+        )
+    if thesis is not None:
+        (lo_m, hi_m), (lo_n, hi_n) = thesis
+        lines.append(f"| controller, thesis | [{lo_m:g}, {hi_m:g}] | [{lo_n:g}, {hi_n:g}] | – |")
+    return lines

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from mrrsim.config.stability import TsCase
-from mrrsim.stability.bounds import TuningBounds, tuning_bounds
+from mrrsim.stability.bounds import TuningBounds, bounds_table, tuning_bounds
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import memberships
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify, matrix_text
@@ -99,14 +99,7 @@ def report_text(report: CarReport) -> str:
     lines = [f"## {case.title or case.name}", ""]
     if report.bounds:
         lines += ["Bounds on m′, n′ (3.94)–(3.97) over the state box (see case a for the method):", ""]
-        lines += ["| tol | m′ | n′ | points left out |", "|---|---|---|---|"]
-        for name, b in report.bounds.items():
-            lines.append(
-                f"| {name} | [{b.m[0]:.3f}, {b.m[1]:.3f}] | [{b.n[0]:.3f}, {b.n[1]:.3f}] | {b.excluded}/{b.points} |"
-            )
-        if case.thesis_bounds is not None:
-            (lo_m, hi_m), (lo_n, hi_n) = case.thesis_bounds
-            lines.append(f"| thesis | [{lo_m:g}, {hi_m:g}] | [{lo_n:g}, {hi_n:g}] | – |")
+        lines += bounds_table(report.bounds, case.thesis_bounds)
         lines.append("")
     lines += certificate_lines(c)
     if case.thesis_H is not None:

@@ -11,7 +11,7 @@ import numpy as np
 
 from mrrsim.config.stability import IT2Gaussian, SisoStabilityCase
 from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
-from mrrsim.stability.bounds import TuningBounds, inside, tuning_bounds
+from mrrsim.stability.bounds import TuningBounds, bounds_table, inside, tuning_bounds
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
 from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, firing_interval, simulate
@@ -176,16 +176,8 @@ def report_text(report: SisoReport) -> str:
         "Bounds (3.94)–(3.97) and (3.38)–(3.41), by Proposition 1 over a 41-point grid per state; points where Y̲ or Ȳ "
         "is within tol of 0 (of the largest rule output) are left out, since g₁, g₂ ∝ 1/Y there:",
         "",
-        "| system, tol | m (or m′) | n (or n′) | points left out |",
-        "|---|---|---|---|",
+        *bounds_table(report.bounds, case.thesis_bounds),
     ]
-    for name, b in report.bounds.items():
-        lines.append(
-            f"| {name} | [{b.m[0]:.3f}, {b.m[1]:.3f}] | [{b.n[0]:.3f}, {b.n[1]:.3f}] | {b.excluded}/{b.points} |"
-        )
-    if case.thesis_bounds is not None:
-        (a, b), (c, d) = case.thesis_bounds
-        lines.append(f"| controller, thesis | [{a:g}, {b:g}] | [{c:g}, {d:g}] | – |")
     notes = []
     for point in case.tuning:
         outside = [
