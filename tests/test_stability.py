@@ -522,3 +522,15 @@ def test_algorithm1_recovers_a_plant_up_to_the_scale_of_m_and_n():
     assert errors.max() > 1e-3  # a wrong ratio does not fit
     with pytest.raises(ValueError, match="firing strengths"):
         regressors(fl, fu[:, :1], x)
+
+
+def test_bad_stability_configs_name_what_is_wrong(mrrsim_cli):
+    folder = configs_dir() / "stability"
+    for name, setting, message in (
+        ("case_d", "A=[[[1,2]],[[1,2]]]", "A must hold square matrices"),
+        ("case_b", "F=[[1,2],[3]]", "F must be a rectangular array"),
+        ("case_c", "b=[[[1],[0]]]", "A, b and F need one entry per rule"),
+        ("case_a", "plant_sets.0.0.sigma_lower=3", "sigma_lower 3.0 exceeds sigma_upper"),
+    ):
+        out = mrrsim_cli("stability", str(folder / f"{name}.yaml"), "--set", setting)
+        assert out.returncode == 2 and message in out.stderr and "Traceback" not in out.stderr, out.stderr

@@ -41,7 +41,11 @@ def validate(data: Any, schema: type[M], source: str, prefix: tuple[Any, ...] = 
     except ValidationError as err:
         lines = []
         for e in err.errors():
-            got = "" if e["type"] == "missing" else f" (got {e['input']!r})"
+            shown = repr(e["input"])
+            # A whole section (or document) as input says nothing the message does not: leave it out.
+            got = (
+                "" if e["type"] == "missing" or isinstance(e["input"], dict) or len(shown) > 200 else f" (got {shown})"
+            )
             lines.append(f"{source}: {_key(prefix + tuple(e['loc']))}: {e['msg']}{got}")
         raise ConfigError("\n".join(lines)) from None
 

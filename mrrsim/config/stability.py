@@ -9,9 +9,35 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
+
+
+def _matrices(value, name: str, ndim: int) -> np.ndarray:
+    """``value`` as a rectangular array of ``ndim`` axes, or an error naming the key."""
+    try:
+        array = np.array(value, dtype=float)
+    except ValueError:
+        raise ValueError(f"{name} must be a rectangular array (every row the same length)") from None
+    if array.ndim != ndim:
+        raise ValueError(f"{name} must have {ndim} axes, got shape {array.shape}")
+    return array
+
+
+def _check_ts(A, b, F, b_axes: int) -> int:
+    """Shapes of a TS loop's A (r, n, n), b and F; returns n."""
+    A = _matrices(A, "A", 3)
+    if A.shape[1] != A.shape[2]:
+        raise ValueError(f"A must hold square matrices, got shape {A.shape}")
+    b, F = _matrices(b, "b", b_axes), _matrices(F, "F", b_axes)
+    n = A.shape[1]
+    if not (A.shape[0] == b.shape[0] == F.shape[0]):
+        raise ValueError(f"A, b and F need one entry per rule: {A.shape[0]}, {b.shape[0]}, {F.shape[0]}")
+    if b.shape[1] != n or F.shape[-1] != n or (b_axes == 3 and b.shape[2] != F.shape[1]):
+        raise ValueError(f"b must be (rules, {n}, inputs) and F (rules, inputs, {n}): got {b.shape} and {F.shape}")
+    return n
 
 
 class IT2Gaussian(_Strict):
@@ -121,8 +147,7 @@ class PendulumCase(_Strict):
 
     @model_validator(mode="after")
     def _shapes(self) -> PendulumCase:
-        if len(self.A) != len(self.b) or len(self.A) != len(self.F):
-            raise ValueError(f"A, b and F need one entry per rule: {len(self.A)}, {len(self.b)}, {len(self.F)}")
+        _check_ts(self.A, self.b, self.F, 2)
         for row in self.thesis_table:
             if len(row.times) != len(self.initial_angles):
                 raise ValueError(f"thesis_table row {row.controller} needs one entry per initial angle")
@@ -163,8 +188,7 @@ class TsCase(_Strict):
 
     @model_validator(mode="after")
     def _shapes(self) -> TsCase:
-        if not (len(self.A) == len(self.b) == len(self.F)):
-            raise ValueError(f"A, b and F need one entry per rule: {len(self.A)}, {len(self.b)}, {len(self.F)}")
-        if len(self.initial) != len(self.A[0]):
-            raise ValueError(f"initial needs {len(self.A[0])} states")
+        n = _check_ts(self.A, self.b, self.F, 3)
+        if len(self.initial) != n:
+            raise ValueError(f"initial needs {n} states")
         return self
