@@ -1,0 +1,31 @@
+"""Robustness of T1 and IT2 TSK fuzzy systems to input deviations (Chapter 5).
+
+So far: the first-order sensitivity (5.19)–(5.23), the maximum allowable deviations as linear
+programs (5.24)–(5.26), the robustness index (5.27), the deviation bound (5.39)–(5.42) and the
+indices EPI (5.47) and RPI (5.48). The second-order extension, the design procedure of
+Sec. 5.4 and Examples 1–5 follow.
+"""
+
+from mrrsim.robustness.allowable import (
+    Allowances,
+    allowable_deviations,
+    deviation_bound,
+    epi,
+    point_allowance,
+    robustness_index,
+    rpi,
+)
+from mrrsim.robustness.sensitivity import deviation, output, sensitivities
+
+__all__ = [
+    "Allowances",
+    "allowable_deviations",
+    "deviation",
+    "deviation_bound",
+    "epi",
+    "output",
+    "point_allowance",
+    "robustness_index",
+    "rpi",
+    "sensitivities",
+]

@@ -1,0 +1,103 @@
+"""Maximum allowable input deviations, (5.24)–(5.27), and the indices of Sec. 5.4 (5.39)–(5.48).
+
+At each sampling point the deviation of the output is ΔY ≈ gᵀΔx with g = Xˡ + Xᵘ (5.21). The
+thesis asks to "maximise |Δx₁| … |Δx_p|" subject to |ΔY| ≤ ΔY_des (5.24) and −βⱼ ≤ Δxⱼ ≤ αⱼ
+(5.25). **Scalarisation** (ours; the thesis does not state one): find per-input allowances
+dⱼ ≥ 0 such that *every* deviation with |Δxⱼ| ≤ dⱼ keeps |ΔY| ≤ ΔY_des, i.e. Σⱼ|gⱼ|dⱼ ≤ ΔY_des,
+with dⱼ ≤ min(αⱼ, βⱼ); first maximise the smallest dⱼ (max–min, every input gets the same
+allowance until a bound stops it), then, with that floor kept, the sum of the dⱼ (the slack
+goes to the inputs that can take it). Both stages are linear programs (``linprog``, HiGHS).
+Over the sampling points the allowance is the smallest, (5.26).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import linprog
+
+from mrrsim.fuzzy import RuleBase
+from mrrsim.fuzzy.membership import FloatArray
+from mrrsim.robustness.sensitivity import sensitivities
+
+
+def _positive(value: float, name: str) -> float:
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value}")
+    return value
+
+
+def point_allowance(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike) -> FloatArray:
+    """The allowances dⱼ at one point (see the module's scalarisation), shape (n,)."""
+    g = np.abs(np.asarray(g, dtype=float))
+    dy_des = _positive(dy_des, "dy_des")
+    cap = np.minimum(np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float))
+    cap = np.broadcast_to(cap, g.shape)
+    if (cap < 0).any() or not np.isfinite(g).all():
+        raise ValueError("alpha and beta must be >= 0 and the sensitivities finite")
+    n = len(g)
+    # Stage 1: maximise s with dⱼ ≥ s, Σ|gⱼ|dⱼ ≤ ΔY_des, 0 ≤ dⱼ ≤ capⱼ. Variables [d₁ … dₙ, s].
+    c = np.zeros(n + 1)
+    c[-1] = -1.0
+    A = np.vstack([np.append(g, 0.0), np.hstack([-np.eye(n), np.ones((n, 1))])])
+    b = np.concatenate([[dy_des], np.zeros(n)])
+    bounds = [(0.0, float(cap[j])) for j in range(n)] + [(0.0, None)]
+    first = linprog(c, A_ub=A, b_ub=b, bounds=bounds, method="highs")
+    if first.status != 0:
+        raise ValueError(f"the allowance LP failed: {first.message}")
+    floor = first.x[-1]
+    # Stage 2: keep dⱼ ≥ floor and maximise Σdⱼ.
+    second = linprog(
+        -np.ones(n), A_ub=g[None, :], b_ub=[dy_des], bounds=[(floor, float(cap[j])) for j in range(n)], method="highs"
+    )
+    if second.status != 0:
+        raise ValueError(f"the allowance LP failed: {second.message}")
+    return second.x
+
+
+@dataclasses.dataclass(frozen=True)
+class Allowances:
+    per_point: FloatArray
+    """(P, n): the allowance of each input at each point."""
+
+    @property
+    def overall(self) -> FloatArray:
+        """(5.26): the smallest allowance of each input over the points, (n,)."""
+        return self.per_point.min(axis=0)
+
+
+def allowable_deviations(
+    base: RuleBase, m: float, n: float, x: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike
+) -> Allowances:
+    """The allowances at every sampling point ``x`` (P, n) for |ΔY| ≤ ``dy_des``, (5.24)–(5.26)."""
+    dy_des = _positive(dy_des, "dy_des")
+    X_l, X_u = sensitivities(base, m, n, x)
+    g = X_l + X_u
+    return Allowances(np.array([point_allowance(row, dy_des, alpha, beta) for row in g]))
+
+
+def robustness_index(allowances: Allowances, dy_des: float) -> FloatArray:
+    """R_i = max|Δxᵢ| / ΔY_des (5.27), per input, from the aggregated allowances (5.26)."""
+    return allowances.overall / _positive(dy_des, "dy_des")
+
+
+def deviation_bound(m: float, n: float, y_now: ArrayLike, y_deviated: ArrayLike, type1: bool = False) -> FloatArray:
+    """The bound on |ΔY| of (5.39)–(5.42): (|m| + |n|)(y¹_max + y²_max) for IT2, y¹_max + y²_max
+    for T1, with y¹_max = maxᵢ|yᵢ(x*)| and y²_max = maxᵢ|yᵢ(x* + Δx*)| (rule outputs (…, M))."""
+    total = np.abs(np.asarray(y_now, dtype=float)).max(axis=-1) + np.abs(np.asarray(y_deviated, dtype=float)).max(
+        axis=-1
+    )
+    return total if type1 else (abs(m) + abs(n)) * total
+
+
+def epi(error_t1: float, error_it2: float) -> float:
+    """Error performance index (5.47): (|e_T1| − |e_IT2|)/|e_T1| × 100, %."""
+    return (abs(error_t1) - abs(error_it2)) / abs(error_t1) * 100.0
+
+
+def rpi(allowance_t1: float, allowance_it2: float) -> float:
+    """Robustness performance index (5.48): (max|Δx|_IT2 − max|Δx|_T1)/max|Δx|_T1 × 100, %."""
+    return (allowance_it2 - allowance_t1) / allowance_t1 * 100.0

@@ -1,0 +1,91 @@
+"""First-order sensitivity of an IT2 (or T1) TSK system with the m/n engine to its inputs, (5.19)–(5.23).
+
+Y(x) = mΣw̲ᵢyᵢ + nΣw̄ᵢyᵢ (5.4) with w̲ᵢ = f̲ⁱ/Σf̲ and w̄ᵢ = f̄ⁱ/Σf̄ (5.2)–(5.3), product t-norm and
+first-order consequents yᵢ = aᵢ₀ + Σⱼaᵢⱼxⱼ. Its deviation for small input deviations is
+ΔY ≈ Σⱼ(Xˡⱼ + Xᵘⱼ)Δxⱼ (5.21), with Xˡⱼ = Σᵢ[m w̲ᵢ ∂yᵢ/∂xⱼ + m yᵢ ∂w̲ᵢ/∂xⱼ] (5.19) and Xᵘⱼ the same
+with n and w̄ (5.20). The derivatives of the weights come from the membership functions'
+analytic derivatives: ∂f̲ᵢ/∂xⱼ = μ̲ᵢⱼ′(xⱼ)·Πₖ≠ⱼ μ̲ᵢₖ(xₖ) and ∂w̲ᵢ/∂xⱼ = (∂f̲ᵢ/∂xⱼ − w̲ᵢΣₖ∂f̲ₖ/∂xⱼ)/Σf̲.
+A T1 system (Note 1) is the case f̲ = f̄ with m + n = 1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from mrrsim.fuzzy import IntervalSet, RuleBase
+from mrrsim.fuzzy.membership import FloatArray
+
+
+def _memberships(base: RuleBase, x: FloatArray) -> tuple[FloatArray, ...]:
+    """Lower and upper μ and μ′ of every rule's set on every input, each (P, M, n)."""
+    P, (M, n) = len(x), base.antecedents.shape
+    out = [np.empty((P, M, n)) for _ in range(4)]
+    for j in range(n):
+        for i in range(M):
+            term = base.terms[j][base.antecedents[i, j]]
+            lower, upper = (term.lower, term.upper) if isinstance(term, IntervalSet) else (term, term)
+            xs = x[:, j]
+            out[0][:, i, j], out[1][:, i, j] = lower(xs), upper(xs)
+            out[2][:, i, j], out[3][:, i, j] = lower.derivative(xs), upper.derivative(xs)
+    return tuple(out)
+
+
+def _weights_and_gradient(mu: FloatArray, dmu: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Normalised weights (P, M) and their gradient (P, M, n) from product firing."""
+    n = mu.shape[2]
+    f = mu.prod(axis=2)
+    # ∂fᵢ/∂xⱼ = μ′ᵢⱼ Πₖ≠ⱼ μᵢₖ, without dividing by μᵢⱼ (which may be 0).
+    others = np.stack([np.prod(np.delete(mu, j, axis=2), axis=2) for j in range(n)], axis=2)
+    df = dmu * others
+    total = f.sum(axis=1, keepdims=True)
+    if not (total > 0).all():
+        raise ValueError("every point must fire at least one rule (the firing strengths sum to 0)")
+    w = f / total
+    dw = (df - w[:, :, None] * df.sum(axis=1, keepdims=True)) / total[:, :, None]
+    return w, dw
+
+
+def _check(base: RuleBase, x: ArrayLike) -> FloatArray:
+    if base.tnorm != "product":
+        raise ValueError("the sensitivity of (5.19)-(5.20) is derived for the product t-norm")
+    if base.consequents.is_interval:
+        raise ValueError("the sensitivity needs crisp consequents (A2-C0)")
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    if x.shape[-1] != base.n_inputs or x.ndim != 2:
+        raise ValueError(f"x must be (points, {base.n_inputs}), got shape {x.shape}")
+    if not np.isfinite(x).all():
+        raise ValueError("x must be finite")
+    return x
+
+
+def output(base: RuleBase, m: float, n: float, x: ArrayLike) -> FloatArray:
+    """Y(x) of (5.4), shape (P,)."""
+    x = _check(base, x)
+    mu_l, mu_u, dmu_l, dmu_u = _memberships(base, x)
+    w_l, _ = _weights_and_gradient(mu_l, dmu_l)
+    w_u, _ = _weights_and_gradient(mu_u, dmu_u)
+    y = base.rule_outputs(x)[0]
+    return m * (w_l * y).sum(axis=1) + n * (w_u * y).sum(axis=1)
+
+
+def sensitivities(base: RuleBase, m: float, n: float, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Xˡ (5.19) and Xᵘ (5.20) at every point, each (P, n): ∂Y/∂x = Xˡ + Xᵘ."""
+    x = _check(base, x)
+    mu_l, mu_u, dmu_l, dmu_u = _memberships(base, x)
+    w_l, dw_l = _weights_and_gradient(mu_l, dmu_l)
+    w_u, dw_u = _weights_and_gradient(mu_u, dmu_u)
+    y = base.rule_outputs(x)[0]  # (P, M)
+    a = base.consequents.coefficients
+    dy = np.broadcast_to(
+        a[:, 1:] if a.shape[1] > 1 else np.zeros((a.shape[0], x.shape[1])), (len(x),) + (a.shape[0], x.shape[1])
+    )
+    X_l = m * (np.einsum("pi,pij->pj", w_l, dy) + np.einsum("pi,pij->pj", y, dw_l))
+    X_u = n * (np.einsum("pi,pij->pj", w_u, dy) + np.einsum("pi,pij->pj", y, dw_u))
+    return X_l, X_u
+
+
+def deviation(base: RuleBase, m: float, n: float, x: ArrayLike, dx: ArrayLike) -> FloatArray:
+    """ΔY ≈ Σⱼ(Xˡⱼ + Xᵘⱼ)Δxⱼ (5.21) at every point, shape (P,)."""
+    X_l, X_u = sensitivities(base, m, n, x)
+    return ((X_l + X_u) * np.asarray(dx, dtype=float)).sum(axis=-1)

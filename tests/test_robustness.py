@@ -1,0 +1,126 @@
+"""Chapter 5's robustness analysis: sensitivities against finite differences of the fuzzy core's
+own output, allowances against their guarantee and hand solutions, bounds against the system."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mrrsim.fuzzy import FuzzySystem, Gaussian, LinearConsequents, RuleBase, gaussian_uncertain_std
+from mrrsim.robustness import (
+    allowable_deviations,
+    deviation,
+    deviation_bound,
+    epi,
+    output,
+    point_allowance,
+    robustness_index,
+    rpi,
+    sensitivities,
+)
+
+
+def _system(seed: int, type1: bool = False) -> RuleBase:
+    rng = np.random.default_rng(seed)
+    terms = []
+    for _ in range(2):
+        means = np.sort(rng.uniform(-1.5, 1.5, 2))
+        sig = rng.uniform(0.4, 0.8, 2)
+        terms.append(
+            [
+                Gaussian(mu, s) if type1 else gaussian_uncertain_std(mu, s, s * rng.uniform(1.1, 1.6))
+                for mu, s in zip(means, sig)
+            ]
+        )
+    return RuleBase(terms, [[0, 0], [0, 1], [1, 0], [1, 1]], LinearConsequents(rng.normal(size=(4, 3))))
+
+
+@given(st.integers(0, 2**31), st.floats(0.1, 1.0), st.floats(0.1, 1.0))
+def test_sensitivities_are_the_derivatives_of_the_m_n_output(seed, m, n):
+    """Xˡ + Xᵘ (5.19)-(5.20) against central differences of the fuzzy core's TSK5 output (3.29)."""
+    base = _system(seed)
+    system = FuzzySystem(base, "tsk5", m=m, n=n)
+    x = np.random.default_rng(seed + 1).uniform(-1.5, 1.5, (6, 2))
+    np.testing.assert_allclose(output(base, m, n, x), system.evaluate(x), rtol=1e-12, atol=1e-12)
+    X_l, X_u = sensitivities(base, m, n, x)
+    h = 1e-6
+    fd = np.stack([(system.evaluate(x + h * e) - system.evaluate(x - h * e)) / (2 * h) for e in np.eye(2)], axis=1)
+    np.testing.assert_allclose(X_l + X_u, fd, rtol=1e-5, atol=1e-7)
+
+
+def test_type1_is_the_special_case_with_m_plus_n_one():
+    """Note 1: with T1 sets and m + n = 1 the sensitivity is that of the T1 TSK output."""
+    base = _system(3, type1=True)
+    x = np.random.default_rng(4).uniform(-1.5, 1.5, (5, 2))
+    t1 = FuzzySystem(base, "t1")
+    h = 1e-6
+    fd = np.stack([(t1.evaluate(x + h * e) - t1.evaluate(x - h * e)) / (2 * h) for e in np.eye(2)], axis=1)
+    X_l, X_u = sensitivities(base, 0.3, 0.7, x)
+    np.testing.assert_allclose(X_l + X_u, fd, rtol=1e-5, atol=1e-7)
+
+
+def test_first_order_deviation_is_accurate_to_second_order():
+    base = _system(5)
+    x = np.random.default_rng(6).uniform(-1, 1, (4, 2))
+    for size in (1e-2, 1e-3):
+        dx = np.full(2, size)
+        actual = output(base, 0.5, 0.5, x + dx) - output(base, 0.5, 0.5, x)
+        assert np.abs(deviation(base, 0.5, 0.5, x, dx) - actual).max() < 50 * size**2
+
+
+def test_point_allowance_by_hand_and_its_guarantee():
+    np.testing.assert_allclose(point_allowance([2.0, 0.5], 0.1, 1, 1), [0.04, 0.04])  # 2.5 s = 0.1
+    np.testing.assert_allclose(point_allowance([2.0, 0.5], 0.1, [0.01, 1], 1), [0.01, 0.16])  # bound, then slack
+    np.testing.assert_allclose(
+        point_allowance([0.0, 0.5], 0.1, [0.3, 1], 1), [0.3, 0.2]
+    )  # insensitive input: its bound
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        g = rng.normal(size=3)
+        d = point_allowance(g, 0.05, rng.uniform(0.01, 0.2, 3), rng.uniform(0.01, 0.2, 3))
+        assert np.abs(g) @ d <= 0.05 + 1e-12  # every deviation within ±d keeps |gᵀΔx| ≤ ΔY_des
+        for dx in rng.uniform(-1, 1, (50, 3)) * d:
+            assert abs(g @ dx) <= 0.05 + 1e-12
+
+
+def test_allowances_aggregate_over_points_and_the_index():
+    base = _system(8)
+    x = np.random.default_rng(9).uniform(-1, 1, (10, 2))
+    found = allowable_deviations(base, 0.5, 0.6, x, 0.01, [1.0, 1.0], [1.0, 1.0])
+    assert found.per_point.shape == (10, 2)
+    np.testing.assert_allclose(found.overall, found.per_point.min(axis=0))
+    np.testing.assert_allclose(robustness_index(found, 0.01), found.overall / 0.01)
+    # First-order check: at every point, deviating every input by its allowance changes Y by ≤ ~ΔY_des.
+    X_l, X_u = sensitivities(base, 0.5, 0.6, x)
+    worst = np.sign(X_l + X_u) * found.per_point
+    actual = np.abs(output(base, 0.5, 0.6, x + worst) - output(base, 0.5, 0.6, x))
+    assert actual.max() <= 0.01 * 1.05
+
+
+def test_deviation_bound_holds_on_the_system():
+    """|ΔY| ≤ (|m| + |n|)(y¹_max + y²_max) (5.39)-(5.42) at random points and deviations."""
+    base = _system(10)
+    rng = np.random.default_rng(11)
+    x = rng.uniform(-1.5, 1.5, (200, 2))
+    dx = rng.normal(scale=0.3, size=(200, 2))
+    change = np.abs(output(base, 0.4, 0.9, x + dx) - output(base, 0.4, 0.9, x))
+    bound = deviation_bound(0.4, 0.9, base.rule_outputs(x)[0], base.rule_outputs(x + dx)[0])
+    assert (change <= bound + 1e-12).all()
+
+
+def test_indices_by_hand():
+    assert epi(0.02, 0.015) == pytest.approx(25.0)
+    assert rpi(0.1, 0.13) == pytest.approx(30.0)
+
+
+def test_bad_input_names_the_argument():
+    base = _system(12)
+    x = np.zeros((2, 2))
+    with pytest.raises(ValueError, match="dy_des"):
+        allowable_deviations(base, 0.5, 0.5, x, 0.0, 1, 1)
+    with pytest.raises(ValueError, match="finite"):
+        sensitivities(base, 0.5, 0.5, np.array([[np.nan, 0.0]]))
+    with pytest.raises(ValueError, match="x must be"):
+        sensitivities(base, 0.5, 0.5, np.zeros((2, 3)))
