@@ -14,10 +14,12 @@ from mrrsim.robustness import (
     deviation,
     deviation_bound,
     epi,
+    hessian,
     output,
     point_allowance,
     robustness_index,
     rpi,
+    second_order_deviation,
     sensitivities,
 )
 
@@ -124,3 +126,45 @@ def test_bad_input_names_the_argument():
         sensitivities(base, 0.5, 0.5, np.array([[np.nan, 0.0]]))
     with pytest.raises(ValueError, match="x must be"):
         sensitivities(base, 0.5, 0.5, np.zeros((2, 3)))
+
+
+def test_mf_second_derivatives_against_central_differences():
+    from mrrsim.fuzzy import GaussianFarthestMean, GaussianPlateau, GeneralizedBell, Trapezoidal
+
+    x = np.linspace(-2, 2, 41) + 0.0123  # off the kinks
+    for mf in (
+        Gaussian(0.3, 0.7),
+        GaussianPlateau(-0.2, 0.4, 0.6),
+        GaussianFarthestMean(-0.2, 0.4, 0.6),
+        GeneralizedBell(0.8, 2.5, 0.1),
+        GeneralizedBell(0.8, 0.8, 0.1),
+        Trapezoidal(-1, -0.5, 0.5, 1),
+    ):
+        h = 1e-5
+        fd = (mf.derivative(x + h) - mf.derivative(x - h)) / (2 * h)
+        np.testing.assert_allclose(mf.second_derivative(x), fd, atol=1e-6, err_msg=type(mf).__name__)
+
+
+@given(st.integers(0, 2**31))
+def test_hessian_against_second_differences_of_the_output(seed):
+    """H (Appendix C.2, derived again) against second central differences of the fuzzy core's TSK5
+    output; the second-order deviation is accurate to third order."""
+    base = _system(seed)
+    system = FuzzySystem(base, "tsk5", m=0.4, n=0.7)
+    x = np.random.default_rng(seed + 2).uniform(-1.2, 1.2, (3, 2))
+    H = hessian(base, 0.4, 0.7, x)
+    h, eye = 1e-4, np.eye(2)
+    for j in range(2):
+        for k in range(2):
+            fd = (
+                system.evaluate(x + h * eye[j] + h * eye[k])
+                - system.evaluate(x + h * eye[j] - h * eye[k])
+                - system.evaluate(x - h * eye[j] + h * eye[k])
+                + system.evaluate(x - h * eye[j] - h * eye[k])
+            ) / (4 * h * h)
+            np.testing.assert_allclose(H[:, j, k], fd, rtol=1e-3, atol=1e-4)
+    dx = np.array([0.01, -0.01])
+    actual = output(base, 0.4, 0.7, x + dx) - output(base, 0.4, 0.7, x)
+    first = np.abs(deviation(base, 0.4, 0.7, x, dx) - actual).max()
+    second = np.abs(second_order_deviation(base, 0.4, 0.7, x, dx) - actual).max()
+    assert second < 1e-5 and second < first / 10 + 1e-12

@@ -45,6 +45,10 @@ class MembershipFunction:
         """∂μ/∂x, same shape as ``μ(x)``."""
         raise NotImplementedError
 
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        """∂²μ/∂x² (where it exists; 0 at kinks), for the second-order sensitivity of Appendix C.2."""
+        raise NotImplementedError
+
     def breakpoints(self) -> FloatArray:
         """Finite characteristic points (feet, shoulders, means ± widths), for checking FOUs."""
         raise NotImplementedError
@@ -83,6 +87,16 @@ class _GaussianProfile(MembershipFunction):
     def derivative(self, x: ArrayLike) -> FloatArray:
         z = self._signed_distance(np.asarray(x, dtype=float)) / self.sigma
         return -self.height * np.exp(-0.5 * z * z) * z / self.sigma
+
+    def _distance_slope(self, x: FloatArray) -> FloatArray:
+        """∂d/∂x: 1 where the distance moves with x (everywhere, for a plain Gaussian)."""
+        return np.ones_like(x)
+
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        x = np.asarray(x, dtype=float)
+        z = self._signed_distance(x) / self.sigma
+        slope = self._distance_slope(x)
+        return self.height * np.exp(-0.5 * z * z) * (z * z - 1.0) * slope * slope / (self.sigma * self.sigma)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -159,6 +173,10 @@ class Trapezoidal(MembershipFunction):
         slope = np.where(rise <= fall, self._inv_rise, -self._inv_fall)
         return self.height * np.where((t > 0) & (t < 1), slope, 0.0)
 
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        """0: piecewise linear."""
+        return np.zeros(np.broadcast_shapes(np.shape(np.asarray(x, dtype=float)), np.shape(self.height)))
+
     def breakpoints(self) -> FloatArray:
         p = np.concatenate([np.ravel(v) for v in (self.a, self.b, self.c, self.d)])
         return p[np.isfinite(p)]
@@ -203,6 +221,18 @@ class GeneralizedBell(MembershipFunction):
             dp = np.where(z > 0, 2.0 * self.b * p / np.where(z > 0, u, 1.0), 0.0)
         return -self.height * dp / (self.a * (1.0 + p) ** 2)
 
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        """μ = h/(1 + p), p = |u|^{2b}: μ″ = h(2p′²/(1 + p)³ − p″/(1 + p)²), p′ and p″ in x."""
+        u = (np.asarray(x, dtype=float) - self.c) / self.a
+        z = np.abs(u)
+        p = z ** (2.0 * self.b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dp = np.where(z > 0, 2.0 * self.b * p / np.where(z > 0, u, 1.0), 0.0) / self.a
+            ddp = (
+                np.where(z > 0, 2.0 * self.b * (2.0 * self.b - 1.0) * p / np.where(z > 0, z * z, 1.0), 0.0) / self.a**2
+            )
+        return self.height * (2.0 * dp * dp / (1.0 + p) ** 3 - ddp / (1.0 + p) ** 2)
+
     def breakpoints(self) -> FloatArray:
         return np.concatenate([np.ravel(self.c + k * self.a) for k in (-3, -1, 0, 1, 3)])
 
@@ -244,6 +274,9 @@ class GaussianPlateau(_UncertainMeanBound):
 
     def _signed_distance(self, x: FloatArray) -> FloatArray:
         return np.minimum(x - self.left_mean, 0.0) + np.maximum(x - self.right_mean, 0.0)
+
+    def _distance_slope(self, x: FloatArray) -> FloatArray:
+        return ((x < self.left_mean) | (x > self.right_mean)).astype(float)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -1,9 +1,9 @@
 """Robustness of T1 and IT2 TSK fuzzy systems to input deviations (Chapter 5).
 
-So far: the first-order sensitivity (5.19)–(5.23), the maximum allowable deviations as linear
+So far: the first-order sensitivity (5.19)–(5.23) and its second-order extension (Appendix
+C.2, derived again), the maximum allowable deviations as linear
 programs (5.24)–(5.26), the robustness index (5.27), the deviation bound (5.39)–(5.42) and the
-indices EPI (5.47) and RPI (5.48). The second-order extension, the design procedure of
-Sec. 5.4 and Examples 1–5 follow.
+indices EPI (5.47) and RPI (5.48). The design procedure of Sec. 5.4 and Examples 1–5 follow.
 """
 
 from mrrsim.robustness.allowable import (
@@ -15,7 +15,7 @@ from mrrsim.robustness.allowable import (
     robustness_index,
     rpi,
 )
-from mrrsim.robustness.sensitivity import deviation, output, sensitivities
+from mrrsim.robustness.sensitivity import deviation, hessian, output, second_order_deviation, sensitivities
 
 __all__ = [
     "Allowances",
@@ -23,9 +23,11 @@ __all__ = [
     "deviation",
     "deviation_bound",
     "epi",
+    "hessian",
     "output",
     "point_allowance",
     "robustness_index",
     "rpi",
+    "second_order_deviation",
     "sensitivities",
 ]

@@ -6,6 +6,11 @@ first-order consequents yᵢ = aᵢ₀ + Σⱼaᵢⱼxⱼ. Its deviation for sma
 with n and w̄ (5.20). The derivatives of the weights come from the membership functions'
 analytic derivatives: ∂f̲ᵢ/∂xⱼ = μ̲ᵢⱼ′(xⱼ)·Πₖ≠ⱼ μ̲ᵢₖ(xₖ) and ∂w̲ᵢ/∂xⱼ = (∂f̲ᵢ/∂xⱼ − w̲ᵢΣₖ∂f̲ₖ/∂xⱼ)/Σf̲.
 A T1 system (Note 1) is the case f̲ = f̄ with m + n = 1.
+
+Second order (Appendix C.2, derived again here since its formulas are lost in the text):
+ΔY ≈ gᵀΔx + ½ΔxᵀHΔx with H = ∂²Y/∂x² = mΣᵢ[yᵢ∂²w̲ᵢ + ∂w̲ᵢ aᵢᵀ + aᵢ∂w̲ᵢᵀ] + (n, w̄ likewise), where,
+with S = Σf: ∂²wᵢ/∂xⱼ∂xₖ = (∂²fᵢ − ∂ₖwᵢ∂ⱼS − ∂ⱼwᵢ∂ₖS − wᵢ∂²ⱼₖS)/S, and for the product t-norm
+∂²fᵢ/∂xⱼ∂xₖ = μᵢⱼ′μᵢₖ′Πₗ≠ⱼ,ₖμᵢₗ (j ≠ k) or μᵢⱼ″Πₗ≠ⱼμᵢₗ (j = k).
 """
 
 from __future__ import annotations
@@ -17,10 +22,10 @@ from mrrsim.fuzzy import IntervalSet, RuleBase
 from mrrsim.fuzzy.membership import FloatArray
 
 
-def _memberships(base: RuleBase, x: FloatArray) -> tuple[FloatArray, ...]:
-    """Lower and upper μ and μ′ of every rule's set on every input, each (P, M, n)."""
+def _memberships(base: RuleBase, x: FloatArray, second: bool = False) -> tuple[FloatArray, ...]:
+    """Lower and upper μ, μ′ (and μ″ with ``second``) of every rule's set on every input, each (P, M, n)."""
     P, (M, n) = len(x), base.antecedents.shape
-    out = [np.empty((P, M, n)) for _ in range(4)]
+    out = [np.empty((P, M, n)) for _ in range(6 if second else 4)]
     for j in range(n):
         for i in range(M):
             term = base.terms[j][base.antecedents[i, j]]
@@ -28,6 +33,8 @@ def _memberships(base: RuleBase, x: FloatArray) -> tuple[FloatArray, ...]:
             xs = x[:, j]
             out[0][:, i, j], out[1][:, i, j] = lower(xs), upper(xs)
             out[2][:, i, j], out[3][:, i, j] = lower.derivative(xs), upper.derivative(xs)
+            if second:
+                out[4][:, i, j], out[5][:, i, j] = lower.second_derivative(xs), upper.second_derivative(xs)
     return tuple(out)
 
 
@@ -89,3 +96,48 @@ def deviation(base: RuleBase, m: float, n: float, x: ArrayLike, dx: ArrayLike) -
     """ΔY ≈ Σⱼ(Xˡⱼ + Xᵘⱼ)Δxⱼ (5.21) at every point, shape (P,)."""
     X_l, X_u = sensitivities(base, m, n, x)
     return ((X_l + X_u) * np.asarray(dx, dtype=float)).sum(axis=-1)
+
+
+def _weights_hessian(mu: FloatArray, dmu: FloatArray, ddmu: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Weights (P, M), their gradient (P, M, n) and Hessian (P, M, n, n) from product firing."""
+    P, M, n = mu.shape
+    w, dw = _weights_and_gradient(mu, dmu)
+    f = mu.prod(axis=2)
+    ddf = np.empty((P, M, n, n))
+    for j in range(n):
+        for k in range(n):
+            rest = [l for l in range(n) if l not in (j, k)]
+            others = np.prod(mu[:, :, rest], axis=2) if rest else np.ones((P, M))
+            ddf[:, :, j, k] = (ddmu[:, :, j] if j == k else dmu[:, :, j] * dmu[:, :, k]) * others
+    others = np.stack([np.prod(np.delete(mu, j, axis=2), axis=2) for j in range(n)], axis=2)
+    dS = (dmu * others).sum(axis=1)  # (P, n)
+    S = f.sum(axis=1)[:, None, None, None]
+    ddS = ddf.sum(axis=1)  # (P, n, n)
+    ddw = (
+        ddf
+        - dw[:, :, None, :] * dS[:, None, :, None]
+        - dw[:, :, :, None] * dS[:, None, None, :]
+        - w[:, :, None, None] * ddS[:, None, :, :]
+    ) / S
+    return w, dw, ddw
+
+
+def hessian(base: RuleBase, m: float, n: float, x: ArrayLike) -> FloatArray:
+    """H = ∂²Y/∂x² at every point, (P, n, n) (Appendix C.2, derived in the module docstring)."""
+    x = _check(base, x)
+    mu_l, mu_u, dmu_l, dmu_u, ddmu_l, ddmu_u = _memberships(base, x, second=True)
+    y = base.rule_outputs(x)[0]
+    a = base.consequents.coefficients
+    slopes = a[:, 1:] if a.shape[1] > 1 else np.zeros((a.shape[0], x.shape[1]))
+    out = np.zeros((len(x), x.shape[1], x.shape[1]))
+    for weight, (mu, dmu, ddmu) in ((m, (mu_l, dmu_l, ddmu_l)), (n, (mu_u, dmu_u, ddmu_u))):
+        _, dw, ddw = _weights_hessian(mu, dmu, ddmu)
+        cross = np.einsum("pij,ik->pjk", dw, slopes)
+        out += weight * (np.einsum("pi,pijk->pjk", y, ddw) + cross + cross.transpose(0, 2, 1))
+    return out
+
+
+def second_order_deviation(base: RuleBase, m: float, n: float, x: ArrayLike, dx: ArrayLike) -> FloatArray:
+    """ΔY ≈ gᵀΔx + ½ΔxᵀHΔx at every point, (P,)."""
+    dx = np.broadcast_to(np.asarray(dx, dtype=float), np.shape(np.atleast_2d(x)))
+    return deviation(base, m, n, x, dx) + 0.5 * np.einsum("pj,pjk,pk->p", dx, hessian(base, m, n, x), dx)
