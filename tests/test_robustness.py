@@ -163,8 +163,9 @@ def test_hessian_against_second_differences_of_the_output(seed):
                 + system.evaluate(x - h * eye[j] - h * eye[k])
             ) / (4 * h * h)
             np.testing.assert_allclose(H[:, j, k], fd, rtol=1e-3, atol=1e-4)
-    dx = np.array([0.01, -0.01])
-    actual = output(base, 0.4, 0.7, x + dx) - output(base, 0.4, 0.7, x)
-    first = np.abs(deviation(base, 0.4, 0.7, x, dx) - actual).max()
-    second = np.abs(second_order_deviation(base, 0.4, 0.7, x, dx) - actual).max()
-    assert second < 1e-5 and second < first / 10 + 1e-12
+    errors = []
+    for size in (0.02, 0.01):  # halving Δx divides a third-order error by about 8
+        dx = np.array([size, -size])
+        actual = output(base, 0.4, 0.7, x + dx) - output(base, 0.4, 0.7, x)
+        errors.append(np.abs(second_order_deviation(base, 0.4, 0.7, x, dx) - actual).max())
+    assert errors[1] < 1e-9 or errors[0] / errors[1] > 5
