@@ -169,3 +169,44 @@ def test_hessian_against_second_differences_of_the_output(seed):
         actual = output(base, 0.4, 0.7, x + dx) - output(base, 0.4, 0.7, x)
         errors.append(np.abs(second_order_deviation(base, 0.4, 0.7, x, dx) - actual).max())
     assert errors[1] < 1e-9 or errors[0] / errors[1] > 5
+
+
+def test_closed_form_allowances_equal_the_linear_programs():
+    from mrrsim.robustness.allowable import greedy_allowances
+
+    rng = np.random.default_rng(13)
+    for _ in range(200):
+        k = int(rng.integers(1, 5))
+        g = rng.normal(size=k) * rng.choice([0.0, 1.0], size=k, p=[0.2, 0.8])
+        alpha, beta = rng.uniform(0, 0.3, k), rng.uniform(0, 0.3, k)
+        np.testing.assert_allclose(
+            greedy_allowances(g, 0.05, alpha, beta)[0], point_allowance(g, 0.05, alpha, beta), atol=1e-12
+        )
+
+
+def test_design_procedure_on_example_1_part_a_data():
+    """Sec. 5.4 on f(x) = x + 1/x², 75 seeded points in [1, 3]: the T1 fit is accurate; the IT2
+    design keeps the T1 means, brackets the T1 widths, and (5.46) picks IT2 exactly when its error
+    does not exceed T1's."""
+    from mrrsim.robustness.design import design_robust, fit_type1
+
+    rng = np.random.default_rng(0)
+    x = rng.uniform(1, 3, 75)
+    y = x + 1 / x**2
+    t1 = fit_type1(x, y, 4)
+    assert t1.error < 1e-2
+    design = design_robust(x, y, t1, [1.0], [1.0], seed=0, iterations=4, population=6)
+    it2 = design.it2
+    np.testing.assert_array_equal(it2.means, t1.means)
+    assert (it2.sigma_lower <= t1.sigma_lower + 1e-12).all() and (it2.sigma_upper >= t1.sigma_upper - 1e-12).all()
+    assert design.chosen == ("IT2" if it2.error <= t1.error else "T1")
+    assert design.r_t1.shape == design.r_it2.shape == (1,) and (design.r_t1 > 0).all()
+    np.testing.assert_allclose(
+        output(it2.base, it2.m, it2.n, x[:, None]), FuzzySystem(it2.base, "tsk5", m=it2.m, n=it2.n).evaluate(x[:, None])
+    )
+    with pytest.raises(ValueError, match="empty"):
+        fit_type1(np.zeros((0, 1)), np.zeros(0), 3)
+    with pytest.raises(ValueError, match="finite"):
+        fit_type1(np.array([1.0, np.nan]), np.array([1.0, 2.0]), 2)
+    with pytest.raises(ValueError, match="x must be"):
+        fit_type1(np.ones((3, 1)), np.ones(4), 2)

@@ -3,7 +3,8 @@
 So far: the first-order sensitivity (5.19)–(5.23) and its second-order extension (Appendix
 C.2, derived again), the maximum allowable deviations as linear
 programs (5.24)–(5.26), the robustness index (5.27), the deviation bound (5.39)–(5.42) and the
-indices EPI (5.47) and RPI (5.48). The design procedure of Sec. 5.4 and Examples 1–5 follow.
+indices EPI (5.47) and RPI (5.48), and the design procedure of Sec. 5.4 (:mod:`mrrsim.robustness.design`).
+Examples 1–5 as configs, with the thesis's tables beside ours, follow.
 """
 
 from mrrsim.robustness.allowable import (

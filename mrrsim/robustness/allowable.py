@@ -7,7 +7,11 @@ dⱼ ≥ 0 such that *every* deviation with |Δxⱼ| ≤ dⱼ keeps |ΔY| ≤ Δ
 with dⱼ ≤ min(αⱼ, βⱼ); first maximise the smallest dⱼ (max–min, every input gets the same
 allowance until a bound stops it), then, with that floor kept, the sum of the dⱼ (the slack
 goes to the inputs that can take it). Both stages are linear programs (``linprog``, HiGHS).
-Over the sampling points the allowance is the smallest, (5.26).
+Their solution also has a closed form, used where many points are solved repeatedly (the
+design search): stage 1 gives every input s = min(min capⱼ, ΔY_des/Σ|gⱼ|); stage 2 is a
+fractional knapsack, the budget left over going to the least sensitive inputs first, each up to
+its cap. Tests hold the two to each other. Over the sampling points the allowance is the
+smallest, (5.26).
 """
 
 from __future__ import annotations
@@ -30,14 +34,20 @@ def _positive(value: float, name: str) -> float:
     return value
 
 
+def _caps(g: np.ndarray, alpha: ArrayLike, beta: ArrayLike) -> np.ndarray:
+    cap = np.broadcast_to(np.minimum(np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float)), g.shape[-1:])
+    if (cap < 0).any() or not np.isfinite(cap).all():
+        raise ValueError("alpha and beta must be finite and >= 0")
+    if not np.isfinite(g).all():
+        raise ValueError("the sensitivities must be finite")
+    return cap
+
+
 def point_allowance(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike) -> FloatArray:
-    """The allowances dⱼ at one point (see the module's scalarisation), shape (n,)."""
+    """The allowances dⱼ at one point by the two linear programs (the module's scalarisation), (n,)."""
     g = np.abs(np.asarray(g, dtype=float))
     dy_des = _positive(dy_des, "dy_des")
-    cap = np.minimum(np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float))
-    cap = np.broadcast_to(cap, g.shape)
-    if (cap < 0).any() or not np.isfinite(g).all():
-        raise ValueError("alpha and beta must be >= 0 and the sensitivities finite")
+    cap = _caps(g, alpha, beta)
     n = len(g)
     # Stage 1: maximise s with dⱼ ≥ s, Σ|gⱼ|dⱼ ≤ ΔY_des, 0 ≤ dⱼ ≤ capⱼ. Variables [d₁ … dₙ, s].
     c = np.zeros(n + 1)
@@ -58,6 +68,28 @@ def point_allowance(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLi
     return second.x
 
 
+def greedy_allowances(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike) -> FloatArray:
+    """The same allowances as :func:`point_allowance`, in closed form, for many points at once:
+    g (P, n) -> (P, n)."""
+    g = np.abs(np.atleast_2d(np.asarray(g, dtype=float)))
+    dy_des = _positive(dy_des, "dy_des")
+    cap = _caps(g, alpha, beta)
+    total = g.sum(axis=1)
+    with np.errstate(divide="ignore"):
+        s = np.minimum(cap.min(), np.where(total > 0, dy_des / total, np.inf))
+    d = np.broadcast_to(s[:, None], g.shape).copy()
+    budget = dy_des - s * total
+    for j in np.argsort(g, axis=1, kind="stable").T:  # least sensitive input first, per point
+        rows = np.arange(len(g))
+        gj, room = g[rows, j], cap[j] - d[rows, j]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            extra = np.where(gj > 0, np.minimum(room, budget / np.where(gj > 0, gj, 1.0)), room)
+        extra = np.maximum(extra, 0.0)
+        d[rows, j] += extra
+        budget = np.maximum(budget - gj * extra, 0.0)
+    return d
+
+
 @dataclasses.dataclass(frozen=True)
 class Allowances:
     per_point: FloatArray
@@ -70,12 +102,24 @@ class Allowances:
 
 
 def allowable_deviations(
-    base: RuleBase, m: float, n: float, x: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike
+    base: RuleBase,
+    m: float,
+    n: float,
+    x: ArrayLike,
+    dy_des: float,
+    alpha: ArrayLike,
+    beta: ArrayLike,
+    method: str = "lp",
 ) -> Allowances:
-    """The allowances at every sampling point ``x`` (P, n) for |ΔY| ≤ ``dy_des``, (5.24)–(5.26)."""
+    """The allowances at every sampling point ``x`` (P, n) for |ΔY| ≤ ``dy_des``, (5.24)–(5.26);
+    ``method`` "lp" (HiGHS, per point) or "closed" (:func:`greedy_allowances`, all at once)."""
     dy_des = _positive(dy_des, "dy_des")
+    if method not in ("lp", "closed"):
+        raise ValueError(f"method must be 'lp' or 'closed', got {method!r}")
     X_l, X_u = sensitivities(base, m, n, x)
     g = X_l + X_u
+    if method == "closed":
+        return Allowances(greedy_allowances(g, dy_des, alpha, beta))
     return Allowances(np.array([point_allowance(row, dy_des, alpha, beta) for row in g]))
 
 
