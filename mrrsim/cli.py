@@ -180,6 +180,23 @@ def _stability(args: argparse.Namespace) -> int:
     return 0
 
 
+def _robustness(args: argparse.Namespace) -> int:
+    """Run a robustness example of Chapter 5 and print its table beside the thesis's."""
+    from mrrsim.config import ConfigError, apply_override, read_yaml, validate
+    from mrrsim.config.robustness import FunctionExample
+    from mrrsim.robustness.examples import analyse
+
+    try:
+        data = read_yaml(args.config)
+        for assignment in args.set:
+            data = apply_override(data, assignment)
+        print(analyse(validate(data, FunctionExample, str(args.config))))
+    except (ConfigError, ValueError) as err:
+        print(f"mrrsim robustness: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
 def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     directory = Path(args.run_dir)
     if not directory.is_dir():
@@ -304,6 +321,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     stability.add_argument("--epsilon", type=float, default=0.0, help="ε_N of (4.48) for --uub, N·m (default 0)")
     stability.set_defaults(run=_stability)
+
+    robustness = commands.add_parser("robustness", help="robustness analysis and design of a Chapter 5 example")
+    robustness.add_argument("config", help="robustness YAML, e.g. configs/robustness/example_1a.yaml")
+    robustness.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
+    )
+    robustness.set_defaults(run=_robustness)
 
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")

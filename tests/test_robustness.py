@@ -210,3 +210,19 @@ def test_design_procedure_on_example_1_part_a_data():
         fit_type1(np.array([1.0, np.nan]), np.array([1.0, 2.0]), 2)
     with pytest.raises(ValueError, match="x must be"):
         fit_type1(np.ones((3, 1)), np.ones(4), 2)
+
+
+def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli):
+    from mrrsim.resources import configs_dir
+
+    config = str(configs_dir() / "robustness" / "example_1a.yaml")
+    out = mrrsim_cli("robustness", config, "--set", "iterations=2")
+    assert out.returncode == 0, out.stderr
+    assert "| thesis's sets, IT2 | 0.880 | 1.100 |" in out.stdout and "R_T1 = 0.5073" in out.stdout
+    for setting, message in (
+        ("dy_des=[0.0]", "dy_des must be > 0"),
+        ("points=1", "points"),
+        ("function=sin", "function"),
+    ):
+        bad = mrrsim_cli("robustness", config, "--set", setting)
+        assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
