@@ -27,12 +27,13 @@ import argparse
 import platform
 import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
 from mujoco.batch import Batch
+
+from _timing import median_time
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
@@ -41,15 +42,6 @@ from mrrsim.experiment.build import control_law, loop_settings, reference, robot
 from mrrsim.control import TrackingController
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout, build
-
-
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -116,8 +108,8 @@ def main() -> None:
     walls: dict[str, list[float]] = {"suite": [], "recorded": [], "floor": [], "replay": []}
     for _ in range(args.repeats):
         for name, fn in (("suite", suite), ("recorded", recorded), ("floor", floor), ("replay", replay)):
-            walls[name].append(_median_time(fn, 1))
-    t_serial = _median_time(serial, max(1, args.repeats // 2))
+            walls[name].append(median_time(fn, 1))
+    t_serial = median_time(serial, max(1, args.repeats // 2))
     med = {k: statistics.median(v) for k, v in walls.items()}
     ratio = {k: statistics.median(s / o for s, o in zip(walls["suite"], v)) for k, v in walls.items()}
     print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
@@ -146,7 +138,7 @@ def main() -> None:
             for k in range(args.ticks):
                 controller.step(k * settings.control_period, q)
 
-        print(f"{label:<28} {_median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+        print(f"{label:<28} {median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
 
     print("\ninside the loop: the parallel robot with only the IT2 fixed controller, per control tick")
     print(f"{'engine':<28} {'µs / tick':>10}")
@@ -160,7 +152,7 @@ def main() -> None:
                 f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
             ],
         )
-        wall = _median_time(lambda: run_suite(only, progress=False), args.repeats)
+        wall = median_time(lambda: run_suite(only, progress=False), args.repeats)
         print(f"{engine:<28} {wall / settings.n_ticks * 1e6:10.1f}")
 
 

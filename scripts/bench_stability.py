@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import argparse
 import platform
-import statistics
 import time
 
 import cvxpy
 import numpy as np
+
+from _timing import median_time
 
 from mrrsim.config import read_yaml, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
@@ -28,15 +29,6 @@ from mrrsim.stability.lmi import solve
 from mrrsim.stability.mimo import TsLoop, continuous_lmis, discrete_lmis, reduced_set, vertex_set
 from mrrsim.stability.siso import thesis_lmis, vertex_lmis
 from mrrsim.stability.siso_case import algorithm2, loop_and_sets
-
-
-def _median(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -54,7 +46,7 @@ def main() -> None:
     loop, sets = loop_and_sets(case_a)
     for label, build in (("(3.85)-(3.87)", thesis_lmis), ("vertex LMIs of the loop", vertex_lmis)):
         lmis = build(loop, case_a.m, case_a.n, 0.2, 0.2)
-        wall = _median(lambda: solve(lmis, loop.order), args.repeats)
+        wall = median_time(lambda: solve(lmis, loop.order), args.repeats)
         print(f"{'a':<8} {label:<34} {len(lmis):>5} {wall:>10.3f}  {solve(lmis, loop.order).status}")
 
     for name, schema in (("b", PendulumCase), ("c", TsCase), ("d", TsCase)):
@@ -63,7 +55,7 @@ def main() -> None:
         form = discrete_lmis if getattr(case, "kind", "") == "car" else continuous_lmis
         for label, matrices in (("reduced set H_t", reduced_set), ("vertex set G_ijl", vertex_set)):
             lmis = form(matrices(ts, case.mp, case.np_))
-            wall = _median(lambda: solve(lmis, ts.order), args.repeats)
+            wall = median_time(lambda: solve(lmis, ts.order), args.repeats)
             print(f"{name:<8} {label:<34} {len(lmis):>5} {wall:>10.3f}  {solve(lmis, ts.order).status}")
 
     grid_mp = np.linspace(*case_a.grid.mp, args.grid)
