@@ -149,7 +149,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def _stability(args: argparse.Namespace) -> int:
     """Analyse a stability case of Chapter 3: print its tables beside the thesis's, draw its plots."""
-    from mrrsim.config import ConfigError, apply_override, read_yaml
+    from mrrsim.config import ConfigError, read_with_overrides
     from mrrsim.record import new_run_dir
     from mrrsim.stability.cases import run_case, write_case
 
@@ -166,10 +166,7 @@ def _stability(args: argparse.Namespace) -> int:
             return 2
         return 0
     try:
-        data = read_yaml(args.config)
-        for assignment in args.set:
-            data = apply_override(data, assignment)
-        name, text, report, module = run_case(data, str(args.config))
+        name, text, report, module = run_case(*read_with_overrides(args.config, args.set))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim stability: {err}", file=sys.stderr)
         return 2
@@ -182,15 +179,13 @@ def _stability(args: argparse.Namespace) -> int:
 
 def _robustness(args: argparse.Namespace) -> int:
     """Run a robustness example of Chapter 5 and print its table beside the thesis's."""
-    from mrrsim.config import ConfigError, apply_override, read_yaml, validate
+    from mrrsim.config import ConfigError, read_with_overrides, validate
     from mrrsim.config.robustness import FunctionExample
     from mrrsim.robustness.examples import analyse
 
     try:
-        data = read_yaml(args.config)
-        for assignment in args.set:
-            data = apply_override(data, assignment)
-        print(analyse(validate(data, FunctionExample, str(args.config))))
+        data, source = read_with_overrides(args.config, args.set)
+        print(analyse(validate(data, FunctionExample, source)))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim robustness: {err}", file=sys.stderr)
         return 2

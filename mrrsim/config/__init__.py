@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
@@ -17,16 +17,22 @@ __all__ = [
     "load",
     "load_experiment",
     "load_robot",
+    "read_with_overrides",
     "read_yaml",
     "standard_robot",
     "validate",
 ]
 
 
-def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
-    """The experiment config at ``path`` with ``--set`` overrides, validated as one document."""
+def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, str]:
+    """The YAML document at ``path`` with ``--set`` overrides applied, and how to name it in errors."""
     data = read_yaml(path)
     for assignment in overrides:
         data = apply_override(data, assignment)
-    source = str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+    return data, str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+
+
+def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
+    """The experiment config at ``path`` with ``--set`` overrides, validated as one document."""
+    data, source = read_with_overrides(path, overrides)
     return validate(data, ExperimentConfig, source)
