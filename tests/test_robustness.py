@@ -218,7 +218,7 @@ def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli):
     config = str(configs_dir() / "robustness" / "example_1a.yaml")
     out = mrrsim_cli("robustness", config, "--set", "iterations=2")
     assert out.returncode == 0, out.stderr
-    assert "| thesis's sets, IT2 | 0.880 | 1.100 |" in out.stdout and "R_T1 = 0.5073" in out.stdout
+    assert "| thesis's sets, IT2 | 0.880 | 1.100 |" in out.stdout and "R_T1 = (0.5073)" in out.stdout
     for setting, message in (
         ("dy_des=[0.0]", "dy_des must be > 0"),
         ("points=1", "points"),
@@ -226,3 +226,21 @@ def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli):
     ):
         bad = mrrsim_cli("robustness", config, "--set", setting)
         assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+
+
+def test_example_2_data_and_the_thesis_sets_run_through_the_analysis():
+    from mrrsim.config import read_yaml, validate
+    from mrrsim.config.robustness import FunctionExample
+    from mrrsim.resources import configs_dir
+    from mrrsim.robustness.examples import _published, data
+
+    example = validate(read_yaml(configs_dir() / "robustness" / "example_2.yaml"), FunctionExample, "example_2")
+    x, y = data(example)
+    assert x.shape == (100, 2) and (np.abs(x) <= 10).all()
+    np.testing.assert_allclose(y, np.sin(x[:, 0]) / x[:, 0] * np.sin(x[:, 1]) / x[:, 1])
+    base, m, n, error = _published(example, x, y, False)
+    assert base.n_rules == 16 and (m, n) == (0.3, 0.1) and 0 < error < np.linalg.norm(y)
+    found = allowable_deviations(base, m, n, x, 0.01, [1.0, 1.0], [1.0, 1.0])
+    assert found.overall.shape == (2,) and (found.overall > 0).all()
+    with pytest.raises(ValueError, match="takes 2 inputs"):
+        data(example.model_copy(update={"domain": [(-10.0, 10.0)]}))

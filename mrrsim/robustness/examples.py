@@ -11,6 +11,8 @@ until the bounds α, β bind, as the thesis itself notes after (5.52).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from mrrsim.config.robustness import FunctionExample
@@ -19,17 +21,23 @@ from mrrsim.fuzzy.identification import least_squares, regressors
 from mrrsim.robustness.allowable import allowable_deviations, epi, robustness_index, rpi
 from mrrsim.robustness.design import design_robust, fit_type1
 
-FUNCTIONS = {
-    "x + 1/x^2": lambda x: x + 1 / x**2,  # Example 1, Part A
-    "x^2 ln(x)": lambda x: x**2 * np.log(x),  # Example 1, Part B
+FUNCTIONS = {  # name -> (inputs, f of the columns)
+    "x + 1/x^2": (1, lambda x: x + 1 / x**2),  # Example 1, Part A
+    "x^2 ln(x)": (1, lambda x: x**2 * np.log(x)),  # Example 1, Part B
+    "sin(x1)/x1 * sin(x2)/x2": (2, lambda a, b: np.sinc(a / np.pi) * np.sinc(b / np.pi)),  # Example 2
+    "(1 + x^-0.5 + y^-1 + z^-1.5)^2": (3, lambda x, y, z: (1 + x**-0.5 + y**-1 + z**-1.5) ** 2),  # Example 3
 }
 
 
 def data(example: FunctionExample) -> tuple[np.ndarray, np.ndarray]:
     if example.function not in FUNCTIONS:
         raise ValueError(f"function {example.function!r} is not one of {sorted(FUNCTIONS)}")
-    x = np.random.default_rng(example.seed).uniform(*example.domain, example.points)
-    return x[:, None], FUNCTIONS[example.function](x)
+    inputs, f = FUNCTIONS[example.function]
+    if inputs != len(example.domain):
+        raise ValueError(f"function {example.function!r} takes {inputs} inputs, but domain gives {len(example.domain)}")
+    low, high = np.array(example.domain).T
+    x = np.random.default_rng(example.seed).uniform(low, high, (example.points, inputs))
+    return x, f(*x.T)
 
 
 def _published(
@@ -37,35 +45,35 @@ def _published(
 ) -> tuple[RuleBase, float, float, float]:
     """The thesis's sets with consequents by (5.44); returns (base, m, n, e)."""
     p = example.published
-    rules = np.arange(len(p.mean))[:, None]
     if type1:
-        terms, m, n = [[Gaussian(mu, s) for mu, s in zip(p.mean, p.sigma)]], 1.0, 0.0
+        terms, m, n = [[Gaussian(mu, s) for mu, s in zip(i.mean, i.sigma)] for i in p.inputs], 1.0, 0.0
     else:
-        terms, m, n = (
-            [[gaussian_uncertain_std(mu, lo, up) for mu, lo, up in zip(p.mean, p.sigma_lower, p.sigma_upper)]],
-            p.m,
-            p.n,
-        )
-    probe = RuleBase(terms, rules, LinearConsequents(np.zeros((len(p.mean), 2))))
+        terms = [[gaussian_uncertain_std(*g) for g in zip(i.mean, i.sigma_lower, i.sigma_upper)] for i in p.inputs]
+        m, n = p.m, p.n
+    rules = np.array(list(itertools.product(*(range(len(i.mean)) for i in p.inputs))), dtype=np.intp)
+    order = x.shape[1] + 1
+    probe = RuleBase(terms, rules, LinearConsequents(np.zeros((len(rules), order))))
     fl, fu = probe.firing_interval(x)
     phi_l, phi_u = regressors(fl, fu, x)
     theta, error = least_squares(phi_l, phi_u, y, m, n)
-    base = RuleBase(terms, rules, LinearConsequents(theta.reshape(2, -1).T))
+    base = RuleBase(terms, rules, LinearConsequents(theta.reshape(order, -1).T))
     return base, m, n, float(np.sqrt(error))
 
 
 def analyse(example: FunctionExample) -> str:
     x, y = data(example)
+    k = x.shape[1]
     t1 = fit_type1(x, y, example.sets)
     design = design_robust(
         x,
         y,
         t1,
-        [example.alpha],
-        [example.beta],
+        [example.alpha] * k,
+        [example.beta] * k,
         dy_des=min(example.dy_des),
         seed=example.seed,
         iterations=example.iterations,
+        population=example.population,
     )
     rows = {
         "ours, T1": (t1.base, 1.0, 0.0, t1.error),
@@ -76,32 +84,38 @@ def analyse(example: FunctionExample) -> str:
         rows["thesis's sets, IT2"] = _published(example, x, y, False)
     lines = [f"## {example.title or example.name}", ""]
     lines += [
-        f"f(x) = {example.function}, {example.points} points drawn from {list(example.domain)} (seed {example.seed}); "
-        f"{example.sets} Gaussian sets; α = {example.alpha:g}, β = {example.beta:g}.",
+        f"f = {example.function}, {example.points} points drawn from {[list(d) for d in example.domain]} "
+        f"(seed {example.seed}); {example.sets} Gaussian sets per input; α = {example.alpha:g}, β = {example.beta:g}.",
         "",
-        "| system | m | n | e | R at each ΔY_des (5.27) |",
+        "| system | m | n | e | R per input at each ΔY_des (5.27) |",
         "|---|---|---|---|---|",
     ]
     r_values = {}
     for name, (base, m, n, error) in rows.items():
-        r = [
-            float(robustness_index(allowable_deviations(base, m, n, x, d, example.alpha, example.beta), d)[0])
-            for d in example.dy_des
-        ]
+        caps = ([example.alpha] * k, [example.beta] * k)
+        r = [robustness_index(allowable_deviations(base, m, n, x, d, *caps), d) for d in example.dy_des]
         r_values[name] = r
-        lines.append(f"| {name} | {m:.3f} | {n:.3f} | {error:.4g} | " + ", ".join(f"{v:.4f}" for v in r) + " |")
+        shown = "; ".join("(" + ", ".join(f"{v:.4f}" for v in row) + ")" for row in r)
+        lines.append(f"| {name} | {m:.3f} | {n:.3f} | {error:.4g} | {shown} |")
     lines += ["", f"ΔY_des: {', '.join(f'{d:g}' for d in example.dy_des)}", ""]
+
+    def rpis(a, b) -> str:
+        return ", ".join(f"{rpi(u, v) + 0.0:.2f} %" for u, v in zip(a, b))
+
     lines.append(
-        f"Our design: (5.46) chooses {design.chosen}; RPI (5.48) = {rpi(r_values['ours, T1'][0], r_values['ours, IT2'][0]):.2f} %, "
-        f"EPI (5.47) = {epi(t1.error, design.it2.error):.2f} %."
+        f"Our design: (5.46) chooses {design.chosen}; RPI (5.48) at the first ΔY_des = "
+        f"{rpis(r_values['ours, T1'][0], r_values['ours, IT2'][0])}, EPI (5.47) = {epi(t1.error, design.it2.error):.2f} %."
     )
     if example.published is not None:
         r_t1, r_it2 = r_values["thesis's sets, T1"][0], r_values["thesis's sets, IT2"][0]
         e_t1, e_it2 = rows["thesis's sets, T1"][3], rows["thesis's sets, IT2"][3]
-        lines.append(f"The thesis's sets: RPI = {rpi(r_t1, r_it2):.2f} %, EPI = {epi(e_t1, e_it2):.2f} %.")
+        lines.append(f"The thesis's sets: RPI = {rpis(r_t1, r_it2)}, EPI = {epi(e_t1, e_it2):.2f} %.")
     t = example.thesis
-    if t.r_t1 is not None and t.r_it2 is not None:
-        lines.append(f"The thesis prints R_T1 = {t.r_t1:g}, R_IT2 = {t.r_it2:g}, RPI = {rpi(t.r_t1, t.r_it2):.2f} %.")
+    if t.r_t1 and t.r_it2:
+        shown = lambda rows: "; ".join("(" + ", ".join(f"{v:g}" for v in row) + ")" for row in rows)  # noqa: E731
+        lines.append(
+            f"The thesis prints R_T1 = {shown(t.r_t1)}, R_IT2 = {shown(t.r_it2)}; RPI at the first: {rpis(t.r_t1[0], t.r_it2[0])}."
+        )
     if t.e_t1 and t.e_it2:
         lines.append(
             "The thesis prints e per ΔY_des: T1 "
