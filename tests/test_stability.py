@@ -101,7 +101,7 @@ def test_vertex_certificate_agrees_with_lyapunov_theory_on_a_single_vertex():
 
 def test_checker_margins_are_the_smallest_eigenvalues():
     P = np.array([[2.0, 0.5], [0.5, 1.0]])
-    lmis = [Lmi("shifted", lambda P: P - 0.5 * np.eye(2) if isinstance(P, np.ndarray) else P - 0.5 * np.eye(2))]
+    lmis = [Lmi("shifted", lambda P: P - 0.5 * np.eye(2))]
     found = check(lmis, P)
     assert found.margins["P"] == pytest.approx(np.linalg.eigvalsh(P)[0])
     assert found.margins["shifted"] == pytest.approx(np.linalg.eigvalsh(P)[0] - 0.5)

@@ -72,8 +72,11 @@ def _base(means, sig_l, sig_u, rules, theta, type1: bool) -> RuleBase:
 
 
 def _firing(means, sig_l, sig_u, rules, x) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper product firing (P, M) straight from banks of the fuzzy core's Gaussian,
+    without building a RuleBase (and its FOU check) for every candidate of the searches."""
+
     def mu(sig):
-        per_input = np.exp(-0.5 * ((x[:, :, None] - means[None]) / sig[None]) ** 2)  # (P, n, K)
+        per_input = Gaussian(means, sig)(x[:, :, None])  # (P, n, K)
         return np.prod([per_input[:, j, rules[:, j]] for j in range(x.shape[1])], axis=0)
 
     return mu(sig_l), mu(sig_u)
