@@ -200,6 +200,12 @@ def test_design_procedure_on_example_1_part_a_data():
     np.testing.assert_array_equal(it2.means, t1.means)
     assert (it2.sigma_lower <= t1.sigma_lower + 1e-12).all() and (it2.sigma_upper >= t1.sigma_upper - 1e-12).all()
     assert design.chosen == ("IT2" if it2.error <= t1.error else "T1")
+    for ratio in (it2.sigma_lower / t1.sigma_lower, it2.sigma_upper / t1.sigma_upper):  # widths="shared"
+        np.testing.assert_allclose(ratio, ratio.flat[0], rtol=1e-12)
+    per_set = design_robust(x, y, t1, [1.0], [1.0], seed=0, iterations=2, population=4, widths="per_set").it2
+    assert np.ptp(per_set.sigma_lower / t1.sigma_lower) > 1e-6
+    with pytest.raises(ValueError, match="widths"):
+        design_robust(x, y, t1, [1.0], [1.0], widths="each")
     assert design.r_t1.shape == design.r_it2.shape == (1,) and (design.r_t1 > 0).all()
     np.testing.assert_allclose(
         output(it2.base, it2.m, it2.n, x[:, None]), FuzzySystem(it2.base, "tsk5", m=it2.m, n=it2.n).evaluate(x[:, None])

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
@@ -54,6 +56,11 @@ class FunctionExample(_Strict):
     beta: float = Field(1.0, gt=0, description="bound on −Δx (5.25); the thesis does not print its β")
     iterations: int = Field(30, ge=1, description="differential-evolution generations of the IT2 design")
     population: int = Field(15, ge=4, description="differential-evolution population (per parameter)")
+    widths: Literal["shared", "per_set"] = Field(
+        "shared",
+        description="IT2 design: one σ_l/σ, σ_u/σ pair for all sets (as the thesis's tables show) or one per set",
+    )
+    fit_iterations: int = Field(200, ge=1, description="Levenberg–Marquardt residual evaluations of the T1 fit")
     seed: int = Field(0, ge=0)
     published: PublishedDesign | None = None
     thesis: ThesisResults = ThesisResults()

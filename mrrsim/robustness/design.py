@@ -4,11 +4,15 @@
    first-order consequents by least squares (3.52) for the current sets, and the sets' means
    and widths by Levenberg–Marquardt steps on the training residual (``scipy.optimize.
    least_squares``, the consequents re-solved inside every residual evaluation). e_T1 (5.43).
-2. IT2: the T1 means are kept; each set gets σ_l = s_l·σ and σ_u = s_u·σ (s_l ≤ 1 ≤ s_u), and
+2. IT2: the T1 means are kept; each set gets σ_l = s_l·σ and σ_u = s_u·σ (0.5 ≤ s_l ≤ 1 ≤ s_u ≤ 2), and
    s_l, s_u, m, n are searched by differential evolution (seeded), the consequents by the
    pseudo-inverse (5.44) at every candidate. The objective is the robustness index R (5.27) of
    the least robust input at ``dy_des`` (at first order R does not depend on ΔY_des until the
    bounds α, β bind), maximised subject to e_T2 ≤ e_T1 (5.46), handled as a penalty.
+   ``widths="shared"`` (the default) searches one s_l and one s_u for all sets: every IT2 table
+   the thesis prints has σ_l/σ and σ_u/σ the same for all sets of a system (e.g. 0.9 and 1.3 in
+   Tables 5.8 and 5.17), so that is evidently what its GA searched; ``"per_set"`` gives every set
+   its own pair (2K + 2 parameters instead of 4).
 3. (5.46): IT2 is chosen if the constraint holds at the optimum, else T1.
 """
 
@@ -83,7 +87,9 @@ def _firing(means, sig_l, sig_u, rules, x) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fit_type1(x: ArrayLike, y: ArrayLike, sets_per_input: int, iterations: int = 200) -> TskDesign:
-    """Step 1: the T1 TSK fit, sets evenly spread over each input's range to start."""
+    """Step 1: the T1 TSK fit, sets evenly spread over each input's range to start;
+    ``iterations`` caps the residual evaluations (about one per LM step; those of the
+    finite-difference Jacobian, one per MF parameter per step, are not counted)."""
     x, y = _validate(x, y)
     n_inputs = x.shape[1]
     rules = _grid_rules(n_inputs, sets_per_input)
@@ -103,7 +109,7 @@ def fit_type1(x: ArrayLike, y: ArrayLike, sets_per_input: int, iterations: int =
         return phi @ theta - y
 
     p0 = np.concatenate([means0.ravel(), np.log(sigma0).ravel()])
-    fit = least_squares(residual, p0, method="lm", max_nfev=iterations * len(p0))
+    fit = least_squares(residual, p0, method="lm", max_nfev=iterations)
     means, sig = unpack(fit.x)
     f, _ = _firing(means, sig, sig, rules, x)
     phi, _ = regressors(f, f, x)
@@ -130,19 +136,23 @@ def design_robust(
     beta: ArrayLike,
     dy_des: float = 0.01,
     seed: int = 0,
-    m_range: tuple[float, float] = (0.05, 1.5),
+    m_range: tuple[float, float] = (0.001, 1.5),
     iterations: int = 60,
     population: int = 15,
+    widths: str = "shared",
 ) -> RobustDesign:
     """Steps 2–3 of Sec. 5.4 from a T1 design ``t1`` on the same data."""
     x, y = _validate(x, y)
+    if widths not in ("shared", "per_set"):
+        raise ValueError(f"widths must be 'shared' or 'per_set', got {widths!r}")
     means, sigma = t1.means, t1.sigma_lower
     rules = t1.base.antecedents
-    K = means.size
+    K = means.size if widths == "per_set" else 1
 
     def build(p):
-        s_l, s_u, m, n = p[:K].reshape(means.shape), p[K : 2 * K].reshape(means.shape), p[-2], p[-1]
-        sig_l, sig_u = sigma * s_l, sigma * s_u
+        s_l, s_u, m, n = p[:K], p[K : 2 * K], p[-2], p[-1]
+        shape = means.shape if widths == "per_set" else (1,)
+        sig_l, sig_u = sigma * s_l.reshape(shape), sigma * s_u.reshape(shape)
         fl, fu = _firing(means, sig_l, sig_u, rules, x)
         phi_l, phi_u = regressors(fl, fu, x)
         theta, error = consequents_by_least_squares(phi_l, phi_u, y, m, n)  # (5.44)
@@ -156,7 +166,7 @@ def design_robust(
         r = index(_base(means, sig_l, sig_u, rules, theta, False), m, n)
         return -float(r.min()) + 1e3 * max(0.0, error - t1.error) / max(t1.error, 1e-12)
 
-    bounds = [(0.5, 1.0)] * K + [(1.0, 1.5)] * K + [m_range, m_range]
+    bounds = [(0.5, 1.0)] * K + [(1.0, 2.0)] * K + [m_range, m_range]
     found = differential_evolution(
         objective, bounds, seed=seed, maxiter=iterations, popsize=population, tol=1e-8, polish=False
     )
