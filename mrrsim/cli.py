@@ -180,12 +180,14 @@ def _stability(args: argparse.Namespace) -> int:
 def _robustness(args: argparse.Namespace) -> int:
     """Run a robustness example of Chapter 5 and print its table beside the thesis's."""
     from mrrsim.config import ConfigError, read_with_overrides, validate
-    from mrrsim.config.robustness import FunctionExample
-    from mrrsim.robustness.examples import analyse
+    from mrrsim.config.robustness import PlantExample, example_schema
+    from mrrsim.robustness.examples import analyse, analyse_plant
 
     try:
         data, source = read_with_overrides(args.config, args.set)
-        print(analyse(validate(data, FunctionExample, source)))
+        schema = example_schema(data)
+        run = analyse_plant if schema is PlantExample else analyse
+        print(run(validate(data, schema, source)))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim robustness: {err}", file=sys.stderr)
         return 2

@@ -250,3 +250,73 @@ def test_example_2_data_and_the_thesis_sets_run_through_the_analysis():
     assert found.overall.shape == (2,) and (found.overall > 0).all()
     with pytest.raises(ValueError, match="takes 2 inputs"):
         data(example.model_copy(update={"domain": [(-10.0, 10.0)]}))
+
+
+@pytest.mark.parametrize("name", ["0.3 y(k) + 0.6 y(k-1) + f(u(k))", "0.2 y(k) + f(u1(k)) + g(u2(k))"])
+def test_plant_response_against_a_linear_filter(name):
+    """The plants (5.53)/(5.57) are linear filters of Σⱼ fⱼ(uⱼ(k)): scipy's lfilter with the
+    initial state from y(0) is an independent oracle."""
+    from scipy.signal import lfilter, lfiltic
+
+    from mrrsim.robustness.plants import PLANTS, respond
+
+    plant = PLANTS[name]
+    rng = np.random.default_rng(3)
+    terms = [rng.normal(size=40) for _ in range(plant.functions)]
+    y = respond(plant, terms, y0=0.7)
+    # z(n) = Σ aᵢ z(n−1−i) + x(n−1) with x = s and x(−1) = y(0), earlier outputs zero.
+    b, a = [0.0, 1.0], np.concatenate([[1.0], -np.array(plant.a)])
+    zi = lfiltic(b, a, y=np.zeros(len(plant.a)), x=[0.7])
+    expected, _ = lfilter(b, a, np.append(sum(terms), 0.0), zi=zi)
+    np.testing.assert_allclose(y, expected, atol=1e-12)
+    assert y[0] == 0.7 and y.shape == (41,)
+    with pytest.raises(ValueError, match="static functions"):
+        respond(plant, terms + [terms[0]])
+
+
+def test_one_input_r_is_the_inverse_of_the_steepest_slope_as_the_thesis_prints():
+    """Example 5's f = 1/(1 + u²) on [0, 2]: at first order the allowance at a point is
+    ΔY_des/|ŷ′|, so the R of an accurate fit is 1/max|f′|; max|f′| = 3√3/8 at u = 1/√3, so
+    R = 8/(3√3) = 1.5396, the thesis's R_IT2 (Sec. 5.5, Example 5)."""
+    from mrrsim.robustness.design import fit_type1
+
+    x = np.random.default_rng(0).uniform(0, 2, 100)
+    t1 = fit_type1(x, 1 / (1 + x**2), 6)
+    r = robustness_index(allowable_deviations(t1.base, 1.0, 0.0, x[:, None], 0.05, [1.0], [1.0]), 0.05)
+    exact = 8 / (3 * np.sqrt(3))
+    assert abs(r[0] - exact) < 2e-3 * exact and abs(r[0] - 1.5396) < 3e-3
+    slopes = np.abs(-2 * x / (1 + x**2) ** 2)
+    np.testing.assert_allclose(r[0], 1 / slopes.max(), rtol=1e-3)  # at the sampled points
+
+
+def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrsim_cli):
+    """Example 4 Part B: the true response is the plant's; an accurate fit's error at δ is the
+    plant's own response to f(u(1 + δ)) − f(u) (the true function deviated, an oracle); the
+    config's errors name their keys."""
+    from mrrsim.config import read_yaml, validate
+    from mrrsim.config.robustness import PlantExample
+    from mrrsim.resources import configs_dir
+    from mrrsim.robustness.examples import identify
+    from mrrsim.robustness.plants import PLANTS, respond, sinusoid
+
+    config = configs_dir() / "robustness" / "example_4b.yaml"
+    example = validate(read_yaml(config), PlantExample, "example_4b")
+    f = example.functions[0].model_copy(update={"iterations": 1, "population": 4})
+    example = example.model_copy(update={"functions": [f]})
+    studies, errors, truth = identify(example)
+    u = sinusoid(0.0, 1.0, 25, 101)
+    plant = PLANTS["0.4 y(k) + f(u(k))"]
+    np.testing.assert_allclose(truth, respond(plant, [u / (1 + u**2)], 0.01))
+    assert errors["ours, T1"][0] < 1e-5 and errors["thesis's sets, T1"][0] > errors["ours, T1"][0]
+    for delta, e in zip(example.deviations, errors["ours, T1"][1:]):
+        moved = u * (1 + delta)
+        oracle = np.sqrt(np.mean(respond(plant, [moved / (1 + moved**2) - u / (1 + u**2)], 0.0)[1:] ** 2))
+        assert abs(e - oracle) < 1e-3 * oracle
+    assert set(errors) == {"ours, T1", "ours, IT2", "thesis's sets, T1", "thesis's sets, IT2"}
+    for setting, message in (
+        ("deviations=[1.5]", "deviation must be in (0, 1)"),
+        ("plant=y", "plant 'y' is not one of"),
+        ("inputs=[]", "inputs"),
+    ):
+        bad = mrrsim_cli("robustness", str(config), "--set", setting)
+        assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr

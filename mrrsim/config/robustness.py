@@ -74,3 +74,49 @@ class FunctionExample(_Strict):
         if any(d <= 0 for d in self.dy_des):
             raise ValueError("every dy_des must be > 0")
         return self
+
+
+class Signal(_Strict):
+    """A plant input u(k) = offset + amplitude·sin(2πk/period)."""
+
+    offset: float = 0.0
+    amplitude: float = Field(gt=0)
+    period: float = Field(gt=1, description="samples per cycle")
+
+
+class PlantResults(_Strict):
+    """What the thesis prints for the deviated-input simulations (Tables 5.13, 5.16, 5.21)."""
+
+    e_t1: list[float] = Field(default_factory=list, description="e of T1 per deviation")
+    e_it2: list[float] = Field(default_factory=list, description="e of IT2 per deviation")
+
+
+class PlantExample(_Strict):
+    """An identification example (Examples 4 and 5 of Sec. 5.5): a plant whose static parts are
+    identified by the TSK systems of ``functions`` (one per unknown function, in the plant's
+    order), then simulated with deviated inputs."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+    title: str = ""
+    plant: str = Field(description="one of mrrsim.robustness.plants.PLANTS, e.g. '0.4 y(k) + f(u(k))'")
+    functions: list[FunctionExample] = Field(min_length=1, description="the identification of each unknown function")
+    inputs: list[Signal] = Field(min_length=1, description="u_j(k) of each function during the simulation")
+    steps: int = Field(ge=2, description="simulated samples k = 0 … steps − 1")
+    y0: float = Field(0.0, description="y(0); earlier outputs are zero")
+    deviations: list[float] = Field(min_length=1, description="relative input deviations δ: u(k)(1 + δ)")
+    thesis: PlantResults = PlantResults()
+
+    @model_validator(mode="after")
+    def _check(self) -> PlantExample:
+        if len(self.inputs) != len(self.functions):
+            raise ValueError(f"inputs needs one signal per function ({len(self.functions)}), got {len(self.inputs)}")
+        if any(len(f.domain) != 1 for f in self.functions):
+            raise ValueError("each identified function takes one input (its domain has one range)")
+        if any(not 0 < d < 1 for d in self.deviations):
+            raise ValueError("every deviation must be in (0, 1)")
+        return self
+
+
+def example_schema(data: object) -> type[FunctionExample] | type[PlantExample]:
+    """The schema of a robustness config: an identification example if it names a plant."""
+    return PlantExample if isinstance(data, dict) and "plant" in data else FunctionExample

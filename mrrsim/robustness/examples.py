@@ -1,7 +1,8 @@
-"""Run a function-approximation example of Sec. 5.5 (Example 1): data as the thesis describes
-it (seeded), our T1 fit and robust IT2 design (Sec. 5.4), the thesis's own published sets run
-through the same analysis (consequents by (5.44), which it does not print), and R, RPI, e and
-EPI beside the thesis's numbers.
+"""Run the examples of Sec. 5.5: data as the thesis describes it (seeded), our T1 fit and robust
+IT2 design (Sec. 5.4), the thesis's own published sets run through the same analysis
+(consequents by (5.44), which it does not print), and R, RPI, e and EPI beside the thesis's
+numbers. Examples 1–3 approximate a function (:func:`analyse`); Examples 4–5 identify a
+plant's static parts and then simulate the plant with deviated inputs (:func:`analyse_plant`).
 
 e is the root of the sum of squared training errors. The thesis's e changes with ΔY_des in
 its tables, which no definition it gives explains (its designs are not said to depend on
@@ -16,17 +17,25 @@ import itertools
 
 import numpy as np
 
-from mrrsim.config.robustness import FunctionExample
+from mrrsim.config.robustness import FunctionExample, PlantExample
 from mrrsim.fuzzy import Gaussian, LinearConsequents, RuleBase, gaussian_uncertain_std
 from mrrsim.fuzzy.identification import least_squares, regressors
 from mrrsim.robustness.allowable import allowable_deviations, epi, robustness_index, rpi
 from mrrsim.robustness.design import RobustDesign, design_robust, fit_type1
+from mrrsim.robustness.plants import PLANTS, respond, sinusoid
+from mrrsim.robustness.sensitivity import output
 
 FUNCTIONS = {  # name -> (inputs, f of the columns)
     "x + 1/x^2": (1, lambda x: x + 1 / x**2),  # Example 1, Part A
     "x^2 ln(x)": (1, lambda x: x**2 * np.log(x)),  # Example 1, Part B
     "sin(x1)/x1 * sin(x2)/x2": (2, lambda a, b: np.sinc(a / np.pi) * np.sinc(b / np.pi)),  # Example 2
     "(1 + x^-0.5 + y^-1 + z^-1.5)^2": (3, lambda x, y, z: (1 + x**-0.5 + y**-1 + z**-1.5) ** 2),  # Example 3
+    "sin(u) cos(u)": (1, lambda u: np.sin(u) * np.cos(u)),  # (5.54), Example 4 Part A
+    # (5.56) prints u/(1 + u3): read as u/(1 + u²), since u/(1 + u³) has a pole at u = −1, inside
+    # the range Table 5.14's sets cover (means −0.975 … 0.963), where no four Gaussians fit it.
+    "u/(1+u^2)": (1, lambda u: u / (1 + u**2)),  # Example 4 Part B
+    "1/(1+u^2)": (1, lambda u: 1 / (1 + u**2)),  # f of (5.57), Example 5
+    "exp(-u^2)": (1, lambda u: np.exp(-(u**2))),  # g of (5.57), Example 5
 }
 
 
@@ -66,6 +75,8 @@ class Study:
     """One function's designs and indices: ``systems`` maps a row name ("ours, T1", "thesis's
     sets, IT2", …) to (rule base, m, n, e), ``r`` the same names to R per ΔY_des per input."""
 
+    x: np.ndarray
+    """The sampling points (P, n)."""
     design: RobustDesign
     systems: dict[str, tuple[RuleBase, float, float, float]]
     r: dict[str, list[np.ndarray]]
@@ -100,7 +111,7 @@ def study(example: FunctionExample) -> Study:
         name: [robustness_index(allowable_deviations(base, m, n, x, d, *caps), d) for d in example.dy_des]
         for name, (base, m, n, _) in systems.items()
     }
-    return Study(design, systems, r)
+    return Study(x, design, systems, r)
 
 
 def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[str, str]:
@@ -124,6 +135,7 @@ def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[str, s
 def report(example: FunctionExample, result: Study) -> str:
     """The analogue of the example's tables (Tables 5.2–5.20): our systems and the thesis's sets
     side by side with the printed numbers."""
+    k = len(example.domain)
     lines = [f"## {example.title or example.name}", ""]
     lines += [
         f"f = {example.function}, {example.points} points drawn from {[list(d) for d in example.domain]} "
@@ -150,6 +162,12 @@ def report(example: FunctionExample, result: Study) -> str:
     if example.published is not None:
         t1, it2 = "thesis's sets, T1", "thesis's sets, IT2"
         lines.append(f"The thesis's sets: RPI = {rpis(r[t1][0], r[it2][0])}, EPI = {epi(e[t1], e[it2]):.2f} %.")
+    if k == 1 and example.alpha >= max(example.dy_des) and example.beta >= max(example.dy_des):
+        # One input: the allowance at a point is ΔY_des/|ŷ′|, so R → 1/max|f′| as ŷ → f (an
+        # oracle from the true function, by central differences at the sampling points).
+        f, h = FUNCTIONS[example.function][1], 1e-6
+        slope = np.max(np.abs(f(result.x[:, 0] + h) - f(result.x[:, 0] - h)) / (2 * h))
+        lines.append(f"The true f gives 1/max|f′| over the points = {1 / slope:.4f}, the R an exact fit approaches.")
     t = example.thesis
     if t.r_t1 and t.r_it2:
         shown = lambda rows: "; ".join("(" + ", ".join(f"{v:g}" for v in row) + ")" for row in rows)  # noqa: E731
@@ -170,3 +188,59 @@ def report(example: FunctionExample, result: Study) -> str:
 def analyse(example: FunctionExample) -> str:
     """Run a function-approximation example and return its report."""
     return report(example, study(example))
+
+
+def identify(example: PlantExample) -> tuple[list[Study], dict[str, list[float]], np.ndarray]:
+    """Examples 4–5: each unknown function's study, then the plant simulated with the true
+    functions and with each system's pair of models on deviated inputs. Returns the studies, e
+    per system at δ = 0 (the identification error alone) and at each deviation (RMS over
+    k = 1 … N of y − ŷ), and the true response y."""
+    if example.plant not in PLANTS:
+        raise ValueError(f"plant {example.plant!r} is not one of {sorted(PLANTS)}")
+    plant = PLANTS[example.plant]
+    if plant.functions != len(example.functions):
+        raise ValueError(
+            f"plant {example.plant!r} has {plant.functions} unknown functions, got {len(example.functions)}"
+        )
+    studies = [study(f) for f in example.functions]
+    u = [sinusoid(s.offset, s.amplitude, s.period, example.steps) for s in example.inputs]
+    truth = respond(plant, [FUNCTIONS[f.function][1](uj) for f, uj in zip(example.functions, u)], example.y0)
+    names = [name for name in studies[0].systems if all(name in st.systems for st in studies)]
+    errors = {}
+    for name in names:
+        errors[name] = []
+        for delta in [0.0, *example.deviations]:
+            terms = [output(*st.systems[name][:3], (uj * (1 + delta))[:, None]) for st, uj in zip(studies, u)]
+            model = respond(plant, terms, example.y0)
+            errors[name].append(float(np.sqrt(np.mean((truth[1:] - model[1:]) ** 2))))
+    return studies, errors, truth
+
+
+def analyse_plant(example: PlantExample) -> str:
+    """Run an identification example: every function's report, then the deviated-input table."""
+    studies, errors, _ = identify(example)
+    parts = [report(f, st) for f, st in zip(example.functions, studies)]
+    heads = " | ".join(f"e at δ = {d:g}" for d in [0.0, *example.deviations])
+    lines = [
+        f"## {example.title or example.name}: the plant with deviated inputs",
+        "",
+        f"y(k+1) = {example.plant}, k = 0 … {example.steps - 1}, y(0) = {example.y0:g}; inputs "
+        + ", ".join(f"{s.offset:g} + {s.amplitude:g} sin(2πk/{s.period:g})" for s in example.inputs)
+        + ", each fed to its fuzzy model as u(k)(1 + δ). e: RMS of y − ŷ over k = 1 … N.",
+        "",
+        f"| system | {heads} |",
+        "|---|" + "---|" * (len(example.deviations) + 1),
+    ]
+    lines += [f"| {name} | " + " | ".join(f"{v:.4g}" for v in row) + " |" for name, row in errors.items()]
+    t = example.thesis
+    if t.e_t1 and t.e_it2:
+        lines.append("| thesis, T1 | – | " + " | ".join(f"{v:g}" for v in t.e_t1) + " |")
+        lines.append("| thesis, IT2 | – | " + " | ".join(f"{v:g}" for v in t.e_it2) + " |")
+    lines.append("")
+    pairs = [(who, f"{who}, T1", f"{who}, IT2") for who in ("ours", "thesis's sets") if f"{who}, IT2" in errors]
+    for who, t1, it2 in pairs:
+        shown = ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(errors[t1][1:], errors[it2][1:]))
+        lines.append(f"EPI (5.47) of {who} per δ: {shown}.")
+    if t.e_t1 and t.e_it2:
+        lines.append("The thesis prints EPI: " + ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(t.e_t1, t.e_it2)) + ".")
+    return "\n\n".join(parts + ["\n".join(lines)])
