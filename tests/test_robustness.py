@@ -126,6 +126,16 @@ def test_bad_input_names_the_argument():
         sensitivities(base, 0.5, 0.5, np.array([[np.nan, 0.0]]))
     with pytest.raises(ValueError, match="x must be"):
         sensitivities(base, 0.5, 0.5, np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="x is empty"):
+        sensitivities(base, 0.5, 0.5, np.zeros((0, 2)))
+    with pytest.raises(ValueError, match="alpha must be one number or one per input"):
+        allowable_deviations(base, 0.5, 0.5, x, 0.1, [1, 1, 1], 1)
+    with pytest.raises(ValueError, match="dy_des must be a finite number > 0, got nan"):
+        allowable_deviations(base, 0.5, 0.5, x, float("nan"), 1, 1)
+    with pytest.raises(ValueError, match="error_t1"):
+        epi(0.0, 1.0)
+    with pytest.raises(ValueError, match="allowance_t1"):
+        rpi(0.0, 1.0)
 
 
 def test_mf_second_derivatives_against_central_differences():

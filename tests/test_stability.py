@@ -133,10 +133,10 @@ def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
 
 
 def test_dpp_search_gives_the_same_verdicts_as_solving_afresh():
-    for certificate, build in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
+    for certificate, make_lmis in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
         search = TuningSearch(CASE_A, 0.1, 0.1, certificate)
         for mp, np_ in itertools.product((0.176, 0.35, 0.5), (0.149, 0.7, 1.299)):
-            assert search.solve(mp, np_).feasible == solve(build(CASE_A, 0.1, 0.1, mp, np_), 2).feasible
+            assert search.solve(mp, np_).feasible == solve(make_lmis(CASE_A, 0.1, 0.1, mp, np_), 2).feasible
     with pytest.raises(ValueError, match="certificate"):
         TuningSearch(CASE_A, 0.1, 0.1, "lucky")
 

@@ -35,7 +35,12 @@ def _positive(value: float, name: str) -> float:
 
 
 def _caps(g: np.ndarray, alpha: ArrayLike, beta: ArrayLike) -> np.ndarray:
-    cap = np.broadcast_to(np.minimum(np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float)), g.shape[-1:])
+    n = g.shape[-1]
+    bounds = {"alpha": np.asarray(alpha, dtype=float), "beta": np.asarray(beta, dtype=float)}
+    for name, value in bounds.items():
+        if value.ndim > 1 or value.size not in (1, n):
+            raise ValueError(f"{name} must be one number or one per input ({n}), got shape {value.shape}")
+    cap = np.broadcast_to(np.minimum(bounds["alpha"], bounds["beta"]), (n,))
     if (cap < 0).any() or not np.isfinite(cap).all():
         raise ValueError("alpha and beta must be finite and >= 0")
     if not np.isfinite(g).all():
@@ -139,9 +144,13 @@ def deviation_bound(m: float, n: float, y_now: ArrayLike, y_deviated: ArrayLike,
 
 def epi(error_t1: float, error_it2: float) -> float:
     """Error performance index (5.47): (|e_T1| − |e_IT2|)/|e_T1| × 100, %."""
+    if error_t1 == 0:
+        raise ValueError("error_t1 is 0: EPI (5.47) is undefined")
     return (abs(error_t1) - abs(error_it2)) / abs(error_t1) * 100.0
 
 
 def rpi(allowance_t1: float, allowance_it2: float) -> float:
     """Robustness performance index (5.48): (max|Δx|_IT2 − max|Δx|_T1)/max|Δx|_T1 × 100, %."""
+    if allowance_t1 == 0:
+        raise ValueError("allowance_t1 is 0: RPI (5.48) is undefined")
     return (allowance_it2 - allowance_t1) / allowance_t1 * 100.0

@@ -9,10 +9,10 @@
    pseudo-inverse (5.44) at every candidate. The objective is the robustness index R (5.27) of
    the least robust input at ``dy_des`` (at first order R does not depend on ΔY_des until the
    bounds α, β bind), maximised subject to e_T2 ≤ e_T1 (5.46), handled as a penalty.
-   ``widths="shared"`` (the default) searches one s_l and one s_u for all sets: every IT2 table
-   the thesis prints has σ_l/σ and σ_u/σ the same for all sets of a system (e.g. 0.9 and 1.3 in
-   Tables 5.8 and 5.17), so that is evidently what its GA searched; ``"per_set"`` gives every set
-   its own pair (2K + 2 parameters instead of 4).
+   ``widths="shared"`` (the default) searches one s_l and one s_u for all sets: the IT2 tables
+   the thesis prints have σ_l/σ and σ_u/σ the same for all sets of a system (e.g. 0.9 and 1.3 in
+   Tables 5.8 and 5.17; the one exception is Table 5.3's σ_u, 0.93–1.01), so that is evidently
+   what its GA searched; ``"per_set"`` gives every set its own pair (2K + 2 parameters, not 4).
 3. (5.46): IT2 is chosen if the constraint holds at the optimum, else T1.
 """
 

@@ -138,7 +138,7 @@ def report(example: FunctionExample, result: Study) -> str:
     k = len(example.domain)
     lines = [f"## {example.title or example.name}", ""]
     lines += [
-        f"f = {example.function}, {example.points} points drawn from {[list(d) for d in example.domain]} "
+        f"y = {example.function}, {example.points} points drawn from {[list(d) for d in example.domain]} "
         f"(seed {example.seed}); {example.sets} Gaussian sets per input; α = {example.alpha:g}, β = {example.beta:g}.",
         "",
         "| system | m | n | σ_l/σ | σ_u/σ | e | R per input at each ΔY_des (5.27) |",

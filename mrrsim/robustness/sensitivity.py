@@ -61,6 +61,8 @@ def _check(base: RuleBase, x: ArrayLike) -> FloatArray:
     x = np.atleast_2d(np.asarray(x, dtype=float))
     if x.shape[-1] != base.n_inputs or x.ndim != 2:
         raise ValueError(f"x must be (points, {base.n_inputs}), got shape {x.shape}")
+    if not len(x):
+        raise ValueError("x is empty: give at least one point")
     if not np.isfinite(x).all():
         raise ValueError("x must be finite")
     return x
