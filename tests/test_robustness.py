@@ -330,3 +330,23 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
     ):
         bad = mrrsim_cli("robustness", str(config), "--set", setting)
         assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+
+
+def test_every_robustness_config_validates_and_its_function_matches_its_inputs():
+    from mrrsim.config import ConfigError, read_yaml, validate
+    from mrrsim.config.robustness import FunctionExample, PlantExample, example_schema
+    from mrrsim.resources import configs_dir
+    from mrrsim.robustness.examples import data
+
+    paths = sorted((configs_dir() / "robustness").glob("*.yaml"))
+    assert {p.stem for p in paths} >= {f"example_{e}" for e in ("1a", "1b", "2", "3", "4a", "4b", "5")}
+    for path in paths:
+        raw = read_yaml(path)
+        example = validate(raw, example_schema(raw), path.name)
+        for f in example.functions if isinstance(example, PlantExample) else [example]:
+            x, y = data(f)
+            assert x.shape == (f.points, len(f.domain)) and np.isfinite(y).all()
+    raw = read_yaml(configs_dir() / "robustness" / "example_1a.yaml")
+    raw["thesis"]["e_t1"] = [0.1]
+    with pytest.raises(ConfigError, match="e_t1 needs one value per dy_des"):
+        validate(raw, FunctionExample, "example_1a")

@@ -73,6 +73,14 @@ class FunctionExample(_Strict):
             raise ValueError(f"published needs sets for each of the {len(self.domain)} inputs")
         if any(d <= 0 for d in self.dy_des):
             raise ValueError("every dy_des must be > 0")
+        t, k = self.thesis, len(self.domain)
+        for key in ("e_t1", "e_it2"):
+            if getattr(t, key) and len(getattr(t, key)) != len(self.dy_des):
+                raise ValueError(f"thesis.{key} needs one value per dy_des ({len(self.dy_des)})")
+        for key in ("r_t1", "r_it2"):
+            rows = getattr(t, key)
+            if rows and (len(rows) not in (1, len(self.dy_des)) or any(len(row) != k for row in rows)):
+                raise ValueError(f"thesis.{key} needs one row (or one per dy_des) of {k} values, one per input")
         return self
 
 
@@ -114,6 +122,9 @@ class PlantExample(_Strict):
             raise ValueError("each identified function takes one input (its domain has one range)")
         if any(not 0 < d < 1 for d in self.deviations):
             raise ValueError("every deviation must be in (0, 1)")
+        for key in ("e_t1", "e_it2"):
+            if getattr(self.thesis, key) and len(getattr(self.thesis, key)) != len(self.deviations):
+                raise ValueError(f"thesis.{key} needs one value per deviation ({len(self.deviations)})")
         return self
 
 
