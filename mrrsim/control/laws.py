@@ -49,12 +49,11 @@ class PD(ControlLaw):
 class _FuzzyPD(ControlLaw):
     """What the fuzzy laws share: the PD part and the normalised inputs e_n, ė_n ∈ [-1, 1]."""
 
-    def __init__(self, pd: PD, e_scale: ArrayLike, e_dot_scale: ArrayLike, gain: ArrayLike, m: float, n: float) -> None:
+    def __init__(self, pd: PD, e_scale: ArrayLike, e_dot_scale: ArrayLike, gain: ArrayLike) -> None:
         self.pd = pd
         self.e_scale = np.asarray(e_scale, dtype=float)
         self.e_dot_scale = np.asarray(e_dot_scale, dtype=float)
         self.gain = np.asarray(gain, dtype=float)
-        self.m, self.n = float(m), float(n)
         if np.any(self.e_scale <= 0) or np.any(self.e_dot_scale <= 0):
             raise ValueError("normalisation ranges must be > 0")
 
@@ -89,8 +88,9 @@ class FixedFuzzy(_FuzzyPD):
         fou: float = FOU_HALF_WIDTH,
         **engine_params: float,
     ):
-        super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
+        super().__init__(pd, e_scale, e_dot_scale, gain)
         self.sets = sets
+        self.m, self.n = float(m), float(n)
         params = dict(engine_params)
         if ENGINES[engine].params == ("m", "n"):
             params.update(m=self.m, n=self.n)
@@ -114,8 +114,9 @@ class FixedFuzzy(_FuzzyPD):
 class FuzzyPDGroup(_FuzzyPD):
     """Rows of PD + K_u·XΘ controllers (Sec. 4.3.3) evaluated together, one row per run.
 
-    Row b has its own sets (``"it2"`` or ``"t1"``), gain K_u, Λ and adaptation, so PD
-    (K_u = 0), fixed (Θ held at Θ₀) and varying controllers of one experiment advance in one
+    Row b has its own sets (``"it2"`` or ``"t1"``), gain K_u, Λ, adaptation, m and n (and the
+    PD's Kp, Kd may be given per row, shape (rows, J)), so PD (K_u = 0), fixed (Θ held at Θ₀)
+    and varying controllers of one experiment, or of many points of a sweep, advance in one
     vectorised call per tick. With Θ = Θ₀ from Table 4.2 the output is exactly the fixed
     controller's (4.7).
 
@@ -149,15 +150,15 @@ class FuzzyPDGroup(_FuzzyPD):
         e_scale: ArrayLike,
         e_dot_scale: ArrayLike,
         gain: ArrayLike,
-        m: float,
-        n: float,
+        m: ArrayLike,
+        n: ArrayLike,
         f: ArrayLike,
         lam: ArrayLike,
         adaptation: Sequence[Literal["none", "gradient", "algebraic"]],
         shared: Sequence[bool],
         fou: float = FOU_HALF_WIDTH,
     ) -> None:
-        super().__init__(pd, e_scale, e_dot_scale, gain, m, n)
+        super().__init__(pd, e_scale, e_dot_scale, gain)
         rows = len(sets)
         if not (len(adaptation) == len(shared) == rows >= 1):
             raise ValueError("sets, adaptation and shared need one entry per row")
@@ -185,7 +186,12 @@ class FuzzyPDGroup(_FuzzyPD):
         self._shared = np.array(shared, dtype=bool)[:, None, None]
         self._adapts = any(a != "none" for a in adaptation)
         self._any_shared, self._any_algebraic = bool(self._shared.any()), bool(self._algebraic.any())
-        self._weights = np.array([[self.m], [self.n]])  # against the (lower, upper) axis of the firing
+        try:
+            self.m, self.n = (np.broadcast_to(np.asarray(v, dtype=float), (rows,)).copy() for v in (m, n))
+        except ValueError:
+            raise ValueError(f"m and n must be one number or one per row ({rows})") from None
+        # Against the (B, J, lower/upper, M) firing: one (m, n) per row.
+        self._weights = np.stack([self.m, self.n], axis=-1)[:, None, :, None]
         self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (F = f·I)
         self.theta0 = np.concatenate([A1, A2])
         self.theta: FloatArray | None = None

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import importlib
+import json
 import math
+from typing import Sequence
 
 import numpy as np
 
@@ -139,58 +141,85 @@ def _in_group(cfg: Controller) -> bool:
     return isinstance(cfg, FixedFuzzyController) and cfg.engine == "tsk5" and not cfg.engine_params
 
 
-def _group_law(cfgs: list[Controller], config: ExperimentConfig, n_joints: int) -> FuzzyPDGroup:
-    """One law whose rows are the given PD / fixed-TSK5 / varying controllers, in order."""
-    common = _shared_tuning(config, n_joints)
-    gain = common.pop("gain")
+def _group_key(config: ExperimentConfig) -> str:
+    """What the rows of one :class:`FuzzyPDGroup` share: the reference, the control period and
+    rate filter of their TrackingController, the normalisation ranges, the FOU and F. Rows of
+    configs with equal keys (the points of a sweep, say) go into one group."""
+    t = config.tuning
+    shared = [config.reference.model_dump(), config.sim.control_period, config.sensor.rate_filter_hz]
+    shared += [t.e_range_deg, t.e_dot_range_deg_s, t.fou_half_width, t.adaptation_gain]
+    return json.dumps(shared, sort_keys=True)
+
+
+def _group_law(entries: list[tuple[Controller, ExperimentConfig]], n_joints: int) -> FuzzyPDGroup:
+    """One law whose rows are the given PD / fixed-TSK5 / varying controllers, in order, each
+    with its own config's Kp, Kd, K_u, m and n (the configs share :func:`_group_key`)."""
+    common = _shared_tuning(entries[0][1], n_joints)
+    del common["pd"], common["gain"], common["m"], common["n"]
     rows = []
-    for cfg in cfgs:
+    for cfg, config in entries:
+        t = config.tuning
+        pd = (per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd"), t.m, t.n)
         if isinstance(cfg, PDController):
-            rows.append(("t1", np.zeros(n_joints), np.zeros(n_joints), "none", False))
-        elif isinstance(cfg, FixedFuzzyController):
-            rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False))
+            rows.append(("t1", np.zeros(n_joints), np.zeros(n_joints), "none", False, *pd))
+            continue
+        gain = per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain")
+        if isinstance(cfg, FixedFuzzyController):
+            rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False, *pd))
         else:
-            rows.append((cfg.sets, gain, _lambda(cfg, n_joints), cfg.law, cfg.shared_theta))
-    sets, gains, lams, laws, shared = zip(*rows)
+            rows.append((cfg.sets, gain, _lambda(cfg, n_joints), cfg.law, cfg.shared_theta, *pd))
+    sets, gains, lams, laws, shared, kp, kd, m, n = zip(*rows)
     return FuzzyPDGroup(
         **common,
+        pd=PD(np.array(kp), np.array(kd)),
         sets=list(sets),
         gain=np.array(gains),
-        f=np.asarray(config.tuning.adaptation_gain, dtype=float),
+        m=np.array(m),
+        n=np.array(n),
+        f=np.asarray(entries[0][1].tuning.adaptation_gain, dtype=float),
         lam=np.array(lams),
         adaptation=list(laws),
         shared=list(shared),
     )
 
 
-def runs(config: ExperimentConfig, robot_indices: list[int], n_joints: int) -> list[Run]:
-    """One seeded run per robot × controller, robots in ``robot_indices`` (which share one model
-    structure), ordered robot by robot. The PD, fixed-TSK5 and varying controllers of all these
-    runs share one :class:`FuzzyPDGroup` controller, one row per run, so that they cost one
-    vectorised call per tick; other controllers get a controller each."""
-    ref = reference(config.reference, n_joints)
-    for d in config.disturbances:
-        if d.joint > n_joints:
-            raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
-    disturbances = tuple(
-        Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
-    )
-    changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
-    pairs = [(r, c) for r in robot_indices for c in range(len(config.controllers))]
-    grouped = [config.controllers[c] for _, c in pairs if _in_group(config.controllers[c])]
-    period, cutoff = config.sim.control_period, config.sensor.rate_filter_hz
-    shared = TrackingController(_group_law(grouped, config, n_joints), ref, period, cutoff) if grouped else None
+def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> list[Run]:
+    """One seeded run per robot × controller of every (config, robot indices) part, ordered part
+    by part and robot by robot; the robots of all parts share one model structure. The PD,
+    fixed-TSK5 and varying controllers of runs whose configs share :func:`_group_key` share one
+    :class:`FuzzyPDGroup` controller, one row per run, so that they cost one vectorised call per
+    tick; other controllers get a controller each."""
+    planned = []  # (config, r_index, c_index) per run
+    for config, robot_indices in parts:
+        for d in config.disturbances:
+            if d.joint > n_joints:
+                raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
+        planned += [(config, r, c) for r in robot_indices for c in range(len(config.controllers))]
+    families: dict[str, list[tuple[Controller, ExperimentConfig]]] = {}
+    for config, _, c in planned:
+        if _in_group(config.controllers[c]):
+            families.setdefault(_group_key(config), []).append((config.controllers[c], config))
+
+    def tracking(config: ExperimentConfig, law: ControlLaw) -> TrackingController:
+        period, cutoff = config.sim.control_period, config.sensor.rate_filter_hz
+        return TrackingController(law, reference(config.reference, n_joints), period, cutoff)
+
+    shared = {key: tracking(entries[0][1], _group_law(entries, n_joints)) for key, entries in families.items()}
     out = []
-    for r_index, c_index in pairs:
+    for config, r_index, c_index in planned:
         cfg = config.controllers[c_index]
         sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r_index, c_index]).spawn(2)
         controller = (
-            shared if _in_group(cfg) else TrackingController(control_law(cfg, config, n_joints), ref, period, cutoff)
+            shared[_group_key(config)] if _in_group(cfg) else tracking(config, control_law(cfg, config, n_joints))
         )
         encoder = Encoder(
             config.sensor.encoder_counts_per_rev,
             math.radians(config.sensor.noise_std_deg),
             np.random.default_rng(sensor_seed),
         )
+        disturbances = tuple(
+            Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
+        )
+        changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
         out.append(Run(controller, encoder, np.random.default_rng(disturbance_seed), disturbances, changes))
     return out

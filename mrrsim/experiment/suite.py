@@ -79,7 +79,7 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
             SuiteBatch(
                 robot_indices,
                 [models[r] for r in robot_indices for _ in config.controllers],
-                runs(config, robot_indices, n_joints),
+                runs([(config, robot_indices)], n_joints),
                 [(r, c) for r in robot_indices for c in range(len(config.controllers))],
             )
         )
