@@ -194,6 +194,41 @@ def _robustness(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    """Run or resume a sweep; print where its table and figures went."""
+    from mrrsim.config import ConfigError
+    from mrrsim.sweep import run_sweep
+
+    if args.workers is not None and args.scheduler is not None:
+        print("mrrsim sweep: give --workers or --scheduler, not both", file=sys.stderr)
+        return 2
+    try:
+        outcome = run_sweep(
+            args.config,
+            args.set,
+            Path(args.out) if args.out else None,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            retry_failed=args.retry_failed,
+            progress=not args.quiet,
+        )
+    except (ConfigError, ValueError) as err:
+        print(f"mrrsim sweep: {err}", file=sys.stderr)
+        return 2
+    print(
+        f"{outcome.points} points: {outcome.ran} run, {outcome.skipped} already stored, {outcome.failed} failed\n"
+        f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files)
+    )
+    return 0
+
+
 def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     directory = Path(args.run_dir)
     if not directory.is_dir():
@@ -325,6 +360,20 @@ def build_parser() -> argparse.ArgumentParser:
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
     )
     robustness.set_defaults(run=_robustness)
+
+    sweep = commands.add_parser("sweep", help="run or resume a parameter sweep or Monte-Carlo study")
+    sweep.add_argument("config", help="sweep YAML, e.g. configs/sweeps/mn_grid.yaml")
+    sweep.add_argument("--out", help="output directory (default logs/sweeps/<name>; re-running resumes)")
+    sweep.add_argument("--workers", type=_positive_int, help="run on a Dask LocalCluster of N worker processes")
+    sweep.add_argument(
+        "--scheduler", help="run on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
+    )
+    sweep.add_argument("--retry-failed", action="store_true", help="run the stored failed points again")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    sweep.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a sweep key (repeatable)"
+    )
+    sweep.set_defaults(run=_sweep)
 
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import yaml
@@ -12,8 +13,8 @@ from mrrsim.config.loading import ConfigError
 def apply_override(data: Any, assignment: str) -> Any:
     """``data`` with ``assignment`` (``sim.duration=20``, ``controllers.2.engine=km``) applied.
 
-    The value is read as YAML (``20`` is a number, ``[1, 2]`` a list, ``null`` None). Keys
-    missing from a mapping are added; list indices must exist.
+    The value is read as YAML (``20`` is a number, ``[1, 2]`` a list, ``null`` None); the key
+    as :func:`set_key` reads it.
     """
     key, sep, text = assignment.partition("=")
     if not sep or not key:
@@ -22,23 +23,45 @@ def apply_override(data: Any, assignment: str) -> Any:
         value = yaml.safe_load(text)
     except yaml.YAMLError as err:
         raise ConfigError(f"--set {assignment!r}: value is not valid YAML: {err}") from None
+    return set_key(data, key, value, "--set ")
+
+
+def set_key(data: Any, key: str, value: Any, what: str = "") -> Any:
+    """``data`` with the dotted ``key`` set to ``value`` (a copy at each place), in place.
+
+    Keys missing from a mapping are added. A list is entered by an index that exists
+    (``controllers.2``), by ``*`` (every element: ``robots.*.modules.payload.params.mass``) or
+    by the ``name`` of an element (``controllers.IT2 fixed.sets``). ``what`` prefixes errors.
+    """
     parts = key.split(".")
-    node = data
-    for depth, part in enumerate(parts):
-        last = depth == len(parts) - 1
+    if not key or any(not p for p in parts):
+        raise ConfigError(f"{what}{key!r}: expected a dotted key such as sim.duration")
+
+    def enter(node: Any, depth: int) -> None:
+        part, last = parts[depth], depth == len(parts) - 1
         where = ".".join(parts[: depth + 1])
         if isinstance(node, list):
-            if not part.isdigit() or int(part) >= len(node):
-                raise ConfigError(f"--set {key}: {where} is not an index of a list of {len(node)}")
-            index: Any = int(part)
+            if part == "*":
+                places: list[Any] = list(range(len(node)))
+            elif part.isdigit():
+                if int(part) >= len(node):
+                    raise ConfigError(f"{what}{key}: {where} is not an index of a list of {len(node)}")
+                places = [int(part)]
+            else:
+                places = [i for i, item in enumerate(node) if isinstance(item, dict) and item.get("name") == part]
+                if not places:
+                    raise ConfigError(f"{what}{key}: no element of {'.'.join(parts[:depth])} is named {part!r}")
         elif isinstance(node, dict):
-            index = part
-            if not last and index not in node:
-                node[index] = {}
+            if not last and node.get(part) is None:
+                node[part] = {}
+            places = [part]
         else:
-            raise ConfigError(f"--set {key}: {'.'.join(parts[:depth]) or 'the config'} is not a mapping or list")
-        if last:
-            node[index] = value
-        else:
-            node = node[index]
+            raise ConfigError(f"{what}{key}: {'.'.join(parts[:depth]) or 'the config'} is not a mapping or list")
+        for place in places:
+            if last:
+                node[place] = copy.deepcopy(value)
+            else:
+                enter(node[place], depth + 1)
+
+    enter(data, 0)
     return data

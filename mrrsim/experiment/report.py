@@ -25,6 +25,21 @@ def results_document(
 
     An interrupted suite passes ``complete=False`` and, for each (robot, controller) without a
     result, why it did not finish; those runs appear as failed with that reason."""
+    return {
+        "name": config.name,
+        "complete": complete,
+        "window_s": [config.window.start, config.window.end],
+        "baseline": config.baseline,
+        "units": {"mse": "deg^2", "error": "deg", "torque": "N*m (joint side)"},
+        "provenance": provenance(config.seed),
+        "runs": run_entries(config, results, unfinished),
+    }
+
+
+def run_entries(
+    config: ExperimentConfig, results: list[RunResult], unfinished: Mapping[tuple[str, str], str] | None = None
+) -> list[dict[str, Any]]:
+    """results.json's ``runs``: each run's metrics, PIm against the baseline, or failure."""
     baselines = {r.robot: r.metrics for r in results if r.controller == config.baseline and r.metrics is not None}
     by_key = {(r.robot, r.controller): r for r in results}
     runs = []
@@ -44,15 +59,7 @@ def results_document(
             if base is not None and r.controller != config.baseline:
                 entry["pim_percent"] = pim(base.mse_deg2, r.metrics.mse_deg2).tolist()
         runs.append(entry)
-    return {
-        "name": config.name,
-        "complete": complete,
-        "window_s": [config.window.start, config.window.end],
-        "baseline": config.baseline,
-        "units": {"mse": "deg^2", "error": "deg", "torque": "N*m (joint side)"},
-        "provenance": provenance(config.seed),
-        "runs": runs,
-    }
+    return runs
 
 
 def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:

@@ -30,7 +30,7 @@ class RunResult:
     failure: str | None
 
 
-def _structure(model) -> tuple[int, ...]:
+def structure(model) -> tuple[int, ...]:
     """What MjData's layout depends on: models with equal keys can share one Batch."""
     return (
         model.nq,
@@ -71,7 +71,7 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     models = [build(d)[0] for d in descriptions]
     families: dict[tuple[int, ...], list[int]] = {}
     for r_index, model in enumerate(models):
-        families.setdefault(_structure(model), []).append(r_index)
+        families.setdefault(structure(model), []).append(r_index)
     batches = []
     for robot_indices in families.values():
         n_joints = RobotReadout.from_model(models[robot_indices[0]]).n_joints
@@ -84,6 +84,21 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
             )
         )
     return labels, batches
+
+
+def run_results(config: ExperimentConfig, pairs: list[tuple[int, int]], traces: list[Trace]) -> list[RunResult]:
+    """Each (robot index, controller index) run's metrics over the config's window, or why it failed."""
+    labels, window = robot_labels(config), Window(config.window.start, config.window.end)
+    results = []
+    for (r_index, c_index), trace in zip(pairs, traces):
+        failure, m = trace.failure, None
+        if failure is None:
+            try:
+                m = metrics(trace, window)
+            except ValueError as err:
+                failure = str(err)
+        results.append(RunResult(labels[r_index], config.controllers[c_index].name, trace, m, failure))
+    return results
 
 
 def run_batches(
@@ -101,7 +116,6 @@ def run_batches(
     for a caller that planned first to report config errors before anything runs.
     """
     settings = loop_settings(config)
-    window = Window(config.window.start, config.window.end)
     labels, batches = plan(config) if planned is None else planned
     with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
         for batch in batches:
@@ -110,16 +124,7 @@ def run_batches(
             traces = simulate(
                 batch.models, batch.runs, settings, config.sim.threads, bar.update, sink, block_ticks=block_ticks
             )
-            results = []
-            for (r_index, c_index), trace in zip(batch.pairs, traces):
-                failure, m = trace.failure, None
-                if failure is None:
-                    try:
-                        m = metrics(trace, window)
-                    except ValueError as err:
-                        failure = str(err)
-                results.append(RunResult(labels[r_index], config.controllers[c_index].name, trace, m, failure))
-            yield results
+            yield run_results(config, batch.pairs, traces)
 
 
 def run_suite(

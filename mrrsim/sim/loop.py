@@ -101,6 +101,7 @@ def simulate(
     on_tick: Callable[[], None] | None = None,
     on_block: Callable[[list[Trace]], None] | None = None,
     block_ticks: int = 3000,
+    keep_internals: bool = True,
 ) -> list[Trace]:
     """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
@@ -117,6 +118,10 @@ def simulate(
     ``KeyboardInterrupt`` mid-run first hands every completed tick to ``on_block`` and then
     propagates. That is what lets a recorder stream a run to disk and leave it readable when the
     run is interrupted.
+
+    ``keep_internals`` False leaves the controllers' internals (Θ, firing strengths, …) out of the
+    traces, whose ``controller`` is then empty: what a sweep that keeps only metrics wants, as
+    they are most of a trace's memory.
     """
     if block_ticks < 1:
         raise ValueError(f"block_ticks must be >= 1, got {block_ticks}")
@@ -220,7 +225,7 @@ def simulate(
                 q_meas = sense(q[rows])
                 slot[rows] = controller.step(t, q_meas)
                 last = controller.last
-                if not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
+                if keep_internals and not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
                     internals[g] = {
                         key: np.full((n_ticks,) + np.shape(v), np.nan)
                         for key, v in last.items()

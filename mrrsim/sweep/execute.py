@@ -1,0 +1,173 @@
+"""Running a sweep: its points in lock-step batches, dispatched through a
+``concurrent.futures`` Executor (in-process, or Dask's), each point's result stored as soon as
+its batch returns.
+
+A point's robots are split by model structure into parts; parts of all points that share a
+structure and loop timing are cut into batches of ``batch_points`` parts, and each batch is one
+task: one :func:`~mrrsim.sim.simulate` call, every run on its own model (``Batch.set_models``),
+the PD and TSK controllers of all its points in one vectorised group where their configs allow
+(:func:`~mrrsim.experiment.build.runs`). Tasks carry configs as plain documents, so any
+process, local or remote, can run them.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import functools
+import json
+import math
+import time
+from collections.abc import Callable, Iterable
+from typing import Any
+
+from mrrsim.config import ExperimentConfig
+from mrrsim.experiment.build import loop_settings, robot_description, runs
+from mrrsim.experiment.report import run_entries
+from mrrsim.experiment.suite import run_results, structure
+from mrrsim.robot import RobotReadout, build
+from mrrsim.sim import simulate
+from mrrsim.sweep.points import Point
+from mrrsim.sweep.store import PointStore
+
+Part = tuple[str, dict[str, Any], list[int]]
+"""(point key, experiment config as a JSON document, robot indices) — one task's unit."""
+
+
+@functools.lru_cache(maxsize=256)
+def _model(description_json: str):
+    """Compiled robot model per description (the points of a sweep share few robots)."""
+    from mrrsim.robot import RobotDescription
+
+    return build(RobotDescription.model_validate_json(description_json))[0]
+
+
+def _description_json(item) -> str:
+    return robot_description(item).model_dump_json()
+
+
+def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, Any]]:
+    """The task: simulate the parts in one lock-step batch and return, per part, its key, robot
+    indices, runs (as in results.json: metrics, PIm, failure) and seconds spent. ``threads``
+    None takes the configs' ``sim.threads``."""
+    started = time.perf_counter()
+    configs = [ExperimentConfig.model_validate(document) for _, document, _ in parts]
+    models, pairs = [], []
+    for config, (_, _, robots) in zip(configs, parts):
+        compiled = {r: _model(_description_json(config.robots[r])) for r in robots}
+        models += [compiled[r] for r in robots for _ in config.controllers]
+        pairs.append([(r, c) for r in robots for c in range(len(config.controllers))])
+    n_joints = RobotReadout.from_model(models[0]).n_joints
+    all_runs = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
+    settings = loop_settings(configs[0])
+    threads = configs[0].sim.threads if threads is None else threads
+    traces = simulate(models, all_runs, settings, threads, keep_internals=False)
+    out, start = [], 0
+    seconds = (time.perf_counter() - started) / len(parts)
+    for config, (key, _, robots), part_pairs in zip(configs, parts, pairs):
+        results = run_results(config, part_pairs, traces[start : start + len(part_pairs)])
+        start += len(part_pairs)
+        out.append({"key": key, "robots": robots, "runs": run_entries(config, results), "seconds": seconds})
+    return out
+
+
+def batches(todo: list[Point], batch_points: int, spread: int = 1) -> list[list[Part]]:
+    """The tasks for ``todo``: parts grouped by model structure and loop timing, in point order,
+    at most ``batch_points`` parts each, and small enough that each family gives at least
+    ``spread`` tasks (so that every worker of a cluster gets some)."""
+    families: dict[str, list[Part]] = {}
+    for point in todo:
+        config = point.config
+        by_structure: dict[tuple[int, ...], list[int]] = {}
+        for r, item in enumerate(config.robots):
+            by_structure.setdefault(structure(_model(_description_json(item))), []).append(r)
+        timing = json.dumps(dataclasses.asdict(loop_settings(config)), sort_keys=True)
+        document = config.model_dump(mode="json", by_alias=True)
+        for shape, robots in by_structure.items():
+            families.setdefault(f"{shape}|{timing}", []).append((point.key, document, robots))
+    out = []
+    for group in families.values():
+        size = max(1, min(batch_points, math.ceil(len(group) / spread)))
+        out += [group[i : i + size] for i in range(0, len(group), size)]
+    return out
+
+
+class InlineExecutor(cf.Executor):
+    """Runs each task in this process as it is submitted (the default executor)."""
+
+    def submit(self, fn: Callable, /, *args, **kwargs) -> cf.Future:
+        future: cf.Future = cf.Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as err:  # noqa: BLE001 - handed to the caller through the future
+            if isinstance(err, KeyboardInterrupt):
+                raise
+            future.set_exception(err)
+        return future
+
+
+@dataclasses.dataclass
+class Progress:
+    done: int = 0
+    failed: int = 0
+    skipped: int = 0
+
+
+def execute(
+    todo: list[Point],
+    store: PointStore,
+    batch_points: int,
+    executor: cf.Executor,
+    workers: int = 1,
+    threads: int | None = None,
+    on_point: Callable[[dict[str, Any]], None] | None = None,
+) -> Progress:
+    """Run ``todo`` batch by batch through ``executor`` (``workers`` task slots; two tasks per
+    slot in flight, one for the in-process executor), writing each point to ``store`` as soon as
+    all its parts are back. A task that raises marks its points failed with the error; the
+    sweep goes on."""
+    by_key = {p.key: p for p in todo}
+    pending_parts = {p.key: 0 for p in todo}
+    collected: dict[str, list[dict[str, Any]]] = {p.key: [] for p in todo}
+    tasks = batches(todo, batch_points, workers)
+    in_flight = 1 if isinstance(executor, InlineExecutor) else 2 * workers
+    for task in tasks:
+        for key, _, _ in task:
+            pending_parts[key] += 1
+    progress = Progress()
+
+    def finish(key: str, part: dict[str, Any]) -> None:
+        collected[key].append(part)
+        pending_parts[key] -= 1
+        if pending_parts[key]:
+            return
+        point = by_key[key]
+        record = store.record(point, collected.pop(key))
+        store.write(record)
+        progress.done += 1
+        progress.failed += record["status"] == "failed"
+        if on_point is not None:
+            on_point(record)
+
+    def settle(future: cf.Future, task: list[Part]) -> None:
+        try:
+            parts = future.result()
+        except Exception as err:  # noqa: BLE001 - a failing batch fails its points, not the sweep
+            reason = f"{type(err).__name__}: {err}"
+            parts = [
+                {"key": key, "robots": robots, "runs": [], "error": reason, "seconds": 0.0} for key, _, robots in task
+            ]
+        for part in parts:
+            finish(part["key"], part)
+
+    queue: Iterable[list[Part]] = iter(tasks)
+    flying: dict[cf.Future, list[Part]] = {}
+    for task in queue:
+        flying[executor.submit(run_batch, task, threads)] = task
+        while len(flying) >= in_flight:
+            finished, _ = cf.wait(flying, return_when=cf.FIRST_COMPLETED)
+            for future in finished:
+                settle(future, flying.pop(future))
+    for future in cf.as_completed(list(flying)):
+        settle(future, flying.pop(future))
+    return progress

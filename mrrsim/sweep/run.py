@@ -1,0 +1,128 @@
+"""``mrrsim sweep``: expand a sweep config, skip the points already stored, run the rest
+in-process or on Dask, then write the results table, summary and figures.
+
+Output directory (``logs/sweeps/<name>/`` unless given): ``sweep.yaml`` (the sweep as run),
+``points/<key>.json`` (one per point, written as it finishes), ``results.csv``,
+``results.parquet``, ``summary.md``, the figures, and Dask's scratch files under
+``dask-scratch/``. Re-running the same sweep into the same directory resumes it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import logging
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import concurrent.futures as cf
+
+import yaml
+from tqdm import tqdm
+
+from mrrsim.config import read_with_overrides, validate
+from mrrsim.config.sweep import SweepConfig
+from mrrsim.sweep.execute import InlineExecutor, execute
+from mrrsim.sweep.plots import plot
+from mrrsim.sweep.points import points
+from mrrsim.sweep.store import PointStore
+from mrrsim.sweep.table import rows, summary, write_tables
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepOutcome:
+    directory: Path
+    points: int
+    ran: int
+    skipped: int
+    failed: int
+    """Failed points among all the sweep's points (stored ones included)."""
+    files: list[Path]
+
+
+@contextlib.contextmanager
+def dask_executor(workers: int | None, scheduler: str | None, scratch: Path) -> Iterator[tuple[cf.Executor, int]]:
+    """A Dask executor and its worker count: a new LocalCluster of ``workers`` single-threaded
+    worker processes, or the running cluster at ``scheduler``; scratch files under ``scratch``."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    scratch.mkdir(parents=True, exist_ok=True)
+    logging.getLogger("distributed").setLevel(logging.WARNING)  # its INFO lines would bury the progress bar
+    with dask.config.set({"temporary-directory": str(scratch)}):
+        with contextlib.ExitStack() as stack:
+            if scheduler is not None:
+                client = stack.enter_context(Client(scheduler))
+            else:
+                cluster = stack.enter_context(
+                    LocalCluster(
+                        n_workers=workers,
+                        threads_per_worker=1,
+                        processes=True,
+                        local_directory=str(scratch),
+                        dashboard_address=None,
+                        silence_logs=logging.WARNING,
+                    )
+                )
+                client = stack.enter_context(Client(cluster))
+            n = max(1, sum(w["nthreads"] for w in client.scheduler_info()["workers"].values()))
+            yield client.get_executor(), n
+
+
+def load_sweep(path: str | Path, overrides: list[str] = ()) -> SweepConfig:
+    data, source = read_with_overrides(path, overrides)
+    return validate(data, SweepConfig, source)
+
+
+def run_sweep(
+    path: str | Path,
+    overrides: list[str] = (),
+    out: Path | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    retry_failed: bool = False,
+    progress: bool = True,
+) -> SweepOutcome:
+    """Run (or resume) the sweep at ``path``. ``workers`` starts a Dask LocalCluster,
+    ``scheduler`` (or ``DASK_SCHEDULER_ADDRESS``) joins a running one; neither: in-process."""
+    path = Path(path)
+    sweep = load_sweep(path, list(overrides))
+    every = points(sweep, path.parent)
+    directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name
+    store = PointStore(directory / "points")
+    (directory / "sweep.yaml").write_text(yaml.safe_dump(sweep.model_dump(mode="json"), sort_keys=False))
+
+    stored = {p.key: store.load(p.key) for p in every}
+    todo = [p for p in every if stored[p.key] is None or (retry_failed and stored[p.key]["status"] == "failed")]
+    scheduler = scheduler or (None if workers else os.environ.get("DASK_SCHEDULER_ADDRESS"))
+    with contextlib.ExitStack() as stack:
+        if workers or scheduler:
+            executor, slots = stack.enter_context(dask_executor(workers, scheduler, directory / "dask-scratch"))
+            threads = 1  # one physics thread per single-threaded worker
+        else:
+            executor, slots, threads = InlineExecutor(), 1, None
+        bar = stack.enter_context(
+            tqdm(total=len(every), initial=len(every) - len(todo), unit="point", desc=sweep.name, disable=not progress)
+        )
+        failed = [0]
+
+        def tick(record: dict[str, Any]) -> None:
+            failed[0] += record["status"] == "failed"
+            bar.update()
+            bar.set_postfix(failed=failed[0])
+
+        if todo:
+            execute(todo, store, sweep.batch_points, executor, slots, threads, on_point=tick)
+
+    records = [store.load(p.key) for p in every]
+    table = rows([r for r in records if r is not None], [a.name for a in sweep.axes])
+    files = list(write_tables(table, directory))
+    text = f"# {sweep.name}\n\n{summary(table)}\n"
+    (directory / "summary.md").write_text(text)
+    files.append(directory / "summary.md")
+    for spec in sweep.plots:
+        files += plot(spec, table, directory, sweep.name)
+    n_failed = sum(r is not None and r["status"] == "failed" for r in records)
+    return SweepOutcome(directory, len(every), len(todo), len(every) - len(todo), n_failed, files)
