@@ -9,6 +9,8 @@ robot) with the IT2 fixed controller alone, so that a point is one run. Modes:
 
 - floor: serial single-threaded ``mj_step`` of the same number of steps (one MjData per run,
   20 000 steps each, no controller);
+- physics of moving robots: the same steps in one single-threaded Batch driven by a sine
+  torque, no controller (what the runs' physics alone costs once the robots move);
 - serial: one point per ``simulate`` call, one physics thread (``--serial-points`` of them,
   scaled; a serial sweep's cost is linear in its points);
 - batched, 1 thread / 2 threads: the whole sweep in one process, in lock-step batches of
@@ -31,6 +33,8 @@ import time
 from pathlib import Path
 
 import mujoco
+import numpy as np
+from mujoco.batch import Batch
 
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.execute import InlineExecutor, _description_json, _model, execute
@@ -67,6 +71,15 @@ def main() -> None:
         for _ in range(n):
             mujoco.mj_step(model, mujoco.MjData(model), nstep=steps)
 
+    def moving(n: int) -> None:
+        """The same steps in one single-threaded Batch under a 0.05 Hz sine torque, no controller:
+        the physics of moving robots, which costs more than the floor's robots at rest."""
+        batch = Batch(model, n, nthread=1, persistent=True)
+        ctrl, substeps = batch.bind("ctrl"), round(config.sim.control_period / config.sim.physics_dt)
+        for k in range(steps // substeps):
+            ctrl[:] = 0.5 * np.sin(2 * np.pi * 0.05 * k * config.sim.control_period)
+            batch.step(nstep=substeps)
+
     def sweep_with(executor, todo, workers: int, threads: int) -> None:
         with tempfile.TemporaryDirectory() as scratch:
             execute(todo, PointStore(Path(scratch)), sweep.batch_points, executor, workers, threads)
@@ -84,6 +97,7 @@ def main() -> None:
         sweep_with(dask, every[:4], slots, 1)  # warm the workers: imports and the model cache
         for _ in range(args.repeats):
             timed("floor (serial mj_step, 1 thread)", lambda: floor(len(every)))
+            timed("physics of moving robots (Batch, 1 thread, no controller)", lambda: moving(len(every)))
             timed(
                 "serial (one point per simulate, 1 thread)",
                 lambda: [sweep_with(InlineExecutor(), [p], 1, 1) for p in serial],
