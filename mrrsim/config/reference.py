@@ -16,6 +16,7 @@ from pydantic_core import PydanticUndefined
 
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.robustness import FunctionExample, PlantExample
+from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.robot import RobotDescription
 
@@ -76,7 +77,16 @@ def _doc(cls: type[BaseModel]) -> str:
 def reference_markdown() -> str:
     """The whole reference as Markdown."""
     seen: list[type[BaseModel]] = []
-    queue = [ExperimentConfig, RobotDescription, SisoStabilityCase, PendulumCase, TsCase, FunctionExample, PlantExample]
+    queue = [
+        ExperimentConfig,
+        RobotDescription,
+        SisoStabilityCase,
+        PendulumCase,
+        TsCase,
+        FunctionExample,
+        PlantExample,
+        SweepConfig,
+    ]
     while queue:
         cls = queue.pop(0)
         if cls in seen:

@@ -18,20 +18,24 @@ class Linspace(_Strict):
 
 
 class RandomDraws(_Strict):
-    """``draws`` values drawn uniformly from [low, high] (log-uniformly with ``log``), seeded by
-    the sweep's seed and the axis's position."""
+    """``draws`` values drawn uniformly from [low, high] (log-uniformly with ``log``; whole
+    numbers low … high with ``integer``, e.g. for seeds), seeded by the sweep's seed and the
+    axis's position."""
 
     low: float
     high: float
     draws: int = Field(ge=1)
     log: bool = False
+    integer: bool = False
 
     @model_validator(mode="after")
     def _range(self) -> RandomDraws:
         if not self.low < self.high:
             raise ValueError("low must be < high")
-        if self.log and self.low <= 0:
-            raise ValueError("log draws need low > 0")
+        if self.log and (self.low <= 0 or self.integer):
+            raise ValueError("log draws need low > 0 and are not integer")
+        if self.integer and not (float(self.low).is_integer() and float(self.high).is_integer()):
+            raise ValueError("integer draws need whole low and high")
         return self
 
 

@@ -225,7 +225,9 @@ def simulate(
                 q_meas = sense(q[rows])
                 slot[rows] = controller.step(t, q_meas)
                 last = controller.last
-                if keep_internals and not internals[g]:  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
+                if (
+                    keep_internals and not internals[g]
+                ):  # what the Trace already holds (q_d, qd_d, tau) is not kept twice
                     internals[g] = {
                         key: np.full((n_ticks,) + np.shape(v), np.nan)
                         for key, v in last.items()

@@ -37,6 +37,8 @@ def axis_values(axis: Axis, seed: int, position: int) -> list[Any]:
         return [float(v) for v in np.linspace(s.start, s.stop, s.num)]
     r = axis.random
     rng = np.random.default_rng([seed, position])
+    if r.integer:
+        return [int(v) for v in rng.integers(int(r.low), int(r.high), r.draws, endpoint=True)]
     if r.log:
         return [float(v) for v in np.exp(rng.uniform(np.log(r.low), np.log(r.high), r.draws))]
     return [float(v) for v in rng.uniform(r.low, r.high, r.draws)]
