@@ -222,6 +222,9 @@ def _sweep(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as err:
         print(f"mrrsim sweep: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("mrrsim sweep: interrupted; the finished points are stored, run it again to resume", file=sys.stderr)
+        return 130
     print(
         f"{outcome.points} points: {outcome.ran} run, {outcome.skipped} already stored, {outcome.failed} failed\n"
         f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files)

@@ -191,3 +191,50 @@ def test_the_shipped_sweeps_validate():
     for name, count in (("mn_grid", 400), ("payload", 11), ("noise_seeds", 20)):
         path = configs_dir() / "sweeps" / f"{name}.yaml"
         assert len(points(load_sweep(path), path.parent)) == count
+
+
+def test_plant_parameter_axes_reach_the_compiled_models(tmp_path):
+    """Friction and gear ratio of a joint module, swept by name, arrive in the model each run
+    simulates: the joint's frictionloss, the motor's gear and its command range (limit / gear)."""
+    import mujoco
+
+    from mrrsim.sweep.execute import _description_json, _model
+
+    axes = [
+        {"key": "robots.parallel.modules.joint2.params.friction", "label": "friction", "values": [0.5, 3.0]},
+        {"key": "robots.parallel.modules.joint2.params.gear_ratio", "label": "gear", "values": [80.0, 160.0]},
+    ]
+    found = points(load_sweep(write_sweep(tmp_path, axes, set={"robots": ["parallel"]})), tmp_path)
+    for point in found:
+        model = _model(_description_json(point.config.robots[0]))
+        joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "joint2/hinge")
+        motor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "joint2/motor")
+        assert model.dof_frictionloss[model.jnt_dofadr[joint]] == point.values["friction"]
+        assert model.actuator_gear[motor, 0] == point.values["gear"]
+        assert model.actuator_ctrlrange[motor, 1] == pytest.approx(80.0 / point.values["gear"])
+
+
+def test_sigint_mid_sweep_keeps_the_finished_points_and_a_rerun_resumes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    axes = [{"key": "tuning.m", "linspace": {"start": 0.1, "stop": 1.0, "num": 40}}]
+    path = write_sweep(tmp_path, axes, set={"robots": ["parallel"], "sim.duration": 2.0}, batch_points=1)
+    out = tmp_path / "out"
+    script = Path(sys.executable).with_name("mrrsim")
+    process = subprocess.Popen(
+        [str(script), "sweep", str(path), "--out", str(out), "--quiet"], stderr=subprocess.PIPE, text=True
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list((out / "points").glob("*.json"))) < 2:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130 and "run it again to resume" in err, err
+    stored = list((out / "points").glob("*.json"))
+    assert 2 <= len(stored) < 40
+    assert all(json.loads(p.read_text())["status"] == "done" for p in stored)  # whole files only
+    again = run_sweep(path, out=out, progress=False)
+    assert (again.ran, again.skipped, again.failed) == (40 - len(stored), len(stored), 0)

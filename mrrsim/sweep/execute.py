@@ -8,6 +8,13 @@ task: one :func:`~mrrsim.sim.simulate` call, every run on its own model (``Batch
 the PD and TSK controllers of all its points in one vectorised group where their configs allow
 (:func:`~mrrsim.experiment.build.runs`). Tasks carry configs as plain documents, so any
 process, local or remote, can run them.
+
+Plant parameters reach each run through its own compiled model rather than through
+``Batch.expand()`` of single fields: the two exclude each other in ``mujoco.batch`` (the loop
+already gives every run its model, for payload changes), and compiling the module description
+keeps one place that knows what a parameter changes (a gear ratio moves the motor's command
+range and the reflected rotor inertia too). Compiled models are cached per description, so a
+sweep compiles each distinct robot once per process.
 """
 
 from __future__ import annotations
