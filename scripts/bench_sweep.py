@@ -37,7 +37,7 @@ import numpy as np
 from mujoco.batch import Batch
 
 from mrrsim.resources import configs_dir
-from mrrsim.sweep.execute import InlineExecutor, _description_json, _model, execute
+from mrrsim.sweep.execute import InlineExecutor, execute, robot_model
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import dask_executor, load_sweep
 from mrrsim.sweep.store import PointStore
@@ -64,7 +64,7 @@ def main() -> None:
     every = points(sweep, path.parent)
     config = every[0].config
     steps = round(config.sim.duration / config.sim.physics_dt)
-    model = _model(_description_json(config.robots[0]))
+    model = robot_model(config.robots[0])
     model.opt.timestep = config.sim.physics_dt
 
     def floor(n: int) -> None:

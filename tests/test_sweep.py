@@ -198,7 +198,7 @@ def test_plant_parameter_axes_reach_the_compiled_models(tmp_path):
     simulates: the joint's frictionloss, the motor's gear and its command range (limit / gear)."""
     import mujoco
 
-    from mrrsim.sweep.execute import _description_json, _model
+    from mrrsim.sweep.execute import robot_model
 
     axes = [
         {"key": "robots.parallel.modules.joint2.params.friction", "label": "friction", "values": [0.5, 3.0]},
@@ -206,7 +206,7 @@ def test_plant_parameter_axes_reach_the_compiled_models(tmp_path):
     ]
     found = points(load_sweep(write_sweep(tmp_path, axes, set={"robots": ["parallel"]})), tmp_path)
     for point in found:
-        model = _model(_description_json(point.config.robots[0]))
+        model = robot_model(point.config.robots[0])
         joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "joint2/hinge")
         motor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "joint2/motor")
         assert model.dof_frictionloss[model.jnt_dofadr[joint]] == point.values["friction"]
@@ -238,3 +238,18 @@ def test_sigint_mid_sweep_keeps_the_finished_points_and_a_rerun_resumes(tmp_path
     assert all(json.loads(p.read_text())["status"] == "done" for p in stored)  # whole files only
     again = run_sweep(path, out=out, progress=False)
     assert (again.ran, again.skipped, again.failed) == (40 - len(stored), len(stored), 0)
+
+
+def test_a_batch_that_raises_fails_its_points_only(tmp_path):
+    """A controller that raises mid-run takes its batch down; with one point per batch, only
+    that point is failed, with the error, and the other point's results stand."""
+    failing = {"name": "X", "type": "custom", "path": "custom_laws:FailsAfter", "params": {"calls": 5}}
+    axes = [{"key": "controllers.1", "label": "x", "values": [failing, {"name": "X", "type": "pd"}]}]
+    path = write_sweep(tmp_path, axes, set={"robots": ["parallel"]}, batch_points=1)
+    outcome = run_sweep(path, out=tmp_path / "out", progress=False)
+    assert (outcome.points, outcome.failed) == (2, 1)
+    records = [json.loads(p.read_text()) for p in (tmp_path / "out" / "points").glob("*.json")]
+    bad = next(r for r in records if r["status"] == "failed")
+    good = next(r for r in records if r["status"] == "done")
+    assert bad["values"]["x"]["type"] == "custom" and bad["runs"] == [] and "RuntimeError" in bad["failure"]
+    assert [r["controller"] for r in good["runs"]] == ["PD", "X", "IT2 varying"]

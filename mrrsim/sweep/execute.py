@@ -25,14 +25,16 @@ import functools
 import json
 import math
 import time
-from collections.abc import Callable, Iterable
+
+import mujoco
+from collections.abc import Callable
 from typing import Any
 
 from mrrsim.config import ExperimentConfig
 from mrrsim.experiment.build import loop_settings, robot_description, runs
 from mrrsim.experiment.report import run_entries
 from mrrsim.experiment.suite import run_results, structure
-from mrrsim.robot import RobotReadout, build
+from mrrsim.robot import RobotDescription, RobotReadout, build
 from mrrsim.sim import simulate
 from mrrsim.sweep.points import Point
 from mrrsim.sweep.store import PointStore
@@ -42,15 +44,14 @@ Part = tuple[str, dict[str, Any], list[int]]
 
 
 @functools.lru_cache(maxsize=256)
-def _model(description_json: str):
-    """Compiled robot model per description (the points of a sweep share few robots)."""
-    from mrrsim.robot import RobotDescription
-
+def _compiled(description_json: str) -> mujoco.MjModel:
     return build(RobotDescription.model_validate_json(description_json))[0]
 
 
-def _description_json(item) -> str:
-    return robot_description(item).model_dump_json()
+def robot_model(item: str | RobotDescription) -> mujoco.MjModel:
+    """The compiled model of a config's robot entry, cached per description (the points of a
+    sweep share few robots). Shared: callers copy it before changing it, as ``simulate`` does."""
+    return _compiled(robot_description(item).model_dump_json())
 
 
 def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, Any]]:
@@ -61,7 +62,7 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
     configs = [ExperimentConfig.model_validate(document) for _, document, _ in parts]
     models, pairs = [], []
     for config, (_, _, robots) in zip(configs, parts):
-        compiled = {r: _model(_description_json(config.robots[r])) for r in robots}
+        compiled = {r: robot_model(config.robots[r]) for r in robots}
         models += [compiled[r] for r in robots for _ in config.controllers]
         pairs.append([(r, c) for r in robots for c in range(len(config.controllers))])
     n_joints = RobotReadout.from_model(models[0]).n_joints
@@ -87,7 +88,7 @@ def batches(todo: list[Point], batch_points: int, spread: int = 1) -> list[list[
         config = point.config
         by_structure: dict[tuple[int, ...], list[int]] = {}
         for r, item in enumerate(config.robots):
-            by_structure.setdefault(structure(_model(_description_json(item))), []).append(r)
+            by_structure.setdefault(structure(robot_model(item)), []).append(r)
         timing = json.dumps(dataclasses.asdict(loop_settings(config)), sort_keys=True)
         document = config.model_dump(mode="json", by_alias=True)
         for shape, robots in by_structure.items():
@@ -106,18 +107,9 @@ class InlineExecutor(cf.Executor):
         future: cf.Future = cf.Future()
         try:
             future.set_result(fn(*args, **kwargs))
-        except BaseException as err:  # noqa: BLE001 - handed to the caller through the future
-            if isinstance(err, KeyboardInterrupt):
-                raise
+        except Exception as err:  # noqa: BLE001 - handed to the caller through the future (Ctrl-C is not)
             future.set_exception(err)
         return future
-
-
-@dataclasses.dataclass
-class Progress:
-    done: int = 0
-    failed: int = 0
-    skipped: int = 0
 
 
 def execute(
@@ -128,7 +120,7 @@ def execute(
     workers: int = 1,
     threads: int | None = None,
     on_point: Callable[[dict[str, Any]], None] | None = None,
-) -> Progress:
+) -> None:
     """Run ``todo`` batch by batch through ``executor`` (``workers`` task slots; two tasks per
     slot in flight, one for the in-process executor), writing each point to ``store`` as soon as
     all its parts are back. A task that raises marks its points failed with the error; the
@@ -141,7 +133,6 @@ def execute(
     for task in tasks:
         for key, _, _ in task:
             pending_parts[key] += 1
-    progress = Progress()
 
     def finish(key: str, part: dict[str, Any]) -> None:
         collected[key].append(part)
@@ -151,8 +142,6 @@ def execute(
         point = by_key[key]
         record = store.record(point, collected.pop(key))
         store.write(record)
-        progress.done += 1
-        progress.failed += record["status"] == "failed"
         if on_point is not None:
             on_point(record)
 
@@ -167,9 +156,8 @@ def execute(
         for part in parts:
             finish(part["key"], part)
 
-    queue: Iterable[list[Part]] = iter(tasks)
     flying: dict[cf.Future, list[Part]] = {}
-    for task in queue:
+    for task in tasks:
         flying[executor.submit(run_batch, task, threads)] = task
         while len(flying) >= in_flight:
             finished, _ = cf.wait(flying, return_when=cf.FIRST_COMPLETED)
@@ -177,4 +165,3 @@ def execute(
                 settle(future, flying.pop(future))
     for future in cf.as_completed(list(flying)):
         settle(future, flying.pop(future))
-    return progress
