@@ -187,7 +187,11 @@ def _robustness(args: argparse.Namespace) -> int:
         data, source = read_with_overrides(args.config, args.set)
         schema = example_schema(data)
         run = analyse_plant if schema is PlantExample else analyse
-        print(run(validate(data, schema, source)))
+        figures = None
+        if args.figures is not None:
+            figures = Path(args.figures)
+            figures.mkdir(parents=True, exist_ok=True)
+        print(run(validate(data, schema, source), figures))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim robustness: {err}", file=sys.stderr)
         return 2
@@ -362,6 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
     robustness.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
     )
+    robustness.add_argument("--figures", metavar="DIR", help="also draw the allowances (and plant responses) into DIR")
     robustness.set_defaults(run=_robustness)
 
     sweep = commands.add_parser("sweep", help="run or resume a parameter sweep or Monte-Carlo study")

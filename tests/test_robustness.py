@@ -228,12 +228,13 @@ def test_design_procedure_on_example_1_part_a_data():
         fit_type1(np.ones((3, 1)), np.ones(4), 2)
 
 
-def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli):
+def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tmp_path):
     from mrrsim.resources import configs_dir
 
     config = str(configs_dir() / "robustness" / "example_1a.yaml")
-    out = mrrsim_cli("robustness", config, "--set", "iterations=2")
+    out = mrrsim_cli("robustness", config, "--set", "iterations=2", "--figures", str(tmp_path))
     assert out.returncode == 0, out.stderr
+    assert (tmp_path / "example_1a_allowances.png").read_bytes()[:4] == b"\x89PNG"
     assert "| thesis's sets, IT2 | 0.880 | 1.100 |" in out.stdout and "R_T1 = (0.5073)" in out.stdout
     for setting, message in (
         ("dy_des=[0.0]", "dy_des must be > 0"),
@@ -299,7 +300,7 @@ def test_one_input_r_is_the_inverse_of_the_steepest_slope_as_the_thesis_prints()
     np.testing.assert_allclose(r[0], 1 / slopes.max(), rtol=1e-3)  # at the sampled points
 
 
-def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrsim_cli):
+def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrsim_cli, tmp_path):
     """Example 4 Part B: the true response is the plant's; an accurate fit's error at δ is the
     plant's own response to f(u(1 + δ)) − f(u) (the true function deviated, an oracle); the
     config's errors name their keys."""
@@ -313,7 +314,8 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
     example = validate(read_yaml(config), PlantExample, "example_4b")
     f = example.functions[0].model_copy(update={"iterations": 1, "population": 4})
     example = example.model_copy(update={"functions": [f]})
-    studies, errors, truth = identify(example)
+    found = identify(example)
+    errors, truth = found.errors, found.truth
     u = sinusoid(0.0, 1.0, 25, 101)
     plant = PLANTS["0.4 y(k) + f(u(k))"]
     np.testing.assert_allclose(truth, respond(plant, [u / (1 + u**2)], 0.01))
@@ -323,6 +325,10 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
         oracle = np.sqrt(np.mean(respond(plant, [moved / (1 + moved**2) - u / (1 + u**2)], 0.0)[1:] ** 2))
         assert abs(e - oracle) < 1e-3 * oracle
     assert set(errors) == {"ours, T1", "ours, IT2", "thesis's sets, T1", "thesis's sets, IT2"}
+    assert all(r.shape == (1 + len(example.deviations), 102) for r in found.responses.values())
+    from mrrsim.robustness.figures import plant_figure
+
+    assert plant_figure(example, found, tmp_path).read_bytes()[:4] == b"\x89PNG"
     for setting, message in (
         ("deviations=[1.5]", "deviation must be in (0, 1)"),
         ("plant=y", "plant 'y' is not one of"),

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+from pathlib import Path
 
 import numpy as np
 
@@ -22,6 +23,7 @@ from mrrsim.fuzzy import Gaussian, LinearConsequents, RuleBase, gaussian_uncerta
 from mrrsim.fuzzy.identification import least_squares, regressors
 from mrrsim.robustness.allowable import allowable_deviations, epi, robustness_index, rpi
 from mrrsim.robustness.design import RobustDesign, design_robust, fit_type1
+from mrrsim.robustness.figures import function_figure, plant_figure
 from mrrsim.robustness.plants import PLANTS, respond, sinusoid
 from mrrsim.robustness.sensitivity import output
 
@@ -185,16 +187,30 @@ def report(example: FunctionExample, result: Study) -> str:
     return "\n".join(lines)
 
 
-def analyse(example: FunctionExample) -> str:
-    """Run a function-approximation example and return its report."""
-    return report(example, study(example))
+def analyse(example: FunctionExample, figures: Path | None = None) -> str:
+    """Run a function-approximation example and return its report; with ``figures``, draw its
+    allowances there too."""
+    result = study(example)
+    if figures is not None:
+        function_figure(example, result, figures, FUNCTIONS)
+    return report(example, result)
 
 
-def identify(example: PlantExample) -> tuple[list[Study], dict[str, list[float]], np.ndarray]:
-    """Examples 4–5: each unknown function's study, then the plant simulated with the true
-    functions and with each system's pair of models on deviated inputs. Returns the studies, e
-    per system at δ = 0 (the identification error alone) and at each deviation (RMS over
-    k = 1 … N of y − ŷ), and the true response y."""
+@dataclasses.dataclass(frozen=True)
+class Identification:
+    """Examples 4–5: each unknown function's study; the plant's true response y (N + 1,); per
+    system its model's response ŷ at δ = 0 and at each deviation (1 + deviations, N + 1), and
+    e, the RMS of y − ŷ over k = 1 … N, per δ (δ = 0: the identification error alone)."""
+
+    studies: list[Study]
+    truth: np.ndarray
+    responses: dict[str, np.ndarray]
+    errors: dict[str, list[float]]
+
+
+def identify(example: PlantExample) -> Identification:
+    """Each unknown function's study, then the plant simulated with the true functions and with
+    each system's models fed the deviated inputs u(k)(1 + δ)."""
     if example.plant not in PLANTS:
         raise ValueError(f"plant {example.plant!r} is not one of {sorted(PLANTS)}")
     plant = PLANTS[example.plant]
@@ -206,19 +222,31 @@ def identify(example: PlantExample) -> tuple[list[Study], dict[str, list[float]]
     u = [sinusoid(s.offset, s.amplitude, s.period, example.steps) for s in example.inputs]
     truth = respond(plant, [FUNCTIONS[f.function][1](uj) for f, uj in zip(example.functions, u)], example.y0)
     names = [name for name in studies[0].systems if all(name in st.systems for st in studies)]
-    errors = {}
+    responses, errors = {}, {}
     for name in names:
-        errors[name] = []
-        for delta in [0.0, *example.deviations]:
-            terms = [output(*st.systems[name][:3], (uj * (1 + delta))[:, None]) for st, uj in zip(studies, u)]
-            model = respond(plant, terms, example.y0)
-            errors[name].append(float(np.sqrt(np.mean((truth[1:] - model[1:]) ** 2))))
-    return studies, errors, truth
+        responses[name] = np.array(
+            [
+                respond(
+                    plant,
+                    [output(*st.systems[name][:3], (uj * (1 + delta))[:, None]) for st, uj in zip(studies, u)],
+                    example.y0,
+                )
+                for delta in [0.0, *example.deviations]
+            ]
+        )
+        errors[name] = [float(v) for v in np.sqrt(np.mean((truth[1:] - responses[name][:, 1:]) ** 2, axis=1))]
+    return Identification(studies, truth, responses, errors)
 
 
-def analyse_plant(example: PlantExample) -> str:
-    """Run an identification example: every function's report, then the deviated-input table."""
-    studies, errors, _ = identify(example)
+def analyse_plant(example: PlantExample, figures: Path | None = None) -> str:
+    """Run an identification example: every function's report, then the deviated-input table;
+    with ``figures``, draw each function's allowances and the plant's responses there."""
+    found = identify(example)
+    studies, errors = found.studies, found.errors
+    if figures is not None:
+        for f, st in zip(example.functions, studies):
+            function_figure(f, st, figures, FUNCTIONS, f"{example.name}_{f.name}")
+        plant_figure(example, found, figures)
     parts = [report(f, st) for f, st in zip(example.functions, studies)]
     heads = " | ".join(f"e at δ = {d:g}" for d in [0.0, *example.deviations])
     lines = [
