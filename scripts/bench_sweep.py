@@ -93,7 +93,7 @@ def main() -> None:
 
     serial = every[: args.serial_points]
     scale = len(every) / len(serial)
-    with dask_executor(2, None, Path(tempfile.mkdtemp(prefix="bench-dask-"))) as (dask, slots):
+    with tempfile.TemporaryDirectory() as scratch, dask_executor(2, None, Path(scratch)) as (dask, slots):
         sweep_with(dask, every[:4], slots, 1)  # warm the workers: imports and the model cache
         for _ in range(args.repeats):
             timed("floor (serial mj_step, 1 thread)", lambda: floor(len(every)))

@@ -76,6 +76,12 @@ def plot(spec: PlotSpec, table: list[dict[str, Any]], directory: Path, title: st
                     mean = _mean_by(sel, (spec.x, spec.y), f"{spec.metric}_j{j + 1}")
                     grid = np.array([[mean.get((x, y), np.nan) for x in xs] for y in ys])
                     image = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+                    if grid.size <= 100 and np.isfinite(grid).any():  # small grids carry their numbers
+                        middle = (np.nanmin(grid) + np.nanmax(grid)) / 2  # dark text on viridis's light half
+                        for (row, col), value in np.ndenumerate(grid):
+                            if np.isfinite(value):
+                                shade = "k" if value > middle else "w"
+                                ax.text(col, row, f"{value:.3g}", ha="center", va="center", fontsize=7, color=shade)
                     ax.set_xticks(range(len(xs)), [f"{x:.3g}" if isinstance(x, float) else x for x in xs], rotation=90)
                     ax.set_yticks(range(len(ys)), [f"{y:.3g}" if isinstance(y, float) else y for y in ys])
                     ax.set_xlabel(spec.x)
