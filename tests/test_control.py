@@ -201,3 +201,37 @@ def test_it2_controller_tends_to_t1_as_the_footprint_vanishes():
         it2, _ = FixedFuzzy(PD(0, 0), "it2", E_SCALE, ED_SCALE, GAIN, M, N, fou=fou)(e, ed, 0.01)
         gaps.append(np.abs(it2 - t1).max())
     assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 1e-2 * GAIN
+
+
+def test_group_rows_with_their_own_m_n_and_gains_equal_the_controllers_alone():
+    """Rows of different tunings (a sweep's points in one group): each row with its own Kp, Kd,
+    m and n gives exactly the fixed controller (4.7) with that tuning."""
+    from mrrsim.control import FuzzyPDGroup
+
+    e, ed = _errors()
+    tunings = [(2.0, 0.3, 0.2, 0.9), (5.0, 0.1, 0.7, 0.4), (1.0, 0.5, M, N)]
+    kp, kd = np.array([[t[0]] * 2 for t in tunings]), np.array([[t[1]] * 2 for t in tunings])
+    group = FuzzyPDGroup(
+        PD(kp, kd),
+        ["it2", "t1", "it2"],
+        E_SCALE,
+        ED_SCALE,
+        [[GAIN, GAIN]] * 3,
+        [t[2] for t in tunings],
+        [t[3] for t in tunings],
+        f=10.0,
+        lam=[[0, 0]] * 3,
+        adaptation=["none"] * 3,
+        shared=[False] * 3,
+    )
+    group.reset(3, 2)
+    tau, _ = group(e, ed, 0.01)
+    for row, (sets, (p, d, m, n)) in enumerate(zip(["it2", "t1", "it2"], tunings)):
+        alone, _ = FixedFuzzy(PD([p, p], [d, d]), sets, E_SCALE, ED_SCALE, GAIN, m, n)(
+            e[row : row + 1], ed[row : row + 1], 0.01
+        )
+        np.testing.assert_allclose(tau[row], alone[0], rtol=1e-12)
+    with pytest.raises(ValueError, match="m and n must be one number or one per row"):
+        FuzzyPDGroup(
+            PD(1, 1), ["it2"] * 3, E_SCALE, ED_SCALE, GAIN, [0.1, 0.2], 0.5, 10.0, [0, 0], ["none"] * 3, [False] * 3
+        )

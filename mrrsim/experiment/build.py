@@ -159,15 +159,15 @@ def _group_law(entries: list[tuple[Controller, ExperimentConfig]], n_joints: int
     rows = []
     for cfg, config in entries:
         t = config.tuning
-        pd = (per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd"), t.m, t.n)
+        tuned = (per_joint(t.kp, n_joints, "tuning.kp"), per_joint(t.kd, n_joints, "tuning.kd"), t.m, t.n)
         if isinstance(cfg, PDController):
-            rows.append(("t1", np.zeros(n_joints), np.zeros(n_joints), "none", False, *pd))
+            rows.append(("t1", np.zeros(n_joints), np.zeros(n_joints), "none", False, *tuned))
             continue
         gain = per_joint(t.fuzzy_gain, n_joints, "tuning.fuzzy_gain")
         if isinstance(cfg, FixedFuzzyController):
-            rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False, *pd))
+            rows.append((cfg.sets, gain, np.zeros(n_joints), "none", False, *tuned))
         else:
-            rows.append((cfg.sets, gain, _lambda(cfg, n_joints), cfg.law, cfg.shared_theta, *pd))
+            rows.append((cfg.sets, gain, _lambda(cfg, n_joints), cfg.law, cfg.shared_theta, *tuned))
     sets, gains, lams, laws, shared, kp, kd, m, n = zip(*rows)
     return FuzzyPDGroup(
         **common,
