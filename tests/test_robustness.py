@@ -15,7 +15,6 @@ from mrrsim.robustness import (
     deviation_bound,
     epi,
     hessian,
-    output,
     point_allowance,
     robustness_index,
     rpi,
@@ -39,13 +38,17 @@ def _system(seed: int, type1: bool = False) -> RuleBase:
     return RuleBase(terms, [[0, 0], [0, 1], [1, 0], [1, 1]], LinearConsequents(rng.normal(size=(4, 3))))
 
 
+def _y(base, m, n, x):
+    """Y(x) (5.4) by the fuzzy core's TSK5 engine (3.29), independent of the sensitivity code."""
+    return FuzzySystem(base, "tsk5", m=m, n=n).evaluate(x)
+
+
 @given(st.integers(0, 2**31), st.floats(0.1, 1.0), st.floats(0.1, 1.0))
 def test_sensitivities_are_the_derivatives_of_the_m_n_output(seed, m, n):
     """Xˡ + Xᵘ (5.19)-(5.20) against central differences of the fuzzy core's TSK5 output (3.29)."""
     base = _system(seed)
     system = FuzzySystem(base, "tsk5", m=m, n=n)
     x = np.random.default_rng(seed + 1).uniform(-1.5, 1.5, (6, 2))
-    np.testing.assert_allclose(output(base, m, n, x), system.evaluate(x), rtol=1e-12, atol=1e-12)
     X_l, X_u = sensitivities(base, m, n, x)
     h = 1e-6
     fd = np.stack([(system.evaluate(x + h * e) - system.evaluate(x - h * e)) / (2 * h) for e in np.eye(2)], axis=1)
@@ -68,7 +71,7 @@ def test_first_order_deviation_is_accurate_to_second_order():
     x = np.random.default_rng(6).uniform(-1, 1, (4, 2))
     for size in (1e-2, 1e-3):
         dx = np.full(2, size)
-        actual = output(base, 0.5, 0.5, x + dx) - output(base, 0.5, 0.5, x)
+        actual = _y(base, 0.5, 0.5, x + dx) - _y(base, 0.5, 0.5, x)
         assert np.abs(deviation(base, 0.5, 0.5, x, dx) - actual).max() < 50 * size**2
 
 
@@ -97,7 +100,7 @@ def test_allowances_aggregate_over_points_and_the_index():
     # First-order check: at every point, deviating every input by its allowance changes Y by ≤ ~ΔY_des.
     X_l, X_u = sensitivities(base, 0.5, 0.6, x)
     worst = np.sign(X_l + X_u) * found.per_point
-    actual = np.abs(output(base, 0.5, 0.6, x + worst) - output(base, 0.5, 0.6, x))
+    actual = np.abs(_y(base, 0.5, 0.6, x + worst) - _y(base, 0.5, 0.6, x))
     assert actual.max() <= 0.01 * 1.05
 
 
@@ -107,7 +110,7 @@ def test_deviation_bound_holds_on_the_system():
     rng = np.random.default_rng(11)
     x = rng.uniform(-1.5, 1.5, (200, 2))
     dx = rng.normal(scale=0.3, size=(200, 2))
-    change = np.abs(output(base, 0.4, 0.9, x + dx) - output(base, 0.4, 0.9, x))
+    change = np.abs(_y(base, 0.4, 0.9, x + dx) - _y(base, 0.4, 0.9, x))
     bound = deviation_bound(0.4, 0.9, base.rule_outputs(x)[0], base.rule_outputs(x + dx)[0])
     assert (change <= bound + 1e-12).all()
 
@@ -176,7 +179,7 @@ def test_hessian_against_second_differences_of_the_output(seed):
     errors = []
     for size in (0.02, 0.01):  # halving Δx divides a third-order error by about 8
         dx = np.array([size, -size])
-        actual = output(base, 0.4, 0.7, x + dx) - output(base, 0.4, 0.7, x)
+        actual = _y(base, 0.4, 0.7, x + dx) - _y(base, 0.4, 0.7, x)
         errors.append(np.abs(second_order_deviation(base, 0.4, 0.7, x, dx) - actual).max())
     assert errors[1] < 1e-9 or errors[0] / errors[1] > 5
 
@@ -217,9 +220,8 @@ def test_design_procedure_on_example_1_part_a_data():
     with pytest.raises(ValueError, match="widths"):
         design_robust(x, y, t1, [1.0], [1.0], widths="each")
     assert design.r_t1.shape == design.r_it2.shape == (1,) and (design.r_t1 > 0).all()
-    np.testing.assert_allclose(
-        output(it2.base, it2.m, it2.n, x[:, None]), FuzzySystem(it2.base, "tsk5", m=it2.m, n=it2.n).evaluate(x[:, None])
-    )
+    fitted = FuzzySystem(it2.base, "tsk5", m=it2.m, n=it2.n).evaluate(x[:, None])
+    assert it2.error == pytest.approx(np.sqrt(np.sum((fitted - y) ** 2)), rel=1e-9)  # e (5.45) of the built system
     with pytest.raises(ValueError, match="empty"):
         fit_type1(np.zeros((0, 1)), np.zeros(0), 3)
     with pytest.raises(ValueError, match="finite"):

@@ -189,16 +189,21 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
     fixed-TSK5 and varying controllers of runs whose configs share :func:`_group_key` share one
     :class:`FuzzyPDGroup` controller, one row per run, so that they cost one vectorised call per
     tick; other controllers get a controller each."""
-    planned = []  # (config, r_index, c_index) per run
+    planned = []  # (config, its group key, its disturbances, its payload changes, r_index, c_index) per run
     for config, robot_indices in parts:
         for d in config.disturbances:
             if d.joint > n_joints:
                 raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
-        planned += [(config, r, c) for r in robot_indices for c in range(len(config.controllers))]
+        disturbances = tuple(
+            Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
+        )
+        changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
+        common = (config, _group_key(config), disturbances, changes)
+        planned += [(*common, r, c) for r in robot_indices for c in range(len(config.controllers))]
     families: dict[str, list[tuple[Controller, ExperimentConfig]]] = {}
-    for config, _, c in planned:
+    for config, key, _, _, _, c in planned:
         if _in_group(config.controllers[c]):
-            families.setdefault(_group_key(config), []).append((config.controllers[c], config))
+            families.setdefault(key, []).append((config.controllers[c], config))
 
     def tracking(config: ExperimentConfig, law: ControlLaw) -> TrackingController:
         period, cutoff = config.sim.control_period, config.sensor.rate_filter_hz
@@ -206,20 +211,14 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
 
     shared = {key: tracking(entries[0][1], _group_law(entries, n_joints)) for key, entries in families.items()}
     out = []
-    for config, r_index, c_index in planned:
+    for config, key, disturbances, changes, r_index, c_index in planned:
         cfg = config.controllers[c_index]
         sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r_index, c_index]).spawn(2)
-        controller = (
-            shared[_group_key(config)] if _in_group(cfg) else tracking(config, control_law(cfg, config, n_joints))
-        )
+        controller = shared[key] if _in_group(cfg) else tracking(config, control_law(cfg, config, n_joints))
         encoder = Encoder(
             config.sensor.encoder_counts_per_rev,
             math.radians(config.sensor.noise_std_deg),
             np.random.default_rng(sensor_seed),
         )
-        disturbances = tuple(
-            Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
-        )
-        changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
         out.append(Run(controller, encoder, np.random.default_rng(disturbance_seed), disturbances, changes))
     return out

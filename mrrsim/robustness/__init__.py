@@ -17,7 +17,7 @@ from mrrsim.robustness.allowable import (
     robustness_index,
     rpi,
 )
-from mrrsim.robustness.sensitivity import deviation, hessian, output, second_order_deviation, sensitivities
+from mrrsim.robustness.sensitivity import deviation, hessian, second_order_deviation, sensitivities
 
 __all__ = [
     "Allowances",
@@ -26,7 +26,6 @@ __all__ = [
     "deviation_bound",
     "epi",
     "hessian",
-    "output",
     "point_allowance",
     "robustness_index",
     "rpi",

@@ -86,6 +86,14 @@ def _firing(means, sig_l, sig_u, rules, x) -> tuple[np.ndarray, np.ndarray]:
     return mu(sig_l), mu(sig_u)
 
 
+def _consequents(means, sig_l, sig_u, rules, x, y, m, n) -> tuple[np.ndarray, float, np.ndarray]:
+    """θ by least squares (3.52)/(5.44) for the given sets, its e_t (3.53), and the design
+    matrix mφ̲ + nφ̄ whose product with θ is the system's output at ``x``."""
+    phi_l, phi_u = regressors(*_firing(means, sig_l, sig_u, rules, x), x)
+    theta, error = consequents_by_least_squares(phi_l, phi_u, y, m, n)
+    return theta, error, m * phi_l + n * phi_u
+
+
 def fit_type1(x: ArrayLike, y: ArrayLike, sets_per_input: int, iterations: int = 200) -> TskDesign:
     """Step 1: the T1 TSK fit, sets evenly spread over each input's range to start;
     ``iterations`` caps the residual evaluations (about one per LM step; those of the
@@ -103,17 +111,13 @@ def fit_type1(x: ArrayLike, y: ArrayLike, sets_per_input: int, iterations: int =
 
     def residual(p):
         means, sig = unpack(p)
-        f, _ = _firing(means, sig, sig, rules, x)
-        phi, _ = regressors(f, f, x)
-        theta, _ = consequents_by_least_squares(phi, phi, y, 1.0, 0.0)
-        return phi @ theta - y
+        theta, _, design = _consequents(means, sig, sig, rules, x, y, 1.0, 0.0)
+        return design @ theta - y
 
     p0 = np.concatenate([means0.ravel(), np.log(sigma0).ravel()])
     fit = least_squares(residual, p0, method="lm", max_nfev=iterations)
     means, sig = unpack(fit.x)
-    f, _ = _firing(means, sig, sig, rules, x)
-    phi, _ = regressors(f, f, x)
-    theta, error = consequents_by_least_squares(phi, phi, y, 1.0, 0.0)
+    theta, error, _ = _consequents(means, sig, sig, rules, x, y, 1.0, 0.0)
     return TskDesign(_base(means, sig, sig, rules, theta, True), 1.0, 0.0, float(np.sqrt(error)), means, sig, sig)
 
 
@@ -153,9 +157,7 @@ def design_robust(
         s_l, s_u, m, n = p[:K], p[K : 2 * K], p[-2], p[-1]
         shape = means.shape if widths == "per_set" else (1,)
         sig_l, sig_u = sigma * s_l.reshape(shape), sigma * s_u.reshape(shape)
-        fl, fu = _firing(means, sig_l, sig_u, rules, x)
-        phi_l, phi_u = regressors(fl, fu, x)
-        theta, error = consequents_by_least_squares(phi_l, phi_u, y, m, n)  # (5.44)
+        theta, error, _ = _consequents(means, sig_l, sig_u, rules, x, y, m, n)  # (5.44)
         return sig_l, sig_u, m, n, theta, float(np.sqrt(error))
 
     def index(base, m, n):

@@ -19,13 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from mrrsim.config.robustness import FunctionExample, PlantExample
-from mrrsim.fuzzy import Gaussian, LinearConsequents, RuleBase, gaussian_uncertain_std
+from mrrsim.fuzzy import FuzzySystem, Gaussian, LinearConsequents, RuleBase, gaussian_uncertain_std
 from mrrsim.fuzzy.identification import least_squares, regressors
 from mrrsim.robustness.allowable import allowable_deviations, epi, robustness_index, rpi
 from mrrsim.robustness.design import RobustDesign, design_robust, fit_type1
 from mrrsim.robustness.figures import function_figure, plant_figure
 from mrrsim.robustness.plants import PLANTS, respond, sinusoid
-from mrrsim.robustness.sensitivity import output
 
 FUNCTIONS = {  # name -> (inputs, f of the columns)
     "x + 1/x^2": (1, lambda x: x + 1 / x**2),  # Example 1, Part A
@@ -192,7 +191,7 @@ def analyse(example: FunctionExample, figures: Path | None = None) -> str:
     allowances there too."""
     result = study(example)
     if figures is not None:
-        function_figure(example, result, figures, FUNCTIONS)
+        function_figure(example, result, figures, FUNCTIONS[example.function][1])
     return report(example, result)
 
 
@@ -224,13 +223,10 @@ def identify(example: PlantExample) -> Identification:
     names = [name for name in studies[0].systems if all(name in st.systems for st in studies)]
     responses, errors = {}, {}
     for name in names:
+        models = [FuzzySystem(base, "tsk5", m=m, n=n) for base, m, n, _ in (st.systems[name] for st in studies)]
         responses[name] = np.array(
             [
-                respond(
-                    plant,
-                    [output(*st.systems[name][:3], (uj * (1 + delta))[:, None]) for st, uj in zip(studies, u)],
-                    example.y0,
-                )
+                respond(plant, [f.evaluate((uj * (1 + delta))[:, None]) for f, uj in zip(models, u)], example.y0)
                 for delta in [0.0, *example.deviations]
             ]
         )
@@ -245,7 +241,7 @@ def analyse_plant(example: PlantExample, figures: Path | None = None) -> str:
     studies, errors = found.studies, found.errors
     if figures is not None:
         for f, st in zip(example.functions, studies):
-            function_figure(f, st, figures, FUNCTIONS, f"{example.name}_{f.name}")
+            function_figure(f, st, figures, FUNCTIONS[f.function][1], f"{example.name}_{f.name}")
         plant_figure(example, found, figures)
     parts = [report(f, st) for f, st in zip(example.functions, studies)]
     heads = " | ".join(f"e at δ = {d:g}" for d in [0.0, *example.deviations])

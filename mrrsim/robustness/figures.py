@@ -6,6 +6,7 @@ deviation."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Callable
 
 import matplotlib
 
@@ -14,8 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mrrsim.config.robustness import FunctionExample, PlantExample  # noqa: E402
+from mrrsim.fuzzy import FuzzySystem  # noqa: E402
 from mrrsim.robustness.allowable import allowable_deviations  # noqa: E402
-from mrrsim.robustness.sensitivity import output  # noqa: E402
 
 
 def _save(fig, path: Path) -> Path:
@@ -24,7 +25,7 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def function_figure(example: FunctionExample, result, directory: Path, functions: dict, stem: str = "") -> Path:
+def function_figure(example: FunctionExample, result, directory: Path, truth: Callable, stem: str = "") -> Path:
     """``<stem or name>_allowances.png``: per input, the allowance / ΔY_des at each point (first ΔY_des,
     closed form, equal to the LPs) for every system; with one input, the fits above."""
     x, k, dy = result.x, result.x.shape[1], min(example.dy_des)
@@ -41,11 +42,11 @@ def function_figure(example: FunctionExample, result, directory: Path, functions
             )
         if one:
             grid = np.linspace(x.min(), x.max(), 400)[:, None]
-            axes[0][0].plot(grid[:, 0], output(base, m, n, grid), lw=1, label=name)
+            axes[0][0].plot(grid[:, 0], FuzzySystem(base, "tsk5", m=m, n=n).evaluate(grid), lw=1, label=name)
     if one:
         grid = np.linspace(x.min(), x.max(), 400)
-        axes[0][0].plot(grid, functions[example.function][1](grid), "k--", lw=1, label=f"f = {example.function}")
-        axes[0][0].plot(x[:, 0], functions[example.function][1](x[:, 0]), "k.", ms=3, label="sampling points")
+        axes[0][0].plot(grid, truth(grid), "k--", lw=1, label=f"f = {example.function}")
+        axes[0][0].plot(x[:, 0], truth(x[:, 0]), "k.", ms=3, label="sampling points")
         axes[0][0].set_ylabel("y")
         axes[0][0].legend(fontsize=8)
         axes[0][0].set_title("the fits")

@@ -68,16 +68,6 @@ def _check(base: RuleBase, x: ArrayLike) -> FloatArray:
     return x
 
 
-def output(base: RuleBase, m: float, n: float, x: ArrayLike) -> FloatArray:
-    """Y(x) of (5.4), shape (P,)."""
-    x = _check(base, x)
-    mu_l, mu_u, dmu_l, dmu_u = _memberships(base, x)
-    w_l, _ = _weights_and_gradient(mu_l, dmu_l)
-    w_u, _ = _weights_and_gradient(mu_u, dmu_u)
-    y = base.rule_outputs(x)[0]
-    return m * (w_l * y).sum(axis=1) + n * (w_u * y).sum(axis=1)
-
-
 def sensitivities(base: RuleBase, m: float, n: float, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """Xˡ (5.19) and Xᵘ (5.20) at every point, each (P, n): ∂Y/∂x = Xˡ + Xᵘ."""
     x = _check(base, x)

@@ -9,6 +9,7 @@ Output directory (``logs/sweeps/<name>/`` unless given): ``sweep.yaml`` (the swe
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import contextlib
 import dataclasses
 import logging
@@ -16,8 +17,6 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
-
-import concurrent.futures as cf
 
 import yaml
 from tqdm import tqdm
@@ -106,17 +105,22 @@ def run_sweep(
         bar = stack.enter_context(
             tqdm(total=len(every), initial=len(every) - len(todo), unit="point", desc=sweep.name, disable=not progress)
         )
-        failed = [0]
+        failed = sum(r is not None and r["status"] == "failed" for r in stored.values())
+        bar.set_postfix(failed=failed)
 
-        def tick(record: dict[str, Any]) -> None:
-            failed[0] += record["status"] == "failed"
+        def tick(record: dict[str, Any]) -> None:  # a point's record, as just written to the store
+            nonlocal failed
+            if stored[record["key"]] is not None:  # a retried failure
+                failed -= stored[record["key"]]["status"] == "failed"
+            stored[record["key"]] = record
+            failed += record["status"] == "failed"
             bar.update()
-            bar.set_postfix(failed=failed[0])
+            bar.set_postfix(failed=failed)
 
         if todo:
             execute(todo, store, sweep.batch_points, executor, slots, threads, on_point=tick)
 
-    records = [store.load(p.key) for p in every]
+    records = [stored[p.key] for p in every]
     table = rows([r for r in records if r is not None], [a.name for a in sweep.axes])
     files = list(write_tables(table, directory))
     text = f"# {sweep.name}\n\n{summary(table)}\n"
@@ -124,5 +128,4 @@ def run_sweep(
     files.append(directory / "summary.md")
     for spec in sweep.plots:
         files += plot(spec, table, directory, sweep.name)
-    n_failed = sum(r is not None and r["status"] == "failed" for r in records)
-    return SweepOutcome(directory, len(every), len(todo), len(every) - len(todo), n_failed, files)
+    return SweepOutcome(directory, len(every), len(todo), len(every) - len(todo), failed, files)
