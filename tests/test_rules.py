@@ -127,15 +127,21 @@ def test_bad_rule_bases_raise(make, message):
 
 
 def test_stack_rows_evaluates_each_row_with_its_own_sets():
-    """Row b of a stacked T1/IT2 base gives exactly the firing interval of base b alone (2.18)-(2.19)."""
+    """Row b of a stacked T1/IT2 base gives exactly the firing interval and rule outputs of base b
+    alone (2.18)-(2.19), each with its own consequents."""
     t1, it2 = macvicar_whelan_rule_base("t1"), macvicar_whelan_rule_base("it2")
-    stacked = RuleBase.stack_rows([t1, it2, t1])
+    own = macvicar_whelan_rule_base("t1", a1=np.linspace(-1, 1, 9), a2=np.arange(9.0))
+    bases = [t1, it2, own]
+    stacked = RuleBase.stack_rows(bases)
     x = np.random.default_rng(5).uniform(-1, 1, size=(3, 2, 2))
     lo, up = stacked.firing_interval(x)
-    for b, base in enumerate([t1, it2, t1]):
+    y, _ = stacked.rule_outputs(x)
+    for b, base in enumerate(bases):
         want_lo, want_up = base.firing_interval(x[b])
         np.testing.assert_allclose(lo[b], want_lo, rtol=1e-15)
         np.testing.assert_allclose(up[b], want_up, rtol=1e-15)
+        a = base.consequents.coefficients  # by hand: yⁱ = aⁱ₁e_n + aⁱ₂ė_n
+        np.testing.assert_allclose(y[b], x[b, :, :1] * a[:, 1] + x[b, :, 1:] * a[:, 2], rtol=1e-14)
     other = RuleBase([[Gaussian(0.0, 1.0)]], [[0]], LinearConsequents.zero_order([1.0]))
-    with pytest.raises(ValueError, match="differ only in their MF parameters"):
+    with pytest.raises(ValueError, match="differ only in their MF and consequent parameters"):
         RuleBase.stack_rows([t1, other])

@@ -16,6 +16,7 @@ from mrrsim.fuzzy import (
     triangular,
     tsk5,
 )
+from mrrsim.fuzzy.macvicar_whelan import A1
 from oracles import brute_force_interval
 
 PARAMS = {"q": {"q": 0.4}, "m": {"m": 0.45, "n": 0.6}}
@@ -36,6 +37,42 @@ def test_every_engine_evaluates_any_batch_shape(name):
     out = system.evaluate(x)
     assert out.shape == (3, 4) and np.all(np.isfinite(out))
     assert system.evaluate(x[1, 2]) == pytest.approx(out[1, 2], abs=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(ENGINES))
+def test_every_engine_evaluates_rows_each_with_its_own_sets_and_parameters(name):
+    """Contract: a row-stacked rule base with a parameter per row (shape (B, 1) against inputs
+    (B, J, 2)) gives each row exactly what that row's system alone gives."""
+    spec = ENGINES[name]
+    kinds = ["t1"] * 3 if spec.type1_only else ["it2", "t1", "it2"]
+    fous = [0.2, 0.2, 0.05]
+    bases = [macvicar_whelan_rule_base(k, fou=f, a1=np.roll(A1, b)) for b, (k, f) in enumerate(zip(kinds, fous))]
+    values = {"m": [0.45, 0.1, 0.7], "n": [0.55, 0.6, 0.2], "q": [0.4, 0.9, 0.1]}
+    params = {p: np.array(values[p])[:, None] for p in spec.params}
+    stacked = RuleBase.stack_rows(bases)
+    x = np.random.default_rng(6).uniform(-1, 1, size=(3, 2, 2))
+    out = spec.output(*stacked.firing_interval(x), *stacked.rule_outputs(x), **params)
+    for b, base in enumerate(bases):
+        alone = FuzzySystem(base, name, **{p: values[p][b] for p in spec.params}).evaluate(x[b])
+        np.testing.assert_allclose(out[b], alone, rtol=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(ENGINES))
+def test_linear_engines_weights_give_their_output(name):
+    """Contract: an engine with ``weights`` is Σφⁱyⁱ for any rule outputs (checked on random ones);
+    the KM family and the Wu–Mendel bounds are not linear, so they give none."""
+    spec = ENGINES[name]
+    assert spec.linear == (name not in ("km", "ekm", "eiasc", "wu_mendel"))
+    if not spec.linear:
+        return
+    rng = np.random.default_rng(7)
+    f_upper = rng.uniform(0.1, 1.0, (4, 9))
+    f_lower = f_upper if spec.type1_only else f_upper * rng.uniform(0.2, 1.0, (4, 9))
+    params = {p: rng.uniform(0.1, 0.9, (4,)) for p in spec.params}
+    phi = spec.weights(f_lower, f_upper, **params)
+    for _ in range(3):
+        y = rng.normal(size=(4, 9))
+        np.testing.assert_allclose(np.sum(phi * y, axis=-1), spec.output(f_lower, f_upper, y, y, **params), rtol=1e-12)
 
 
 def test_km_family_agree_and_match_brute_force():

@@ -4,6 +4,12 @@ All take firing strengths of shape (..., M) and crisp rule outputs broadcastable
 return the crisp output of shape (...). Write L = Σf̲ⁱyⁱ, U = Σf̄ⁱyⁱ, S̲ = Σf̲ⁱ, S̄ = Σf̄ⁱ.
 Every IT2 engine here needs S̲ > 0 (which implies S̄ > 0) and raises
 :class:`~mrrsim.fuzzy.coverage.CoverageError` otherwise, rather than return 0 or NaN.
+Parameters (``m``, ``n``, ``q``) broadcast against the leading axes (...), so that each row of
+a batch may have its own.
+
+Each of these engines is linear in the rule outputs: y = Σφⁱyⁱ. The ``*_weights`` functions
+give φ of shape (..., M), which is ∂y/∂yⁱ, the regressor of an adaptive law that tunes the
+consequents (4.25)–(4.29).
 """
 
 from __future__ import annotations
@@ -36,13 +42,13 @@ def nie_tan(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
     return tsk1(f_lower, f_upper, y)
 
 
-def tsk4(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: float, n: float) -> FloatArray:
+def tsk4(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
     """(3.28): (m·L + n·U) / (m·S̲ + n·S̄)."""
     lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
     return (m * lo + n * up) / (m * s_lo + n * s_up)
 
 
-def tsk5(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: float, n: float) -> FloatArray:
+def tsk5(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
     """(3.29), the m/n engine of Chapters 3–5 (BMM elsewhere): m·L/S̲ + n·U/S̄.
 
     ``m`` weights the lower-firing term and ``n`` the upper one (Proposition 1). With
@@ -52,14 +58,61 @@ def tsk5(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: float, n: floa
     return m * lo / s_lo + n * up / s_up
 
 
-def tsk2(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: float) -> FloatArray:
+def tsk2(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: ArrayLike) -> FloatArray:
     """(3.26): q·L/S̲ + (1 − q)·U/S̄, which is TSK5 with m = q, n = 1 − q."""
-    return tsk5(f_lower, f_upper, y, q, 1.0 - q)
+    return tsk5(f_lower, f_upper, y, q, 1.0 - np.asarray(q, dtype=float))
 
 
-def tsk3(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: float) -> FloatArray:
+def tsk3(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: ArrayLike) -> FloatArray:
     """(3.27): (q·L + (1 − q)·U) / (q·S̲ + (1 − q)·S̄), which is TSK4 with m = q, n = 1 − q."""
-    return tsk4(f_lower, f_upper, y, q, 1.0 - q)
+    return tsk4(f_lower, f_upper, y, q, 1.0 - np.asarray(q, dtype=float))
+
+
+def _normalised(f: ArrayLike, bound: str = "lower") -> tuple[FloatArray, FloatArray]:
+    """(f, Σf) with Σf of shape (..., 1), after checking that Σf > 0."""
+    f = np.asarray(f, dtype=float)
+    s = f.sum(axis=-1, keepdims=True)
+    require_coverage(s[..., 0], bound)
+    return f, s
+
+
+def tsk1_weights(f_lower: ArrayLike, f_upper: ArrayLike) -> FloatArray:
+    """φ of (3.25) and of Nie–Tan: (f̲ⁱ + f̄ⁱ) / (S̲ + S̄)."""
+    f_lower, s_lower = _normalised(f_lower)
+    f_upper = np.asarray(f_upper, dtype=float)
+    return (f_lower + f_upper) / (s_lower + f_upper.sum(axis=-1, keepdims=True))
+
+
+def tsk4_weights(f_lower: ArrayLike, f_upper: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
+    """φ of (3.28): (m·f̲ⁱ + n·f̄ⁱ) / (m·S̲ + n·S̄)."""
+    f_lower, s_lower = _normalised(f_lower)
+    f_upper = np.asarray(f_upper, dtype=float)
+    m, n = np.asarray(m, dtype=float)[..., None], np.asarray(n, dtype=float)[..., None]
+    return (m * f_lower + n * f_upper) / (m * s_lower + n * f_upper.sum(axis=-1, keepdims=True))
+
+
+def tsk5_weights(f_lower: ArrayLike, f_upper: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
+    """φ of (3.29): m·w̲ⁱ + n·w̄ⁱ with w̲ⁱ = f̲ⁱ/S̲, w̄ⁱ = f̄ⁱ/S̄, so that (4.7) is Σφⁱuⁱ."""
+    f_lower, s_lower = _normalised(f_lower)
+    f_upper = np.asarray(f_upper, dtype=float)
+    m, n = np.asarray(m, dtype=float)[..., None], np.asarray(n, dtype=float)[..., None]
+    return (m / s_lower) * f_lower + (n / f_upper.sum(axis=-1, keepdims=True)) * f_upper
+
+
+def tsk2_weights(f_lower: ArrayLike, f_upper: ArrayLike, q: ArrayLike) -> FloatArray:
+    """φ of (3.26): TSK5's with m = q, n = 1 − q."""
+    return tsk5_weights(f_lower, f_upper, q, 1.0 - np.asarray(q, dtype=float))
+
+
+def tsk3_weights(f_lower: ArrayLike, f_upper: ArrayLike, q: ArrayLike) -> FloatArray:
+    """φ of (3.27): TSK4's with m = q, n = 1 − q."""
+    return tsk4_weights(f_lower, f_upper, q, 1.0 - np.asarray(q, dtype=float))
+
+
+def weighted_average_weights(f: ArrayLike) -> FloatArray:
+    """φ of the T1 output (2.3): fⁱ / Σf."""
+    f, s = _normalised(f)
+    return f / s
 
 
 def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:

@@ -2,7 +2,12 @@
 
 Each entry adapts one engine to the common call ``output(f_lower, f_upper, y_left, y_right,
 **params) -> y`` and says which parameters it takes and whether it accepts interval
-consequents. A new engine is one function in its own module plus one line here.
+consequents. An engine that is linear in crisp rule outputs (y = Σφⁱyⁱ) also gives
+``weights(f_lower, f_upper, **params) -> φ``: the regressor that adaptive controllers need.
+Parameters broadcast against the firing strengths' leading axes, so an engine evaluates rows
+of a row-stacked rule base with a parameter per row in one call. A new engine is one function
+in its own module plus one line here; the contract tests in tests/test_system.py run over
+every entry.
 """
 
 from __future__ import annotations
@@ -22,6 +27,13 @@ class Engine:
     interval_consequents: bool
     reference: str
     type1_only: bool = False
+    weights: Callable[..., FloatArray] | None = None
+    """φ(f_lower, f_upper, **params) with y = Σφⁱyⁱ, for engines linear in the rule outputs; else None."""
+
+    @property
+    def linear(self) -> bool:
+        """Whether the output is linear in the rule outputs (so consequents can be adapted)."""
+        return self.weights is not None
 
 
 def _crisp(fn: Callable[..., FloatArray]) -> Callable[..., FloatArray]:
@@ -39,12 +51,12 @@ ENGINES: dict[str, Engine] = {
         Engine("ekm", _interval(type_reduction.enhanced_karnik_mendel), (), True, "Wu & Mendel 2009"),
         Engine("eiasc", _interval(type_reduction.eiasc), (), True, "Wu & Nie 2011"),
         Engine("wu_mendel", _interval(wu_mendel.wu_mendel), (), True, "(3.5)-(3.9)"),
-        Engine("tsk1", _crisp(closed_form.tsk1), (), False, "(3.25)"),
-        Engine("tsk2", _crisp(closed_form.tsk2), ("q",), False, "(3.26)"),
-        Engine("tsk3", _crisp(closed_form.tsk3), ("q",), False, "(3.27)"),
-        Engine("tsk4", _crisp(closed_form.tsk4), ("m", "n"), False, "(3.28)"),
-        Engine("tsk5", _crisp(closed_form.tsk5), ("m", "n"), False, "(3.29)"),
-        Engine("nie_tan", _crisp(closed_form.nie_tan), (), False, "Nie & Tan 2008"),
+        Engine("tsk1", _crisp(closed_form.tsk1), (), False, "(3.25)", weights=closed_form.tsk1_weights),
+        Engine("tsk2", _crisp(closed_form.tsk2), ("q",), False, "(3.26)", weights=closed_form.tsk2_weights),
+        Engine("tsk3", _crisp(closed_form.tsk3), ("q",), False, "(3.27)", weights=closed_form.tsk3_weights),
+        Engine("tsk4", _crisp(closed_form.tsk4), ("m", "n"), False, "(3.28)", weights=closed_form.tsk4_weights),
+        Engine("tsk5", _crisp(closed_form.tsk5), ("m", "n"), False, "(3.29)", weights=closed_form.tsk5_weights),
+        Engine("nie_tan", _crisp(closed_form.nie_tan), (), False, "Nie & Tan 2008", weights=closed_form.tsk1_weights),
         Engine(
             "t1",
             lambda f_lower, f_upper, y_left, y_right: closed_form.weighted_average(f_lower, y_left),
@@ -52,6 +64,7 @@ ENGINES: dict[str, Engine] = {
             False,
             "(2.3)",
             type1_only=True,
+            weights=lambda f_lower, f_upper: closed_form.weighted_average_weights(f_lower),
         ),
     )
 }

@@ -18,13 +18,14 @@ those of a standard three-term partition of [-1, 1]:
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from mrrsim.fuzzy.interval_sets import IntervalSet
 from mrrsim.fuzzy.membership import Trapezoidal, triangular
-from mrrsim.fuzzy.rules import LinearConsequents, RuleBase
+from mrrsim.fuzzy.rules import FuzzySet, LinearConsequents, RuleBase
 
 TERM_NAMES = ("NB", "ZE", "PB")
 FOU_HALF_WIDTH = 0.2
@@ -56,19 +57,24 @@ def it2_terms(fou: float = FOU_HALF_WIDTH) -> tuple[IntervalSet, IntervalSet, In
 
 
 def macvicar_whelan_rule_base(
-    kind: Literal["it2", "t1"] = "it2", tnorm: str = "product", fou: float = FOU_HALF_WIDTH
+    kind: Literal["it2", "t1"] = "it2",
+    tnorm: str = "product",
+    fou: float = FOU_HALF_WIDTH,
+    a1: ArrayLike = A1,
+    a2: ArrayLike = A2,
+    terms: Sequence[Sequence[FuzzySet]] | None = None,
 ) -> RuleBase:
-    """The 9-rule base over x = [e_n, ė_n] with Table 4.2's first-order consequents; ``fou`` is
-    the IT2 sets' footprint half-width (ignored for T1)."""
-    if kind == "it2":
-        terms = it2_terms(fou)
-    elif kind == "t1":
-        terms = t1_terms()
-    else:
+    """The 9-rule base over x = [e_n, ė_n] with first-order consequents uⁱ = aⁱ₁e_n + aⁱ₂ė_n (4.1),
+    Table 4.2's by default. ``terms`` gives each input's NB, ZE, PB sets; by default the
+    partition above, of ``kind`` with footprint half-width ``fou`` (ignored for T1)."""
+    if kind not in ("it2", "t1"):
         raise ValueError(f"kind must be 'it2' or 't1', got {kind!r}")
-    coefficients = np.column_stack([np.zeros(9), A1, A2])
+    if terms is None:
+        partition = it2_terms(fou) if kind == "it2" else t1_terms()
+        terms = [partition, partition]
+    coefficients = np.column_stack([np.zeros(9), np.asarray(a1, dtype=float), np.asarray(a2, dtype=float)])
     return RuleBase(
-        [terms, terms],
+        terms,
         ANTECEDENTS,
         LinearConsequents(coefficients),
         tnorm=tnorm,

@@ -31,10 +31,11 @@ class LinearConsequents:
     """First-order TSK consequents yⁱ = aⁱ₀ + Σⱼ aⁱⱼxⱼ, (2.1) and (3.42).
 
     ``coefficients`` has shape (M, n + 1): column 0 holds aⁱ₀, columns 1..n the aⁱⱼ. A
-    zero-order base has shape (M, 1). ``spreads``, of the same shape and ≥ 0, make the
-    coefficients intervals [a − s, a + s] (an A2-C1 system), so that rule i's output is the
-    interval yⁱ ∓ (sⁱ₀ + Σⱼ sⁱⱼ|xⱼ|); only the KM family and the Wu–Mendel bounds accept
-    those.
+    zero-order base has shape (M, 1). A leading row axis, (B, M, n + 1), gives row b of inputs
+    of shape (B, J, n) its own consequents (a row-stacked rule base, :meth:`RuleBase.stack_rows`).
+    ``spreads``, of the same shape and ≥ 0, make the coefficients intervals [a − s, a + s] (an
+    A2-C1 system), so that rule i's output is the interval yⁱ ∓ (sⁱ₀ + Σⱼ sⁱⱼ|xⱼ|); only the KM
+    family and the Wu–Mendel bounds accept those.
     """
 
     coefficients: ArrayLike
@@ -42,7 +43,7 @@ class LinearConsequents:
 
     def __post_init__(self) -> None:
         a = np.array(self.coefficients, dtype=float)
-        if a.ndim != 2 or a.shape[1] < 1 or not np.all(np.isfinite(a)):
+        if a.ndim not in (2, 3) or a.shape[-1] < 1 or not np.all(np.isfinite(a)):
             raise ValueError(f"consequent coefficients must be a finite (M, n + 1) array, got shape {a.shape}")
         object.__setattr__(self, "coefficients", a)
         if self.spreads is not None:
@@ -50,9 +51,11 @@ class LinearConsequents:
             if s.shape != a.shape or not np.all(np.isfinite(s)) or np.any(s < 0):
                 raise ValueError(f"consequent spreads must be finite, >= 0 and of shape {a.shape}")
             object.__setattr__(self, "spreads", s)
-        # Offsets and transposed slopes, sliced once here rather than on every call.
-        object.__setattr__(self, "_offsets", a[:, 0].copy())
-        object.__setattr__(self, "_slopes_t", None if a.shape[1] == 1 else a[:, 1:].T.copy())
+        # Offsets and transposed slopes, sliced once here rather than on every call; with rows,
+        # offsets (B, 1, M) and slopes (B, n, M) against inputs (B, J, n).
+        offsets = a[..., 0] if a.ndim == 2 else a[:, None, :, 0]
+        object.__setattr__(self, "_offsets", offsets.copy())
+        object.__setattr__(self, "_slopes_t", None if a.shape[-1] == 1 else np.swapaxes(a[..., 1:], -1, -2).copy())
 
     @classmethod
     def zero_order(cls, values: ArrayLike, spreads: ArrayLike | None = None) -> LinearConsequents:
@@ -61,16 +64,16 @@ class LinearConsequents:
 
     @property
     def n_rules(self) -> int:
-        return int(self.coefficients.shape[0])
+        return int(self.coefficients.shape[-2])
 
     @property
     def n_inputs(self) -> int | None:
         """Number of inputs the slopes expect; ``None`` for a zero-order base (any)."""
-        return None if self.order == 0 else int(self.coefficients.shape[1] - 1)
+        return None if self.order == 0 else int(self.coefficients.shape[-1] - 1)
 
     @property
     def order(self) -> int:
-        return 0 if self.coefficients.shape[1] == 1 else 1
+        return 0 if self.coefficients.shape[-1] == 1 else 1
 
     @property
     def is_interval(self) -> bool:
@@ -82,7 +85,10 @@ class LinearConsequents:
         if self.spreads is None:
             return y, y
         s = self.spreads
-        spread = s[:, 0] if self.order == 0 else s[:, 0] + np.abs(x) @ s[:, 1:].T
+        rows = s.ndim == 3
+        spread = s[..., 0][:, None, :] if rows else s[..., 0]
+        if self.order == 1:
+            spread = spread + np.abs(x) @ np.swapaxes(s[..., 1:], -1, -2)
         return y - spread, y + spread
 
 
@@ -139,6 +145,8 @@ class RuleBase:
                 i = int(np.argmax(bad))
                 raise ValueError(f"rule {i + 1} names term {a[i, j]} of input {j}, which has {len(ts)} terms")
         c = self.consequents
+        if c.coefficients.ndim != 2:
+            raise ValueError("consequents with a row axis belong to a row-stacked base (RuleBase.stack_rows)")
         if c.n_rules != a.shape[0]:
             raise ValueError(f"{c.n_rules} consequents for {a.shape[0]} rules")
         if c.n_inputs is not None and c.n_inputs != n:
@@ -183,12 +191,13 @@ class RuleBase:
 
     @classmethod
     def stack_rows(cls, bases: Sequence[RuleBase]) -> RuleBase:
-        """One rule base whose row b evaluates with ``bases[b]``'s membership functions.
+        """One rule base whose row b evaluates with ``bases[b]``'s membership functions and consequents.
 
-        The bases must share antecedents, consequents and t-norm, and their terms the same
-        MF classes; a T1 term counts as an IT2 term with lower = upper, so T1 and IT2 versions
-        of one base stack. The result evaluates inputs of shape (B, J, n_inputs), B =
-        len(bases), in one vectorised call (several controllers of one kind in a closed loop).
+        The bases must share antecedents and t-norm, the shape and kind (crisp or interval) of
+        their consequents, and their terms the same MF classes; a T1 term counts as an IT2 term
+        with lower = upper, so T1 and IT2 versions of one base stack. The result evaluates inputs
+        of shape (B, J, n_inputs), B = len(bases), in one vectorised call (several controllers of
+        one kind in a closed loop).
         """
         if not bases:
             raise ValueError("stack_rows needs at least one rule base")
@@ -207,13 +216,18 @@ class RuleBase:
             same = (
                 np.array_equal(b.antecedents, first.antecedents)
                 and b.tnorm == first.tnorm
-                and np.array_equal(b.consequents.coefficients, first.consequents.coefficients)
+                and b.consequents.coefficients.shape == first.consequents.coefficients.shape
                 and b.consequents.is_interval == first.consequents.is_interval
                 and [type(bank) for bank, _ in b._banks] == [type(bank) for bank, _ in first._banks]
                 and all(np.array_equal(i, j) for (_, i), (_, j) in zip(b._banks, first._banks))
             )
             if not same:
-                raise ValueError("stack_rows needs rule bases that differ only in their MF parameters")
+                raise ValueError("stack_rows needs rule bases that differ only in their MF and consequent parameters")
+        spreads = [b.consequents.spreads for b in as_interval]
+        first.consequents = LinearConsequents(
+            np.stack([b.consequents.coefficients for b in as_interval]),
+            None if spreads[0] is None else np.stack(spreads),
+        )
         first._banks = [
             (
                 type(bank)(
