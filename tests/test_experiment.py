@@ -70,7 +70,7 @@ def test_metrics_by_hand_and_window():
         ({"sim": {"duratoin": 5}}, "sim.duratoin: Extra inputs are not permitted"),
         ({"sim": {"duration": -1}}, "sim.duration: Input should be greater than 0"),
         ({"baseline": "LQR"}, "baseline 'LQR' is not one of the controllers"),
-        ({"controllers": [{"name": "x", "type": "fuzzy_fixed", "sets": "t3"}]}, "controllers.0.fuzzy_fixed.sets"),
+        ({"controllers": [{"name": "x", "type": "fuzzy_fixed", "sets": "t3"}]}, "controllers.0.sets"),
         ({"reference": {"kind": "square"}}, "reference: Input tag 'square'"),
         ({"robots": [{"name": "r", "modules": [{"name": "g", "module": "gripper"}]}]}, "robots.0"),
         ({"robots": ["parallel", "parallel"]}, "robot names must be unique"),
@@ -227,7 +227,7 @@ def test_validate_builds_controllers_so_late_errors_show_before_running(mrrsim_c
     """An unknown engine is a schema error; a per-joint list of the wrong length or a user
     controller that does not import is found by building, which validate does too."""
     out = mrrsim_cli("validate", str(PAPER), "--set", "controllers.1.engine=bmm")
-    assert out.returncode == 2 and "controllers.1.fuzzy_fixed.engine" in out.stderr
+    assert out.returncode == 2 and "controllers.1.engine" in out.stderr
     out = mrrsim_cli("validate", str(PAPER), "--set", "tuning.kp=[1, 2, 3]")
     assert out.returncode == 2 and "tuning.kp has 3 values for a robot with 2 joints" in out.stderr
     out = mrrsim_cli("validate", str(PAPER), "--set", "controllers.0={name: PD, type: custom, path: 'nowhere:Law'}")

@@ -31,6 +31,15 @@ from mrrsim.robot import RobotReadout
 PAPER = configs_dir() / "paper.yaml"
 TESTS = Path(__file__).parent
 TRACE_FIELDS = ("t", "q", "qd", "q_meas", "q_d", "qd_d", "tau", "tau_cmd", "tau_d")
+#: The law's parts each paper controller reports: PD only its own, fixed fuzzy no Θ, varying all.
+_FIXED = ("u_pd", "u_fuzzy", "f_lower", "f_upper", "e_n", "e_dot_n")
+_PARTS = {
+    "PD": ("u_pd",),
+    "T1 fixed": _FIXED,
+    "IT2 fixed": _FIXED,
+    "T1 varying": _FIXED + ("r", "theta"),
+    "IT2 varying": _FIXED + ("r", "theta"),
+}
 
 
 @pytest.fixture(scope="module")
@@ -95,13 +104,17 @@ def test_every_mcap_has_its_channels_counts_and_the_traces_values(recorded):
         for name in ("t", "q", "qd", "q_meas", "q_d", "qd_d", "e", "e_dot"):
             np.testing.assert_array_equal(np.array([m[name] for _, m in state]), getattr(trace, name), err_msg=name)
         control = [m for _, m in messages["/control"]]
-        for name in ("tau", "tau_cmd", "tau_d", "u_pd", "u_fuzzy"):
+        parts = _PARTS[result.controller]
+        for name in ("tau", "tau_cmd", "tau_d", *(p for p in parts if p.startswith("u_"))):
             want = getattr(trace, name) if name.startswith("tau") else trace.controller[name]
             np.testing.assert_array_equal(np.array([m[name] for m in control]), want, err_msg=name)
         internals = [m for _, m in messages["/controller"]]
-        for name in ("f_lower", "f_upper", "theta", "e", "qd_est"):
+        assert set(control[0]) | set(internals[0]) >= set(parts)
+        assert not {"u_fuzzy", "f_lower", "theta"} - set(parts) & (set(control[0]) | set(internals[0]))
+        for name in ("e", "qd_est", *(p for p in parts if not p.startswith("u_"))):
             np.testing.assert_array_equal(np.array([m[name] for m in internals]), trace.controller[name], err_msg=name)
-        assert np.array([m["theta"] for m in internals]).shape == (n, 2, 18)
+        if "theta" in parts:
+            assert np.array([m["theta"] for m in internals]).shape == (n, 2, 18)
 
 
 def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recorded):
@@ -171,19 +184,28 @@ def test_every_rrd_has_its_entities_and_the_traces_values(recorded):
         trace = result.trace
         reader, chunks = _rrd(Path(f"{recording_stem(directory, result.robot, result.controller)}.rrd"))
         assert [r.application_id for r in reader.recordings()] == ["mrrsim"] and reader.blueprints()
+        parts = _PARTS[result.controller]
         for j in (1, 2):
-            for entity in ("position", "rate", "error", "error_rate", "torque", "controller", "f_lower", "theta"):
+            fuzzy = [e for e in ("f_lower", "theta") if e in parts]
+            for entity in ("position", "rate", "error", "error_rate", "torque", "controller", *fuzzy):
                 assert f"/joint{j}/{entity}" in chunks, entity
+            assert not {f"/joint{j}/{e}" for e in ("f_lower", "theta") if e not in parts} & set(chunks)
             stamps, position = _series(chunks[f"/joint{j}/position"], "Scalars:scalars")
             np.testing.assert_array_equal(stamps, np.rint(trace.t * 1e9).astype(np.int64))
             np.testing.assert_array_equal(position, np.stack([trace.q, trace.q_d, trace.q_meas], -1)[:, j - 1])
             _, error = _series(chunks[f"/joint{j}/error"], "Scalars:scalars")
             np.testing.assert_array_equal(error[:, 0], trace.e[:, j - 1])
             _, torque = _series(chunks[f"/joint{j}/torque"], "Scalars:scalars")
-            parts = [trace.tau, trace.tau_cmd, trace.tau_d, trace.controller["u_pd"], trace.controller["u_fuzzy"]]
-            np.testing.assert_array_equal(torque, np.stack(parts, -1)[:, j - 1])
-            _, theta = _series(chunks[f"/joint{j}/theta"], "Scalars:scalars")
-            np.testing.assert_array_equal(theta, trace.controller["theta"][:, j - 1])
+            series = [
+                trace.tau,
+                trace.tau_cmd,
+                trace.tau_d,
+                *(trace.controller[p] for p in ("u_pd", "u_fuzzy") if p in parts),
+            ]
+            np.testing.assert_array_equal(torque, np.stack(series, -1)[:, j - 1])
+            if "theta" in parts:
+                _, theta = _series(chunks[f"/joint{j}/theta"], "Scalars:scalars")
+                np.testing.assert_array_equal(theta, trace.controller["theta"][:, j - 1])
         # The 3D robot: every MJCF geom under its link, and the links' poses every 2nd tick.
         frames = LinkFrames.from_model(model)
         geoms = {f"/robot/{g.link}/{g.name.replace('/', '_')}" for g in frames.geoms}

@@ -3,26 +3,31 @@
 Fields that take degrees say so in their names (``amplitude_deg``); everything else is SI.
 The controllers share one ``tuning`` block, which is Sec. 4.4.1's comparison rule made
 structural: the same Kp and Kd for all, the same m and n for T1 and IT2 (k = m + n for T1),
-one F; only Λ, the sets and the engine differ between controllers.
+one F. A controller may set any key of the block for itself (its own ``tuning:``), which the
+paper suite does not. The controller entries are the registered types of
+:mod:`mrrsim.control.registry`, each validated with its own model.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BeforeValidator, Field, SerializeAsAny, model_validator
 
-from mrrsim.fuzzy import ENGINES
+from mrrsim.control.registry import validate_controller
+from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.robot import RobotDescription
-from mrrsim.sim.loop import substeps_per_period
-
-PerJoint = Union[float, list[float]]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(
-        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True, populate_by_name=True
-    )
+def substeps_per_period(control_period: float, physics_dt: float) -> int:
+    """Physics steps per control period; an error unless the period is a whole multiple of the step."""
+    if not (physics_dt > 0 and control_period > 0):
+        raise ValueError("physics_dt and control_period must be > 0")
+    ratio = control_period / physics_dt
+    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+        raise ValueError(f"control_period {control_period} s is not a whole multiple of physics_dt {physics_dt} s")
+    return int(round(ratio))
 
 
 class SimConfig(_Strict):
@@ -110,56 +115,8 @@ class PayloadChangeConfig(_Strict):
     mass: float = Field(ge=0, description="new payload mass, kg")
 
 
-class TuningConfig(_Strict):
-    """The gains every controller shares (Sec. 4.4.1)."""
-
-    kp: PerJoint = Field(description="PD proportional gain, N·m/rad")
-    kd: PerJoint = Field(description="PD derivative gain, N·m·s/rad")
-    m: float = Field(0.5, description="weight of the lower term in (4.7); T1 uses k = m + n")
-    n: float = Field(0.5, description="weight of the upper term in (4.7)")
-    fuzzy_gain: PerJoint = Field(description="K_u: N·m per unit of fuzzy output")
-    e_range_deg: PerJoint = Field(description="|e| that maps to e_n = 1, deg")
-    e_dot_range_deg_s: PerJoint = Field(description="|ė| that maps to ė_n = 1, deg/s")
-    adaptation_gain: float | list[float] = Field(
-        10.0, description="F of (4.50): a scalar (F = f·I) or 18 diagonal entries"
-    )
-    fou_half_width: float = Field(
-        0.2, gt=0, lt=0.5, description="IT2 sets' footprint: every foot blurred by ± this, on the normalised universe"
-    )
-
-
-class _ControllerBase(_Strict):
-    name: str = Field(min_length=1, description="label in tables, e.g. 'IT2 fixed'")
-
-
-class PDController(_ControllerBase):
-    type: Literal["pd"]
-
-
-class FixedFuzzyController(_ControllerBase):
-    type: Literal["fuzzy_fixed"]
-    sets: Literal["it2", "t1"]
-    engine: Literal[tuple(ENGINES)] = Field("tsk5", description="inference engine of mrrsim.fuzzy (tsk5 = (4.7))")  # type: ignore[valid-type]
-    engine_params: dict[str, float] = Field(default_factory=dict, description="e.g. {q: 0.5} for tsk2/tsk3")
-
-
-class VaryingFuzzyController(_ControllerBase):
-    type: Literal["fuzzy_varying"]
-    sets: Literal["it2", "t1"]
-    lambda_: PerJoint = Field(alias="lambda", description="Λ of r = ė_n + Λe_n (diagonal)")
-    law: Literal["gradient", "algebraic"] = Field("gradient", description="reading of (4.50)")
-    shared_theta: bool = Field(False, description="one Θ for all joints, as (4.25) prints it")
-
-
-class CustomController(_ControllerBase):
-    type: Literal["custom"]
-    path: str = Field(pattern=r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$", description="'package.module:Class' of a ControlLaw")
-    params: dict[str, Any] = Field(default_factory=dict, description="keyword arguments of the class")
-
-
-Controller = Annotated[
-    Union[PDController, FixedFuzzyController, VaryingFuzzyController, CustomController], Field(discriminator="type")
-]
+Controller = Annotated[SerializeAsAny[ControllerConfig], BeforeValidator(validate_controller)]
+"""A controller entry: the model its ``type`` names in the registry validates it."""
 
 
 class WindowConfig(_Strict):
@@ -196,9 +153,10 @@ class ExperimentConfig(_Strict):
     )
     disturbances: list[DisturbanceConfig] = Field(default_factory=list, description="disturbance torques τ_d")
     payload_changes: list[PayloadChangeConfig] = Field(default_factory=list, description="scheduled payload masses")
-    tuning: TuningConfig = Field(description="gains shared by every controller")
+    tuning: TuningConfig = Field(description="gains shared by every controller (a controller may set its own)")
     controllers: list[Controller] = Field(
-        min_length=1, description="the controllers compared (type: pd, fuzzy_fixed, fuzzy_varying, custom)"
+        min_length=1,
+        description="the controllers compared (type: pd, fuzzy_fixed, fuzzy_varying, custom, or registered)",
     )
     baseline: str = Field("PD", description="controller whose MSE PIm is measured against")
     window: WindowConfig = Field(WindowConfig(), description="evaluation window of the metrics")

@@ -18,6 +18,7 @@ from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.robustness import FunctionExample, PlantExample
 from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
+from mrrsim.control import CONTROLLERS
 from mrrsim.robot import RobotDescription
 
 
@@ -56,6 +57,8 @@ def _bounds(metadata: list[typing.Any]) -> str:
                 parts.append(f"{sign} {getattr(m, attr)}")
         if type(m).__name__ == "MinLen":
             parts.append(f"at least {m.min_length} item(s)")
+        if type(m).__name__ == "MaxLen":
+            parts.append(f"at most {m.max_length} item(s)")
         if hasattr(m, "pattern") and m.pattern:
             parts.append(f"matches `{m.pattern}`")
     return ", ".join(parts)
@@ -79,6 +82,7 @@ def reference_markdown() -> str:
     seen: list[type[BaseModel]] = []
     queue = [
         ExperimentConfig,
+        *(k.config for k in CONTROLLERS.values() if k.config.__module__.startswith("mrrsim.")),  # mrrsim's own types
         RobotDescription,
         SisoStabilityCase,
         PendulumCase,

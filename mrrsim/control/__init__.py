@@ -1,24 +1,51 @@
-"""Controllers: references, rate estimates, and batch-first PD / T1 / IT2 TSK control laws.
+"""Controllers: references, rate estimates, batch-first control laws, and the registry of
+controller types (PD, fixed and varying fuzzy PD, a user's law) that experiment configs name.
 
-Pure numerics: nothing here knows MuJoCo, so a controller runs the same in the simulator and
-on a robot (see :class:`TrackingController`).
+Pure numerics and their config entries: nothing here knows MuJoCo, so a controller runs the
+same in the simulator and on a robot (see :class:`TrackingController`).
 """
 
-from mrrsim.control.laws import PD, ControlLaw, FixedFuzzy, FuzzyPDGroup, VaryingFuzzy
+from mrrsim.control.laws import ControlLaw
+from mrrsim.control.pd import PD, PDController
+from mrrsim.control.fuzzy_pd import FuzzyPD
+from mrrsim.control.fuzzy_controllers import FixedFuzzyController, MembershipConfig, VaryingFuzzyController
+from mrrsim.control.custom import CustomController
+from mrrsim.control.registry import (
+    CONTROLLERS,
+    ControllerRow,
+    ControllerType,
+    controller_type,
+    register_controller,
+    validate_controller,
+)
+from mrrsim.control.schema import ControllerConfig, TuningConfig
+from mrrsim.control.stack import Stack
 from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import MultiSine, PointToPoint, Reference, sine
 from mrrsim.control.tracking import TrackingController
 
 __all__ = [
+    "CONTROLLERS",
     "PD",
     "ControlLaw",
-    "FixedFuzzy",
-    "FuzzyPDGroup",
+    "ControllerConfig",
+    "ControllerRow",
+    "ControllerType",
+    "CustomController",
+    "FixedFuzzyController",
+    "FuzzyPD",
+    "MembershipConfig",
     "MultiSine",
+    "PDController",
     "PointToPoint",
     "RateEstimator",
     "Reference",
+    "Stack",
     "TrackingController",
-    "VaryingFuzzy",
+    "TuningConfig",
+    "VaryingFuzzyController",
+    "controller_type",
+    "register_controller",
     "sine",
+    "validate_controller",
 ]

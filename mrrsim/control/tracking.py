@@ -19,6 +19,8 @@ from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import Reference
 
 FloatArray = NDArray[np.float64]
+#: What the controller itself adds to the law's parts in :attr:`TrackingController.last`.
+_OWN_PARTS = frozenset({"q_d", "qd_d", "e", "e_dot", "qd_est", "tau"})
 
 
 class TrackingController:
@@ -66,3 +68,8 @@ class TrackingController:
             **parts,
         }
         return tau[0] if self._single else tau
+
+    def row_parts(self, row: int) -> frozenset[str] | None:
+        """The keys of :attr:`last` that mean something for batch row ``row``; None: all of them."""
+        own = getattr(self.law, "row_parts", lambda row: None)(row)
+        return None if own is None else own | _OWN_PARTS

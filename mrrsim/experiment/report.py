@@ -9,7 +9,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from mrrsim.analysis import pim
-from mrrsim.config.experiment import ExperimentConfig, VaryingFuzzyController
+from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
 from mrrsim.record import provenance
 from mrrsim.record.figures import write_figures
@@ -64,14 +64,11 @@ def run_entries(
 
 def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:
     """The thesis's figures (efforts, errors, Θ(t)) for every robot of the suite, into ``directory``."""
-    families: dict[str, list[str]] = {"T1": [], "IT2": []}
-    varying = set()
+    families: dict[str, list[str]] = {}
     for c in config.controllers:
-        sets = getattr(c, "sets", None)
-        if sets is not None:
-            families[sets.upper()].append(c.name)
-        if isinstance(c, VaryingFuzzyController):
-            varying.add(c.name)
+        if c.family is not None:
+            families.setdefault(c.family, []).append(c.name)
+    varying = {c.name for c in config.controllers if c.adapts}
     paths = []
     for robot in dict.fromkeys(r.robot for r in results):
         rows = [r for r in results if r.robot == robot and len(r.trace)]

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from mrrsim.config.experiment import ExperimentConfig
-from mrrsim.experiment.build import per_joint, reference, robot_description
+from mrrsim.control.schema import per_joint
+from mrrsim.experiment.build import reference, robot_description
 from mrrsim.experiment.suite import robot_labels
 from mrrsim.robot import RobotReadout, build
 from mrrsim.robot.bounds import DynamicsBounds, dynamics_bounds

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Sequence
+
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from mrrsim.fuzzy.membership import MembershipFunction
 
 
 _SMALLEST_NORMAL = np.finfo(float).tiny
@@ -40,3 +45,18 @@ def require_coverage(total: NDArray[np.float64], bound: str) -> None:
             indices,
             bound,
         )
+
+
+def first_uncovered(functions: Sequence[MembershipFunction], low: float, high: float) -> float | None:
+    """The first point of [low, high] where every one of ``functions`` is zero, or None.
+
+    Checked at every breakpoint inside the interval, its ends, and the midpoints between them:
+    exact for piecewise-linear sets (trapezoids, triangles), whose sum is linear between
+    breakpoints, so that it vanishes somewhere between two of them only if it vanishes at one.
+    """
+    points = np.concatenate([[low, high], *(f.breakpoints() for f in functions)])
+    points = np.unique(points[(points >= low) & (points <= high)])
+    points = np.sort(np.concatenate([points, 0.5 * (points[1:] + points[:-1])]))
+    total = sum(np.asarray(f(points), dtype=float) for f in functions)
+    bad = np.flatnonzero(total <= 0)
+    return float(points[bad[0]]) if bad.size else None

@@ -23,21 +23,13 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
+from mrrsim.config.experiment import substeps_per_period
 from mrrsim.control import TrackingController
+from mrrsim.control.stack import as_slice
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.disturbances import Disturbance, PayloadChange, disturbance_torque
 from mrrsim.sim.sensors import Encoder
 from mrrsim.sim.trace import Trace
-
-
-def substeps_per_period(control_period: float, physics_dt: float) -> int:
-    """Physics steps per control period; an error unless the period is a whole multiple of the step."""
-    if not (physics_dt > 0 and control_period > 0):
-        raise ValueError("physics_dt and control_period must be > 0")
-    ratio = control_period / physics_dt
-    if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
-        raise ValueError(f"control_period {control_period} s is not a whole multiple of physics_dt {physics_dt} s")
-    return int(round(ratio))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,7 +129,7 @@ def simulate(
     robot = RobotReadout.from_model(models[0])
     n_runs, n_joints, n_ticks, period = len(runs), robot.n_joints, settings.n_ticks, settings.control_period
     substeps = settings.substeps
-    qadr, dadr, act = (_as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
+    qadr, dadr, act = (as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
     limit, gear = robot.torque_limit, robot.gear
 
     batch = Batch(models[0], n_runs, nthread=threads, persistent=True)
@@ -150,7 +142,7 @@ def simulate(
     groups: dict[int, list[int]] = {}
     for i, run in enumerate(runs):
         groups.setdefault(id(run.controller), []).append(i)
-    members = [_as_slice(np.array(g)) for g in groups.values()]
+    members = [as_slice(np.array(g)) for g in groups.values()]
     controllers = [runs[g[0]].controller for g in groups.values()]
     measure = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
     row_of = np.empty(n_runs, dtype=np.intp)
@@ -197,7 +189,13 @@ def simulate(
             span = slice(start, max(start, min(stop, int(length[i]))))
             fields = {name: record[name][span, i] for name in record}
             # Internals a group shares have one row (the reference): every run takes row 0 of those.
-            controller = {key: v[span, row_of[i] if v.shape[1] > 1 else 0] for key, v in internals[group_of[i]].items()}
+            # A stack of laws reports some internals for some of its rows only.
+            meaningful = controllers[group_of[i]].row_parts(int(row_of[i]))
+            controller = {
+                key: v[span, row_of[i] if v.shape[1] > 1 else 0]
+                for key, v in internals[group_of[i]].items()
+                if meaningful is None or key in meaningful
+            }
             ended = failure[i] if length[i] <= stop else None
             out.append(Trace(t=t_ticks[span], controller=controller, failure=ended, **fields))
         return out
@@ -279,13 +277,6 @@ def simulate(
     finally:
         flush()
     return traces_of(0, n_ticks)
-
-
-def _as_slice(index: np.ndarray) -> np.ndarray | slice:
-    """A run of consecutive indices as a slice (a view, cheaper than fancy indexing)."""
-    if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
-        return slice(int(index[0]), int(index[0]) + index.size)
-    return index
 
 
 def _healthy(q: np.ndarray, qd: np.ndarray, settings: LoopSettings) -> np.ndarray:
