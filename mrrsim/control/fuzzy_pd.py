@@ -99,7 +99,8 @@ class FuzzyPD(ControlLaw):
             if law not in ADAPTATION_LAWS:
                 raise ValueError(f"adaptation law must be one of {ADAPTATION_LAWS}, got {law!r}")
         self._adapts = np.array([law != "none" for law in self.adaptation])
-        if self._adapts.any() and not self.engine.linear:
+        self._any_adapts = bool(self._adapts.any())
+        if self._any_adapts and not self.engine.linear:
             raise ValueError(f"engine {engine!r} is not linear in the consequents, so they cannot adapt")
         self._gradient = np.array([law == "gradient" for law in self.adaptation], dtype=float)[:, None, None]
         self._algebraic = np.array([law == "algebraic" for law in self.adaptation])[:, None, None]
@@ -142,7 +143,7 @@ class FuzzyPD(ControlLaw):
             y = self.engine.output(f_lower, f_upper, *self.rule_base.rule_outputs(x), **self.params)
         else:
             big_x = self.regressor(x, f_lower, f_upper)
-            if self._adapts.any():
+            if self._any_adapts:
                 parts["r"] = r = x[..., 1] + self.lam * x[..., 0]
                 self._adapt(big_x * r[..., None], dt)
                 parts["theta"] = self.theta  # replaced, never modified in place, so no copy is needed
@@ -170,7 +171,7 @@ class FuzzyPD(ControlLaw):
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         """Θ and r only for the rows that adapt."""
-        if self._adapts.any() and not self._adapts[row if self.rows > 1 else 0]:
+        if self._any_adapts and not self._adapts[row if self.rows > 1 else 0]:
             return frozenset({"u_pd", "u_fuzzy", "e_n", "e_dot_n", "f_lower", "f_upper"})
         return None
 

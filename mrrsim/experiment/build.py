@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import json
 import logging
 import math
-from typing import Hashable, Sequence
+from typing import Hashable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -78,17 +77,25 @@ def loop_settings(config: ExperimentConfig) -> LoopSettings:
     )
 
 
-def _tracking_key(config: ExperimentConfig) -> str:
+def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
     """What the runs of one :class:`TrackingController` share: the reference, the control period
     and the rate filter. Runs of configs with equal keys (the points of a sweep, say) share one."""
-    shared = [config.reference.model_dump(), config.sim.control_period, config.sensor.rate_filter_hz]
-    return json.dumps(shared, sort_keys=True)
+    return config.reference.model_dump_json(), config.sim.control_period, config.sensor.rate_filter_hz
 
 
-def _stacked_law(rows: list[ControllerRow], n_joints: int, told: set[str]) -> ControlLaw:
-    """One law for the rows of a tracking group: controllers whose types share a builder and
-    whose stack keys are equal stack into one law; a :class:`Stack` joins the laws. A type that
-    cannot stack gets a law per run, and the log says so once per controller (``told``)."""
+class PlannedRun(NamedTuple):
+    """A run and whose it is: the index of its (config, robots) part, its robot and controller."""
+
+    run: Run
+    part: int
+    robot: int
+    controller: int
+
+
+def _members(rows: list[ControllerRow], told: set[str]) -> list[list[int]]:
+    """The rows of a tracking group grouped into laws: controllers whose types share a builder
+    and whose stack keys are equal stack into one law. A type that cannot stack gets a law per
+    run, and the log says so once per controller (``told``)."""
     members: dict[Hashable, list[int]] = {}
     for i, row in enumerate(rows):
         kind = controller_type(row.config.type)
@@ -99,52 +106,59 @@ def _stacked_law(rows: list[ControllerRow], n_joints: int, told: set[str]) -> Co
                 log.info("controller %r (%s) does not stack: one law per run", row.config.name, kind.name)
         else:
             members.setdefault((kind.build, kind.stack_key(row)), []).append(i)
-    laws = [
-        (controller_type(rows[i[0]].config.type).build([rows[j] for j in i], n_joints), i) for i in members.values()
-    ]
-    return laws[0][0] if len(laws) == 1 else Stack(laws)
+    return list(members.values())
 
 
-def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> list[Run]:
-    """One seeded run per robot × controller of every (config, robot indices) part, ordered part
-    by part and robot by robot; the robots of all parts share one model structure. Runs whose
-    configs share a reference, control period and rate filter share one
-    :class:`TrackingController`, and their controllers one stacked law (:func:`_stacked_law`),
-    so that they cost one vectorised call per tick."""
-    planned = []  # (config, its tracking key, its disturbances, its payload changes, r_index, c_index) per run
-    for config, robot_indices in parts:
+def _law(laws: list[list[ControllerRow]], n_joints: int) -> ControlLaw:
+    """One law over consecutive rows: each list of rows built into one law, joined by a :class:`Stack`."""
+    built, start = [], 0
+    for rows in laws:
+        built.append((controller_type(rows[0].config.type).build(rows, n_joints), range(start, start + len(rows))))
+        start += len(rows)
+    return built[0][0] if len(built) == 1 else Stack(built)
+
+
+def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> list[PlannedRun]:
+    """One seeded run per robot × controller of every (config, robot indices) part; the robots
+    of all parts share one model structure. Runs whose configs share a reference, control period
+    and rate filter share one :class:`TrackingController`, and their controllers one stacked
+    law, so that they cost one vectorised call per tick. The runs come ordered by that law's
+    members (each member's rows consecutive, which keeps the stack cheap), each with whose it is."""
+    groups: dict[tuple, list[tuple[int, ExperimentConfig, int, int]]] = {}  # key -> (part, config, r, c)
+    events = []  # per part: its disturbances and payload changes
+    for p, (config, robot_indices) in enumerate(parts):
         for d in config.disturbances:
             if d.joint > n_joints:
                 raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
-        disturbances = tuple(
-            Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
+        events.append(
+            (
+                tuple(
+                    Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
+                ),
+                tuple(PayloadChange(ch.time, ch.mass) for ch in config.payload_changes),
+            )
         )
-        changes = tuple(PayloadChange(c.time, c.mass) for c in config.payload_changes)
-        common = (config, _tracking_key(config), disturbances, changes)
-        planned += [(*common, r, c) for r in robot_indices for c in range(len(config.controllers))]
-    groups: dict[str, list[ControllerRow]] = {}
-    first: dict[str, ExperimentConfig] = {}
-    for config, key, _, _, _, c in planned:
-        cfg = config.controllers[c]
-        groups.setdefault(key, []).append(ControllerRow(cfg, cfg.tuned(config.tuning)))
-        first.setdefault(key, config)
+        group = groups.setdefault(_tracking_key(config), [])
+        group += [(p, config, r, c) for r in robot_indices for c in range(len(config.controllers))]
     told: set[str] = set()
-    shared = {
-        key: TrackingController(
-            _stacked_law(rows, n_joints, told),
-            reference(first[key].reference, n_joints),
-            first[key].sim.control_period,
-            first[key].sensor.rate_filter_hz,
-        )
-        for key, rows in groups.items()
-    }
     out = []
-    for config, key, disturbances, changes, r_index, c_index in planned:
-        sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r_index, c_index]).spawn(2)
-        encoder = Encoder(
-            config.sensor.encoder_counts_per_rev,
-            math.radians(config.sensor.noise_std_deg),
-            np.random.default_rng(sensor_seed),
+    for planned in groups.values():
+        rows = [
+            ControllerRow(config.controllers[c], config.controllers[c].tuned(config.tuning))
+            for _, config, _, c in planned
+        ]
+        members = _members(rows, told)
+        config = planned[0][1]
+        controller = TrackingController(
+            _law([[rows[i] for i in m] for m in members], n_joints),
+            reference(config.reference, n_joints),
+            config.sim.control_period,
+            config.sensor.rate_filter_hz,
         )
-        out.append(Run(shared[key], encoder, np.random.default_rng(disturbance_seed), disturbances, changes))
+        for p, config, r, c in (planned[i] for m in members for i in m):
+            sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)
+            noise = math.radians(config.sensor.noise_std_deg)
+            encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))
+            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events[p])
+            out.append(PlannedRun(run, p, r, c))
     return out

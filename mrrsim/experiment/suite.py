@@ -53,7 +53,7 @@ class SuiteBatch:
     robot_indices: list[int]
     models: list  # one MjModel per run
     runs: list[Run]
-    pairs: list[tuple[int, int]]  # (robot index, controller index) per run
+    pairs: list[tuple[int, int]]  # (robot index, controller index) per run, in the runs' order
 
 
 def robot_labels(config: ExperimentConfig) -> list[str]:
@@ -75,22 +75,24 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     batches = []
     for robot_indices in families.values():
         n_joints = RobotReadout.from_model(models[robot_indices[0]]).n_joints
+        planned = runs([(config, robot_indices)], n_joints)
         batches.append(
             SuiteBatch(
                 robot_indices,
-                [models[r] for r in robot_indices for _ in config.controllers],
-                runs([(config, robot_indices)], n_joints),
-                [(r, c) for r in robot_indices for c in range(len(config.controllers))],
+                [models[p.robot] for p in planned],
+                [p.run for p in planned],
+                [(p.robot, p.controller) for p in planned],
             )
         )
     return labels, batches
 
 
 def run_results(config: ExperimentConfig, pairs: list[tuple[int, int]], traces: list[Trace]) -> list[RunResult]:
-    """Each (robot index, controller index) run's metrics over the config's window, or why it failed."""
+    """Each (robot index, controller index) run's metrics over the config's window, or why it
+    failed, in config order (robot by robot, controller by controller)."""
     labels, window = robot_labels(config), Window(config.window.start, config.window.end)
     results = []
-    for (r_index, c_index), trace in zip(pairs, traces):
+    for (r_index, c_index), trace in sorted(zip(pairs, traces), key=lambda run: run[0]):
         failure, m = trace.failure, None
         if failure is None:
             try:

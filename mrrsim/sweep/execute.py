@@ -60,21 +60,18 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
     None takes the configs' ``sim.threads``."""
     started = time.perf_counter()
     configs = [ExperimentConfig.model_validate(document) for _, document, _ in parts]
-    models, pairs = [], []
-    for config, (_, _, robots) in zip(configs, parts):
-        compiled = {r: robot_model(config.robots[r]) for r in robots}
-        models += [compiled[r] for r in robots for _ in config.controllers]
-        pairs.append([(r, c) for r in robots for c in range(len(config.controllers))])
-    n_joints = RobotReadout.from_model(models[0]).n_joints
-    all_runs = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
+    compiled = [{r: robot_model(config.robots[r]) for r in robots} for config, (_, _, robots) in zip(configs, parts)]
+    n_joints = RobotReadout.from_model(next(iter(compiled[0].values()))).n_joints
+    planned = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
     settings = loop_settings(configs[0])
     threads = configs[0].sim.threads if threads is None else threads
-    traces = simulate(models, all_runs, settings, threads, keep_internals=False)
-    out, start = [], 0
+    models = [compiled[p.part][p.robot] for p in planned]
+    traces = simulate(models, [p.run for p in planned], settings, threads, keep_internals=False)
+    out = []
     seconds = (time.perf_counter() - started) / len(parts)
-    for config, (key, _, robots), part_pairs in zip(configs, parts, pairs):
-        results = run_results(config, part_pairs, traces[start : start + len(part_pairs)])
-        start += len(part_pairs)
+    for k, (config, (key, _, robots)) in enumerate(zip(configs, parts)):
+        mine = [(p, trace) for p, trace in zip(planned, traces) if p.part == k]
+        results = run_results(config, [(p.robot, p.controller) for p, _ in mine], [trace for _, trace in mine])
         out.append({"key": key, "robots": robots, "runs": run_entries(config, results), "seconds": seconds})
     return out
 
