@@ -96,7 +96,7 @@ def tsk5_weights(f_lower: ArrayLike, f_upper: ArrayLike, m: ArrayLike, n: ArrayL
     f_lower, s_lower = _normalised(f_lower)
     f_upper = np.asarray(f_upper, dtype=float)
     m, n = np.asarray(m, dtype=float)[..., None], np.asarray(n, dtype=float)[..., None]
-    return (m / s_lower) * f_lower + (n / f_upper.sum(axis=-1, keepdims=True)) * f_upper
+    return f_lower / s_lower * m + f_upper / f_upper.sum(axis=-1, keepdims=True) * n
 
 
 def tsk2_weights(f_lower: ArrayLike, f_upper: ArrayLike, q: ArrayLike) -> FloatArray:
