@@ -35,7 +35,7 @@ TUNING = TuningConfig(kp=150.0, kd=15.0, fuzzy_gain=10.0, e_range_deg=2.0, e_dot
 
 
 def _run(law, ticks=4, batch=1):
-    """Torques of a few closed-loop-free ticks of a TrackingController at fixed angles."""
+    """Torques of a few open-loop ticks of a TrackingController on slowly ramped angles."""
     controller = TrackingController(law, sine(np.pi / 2, 0.05, 2), period=0.01)
     q = np.random.default_rng(3).uniform(-0.05, 0.05, (batch, 2))
     controller.reset(q)

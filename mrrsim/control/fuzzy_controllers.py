@@ -16,16 +16,13 @@ from typing_extensions import TypeAliasType
 
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.registry import ControllerRow, register_controller
-from mrrsim.control.schema import ControllerConfig, PerJoint, Strict, per_joint
+from mrrsim.control.schema import ControllerConfig, PerJoint, Strict, TuningConfig, per_joint
 from mrrsim.fuzzy import ENGINES, IntervalSet, RuleBase, Trapezoidal, macvicar_whelan_rule_base, resolve_engine
 from mrrsim.fuzzy.coverage import first_uncovered
 from mrrsim.fuzzy.macvicar_whelan import A1, A2, TERM_NAMES
 
 Corners = TypeAliasType("Corners", tuple[Optional[float], Optional[float], Optional[float], Optional[float]])
 """A trapezoid's a ≤ b ≤ c ≤ d on the normalised universe; null a, b: a left shoulder, null c, d: a right one."""
-
-#: Engines under which the consequents can adapt: those linear in the rule outputs.
-LINEAR_ENGINES = tuple(name for name, spec in ENGINES.items() if spec.linear)
 
 
 def _trapezoid(corners: Corners) -> Trapezoidal:
@@ -142,7 +139,7 @@ class FuzzyController(ControllerConfig):
     def family(self) -> str | None:
         return self.sets.upper()
 
-    def rule_base(self, tuning) -> RuleBase:
+    def rule_base(self, tuning: TuningConfig) -> RuleBase:
         """The 9-rule base of Tables 4.1–4.2 with this controller's sets and consequents."""
         terms = None if self.membership is None else self.membership.terms()
         c = self.consequents
@@ -176,7 +173,7 @@ class VaryingFuzzyController(FuzzyController):
     def _linear_engine(cls, engine: str) -> str:
         if engine in ENGINES and not ENGINES[engine].linear:
             raise ValueError(
-                f"{engine!r} is not linear in the consequents, so they cannot adapt; use one of {list(LINEAR_ENGINES)}"
+                f"{engine!r} is not linear in the consequents, so they cannot adapt; use one of {[n for n, e in ENGINES.items() if e.linear]}"
             )
         return engine
 
