@@ -38,7 +38,7 @@ from _timing import median_time
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder
-from mrrsim.experiment.build import control_law, loop_settings, reference, robot_description
+from mrrsim.experiment.build import control_law, reference, robot_description
 from mrrsim.control import TrackingController
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout, build
@@ -52,7 +52,7 @@ def main() -> None:
     args = parser.parse_args()
 
     config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
-    settings = loop_settings(config)
+    settings = config.sim
     models = [build(robot_description(r))[0] for r in config.robots]
     n_runs = len(config.controllers)
     steps = settings.n_ticks * settings.substeps

@@ -9,7 +9,8 @@ import pytest
 from mrrsim.config import standard_robot
 from mrrsim.control import PD, ControlLaw, TrackingController, sine
 from mrrsim.robot import build
-from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run, simulate
+from mrrsim.config.experiment import SimConfig
+from mrrsim.sim import Disturbance, Encoder, PayloadChange, Run, simulate
 
 
 @pytest.fixture(scope="module")
@@ -37,15 +38,20 @@ def _run(law, ref=None, seed=0, **kw):
     )
 
 
+def _settings(**kw):
+    """Loop settings without the configs' default safety limits, unless given."""
+    return SimConfig(**{"q_limit_deg": None, "qd_limit_deg_s": None, **kw})
+
+
 def test_period_must_be_a_multiple_of_the_timestep():
     with pytest.raises(ValueError, match="not a whole multiple"):
-        LoopSettings(duration=1.0, physics_dt=0.001, control_period=0.0125 + 1e-4)
-    assert LoopSettings(duration=1.0, physics_dt=0.001, control_period=0.01).substeps == 10
+        _settings(duration=1.0, physics_dt=0.001, control_period=0.0125 + 1e-4)
+    assert _settings(duration=1.0, physics_dt=0.001, control_period=0.01).substeps == 10
 
 
 def test_starts_on_the_reference_and_pd_tracks(perpendicular):
     """The robot starts at q_d(0), q̇_d(0); PD keeps it near the (4.51) reference."""
-    (trace,) = simulate(perpendicular, [_run(PD([300, 300], [30, 30]))], LoopSettings(duration=2.0))
+    (trace,) = simulate(perpendicular, [_run(PD([300, 300], [30, 30]))], _settings(duration=2.0))
     assert len(trace) == 200 and trace.failure is None
     np.testing.assert_allclose(trace.q[0], trace.q_d[0], atol=1e-12)
     np.testing.assert_allclose(trace.qd[0], trace.qd_d[0], atol=1e-12)
@@ -54,21 +60,21 @@ def test_starts_on_the_reference_and_pd_tracks(perpendicular):
 
 def test_saturation_at_the_model_torque_limit_and_commanded_kept(perpendicular):
     """A 500 N·m command is applied as the joint's 80 N·m limit; the Trace keeps both."""
-    (trace,) = simulate(perpendicular, [_run(Constant([500.0, -500.0]))], LoopSettings(duration=0.05))
+    (trace,) = simulate(perpendicular, [_run(Constant([500.0, -500.0]))], _settings(duration=0.05))
     np.testing.assert_allclose(trace.tau_cmd, np.tile([500.0, -500.0], (5, 1)))
     np.testing.assert_allclose(trace.tau, np.tile([80.0, -80.0], (5, 1)))
 
 
 def test_actuation_delay_shifts_the_command_by_whole_ticks(perpendicular):
     """With delay d the torque applied at tick k is the command of tick k − d (zero before)."""
-    (trace,) = simulate(perpendicular, [_run(PD([300, 300], [30, 30]))], LoopSettings(duration=0.3, delay_ticks=3))
+    (trace,) = simulate(perpendicular, [_run(PD([300, 300], [30, 30]))], _settings(duration=0.3, delay_ticks=3))
     np.testing.assert_allclose(trace.tau[:3], 0.0)
     np.testing.assert_allclose(trace.tau[3:], np.clip(trace.tau_cmd[:-3], -80, 80))
 
 
 def test_zero_order_hold_matches_stepping_mujoco_by_hand(perpendicular):
     """One control period with the command held equals 10 mj_steps with ctrl = τ/gear, by hand."""
-    (trace,) = simulate(perpendicular, [_run(Constant([5.0, 20.0]))], LoopSettings(duration=0.02), threads=1)
+    (trace,) = simulate(perpendicular, [_run(Constant([5.0, 20.0]))], _settings(duration=0.02), threads=1)
     model = perpendicular
     data = mujoco.MjData(model)
     data.qpos[:], data.qvel[:] = sine(np.pi / 2, 0.05, 2)(0.0)
@@ -80,7 +86,7 @@ def test_zero_order_hold_matches_stepping_mujoco_by_hand(perpendicular):
 
 def test_encoder_quantizes_and_noise_is_seeded(perpendicular):
     """q_meas is a multiple of 2π/counts; the same seed gives a bit-identical trace, another seed does not."""
-    settings = LoopSettings(duration=0.5)
+    settings = _settings(duration=0.5)
     runs = [
         _run(PD([300, 300], [30, 30]), counts=4096, noise=0.0),
         _run(PD([300, 300], [30, 30]), noise=1e-3, seed=7),
@@ -99,7 +105,7 @@ def test_disturbance_and_payload_change_move_the_plant(perpendicular):
     """A step τ_d on joint 2 appears in the Trace and PD's steady torque answers it; dropping the
     payload to 0 kg at 0.5 s removes its gravity load, so the steady torque on joint 2 changes by
     m·g·L = 6.8·9.81·0.35 = 23.3 N·m (hand calculation, as in the plant tests)."""
-    settings = LoopSettings(duration=2.5)
+    settings = _settings(duration=2.5)
     pd = lambda: PD([400, 400], [20, 20])  # noqa: E731  (stable at 100 Hz even without the payload)
     ref = sine(0.0, 0.05, 2)  # hold q = 0: joint 2's link horizontal, gravity torque maximal
     base, disturbed, lighter = simulate(
@@ -126,7 +132,7 @@ def test_divergence_stops_only_that_run_and_names_time_and_joint(perpendicular):
         def __call__(self, e, e_dot, dt):
             return -500.0 * e - 50 * e_dot, {}
 
-    settings = LoopSettings(duration=2.0, q_limit=np.radians(60))
+    settings = _settings(duration=2.0, q_limit_deg=60)
     good, bad = simulate(
         perpendicular,
         [_run(PD([300, 300], [30, 30]), sine(0.2, 0.05, 2)), _run(Unstable(), sine(0.2, 0.05, 2))],
@@ -142,7 +148,7 @@ def test_divergence_stops_only_that_run_and_names_time_and_joint(perpendicular):
 def test_nan_torque_is_caught_not_silently_reset(perpendicular):
     """MuJoCo would zero a NaN control silently (and reset a diverged simulation, which the loop
     disables); the loop stops such a run and says why."""
-    (trace,) = simulate(perpendicular, [_run(Constant([np.nan, 0.0]))], LoopSettings(duration=0.5))
+    (trace,) = simulate(perpendicular, [_run(Constant([np.nan, 0.0]))], _settings(duration=0.5))
     assert trace.failure == "t = 0.000 s: the controller's torque for joint 1 (joint1) is not finite"
 
 
@@ -159,7 +165,7 @@ def test_on_block_streams_every_tick_once_and_stops_with_a_failing_run(perpendic
             return -500.0 * e - 50 * e_dot, {}
 
     blocks: list[list] = []
-    settings = LoopSettings(duration=1.0, q_limit=np.radians(60))
+    settings = _settings(duration=1.0, q_limit_deg=60)
     runs = [_run(PD([300, 300], [30, 30]), sine(0.2, 0.05, 2)), _run(Unstable(), sine(0.2, 0.05, 2))]
     good, bad = simulate(perpendicular, runs, settings, on_block=blocks.append, block_ticks=7)
     assert [len(b[0]) for b in blocks] == [7] * 14 + [2]
@@ -188,6 +194,6 @@ def test_an_exception_mid_run_first_hands_on_every_completed_tick(perpendicular)
 
     blocks: list[list] = []
     with pytest.raises(RuntimeError, match="broken"):
-        simulate(perpendicular, [_run(Breaks())], LoopSettings(duration=1.0), on_block=blocks.append, block_ticks=10)
+        simulate(perpendicular, [_run(Breaks())], _settings(duration=1.0), on_block=blocks.append, block_ticks=10)
     np.testing.assert_allclose(_joined(blocks, 0, "t"), np.arange(23) * 0.01)
     assert [len(b[0]) for b in blocks] == [10, 10, 3]

@@ -10,6 +10,7 @@ paper suite does not. The controller entries are the registered types of
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal, Union
 
 from pydantic import BeforeValidator, Field, SerializeAsAny, model_validator
@@ -31,7 +32,7 @@ def substeps_per_period(control_period: float, physics_dt: float) -> int:
 
 
 class SimConfig(_Strict):
-    """Timing of the loop and the safety limits that stop a run."""
+    """Timing of the loop and the safety limits that stop a run: the loop's own settings (mrrsim.sim)."""
 
     physics_dt: float = Field(0.001, gt=0, le=0.01, description="physics timestep, s")
     control_period: float = Field(
@@ -51,6 +52,26 @@ class SimConfig(_Strict):
     def _period_multiple(self) -> SimConfig:
         substeps_per_period(self.control_period, self.physics_dt)
         return self
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control period."""
+        return substeps_per_period(self.control_period, self.physics_dt)
+
+    @property
+    def n_ticks(self) -> int:
+        """Control ticks in ``duration``."""
+        return int(math.floor(self.duration / self.control_period + 1e-9))
+
+    @property
+    def q_limit(self) -> float | None:
+        """|q| above which a run stops, rad."""
+        return None if self.q_limit_deg is None else math.radians(self.q_limit_deg)
+
+    @property
+    def qd_limit(self) -> float | None:
+        """|q̇| above which a run stops, rad/s."""
+        return None if self.qd_limit_deg_s is None else math.radians(self.qd_limit_deg_s)
 
 
 class SensorConfig(_Strict):

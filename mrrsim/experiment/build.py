@@ -30,7 +30,7 @@ from mrrsim.control import (
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import per_joint
 from mrrsim.robot import RobotDescription
-from mrrsim.sim import Disturbance, Encoder, LoopSettings, PayloadChange, Run
+from mrrsim.sim import Disturbance, Encoder, PayloadChange, Run
 
 log = logging.getLogger(__name__)
 
@@ -63,18 +63,6 @@ def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
 def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> ControlLaw:
     """The law of one controller entry alone, with its tuning (the shared block and its own keys)."""
     return controller_type(cfg.type).build([ControllerRow(cfg, cfg.tuned(config.tuning))], n_joints)
-
-
-def loop_settings(config: ExperimentConfig) -> LoopSettings:
-    s = config.sim
-    return LoopSettings(
-        duration=s.duration,
-        physics_dt=s.physics_dt,
-        control_period=s.control_period,
-        delay_ticks=s.delay_ticks,
-        q_limit=None if s.q_limit_deg is None else math.radians(s.q_limit_deg),
-        qd_limit=None if s.qd_limit_deg_s is None else math.radians(s.qd_limit_deg_s),
-    )
 
 
 def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:

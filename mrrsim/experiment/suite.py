@@ -11,7 +11,7 @@ from tqdm import tqdm
 
 from mrrsim.analysis import Metrics, Window, metrics
 from mrrsim.config.experiment import ExperimentConfig
-from mrrsim.experiment.build import loop_settings, robot_description, runs
+from mrrsim.experiment.build import robot_description, runs
 from mrrsim.robot import RobotReadout, build
 from mrrsim.sim import Run, Trace, simulate
 
@@ -117,7 +117,7 @@ def run_batches(
     that is interrupted keeps the batches already yielded. ``planned`` is :func:`plan`'s result,
     for a caller that planned first to report config errors before anything runs.
     """
-    settings = loop_settings(config)
+    settings = config.sim
     labels, batches = plan(config) if planned is None else planned
     with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
         for batch in batches:

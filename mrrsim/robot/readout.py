@@ -113,3 +113,15 @@ class RobotReadout:
     actuator_ids = property(lambda self: self._column("actuator_id"), doc="actuator id of each joint")
     gear = property(lambda self: self._column("gear"), doc="gear ratio of each joint")
     torque_limit = property(lambda self: self._column("torque_limit"), doc="output torque limit of each joint, N·m")
+
+    def set_payload_mass(self, model: mujoco.MjModel, mass: float) -> None:
+        """Give ``model``'s payload module (its first) ``mass`` kg, its box inertia scaled with it."""
+        if not self.payload_geoms:
+            raise ValueError("a payload change was scheduled, but the robot has no payload module")
+        geom = next(iter(self.payload_geoms.values()))
+        body = int(model.geom_bodyid[geom])
+        # The payload module is one box: its inertia per kg about its centre follows from its size.
+        a, b, c = (2 * model.geom_size[geom]) ** 2
+        model.body_mass[body] = mass
+        model.body_inertia[body] = mass * (np.array([b + c, a + c, a + b]) / 12.0)
+        mujoco.mj_setConst(model, mujoco.MjData(model))

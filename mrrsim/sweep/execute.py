@@ -20,9 +20,7 @@ sweep compiles each distinct robot once per process.
 from __future__ import annotations
 
 import concurrent.futures as cf
-import dataclasses
 import functools
-import json
 import math
 import time
 
@@ -31,7 +29,7 @@ from collections.abc import Callable
 from typing import Any
 
 from mrrsim.config import ExperimentConfig
-from mrrsim.experiment.build import loop_settings, robot_description, runs
+from mrrsim.experiment.build import robot_description, runs
 from mrrsim.experiment.report import run_entries
 from mrrsim.experiment.suite import run_results, structure
 from mrrsim.robot import RobotDescription, RobotReadout, build
@@ -63,8 +61,7 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
     compiled = [{r: robot_model(config.robots[r]) for r in robots} for config, (_, _, robots) in zip(configs, parts)]
     n_joints = RobotReadout.from_model(next(iter(compiled[0].values()))).n_joints
     planned = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
-    settings = loop_settings(configs[0])
-    threads = configs[0].sim.threads if threads is None else threads
+    settings = configs[0].sim
     models = [compiled[p.part][p.robot] for p in planned]
     traces = simulate(models, [p.run for p in planned], settings, threads, keep_internals=False)
     out = []
@@ -86,7 +83,7 @@ def batches(todo: list[Point], batch_points: int, spread: int = 1) -> list[list[
         by_structure: dict[tuple[int, ...], list[int]] = {}
         for r, item in enumerate(config.robots):
             by_structure.setdefault(structure(robot_model(item)), []).append(r)
-        timing = json.dumps(dataclasses.asdict(loop_settings(config)), sort_keys=True)
+        timing = config.sim.model_dump_json(exclude={"threads"})
         document = config.model_dump(mode="json", by_alias=True)
         for shape, robots in by_structure.items():
             families.setdefault(f"{shape}|{timing}", []).append((point.key, document, robots))

@@ -1,0 +1,45 @@
+"""Plant events: each run's disturbance torques τ_d (4.8) and its scheduled payload changes."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from mujoco.batch import Batch
+
+from mrrsim.robot import RobotReadout
+from mrrsim.sim.disturbances import disturbance_torque
+
+
+class PlantEvents:
+    """τ_d per run each tick, and payload masses changed at their times (the run's own model)."""
+
+    def __init__(self, runs, batch: Batch, models: list[mujoco.MjModel], robot: RobotReadout, qfrc, dadr) -> None:
+        self.runs, self.batch, self.models, self.robot = runs, batch, models, robot
+        self.qfrc, self.dadr = qfrc, dadr
+        self.pending = [sorted(run.payload_changes, key=lambda c: c.time) for run in runs]
+        self.disturbed = any(run.disturbances for run in runs)
+        self.scheduled = any(self.pending)
+        self.tau_d = np.zeros((len(runs), robot.n_joints))
+
+    def advance(self, t: float, ids: np.ndarray) -> None:
+        """The active runs' τ_d at time t, and the payload changes due by then."""
+        if not (self.disturbed or self.scheduled):
+            return
+        changed = False
+        for i in ids:
+            run = self.runs[i]
+            if self.disturbed:
+                self.tau_d[i] = disturbance_torque(run.disturbances, self.robot.n_joints, t, run.rng)
+            while self.pending[i] and self.pending[i][0].time <= t + 1e-12:
+                self.robot.set_payload_mass(self.models[i], self.pending[i].pop(0).mass)
+                changed = True
+        if changed:
+            self.batch.set_models(self.models)
+        self.scheduled = any(self.pending)
+
+    def apply(self) -> np.ndarray | None:
+        """Write τ_d as applied joint forces; the τ_d written, or None without disturbances."""
+        if not self.disturbed:
+            return None
+        self.qfrc[:, self.dadr] = self.tau_d
+        return self.tau_d

@@ -1,0 +1,51 @@
+"""Controller groups: runs that share one TrackingController, called once per tick with their
+measured angles stacked in run order (a batch-first law sees one row per run)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mrrsim.control.stack import as_slice
+from mrrsim.sim.sensors import Encoder
+
+
+class ControllerGroups:
+    """The runs' controllers and encoders, by group; ``group_of``/``row_of`` place each run."""
+
+    def __init__(self, runs) -> None:
+        groups: dict[int, list[int]] = {}
+        for i, run in enumerate(runs):
+            groups.setdefault(id(run.controller), []).append(i)
+        self.members = [as_slice(np.array(g)) for g in groups.values()]
+        self.controllers = [runs[g[0]].controller for g in groups.values()]
+        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
+        self.row_of = np.empty(len(runs), dtype=np.intp)
+        self.group_of = np.empty(len(runs), dtype=np.intp)
+        for g, rows in enumerate(groups.values()):
+            self.group_of[rows], self.row_of[rows] = g, np.arange(len(rows))
+
+    def __len__(self) -> int:
+        return len(self.controllers)
+
+    def start(self, qpos: np.ndarray, qvel: np.ndarray, qadr, dadr) -> None:
+        """Put every run on its reference at t = 0 (state written into ``qpos``/``qvel``)."""
+        for controller, rows in zip(self.controllers, self.members):
+            q0, qd0 = controller.reference(0.0)
+            qpos[rows, qadr], qvel[rows, dadr] = q0, qd0
+
+    def reset(self, q: np.ndarray) -> None:
+        """Reset each controller on the angles its encoders measure at t = 0."""
+        for controller, rows, sense in zip(self.controllers, self.members, self.sensors):
+            controller.reset(sense(q[rows]))
+
+    def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record) -> None:
+        """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``;
+        ``record(g, k, rows, q_meas, last)`` receives what each group measured and computed."""
+        for g, (controller, rows, sense) in enumerate(zip(self.controllers, self.members, self.sensors)):
+            q_meas = sense(q[rows])
+            commands[rows] = controller.step(t, q_meas)
+            record(g, k, rows, q_meas, controller.last)
+
+    def row_parts(self, run: int) -> frozenset[str] | None:
+        """The internals that mean something for ``run`` (None: all its group reports)."""
+        return self.controllers[self.group_of[run]].row_parts(int(self.row_of[run]))
