@@ -85,66 +85,30 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    """Run an experiment suite, recording every run, print its tables, and write a new run directory.
-
-    The recordings stream to disk as the suite runs. An interruption (Ctrl-C, SIGINT) or an
-    error mid-run still finishes every recording up to the last tick and writes results.json
-    marked incomplete, with how far each unfinished run got.
-    """
-    from mrrsim.analysis import Window
-    from mrrsim.analysis.tables import all_tables
-    from mrrsim.experiment.recording import SuiteRecorder
-    from mrrsim.experiment.report import results_document, write_run_figures
-    from mrrsim.experiment.suite import plan, robot_labels, run_batches
-    from mrrsim.record import new_run_dir, write_run
+    """Run an experiment suite (:func:`mrrsim.experiment.run`), print its tables and where it wrote."""
+    from mrrsim.config import ConfigError
+    from mrrsim.experiment import run
 
     config = _load_experiment(args)
     if config is None:
         return 2
     try:
-        planned = plan(config)
-    except ValueError as err:
+        outcome = run(config, Path(args.logs), not args.no_record, not args.no_figures, not args.quiet)
+    except ConfigError as err:
         print(f"mrrsim run: {err}", file=sys.stderr)
         return 2
-    directory = new_run_dir(Path(args.logs), config.name)
-    record = not args.no_record
-    recorder = SuiteRecorder(
-        directory, config, mcap=record and config.record.mcap, rerun=record and config.record.rerun
-    )
-    results, stopped = [], None
-    try:
-        for batch in run_batches(config, not args.quiet, recorder, config.record.block_ticks, planned):
-            results += batch
-    except KeyboardInterrupt:
-        stopped = "interrupted (SIGINT)"
-    except BaseException as err:
-        stopped = f"stopped by {type(err).__name__}: {err}"
-        raise
-    finally:
-        recorder.close(complete=stopped is None)
-        until = recorder.recorded_until()
-        unfinished = {
-            key: f"{stopped} at t = {until[key]:.2f} s; recorded up to there"
-            if key in until
-            else f"{stopped} before it started"
-            for key in itertools.product(robot_labels(config), (c.name for c in config.controllers))
-        }
-        window = Window(config.window.start, config.window.end).describe()
-        table = all_tables(results, config.baseline, window) if results else "(no run finished)"
-        document = results_document(config, results, complete=stopped is None, unfinished=unfinished)
-        write_run(directory, config.model_dump(mode="json", by_alias=True), document, table)
-    if stopped is not None:
-        print(f"\nmrrsim run: {stopped}; partial recordings and results in {directory}", file=sys.stderr)
+    if outcome.stopped is not None:
+        print(
+            f"\nmrrsim run: {outcome.stopped}; partial recordings and results in {outcome.directory}", file=sys.stderr
+        )
         return 130
-    figures = [] if args.no_figures else write_run_figures(config, results, directory)
-    print(table)
-    failed = [r for r in results if r.failure is not None]
-    for r in failed:
+    print(outcome.table)
+    for r in outcome.failed:
         print(f"FAILED {r.robot} / {r.controller}: {r.failure}", file=sys.stderr)
-    made = [f"{len(figures)} figures"] if figures else []
-    made += [f"{len(recorder.paths)} recordings"] if recorder.paths else []
-    print(f"\nwrote {directory}" + (f" ({', '.join(made)})" if made else ""))
-    return 1 if failed else 0
+    made = [f"{len(outcome.figures)} figures"] if outcome.figures else []
+    made += [f"{len(outcome.recordings)} recordings"] if outcome.recordings else []
+    print(f"\nwrote {outcome.directory}" + (f" ({', '.join(made)})" if made else ""))
+    return 1 if outcome.failed else 0
 
 
 def _stability(args: argparse.Namespace) -> int:

@@ -232,3 +232,21 @@ def test_validate_builds_controllers_so_late_errors_show_before_running(mrrsim_c
     assert out.returncode == 2 and "tuning.kp has 3 values for a robot with 2 joints" in out.stderr
     out = mrrsim_cli("validate", str(PAPER), "--set", "controllers.0={name: PD, type: custom, path: 'nowhere:Law'}")
     assert out.returncode == 2 and "cannot load 'nowhere:Law'" in out.stderr
+
+
+def test_experiment_run_is_the_entry_point_the_cli_uses(tmp_path):
+    """experiment.run writes a new run directory and returns what it did; a config that cannot
+    be built raises ConfigError before anything is written."""
+    from mrrsim.experiment import run
+
+    config = load_experiment(PAPER, ["sim.duration=0.5", "robots=[parallel]"])
+    outcome = run(config, tmp_path / "logs", record=False, figures=False, progress=False)
+    assert outcome.stopped is None and not outcome.failed and not outcome.figures and not outcome.recordings
+    assert [r.controller for r in outcome.results] == [c.name for c in config.controllers]
+    document = json.loads((outcome.directory / "results.json").read_text())
+    assert document["complete"] and len(document["runs"]) == 5
+    assert (outcome.directory / "table.md").read_text() == outcome.table + "\n"
+    bad = load_experiment(PAPER, ["tuning.kp=[1, 2, 3]"])
+    with pytest.raises(ConfigError, match="tuning.kp has 3 values for a robot with 2 joints"):
+        run(bad, tmp_path / "bad", progress=False)
+    assert not (tmp_path / "bad").exists()
