@@ -9,8 +9,8 @@ import pytest
 from mrrsim.config import standard_robot
 from mrrsim.control import PD, ControlLaw, TrackingController, sine
 from mrrsim.robot import build
-from mrrsim.config.experiment import SimConfig
-from mrrsim.sim import Disturbance, Encoder, PayloadChange, Run, simulate
+from mrrsim.config.experiment import DisturbanceConfig, PayloadChangeConfig, SimConfig
+from mrrsim.sim import Encoder, Run, simulate
 
 
 @pytest.fixture(scope="module")
@@ -112,8 +112,8 @@ def test_disturbance_and_payload_change_move_the_plant(perpendicular):
         perpendicular,
         [
             _run(pd(), ref),
-            _run(pd(), ref, disturbances=(Disturbance("step", 1, 10.0, start=0.5),)),
-            _run(pd(), ref, payload_changes=(PayloadChange(0.5, 0.0),)),
+            _run(pd(), ref, disturbances=(DisturbanceConfig(kind="step", joint=2, magnitude=10.0, start=0.5),)),
+            _run(pd(), ref, payload_changes=(PayloadChangeConfig(time=0.5, mass=0.0),)),
         ],
         settings,
     )

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Union
 
+import numpy as np
 from pydantic import BeforeValidator, Field, SerializeAsAny, model_validator
 
 from mrrsim.control.registry import validate_controller
@@ -130,8 +131,22 @@ class DisturbanceConfig(_Strict):
     start: float = Field(0.0, ge=0, description="s")
     frequency_hz: float = Field(0.0, ge=0, description="for sine, Hz")
 
+    def torque(self, t: float, rng: np.random.Generator) -> float:
+        """τ_d at time t, N·m joint side, held over the control period: ``step`` is ``magnitude``
+        from ``start`` on, ``sine`` ``magnitude``·sin(2π f t), ``noise`` a Gaussian of standard
+        deviation ``magnitude`` drawn from the run's seeded generator each tick."""
+        if t < self.start:
+            return 0.0
+        if self.kind == "step":
+            return self.magnitude
+        if self.kind == "sine":
+            return self.magnitude * np.sin(2 * np.pi * self.frequency_hz * t)
+        return float(rng.normal(0.0, self.magnitude))
+
 
 class PayloadChangeConfig(_Strict):
+    """At ``time`` the payload becomes ``mass`` kg (its shape, and so its inertia per kg, kept)."""
+
     time: float = Field(ge=0, description="s")
     mass: float = Field(ge=0, description="new payload mass, kg")
 

@@ -30,7 +30,7 @@ from mrrsim.control import (
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import per_joint
 from mrrsim.robot import RobotDescription
-from mrrsim.sim import Disturbance, Encoder, PayloadChange, Run
+from mrrsim.sim import Encoder, Run
 
 log = logging.getLogger(__name__)
 
@@ -113,19 +113,10 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
     law, so that they cost one vectorised call per tick. The runs come ordered by that law's
     members (each member's rows consecutive, which keeps the stack cheap), each with whose it is."""
     groups: dict[tuple, list[tuple[int, ExperimentConfig, int, int]]] = {}  # key -> (part, config, r, c)
-    events = []  # per part: its disturbances and payload changes
     for p, (config, robot_indices) in enumerate(parts):
         for d in config.disturbances:
             if d.joint > n_joints:
                 raise ValueError(f"disturbances: joint {d.joint} does not exist on a {n_joints}-joint robot")
-        events.append(
-            (
-                tuple(
-                    Disturbance(d.kind, d.joint - 1, d.magnitude, d.start, d.frequency_hz) for d in config.disturbances
-                ),
-                tuple(PayloadChange(ch.time, ch.mass) for ch in config.payload_changes),
-            )
-        )
         group = groups.setdefault(_tracking_key(config), [])
         group += [(p, config, r, c) for r in robot_indices for c in range(len(config.controllers))]
     told: set[str] = set()
@@ -147,6 +138,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
             sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)
             noise = math.radians(config.sensor.noise_std_deg)
             encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))
-            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events[p])
+            events = tuple(config.disturbances), tuple(config.payload_changes)
+            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events)
             out.append(PlannedRun(run, p, r, c))
     return out

@@ -6,8 +6,18 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
+from mrrsim.config.experiment import DisturbanceConfig
 from mrrsim.robot import RobotReadout
-from mrrsim.sim.disturbances import disturbance_torque
+
+
+def disturbance_torque(
+    disturbances: tuple[DisturbanceConfig, ...], n_joints: int, t: float, rng: np.random.Generator
+) -> np.ndarray:
+    """Σ τ_d of every disturbance at time t, shape (J,), N·m."""
+    tau = np.zeros(n_joints)
+    for d in disturbances:
+        tau[d.joint - 1] += d.torque(t, rng)
+    return tau
 
 
 class PlantEvents:

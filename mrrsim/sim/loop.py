@@ -28,13 +28,12 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
-from mrrsim.config.experiment import SimConfig
+from mrrsim.config.experiment import DisturbanceConfig, PayloadChangeConfig, SimConfig
 from mrrsim.control import TrackingController
 from mrrsim.control.stack import as_slice
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.actuator import Actuator
 from mrrsim.sim.buffers import BlockStream, TraceBuffers
-from mrrsim.sim.disturbances import Disturbance, PayloadChange
 from mrrsim.sim.events import PlantEvents
 from mrrsim.sim.groups import ControllerGroups
 from mrrsim.sim.health import HealthCheck
@@ -54,8 +53,8 @@ class Run:
     controller: TrackingController
     encoder: Encoder
     rng: np.random.Generator
-    disturbances: tuple[Disturbance, ...] = ()
-    payload_changes: tuple[PayloadChange, ...] = ()
+    disturbances: tuple[DisturbanceConfig, ...] = ()
+    payload_changes: tuple[PayloadChangeConfig, ...] = ()
 
 
 def simulate(
