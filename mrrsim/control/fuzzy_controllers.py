@@ -136,7 +136,7 @@ class FuzzyController(ControllerConfig):
         return self
 
     @property
-    def family(self) -> str | None:
+    def effort_group(self) -> str | None:
         return self.sets.upper()
 
     def rule_base(self, tuning: TuningConfig) -> RuleBase:

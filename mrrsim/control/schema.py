@@ -118,7 +118,7 @@ class ControllerConfig(Strict):
         return f"tuning.{key}"
 
     @property
-    def family(self) -> str | None:
+    def effort_group(self) -> str | None:
         """Which effort figure the controller joins ("T1", "IT2"), or None."""
         return None
 

@@ -64,10 +64,10 @@ def run_entries(
 
 def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:
     """The thesis's figures (efforts, errors, Θ(t)) for every robot of the suite, into ``directory``."""
-    families: dict[str, list[str]] = {}
+    effort_groups: dict[str, list[str]] = {}
     for c in config.controllers:
-        if c.family is not None:
-            families.setdefault(c.family, []).append(c.name)
+        if c.effort_group is not None:
+            effort_groups.setdefault(c.effort_group, []).append(c.name)
     varying = {c.name for c in config.controllers if c.adapts}
     paths = []
     for robot in dict.fromkeys(r.robot for r in results):
@@ -81,7 +81,7 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             t,
             {r.controller: r.trace.tau for r in rows},
             {r.controller: np.degrees(r.trace.e) for r in rows},
-            families,
+            effort_groups,
             config.baseline,
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
         )

@@ -69,11 +69,11 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     descriptions = [robot_description(item) for item in config.robots]
     labels = robot_labels(config)
     models = [build(d)[0] for d in descriptions]
-    families: dict[tuple[int, ...], list[int]] = {}
+    by_structure: dict[tuple[int, ...], list[int]] = {}
     for r_index, model in enumerate(models):
-        families.setdefault(structure(model), []).append(r_index)
+        by_structure.setdefault(structure(model), []).append(r_index)
     batches = []
-    for robot_indices in families.values():
+    for robot_indices in by_structure.values():
         n_joints = RobotReadout.from_model(models[robot_indices[0]]).n_joints
         planned = runs([(config, robot_indices)], n_joints)
         batches.append(

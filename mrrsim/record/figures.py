@@ -1,7 +1,7 @@
 """The thesis's figures for a run, as PNG files (matplotlib, no display needed).
 
 - Figs. 4.5–4.8 and 4.10–4.13: control effort τ of PD against the T1 controllers, and of PD
-  against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<family>.png``);
+  against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<group>.png``);
 - Appendix B: the position errors of all controllers, per joint (``errors_<robot>_joint<j>.png``);
 - the adapted consequent parameters Θ(t) of each varying-parameter controller
   (``theta_<robot>_<controller>.png``).
@@ -85,25 +85,25 @@ def write_figures(
     t: FloatArray,
     torque: dict[str, FloatArray],
     error_deg: dict[str, FloatArray],
-    families: dict[str, list[str]],
+    effort_groups: dict[str, list[str]],
     baseline: str,
     theta: dict[str, FloatArray],
 ) -> list[Path]:
     """All figures of one robot. ``torque`` and ``error_deg`` map controller names to (T, J)
-    arrays; ``families`` maps ``"T1"``/``"IT2"`` to controller names; ``theta`` maps the varying
+    arrays; ``effort_groups`` maps ``"T1"``/``"IT2"`` to controller names; ``theta`` maps the varying
     controllers to their (T, J, 2M) parameters."""
     paths = []
     n_joints = next(iter(torque.values())).shape[1]
     for j in range(n_joints):
-        for family, names in families.items():
+        for group, names in effort_groups.items():
             shown = {n: torque[n][:, j] for n in [baseline, *names] if n in torque}
             if len(shown) > 1:
                 paths.append(
                     series_figure(
-                        directory / f"effort_{slug(robot)}_joint{j + 1}_{family.lower()}.png",
+                        directory / f"effort_{slug(robot)}_joint{j + 1}_{group.lower()}.png",
                         t,
                         shown,
-                        f"Control effort of {baseline} and {family} controllers, joint {j + 1}: {robot}",
+                        f"Control effort of {baseline} and {group} controllers, joint {j + 1}: {robot}",
                         "τ (N·m)",
                     )
                 )

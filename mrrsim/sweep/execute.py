@@ -75,9 +75,9 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
 
 def batches(todo: list[Point], batch_points: int, spread: int = 1) -> list[list[Part]]:
     """The tasks for ``todo``: parts grouped by model structure and loop timing, in point order,
-    at most ``batch_points`` parts each, and small enough that each family gives at least
+    at most ``batch_points`` parts each, and small enough that each such group gives at least
     ``spread`` tasks (so that every worker of a cluster gets some)."""
-    families: dict[str, list[Part]] = {}
+    by_structure_and_timing: dict[str, list[Part]] = {}
     for point in todo:
         config = point.config
         by_structure: dict[tuple[int, ...], list[int]] = {}
@@ -86,9 +86,9 @@ def batches(todo: list[Point], batch_points: int, spread: int = 1) -> list[list[
         timing = config.sim.model_dump_json(exclude={"threads"})
         document = config.model_dump(mode="json", by_alias=True)
         for shape, robots in by_structure.items():
-            families.setdefault(f"{shape}|{timing}", []).append((point.key, document, robots))
+            by_structure_and_timing.setdefault(f"{shape}|{timing}", []).append((point.key, document, robots))
     out = []
-    for group in families.values():
+    for group in by_structure_and_timing.values():
         size = max(1, min(batch_points, math.ceil(len(group) / spread)))
         out += [group[i : i + size] for i in range(0, len(group), size)]
     return out
