@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import itertools
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -231,33 +230,20 @@ def _view(args: argparse.Namespace) -> int:
 
 def _plot(args: argparse.Namespace) -> int:
     """Re-draw a run's figures from its MCAP recordings alone."""
-    from pydantic import ValidationError
-
-    from mrrsim.config.experiment import ExperimentConfig
-    from mrrsim.experiment.report import write_run_figures
-    from mrrsim.experiment.suite import RunResult, robot_labels
-    from mrrsim.record.reader import read_run
+    from mrrsim.experiment.report import redraw_figures
 
     paths = _recordings(args, ".mcap")
     if paths is None:
         return 2
+    out = Path(args.out) if args.out else Path(args.run_dir)
     try:
-        runs = [read_run(p) for p in paths]
-        config = ExperimentConfig.model_validate(runs[0].config)
-    except (ValueError, ValidationError) as err:
+        figures, runs, partial = redraw_figures(paths, out)
+    except ValueError as err:
         print(f"mrrsim plot: {err}", file=sys.stderr)
         return 2
-    pairs = itertools.product(robot_labels(config), (c.name for c in config.controllers))
-    order = {pair: i for i, pair in enumerate(pairs)}  # config order, as mrrsim run drew them
-    runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
-    results = [RunResult(r.robot, r.controller, r.trace, None, r.trace.failure) for r in runs]
-    out = Path(args.out) if args.out else Path(args.run_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    figures = write_run_figures(config, results, out)
-    partial = [f"{r.robot} / {r.controller}" for r in runs if not r.complete]
     if partial:
         print(f"note: incomplete recordings (interrupted runs): {', '.join(partial)}", file=sys.stderr)
-    print(f"re-drew {len(figures)} figures from {len(runs)} recordings into {out}")
+    print(f"re-drew {len(figures)} figures from {runs} recordings into {out}")
     return 0
 
 
@@ -274,11 +260,13 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
-    parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
-    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+def _overrides(parser: argparse.ArgumentParser, what: str = "config") -> None:
+    parser.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help=f"override a {what} key (repeatable)"
+    )
 
+
+def _add_fuzzy_demo(commands) -> None:
     demo = commands.add_parser("fuzzy-demo", help="print the 9-rule controller's output surface")
     demo.add_argument("--engine", choices=sorted(ENGINES), default="tsk5", help="inference engine (default tsk5)")
     demo.add_argument("--kind", choices=("it2", "t1"), default="it2", help="type of the antecedent sets")
@@ -288,20 +276,22 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--points", type=int, default=9, help="grid points per axis on [-1, 1] (default 9)")
     demo.set_defaults(run=_fuzzy_demo)
 
+
+def _add_model(commands) -> None:
     model = commands.add_parser("model", help="assemble a robot config into MJCF and print its parameters")
     model.add_argument("config", help="robot YAML (a description, or a config with a robot: key)")
     model.add_argument("--out", default="logs/models", help="directory for <name>.xml and <name>_scene.xml")
     model.set_defaults(run=_model)
 
+
+def _add_run_and_validate(commands) -> None:
     for name, fn, text in (
         ("run", _run, "run an experiment config and print Tables 4.3/4.4"),
         ("validate", _validate, "check an experiment config without running it"),
     ):
         sub = commands.add_parser(name, help=text)
         sub.add_argument("config", help="experiment YAML, e.g. configs/paper.yaml")
-        sub.add_argument(
-            "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
-        )
+        _overrides(sub)
         if name == "run":
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -309,13 +299,13 @@ def build_parser() -> argparse.ArgumentParser:
             sub.add_argument("--no-record", action="store_true", help="skip the MCAP and Rerun recordings")
         sub.set_defaults(run=fn)
 
+
+def _add_stability(commands) -> None:
     stability = commands.add_parser("stability", help="LMI stability analysis of a Chapter 3 case")
     stability.add_argument(
         "config", help="stability YAML, e.g. configs/stability/case_a.yaml (with --uub: experiment YAML)"
     )
-    stability.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
-    )
+    _overrides(stability)
     stability.add_argument("--logs", default="logs", help="directory that receives the report directory")
     stability.add_argument(
         "--uub",
@@ -325,14 +315,16 @@ def build_parser() -> argparse.ArgumentParser:
     stability.add_argument("--epsilon", type=float, default=0.0, help="ε_N of (4.48) for --uub, N·m (default 0)")
     stability.set_defaults(run=_stability)
 
+
+def _add_robustness(commands) -> None:
     robustness = commands.add_parser("robustness", help="robustness analysis and design of a Chapter 5 example")
     robustness.add_argument("config", help="robustness YAML, e.g. configs/robustness/example_1a.yaml")
-    robustness.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key (repeatable)"
-    )
+    _overrides(robustness)
     robustness.add_argument("--figures", metavar="DIR", help="also draw the allowances (and plant responses) into DIR")
     robustness.set_defaults(run=_robustness)
 
+
+def _add_sweep(commands) -> None:
     sweep = commands.add_parser("sweep", help="run or resume a parameter sweep or Monte-Carlo study")
     sweep.add_argument("config", help="sweep YAML, e.g. configs/sweeps/mn_grid.yaml")
     sweep.add_argument("--out", help="output directory (default logs/sweeps/<name>; re-running resumes)")
@@ -342,11 +334,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sweep.add_argument("--retry-failed", action="store_true", help="run the stored failed points again")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
-    sweep.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a sweep key (repeatable)"
-    )
+    _overrides(sweep, "sweep")
     sweep.set_defaults(run=_sweep)
 
+
+def _add_run_readers(commands) -> None:
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")
     view.add_argument("--dry-run", action="store_true", help="print the viewer command instead of running it")
@@ -361,6 +353,22 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("run_a", help="a run directory written by mrrsim run")
     compare.add_argument("run_b", help="another run directory")
     compare.set_defaults(run=_compare)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mrrsim", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"mrrsim {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for add in (
+        _add_fuzzy_demo,
+        _add_model,
+        _add_run_and_validate,
+        _add_stability,
+        _add_robustness,
+        _add_sweep,
+        _add_run_readers,
+    ):
+        add(commands)
     return parser
 
 

@@ -7,11 +7,13 @@ from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
+from pydantic import ValidationError
 
 from mrrsim.analysis import pim
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
 from mrrsim.record import provenance
+from mrrsim.record.reader import read_run
 from mrrsim.record.figures import write_figures
 
 
@@ -86,3 +88,21 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
         )
     return paths
+
+
+def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path], int, list[str]]:
+    """A run's figures drawn again from its MCAP recordings alone, into ``directory``: (the
+    figures, how many recordings were read, "robot / controller" of those that are incomplete).
+    A recording that cannot be read, or whose config does not validate, raises ValueError."""
+    try:
+        runs = [read_run(p) for p in recordings]
+        config = ExperimentConfig.model_validate(runs[0].config)
+    except ValidationError as err:
+        raise ValueError(str(err)) from None
+    pairs = itertools.product(robot_labels(config), (c.name for c in config.controllers))
+    order = {pair: i for i, pair in enumerate(pairs)}  # config order, as mrrsim run drew them
+    runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
+    results = [RunResult(r.robot, r.controller, r.trace, None, r.trace.failure) for r in runs]
+    directory.mkdir(parents=True, exist_ok=True)
+    figures = write_run_figures(config, results, directory)
+    return figures, len(runs), [f"{r.robot} / {r.controller}" for r in runs if not r.complete]

@@ -48,77 +48,88 @@ def _mean_by(rows: list[dict], keys: tuple[str, ...], column: str) -> dict[tuple
 
 
 def plot(spec: PlotSpec, table: list[dict[str, Any]], directory: Path, title: str) -> list[Path]:
-    """The figures of one spec, as PNGs in ``directory``."""
+    """The figures of one spec, as PNGs in ``directory``: one per robot (per controller too, for heatmaps)."""
     joints = joint_count(table)
     if not joints:
         return []
     robots = list(dict.fromkeys(r["robot"] for r in table if r["robot"] is not None))
     controllers = list(dict.fromkeys(r["controller"] for r in table if r["controller"] is not None))
+    draw = {"heatmap": _heatmaps, "line": _line, "distribution": _distribution}[spec.kind]
     out = []
-
-    def save(fig, name: str) -> None:
-        path = directory / f"{_slug(name)}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        out.append(path)
-
-    metric = LABELS[spec.metric]
     for robot in robots:
         mine = [r for r in table if r["robot"] == robot]
-        if spec.kind == "heatmap":
-            xs, ys = _levels([r[spec.x] for r in mine]), _levels([r[spec.y] for r in mine])
-            for controller in controllers:
-                sel = [r for r in mine if r["controller"] == controller]
-                if not sel:
-                    continue
-                fig, axes = plt.subplots(1, joints, figsize=(5 * joints, 4), squeeze=False, constrained_layout=True)
-                for j, ax in enumerate(axes[0]):
-                    mean = _mean_by(sel, (spec.x, spec.y), f"{spec.metric}_j{j + 1}")
-                    grid = np.array([[mean.get((x, y), np.nan) for x in xs] for y in ys])
-                    image = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
-                    if grid.size <= 100 and np.isfinite(grid).any():  # small grids carry their numbers
-                        middle = (np.nanmin(grid) + np.nanmax(grid)) / 2  # dark text on viridis's light half
-                        for (row, col), value in np.ndenumerate(grid):
-                            if np.isfinite(value):
-                                shade = "k" if value > middle else "w"
-                                ax.text(col, row, f"{value:.3g}", ha="center", va="center", fontsize=7, color=shade)
-                    ax.set_xticks(range(len(xs)), [f"{x:.3g}" if isinstance(x, float) else x for x in xs], rotation=90)
-                    ax.set_yticks(range(len(ys)), [f"{y:.3g}" if isinstance(y, float) else y for y in ys])
-                    ax.set_xlabel(spec.x)
-                    ax.set_ylabel(spec.y)
-                    ax.set_title(f"joint {j + 1}")
-                    fig.colorbar(image, ax=ax, label=metric)
-                fig.suptitle(f"{title}: {metric}, {robot}, {controller} (blank: failed)")
-                save(fig, f"heatmap_{spec.metric}_{spec.x}_{spec.y}_{robot}_{controller}")
-        elif spec.kind == "line":
-            fig, axes = plt.subplots(1, joints, figsize=(5 * joints, 4), squeeze=False, constrained_layout=True)
-            for j, ax in enumerate(axes[0]):
-                for controller in controllers:
-                    mean = _mean_by(
-                        [r for r in mine if r["controller"] == controller], (spec.x,), f"{spec.metric}_j{j + 1}"
-                    )
-                    xs = sorted(mean)
-                    ax.plot([x[0] for x in xs], [mean[x] for x in xs], marker="o", label=controller)
-                ax.set_xlabel(spec.x)
-                ax.set_ylabel(metric)
-                ax.set_title(f"joint {j + 1}")
-                ax.grid(alpha=0.3)
-            axes[0][0].legend()
-            fig.suptitle(f"{title}: {metric} against {spec.x}, {robot}")
-            save(fig, f"line_{spec.metric}_{spec.x}_{robot}")
-        else:
-            fig, axes = plt.subplots(1, joints, figsize=(5 * joints, 4), squeeze=False, constrained_layout=True)
-            for j, ax in enumerate(axes[0]):
-                column = f"{spec.metric}_j{j + 1}"
-                data = [
-                    [r[column] for r in mine if r["controller"] == c and r["status"] == "done" and column in r]
-                    for c in controllers
-                ]
-                ax.boxplot(data, tick_labels=controllers)
-                ax.tick_params(axis="x", rotation=30)
-                ax.set_ylabel(metric)
-                ax.set_title(f"joint {j + 1}")
-                ax.grid(alpha=0.3, axis="y")
-            fig.suptitle(f"{title}: {metric} over {len({r['point'] for r in mine})} points, {robot}")
-            save(fig, f"distribution_{spec.metric}_{robot}")
+        for fig, name in draw(spec, mine, controllers, joints, f"{title}: {LABELS[spec.metric]}", robot):
+            path = directory / f"{_slug(name)}.png"
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            out.append(path)
     return out
+
+
+def _panels(joints: int):
+    """A figure with one panel per joint."""
+    fig, axes = plt.subplots(1, joints, figsize=(5 * joints, 4), squeeze=False, constrained_layout=True)
+    return fig, axes[0]
+
+
+def _heatmaps(spec: PlotSpec, mine: list[dict], controllers: list[str], joints: int, title: str, robot: str):
+    """Per controller: the metric's mean over the (x, y) grid, a panel per joint."""
+    xs, ys = _levels([r[spec.x] for r in mine]), _levels([r[spec.y] for r in mine])
+    for controller in controllers:
+        sel = [r for r in mine if r["controller"] == controller]
+        if not sel:
+            continue
+        fig, axes = _panels(joints)
+        for j, ax in enumerate(axes):
+            mean = _mean_by(sel, (spec.x, spec.y), f"{spec.metric}_j{j + 1}")
+            grid = np.array([[mean.get((x, y), np.nan) for x in xs] for y in ys])
+            image = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+            if grid.size <= 100 and np.isfinite(grid).any():  # small grids carry their numbers
+                middle = (np.nanmin(grid) + np.nanmax(grid)) / 2  # dark text on viridis's light half
+                for (row, col), value in np.ndenumerate(grid):
+                    if np.isfinite(value):
+                        shade = "k" if value > middle else "w"
+                        ax.text(col, row, f"{value:.3g}", ha="center", va="center", fontsize=7, color=shade)
+            ax.set_xticks(range(len(xs)), [f"{x:.3g}" if isinstance(x, float) else x for x in xs], rotation=90)
+            ax.set_yticks(range(len(ys)), [f"{y:.3g}" if isinstance(y, float) else y for y in ys])
+            ax.set_xlabel(spec.x)
+            ax.set_ylabel(spec.y)
+            ax.set_title(f"joint {j + 1}")
+            fig.colorbar(image, ax=ax, label=LABELS[spec.metric])
+        fig.suptitle(f"{title}, {robot}, {controller} (blank: failed)")
+        yield fig, f"heatmap_{spec.metric}_{spec.x}_{spec.y}_{robot}_{controller}"
+
+
+def _line(spec: PlotSpec, mine: list[dict], controllers: list[str], joints: int, title: str, robot: str):
+    """The metric's mean against x, a line per controller, a panel per joint."""
+    fig, axes = _panels(joints)
+    for j, ax in enumerate(axes):
+        for controller in controllers:
+            mean = _mean_by([r for r in mine if r["controller"] == controller], (spec.x,), f"{spec.metric}_j{j + 1}")
+            xs = sorted(mean)
+            ax.plot([x[0] for x in xs], [mean[x] for x in xs], marker="o", label=controller)
+        ax.set_xlabel(spec.x)
+        ax.set_ylabel(LABELS[spec.metric])
+        ax.set_title(f"joint {j + 1}")
+        ax.grid(alpha=0.3)
+    axes[0].legend()
+    fig.suptitle(f"{title} against {spec.x}, {robot}")
+    yield fig, f"line_{spec.metric}_{spec.x}_{robot}"
+
+
+def _distribution(spec: PlotSpec, mine: list[dict], controllers: list[str], joints: int, title: str, robot: str):
+    """The metric's distribution over the points, a box per controller, a panel per joint."""
+    fig, axes = _panels(joints)
+    for j, ax in enumerate(axes):
+        column = f"{spec.metric}_j{j + 1}"
+        data = [
+            [r[column] for r in mine if r["controller"] == c and r["status"] == "done" and column in r]
+            for c in controllers
+        ]
+        ax.boxplot(data, tick_labels=controllers)
+        ax.tick_params(axis="x", rotation=30)
+        ax.set_ylabel(LABELS[spec.metric])
+        ax.set_title(f"joint {j + 1}")
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle(f"{title} over {len({r['point'] for r in mine})} points, {robot}")
+    yield fig, f"distribution_{spec.metric}_{robot}"
