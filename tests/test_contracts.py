@@ -1,0 +1,101 @@
+"""Contract tests over every registry and every shipped config, in the manner of dm_control's
+suite/tests/domains_test.py: what each entry promises, checked for all of them.
+
+The engines' contracts are in test_system.py and the controller types' in test_controllers.py;
+here: robot modules, stability cases, and every YAML file under configs/.
+"""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+import pytest
+import yaml
+
+from mrrsim.config import load_experiment, load_robot, read_yaml, standard_robot, validate
+from mrrsim.config.robustness import example_schema
+from mrrsim.experiment import run_suite
+from mrrsim.resources import configs_dir
+from mrrsim.robot import MODULES, RobotDescription, RobotReadout, build, parameter_table
+from mrrsim.stability.cases import CASES
+from mrrsim.sweep.points import points
+from mrrsim.sweep.run import load_sweep
+
+CONFIGS = sorted(p.relative_to(configs_dir()).as_posix() for p in configs_dir().rglob("*.yaml"))
+STANDARD = ("parallel", "perpendicular", "three_joint")
+
+
+def _instance_of(kind: str) -> tuple[RobotDescription, str]:
+    """A shipped robot and the name of one of its modules of ``kind``."""
+    for name in STANDARD:
+        description = standard_robot(name)
+        for spec in description.modules:
+            if spec.module == kind:
+                return description, spec.name
+    raise AssertionError(f"no shipped robot uses a {kind} module")
+
+
+@pytest.mark.parametrize("kind", sorted(MODULES))
+def test_every_robot_module_compiles_and_each_parameter_override_reaches_the_model(kind):
+    """Contract: a shipped robot uses the kind, compiles, and every field of its Params, set to a
+    new value, is what the parameter table reads back from the assembled MJCF."""
+    description, instance = _instance_of(kind)
+    model = build(description)[0]
+    assert RobotReadout.from_model(model).n_joints >= 1
+    table = {(i, p): v for i, _, p, v, _ in parameter_table(description)}
+    fields = MODULES[kind].params.model_fields
+    assert fields and {p for i, p in table if i == instance} >= set(fields)
+    document = description.model_dump(mode="json")
+    for spec in document["modules"]:
+        if spec["name"] == instance:
+            spec["params"] = {f: round(table[instance, f] * 0.9 + 0.01, 6) for f in fields}
+    changed = RobotDescription.model_validate(document)
+    build(changed)  # MuJoCo accepts the new values
+    new = {(i, p): v for i, _, p, v, _ in parameter_table(changed)}
+    for f in fields:
+        assert new[instance, f] == pytest.approx(round(table[instance, f] * 0.9 + 0.01, 6), rel=1e-9), f
+
+
+@pytest.mark.parametrize("kind", sorted(CASES))
+def test_every_stability_case_has_a_shipped_config_and_the_case_interface(kind):
+    """Contract: a shipped config of the kind validates with the case's schema, and its module
+    gives analyse(case), report_text(report) and write_plots(report, directory)."""
+    schema, module = CASES[kind]
+    shipped = [p for p in CONFIGS if p.startswith("stability/") and read_yaml(configs_dir() / p).get("kind") == kind]
+    assert shipped, f"no config under configs/stability/ is of kind {kind!r}"
+    for p in shipped:
+        validate(read_yaml(configs_dir() / p), schema, p)
+    for name, arity in (("analyse", 1), ("report_text", 1), ("write_plots", 2)):
+        function = getattr(module, name)
+        assert callable(function) and len(inspect.signature(function).parameters) == arity, name
+
+
+def _is_experiment(data) -> bool:
+    return isinstance(data, dict) and "controllers" in data and "tuning" in data
+
+
+@pytest.mark.parametrize("path", CONFIGS)
+def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
+    """Contract: each file under configs/ validates as what its folder says it is; an experiment
+    config also runs every robot × controller for 1 s without a failure; a sweep's points expand."""
+    full = configs_dir() / path
+    data = yaml.safe_load(full.read_text())
+    folder = path.split("/")[0] if "/" in path else ""
+    if folder == "robots":
+        assert RobotReadout.from_model(build(load_robot(full))[0]).n_joints >= 2
+    elif folder == "stability":
+        schema, _ = CASES[data["kind"]]
+        validate(data, schema, path)
+    elif folder == "robustness":
+        validate(data, example_schema(data), path)
+    elif folder == "sweeps":
+        sweep = load_sweep(full)
+        assert len(points(sweep, full.parent)) >= 2
+    else:
+        assert _is_experiment(data), f"{path}: not an experiment config, and in no folder of another kind"
+        config = load_experiment(full, ["sim.duration=1"])
+        results = run_suite(config, progress=False)
+        assert len(results) == len(config.robots) * len(config.controllers)
+        for r in results:
+            assert r.failure is None and np.all(np.isfinite(r.metrics.mse_deg2)), (r.robot, r.controller, r.failure)
