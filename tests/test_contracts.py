@@ -7,7 +7,9 @@ here: robot modules, stability cases, and every YAML file under configs/.
 
 from __future__ import annotations
 
+import ast
 import inspect
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -99,3 +101,47 @@ def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
         assert len(results) == len(config.robots) * len(config.controllers)
         for r in results:
             assert r.failure is None and np.all(np.isfinite(r.metrics.mse_deg2)), (r.robot, r.controller, r.failure)
+
+
+#: docs/architecture.md's ranks: a layer imports only layers of a lower rank.
+RANKS = {
+    "resources": 0,
+    "fuzzy": 0,
+    "control": 1,
+    "robot": 1,
+    "config": 2,
+    "sim": 3,
+    "robustness": 3,
+    "analysis": 4,
+    "record": 4,
+    "stability": 5,
+    "experiment": 6,
+    "sweep": 7,
+    "cli": 8,
+}
+
+
+def test_no_layer_imports_a_layer_above_it():
+    """Every mrrsim import (module level or inside a function) goes to the same layer or a lower
+    rank, and the map in docs/architecture.md lists every layer."""
+    package = Path(__file__).resolve().parent.parent / "mrrsim"
+    layers = {p.stem if p.is_file() else p.name for p in package.iterdir() if p.suffix == ".py" or p.is_dir()}
+    layers -= {"__init__", "__pycache__", "models", "configs"}
+    assert layers == set(RANKS), "a layer is missing from RANKS (and docs/architecture.md)"
+    upward = []
+    for path in package.rglob("*.py"):
+        parts = path.relative_to(package).parts
+        layer = parts[0].removesuffix(".py")
+        if layer == "__init__":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else []
+            names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            for name in names:
+                other = name.split(".")[1] if name.startswith("mrrsim.") else None
+                if other in RANKS and other != layer and RANKS[other] >= RANKS[layer]:
+                    upward.append(f"{path.relative_to(package)} imports {name}")
+    assert not upward, upward
+    text = (package.parent / "docs" / "architecture.md").read_text()
+    for layer, rank in RANKS.items():
+        assert f"| {rank} | `mrrsim.{layer}` |" in text, layer
