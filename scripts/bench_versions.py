@@ -4,9 +4,9 @@ interleaved, so that both see the same machine load.
     git worktree add /tmp/old <commit>
     python scripts/bench_versions.py --old /tmp/old --new . --repeats 9
 
-Each repeat runs ``bench_loop.py --repeats 1`` once per tree (old first, then new, alternating
-the order every repeat) with that tree first on PYTHONPATH, and reads its suite wall time and
-its suite / floor ratio. Prints the per-tree medians and the median of new/old ratio pairs.
+Each repeat runs the tree's own ``scripts/bench_loop.py --repeats 1`` once per tree (old first,
+then new, alternating the order every repeat) with that tree first on PYTHONPATH, and reads its
+suite wall time and its suite / floor ratio. Prints the per-tree medians and the median of new/old ratio pairs.
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-SCRIPT = Path(__file__).resolve().parent / "bench_loop.py"
 SUITE = re.compile(r"^paper suite \(mrrsim run, recording off\)\s+([\d.]+)", re.M)
 FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+([\d.]+)", re.M)
 
@@ -27,7 +26,8 @@ FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+(
 def measure(tree: Path, duration: float) -> tuple[float, float, float]:
     """(suite s, floor s, suite / floor) of one bench_loop run on ``tree``'s sources."""
     env = {**os.environ, "PYTHONPATH": f"{tree.resolve()}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    cmd = [sys.executable, str(SCRIPT), "--repeats", "1", "--duration", str(duration), "--ticks", "300"]
+    script = tree.resolve() / "scripts" / "bench_loop.py"
+    cmd = [sys.executable, str(script), "--repeats", "1", "--duration", str(duration), "--ticks", "300"]
     out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=tree).stdout
     suite, floor = SUITE.search(out), FLOOR.search(out)
     if suite is None or floor is None:
