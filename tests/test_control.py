@@ -111,7 +111,7 @@ def test_regressor_times_table_4_2_is_the_fixed_controller(sets):
     e, ed = _errors()
     law = _law([sets], adaptation="gradient", lam=[0.01, 0.02])
     x = _x(e, ed)
-    big_x = law.regressor(x, *law.rule_base.firing_interval(x))
+    big_x = law.regressor(x, law.rule_base.firing(x))
     np.testing.assert_allclose(law.theta0[0], np.concatenate([A1, A2]))
     np.testing.assert_allclose(big_x @ law.theta0[0], _mn_by_hand(sets, x), rtol=1e-12)
 
@@ -126,7 +126,7 @@ def test_gradient_law_updates_theta_by_f_inverse_x_transpose_r(f):
         law.reset(3, 2)
         tau, parts = law(e, ed, dt)
         x = _x(e, ed)
-        big_x = law.regressor(x, *law.rule_base.firing_interval(x))
+        big_x = law.regressor(x, law.rule_base.firing(x))
         r = x[..., 1] + lam * x[..., 0]
         xtr = big_x * r[..., None]
         if shared:
@@ -146,7 +146,7 @@ def test_gradient_law_with_a_full_f_matrix():
     law.reset(3, 2)
     _, parts = law(e, ed, 0.01)
     x = _x(e, ed)
-    xtr = law.regressor(x, *law.rule_base.firing_interval(x)) * (x[..., 1] + 0.5 * x[..., 0])[..., None]
+    xtr = law.regressor(x, law.rule_base.firing(x)) * (x[..., 1] + 0.5 * x[..., 0])[..., None]
     want = np.concatenate([A1, A2]) + 0.01 * np.linalg.solve(f, xtr.reshape(-1, 18).T).T.reshape(3, 2, 18)
     np.testing.assert_allclose(parts["theta"], want, rtol=1e-12)
 
@@ -158,7 +158,7 @@ def test_algebraic_law_gives_x_f_inverse_x_transpose_r():
     law.reset(3, 2)
     tau, parts = law(e, ed, 0.01)
     x = _x(e, ed)
-    big_x = law.regressor(x, *law.rule_base.firing_interval(x))
+    big_x = law.regressor(x, law.rule_base.firing(x))
     np.testing.assert_allclose(tau, GAIN * (big_x**2).sum(-1) * parts["r"] / 10.0)
 
 

@@ -69,7 +69,7 @@ def test_linear_engines_weights_give_their_output(name):
     f_upper = rng.uniform(0.1, 1.0, (4, 9))
     f_lower = f_upper if spec.type1_only else f_upper * rng.uniform(0.2, 1.0, (4, 9))
     params = {p: rng.uniform(0.1, 0.9, (4,)) for p in spec.params}
-    phi = spec.weights(f_lower, f_upper, **params)
+    phi = spec.weights(np.stack([f_lower, f_upper], axis=-2), **params)
     for _ in range(3):
         y = rng.normal(size=(4, 9))
         np.testing.assert_allclose(np.sum(phi * y, axis=-1), spec.output(f_lower, f_upper, y, y, **params), rtol=1e-12)

@@ -126,15 +126,15 @@ class FuzzyPD(ControlLaw):
         np.divide(e_dot, self.e_dot_scale, out=x[..., 1])
         return np.maximum(np.minimum(x, 1.0, out=x), -1.0, out=x)
 
-    def regressor(self, x: FloatArray, f_lower: FloatArray, f_upper: FloatArray) -> FloatArray:
-        """X of shape (B, J, 2M) for normalised inputs x (B, J, 2) and their firing interval."""
-        phi = self.engine.weights(f_lower, f_upper, **self.params)
+    def regressor(self, x: FloatArray, f: FloatArray) -> FloatArray:
+        """X of shape (B, J, 2M) for normalised inputs x (B, J, 2) and their stacked firing f (B, J, 2, M)."""
+        phi = self.engine.weights(f, **self.params)
         return (x[..., :, None] * phi[..., None, :]).reshape(phi.shape[:-1] + (2 * phi.shape[-1],))
 
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         if self.theta is None:
             raise RuntimeError("call reset() before the first tick")
-        u_pd = self.pd.torque(e, e_dot)
+        u_pd = self.pd.kp * e + self.pd.kd * e_dot  # PD.torque, inline on the hot path
         x = self.normalised(e, e_dot)
         f = self.rule_base.firing(x)  # (B, J, 2, M): lower, upper
         f_lower, f_upper = f[..., 0, :], f[..., 1, :]
@@ -142,7 +142,7 @@ class FuzzyPD(ControlLaw):
         if not self.engine.linear:
             y = self.engine.output(f_lower, f_upper, *self.rule_base.rule_outputs(x), **self.params)
         else:
-            big_x = self.regressor(x, f_lower, f_upper)
+            big_x = self.regressor(x, f)
             if self._any_adapts:
                 parts["r"] = r = x[..., 1] + self.lam * x[..., 0]
                 self._adapt(big_x * r[..., None], dt)

@@ -9,7 +9,9 @@ a batch may have its own.
 
 Each of these engines is linear in the rule outputs: y = Σφⁱyⁱ. The ``*_weights`` functions
 give φ of shape (..., M), which is ∂y/∂yⁱ, the regressor of an adaptive law that tunes the
-consequents (4.25)–(4.29).
+consequents (4.25)–(4.29); they take the firing strengths stacked as
+:meth:`~mrrsim.fuzzy.rules.RuleBase.firing` gives them, f of shape (..., 2, M) with f̲ = f[..., 0, :]
+and f̄ = f[..., 1, :].
 """
 
 from __future__ import annotations
@@ -68,51 +70,48 @@ def tsk3(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: ArrayLike) -> 
     return tsk4(f_lower, f_upper, y, q, 1.0 - np.asarray(q, dtype=float))
 
 
-def _normalised(f: ArrayLike, bound: str = "lower") -> tuple[FloatArray, FloatArray]:
-    """(f, Σf) with Σf of shape (..., 1), after checking that Σf > 0."""
+def _firing_sums(f: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """The stacked firing f (..., 2, M) and its sums (S̲, S̄) of shape (..., 2, 1), after checking S̲ > 0."""
     f = np.asarray(f, dtype=float)
     s = f.sum(axis=-1, keepdims=True)
-    require_coverage(s[..., 0], bound)
+    require_coverage(s[..., 0, 0], "lower")
     return f, s
 
 
-def tsk1_weights(f_lower: ArrayLike, f_upper: ArrayLike) -> FloatArray:
+def tsk1_weights(f: ArrayLike) -> FloatArray:
     """φ of (3.25) and of Nie–Tan: (f̲ⁱ + f̄ⁱ) / (S̲ + S̄)."""
-    f_lower, s_lower = _normalised(f_lower)
-    f_upper = np.asarray(f_upper, dtype=float)
-    return (f_lower + f_upper) / (s_lower + f_upper.sum(axis=-1, keepdims=True))
+    f, s = _firing_sums(f)
+    return (f[..., 0, :] + f[..., 1, :]) / (s[..., 0, :] + s[..., 1, :])
 
 
-def tsk4_weights(f_lower: ArrayLike, f_upper: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
+def tsk4_weights(f: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
     """φ of (3.28): (m·f̲ⁱ + n·f̄ⁱ) / (m·S̲ + n·S̄)."""
-    f_lower, s_lower = _normalised(f_lower)
-    f_upper = np.asarray(f_upper, dtype=float)
+    f, s = _firing_sums(f)
     m, n = np.asarray(m, dtype=float)[..., None], np.asarray(n, dtype=float)[..., None]
-    return (m * f_lower + n * f_upper) / (m * s_lower + n * f_upper.sum(axis=-1, keepdims=True))
+    return (m * f[..., 0, :] + n * f[..., 1, :]) / (m * s[..., 0, :] + n * s[..., 1, :])
 
 
-def tsk5_weights(f_lower: ArrayLike, f_upper: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
+def tsk5_weights(f: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
     """φ of (3.29): m·w̲ⁱ + n·w̄ⁱ with w̲ⁱ = f̲ⁱ/S̲, w̄ⁱ = f̄ⁱ/S̄, so that (4.7) is Σφⁱuⁱ."""
-    f_lower, s_lower = _normalised(f_lower)
-    f_upper = np.asarray(f_upper, dtype=float)
-    m, n = np.asarray(m, dtype=float)[..., None], np.asarray(n, dtype=float)[..., None]
-    return f_lower / s_lower * m + f_upper / f_upper.sum(axis=-1, keepdims=True) * n
+    f, s = _firing_sums(f)
+    w = f / s
+    return w[..., 0, :] * np.asarray(m, dtype=float)[..., None] + w[..., 1, :] * np.asarray(n, dtype=float)[..., None]
 
 
-def tsk2_weights(f_lower: ArrayLike, f_upper: ArrayLike, q: ArrayLike) -> FloatArray:
+def tsk2_weights(f: ArrayLike, q: ArrayLike) -> FloatArray:
     """φ of (3.26): TSK5's with m = q, n = 1 − q."""
-    return tsk5_weights(f_lower, f_upper, q, 1.0 - np.asarray(q, dtype=float))
+    return tsk5_weights(f, q, 1.0 - np.asarray(q, dtype=float))
 
 
-def tsk3_weights(f_lower: ArrayLike, f_upper: ArrayLike, q: ArrayLike) -> FloatArray:
+def tsk3_weights(f: ArrayLike, q: ArrayLike) -> FloatArray:
     """φ of (3.27): TSK4's with m = q, n = 1 − q."""
-    return tsk4_weights(f_lower, f_upper, q, 1.0 - np.asarray(q, dtype=float))
+    return tsk4_weights(f, q, 1.0 - np.asarray(q, dtype=float))
 
 
 def weighted_average_weights(f: ArrayLike) -> FloatArray:
-    """φ of the T1 output (2.3): fⁱ / Σf."""
-    f, s = _normalised(f)
-    return f / s
+    """φ of the T1 output (2.3): fⁱ / Σf, from the lower (= T1) firing strengths."""
+    f, s = _firing_sums(f)
+    return f[..., 0, :] / s[..., 0, :]
 
 
 def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:

@@ -3,7 +3,8 @@
 Each entry adapts one engine to the common call ``output(f_lower, f_upper, y_left, y_right,
 **params) -> y`` and says which parameters it takes and whether it accepts interval
 consequents. An engine that is linear in crisp rule outputs (y = Σφⁱyⁱ) also gives
-``weights(f_lower, f_upper, **params) -> φ``: the regressor that adaptive controllers need.
+``weights(f, **params) -> φ`` from the stacked firing strengths f (..., 2, M) of
+:meth:`~mrrsim.fuzzy.rules.RuleBase.firing`: the regressor that adaptive controllers need.
 Parameters broadcast against the firing strengths' leading axes, so an engine evaluates rows
 of a row-stacked rule base with a parameter per row in one call. A new engine is one function
 in its own module plus one line here; the contract tests in tests/test_system.py run over
@@ -28,7 +29,7 @@ class Engine:
     reference: str
     type1_only: bool = False
     weights: Callable[..., FloatArray] | None = None
-    """φ(f_lower, f_upper, **params) with y = Σφⁱyⁱ, for engines linear in the rule outputs; else None."""
+    """φ(f, **params) with y = Σφⁱyⁱ (f stacked (..., 2, M)), for engines linear in the rule outputs; else None."""
 
     @property
     def linear(self) -> bool:
@@ -64,7 +65,7 @@ ENGINES: dict[str, Engine] = {
             False,
             "(2.3)",
             type1_only=True,
-            weights=lambda f_lower, f_upper: closed_form.weighted_average_weights(f_lower),
+            weights=closed_form.weighted_average_weights,
         ),
     )
 }
