@@ -8,6 +8,7 @@ loop still makes one controller call per tick for the whole group.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from typing import Sequence
 
 import numpy as np
@@ -18,10 +19,9 @@ from mrrsim.control.laws import ControlLaw, FloatArray, Parts
 class Stack(ControlLaw):
     """``members[k] = (law, rows)``: law k computes rows ``rows`` of the batch.
 
-    The parts of all members are merged into arrays over the whole batch; rows whose law does
-    not report a part hold NaN there, and :meth:`row_parts` says which parts each row has.
-    The merged arrays are reused from tick to tick: a caller that keeps them copies them (the
-    loop does).
+    Its parts are :class:`StackedParts`: each member's own by rows, merged over the batch only
+    when read (the loop records the blocks as they are, one copy each); :meth:`row_parts` says
+    which parts each row has.
     """
 
     def __init__(self, members: Sequence[tuple[ControlLaw, Sequence[int]]]) -> None:
@@ -36,7 +36,6 @@ class Stack(ControlLaw):
         for k, index in enumerate(self._index):
             self._owner[index] = k
         self._keys: list[frozenset[str]] = [frozenset()] * len(members)
-        self._parts: Parts = {}
 
     @property
     def rows(self) -> int:
@@ -47,27 +46,48 @@ class Stack(ControlLaw):
             raise ValueError(f"a Stack of {self.rows} rows cannot run a batch of {batch}")
         for (law, _), index in zip(self.members, self._index):
             law.reset(index.size, n_joints)
-        self._parts = {}
 
-    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, StackedParts]:
         tau = np.empty_like(e)
-        merged = self._parts
+        blocks = []
         for k, (law, rows) in enumerate(self.members):
             tau[rows], parts = law(e[rows], e_dot[rows], dt)
             if not self._keys[k]:
                 self._keys[k] = frozenset(parts)
-            for key, value in parts.items():
-                buffer = merged.get(key)
-                if buffer is None:
-                    buffer = merged[key] = np.full((self.rows,) + np.shape(value)[1:], np.nan)
-                buffer[rows] = value
-        return tau, merged
+            blocks.append((rows, parts))
+        return tau, StackedParts(self.rows, blocks)
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         k = self._owner[row]
         law = self.members[k][0]
         own = getattr(law, "row_parts", lambda row: None)(int(np.flatnonzero(self._index[k] == row)[0]))
         return self._keys[k] if own is None else own
+
+
+class StackedParts(Mapping):
+    """A stack's parts as ``blocks`` of (rows, that law's parts); read by key, a part is merged
+    over the whole batch, NaN in the rows whose law does not report it."""
+
+    def __init__(self, rows: int, blocks: list[tuple[slice | np.ndarray, Parts]]) -> None:
+        self.rows, self.blocks = rows, blocks
+
+    def __getitem__(self, key: str) -> FloatArray:
+        merged = None
+        for rows, parts in self.blocks:
+            if key in parts:
+                value = parts[key]
+                if merged is None:
+                    merged = np.full((self.rows,) + np.shape(value)[1:], np.nan)
+                merged[rows] = value
+        if merged is None:
+            raise KeyError(key)
+        return merged
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(dict.fromkeys(key for _, parts in self.blocks for key in parts))
+
+    def __len__(self) -> int:
+        return sum(1 for _ in self)
 
 
 def as_slice(index: np.ndarray) -> np.ndarray | slice:

@@ -27,7 +27,8 @@ class TrackingController:
     """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė).
 
     ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered).
-    After each :meth:`step`, :attr:`last` holds what the controller saw and computed.
+    After each :meth:`step`, :attr:`last` holds what the controller saw and computed
+    (:attr:`blocks`: the same by rows, without merging a stack's parts).
     """
 
     def __init__(self, law: ControlLaw, reference: Reference, period: float, rate_cutoff_hz: float | None = None):
@@ -35,7 +36,8 @@ class TrackingController:
         self.reference = reference
         self.period = float(period)
         self.rate = RateEstimator(period, rate_cutoff_hz)
-        self.last: Parts = {}
+        self.own: Parts = {}
+        self.parts: Parts = {}
         self._single = False
 
     def reset(self, q_measured: ArrayLike, t: float = 0.0) -> None:
@@ -58,16 +60,21 @@ class TrackingController:
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est
         tau, parts = self.law(e, e_dot, self.period)
-        self.last = {
-            "q_d": q_ref[None],
-            "qd_d": qd_ref[None],
-            "e": e,
-            "e_dot": e_dot,
-            "qd_est": qd_est,
-            "tau": tau,
-            **parts,
-        }
+        self.own = {"q_d": q_ref[None], "qd_d": qd_ref[None], "e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau}
+        self.parts = parts
         return tau[0] if self._single else tau
+
+    @property
+    def last(self) -> Parts:
+        """What the controller saw and computed at the last :meth:`step`: its own series and the law's parts."""
+        return {**self.own, **self.parts}
+
+    @property
+    def blocks(self) -> list[tuple[slice | np.ndarray, Parts]]:
+        """:attr:`last` as blocks of (batch rows, series) without merging: the controller's own
+        series over every row, then the law's parts (a stack's by member)."""
+        law = getattr(self.parts, "blocks", None) or [(slice(None), self.parts)]
+        return [(slice(None), self.own), *law]
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         """The keys of :attr:`last` that mean something for batch row ``row``; None: all of them."""

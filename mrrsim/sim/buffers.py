@@ -33,17 +33,25 @@ class TraceBuffers:
             self.failure[i], self.length[i], self.active[i] = f"t = {self.t[k]:.3f} s: {reason(i)}", k, False
         return np.flatnonzero(self.active)
 
-    def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, last: dict[str, np.ndarray]) -> None:
-        """Tick k of group g: what its encoders measured and what its controller reported."""
-        if self.keep_internals and not self.internals[g]:  # what the Trace holds is not kept twice
-            shape = (len(self.t),)
-            self.internals[g] = {
-                key: np.full(shape + np.shape(v), np.nan) for key, v in last.items() if key not in _IN_TRACE
-            }
-        for key, buffer in self.internals[g].items():
-            buffer[k] = last[key]
-        r = self.record
-        r["q_meas"][k, rows], r["q_d"][k, rows], r["qd_d"][k, rows] = q_meas, last["q_d"], last["qd_d"]
+    def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, controller) -> None:
+        """Tick k of group g: what its encoders measured and what its controller reported, each
+        block of the controller's series copied once into the group's buffers."""
+        internals = self.internals[g]
+        if self.keep_internals and not internals:  # what the Trace holds is not kept twice
+            internals.update(self._allocate(controller.blocks, self.groups.sizes[g]))
+        if internals:
+            for block_rows, series in controller.blocks:
+                for key, value in series.items():
+                    buffer = internals.get(key)
+                    if buffer is not None:
+                        buffer[k, block_rows] = value
+        r, own = self.record, controller.own
+        r["q_meas"][k, rows], r["q_d"][k, rows], r["qd_d"][k, rows] = q_meas, own["q_d"], own["qd_d"]
+
+    def _allocate(self, blocks, rows: int) -> dict[str, np.ndarray]:
+        """A NaN-filled (ticks, rows, …) buffer for every series of the blocks but those the Trace holds."""
+        shapes = {key: np.shape(v)[1:] for _, series in blocks for key, v in series.items() if key not in _IN_TRACE}
+        return {key: np.full((len(self.t), rows) + shape, np.nan) for key, shape in shapes.items()}
 
     def plant_tick(self, k: int, q, qd, commands, tau, tau_d) -> None:
         """Tick k's true state, commanded and applied torques and disturbance."""
@@ -59,9 +67,8 @@ class TraceBuffers:
             span = slice(start, max(start, min(stop, int(self.length[i]))))
             fields = {name: values[span, i] for name, values in self.record.items()}
             row, meaningful = self.groups.row_of[i], self.groups.row_parts(i)
-            # Internals a group shares have one row (the reference): every run takes row 0 of those.
             controller = {
-                key: v[span, row if v.shape[1] > 1 else 0]
+                key: v[span, row]
                 for key, v in self.internals[self.groups.group_of[i]].items()
                 if meaningful is None or key in meaningful
             }

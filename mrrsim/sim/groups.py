@@ -19,6 +19,7 @@ class ControllerGroups:
         self.members = [as_slice(np.array(g)) for g in groups.values()]
         self.controllers = [runs[g[0]].controller for g in groups.values()]
         self.sensors = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
+        self.sizes = [len(g) for g in groups.values()]
         self.row_of = np.empty(len(runs), dtype=np.intp)
         self.group_of = np.empty(len(runs), dtype=np.intp)
         for g, rows in enumerate(groups.values()):
@@ -40,11 +41,11 @@ class ControllerGroups:
 
     def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record) -> None:
         """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``;
-        ``record(g, k, rows, q_meas, last)`` receives what each group measured and computed."""
+        ``record(g, k, rows, q_meas, controller)`` receives what each group measured and computed."""
         for g, (controller, rows, sense) in enumerate(zip(self.controllers, self.members, self.sensors)):
             q_meas = sense(q[rows])
             commands[rows] = controller.step(t, q_meas)
-            record(g, k, rows, q_meas, controller.last)
+            record(g, k, rows, q_meas, controller)
 
     def row_parts(self, run: int) -> frozenset[str] | None:
         """The internals that mean something for ``run`` (None: all its group reports)."""
