@@ -4,7 +4,7 @@ interleaved, so that both see the same machine load.
     git worktree add /tmp/old <commit>
     python scripts/bench_versions.py --old /tmp/old --new . --repeats 9
 
-Each repeat runs the tree's own ``scripts/bench_loop.py --repeats 1`` once per tree (old first,
+Each repeat runs the tree's own ``scripts/bench_loop.py --repeats INNER`` once per tree (old first,
 then new, alternating the order every repeat) with that tree first on PYTHONPATH, and reads its
 suite wall time and its suite / floor ratio. Prints the per-tree medians and the median of new/old ratio pairs.
 """
@@ -23,11 +23,12 @@ SUITE = re.compile(r"^paper suite \(mrrsim run, recording off\)\s+([\d.]+)", re.
 FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+([\d.]+)", re.M)
 
 
-def measure(tree: Path, duration: float) -> tuple[float, float, float]:
-    """(suite s, floor s, suite / floor) of one bench_loop run on ``tree``'s sources."""
+def measure(tree: Path, duration: float, inner: int) -> tuple[float, float, float]:
+    """(suite s, floor s, suite / floor) of one bench_loop run on ``tree``'s sources (its medians
+    over ``inner`` interleaved repeats)."""
     env = {**os.environ, "PYTHONPATH": f"{tree.resolve()}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     script = tree.resolve() / "scripts" / "bench_loop.py"
-    cmd = [sys.executable, str(script), "--repeats", "1", "--duration", str(duration), "--ticks", "300"]
+    cmd = [sys.executable, str(script), "--repeats", str(inner), "--duration", str(duration), "--ticks", "300"]
     out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=tree).stdout
     suite, floor = SUITE.search(out), FLOOR.search(out)
     if suite is None or floor is None:
@@ -41,12 +42,15 @@ def main() -> None:
     parser.add_argument("--new", type=Path, default=Path("."), help="source tree of the new code")
     parser.add_argument("--repeats", type=int, default=9)
     parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument(
+        "--inner", type=int, default=1, help="repeats inside each bench_loop run (its median; 3 steadies a noisy machine)"
+    )
     args = parser.parse_args()
     rows: dict[str, list[tuple[float, float, float]]] = {"old": [], "new": []}
     for k in range(args.repeats):
         order = ("old", "new") if k % 2 == 0 else ("new", "old")
         for name in order:
-            rows[name].append(measure(getattr(args, name), args.duration))
+            rows[name].append(measure(getattr(args, name), args.duration, args.inner))
         print(f"repeat {k + 1}: " + ", ".join(f"{n} {rows[n][-1][2]:.3f}" for n in ("old", "new")), flush=True)
     print(f"\n{'tree':<6} {'suite (s)':>10} {'floor (s)':>10} {'suite/floor':>12}   median of {args.repeats}")
     for name in ("old", "new"):

@@ -41,7 +41,7 @@ class Outcome:
 
 def run(
     config: ExperimentConfig,
-    logs: Path = Path("logs"),
+    logs: str | Path = "logs",
     record: bool = True,
     figures: bool = True,
     progress: bool = True,
