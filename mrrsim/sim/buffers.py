@@ -22,6 +22,7 @@ class TraceBuffers:
         self.record["tau_d"] = np.zeros((n_ticks, n_runs, n_joints))
         self.groups, self.keep_internals = groups, keep_internals
         self.internals: list[dict[str, np.ndarray]] = [{} for _ in range(len(groups))]  # key -> (ticks, rows, ...)
+        self._plans: list[list | None] = [None] * len(groups)  # per group: (block, key, buffer) to copy each tick
         self.length = np.full(n_runs, n_ticks)
         self.failure: list[str | None] = [None] * n_runs
         self.active = np.ones(n_runs, dtype=bool)
@@ -36,17 +37,23 @@ class TraceBuffers:
     def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, controller) -> None:
         """Tick k of group g: what its encoders measured and what its controller reported, each
         block of the controller's series copied once into the group's buffers."""
-        internals = self.internals[g]
-        if self.keep_internals and not internals:  # what the Trace holds is not kept twice
-            internals.update(self._allocate(controller.blocks, self.groups.sizes[g]))
-        if internals:
-            for block_rows, series in controller.blocks:
-                for key, value in series.items():
-                    buffer = internals.get(key)
-                    if buffer is not None:
-                        buffer[k, block_rows] = value
         r, own = self.record, controller.own
         r["q_meas"][k, rows], r["q_d"][k, rows], r["qd_d"][k, rows] = q_meas, own["q_d"], own["qd_d"]
+        if not self.keep_internals:
+            return
+        blocks = controller.blocks
+        plan = self._plans[g]
+        if plan is None:  # the first tick: a buffer per series, and which block fills which rows
+            self.internals[g] = self._allocate(blocks, self.groups.sizes[g])
+            plan = self._plans[g] = [
+                (b, key, self.internals[g][key])
+                for b, (_, series) in enumerate(blocks)
+                for key in series
+                if key not in _IN_TRACE
+            ]
+        for b, key, buffer in plan:
+            block_rows, series = blocks[b]
+            buffer[k, block_rows] = series[key]
 
     def _allocate(self, blocks, rows: int) -> dict[str, np.ndarray]:
         """A NaN-filled (ticks, rows, …) buffer for every series of the blocks but those the Trace holds."""
