@@ -14,7 +14,6 @@ from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
 from mrrsim.record import provenance
 from mrrsim.record.reader import read_run
-from mrrsim.record.figures import write_figures
 
 
 def results_document(
@@ -66,6 +65,10 @@ def run_entries(
 
 def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:
     """The thesis's figures (efforts, errors, Θ(t)) for every robot of the suite, into ``directory``."""
+    # matplotlib only when figures are drawn: imported with mrrsim.experiment, its objects made
+    # every later full garbage collection slower (one such pass of ~60 ms per paper suite run).
+    from mrrsim.record.figures import write_figures
+
     effort_groups: dict[str, list[str]] = {}
     for c in config.controllers:
         if c.effort_group is not None:
