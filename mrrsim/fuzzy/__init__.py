@@ -21,7 +21,7 @@ from mrrsim.fuzzy.membership import (
 )
 from mrrsim.fuzzy.rules import LinearConsequents, RuleBase
 from mrrsim.fuzzy.system import FuzzySystem, Inference
-from mrrsim.fuzzy.tnorm import TNORMS, minimum, product
+from mrrsim.fuzzy.tnorm import TNORMS
 from mrrsim.fuzzy.type_reduction import TypeReduced, eiasc, enhanced_karnik_mendel, karnik_mendel
 from mrrsim.fuzzy.wu_mendel import UncertaintyBounds, wu_mendel, wu_mendel_weights
 
@@ -49,9 +49,7 @@ __all__ = [
     "gaussian_uncertain_std",
     "karnik_mendel",
     "macvicar_whelan_rule_base",
-    "minimum",
     "nie_tan",
-    "product",
     "resolve_engine",
     "triangular",
     "tsk1",

@@ -14,12 +14,15 @@ membership function of a triangular or trapezoidal footprint of uncertainty.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import ClassVar, Self, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+#: Inputs of at most this many values get their parameters broadcast once (see Trapezoidal).
+_BROADCAST_ONCE = 4096
 
 
 class MembershipFunction:
@@ -157,14 +160,37 @@ class Trapezoidal(MembershipFunction):
             object.__setattr__(self, "_inv_fall", inv_fall)
             object.__setattr__(self, "_fall_offset", np.where(right, 1.0, d * inv_fall))
         object.__setattr__(self, "_unit_height", bool(np.all(self.height == 1.0)))
+        object.__setattr__(self, "_edge_cache", (None, ()))
+
+    def _edge_parameters(self, shape: tuple[int, ...]) -> tuple[tuple[int, ...], tuple[FloatArray, ...]]:
+        """The output shape for inputs of ``shape``, and (1/rise, rise offset, 1/fall, fall offset).
+        For the small inputs of a controller tick (at most ``_BROADCAST_ONCE`` values) both are
+        kept for the last shape seen, the parameters broadcast to it and contiguous: NumPy's
+        broadcasting costs a small array more than the arithmetic."""
+        cached_shape, cached = self._edge_cache
+        if cached_shape == shape:
+            return cached
+        parameters = (self._inv_rise, self._rise_offset, self._inv_fall, self._fall_offset)
+        full = np.broadcast_shapes(shape, self._inv_rise.shape)
+        if math.prod(full) > _BROADCAST_ONCE:
+            return full, parameters
+        cached = full, tuple(np.broadcast_to(p, full).copy() for p in parameters)
+        object.__setattr__(self, "_edge_cache", (shape, cached))
+        return cached
 
     def _edges(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """The rising and falling edges x/(b − a) − a/(b − a) and d/(d − c) − x/(d − c), new arrays."""
         x = np.asarray(x, dtype=float)
-        return x * self._inv_rise + self._rise_offset, self._fall_offset - x * self._inv_fall
+        full, (inv_rise, rise_offset, inv_fall, fall_offset) = self._edge_parameters(x.shape)
+        rise = np.multiply(x, inv_rise, out=np.empty(full))
+        rise += rise_offset
+        fall = np.multiply(x, inv_fall, out=np.empty(full))
+        return rise, np.subtract(fall_offset, fall, out=fall)
 
     def __call__(self, x: ArrayLike) -> FloatArray:
         rise, fall = self._edges(x)
-        mu = np.maximum(np.minimum(np.minimum(rise, fall), 1.0), 0.0)
+        mu = np.minimum(rise, fall, out=rise)
+        np.maximum(np.minimum(mu, 1.0, out=mu), 0.0, out=mu)
         return mu if self._unit_height else self.height * mu
 
     def derivative(self, x: ArrayLike) -> FloatArray:

@@ -179,12 +179,12 @@ class RuleBase:
             )
             for cls in classes
         ]
-        # (2, M, n): the atom holding rule i's lower (0) or upper (1) membership for input j.
-        index = np.empty((2,) + self.antecedents.shape, dtype=np.intp)
+        # Per input j, (2, M): the atom holding rule i's lower (0) or upper (1) membership.
+        index = np.empty((len(self.terms), 2, self.antecedents.shape[0]), dtype=np.intp)
         for i, rule in enumerate(self.antecedents):
             for j, k in enumerate(rule):
-                index[:, i, j] = position[list(term_atoms[j][k])]
-        self._atom_index = index
+                index[j, :, i] = position[list(term_atoms[j][k])]
+        self._input_atoms = list(index)
         self.is_type1 = all(isinstance(t, MembershipFunction) for ts in self.terms for t in ts)
         self.rows: int | None = None
         """None for an ordinary base; B for one made by :meth:`stack_rows`."""
@@ -264,7 +264,11 @@ class RuleBase:
 
     def firing(self, x: ArrayLike) -> FloatArray:
         """f̲ and f̄ stacked, shape (..., 2, M): [..., 0, :] lower, [..., 1, :] upper."""
-        return self._tnorm(self.memberships(x)[..., self._atom_index], axis=-1)
+        mu = self.memberships(x)
+        f = mu[..., self._input_atoms[0]]
+        for atoms in self._input_atoms[1:]:  # T(T(μ₁, μ₂), μ₃) …: one ufunc call per input
+            self._tnorm(f, mu[..., atoms], out=f)
+        return f
 
     def rule_outputs(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(y_left, y_right) of every rule, shape (..., M); the same array for crisp consequents."""

@@ -1,26 +1,17 @@
-"""t-norms that combine antecedent memberships into a rule's firing strength, (2.4), (2.18)–(2.19)."""
+"""t-norms that combine antecedent memberships into a rule's firing strength, (2.4), (2.18)–(2.19).
+
+A t-norm is a binary NumPy ufunc: a rule's strength is the memberships of its inputs combined
+pairwise in input order, ``T(T(μ₁, μ₂), μ₃)``, and ``T.reduce`` combines along an axis.
+"""
 
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
-from numpy.typing import NDArray
 
-TNorm = Callable[..., NDArray[np.float64]]
+TNorm = np.ufunc
 
-
-def product(mu: NDArray[np.float64], axis: int = -1) -> NDArray[np.float64]:
-    """Algebraic product t-norm, the one the thesis's examples use."""
-    return np.multiply.reduce(mu, axis=axis)
-
-
-def minimum(mu: NDArray[np.float64], axis: int = -1) -> NDArray[np.float64]:
-    """Minimum t-norm."""
-    return np.minimum.reduce(mu, axis=axis)
-
-
-TNORMS: dict[str, TNorm] = {"product": product, "minimum": minimum}
+#: The algebraic product (the one the thesis's examples use) and the minimum.
+TNORMS: dict[str, TNorm] = {"product": np.multiply, "minimum": np.minimum}
 
 
 def resolve_tnorm(name: str) -> TNorm:
