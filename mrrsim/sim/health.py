@@ -23,6 +23,13 @@ class HealthCheck:
 
     def unhealthy(self, q: np.ndarray, qd: np.ndarray, active: np.ndarray) -> np.ndarray | None:
         """Active runs whose state must stop them; None when every run is healthy (the fast path)."""
+        if (
+            self.q_limit is not None
+            and self.qd_limit is not None
+            and np.abs(q).max() <= self.q_limit  # False for NaN, which max propagates
+            and np.abs(qd).max() <= self.qd_limit
+        ):
+            return None
         q_ok = np.abs(q) <= self.q_limit if self.q_limit is not None else np.isfinite(q)
         qd_ok = np.abs(qd) <= self.qd_limit if self.qd_limit is not None else np.isfinite(qd)
         healthy = (q_ok & qd_ok).all(axis=1)  # NaN fails every comparison
