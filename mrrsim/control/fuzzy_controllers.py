@@ -16,7 +16,8 @@ from typing_extensions import TypeAliasType
 
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.registry import ControllerRow, register_controller
-from mrrsim.control.schema import ControllerConfig, PerJoint, Strict, TuningConfig, per_joint
+from mrrsim.control.robust import NoRobustness, RobustConfig, noise_band
+from mrrsim.control.schema import ControllerConfig, PerJoint, Sensing, Strict, TuningConfig, per_joint
 from mrrsim.fuzzy import ENGINES, IntervalSet, RuleBase, Trapezoidal, macvicar_whelan_rule_base, resolve_engine
 from mrrsim.fuzzy.coverage import first_uncovered
 from mrrsim.fuzzy.macvicar_whelan import A1, A2, TERM_NAMES
@@ -149,6 +150,10 @@ class FuzzyController(ControllerConfig):
         """(law, Λ, shared Θ) of the adaptation: none for a fixed controller."""
         return "none", np.zeros(n_joints), False
 
+    def robustness(self, n_joints: int) -> dict[str, Any]:
+        """FuzzyPD's (sigma, nu, radius, dead_zone) of the robust modification: none for a fixed controller."""
+        return {"sigma": 0.0, "nu": 0.0, "radius": np.inf, "dead_zone": np.zeros(n_joints)}
+
 
 class FixedFuzzyController(FuzzyController):
     """PD + T1/IT2 TSK with fixed consequents (Sec. 4.2); with T1 sets the output is scaled by k = m + n."""
@@ -167,6 +172,17 @@ class VaryingFuzzyController(FuzzyController):
     lambda_: PerJoint = Field(alias="lambda", description="Λ of r = ė_n + Λe_n (diagonal)")
     law: Literal["gradient", "algebraic"] = Field("gradient", description="reading of (4.50)")
     shared_theta: bool = Field(False, description="one Θ for all joints, as (4.25) prints it")
+    robust: RobustConfig = Field(
+        default_factory=NoRobustness,
+        description="robust modification of the gradient law (mrrsim.control.robust): none, sigma, e_modification, "
+        "projection or dead_zone",
+    )
+
+    @model_validator(mode="after")
+    def _robust_gradient(self) -> VaryingFuzzyController:
+        if self.robust.kind != "none" and self.law != "gradient":
+            raise ValueError(f"robust: {self.robust.kind} modifies the gradient law, and law is {self.law!r}")
+        return self
 
     @field_validator("engine")
     @classmethod
@@ -181,8 +197,49 @@ class VaryingFuzzyController(FuzzyController):
     def adapts(self) -> bool:
         return True
 
+    @property
+    def theta0(self) -> np.ndarray:
+        """[a¹₁ … a⁹₁, a¹₂ … a⁹₂], the layout of FuzzyPD's Θ (4.27)."""
+        return np.concatenate([self.consequents.a1, self.consequents.a2])
+
     def adaptation(self, n_joints: int) -> tuple[str, np.ndarray, bool]:
         return self.law, per_joint(self.lambda_, n_joints, f"controllers[{self.name}].lambda"), self.shared_theta
+
+    def robustness(self, n_joints: int) -> dict[str, Any]:
+        out: dict[str, Any] = super().robustness(n_joints)
+        robust = self.robust
+        if robust.kind == "sigma":
+            out["sigma"] = robust.sigma
+        elif robust.kind == "e_modification":
+            out["nu"] = robust.nu
+        elif robust.kind == "projection":
+            out["radius"] = robust.radius
+        elif robust.kind == "dead_zone":
+            if robust.width is None:
+                raise ValueError(
+                    f"controllers[{self.name}].robust.width is null, to be sized from the run's sensor, and no run is planned"
+                )
+            out["dead_zone"] = per_joint(robust.width, n_joints, f"controllers[{self.name}].robust.width")
+        return out
+
+    def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> VaryingFuzzyController:
+        """A dead zone without a width gets ``sigmas`` standard deviations of r's sensor noise,
+        per joint (:func:`~mrrsim.control.robust.noise_band`)."""
+        if self.robust.kind != "dead_zone" or self.robust.width is not None:
+            return self
+        lam = self.adaptation(n_joints)[1]
+        e, e_dot = (
+            np.radians(per_joint(getattr(tuning, k), n_joints, self.tuning_key(k)))
+            for k in ("e_range_deg", "e_dot_range_deg_s")
+        )
+        band = [
+            noise_band(
+                sensing.noise_std, sensing.resolution, sensing.period, sensing.rate_cutoff_hz, e[j], e_dot[j], lam[j]
+            )
+            for j in range(n_joints)
+        ]
+        width = [self.robust.sigmas * b for b in band]
+        return self.model_copy(update={"robust": self.robust.model_copy(update={"width": width})})
 
 
 def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:
@@ -196,6 +253,7 @@ def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:
         p: [t.m if p == "m" else t.n if p == "n" else cfg.engine_params[p] for cfg, t in rows] for p in engine.params
     }
     laws, lams, shared = zip(*(cfg.adaptation(n_joints) for cfg, _ in rows))
+    robust = [cfg.robustness(n_joints) for cfg, _ in rows]
     return FuzzyPD(
         [cfg.rule_base(t) for cfg, t in rows],
         engine.name,
@@ -209,6 +267,8 @@ def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:
         adaptation=list(laws),
         shared=list(shared),
         f=[np.asarray(t.adaptation_gain, dtype=float) for _, t in rows],
+        **{k: [r[k] for r in robust] for k in ("sigma", "nu", "radius")},
+        dead_zone=np.array([r["dead_zone"] for r in robust]),
     )
 
 

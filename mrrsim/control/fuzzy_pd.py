@@ -24,6 +24,10 @@ uⁱ = aⁱ₁e_n + aⁱ₂ė_n directly and cannot adapt.
   derivation asks for when it sets Xᵀr − FΘ = 0 in (4.39); then u_fuzzy = XF⁻¹Xᵀr and Θ₀
   plays no part (Sec. 4.5 notes insensitivity to the initial parameters).
 
+A gradient row may add a robust modification (:mod:`mrrsim.control.robust`): ``sigma`` (σ),
+``nu`` (ν of e-modification), ``radius`` (M of the projection) and ``dead_zone`` (δ on r, per
+joint); 0, 0, ∞ and 0 leave the plain law.
+
 ``shared`` per row: one Θ for all joints, as (4.25) prints it (Xᵀr then sums over joints;
 ``theta`` still reports it per joint), or one Θ per joint (False: decentralised, as "for each
 joint" in the text suggests).
@@ -75,6 +79,10 @@ class FuzzyPD(ControlLaw):
         adaptation: str | Sequence[str] = "none",
         shared: bool | Sequence[bool] = False,
         f: ArrayLike | Sequence[ArrayLike] = 10.0,
+        sigma: ArrayLike = 0.0,
+        nu: ArrayLike = 0.0,
+        radius: ArrayLike = np.inf,
+        dead_zone: ArrayLike = 0.0,
     ) -> None:
         rows = len(rule_bases)
         if rows < 1:
@@ -107,6 +115,18 @@ class FuzzyPD(ControlLaw):
         self._shared = np.array(_per_row(shared, rows, "shared"), dtype=bool)[:, None, None]
         self._any_shared, self._any_algebraic = bool(self._shared.any()), bool(self._algebraic.any())
         self._f_inv_diag, self._f_inv_t = _inverse_gains(f, rows, self.theta0.shape[1])
+        self._sigma, self._nu, self._radius = (
+            np.array(_per_row(v, rows, k), dtype=float)[:, None, None]
+            for k, v in (("sigma", sigma), ("nu", nu), ("radius", radius))
+        )
+        self._dead_zone = np.asarray(dead_zone, dtype=float)  # vs r (B, J)
+        if np.any(self._sigma < 0) or np.any(self._nu < 0) or np.any(self._radius <= 0) or np.any(self._dead_zone < 0):
+            raise ValueError("sigma, nu and dead_zone must be >= 0 and radius > 0")
+        self._leaks = bool(np.any(self._sigma > 0) or np.any(self._nu > 0))
+        self._projects = bool(np.any(np.isfinite(self._radius)))
+        self._robust = self._leaks or self._projects or bool(np.any(self._dead_zone > 0))
+        if np.any(((self._sigma > 0) | (self._nu > 0) | np.isfinite(self._radius)) & self._algebraic):
+            raise ValueError("robust modifications apply to the gradient law, not the algebraic one")
         self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (diagonal F)
         self.theta: FloatArray | None = None
 
@@ -145,29 +165,45 @@ class FuzzyPD(ControlLaw):
             big_x = self.regressor(x, f)
             if self._any_adapts:
                 parts["r"] = r = x[..., 1] + self.lam * x[..., 0]
-                self._adapt(big_x * r[..., None], dt)
+                self._adapt(big_x, r, dt)
                 parts["theta"] = self.theta  # replaced, never modified in place, so no copy is needed
             y = np.vecdot(big_x, self.theta)
         u_fuzzy = self.gain * y
         parts["u_fuzzy"] = u_fuzzy
         return u_pd + u_fuzzy, parts
 
-    def _adapt(self, xtr: FloatArray, dt: float) -> None:
-        """Θ from Xᵀr (B, J, 2M) by each row's law."""
+    def _adapt(self, big_x: FloatArray, r: FloatArray, dt: float) -> None:
+        """Θ from X (B, J, 2M) and r (B, J) by each row's law and robust modification."""
+        seen = np.sign(r) * np.maximum(np.abs(r) - self._dead_zone, 0.0) if self._robust else r
+        xtr = big_x * seen[..., None]
         if self._any_shared:
             xtr = np.where(self._shared, xtr.sum(axis=-2, keepdims=True), xtr)
-        if self._f_inv_diag is not None and not self._any_algebraic:  # the common case, folded
+        if self._f_inv_diag is not None and not (self._any_algebraic or self._robust):  # the common case, folded
             rate = self._rates.get(dt)
             if rate is None:
                 rate = self._rates[dt] = self._gradient * (dt * self._f_inv_diag)
             self.theta = self.theta + xtr * rate
             return
-        if self._f_inv_diag is not None:
-            step = xtr * self._f_inv_diag
-        else:
-            step = np.matmul(xtr[..., None, :], self._f_inv_t)[..., 0, :]
+        step = self._times_f_inv(xtr)
+        theta0 = self.theta0[:, None, :]
+        if self._leaks:
+            size = np.abs(r)
+            if self._any_shared:
+                size = np.where(self._shared[..., 0], size.sum(axis=-1, keepdims=True), size)
+            step = step - self._times_f_inv((self._sigma + self._nu * size[..., None]) * (self.theta - theta0))
         moved = self.theta + self._gradient * (dt * step)
+        if self._projects:
+            drift = moved - theta0
+            norm = np.linalg.norm(drift, axis=-1, keepdims=True)
+            outside = norm > self._radius
+            moved = np.where(outside, theta0 + drift * (self._radius / np.where(outside, norm, 1.0)), moved)
         self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
+
+    def _times_f_inv(self, v: FloatArray) -> FloatArray:
+        """F⁻¹v for each row's F, v of shape (B, J, 2M)."""
+        if self._f_inv_diag is not None:
+            return v * self._f_inv_diag
+        return np.matmul(v[..., None, :], self._f_inv_t)[..., 0, :]
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         """Θ and r only for the rows that adapt."""

@@ -9,7 +9,7 @@ set any key of the block for itself under its own ``tuning:``, which is what a t
 from __future__ import annotations
 
 import copy
-from typing import Any, ClassVar, Union
+from typing import Any, ClassVar, NamedTuple, Union
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
@@ -77,6 +77,16 @@ TuningOverride = create_model(
 )
 
 
+class Sensing(NamedTuple):
+    """What a run's measurements are made of: angle noise std and encoder resolution (rad; None:
+    no quantization), the control period (s) and the rate filter's cutoff (Hz; None: none)."""
+
+    noise_std: float
+    resolution: float | None
+    period: float
+    rate_cutoff_hz: float | None
+
+
 class ControllerConfig(Strict):
     """The base of every controller entry: a label, the registered ``type``, and overrides of the tuning block.
 
@@ -111,6 +121,11 @@ class ControllerConfig(Strict):
         own = {k: v for k, v in self.tuning if v is not None}
         return TuningConfig.model_validate({**shared.model_dump(), **own})
 
+    def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> ControllerConfig:
+        """This entry with whatever it sizes from its run's sensing filled in (a dead zone's width,
+        say); the default: itself."""
+        return self
+
     def tuning_key(self, key: str) -> str:
         """Where the value of tuning ``key`` came from, for error messages."""
         if self.tuning is not None and getattr(self.tuning, key) is not None:
@@ -126,3 +141,9 @@ class ControllerConfig(Strict):
     def adapts(self) -> bool:
         """Whether its parameters (Θ) adapt online, so that a Θ(t) figure is drawn."""
         return False
+
+    @property
+    def theta0(self) -> np.ndarray | None:
+        """Θ₀, where the adapted parameters ``theta`` start (per joint), for their drift |Θ − Θ₀|;
+        None: nothing adapts."""
+        return None

@@ -28,7 +28,7 @@ from mrrsim.control import (
     sine,
 )
 from mrrsim.control import Reference as ReferenceTrajectory
-from mrrsim.control.schema import per_joint
+from mrrsim.control.schema import Sensing, per_joint
 from mrrsim.robot import RobotDescription
 from mrrsim.sim import Encoder, Run
 
@@ -69,6 +69,23 @@ def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
     """What the runs of one :class:`TrackingController` share: the reference, the control period
     and the rate filter. Runs of configs with equal keys (the points of a sweep, say) share one."""
     return config.reference.model_dump_json(), config.sim.control_period, config.sensor.rate_filter_hz
+
+
+def sensing(config: ExperimentConfig) -> Sensing:
+    """What the runs of ``config`` measure with: its encoder, noise, control period and rate filter."""
+    counts = config.sensor.encoder_counts_per_rev
+    return Sensing(
+        math.radians(config.sensor.noise_std_deg),
+        None if counts is None else 2 * math.pi / counts,
+        config.sim.control_period,
+        config.sensor.rate_filter_hz,
+    )
+
+
+def _row(config: ExperimentConfig, cfg: Controller, n_joints: int) -> ControllerRow:
+    """One controller of ``config`` as its builder sees it: its tuning, and what it sizes from the sensing resolved."""
+    tuning = cfg.tuned(config.tuning)
+    return ControllerRow(cfg.sensed(sensing(config), tuning, n_joints), tuning)
 
 
 class PlannedRun(NamedTuple):
@@ -122,10 +139,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
     told: set[str] = set()
     out = []
     for planned in groups.values():
-        rows = [
-            ControllerRow(config.controllers[c], config.controllers[c].tuned(config.tuning))
-            for _, config, _, c in planned
-        ]
+        rows = [_row(config, config.controllers[c], n_joints) for _, config, _, c in planned]
         members = _members(rows, told)
         config = planned[0][1]
         controller = TrackingController(

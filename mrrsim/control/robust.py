@@ -1,0 +1,103 @@
+"""Robust modifications of the gradient adaptive law, and the noise band that sizes a dead zone.
+
+The varying controllers' law Θ̇ = F⁻¹Xᵀr (Sec. 4.3) has no robustness modification, so that
+measurement noise, which keeps r from averaging to zero, drives Θ without bound: the classic
+parameter drift of adaptive control (Ioannou & Sun, *Robust Adaptive Control*, 1996, Sec. 8.4).
+Each row of a :class:`~mrrsim.control.fuzzy_pd.FuzzyPD` law may use one of the standard fixes,
+written around the configured consequents Θ₀ rather than around 0:
+
+- σ-modification (Ioannou & Kokotović 1983; Ioannou & Sun Sec. 8.5.2, fixed σ):
+  Θ̇ = F⁻¹(Xᵀr − σ(Θ − Θ₀)). Without excitation Θ − Θ₀ decays as exp(−σF⁻¹t).
+- e-modification (Narendra & Annaswamy 1987; Ioannou & Sun Sec. 8.5.3):
+  Θ̇ = F⁻¹(Xᵀr − ν|r|(Θ − Θ₀)), a leakage that vanishes with the error.
+- Projection (Ioannou & Sun Sec. 8.5.4, discrete form): after each step Θ is put back on the
+  ball ‖Θ − Θ₀‖ ≤ M (per joint) if it left it, Θ ← Θ₀ + M(Θ − Θ₀)/‖Θ − Θ₀‖.
+- Dead zone (Ioannou & Sun Sec. 8.5.6, continuous form): the law sees
+  r_δ = sign(r)·max(|r| − δ, 0), so that no adaptation happens on an r the noise alone explains;
+  δ defaults to three standard deviations of r's noise (:func:`noise_band`).
+
+Every step is integrated over the control period T like the plain law (explicit Euler), so
+σ-modification alone shrinks Θ − Θ₀ by the factor (1 − Tσ/f) per tick for F = f·I.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+from pydantic import Field
+
+from mrrsim.control.schema import Strict
+
+
+class NoRobustness(Strict):
+    """The plain gradient law of Sec. 4.3: Θ̇ = F⁻¹Xᵀr."""
+
+    kind: Literal["none"] = "none"
+
+
+class SigmaModification(Strict):
+    """Θ̇ = F⁻¹(Xᵀr − σ(Θ − Θ₀)): leakage toward the configured consequents."""
+
+    kind: Literal["sigma"]
+    sigma: float = Field(gt=0, description="σ, in the units of Xᵀr (Θ − Θ₀ decays at σ/f per second for F = f·I)")
+
+
+class EModification(Strict):
+    """Θ̇ = F⁻¹(Xᵀr − ν|r|(Θ − Θ₀)): leakage in proportion to the filtered error."""
+
+    kind: Literal["e_modification"]
+    nu: float = Field(gt=0, description="ν, per unit of |r|")
+
+
+class Projection(Strict):
+    """Θ kept on the ball ‖Θ − Θ₀‖ ≤ M of each joint."""
+
+    kind: Literal["projection"]
+    radius: float = Field(gt=0, description="M, the largest ‖Θ − Θ₀‖ (Euclidean, over a joint's 2M parameters)")
+
+
+class DeadZone(Strict):
+    """No adaptation while |r| ≤ δ; beyond it the law sees |r| − δ."""
+
+    kind: Literal["dead_zone"]
+    width: float | list[float] | None = Field(
+        None,
+        description="δ on r (normalised units), per joint or for all; null: `sigmas` standard deviations of r's "
+        "sensor noise",
+    )
+    sigmas: float = Field(3.0, gt=0, description="how many standard deviations of r's noise make δ, when width is null")
+
+
+RobustConfig = Annotated[
+    Union[NoRobustness, SigmaModification, EModification, Projection, DeadZone], Field(discriminator="kind")
+]
+
+
+def noise_band(
+    noise_std: float,
+    resolution: float | None,
+    period: float,
+    rate_cutoff_hz: float | None,
+    e_scale: float,
+    e_dot_scale: float,
+    lam: float,
+) -> float:
+    """The standard deviation of r = ė_n + Λe_n that the angle sensor alone causes, per joint.
+
+    The angle error is the noise (std ``noise_std``, rad) plus the quantization of
+    ``resolution`` (uniform, std res/√12), taken as white with variance σ². The rate is the
+    backward difference through the low-pass of :class:`~mrrsim.control.rate.RateEstimator`
+    (α = 1 − exp(−2π·cutoff·T); α = 1 unfiltered): its response to a noise sample nₖ is α/T at
+    once and −α²(1 − α)^(i−1)/T i ticks later. With e_n = e/e_scale and ė_n = ė/e_dot_scale,
+    r's coefficient on nₖ is c₀ = α/(T·e_dot_scale) + Λ/e_scale, so that
+
+        Var r = σ²·[c₀² + α³ / ((2 − α)·(T·e_dot_scale)²)],
+
+    which for α = 1 and Λ = 0 is the familiar 2σ²/(T·e_dot_scale)². Clipping of e_n, ė_n to
+    [−1, 1] is ignored (it only lowers the variance).
+    """
+    variance = noise_std**2 + (0.0 if resolution is None else resolution**2 / 12.0)
+    alpha = 1.0 if rate_cutoff_hz is None else 1.0 - math.exp(-2.0 * math.pi * rate_cutoff_hz * period)
+    c0 = alpha / (period * e_dot_scale) + lam / e_scale
+    return math.sqrt(variance * (c0**2 + alpha**3 / ((2.0 - alpha) * (period * e_dot_scale) ** 2)))

@@ -1,0 +1,163 @@
+"""The robust modifications of the gradient law against one-step updates worked by hand, and the
+noise band against a Monte Carlo run of the rate estimator it models."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mrrsim.config import load_experiment
+from mrrsim.control import RateEstimator
+from mrrsim.control.fuzzy_pd import FuzzyPD
+from mrrsim.control.robust import noise_band
+from mrrsim.experiment.build import runs
+from mrrsim.fuzzy import macvicar_whelan_rule_base
+from mrrsim.resources import configs_dir
+
+DT, F, LAM = 0.01, 10.0, 1.0
+
+
+def _law(**robust) -> FuzzyPD:
+    """T1 sets, TSK5 with m + n = 1, unit ranges, no PD: at e = 0.5, ė = 0 only rules 5 (ZE, ZE)
+    and 8 (PB, ZE) fire, 0.5 each, so by hand φ⁵ = φ⁸ = 0.5, X has 0.25 at entries 4 and 7 (the
+    e_n half) and zeros elsewhere, and r = ė_n + Λe_n = 0.5."""
+    law = FuzzyPD(
+        [macvicar_whelan_rule_base("t1")],
+        "tsk5",
+        kp=0.0,
+        kd=0.0,
+        gain=1.0,
+        e_scale=1.0,
+        e_dot_scale=1.0,
+        params={"m": 0.45, "n": 0.55},
+        lam=LAM,
+        adaptation="gradient",
+        f=F,
+        **robust,
+    )
+    law.reset(1, 1)
+    return law
+
+
+X_BY_HAND = np.zeros(18)
+X_BY_HAND[[4, 7]] = 0.25
+R_BY_HAND = 0.5
+E, E_DOT = np.array([[0.5]]), np.array([[0.0]])
+
+
+def _step(law: FuzzyPD, theta: np.ndarray) -> np.ndarray:
+    law.theta = theta[None, None, :].copy()
+    law(E, E_DOT, DT)
+    return law.theta[0, 0]
+
+
+def test_plain_gradient_step_by_hand():
+    law = _law()
+    theta0 = law.theta0[0]
+    np.testing.assert_allclose(_step(law, theta0), theta0 + DT / F * X_BY_HAND * R_BY_HAND, rtol=0, atol=1e-15)
+
+
+def test_sigma_modification_step_by_hand():
+    law = _law(sigma=2.0)
+    theta0, drift = law.theta0[0], np.linspace(-1.0, 1.0, 18)
+    expected = theta0 + drift + DT / F * (X_BY_HAND * R_BY_HAND - 2.0 * drift)
+    np.testing.assert_allclose(_step(law, theta0 + drift), expected, rtol=0, atol=1e-14)
+
+
+def test_e_modification_step_by_hand():
+    law = _law(nu=3.0)
+    theta0, drift = law.theta0[0], np.linspace(-1.0, 1.0, 18)
+    expected = theta0 + drift + DT / F * (X_BY_HAND * R_BY_HAND - 3.0 * abs(R_BY_HAND) * drift)
+    np.testing.assert_allclose(_step(law, theta0 + drift), expected, rtol=0, atol=1e-14)
+
+
+def test_dead_zone_step_by_hand():
+    theta0 = _law().theta0[0]
+    moved = _step(_law(dead_zone=0.2), theta0)  # r_δ = 0.5 - 0.2
+    np.testing.assert_allclose(moved, theta0 + DT / F * X_BY_HAND * 0.3, rtol=0, atol=1e-15)
+    assert np.array_equal(_step(_law(dead_zone=0.6), theta0), theta0)  # |r| inside the zone: no adaptation
+
+
+def test_projection_step_by_hand_and_keeps_theta_in_its_ball():
+    law = _law(radius=0.5)
+    theta0 = law.theta0[0]
+    start = theta0 + 0.5 * np.eye(18)[4]  # on the boundary; the step pushes entry 4 further out
+    unprojected = start + DT / F * X_BY_HAND * R_BY_HAND
+    drift = unprojected - theta0
+    np.testing.assert_allclose(_step(law, start), theta0 + 0.5 * drift / np.linalg.norm(drift), rtol=0, atol=1e-15)
+    rng = np.random.default_rng(0)
+    for _ in range(200):  # any inputs, any start inside the ball: Θ never leaves it
+        law.theta = (theta0 + rng.uniform(-0.1, 0.1, 18))[None, None, :]
+        for _ in range(20):
+            law(rng.uniform(-3, 3, (1, 1)), rng.uniform(-3, 3, (1, 1)), 1.0)
+            assert np.linalg.norm(law.theta[0, 0] - theta0) <= 0.5 + 1e-12
+
+
+def test_sigma_modification_decays_theta_without_excitation_at_its_rate():
+    law = _law(sigma=4.0)
+    theta0, drift = law.theta0[0], np.linspace(-1.0, 1.0, 18)
+    law.theta = (theta0 + drift)[None, None, :]
+    ticks = 500
+    for _ in range(ticks):  # e = ė = 0: X = 0, nothing excites Θ
+        law(np.zeros((1, 1)), np.zeros((1, 1)), DT)
+    factor = (1 - DT * 4.0 / F) ** ticks  # ≈ exp(−σt/f), t = 5 s
+    np.testing.assert_allclose(law.theta[0, 0] - theta0, drift * factor, rtol=1e-10, atol=1e-15)
+    assert factor == pytest.approx(math.exp(-4.0 * ticks * DT / F), rel=0.02)
+
+
+def test_robust_modifications_are_refused_for_the_algebraic_law():
+    with pytest.raises(ValueError, match="gradient law, not the algebraic"):
+        FuzzyPD(
+            [macvicar_whelan_rule_base("t1")],
+            "tsk5",
+            0.0,
+            0.0,
+            1.0,
+            1.0,
+            1.0,
+            {"m": 0.5, "n": 0.5},
+            adaptation="algebraic",
+            sigma=1.0,
+        )
+
+
+@pytest.mark.parametrize("cutoff", [None, 10.0])
+def test_noise_band_matches_a_monte_carlo_run_of_the_rate_estimator(cutoff):
+    noise, resolution, period, e_scale, e_dot_scale, lam = 1e-3, 2e-3, 0.01, 0.05, 0.2, 0.7
+    rng = np.random.default_rng(1)
+    n = 200_000
+    q = noise * rng.standard_normal(n) + rng.uniform(-resolution / 2, resolution / 2, n)  # the angle error
+    rate = RateEstimator(period, cutoff)
+    rate.reset(q[:1, None])
+    q_dot = np.array([rate(q[k : k + 1, None])[0, 0] for k in range(n)])
+    r = (-q_dot / e_dot_scale - lam * q / e_scale)[1000:]  # e = −q, past the filter's start
+    expected = noise_band(noise, resolution, period, cutoff, e_scale, e_dot_scale, lam)
+    assert np.std(r) == pytest.approx(expected, rel=0.01)
+
+
+def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
+    config = load_experiment(
+        configs_dir() / "paper.yaml",
+        [
+            "sensor.noise_std_deg=0.01",
+            "sensor.rate_filter_hz=20",
+            "baseline=V",
+            "controllers=[{name: V, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9], robust: {kind: dead_zone}}]",
+        ],
+    )
+    law = runs([(config, [0])], 2)[0].run.controller.law
+    t = config.tuning
+    expected = [
+        3.0
+        * noise_band(
+            math.radians(0.01),
+            2 * math.pi / 409600,
+            0.01,
+            20.0,
+            math.radians(t.e_range_deg),
+            math.radians(t.e_dot_range_deg_s),
+            lam,
+        )
+        for lam in (1.0, 1.9)
+    ]
+    np.testing.assert_allclose(law._dead_zone[0], expected, rtol=1e-12)
