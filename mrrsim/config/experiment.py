@@ -14,12 +14,18 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import BeforeValidator, Field, SerializeAsAny, model_validator
+from pydantic import BeforeValidator, Field, SerializeAsAny, ValidationInfo, field_validator, model_validator
 
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
 from mrrsim.control.schema import Strict as _Strict
 from mrrsim.robot import RobotDescription
+
+
+#: The most physics steps one run may take: 11.6 simulated days at the default 1 ms. The loop's
+#: memory does not grow with a run's length (its metrics stream, its kept trace is decimated),
+#: so the cap only keeps a typo such as ``sim.duration=1e308`` from meaning "run for ever".
+MAX_PHYSICS_STEPS = 10**9
 
 
 def substeps_per_period(control_period: float, physics_dt: float) -> int:
@@ -43,11 +49,24 @@ class SimConfig(_Strict):
         description="control period, s; a whole multiple of physics_dt. Default 100 Hz: the thesis's CAN-bus and "
         "RS-232 loop allowed 'only a low control frequency' (Sec. 4.4.1)",
     )
-    duration: float = Field(60.0, gt=0, description="simulated time per run, s")
+    duration: float = Field(
+        60.0, gt=0, description="simulated time per run, s; at most MAX_PHYSICS_STEPS (10⁹) physics steps"
+    )
     delay_ticks: int = Field(0, ge=0, le=100, description="actuation delay, whole control ticks")
     q_limit_deg: float | None = Field(175.0, gt=0, description="a run stops if any |q| exceeds this, deg")
     qd_limit_deg_s: float | None = Field(720.0, gt=0, description="a run stops if any |q̇| exceeds this, deg/s")
     threads: int = Field(0, ge=0, description="physics threads for mujoco.batch; 0: all CPUs")
+
+    @field_validator("duration")
+    @classmethod
+    def _capped(cls, duration: float, info: ValidationInfo) -> float:
+        physics_dt = info.data.get("physics_dt")
+        if physics_dt is not None and duration / physics_dt > MAX_PHYSICS_STEPS:
+            raise ValueError(
+                f"{duration:g} s is {duration / physics_dt:.3g} physics steps of {physics_dt:g} s; a run may take at "
+                f"most {MAX_PHYSICS_STEPS:.0e} ({MAX_PHYSICS_STEPS * physics_dt:g} s at this physics_dt)"
+            )
+        return duration
 
     @model_validator(mode="after")
     def _period_multiple(self) -> SimConfig:
@@ -156,8 +175,15 @@ Controller = Annotated[SerializeAsAny[ControllerConfig], BeforeValidator(validat
 
 
 class WindowConfig(_Strict):
+    """The evaluation window of the metrics, and the intervals of their drift curves."""
+
     start: float = Field(0.0, ge=0, description="s")
     end: float | None = Field(None, gt=0, description="s; null: to the end of the run")
+    interval: float = Field(
+        60.0,
+        gt=0,
+        description="the metrics are also given per interval [0, I), [I, 2I), … of this length (drift curves), s",
+    )
 
 
 class RecordConfig(_Strict):
@@ -172,6 +198,12 @@ class RecordConfig(_Strict):
         3000,
         ge=1,
         description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)",
+    )
+    trace_points: int = Field(
+        6000,
+        ge=2,
+        description="ticks per run kept in memory for the figures: a longer run keeps every k-th tick (the metrics and "
+        "recordings see every tick)",
     )
 
 

@@ -14,6 +14,9 @@ from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
 
+#: The most samples a stability case's simulated response may take (its horizon, at 1 ms or per step).
+MAX_CASE_SAMPLES = 10**6
+
 
 def _matrices(value, name: str, ndim: int) -> np.ndarray:
     """``value`` as a rectangular array of ``ndim`` axes, or an error naming the key."""
@@ -91,7 +94,7 @@ class SisoStabilityCase(_Strict):
         None, description="the thesis's bounds on m′ and n′, to print beside ours"
     )
     history: list[float] = Field(description="initial samples x(1), x(2), … for the response plot")
-    steps: int = Field(30, ge=1, description="samples simulated after the initial ones")
+    steps: int = Field(30, ge=1, le=MAX_CASE_SAMPLES, description="samples simulated after the initial ones")
     seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")
 
     @model_validator(mode="after")
@@ -141,7 +144,9 @@ class PendulumCase(_Strict):
     e1: float = Field(-2.0, lt=0, description="closed-loop eigenvalue of the nonlinear controller (3.133)")
     e2: float = Field(-2.0, lt=0, description="closed-loop eigenvalue of the nonlinear controller (3.133)")
     initial_angles: list[float] = Field(min_length=1, description="x₁(0), rad")
-    duration: float = Field(6.0, gt=0, description="simulated time, s")
+    duration: float = Field(
+        6.0, gt=0, le=MAX_CASE_SAMPLES * 1e-3, description="simulated time, s (sampled every 1 ms: at most 1000 s)"
+    )
     thesis_table: list[TransientRow] = Field(default_factory=list, description="Table 3.2 as printed")
     seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")
 
@@ -178,7 +183,9 @@ class TsCase(_Strict):
         None, description="the thesis's bounds on m′ and n′, to print beside ours"
     )
     initial: list[float] = Field(description="initial state x(0)")
-    duration: float = Field(gt=0, description="simulated time: s (chua) or steps (car)")
+    duration: float = Field(
+        gt=0, description="simulated time: s (chua, sampled every 1 ms: at most 1000 s) or steps (car: at most 10⁶)"
+    )
     steering_limit: float | None = Field(None, gt=0, description="car: |u| limit, rad")
     control_on: float = Field(0.0, ge=0, description="chua: time the controllers are switched on, s")
     thesis_transients: dict[str, tuple[float, float]] = Field(
@@ -188,6 +195,11 @@ class TsCase(_Strict):
 
     @model_validator(mode="after")
     def _shapes(self) -> TsCase:
+        samples = self.duration if self.kind == "car" else self.duration / 1e-3
+        if samples > MAX_CASE_SAMPLES:
+            raise ValueError(
+                f"duration: {self.duration:g} is {samples:.3g} samples; a case may take at most {MAX_CASE_SAMPLES:.0e}"
+            )
         n = _check_ts(self.A, self.b, self.F, 3)
         if len(self.initial) != n:
             raise ValueError(f"initial needs {n} states")

@@ -9,10 +9,12 @@ from typing import Any, Mapping
 import numpy as np
 from pydantic import ValidationError
 
-from mrrsim.analysis import pim
+from mrrsim.analysis import Window, pim
+from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
-from mrrsim.record import provenance
+from mrrsim.sim import Trace
+from mrrsim.record import provenance, slug
 from mrrsim.record.reader import read_run
 
 
@@ -59,6 +61,8 @@ def run_entries(
             base = baselines.get(r.robot)
             if base is not None and r.controller != config.baseline:
                 entry["pim_percent"] = pim(base.mse_deg2, r.metrics.mse_deg2).tolist()
+        if r.intervals is not None:
+            entry["intervals"] = r.intervals.as_dict()
         runs.append(entry)
     return runs
 
@@ -90,7 +94,41 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             config.baseline,
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
         )
+    return paths + _drift_figures(results, directory)
+
+
+def _drift_figures(results: list[RunResult], directory: Path) -> list[Path]:
+    """Per robot whose runs span more than one metrics interval: MSE, RMS τ and max |Θ − Θ₀| per interval."""
+    from mrrsim.record.figures import drift_figure
+
+    paths = []
+    for robot in dict.fromkeys(r.robot for r in results):
+        rows = [r for r in results if r.robot == robot and r.intervals is not None and r.intervals.samples.any()]
+        if not rows or max(len(r.intervals.start) for r in rows) < 2:
+            continue
+        longest = max((r.intervals for r in rows), key=lambda m: len(m.start))
+        curves = {}
+        for r in rows:
+            m = r.intervals
+            curves[r.controller] = {"MSE (deg²)": m.mse_deg2, "RMS τ (N·m)": m.rms_torque}
+            if m.theta_drift is not None:
+                curves[r.controller]["max |Θ − Θ₀|"] = m.theta_drift
+        minutes = (longest.start + longest.length / 2) / 60.0
+        title = f"{robot}: drift per {longest.length:g} s interval"
+        paths.append(
+            drift_figure(directory / f"drift_{slug(robot)}.png", minutes, curves, title, frozenset({"MSE (deg²)"}))
+        )
     return paths
+
+
+def _intervals(config: ExperimentConfig, controller: str, trace: Trace) -> IntervalMetrics:
+    """The per-interval metrics of a whole trace read back from a recording."""
+    cfg = next(c for c in config.controllers if c.name == controller)
+    theta0 = cfg.theta0 if "theta" in trace.controller else None
+    window = Window(config.window.start, config.window.end)
+    m = StreamingMetrics(trace.q.shape[1], window, config.window.interval, theta0)
+    m.add(trace)
+    return m.intervals()
 
 
 def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path], int, list[str]]:
@@ -105,7 +143,10 @@ def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path],
     pairs = itertools.product(robot_labels(config), (c.name for c in config.controllers))
     order = {pair: i for i, pair in enumerate(pairs)}  # config order, as mrrsim run drew them
     runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
-    results = [RunResult(r.robot, r.controller, r.trace, None, r.trace.failure) for r in runs]
+    results = [
+        RunResult(r.robot, r.controller, r.trace, None, r.trace.failure, _intervals(config, r.controller, r.trace))
+        for r in runs
+    ]
     directory.mkdir(parents=True, exist_ok=True)
     figures = write_run_figures(config, results, directory)
     return figures, len(runs), [f"{r.robot} / {r.controller}" for r in runs if not r.complete]

@@ -5,11 +5,13 @@ from __future__ import annotations
 import dataclasses
 import functools
 import itertools
+import math
 from typing import Callable, Iterator
 
 from tqdm import tqdm
 
-from mrrsim.analysis import Metrics, Window, metrics
+from mrrsim.analysis import Metrics, Window
+from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.build import robot_description, runs
 from mrrsim.robot import RobotReadout, build
@@ -28,6 +30,7 @@ class RunResult:
     trace: Trace
     metrics: Metrics | None
     failure: str | None
+    intervals: IntervalMetrics | None = None
 
 
 def structure(model) -> tuple[int, ...]:
@@ -87,19 +90,33 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     return labels, batches
 
 
-def run_results(config: ExperimentConfig, pairs: list[tuple[int, int]], traces: list[Trace]) -> list[RunResult]:
+def streaming_metrics(config: ExperimentConfig, pairs: list[tuple[int, int]], n_joints: int) -> list[StreamingMetrics]:
+    """One :class:`StreamingMetrics` per (robot index, controller index) run, over the config's window and intervals."""
+    window = Window(config.window.start, config.window.end)
+    return [StreamingMetrics(n_joints, window, config.window.interval, config.controllers[c].theta0) for _, c in pairs]
+
+
+def keep_every(config: ExperimentConfig) -> int:
+    """Every how many ticks a run's kept trace holds, so that it has at most ``record.trace_points`` ticks."""
+    return max(1, math.ceil(config.sim.n_ticks / config.record.trace_points))
+
+
+def run_results(
+    config: ExperimentConfig, pairs: list[tuple[int, int]], traces: list[Trace], streamed: list[StreamingMetrics]
+) -> list[RunResult]:
     """Each (robot index, controller index) run's metrics over the config's window, or why it
     failed, in config order (robot by robot, controller by controller)."""
-    labels, window = robot_labels(config), Window(config.window.start, config.window.end)
+    labels = robot_labels(config)
     results = []
-    for (r_index, c_index), trace in sorted(zip(pairs, traces), key=lambda run: run[0]):
-        failure, m = trace.failure, None
+    for (r_index, c_index), trace, m in sorted(zip(pairs, traces, streamed), key=lambda run: run[0]):
+        failure, window_metrics = trace.failure, None
         if failure is None:
             try:
-                m = metrics(trace, window)
+                window_metrics = m.metrics()
             except ValueError as err:
                 failure = str(err)
-        results.append(RunResult(labels[r_index], config.controllers[c_index].name, trace, m, failure))
+        name = config.controllers[c_index].name
+        results.append(RunResult(labels[r_index], name, trace, window_metrics, failure, m.intervals()))
     return results
 
 
@@ -122,11 +139,32 @@ def run_batches(
     with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
         for batch in batches:
             bar.set_postfix_str(", ".join(labels[r] for r in batch.robot_indices))
-            sink = None if on_block is None else functools.partial(on_block, batch)
+            streamed = streaming_metrics(config, batch.pairs, RobotReadout.from_model(batch.models[0]).n_joints)
+            sink = functools.partial(_hand_on, batch, streamed, on_block)
             traces = simulate(
-                batch.models, batch.runs, settings, config.sim.threads, bar.update, sink, block_ticks=block_ticks
+                batch.models,
+                batch.runs,
+                settings,
+                config.sim.threads,
+                bar.update,
+                sink,
+                block_ticks=block_ticks,
+                keep_every=keep_every(config),
             )
-            yield run_results(config, batch.pairs, traces)
+            yield run_results(config, batch.pairs, traces, streamed)
+
+
+def feed(streamed: list[StreamingMetrics], block: list[Trace]) -> None:
+    """A block of ticks of every run into that run's metrics."""
+    for m, trace in zip(streamed, block):
+        m.add(trace)
+
+
+def _hand_on(batch: SuiteBatch, streamed: list[StreamingMetrics], on_block, block: list[Trace]) -> None:
+    """A block of the batch's runs: into their metrics, then to ``on_block`` (a recorder)."""
+    feed(streamed, block)
+    if on_block is not None:
+        on_block(batch, block)
 
 
 def run_suite(

@@ -7,6 +7,7 @@ import numpy as np
 
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.control.schema import per_joint
+from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.experiment.build import reference, robot_description
 from mrrsim.experiment.suite import robot_labels
 from mrrsim.robot import RobotReadout, build
@@ -23,10 +24,7 @@ def experiment_uub(config: ExperimentConfig, epsilon: float = 0.0) -> list[tuple
         model = build(robot_description(item))[0]
         n_joints = RobotReadout.from_model(model).n_joints
         ref = reference(config.reference, n_joints)
-        dt = config.sim.control_period
-        t = np.arange(0.0, config.sim.duration + dt, dt)
-        rates = np.array([ref(x)[1] for x in t])
-        accelerations = np.gradient(rates, dt, axis=0)
+        rate_peak, acceleration_peak = reference_peaks(ref, config.sim.duration, config.sim.control_period)
         torque = np.zeros(n_joints)
         for d in config.disturbances:
             if d.joint <= n_joints:
@@ -36,13 +34,29 @@ def experiment_uub(config: ExperimentConfig, epsilon: float = 0.0) -> list[tuple
             bounds,
             per_joint(config.tuning.kp, n_joints, "tuning.kp"),
             per_joint(config.tuning.kd, n_joints, "tuning.kd"),
-            float(np.linalg.norm(rates, axis=1).max()),
-            float(np.linalg.norm(accelerations, axis=1).max()),
+            rate_peak,
+            acceleration_peak,
             float(np.linalg.norm(torque)),
             epsilon,
         )
         out.append((label, bounds, result))
     return out
+
+
+def reference_peaks(ref: ReferenceTrajectory, duration: float, dt: float, chunk: int = 65536) -> tuple[float, float]:
+    """max ‖q̇_d‖ and max ‖q̈_d‖ over the samples 0, dt, … of [0, duration + dt), q̈_d by
+    ``np.gradient`` (central differences, one-sided at the ends), evaluated ``chunk`` samples at a
+    time so that memory does not grow with the duration."""
+    n = int(np.ceil((duration + dt) / dt - 1e-9))
+    rate_peak = acceleration_peak = 0.0
+    for start in range(0, n, chunk):
+        lo, hi = max(start - 1, 0), min(start + chunk + 1, n)  # one sample of overlap each side
+        rates = ref(np.arange(lo, hi) * dt)[1]
+        mine = slice(start - lo, start - lo + min(chunk, n - start))
+        accelerations = np.gradient(rates, dt, axis=0)[mine]
+        rate_peak = max(rate_peak, float(np.linalg.norm(rates[mine], axis=1).max()))
+        acceleration_peak = max(acceleration_peak, float(np.linalg.norm(accelerations, axis=1).max()))
+    return rate_peak, acceleration_peak
 
 
 def uub_text(rows: list[tuple[str, DynamicsBounds, UubResult]], epsilon: float) -> str:

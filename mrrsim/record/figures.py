@@ -4,7 +4,9 @@
   against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<group>.png``);
 - Appendix B: the position errors of all controllers, per joint (``errors_<robot>_joint<j>.png``);
 - the adapted consequent parameters Θ(t) of each varying-parameter controller
-  (``theta_<robot>_<controller>.png``).
+  (``theta_<robot>_<controller>.png``);
+- for a run of more than one metrics interval, drift curves: MSE, RMS torque and max |Θ − Θ₀|
+  per interval (``drift_<robot>.png``).
 
 The functions take plain arrays (time, and one series per controller), so that the same
 drawing serves traces in memory and, later, traces read back from recordings.
@@ -121,3 +123,41 @@ def write_figures(
             theta_figure(directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) of {name}: {robot}")
         )
     return paths
+
+
+def drift_figure(
+    path: Path,
+    minutes: FloatArray,
+    curves: dict[str, dict[str, FloatArray]],
+    title: str,
+    log: frozenset[str] = frozenset(),
+) -> Path:
+    """Drift curves: for each quantity (a row) and joint (a column), one line per controller of
+    its value per interval, against the intervals' midpoints in minutes. ``curves[controller]``
+    maps a quantity's label to its (intervals, J) values; quantities in ``log`` get a log axis."""
+    labels = list(dict.fromkeys(label for series in curves.values() for label in series))
+    n_joints = next(iter(next(iter(curves.values())).values())).shape[1]
+    fig, axes = plt.subplots(
+        len(labels), n_joints, figsize=(4.6 * n_joints, 2.6 * len(labels)), squeeze=False, sharex=True
+    )
+    for name, series in curves.items():
+        for r, label in enumerate(labels):
+            if label not in series:
+                continue
+            for j in range(n_joints):
+                axes[r, j].plot(
+                    minutes[: len(series[label])], series[label][:, j], marker=".", linewidth=1.0, label=name
+                )
+    for r, label in enumerate(labels):
+        for j in range(n_joints):
+            ax = axes[r, j]
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+            if label in log:
+                ax.set_yscale("log")
+    for j in range(n_joints):
+        axes[0, j].set_title(f"joint {j + 1}")
+        axes[-1, j].set_xlabel("time (min)")
+    axes[0, -1].legend(loc="upper right", fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    return _save(fig, path)

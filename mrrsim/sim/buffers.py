@@ -1,5 +1,11 @@
 """The loop's record: every run's per-tick arrays and controller internals, where each run
-stopped and why, the Traces cut from them, and the blocks streamed while the loop runs."""
+stopped and why, the Traces cut from them, and the blocks streamed while the loop runs.
+
+The record holds ``capacity`` ticks: the whole run when a full trace is wanted (the Traces are
+then views of it), or one block, reused block after block, so that a run's memory does not
+grow with its length (each block is then handed on as copies, and :class:`KeptTraces` keeps
+every k-th tick of it).
+"""
 
 from __future__ import annotations
 
@@ -15,32 +21,31 @@ _FIELDS = ("q", "qd", "q_meas", "q_d", "qd_d", "tau_cmd", "tau")
 
 
 class TraceBuffers:
-    """Preallocated (ticks, runs, J) arrays, the groups' internals, and each run's end."""
+    """Preallocated (capacity, runs, J) arrays, the groups' internals, and each run's end; tick k
+    lives in slot k mod capacity."""
 
-    def __init__(self, n_ticks: int, n_runs: int, n_joints: int, period: float, groups, keep_internals: bool):
-        self.record = {k: np.full((n_ticks, n_runs, n_joints), np.nan) for k in _FIELDS}
-        self.record["tau_d"] = np.zeros((n_ticks, n_runs, n_joints))
-        self.groups, self.keep_internals = groups, keep_internals
-        self.internals: list[dict[str, np.ndarray]] = [{} for _ in range(len(groups))]  # key -> (ticks, rows, ...)
+    def __init__(self, n_ticks: int, capacity: int, n_runs: int, n_joints: int, period: float, groups):
+        self.n_ticks, self.capacity, self.period = n_ticks, capacity, period
+        self.record = {k: np.full((capacity, n_runs, n_joints), np.nan) for k in _FIELDS}
+        self.record["tau_d"] = np.zeros((capacity, n_runs, n_joints))
+        self.groups = groups
+        self.internals: list[dict[str, np.ndarray]] = [{} for _ in range(len(groups))]  # key -> (capacity, rows, ...)
         self._plans: list[list | None] = [None] * len(groups)  # per group: (block, key, buffer) to copy each tick
         self.length = np.full(n_runs, n_ticks)
         self.failure: list[str | None] = [None] * n_runs
         self.active = np.ones(n_runs, dtype=bool)
-        self.t = np.arange(n_ticks) * period
 
     def stop(self, which: np.ndarray, k: int, reason: Callable[[int], str]) -> np.ndarray:
         """Stop the runs in ``which`` at tick k; the ids of those still active."""
         for i in np.flatnonzero(which):
-            self.failure[i], self.length[i], self.active[i] = f"t = {self.t[k]:.3f} s: {reason(i)}", k, False
+            self.failure[i], self.length[i], self.active[i] = f"t = {k * self.period:.3f} s: {reason(i)}", k, False
         return np.flatnonzero(self.active)
 
     def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, controller) -> None:
         """Tick k of group g: what its encoders measured and what its controller reported, each
         block of the controller's series copied once into the group's buffers."""
-        r, own = self.record, controller.own
-        r["q_meas"][k, rows], r["q_d"][k, rows], r["qd_d"][k, rows] = q_meas, own["q_d"], own["qd_d"]
-        if not self.keep_internals:
-            return
+        r, own, slot = self.record, controller.own, k % self.capacity
+        r["q_meas"][slot, rows], r["q_d"][slot, rows], r["qd_d"][slot, rows] = q_meas, own["q_d"], own["qd_d"]
         blocks = controller.blocks
         plan = self._plans[g]
         if plan is None:  # the first tick: a buffer per series, and which block fills which rows
@@ -53,44 +58,88 @@ class TraceBuffers:
             ]
         for b, key, buffer in plan:
             block_rows, series = blocks[b]
-            buffer[k, block_rows] = series[key]
+            buffer[slot, block_rows] = series[key]
 
     def _allocate(self, blocks, rows: int) -> dict[str, np.ndarray]:
-        """A NaN-filled (ticks, rows, …) buffer for every series of the blocks but those the Trace holds."""
+        """A NaN-filled (capacity, rows, …) buffer for every series of the blocks but those the Trace holds."""
         shapes = {key: np.shape(v)[1:] for _, series in blocks for key, v in series.items() if key not in _IN_TRACE}
-        return {key: np.full((len(self.t), rows) + shape, np.nan) for key, shape in shapes.items()}
+        return {key: np.full((self.capacity, rows) + shape, np.nan) for key, shape in shapes.items()}
 
     def plant_tick(self, k: int, q, qd, commands, tau, tau_d) -> None:
         """Tick k's true state, commanded and applied torques and disturbance."""
-        r = self.record
-        r["q"][k], r["qd"][k], r["tau_cmd"][k], r["tau"][k] = q, qd, commands, tau
+        r, slot = self.record, k % self.capacity
+        r["q"][slot], r["qd"][slot], r["tau_cmd"][slot], r["tau"][slot] = q, qd, commands, tau
         if tau_d is not None:
-            r["tau_d"][k] = tau_d
+            r["tau_d"][slot] = tau_d
 
     def traces(self, start: int, stop: int) -> list[Trace]:
-        """Every run's ticks [start, stop), cut at the tick where the run stopped."""
+        """Every run's ticks [start, stop), cut at the tick where the run stopped: views of the
+        record when it holds the whole run, copies when its slots are reused."""
+        first = start % self.capacity
+        if stop - start > self.capacity or (stop > start and first + stop - start > self.capacity):
+            raise ValueError(f"ticks [{start}, {stop}) are not all in the record of {self.capacity} ticks")
+        own = (lambda a: a.copy()) if self.capacity < self.n_ticks else (lambda a: a)
+        t = np.arange(start, stop) * self.period
         out = []
         for i in range(len(self.length)):
-            span = slice(start, max(start, min(stop, int(self.length[i]))))
-            fields = {name: values[span, i] for name, values in self.record.items()}
+            n = max(0, min(stop, int(self.length[i])) - start)
+            span = slice(first, first + n)
+            fields = {name: own(values[span, i]) for name, values in self.record.items()}
             row, meaningful = self.groups.row_of[i], self.groups.row_parts(i)
             controller = {
-                key: v[span, row]
+                key: own(v[span, row])
                 for key, v in self.internals[self.groups.group_of[i]].items()
                 if meaningful is None or key in meaningful
             }
             ended = self.failure[i] if self.length[i] <= stop else None
-            out.append(Trace(t=self.t[span], controller=controller, failure=ended, **fields))
+            out.append(Trace(t=t[:n], controller=controller, failure=ended, **fields))
         return out
 
 
-class BlockStream:
-    """Hands ``on_block`` the ticks recorded since the last block, every ``block_ticks`` ticks."""
+class KeptTraces:
+    """Every ``every``-th tick (0, every, 2·every, …) of each run, kept block by block as the
+    loop hands the blocks on; :meth:`traces` joins them into one Trace per run."""
 
-    def __init__(self, buffers: TraceBuffers, on_block: Callable[[list[Trace]], None] | None, block_ticks: int):
-        if block_ticks < 1:
-            raise ValueError(f"block_ticks must be >= 1, got {block_ticks}")
-        self.buffers, self.on_block, self.block_ticks = buffers, on_block, block_ticks
+    def __init__(self, every: int) -> None:
+        if every < 1:
+            raise ValueError(f"keep_every must be >= 1, got {every}")
+        self.every = every
+        self.pieces: list[list[Trace]] = []
+
+    def add(self, start: int, block: list[Trace]) -> None:
+        """The block of ticks [start, …) of every run."""
+        first = -start % self.every
+        self.pieces.append([_decimated(trace, first, self.every) for trace in block])
+
+    def traces(self) -> list[Trace]:
+        out = []
+        for pieces in zip(*self.pieces):
+            arrays = {f: np.concatenate([getattr(p, f) for p in pieces]) for f in ("t", *_FIELDS, "tau_d")}
+            controller = {key: np.concatenate([p.controller[key] for p in pieces]) for key in pieces[0].controller}
+            out.append(Trace(controller=controller, failure=pieces[-1].failure, **arrays))
+        return out
+
+
+def _decimated(trace: Trace, first: int, every: int) -> Trace:
+    """Ticks first, first + every, … of ``trace``, as arrays of their own."""
+    keep = slice(first, None, every)
+    fields = {f: np.ascontiguousarray(getattr(trace, f)[keep]) for f in ("t", *_FIELDS, "tau_d")}
+    controller = {key: np.ascontiguousarray(v[keep]) for key, v in trace.controller.items()}
+    return Trace(controller=controller, failure=trace.failure, **fields)
+
+
+class BlockStream:
+    """Hands the ticks recorded since the last block on, every ``block_ticks`` ticks: to
+    ``on_block``, and to ``kept`` (every k-th tick kept) if there is one."""
+
+    def __init__(
+        self,
+        buffers: TraceBuffers,
+        on_block: Callable[[list[Trace]], None] | None,
+        block_ticks: int,
+        kept: KeptTraces | None = None,
+    ):
+        self.buffers, self.on_block, self.block_ticks, self.kept = buffers, on_block, block_ticks, kept
         self.done = self.flushed = 0  # ticks completely recorded; ticks handed on
 
     def recorded(self, k: int) -> None:
@@ -103,6 +152,10 @@ class BlockStream:
 
     def flush(self) -> None:
         """Hand on every tick recorded since the last block."""
-        if self.on_block is not None and self.done > self.flushed:
+        if (self.on_block is not None or self.kept is not None) and self.done > self.flushed:
             start, self.flushed = self.flushed, self.done
-            self.on_block(self.buffers.traces(start, self.done))
+            block = self.buffers.traces(start, self.done)
+            if self.kept is not None:
+                self.kept.add(start, block)
+            if self.on_block is not None:
+                self.on_block(block)

@@ -33,7 +33,7 @@ from mrrsim.control import TrackingController
 from mrrsim.control.stack import as_slice
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.actuator import Actuator
-from mrrsim.sim.buffers import BlockStream, TraceBuffers
+from mrrsim.sim.buffers import BlockStream, KeptTraces, TraceBuffers
 from mrrsim.sim.events import PlantEvents
 from mrrsim.sim.groups import ControllerGroups
 from mrrsim.sim.health import HealthCheck
@@ -65,7 +65,7 @@ def simulate(
     on_tick: Callable[[], None] | None = None,
     on_block: Callable[[list[Trace]], None] | None = None,
     block_ticks: int = 3000,
-    keep_internals: bool = True,
+    keep_every: int | None = 1,
 ) -> list[Trace]:
     """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
@@ -81,14 +81,21 @@ def simulate(
     ticks, and once more when the loop ends, however it ends: an exception or a
     ``KeyboardInterrupt`` mid-run first hands every completed tick to ``on_block`` and then
     propagates. That is what lets a recorder stream a run to disk and leave it readable when the
-    run is interrupted.
+    run is interrupted. The arrays handed on are never written again, so they may be kept.
 
-    ``keep_internals`` False leaves the controllers' internals (Θ, firing strengths, …) out of the
-    traces, whose ``controller`` is then empty: what a sweep that keeps only metrics wants, as
-    they are most of a trace's memory.
+    ``keep_every`` says which ticks the returned traces hold: 1, all of them (the loop's record
+    then holds the whole run); k > 1, ticks 0, k, 2k, … (a decimated trace, for figures); None,
+    none (each trace empty but for its ``failure``). With anything but 1 the record holds one
+    block, reused, so that memory does not grow with the run's length: what must see every
+    tick (streaming metrics, a recorder) takes it from ``on_block``.
     """
-    loop = _Loop(_copies(model, runs, settings), runs, settings, threads, keep_internals)
-    stream = BlockStream(loop.buffers, on_block, block_ticks)
+    full = keep_every == 1
+    if block_ticks < 1:
+        raise ValueError(f"block_ticks must be >= 1, got {block_ticks}")
+    capacity = settings.n_ticks if full else min(block_ticks, settings.n_ticks)
+    loop = _Loop(_copies(model, runs, settings), runs, settings, threads, capacity)
+    kept = None if full or keep_every is None else KeptTraces(keep_every)
+    stream = BlockStream(loop.buffers, on_block, block_ticks, kept)
     try:
         for k in range(settings.n_ticks):
             if not loop.control(k):
@@ -100,7 +107,9 @@ def simulate(
             stream.hand_on_if_full()
     finally:
         stream.flush()
-    return loop.buffers.traces(0, settings.n_ticks)
+    if full:
+        return loop.buffers.traces(0, settings.n_ticks)
+    return loop.buffers.traces(stream.done, stream.done) if kept is None else kept.traces()
 
 
 def _copies(model, runs: list[Run], settings: SimConfig) -> list[mujoco.MjModel]:
@@ -120,7 +129,7 @@ def _copies(model, runs: list[Run], settings: SimConfig) -> list[mujoco.MjModel]
 class _Loop:
     """The loop's parts around one Batch; :meth:`control` and :meth:`advance` make one control period."""
 
-    def __init__(self, models: list[mujoco.MjModel], runs: list[Run], settings: SimConfig, threads, keep_internals):
+    def __init__(self, models: list[mujoco.MjModel], runs: list[Run], settings: SimConfig, threads, capacity: int):
         robot = RobotReadout.from_model(models[0])
         self.batch = Batch(
             models[0], len(runs), nthread=settings.threads if threads is None else threads, persistent=True
@@ -139,9 +148,7 @@ class _Loop:
         self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)
         self.events = PlantEvents(runs, self.batch, models, robot, qfrc, self.dadr)
         self.health = HealthCheck(settings, robot)
-        self.buffers = TraceBuffers(
-            settings.n_ticks, len(runs), robot.n_joints, self.period, self.groups, keep_internals
-        )
+        self.buffers = TraceBuffers(settings.n_ticks, capacity, len(runs), robot.n_joints, self.period, self.groups)
         self.ids = np.arange(len(runs))  # the active runs
 
     def control(self, k: int) -> bool:

@@ -31,7 +31,7 @@ from typing import Any
 from mrrsim.config import ExperimentConfig
 from mrrsim.experiment.build import robot_description, runs
 from mrrsim.experiment.report import run_entries
-from mrrsim.experiment.suite import run_results, structure
+from mrrsim.experiment.suite import feed, run_results, streaming_metrics, structure
 from mrrsim.robot import RobotDescription, RobotReadout, build
 from mrrsim.sim import simulate
 from mrrsim.sweep.points import Point
@@ -63,12 +63,20 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
     planned = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
     settings = configs[0].sim
     models = [compiled[p.part][p.robot] for p in planned]
-    traces = simulate(models, [p.run for p in planned], settings, threads, keep_internals=False)
+    streamed = [streaming_metrics(configs[p.part], [(p.robot, p.controller)], n_joints)[0] for p in planned]
+    traces = simulate(
+        models, [p.run for p in planned], settings, threads, on_block=functools.partial(feed, streamed), keep_every=None
+    )
     out = []
     seconds = (time.perf_counter() - started) / len(parts)
     for k, (config, (key, _, robots)) in enumerate(zip(configs, parts)):
-        mine = [(p, trace) for p, trace in zip(planned, traces) if p.part == k]
-        results = run_results(config, [(p.robot, p.controller) for p, _ in mine], [trace for _, trace in mine])
+        mine = [i for i, p in enumerate(planned) if p.part == k]
+        results = run_results(
+            config,
+            [(planned[i].robot, planned[i].controller) for i in mine],
+            [traces[i] for i in mine],
+            [streamed[i] for i in mine],
+        )
         out.append({"key": key, "robots": robots, "runs": run_entries(config, results), "seconds": seconds})
     return out
 

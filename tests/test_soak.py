@@ -1,0 +1,40 @@
+"""The soak criteria on hand-made interval metrics."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from mrrsim.analysis.soak import checks_table, soak_checks
+
+
+def _run(controller, mse, rms, drift=None):
+    intervals = {"length_s": 300.0, "start_s": [0.0, 300.0, 600.0], "mse_deg2": mse, "rms_torque_nm": rms}
+    if drift is not None:
+        intervals["max_theta_drift"] = drift
+    return {"robot": "parallel", "controller": controller, "failed": False, "intervals": intervals}
+
+
+def test_soak_checks_by_hand():
+    record = {
+        "values": {"noise_deg": 0.1},
+        "runs": [
+            _run("PD", [[1.0], [1.0], [1.0]], [[2.0], [2.0], [2.0]]),
+            # RMS 2.9/2 = 1.45 passes; MSE 0.6/0.5 = 1.2 passes (at the limit); drift 2.1/2.0 = 1.05 passes
+            _run("good", [[0.9], [0.5], [0.6]], [[3.0], [2.9], [2.9]], [[1.0], [2.0], [2.1]]),
+            # RMS 3.2/2 = 1.6 fails; MSE 0.7/0.5 = 1.4 fails; drift 2.2/2.0 = 1.1 fails
+            _run("bad", [[0.9], [0.5], [0.7]], [[3.0], [3.0], [3.2]], [[1.0], [2.0], [2.2]]),
+            # Θ never moved: 0 after 0 is settled
+            _run("still", [[1.0], [1.0], [1.0]], [[2.0], [2.0], [2.0]], [[0.0], [0.0], [0.0]]),
+            {"robot": "parallel", "controller": "broken", "failed": True, "failure": "diverged"},
+        ],
+    }
+    checks = {c.controller: c for c in soak_checks([record], "PD")}
+    good, bad = checks["good"], checks["bad"]
+    assert (good.rms_ratio, good.mse_ratio, good.drift_ratio) == pytest.approx((1.45, 1.2, 1.05))
+    assert good.passed and checks["PD"].passed and checks["still"].passed and checks["still"].drift_ratio == 1.0
+    assert (bad.rms_ratio, bad.mse_ratio, bad.drift_ratio) == pytest.approx((1.6, 1.4, 1.1))
+    assert not bad.passed and not checks["broken"].passed and math.isinf(checks["broken"].rms_ratio)
+    table = checks_table(list(checks.values()))
+    assert table.count("**no**") == 2 and "noise_deg = 0.1" in table
