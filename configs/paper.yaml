@@ -11,6 +11,15 @@
 #      scaled from the thesis's Λ_IT2 = diag(0.001, 0.0019) and Λ_T1 = diag(0.0005, 0.0004).
 # Kp, Kd, m, n, F and the ranges are shared by all five controllers (the tuning block), so the
 # comparison rules of Sec. 4.4.1 cannot be bent per controller.
+#
+# Beyond the thesis, for runs longer and noisier than its 60 s (README, "Long noisy runs"):
+#   - the rate estimate is low-passed at 10 Hz, a tenth of the 100 Hz loop rate and four times the
+#     PD loop's bandwidth (about 2.3 Hz): at 0.01 deg of encoder noise it brings the fuzzy
+#     controllers' RMS torque from 3.1 to 2.5 N*m (PD: 2.4) and moves the noise-free MSEs by < 0.5 %;
+#   - the varying controllers' gradient law has sigma-modification, sigma = 0.03 (Theta - Theta_0
+#     leaks at sigma/f = 0.003 /s), and a dead zone on r of three standard deviations of the
+#     noise the sensor puts on r (sized per run): without them Theta drifts without bound under
+#     noise. Chosen by the soak runs (README); they move the 60 s MSEs by at most 2 %.
 name: paper
 robots: [parallel, perpendicular]
 sim:
@@ -20,6 +29,7 @@ sim:
 sensor:
   encoder_counts_per_rev: 409600
   noise_std_deg: 0.0
+  rate_filter_hz: 10.0
 reference: {kind: sine, amplitude_deg: 90.0, frequency_hz: 0.05}
 tuning:
   kp: 150.0
@@ -33,8 +43,8 @@ tuning:
 controllers:
   - {name: PD, type: pd}
   - {name: T1 fixed, type: fuzzy_fixed, sets: t1}
-  - {name: T1 varying, type: fuzzy_varying, sets: t1, lambda: [0.5, 0.4]}
+  - {name: T1 varying, type: fuzzy_varying, sets: t1, lambda: [0.5, 0.4], robust: [{kind: sigma, sigma: 0.03}, {kind: dead_zone}]}
   - {name: IT2 fixed, type: fuzzy_fixed, sets: it2}
-  - {name: IT2 varying, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9]}
+  - {name: IT2 varying, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9], robust: [{kind: sigma, sigma: 0.03}, {kind: dead_zone}]}
 baseline: PD
 seed: 0

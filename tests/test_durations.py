@@ -51,3 +51,8 @@ def test_reference_peaks_in_chunks_equal_sampling_every_tick(ref, chunk):
     accelerations = np.gradient(rates, dt, axis=0)
     expected = np.linalg.norm(rates, axis=1).max(), np.linalg.norm(accelerations, axis=1).max()
     np.testing.assert_allclose(reference_peaks(ref, duration, dt, chunk), expected, rtol=1e-12)
+
+
+def test_a_rate_filter_at_or_above_nyquist_is_refused():
+    with pytest.raises(ConfigError, match=r"rate_filter_hz = 50 Hz is not below .* Nyquist"):
+        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate_filter_hz=50"])

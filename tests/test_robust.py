@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from mrrsim.config import load_experiment
+from mrrsim.config import ConfigError, load_experiment
 from mrrsim.control import RateEstimator
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.robust import noise_band
@@ -161,3 +161,18 @@ def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
         for lam in (1.0, 1.9)
     ]
     np.testing.assert_allclose(law._dead_zone[0], expected, rtol=1e-12)
+
+
+def test_sigma_modification_with_a_dead_zone_step_by_hand():
+    """Both at once: the law sees r_δ = 0.5 − 0.2 = 0.3, and leaks σ(Θ − Θ₀)."""
+    law = _law(sigma=2.0, dead_zone=0.2)
+    theta0, drift = law.theta0[0], np.linspace(-1.0, 1.0, 18)
+    expected = theta0 + drift + DT / F * (X_BY_HAND * 0.3 - 2.0 * drift)
+    np.testing.assert_allclose(_step(law, theta0 + drift), expected, rtol=0, atol=1e-14)
+
+
+def test_a_controller_takes_each_modification_at_most_once():
+    with pytest.raises(ConfigError, match="each modification at most once"):
+        load_experiment(
+            configs_dir() / "paper.yaml", ["controllers.2.robust=[{kind: sigma, sigma: 1}, {kind: sigma, sigma: 2}]"]
+        )

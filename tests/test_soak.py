@@ -7,6 +7,10 @@ import math
 import pytest
 
 from mrrsim.analysis.soak import checks_table, soak_checks
+from mrrsim.config import load_experiment
+from mrrsim.experiment import run_suite
+from mrrsim.experiment.report import run_entries
+from mrrsim.resources import configs_dir
 
 
 def _run(controller, mse, rms, drift=None):
@@ -38,3 +42,30 @@ def test_soak_checks_by_hand():
     assert not bad.passed and not checks["broken"].passed and math.isinf(checks["broken"].rms_ratio)
     table = checks_table(list(checks.values()))
     assert table.count("**no**") == 2 and "noise_deg = 0.1" in table
+
+
+def _soak(*overrides: str) -> dict:
+    """Four minutes of the paper suite on the perpendicular robot under 0.1° encoder noise, with
+    the paper's tuning, rate filter and robust law unless ``overrides`` say otherwise."""
+    config = load_experiment(
+        configs_dir() / "paper.yaml",
+        ["sim.duration=240", "window.interval=60", "sensor.noise_std_deg=0.1", "robots=[perpendicular]", *overrides],
+    )
+    checks = soak_checks([{"values": {}, "runs": run_entries(config, run_suite(config, progress=False))}], "PD")
+    return {(c.controller, c.joint): c for c in checks}
+
+
+def test_a_noisy_run_drifts_with_the_plain_law_and_holds_with_the_paper_default():
+    """Four minutes at 0.1°, joint 2 (the payload's): with the plain gradient law both varying
+    controllers' Θ keep growing (≥ 25 % per minute) and their RMS torque is twice PD's; with
+    the paper's σ-modification and dead zone T1 varying (the issue's worst case) passes all
+    three checks, and IT2 varying the torque and MSE checks, its Θ still settling (it does over
+    the hour: README's soak table). Joint 1's RMS torque is 2-3× PD's for every fuzzy controller
+    at 0.1°, fixed or varying: the fuzzy term's gain on ė, K_u/ė_range, is four times Kd (README)."""
+    plain = _soak("controllers.2.robust={kind: none}", "controllers.4.robust={kind: none}")
+    default = _soak()
+    for name in ("T1 varying", "IT2 varying"):
+        assert plain[name, 2].drift_ratio > 1.25 and plain[name, 2].rms_ratio > 1.9
+        assert default[name, 2].rms_ratio <= 1.5 and default[name, 2].mse_ratio <= 1.2
+        assert default[name, 2].drift_ratio < plain[name, 2].drift_ratio
+    assert default["T1 varying", 2].passed

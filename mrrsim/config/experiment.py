@@ -102,7 +102,10 @@ class SensorConfig(_Strict):
     )
     noise_std_deg: float = Field(0.0, ge=0, description="Gaussian noise on the measured angle, deg")
     rate_filter_hz: float | None = Field(
-        None, gt=0, description="low-pass cutoff of the rate estimate, Hz; null: plain difference"
+        None,
+        gt=0,
+        description="low-pass cutoff of the rate estimate, Hz, below the loop's Nyquist frequency; null: plain "
+        "difference (configs/paper.yaml sets 10 Hz for its 100 Hz loop)",
     )
 
 
@@ -243,4 +246,10 @@ class ExperimentConfig(_Strict):
             raise ValueError(f"baseline {self.baseline!r} is not one of the controllers {names}")
         if self.window.end is not None and self.window.end <= self.window.start:
             raise ValueError("window.end must be after window.start")
+        nyquist = 0.5 / self.sim.control_period
+        if self.sensor.rate_filter_hz is not None and self.sensor.rate_filter_hz >= nyquist:
+            raise ValueError(
+                f"sensor.rate_filter_hz = {self.sensor.rate_filter_hz:g} Hz is not below the control loop's Nyquist "
+                f"frequency, {nyquist:g} Hz at sim.control_period = {self.sim.control_period:g} s"
+            )
         return self

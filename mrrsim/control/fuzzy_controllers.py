@@ -172,17 +172,25 @@ class VaryingFuzzyController(FuzzyController):
     lambda_: PerJoint = Field(alias="lambda", description="Λ of r = ė_n + Λe_n (diagonal)")
     law: Literal["gradient", "algebraic"] = Field("gradient", description="reading of (4.50)")
     shared_theta: bool = Field(False, description="one Θ for all joints, as (4.25) prints it")
-    robust: RobustConfig = Field(
+    robust: RobustConfig | list[RobustConfig] = Field(
         default_factory=NoRobustness,
-        description="robust modification of the gradient law (mrrsim.control.robust): none, sigma, e_modification, "
-        "projection or dead_zone",
+        description="robust modification of the gradient law (mrrsim.control.robust), or a list of them: none, "
+        "sigma, e_modification, projection, dead_zone",
     )
 
     @model_validator(mode="after")
     def _robust_gradient(self) -> VaryingFuzzyController:
-        if self.robust.kind != "none" and self.law != "gradient":
-            raise ValueError(f"robust: {self.robust.kind} modifies the gradient law, and law is {self.law!r}")
+        kinds = [m.kind for m in self.modifications if m.kind != "none"]
+        if len(set(kinds)) != len(kinds):
+            raise ValueError(f"robust: each modification at most once, got {kinds}")
+        if kinds and self.law != "gradient":
+            raise ValueError(f"robust: {kinds[0]} modifies the gradient law, and law is {self.law!r}")
         return self
+
+    @property
+    def modifications(self) -> list:
+        """The robust modifications, as a list."""
+        return list(self.robust) if isinstance(self.robust, list) else [self.robust]
 
     @field_validator("engine")
     @classmethod
@@ -207,25 +215,26 @@ class VaryingFuzzyController(FuzzyController):
 
     def robustness(self, n_joints: int) -> dict[str, Any]:
         out: dict[str, Any] = super().robustness(n_joints)
-        robust = self.robust
-        if robust.kind == "sigma":
-            out["sigma"] = robust.sigma
-        elif robust.kind == "e_modification":
-            out["nu"] = robust.nu
-        elif robust.kind == "projection":
-            out["radius"] = robust.radius
-        elif robust.kind == "dead_zone":
-            if robust.width is None:
-                raise ValueError(
-                    f"controllers[{self.name}].robust.width is null, to be sized from the run's sensor, and no run is planned"
-                )
-            out["dead_zone"] = per_joint(robust.width, n_joints, f"controllers[{self.name}].robust.width")
+        for m in self.modifications:
+            if m.kind == "sigma":
+                out["sigma"] = m.sigma
+            elif m.kind == "e_modification":
+                out["nu"] = m.nu
+            elif m.kind == "projection":
+                out["radius"] = m.radius
+            elif m.kind == "dead_zone":
+                if m.width is None:
+                    raise ValueError(
+                        f"controllers[{self.name}].robust: a dead zone's null width is sized from the run's sensor, "
+                        "and no run is planned"
+                    )
+                out["dead_zone"] = per_joint(m.width, n_joints, f"controllers[{self.name}].robust.width")
         return out
 
     def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> VaryingFuzzyController:
         """A dead zone without a width gets ``sigmas`` standard deviations of r's sensor noise,
         per joint (:func:`~mrrsim.control.robust.noise_band`)."""
-        if self.robust.kind != "dead_zone" or self.robust.width is not None:
+        if not any(m.kind == "dead_zone" and m.width is None for m in self.modifications):
             return self
         lam = self.adaptation(n_joints)[1]
         e, e_dot = (
@@ -238,8 +247,13 @@ class VaryingFuzzyController(FuzzyController):
             )
             for j in range(n_joints)
         ]
-        width = [self.robust.sigmas * b for b in band]
-        return self.model_copy(update={"robust": self.robust.model_copy(update={"width": width})})
+        sized = [
+            m.model_copy(update={"width": [m.sigmas * b for b in band]})
+            if m.kind == "dead_zone" and m.width is None
+            else m
+            for m in self.modifications
+        ]
+        return self.model_copy(update={"robust": sized if isinstance(self.robust, list) else sized[0]})
 
 
 def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:

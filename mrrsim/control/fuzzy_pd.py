@@ -196,7 +196,8 @@ class FuzzyPD(ControlLaw):
             drift = moved - theta0
             norm = np.linalg.norm(drift, axis=-1, keepdims=True)
             outside = norm > self._radius
-            moved = np.where(outside, theta0 + drift * (self._radius / np.where(outside, norm, 1.0)), moved)
+            scale = np.where(outside, self._radius, 1.0) / np.where(outside, norm, 1.0)  # no ∞/∞ where inside
+            moved = np.where(outside, theta0 + drift * scale, moved)
         self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
 
     def _times_f_inv(self, v: FloatArray) -> FloatArray:

@@ -140,14 +140,13 @@ def drift_figure(
     fig, axes = plt.subplots(
         len(labels), n_joints, figsize=(4.6 * n_joints, 2.6 * len(labels)), squeeze=False, sharex=True
     )
-    for name, series in curves.items():
+    for k, (name, series) in enumerate(curves.items()):  # one colour per controller in every panel
         for r, label in enumerate(labels):
             if label not in series:
                 continue
             for j in range(n_joints):
-                axes[r, j].plot(
-                    minutes[: len(series[label])], series[label][:, j], marker=".", linewidth=1.0, label=name
-                )
+                values = series[label][:, j]
+                axes[r, j].plot(minutes[: len(values)], values, ".-", linewidth=1.0, color=f"C{k % 10}", label=name)
     for r, label in enumerate(labels):
         for j in range(n_joints):
             ax = axes[r, j]
