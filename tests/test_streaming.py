@@ -13,7 +13,7 @@ from mrrsim.analysis import Window, metrics
 from mrrsim.analysis.streaming import StreamingMetrics
 from mrrsim.config import standard_robot
 from mrrsim.config.experiment import SimConfig
-from mrrsim.control import PD, TrackingController, sine
+from mrrsim.control import PD, PointToPoint, TrackingController, sine
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.fuzzy import macvicar_whelan_rule_base
 from mrrsim.robot import build
@@ -107,10 +107,17 @@ def test_kept_traces_are_every_kth_tick_of_the_full_trace(perpendicular, every):
             np.testing.assert_array_equal(b.controller[key], a.controller[key][::every], err_msg=key)
 
 
-def test_keeping_nothing_keeps_each_runs_failure(perpendicular):
-    settings = SimConfig(duration=1.0, q_limit_deg=1.0)  # the 90° sine leaves ±1° at once
-    (trace,) = simulate(perpendicular, _runs(1), settings, keep_every=None)
-    assert len(trace) == 0 and "exceeds" in trace.failure
+@pytest.mark.parametrize("every", [None, 4])
+@pytest.mark.parametrize("start_deg", [0.0, 10.0])
+def test_a_run_that_stops_early_still_gets_its_trace_and_failure(perpendicular, every, start_deg):
+    """±1° limits: the 90° sine leaves them at tick 4, a reference starting at 10° at tick 0."""
+    settings = SimConfig(duration=1.0, q_limit_deg=1.0)
+    (run,) = _runs(1)
+    if start_deg:
+        start = np.radians([start_deg, start_deg])
+        run.controller = TrackingController(PD(150.0, 15.0), PointToPoint(start, start, 1.0), 0.01)
+    (trace,) = simulate(perpendicular, [run], settings, keep_every=every)
+    assert len(trace) <= 1 and "exceeds" in trace.failure
 
 
 def test_blocks_handed_on_from_a_reused_record_are_copies(perpendicular):

@@ -109,7 +109,9 @@ def simulate(
         stream.flush()
     if full:
         return loop.buffers.traces(0, settings.n_ticks)
-    return loop.buffers.traces(stream.done, stream.done) if kept is None else kept.traces()
+    if kept is None or not kept.pieces:  # nothing kept, or no tick ran: each run's failure alone
+        return loop.buffers.traces(stream.done, stream.done)
+    return kept.traces()
 
 
 def _copies(model, runs: list[Run], settings: SimConfig) -> list[mujoco.MjModel]:
