@@ -19,6 +19,7 @@ import time
 
 CHILD = """
 import json, resource, sys
+from pathlib import Path
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run
 from mrrsim.resources import configs_dir
@@ -41,12 +42,14 @@ def main() -> None:
     for duration in args.durations:
         with tempfile.TemporaryDirectory() as logs:
             started = time.perf_counter()
-            out = subprocess.run(
+            child = subprocess.run(
                 [sys.executable, "-c", CHILD, str(duration), logs, "0" if args.no_record else "1"],
                 capture_output=True,
                 text=True,
-                check=True,
-            ).stdout
+            )
+            if child.returncode:
+                raise SystemExit(f"the {duration:g} s run failed:\n{child.stderr}")
+            out = child.stdout
             wall = time.perf_counter() - started
         result = json.loads(out.strip().splitlines()[-1])
         peak = result["peak_kib"] / 1024

@@ -23,9 +23,21 @@ SUITE = re.compile(r"^paper suite \(mrrsim run, recording off\)\s+([\d.]+)", re.
 FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+([\d.]+)", re.M)
 
 
+def own_data(tree: Path) -> None:
+    """Make ``tree``'s sources find their own configs and models. ``mrrsim.resources`` asks for
+    the packages ``mrrsim.configs`` and ``mrrsim.models``, which an editable install of another
+    checkout maps to that checkout's folders; links inside the tree's ``mrrsim/`` come first on
+    PYTHONPATH, so each tree runs its own paper.yaml."""
+    for name in ("configs", "models"):
+        link = tree.resolve() / "mrrsim" / name
+        if not link.exists():
+            link.symlink_to(Path("..") / name)
+
+
 def measure(tree: Path, duration: float, inner: int) -> tuple[float, float, float]:
     """(suite s, floor s, suite / floor) of one bench_loop run on ``tree``'s sources (its medians
     over ``inner`` interleaved repeats)."""
+    own_data(tree)
     env = {**os.environ, "PYTHONPATH": f"{tree.resolve()}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     script = tree.resolve() / "scripts" / "bench_loop.py"
     cmd = [sys.executable, str(script), "--repeats", str(inner), "--duration", str(duration), "--ticks", "300"]
