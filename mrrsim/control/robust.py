@@ -3,8 +3,9 @@
 The varying controllers' law Θ̇ = F⁻¹Xᵀr (Sec. 4.3) has no robustness modification, so that
 measurement noise, which keeps r from averaging to zero, drives Θ without bound: the classic
 parameter drift of adaptive control (Ioannou & Sun, *Robust Adaptive Control*, 1996, Sec. 8.4).
-Each row of a :class:`~mrrsim.control.fuzzy_pd.FuzzyPD` law may use one of the standard fixes,
-written around the configured consequents Θ₀ rather than around 0:
+Each row of a :class:`~mrrsim.control.fuzzy_pd.FuzzyPD` law may use any of the standard fixes (a
+varying controller's ``robust:`` is one or a list), written around the configured consequents
+Θ₀ rather than around 0:
 
 - σ-modification (Ioannou & Kokotović 1983; Ioannou & Sun Sec. 8.5.2, fixed σ):
   Θ̇ = F⁻¹(Xᵀr − σ(Θ − Θ₀)). Without excitation Θ − Θ₀ decays as exp(−σF⁻¹t).
