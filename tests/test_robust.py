@@ -10,7 +10,7 @@ from mrrsim.config import ConfigError, load_experiment
 from mrrsim.control import RateEstimator
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.robust import noise_band
-from mrrsim.experiment.build import runs
+from mrrsim.experiment.build import control_law, runs
 from mrrsim.fuzzy import macvicar_whelan_rule_base
 from mrrsim.resources import configs_dir
 
@@ -176,3 +176,10 @@ def test_a_controller_takes_each_modification_at_most_once():
         load_experiment(
             configs_dir() / "paper.yaml", ["controllers.2.robust=[{kind: sigma, sigma: 1}, {kind: sigma, sigma: 2}]"]
         )
+
+
+def test_a_paper_controller_built_alone_sizes_its_dead_zone_from_the_config():
+    """control_law (one controller, no run planned) takes the config's sensing too."""
+    config = load_experiment(configs_dir() / "paper.yaml")
+    law = control_law(next(c for c in config.controllers if c.name == "IT2 varying"), config, 2)
+    assert law._dead_zone.shape == (1, 2) and np.all(law._dead_zone > 0) and np.all(law._sigma == 0.03)

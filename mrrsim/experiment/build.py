@@ -62,7 +62,7 @@ def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
 
 def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> ControlLaw:
     """The law of one controller entry alone, with its tuning (the shared block and its own keys)."""
-    return controller_type(cfg.type).build([ControllerRow(cfg, cfg.tuned(config.tuning))], n_joints)
+    return controller_type(cfg.type).build([_row(config, cfg, n_joints)], n_joints)
 
 
 def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
