@@ -15,17 +15,14 @@ import csv
 import sys
 from pathlib import Path
 
-import numpy as np
 
 from mrrsim.analysis.soak import checks_table, soak_checks
+from mrrsim.experiment.report import INTERVAL_SERIES, drift_figures
 from mrrsim.record import slug
-from mrrsim.record.figures import drift_figure
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import load_sweep, run_sweep
 from mrrsim.sweep.store import PointStore
-
-QUANTITIES = (("mse_deg2", "MSE (deg²)"), ("rms_torque_nm", "RMS τ (N·m)"), ("max_theta_drift", "max |Θ − Θ₀|"))
 
 
 def main() -> int:
@@ -47,7 +44,9 @@ def main() -> int:
     (outcome.directory / "soak.md").write_text(text)
     _write_intervals(records, outcome.directory / "soak_intervals.csv")
     for record in records:
-        _drift_figures(record, outcome.directory)
+        point = "_".join(f"{k}{v}" for k, v in record["values"].items())
+        label = ", " + ", ".join(f"{k} = {v}" for k, v in record["values"].items())
+        drift_figures(record["runs"], outcome.directory, f"drift_{slug(point)}", label)
     print(text)
     return 1 if failed else 0
 
@@ -55,7 +54,7 @@ def main() -> int:
 def _write_intervals(records: list[dict], path: Path) -> None:
     with path.open("w", newline="") as f:
         out = csv.writer(f)
-        out.writerow(["point", "robot", "controller", "joint", "interval_start_s", *(q for q, _ in QUANTITIES)])
+        out.writerow(["point", "robot", "controller", "joint", "interval_start_s", *(q for q, _ in INTERVAL_SERIES)])
         for record in records:
             point = ";".join(f"{k}={v}" for k, v in record["values"].items())
             for run in record["runs"]:
@@ -64,25 +63,8 @@ def _write_intervals(records: list[dict], path: Path) -> None:
                     continue
                 for i, start in enumerate(m["start_s"]):
                     for j in range(len(m["mse_deg2"][i])):
-                        values = [m[q][i][j] if q in m else "" for q, _ in QUANTITIES]
+                        values = [m[q][i][j] if q in m else "" for q, _ in INTERVAL_SERIES]
                         out.writerow([point, run["robot"], run["controller"], j + 1, start, *values])
-
-
-def _drift_figures(record: dict, directory: Path) -> None:
-    point = "_".join(f"{k}{v}" for k, v in record["values"].items())
-    for robot in dict.fromkeys(r["robot"] for r in record["runs"]):
-        curves = {}
-        for run in record["runs"]:
-            m = run.get("intervals")
-            if run["robot"] == robot and m is not None:
-                curves[run["controller"]] = {label: np.array(m[q]) for q, label in QUANTITIES if q in m}
-        if curves:
-            lengths = next(r["intervals"] for r in record["runs"] if r["robot"] == robot and "intervals" in r)
-            minutes = (np.array(lengths["start_s"]) + lengths["length_s"] / 2) / 60.0
-            title = f"{robot}, {', '.join(f'{k} = {v}' for k, v in record['values'].items())}"
-            drift_figure(
-                directory / f"drift_{slug(point)}_{slug(robot)}.png", minutes, curves, title, frozenset({"MSE (deg²)"})
-            )
 
 
 if __name__ == "__main__":

@@ -3,7 +3,6 @@ record whose memory does not grow with the run's length (tracemalloc, the real l
 
 from __future__ import annotations
 
-import copy
 import tracemalloc
 
 import numpy as np
@@ -140,7 +139,7 @@ def _peak(perpendicular, duration: float, keep_every) -> int:
     runs = _runs(4)
     tracemalloc.start()
     try:
-        simulate(perpendicular, copy.copy(runs), settings, block_ticks=500, keep_every=keep_every)
+        simulate(perpendicular, runs, settings, block_ticks=500, keep_every=keep_every)
         return tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()

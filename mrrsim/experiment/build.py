@@ -150,7 +150,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
         )
         for p, config, r, c in (planned[i] for m in members for i in m):
             sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)
-            noise = math.radians(config.sensor.noise_std_deg)
+            noise = sensing(config).noise_std
             encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))
             events = tuple(config.disturbances), tuple(config.payload_changes)
             run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events)

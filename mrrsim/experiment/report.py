@@ -94,30 +94,39 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             config.baseline,
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
         )
-    return paths + _drift_figures(results, directory)
+    entries = [
+        {"robot": r.robot, "controller": r.controller, "intervals": r.intervals.as_dict()}
+        for r in results
+        if r.intervals is not None
+    ]
+    return paths + drift_figures(entries, directory)
 
 
-def _drift_figures(results: list[RunResult], directory: Path) -> list[Path]:
-    """Per robot whose runs span more than one metrics interval: MSE, RMS τ and max |Θ − Θ₀| per interval."""
+#: The per-interval series of results.json's ``intervals`` that drift figures and tables show.
+INTERVAL_SERIES = (("mse_deg2", "MSE (deg²)"), ("rms_torque_nm", "RMS τ (N·m)"), ("max_theta_drift", "max |Θ − Θ₀|"))
+
+
+def drift_figures(runs: list[dict[str, Any]], directory: Path, prefix: str = "drift", label: str = "") -> list[Path]:
+    """For each robot whose runs (results.json entries) span more than one metrics interval:
+    MSE, RMS τ and max |Θ − Θ₀| per interval, as ``<prefix>_<robot>.png``; ``label`` joins the title."""
     from mrrsim.record.figures import drift_figure
 
     paths = []
-    for robot in dict.fromkeys(r.robot for r in results):
-        rows = [r for r in results if r.robot == robot and r.intervals is not None and r.intervals.samples.any()]
-        if not rows or max(len(r.intervals.start) for r in rows) < 2:
+    for robot in dict.fromkeys(r["robot"] for r in runs):
+        mine = [r for r in runs if r["robot"] == robot and r.get("intervals") and any(r["intervals"]["samples"])]
+        if not mine or max(len(r["intervals"]["start_s"]) for r in mine) < 2:
             continue
-        longest = max((r.intervals for r in rows), key=lambda m: len(m.start))
-        curves = {}
-        for r in rows:
-            m = r.intervals
-            curves[r.controller] = {"MSE (deg²)": m.mse_deg2, "RMS τ (N·m)": m.rms_torque}
-            if m.theta_drift is not None:
-                curves[r.controller]["max |Θ − Θ₀|"] = m.theta_drift
-        minutes = (longest.start + longest.length / 2) / 60.0
-        title = f"{robot}: drift per {longest.length:g} s interval"
-        paths.append(
-            drift_figure(directory / f"drift_{slug(robot)}.png", minutes, curves, title, frozenset({"MSE (deg²)"}))
-        )
+        longest = max((r["intervals"] for r in mine), key=lambda m: len(m["start_s"]))
+        curves = {
+            r["controller"]: {
+                name: np.array(r["intervals"][key]) for key, name in INTERVAL_SERIES if key in r["intervals"]
+            }
+            for r in mine
+        }
+        minutes = (np.array(longest["start_s"]) + longest["length_s"] / 2) / 60.0
+        title = f"{robot}{label}: drift per {longest['length_s']:g} s interval"
+        path = directory / f"{prefix}_{slug(robot)}.png"
+        paths.append(drift_figure(path, minutes, curves, title, frozenset({"MSE (deg²)"})))
     return paths
 
 
