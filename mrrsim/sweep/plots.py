@@ -24,7 +24,7 @@ LABELS = {
 }
 
 
-def _slug(text: str) -> str:
+def slug(text: str) -> str:
     return "".join(c if c.isalnum() else "_" for c in str(text)).strip("_")
 
 
@@ -59,7 +59,7 @@ def plot(spec: PlotSpec, table: list[dict[str, Any]], directory: Path, title: st
     for robot in robots:
         mine = [r for r in table if r["robot"] == robot]
         for fig, name in draw(spec, mine, controllers, joints, f"{title}: {LABELS[spec.metric]}", robot):
-            path = directory / f"{_slug(name)}.png"
+            path = directory / f"{slug(name)}.png"
             fig.savefig(path, dpi=110)
             plt.close(fig)
             out.append(path)

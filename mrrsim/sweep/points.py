@@ -49,14 +49,14 @@ def config_key(config: ExperimentConfig) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def _resolved_base(sweep: SweepConfig, directory: Path) -> dict[str, Any]:
-    """The base experiment as a plain document, its standard robots written out inline (named as
-    before), so that axes can reach their module parameters and the hash covers them."""
-    path = (directory / sweep.base).resolve()
+def resolved_base(path: Path, assignments: dict[str, Any]) -> dict[str, Any]:
+    """The base experiment at ``path`` as a plain document with ``assignments`` (dotted keys) set,
+    its standard robots written out inline (named as before), so that later keys can reach their
+    module parameters and the hash covers them."""
     data = read_yaml(path)
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the base experiment must be a mapping")
-    for key, value in sweep.set.items():
+    for key, value in assignments.items():
         set_key(data, key, value, "set: ")
     robots = data.get("robots")
     if isinstance(robots, list):
@@ -69,7 +69,7 @@ def _resolved_base(sweep: SweepConfig, directory: Path) -> dict[str, Any]:
 def points(sweep: SweepConfig, directory: Path) -> list[Point]:
     """Every point of ``sweep`` (whose file lies in ``directory``), validated, in axis order
     (the last axis varying fastest). Two points with the same resolved config are an error."""
-    base = _resolved_base(sweep, directory)
+    base = resolved_base((directory / sweep.base).resolve(), sweep.set)
     values = [axis_values(a, sweep.seed, i) for i, a in enumerate(sweep.axes)]
     out, seen = [], {}
     for combination in itertools.product(*values):

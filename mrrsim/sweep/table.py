@@ -63,6 +63,17 @@ def joint_count(table: list[dict[str, Any]]) -> int:
     return max((int(n.rsplit("_j", 1)[1]) for n in columns(table) if n.startswith("mse_deg2_j")), default=0)
 
 
+def mean_interval(values: np.ndarray, level: float = 0.95) -> str:
+    """The finite values' mean ± the half-width of its Student-t ``level`` interval, as a cell
+    (the mean alone for one value, "–" for none)."""
+    x = np.asarray(values, dtype=float)
+    x = x[np.isfinite(x)]
+    if len(x) > 1:
+        half = stats.t.ppf(0.5 + level / 2, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x))
+        return f"{x.mean():.4g} ± {half:.2g}"
+    return f"{x.mean():.4g}" if len(x) else "–"
+
+
 def summary(table: list[dict[str, Any]], metric: str = "mse_deg2", level: float = 0.95) -> str:
     """Per robot and controller: the mean of ``metric`` over the points with a Student-t
     confidence interval, per joint; then, per robot and joint, the controllers ranked by mean
@@ -82,14 +93,7 @@ def summary(table: list[dict[str, Any]], metric: str = "mse_deg2", level: float 
                 continue
             v = np.array([[r.get(f"{metric}_j{j + 1}", math.nan) for j in range(joints)] for r in sel], dtype=float)
             values[robot, controller] = v
-            cells = []
-            for j in range(joints):
-                x = v[:, j][np.isfinite(v[:, j])]
-                if len(x) > 1:
-                    half = stats.t.ppf(0.5 + level / 2, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x))
-                    cells.append(f"{x.mean():.4g} ± {half:.2g}")
-                else:
-                    cells.append(f"{x.mean():.4g}" if len(x) else "–")
+            cells = [mean_interval(v[:, j], level) for j in range(joints)]
             lines.append(f"| {robot} | {controller} | {len(sel)} | " + " | ".join(cells) + " |")
     lines += ["", "Ordering by mean (lower first); in brackets, the share of points where each beats the next.", ""]
     for robot in robots:
