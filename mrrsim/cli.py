@@ -199,6 +199,43 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tune(args: argparse.Namespace) -> int:
+    """Run or resume a tuning study; print the fairness rule, the training table and the outputs."""
+    from mrrsim.config import ConfigError
+    from mrrsim.tune import run_tune
+    from mrrsim.tune.report import training_table
+
+    if args.workers is not None and args.scheduler is not None:
+        print("mrrsim tune: give --workers or --scheduler, not both", file=sys.stderr)
+        return 2
+    try:
+        outcome = run_tune(
+            args.config,
+            args.set,
+            Path(args.out) if args.out else None,
+            storage=args.storage,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            progress=not args.quiet,
+        )
+    except (ConfigError, ValueError) as err:
+        print(f"mrrsim tune: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(
+            "mrrsim tune: interrupted; every finished evaluation is stored (the study's database and points/); "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 130
+    print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
+    print(
+        f"{outcome.evaluated} experiments simulated now; wrote {outcome.directory}: "
+        + ", ".join(str(p.relative_to(outcome.directory)) for p in outcome.files)
+    )
+    return 0
+
+
 def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     directory = Path(args.run_dir)
     if not directory.is_dir():
@@ -338,6 +375,26 @@ def _add_sweep(commands) -> None:
     sweep.set_defaults(run=_sweep)
 
 
+def _add_tune(commands) -> None:
+    tune = commands.add_parser(
+        "tune", help="tune controllers with equal budgets, then compare them on held-out conditions"
+    )
+    tune.add_argument("config", help="tuning YAML, e.g. configs/tune/paper.yaml")
+    tune.add_argument("--out", help="output directory (default logs/tune/<name>; re-running resumes)")
+    tune.add_argument(
+        "--storage",
+        help="an Optuna RDB URL (e.g. postgresql://…, sqlite:///shared.db) that several drivers share; results "
+        "are then not bit-reproducible (default: OUT/study.db, one driver)",
+    )
+    tune.add_argument("--workers", type=_positive_int, help="evaluate on a Dask LocalCluster of N worker processes")
+    tune.add_argument(
+        "--scheduler", help="evaluate on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
+    )
+    tune.add_argument("--quiet", action="store_true", help="no progress bar")
+    _overrides(tune, "tuning")
+    tune.set_defaults(run=_tune)
+
+
 def _add_run_readers(commands) -> None:
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")
@@ -366,6 +423,7 @@ def build_parser() -> argparse.ArgumentParser:
         _add_stability,
         _add_robustness,
         _add_sweep,
+        _add_tune,
         _add_run_readers,
     ):
         add(commands)

@@ -23,6 +23,7 @@ from mrrsim.robot import MODULES, RobotDescription, RobotReadout, build, paramet
 from mrrsim.stability.cases import CASES
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import load_sweep
+from mrrsim.tune.run import Setup, load_tune
 
 CONFIGS = sorted(p.relative_to(configs_dir()).as_posix() for p in configs_dir().rglob("*.yaml"))
 STANDARD = ("parallel", "perpendicular", "three_joint")
@@ -80,7 +81,8 @@ def _is_experiment(data) -> bool:
 @pytest.mark.parametrize("path", CONFIGS)
 def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
     """Contract: each file under configs/ validates as what its folder says it is; an experiment
-    config also runs every robot × controller for 1 s without a failure; a sweep's points expand."""
+    config also runs every robot × controller for 1 s without a failure; a sweep's points expand; a
+    tuning study's spaces resolve."""
     full = configs_dir() / path
     data = yaml.safe_load(full.read_text())
     folder = path.split("/")[0] if "/" in path else ""
@@ -94,6 +96,9 @@ def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
     elif folder == "sweeps":
         sweep = load_sweep(full)
         assert len(points(sweep, full.parent)) >= 2
+    elif folder == "tune":  # every space resolves on its base and every start validates on every training run
+        setup = Setup(load_tune(full), full.parent)
+        assert setup.spaces and setup.training and setup.held_out
     else:
         assert _is_experiment(data), f"{path}: not an experiment config, and in no folder of another kind"
         config = load_experiment(full, ["sim.duration=1"])
@@ -117,7 +122,8 @@ RANKS = {
     "stability": 5,
     "experiment": 6,
     "sweep": 7,
-    "cli": 8,
+    "tune": 8,
+    "cli": 9,
 }
 
 

@@ -17,6 +17,7 @@ from pydantic_core import PydanticUndefined
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.robustness import FunctionExample, PlantExample
 from mrrsim.config.sweep import SweepConfig
+from mrrsim.config.tune import TuneConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.control import CONTROLLERS
 from mrrsim.robot import RobotDescription
@@ -90,6 +91,7 @@ def reference_markdown() -> str:
         FunctionExample,
         PlantExample,
         SweepConfig,
+        TuneConfig,
     ]
     while queue:
         cls = queue.pop(0)

@@ -1,0 +1,339 @@
+"""``mrrsim tune``: equal-budget tuning of several controllers in closed loop, then their
+comparison, tuned and hand-tuned, on held-out conditions.
+
+Output directory (``logs/tune/<name>/`` unless given): ``study.db`` (the Optuna studies, one per
+controller, in SQLite), ``tune.yaml`` (the tuning config as run), ``points/`` (every evaluated
+experiment, as a sweep stores its points), ``evaluations.jsonl`` (which experiment was run, or
+found stored, for which phase, controller, trial, condition and seed), ``best.yaml``,
+``summary.md``, ``held_out/results.csv`` and ``.parquet``, ``convergence.png`` and
+``slices_<controller>.png``. Running the same command again resumes the study.
+
+Each generation of every controller is evaluated in one lock-step batch set through the sweep
+engine (:func:`mrrsim.sweep.execute.execute`), in-process or on Dask.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any, Sequence
+
+import yaml
+from optuna.trial import TrialState
+from tqdm import tqdm
+
+from mrrsim.config import ConfigError, ExperimentConfig, read_with_overrides, read_yaml, validate
+from mrrsim.config.tune import Condition, Conditions, TuneConfig
+from mrrsim.robot import RobotReadout
+from mrrsim.sweep import Point
+from mrrsim.sweep.execute import InlineExecutor, execute, robot_model
+from mrrsim.sweep.points import resolved_base
+from mrrsim.sweep.run import dask_executor
+from mrrsim.sweep.store import PointStore
+from mrrsim.sweep.table import rows, write_tables
+from mrrsim.tune.report import StudySummary, held_out_table, training_table, write_best, write_figures
+from mrrsim.tune.score import effort_limits, failed, score
+from mrrsim.tune.space import experiment_document, point, resolve_space
+from mrrsim.tune.study import Candidate, ControllerStudy, open_study
+
+#: Fields of the tuning config a resumed study may change: how far it goes and what it is
+#: compared on afterwards, not what it searched.
+RESUMABLE_CHANGES = {"budget", "held_out", "batch_points"}
+
+
+@dataclasses.dataclass(frozen=True)
+class TuneOutcome:
+    directory: Path
+    summaries: list[StudySummary]
+    fairness: str
+    evaluated: int
+    """Experiments simulated by this call (the others were found stored)."""
+    files: list[Path]
+
+
+def load_tune(path: str | Path, overrides: Sequence[str] = ()) -> TuneConfig:
+    data, source = read_with_overrides(path, overrides)
+    return validate(data, TuneConfig, source)
+
+
+def _runs(conditions: Conditions) -> list[tuple[Condition, int]]:
+    return [(c, s) for c in conditions.conditions for s in conditions.seeds]
+
+
+def _world(base: dict[str, Any], condition: Condition, seed: int) -> str:
+    """A condition and seed as the experiment they make, controllers aside (to compare them)."""
+    document = experiment_document(base, condition, seed, [], "")
+    return json.dumps({k: v for k, v in document.items() if k not in ("controllers", "baseline")}, sort_keys=True)
+
+
+class Setup:
+    """A tuning config resolved against its base experiment (``directory`` holds the tuning
+    file): the search spaces, the training and held-out runs, every start validated on every
+    training run, so that a bad key or condition fails before anything runs."""
+
+    def __init__(self, tune: TuneConfig, directory: Path) -> None:
+        self.tune = tune
+        base_path = (directory / tune.base).resolve()
+        self.base = resolved_base(base_path, tune.set)
+        raw = read_yaml(base_path).get("robots")
+        touched = any(k.split(".")[0] == "robots" for k in tune.set)
+        self.robots = self.base["robots"] if touched or not isinstance(raw, list) else raw
+        """best.yaml's robots: the base's entries (standard names kept), unless ``set`` changed them."""
+        self.config = validate(self.base, ExperimentConfig, str(base_path))
+        joints = {RobotReadout.from_model(robot_model(r)).n_joints for r in self.config.robots}
+        if len(joints) != 1:
+            raise ConfigError(f"{base_path}: the tuned robots must have one number of joints, got {sorted(joints)}")
+        self.joints = joints.pop()
+        self.spaces = [resolve_space(t, self.config, self.joints) for t in tune.controllers]
+        self.entries = {
+            c.name: c.model_dump(mode="json", by_alias=True, exclude_none=True) for c in self.config.controllers
+        }
+        self.baseline = self.config.baseline
+        self.training, self.held_out = _runs(tune.training), _runs(tune.held_out)
+        trained = {_world(self.base, c, s) for c, s in self.training}
+        for c, s in self.held_out:
+            if _world(self.base, c, s) in trained:
+                raise ConfigError(f"held_out: condition {c.name} with seed {s} is a training condition")
+        for space in self.spaces:
+            for c, s in self.training:
+                self.training_point(space.candidate(space.start), c, s, -1)
+        text = json.dumps(
+            [tune.model_dump(mode="json", exclude=RESUMABLE_CHANGES), self.base], sort_keys=True, separators=(",", ":")
+        )
+        self.fingerprint = hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def training_point(
+        self, entry: dict[str, Any], condition: Condition, seed: int, trial: int, phase: str = "training"
+    ) -> Point:
+        """``entry`` alone on one training run (``phase`` "baseline": the hand-tuned baseline's)."""
+        document = experiment_document(self.base, condition, seed, [entry], entry["name"])
+        values = {
+            "phase": phase,
+            "controller": entry["name"],
+            "trial": trial,
+            "condition": condition.name,
+            "seed": seed,
+        }
+        return point(document, values, f"{entry['name']} (trial {trial}), condition {condition.name}, seed {seed}")
+
+    def baseline_points(self) -> list[Point]:
+        entry = self.entries[self.baseline]
+        return [self.training_point(entry, c, s, -1, "baseline") for c, s in self.training]
+
+    def best_document(self, best: dict[str, dict[str, Any]]) -> dict[str, Any]:
+        """The base with the hand-tuned baseline and every tuned controller's best entry."""
+        document = dict(self.base, name=f"{self.tune.name}-best", robots=self.robots)
+        document.update(controllers=[self.entries[self.baseline], *best.values()], baseline=self.baseline)
+        return document
+
+    def held_out_points(self, best: dict[str, dict[str, Any]]) -> list[Point]:
+        """Per held-out condition and seed, one experiment of the hand-tuned baseline and the tuned
+        controllers' hand-tuned entries, then the tuned ones."""
+        hand = [self.baseline] + [s.tuned.name for s in self.spaces if s.tuned.name != self.baseline]
+        controllers = [self.entries[name] for name in hand] + list(best.values())
+        return [
+            point(
+                experiment_document(self.base, c, s, controllers, self.baseline),
+                {"phase": "held_out", "condition": c.name, "seed": s},
+                f"held-out condition {c.name}, seed {s}",
+            )
+            for c, s in self.held_out
+        ]
+
+
+class _Evaluations:
+    """Experiments through the sweep engine, each stored once, each use logged."""
+
+    def __init__(self, directory: Path, batch_points: int, executor, slots: int, threads: int | None) -> None:
+        self.store = PointStore(directory / "points")
+        self.log = directory / "evaluations.jsonl"
+        self.batch_points, self.executor, self.slots, self.threads = batch_points, executor, slots, threads
+        self.simulated = 0
+
+    def _write(self, entries: list[dict[str, Any]]) -> None:
+        with self.log.open("a") as f:
+            f.writelines(json.dumps(e) + "\n" for e in entries)
+
+    def run(self, points: list[Point], on_point=None) -> list[dict[str, Any]]:
+        """Every point's record, in order; those not stored are simulated. The log takes each
+        point's values (its phase first) and key."""
+        users: dict[str, list[Point]] = {}
+        for p in points:
+            users.setdefault(p.key, []).append(p)
+        stored = {key: self.store.load(key) for key in users}
+        entry = lambda p, cached, status: {**p.values, "key": p.key, "cached": cached, "status": status}  # noqa: E731
+        self._write([entry(p, True, stored[p.key]["status"]) for p in points if stored[p.key] is not None])
+        todo = [ps[0] for key, ps in users.items() if stored[key] is None]
+
+        def done(record: dict[str, Any]) -> None:
+            stored[record["key"]] = record
+            self._write([entry(p, False, record["status"]) for p in users[record["key"]]])
+            self.simulated += 1
+            if on_point is not None:
+                on_point(len(users[record["key"]]))
+
+        if todo:
+            execute(todo, self.store, self.batch_points, self.executor, self.slots, self.threads, on_point=done)
+        return [stored[p.key] for p in points]
+
+
+def _summary(study: ControllerStudy) -> StudySummary:
+    trials = study.trials(TrialState.COMPLETE)
+    best = study.best()
+    start = next((t for t in trials if t.user_attrs.get("generation") == 0), None)
+    return StudySummary(
+        label=study.label,
+        evaluations=len(trials),
+        feasible=sum(bool(t.user_attrs.get("feasible")) for t in trials),
+        start_objective=start.user_attrs["objective"] if start and start.user_attrs.get("feasible") else None,
+        best_objective=None if best is None else best.user_attrs["objective"],
+        best_number=None if best is None else best.number,
+        best_params=None if best is None else dict(best.params),
+        history=[(t.user_attrs.get("objective"), bool(t.user_attrs.get("feasible"))) for t in trials],
+        params=[(dict(t.params), t.user_attrs.get("objective"), bool(t.user_attrs.get("feasible"))) for t in trials],
+    )
+
+
+def fairness(tune: TuneConfig, shared: bool) -> str:
+    effort = tune.effort
+    rule = (
+        f"each joint's RMS torque ≤ {effort.ratio:g} × the hand-tuned baseline's in the same training run"
+        if effort.ratio is not None
+        else f"each joint's RMS torque ≤ {effort.absolute_nm:g} N·m in every training run"
+    )
+    text = (
+        f"Fairness: every controller had the same budget of {tune.budget} evaluations (its hand-tuned start "
+        f"included), the same sampler ({tune.sampler.kind}, seed {tune.sampler.seed}, {tune.sampler.population} "
+        f"candidates per generation) and the same training runs ({len(_runs(tune.training))}); feasible: {rule}, "
+        f"and no run failed. Objective: the mean over the training runs of the {tune.objective.reduce} of "
+        f"{tune.objective.metric} over robots and joints."
+    )
+    if shared:
+        text += " Several drivers may have shared this study (a storage URL was given): not bit-reproducible."
+    return text
+
+
+def run_tune(
+    path: str | Path,
+    overrides: Sequence[str] = (),
+    out: Path | None = None,
+    storage: str | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+) -> TuneOutcome:
+    """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
+    ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.db`` in the output
+    directory, one driver); ``workers`` / ``scheduler`` as for sweeps."""
+    path = Path(path)
+    tune = load_tune(path, list(overrides))
+    setup = Setup(tune, path.parent)
+    directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
+    directory.mkdir(parents=True, exist_ok=True)
+    shared = storage is not None
+    url = storage or f"sqlite:///{(directory / 'study.db').resolve()}"
+    studies = []
+    for space in setup.spaces:
+        study = open_study(url, f"{tune.name}:{space.tuned.tuned_name}")
+        stored = study.user_attrs.get("fingerprint")
+        if stored is None:
+            study.set_user_attr("fingerprint", setup.fingerprint)
+        elif stored != setup.fingerprint:
+            raise ConfigError(
+                f"{url}: study {study.study_name} was run with another tuning config or base (only "
+                f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
+            )
+        studies.append(ControllerStudy(study, space, tune.sampler, tune.budget, shared))
+    (directory / "tune.yaml").write_text(yaml.safe_dump(tune.model_dump(mode="json"), sort_keys=False))
+
+    scheduler = scheduler or (None if workers else os.environ.get("DASK_SCHEDULER_ADDRESS"))
+    with contextlib.ExitStack() as stack:
+        if workers or scheduler:
+            executor, slots = stack.enter_context(dask_executor(workers, scheduler, directory / "dask-scratch"))
+            threads = 1
+        else:
+            executor, slots, threads = InlineExecutor(), 1, None
+        evaluations = _Evaluations(directory, tune.batch_points, executor, slots, threads)
+
+        total = len(studies) * tune.budget
+        told = sum(len(s.trials(TrialState.COMPLETE)) for s in studies)
+        with tqdm(total=total, initial=told, unit="eval", desc=f"tune {tune.name}", disable=not progress) as bar:
+            pending = {id(s): s.open() for s in studies}
+            limits = None
+            while True:
+                batch: list[tuple[ControllerStudy, Candidate]] = []
+                for s in studies:
+                    batch += [(s, c) for c in (pending.pop(id(s), None) or s.ask())]
+                if not batch:
+                    break
+                limits = _evaluate_generation(setup, evaluations, batch, limits)
+                bar.update(len(batch))
+                bar.set_postfix({s.label: _short(s.best()) for s in studies}, refresh=False)
+        summaries = [_summary(s) for s in studies]
+
+        best = {s.label: s.space.candidate(t.params) for s in studies if (t := s.best()) is not None}
+        held = setup.held_out_points(best)
+        with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress) as held_bar:
+            records = evaluations.run(held, on_point=held_bar.update)
+
+    text = fairness(tune, shared)
+    files = [] if shared else [directory / "study.db"]
+    files.append(
+        write_best(
+            setup.best_document(best),
+            directory / "best.yaml",
+            f"mrrsim tune {path}: the hand-tuned baseline and every tuned controller at its best training "
+            f"parameters.\n{text}",
+        )
+    )
+    (directory / "held_out").mkdir(exist_ok=True)
+    files += write_tables(rows(records, ["condition", "seed"]), directory / "held_out")
+    summary_text = "\n\n".join(
+        [
+            f"# tune {tune.name}",
+            text,
+            "## Training (the objective, lower is better)",
+            training_table(summaries),
+            "## Held-out conditions",
+            held_out_table(records, [c.name for c in tune.held_out.conditions], setup.joints),
+        ]
+    )
+    (directory / "summary.md").write_text(summary_text + "\n")
+    files.append(directory / "summary.md")
+    files += write_figures(summaries, {s.label: s.space.parameters for s in studies}, directory)
+    return TuneOutcome(directory, summaries, text, evaluations.simulated, files)
+
+
+def _short(best) -> str:
+    return "–" if best is None else f"{best.user_attrs['objective']:.3g}"
+
+
+def _evaluate_generation(
+    setup: Setup, evaluations: _Evaluations, batch: list[tuple[ControllerStudy, Candidate]], limits: list | None
+) -> list:
+    """Every candidate of ``batch`` on every training run, in one set of lock-step batches, then
+    told. ``limits`` None: the baseline's training runs join the batch (so that the first
+    generation is no smaller a batch than the others), and they set the effort limits, returned."""
+    points: list[Point] = [] if limits is not None else setup.baseline_points()
+    first = len(points)
+    owned: list[tuple[ControllerStudy, Candidate, slice | str]] = []
+    for study, candidate in batch:
+        entry = study.space.candidate(candidate.params)
+        try:
+            mine = [setup.training_point(entry, c, s, candidate.number) for c, s in setup.training]
+        except ConfigError as err:
+            owned.append((study, candidate, f"invalid candidate: {err}"))
+            continue
+        owned.append((study, candidate, slice(len(points), len(points) + len(mine))))
+        points += mine
+    records = evaluations.run(points)
+    if limits is None:
+        limits = [effort_limits(setup.tune.effort, record) for record in records[:first]]
+    for study, candidate, where in owned:
+        result = failed(where) if isinstance(where, str) else score(records[where], limits, setup.tune.objective)
+        study.tell(candidate.number, result)
+    return limits

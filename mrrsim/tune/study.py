@@ -1,0 +1,142 @@
+"""One controller's Optuna study, driven by ask and tell in generations.
+
+Generation 0 is one trial, the hand-tuned start; every later generation asks ``population``
+candidates together (fewer at the end of the budget), which are evaluated in one lock-step
+batch and told together. Optuna stores no sampler state, so each generation gets a fresh
+sampler seeded by (seed, generation); whatever a sampler learns it reads back from the stored
+trials. A driver that stops mid-generation leaves its trials RUNNING with their parameters; the
+next driver evaluates them and tells them, and a resumed study equals an uninterrupted one. A
+driver stopped while asking (a few milliseconds) leaves a partial generation; those trials are
+failed (they were never evaluated and do not count) and the generation is asked again.
+
+In shared mode (several drivers on one RDB study) each driver's samplers are also seeded by a
+random salt, each driver evaluates only the trials it asked, and the results are not
+bit-reproducible.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+import uuid
+from typing import Any
+
+import numpy as np
+import optuna
+import sqlalchemy.exc
+from optuna.distributions import FloatDistribution
+from optuna.trial import FrozenTrial, TrialState
+
+from mrrsim.config.tune import SamplerConfig
+from mrrsim.tune.score import Score
+from mrrsim.tune.space import Space
+
+optuna.logging.set_verbosity(optuna.logging.WARNING)
+
+
+def sampler(config: SamplerConfig, generation: int, salt: int = 0) -> optuna.samplers.BaseSampler:
+    """Generation ``generation``'s sampler, seeded by (seed, generation, salt). CMA-ES starts its
+    mean at the centre of the (log-)bounds, Optuna's default (its ``x0`` is deprecated); TPE uses
+    the constant liar for the candidates asked together."""
+    seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
+    if config.kind == "cmaes":
+        return optuna.samplers.CmaEsSampler(
+            popsize=config.population, seed=seed, n_startup_trials=1, warn_independent_sampling=False
+        )
+    if config.kind == "tpe":
+        return optuna.samplers.TPESampler(seed=seed, constant_liar=True)
+    return optuna.samplers.RandomSampler(seed=seed)
+
+
+@dataclasses.dataclass(frozen=True)
+class Candidate:
+    number: int
+    params: dict[str, float]
+
+
+class ControllerStudy:
+    """The study of one tuned controller: ``budget`` evaluations, asked and told in generations."""
+
+    def __init__(
+        self, study: optuna.Study, space: Space, config: SamplerConfig, budget: int, shared: bool = False
+    ) -> None:
+        self.study, self.space, self.config, self.budget = study, space, config, budget
+        self.salt = uuid.uuid4().int % 2**32 if shared else 0
+        self.driver = uuid.uuid4().hex if shared else "private"
+        self.distributions = {p.key: FloatDistribution(p.low, p.high, log=p.scale == "log") for p in space.parameters}
+
+    @property
+    def label(self) -> str:
+        return self.space.tuned.tuned_name
+
+    def trials(self, *states: TrialState) -> list[FrozenTrial]:
+        return self.study.get_trials(deepcopy=False, states=states or None)
+
+    def used(self) -> int:
+        """Evaluations of the budget spent or in flight."""
+        return len(self.trials(TrialState.COMPLETE, TrialState.RUNNING))
+
+    def open(self) -> list[Candidate]:
+        """This driver's trials asked but never told, to evaluate again; a partial generation's fail."""
+        asked = self.study.user_attrs.get(f"asked:{self.driver}", -1)
+        out = []
+        for trial in self.trials(TrialState.RUNNING):
+            if trial.user_attrs.get("driver") != self.driver:
+                continue
+            if trial.user_attrs.get("generation", asked + 1) > asked:
+                self.study.tell(trial.number, state=TrialState.FAIL)
+            else:
+                out.append(Candidate(trial.number, dict(trial.params)))
+        return out
+
+    def ask(self) -> list[Candidate]:
+        """The next generation's candidates (none once the budget is spent)."""
+        generations = [t.user_attrs.get("generation", -1) for t in self.trials()]
+        generation = max(generations, default=-1) + 1
+        count = min(1 if generation == 0 else self.config.population, self.budget - self.used())
+        if count <= 0:
+            return []
+        if generation == 0:
+            self.study.enqueue_trial(self.space.start)
+        self.study.sampler = sampler(self.config, generation, self.salt)
+        out = []
+        for _ in range(count):
+            trial = self.study.ask(self.distributions)
+            trial.set_user_attr("generation", generation)
+            trial.set_user_attr("driver", self.driver)
+            out.append(Candidate(trial.number, dict(trial.params)))
+        self.study.set_user_attr(f"asked:{self.driver}", generation)
+        over = self.used() - self.budget  # shared mode: another driver asked at the same time
+        for candidate in out[len(out) - over :] if over > 0 else []:
+            self.study.tell(candidate.number, state=TrialState.FAIL)
+        return out[: len(out) - max(over, 0)]
+
+    def tell(self, number: int, result: Score) -> None:
+        attrs: dict[str, Any] = {
+            "objective": result.objective,
+            "violation": result.violation,
+            "failure": result.failure,
+            "feasible": result.feasible,
+        }
+        for key, value in attrs.items():
+            self.study._storage.set_trial_user_attr(self._trial_id(number), key, value)
+        self.study.tell(number, result.value)
+
+    def _trial_id(self, number: int) -> int:
+        return self.study._storage.get_trial_id_from_study_id_trial_number(self.study._study_id, number)
+
+    def best(self) -> FrozenTrial | None:
+        """The feasible trial of least objective (the earliest among equals), or None."""
+        feasible = [t for t in self.trials(TrialState.COMPLETE) if t.user_attrs.get("feasible")]
+        return min(feasible, key=lambda t: (t.user_attrs["objective"], t.number), default=None)
+
+
+def open_study(storage: str, name: str, attempts: int = 5) -> optuna.Study:
+    """The study ``name`` in ``storage``, created if new. Drivers that start together on a new
+    database race to create its tables; the losers retry."""
+    for attempt in range(1, attempts):
+        try:
+            return optuna.create_study(storage=storage, study_name=name, direction="minimize", load_if_exists=True)
+        except sqlalchemy.exc.SQLAlchemyError:
+            time.sleep(0.2 * attempt)
+    return optuna.create_study(storage=storage, study_name=name, direction="minimize", load_if_exists=True)
