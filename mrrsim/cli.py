@@ -384,7 +384,7 @@ def _add_tune(commands) -> None:
     tune.add_argument(
         "--storage",
         help="an Optuna RDB URL (e.g. postgresql://…, sqlite:///shared.db) that several drivers share; results "
-        "are then not bit-reproducible (default: OUT/study.db, one driver)",
+        "are then not bit-reproducible (default: OUT/study.journal, Optuna's journal file, one driver)",
     )
     tune.add_argument("--workers", type=_positive_int, help="evaluate on a Dask LocalCluster of N worker processes")
     tune.add_argument(

@@ -1,6 +1,7 @@
 """mrrsim tune on short real runs: the study against brute force, the effort constraint, equal
-budgets, resume, the held-out separation, and errors for bad configs. No fake experiment: every
-evaluation is a MuJoCo run through the sweep engine, every study a real Optuna study in SQLite."""
+budgets, resume, the held-out separation, shared storage, and errors for bad configs. No fake
+experiment: every evaluation is a MuJoCo run through the sweep engine, every study a real Optuna
+study (in its journal file, or SQLite when shared)."""
 
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ import mrrsim.tune.run as tune_run
 from mrrsim.config import ConfigError, ExperimentConfig, validate
 from mrrsim.experiment import run_suite
 from mrrsim.tune import run_tune
+from mrrsim.tune.study import JOURNAL, storage
 
 BASE = {
     "name": "tiny",
@@ -96,9 +98,10 @@ def test_a_study_finds_the_brute_force_optimum_and_never_reports_a_candidate_tha
     assert [c["name"] for c in best["controllers"]] == ["PD", "PD tuned"]
     assert best["controllers"][1]["tuning"]["kp"] == pytest.approx(best_kp)
     # a candidate with a lower objective broke the rule, and was not reported
-    study = optuna.load_study(study_name="t:PD tuned", storage=f"sqlite:///{outcome.directory / 'study.db'}")
-    infeasible = [t for t in study.trials if t.user_attrs.get("objective") is not None and not t.user_attrs["feasible"]]
-    assert any(t.user_attrs["objective"] < summary.best_objective for t in infeasible)
+    study = optuna.load_study(study_name="t:PD tuned", storage=storage(outcome.directory / JOURNAL))
+    scores = [t.user_attrs["score"] for t in study.trials]
+    infeasible = [s for s in scores if s["objective"] is not None and not s["feasible"]]
+    assert any(s["objective"] < summary.best_objective for s in infeasible)
 
 
 def test_a_candidate_whose_run_fails_ranks_below_every_feasible_one_and_is_never_best(tmp_path):
@@ -107,11 +110,11 @@ def test_a_candidate_whose_run_fails_ranks_below_every_feasible_one_and_is_never
     tune["controllers"][0]["space"][0].update(high=3000)
     tune["sampler"] = {"kind": "random", "seed": 0, "population": 6}
     outcome = run_tune(_write(tmp_path, tune), out=tmp_path / "out", progress=False)
-    study = optuna.load_study(study_name="t:PD tuned", storage=f"sqlite:///{outcome.directory / 'study.db'}")
-    failed = [t for t in study.trials if t.user_attrs["failure"]]
-    assert failed and all(t.params["tuning.kp"] > 1000 and not t.user_attrs["feasible"] for t in failed)
+    study = optuna.load_study(study_name="t:PD tuned", storage=storage(outcome.directory / JOURNAL))
+    failed = [t for t in study.trials if t.user_attrs["score"]["failure"]]
+    assert failed and all(t.params["tuning.kp"] > 1000 and not t.user_attrs["score"]["feasible"] for t in failed)
     assert all(_pd_run(t.params["tuning.kp"])[0] == math.inf for t in failed)  # they fail in mrrsim run too
-    assert min(t.value for t in failed) > max(t.value for t in study.trials if t.user_attrs["feasible"])
+    assert min(t.value for t in failed) > max(t.value for t in study.trials if t.user_attrs["score"]["feasible"])
     assert outcome.summaries[0].best_params["tuning.kp"] < 1000
 
 
@@ -136,10 +139,10 @@ def _two_controllers(budget: int) -> dict:
 
 
 def _trials(directory: Path) -> dict[str, list[tuple]]:
-    storage = f"sqlite:///{directory / 'study.db'}"
+    where = storage(directory / JOURNAL)
     out = {}
-    for summary in optuna.get_all_study_summaries(storage):
-        study = optuna.load_study(study_name=summary.study_name, storage=storage)
+    for summary in optuna.get_all_study_summaries(where):
+        study = optuna.load_study(study_name=summary.study_name, storage=where)
         out[summary.study_name] = [(t.number, t.state, t.params, t.value) for t in study.trials]
     return out
 
@@ -256,10 +259,10 @@ def test_two_drivers_sharing_one_storage_spend_exactly_the_budget(tmp_path):
     import sys
 
     config = _write(tmp_path, _two_controllers(budget=9))
-    storage = f"sqlite:///{tmp_path / 'shared.db'}"
+    url = f"sqlite:///{tmp_path / 'shared.db'}"
     drivers = [
         subprocess.Popen(
-            [sys.executable, "-m", "mrrsim.cli", "tune", str(config), "--storage", storage, "--out", str(tmp_path / d)]
+            [sys.executable, "-m", "mrrsim.cli", "tune", str(config), "--storage", url, "--out", str(tmp_path / d)]
             + ["--quiet"],
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
@@ -269,8 +272,8 @@ def test_two_drivers_sharing_one_storage_spend_exactly_the_budget(tmp_path):
     ]
     outputs = [d.communicate(timeout=300) for d in drivers]
     assert [d.returncode for d in drivers] == [0, 0], [err for _, err in outputs]
-    for summary in optuna.get_all_study_summaries(storage):
-        study = optuna.load_study(study_name=summary.study_name, storage=storage)
+    for summary in optuna.get_all_study_summaries(url):
+        study = optuna.load_study(study_name=summary.study_name, storage=url)
         assert len(study.get_trials(states=(TrialState.COMPLETE,))) == 9, summary.study_name
         assert not study.get_trials(states=(TrialState.RUNNING,))
     assert all("not bit-reproducible" in out for out, _ in outputs)

@@ -117,6 +117,7 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullLocator
 
     from mrrsim.sweep.plots import slug
 
@@ -140,9 +141,10 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
         parameters = spaces[s.label]
         cols = min(4, len(parameters))
         n_rows = -(-len(parameters) // cols)
-        fig, axes = plt.subplots(
-            n_rows, cols, figsize=(3.2 * cols, 2.6 * n_rows), squeeze=False, constrained_layout=True
-        )
+        fig, axes = plt.subplots(n_rows, cols, figsize=(3.2 * cols, 2.6 * n_rows), squeeze=False)
+        # fixed margins: a constrained layout of 12 log-scaled panels took ~1 s per figure
+        height = 2.6 * n_rows  # in: half an inch below the axes, 0.45 in above for the title
+        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / height, top=1 - 0.45 / height, wspace=0.3, hspace=0.6)
         feasible = [(p, o) for p, o, ok in s.params if ok and o is not None]
         infeasible = [p for p, _, ok in s.params if not ok]
         top = max((o for _, o in feasible), default=1.0)
@@ -161,6 +163,8 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
                 ax.axvline(s.best_params[parameter.key], color="k", lw=0.8, ls="--")
             ax.set(xlabel=parameter.key, xscale="log" if parameter.scale == "log" else "linear", yscale="log")
             ax.set_xlim(parameter.low, parameter.high)
+            for axis in (ax.xaxis, ax.yaxis):  # log axes' minor ticks: overlapping labels, and half the drawing time
+                axis.set_minor_locator(NullLocator())
         for k in range(len(parameters), n_rows * cols):
             axes[k // cols][k % cols].axis("off")
         axes[0][0].set_ylabel("training objective")

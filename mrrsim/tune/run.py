@@ -1,8 +1,8 @@
 """``mrrsim tune``: equal-budget tuning of several controllers in closed loop, then their
 comparison, tuned and hand-tuned, on held-out conditions.
 
-Output directory (``logs/tune/<name>/`` unless given): ``study.db`` (the Optuna studies, one per
-controller, in SQLite), ``tune.yaml`` (the tuning config as run), ``points/`` (every evaluated
+Output directory (``logs/tune/<name>/`` unless given): ``study.journal`` (the Optuna studies, one
+per controller, in Optuna's journal file), ``tune.yaml`` (the tuning config as run), ``points/`` (every evaluated
 experiment, as a sweep stores its points), ``evaluations.jsonl`` (which experiment was run, or
 found stored, for which phase, controller, trial, condition and seed), ``best.yaml``,
 ``summary.md``, ``held_out/results.csv`` and ``.parquet``, ``convergence.png`` and
@@ -38,7 +38,7 @@ from mrrsim.sweep.table import rows, write_tables
 from mrrsim.tune.report import StudySummary, held_out_table, training_table, write_best, write_figures
 from mrrsim.tune.score import effort_limits, failed, score
 from mrrsim.tune.space import experiment_document, point, resolve_space
-from mrrsim.tune.study import Candidate, ControllerStudy, open_study
+from mrrsim.tune.study import JOURNAL, Candidate, ControllerStudy, open_study, score_of
 
 #: Fields of the tuning config a resumed study may change: how far it goes and what it is
 #: compared on afterwards, not what it searched.
@@ -183,18 +183,19 @@ class _Evaluations:
 
 def _summary(study: ControllerStudy) -> StudySummary:
     trials = study.trials(TrialState.COMPLETE)
+    scores = [score_of(t) for t in trials]
     best = study.best()
-    start = next((t for t in trials if t.user_attrs.get("generation") == 0), None)
+    start = next((s for t, s in zip(trials, scores) if t.user_attrs.get("generation") == 0), None)
     return StudySummary(
         label=study.label,
         evaluations=len(trials),
-        feasible=sum(bool(t.user_attrs.get("feasible")) for t in trials),
-        start_objective=start.user_attrs["objective"] if start and start.user_attrs.get("feasible") else None,
-        best_objective=None if best is None else best.user_attrs["objective"],
+        feasible=sum(s["feasible"] for s in scores),
+        start_objective=start["objective"] if start and start["feasible"] else None,
+        best_objective=None if best is None else score_of(best)["objective"],
         best_number=None if best is None else best.number,
         best_params=None if best is None else dict(best.params),
-        history=[(t.user_attrs.get("objective"), bool(t.user_attrs.get("feasible"))) for t in trials],
-        params=[(dict(t.params), t.user_attrs.get("objective"), bool(t.user_attrs.get("feasible"))) for t in trials],
+        history=[(s["objective"], s["feasible"]) for s in scores],
+        params=[(dict(t.params), s["objective"], s["feasible"]) for t, s in zip(trials, scores)],
     )
 
 
@@ -227,7 +228,7 @@ def run_tune(
     progress: bool = True,
 ) -> TuneOutcome:
     """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
-    ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.db`` in the output
+    ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.journal`` in the output
     directory, one driver); ``workers`` / ``scheduler`` as for sweeps."""
     path = Path(path)
     tune = load_tune(path, list(overrides))
@@ -235,16 +236,16 @@ def run_tune(
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
     directory.mkdir(parents=True, exist_ok=True)
     shared = storage is not None
-    url = storage or f"sqlite:///{(directory / 'study.db').resolve()}"
+    location = storage or directory / JOURNAL
     studies = []
     for space in setup.spaces:
-        study = open_study(url, f"{tune.name}:{space.tuned.tuned_name}")
+        study = open_study(location, f"{tune.name}:{space.tuned.tuned_name}")
         stored = study.user_attrs.get("fingerprint")
         if stored is None:
             study.set_user_attr("fingerprint", setup.fingerprint)
         elif stored != setup.fingerprint:
             raise ConfigError(
-                f"{url}: study {study.study_name} was run with another tuning config or base (only "
+                f"{location}: study {study.study_name} was run with another tuning config or base (only "
                 f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
             )
         studies.append(ControllerStudy(study, space, tune.sampler, tune.budget, shared))
@@ -281,7 +282,7 @@ def run_tune(
             records = evaluations.run(held, on_point=held_bar.update)
 
     text = fairness(tune, shared)
-    files = [] if shared else [directory / "study.db"]
+    files = [] if shared else [directory / JOURNAL]
     files.append(
         write_best(
             setup.best_document(best),
@@ -309,7 +310,7 @@ def run_tune(
 
 
 def _short(best) -> str:
-    return "–" if best is None else f"{best.user_attrs['objective']:.3g}"
+    return "–" if best is None else f"{score_of(best)['objective']:.3g}"
 
 
 def _evaluate_generation(

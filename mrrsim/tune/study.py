@@ -19,12 +19,15 @@ from __future__ import annotations
 import dataclasses
 import time
 import uuid
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import optuna
+import sqlalchemy.event
 import sqlalchemy.exc
 from optuna.distributions import FloatDistribution
+from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
 
 from mrrsim.config.tune import SamplerConfig
@@ -112,31 +115,69 @@ class ControllerStudy:
         return out[: len(out) - max(over, 0)]
 
     def tell(self, number: int, result: Score) -> None:
-        attrs: dict[str, Any] = {
-            "objective": result.objective,
-            "violation": result.violation,
-            "failure": result.failure,
-            "feasible": result.feasible,
-        }
-        for key, value in attrs.items():
-            self.study._storage.set_trial_user_attr(self._trial_id(number), key, value)
+        """Tell ``result``'s value and keep the score itself as the trial's user attribute "score"."""
+        score = {"objective": result.objective, "violation": result.violation, "failure": result.failure}
+        trial_id = self.study._storage.get_trial_id_from_study_id_trial_number(self.study._study_id, number)
+        self.study._storage.set_trial_user_attr(trial_id, "score", {**score, "feasible": result.feasible})
         self.study.tell(number, result.value)
-
-    def _trial_id(self, number: int) -> int:
-        return self.study._storage.get_trial_id_from_study_id_trial_number(self.study._study_id, number)
 
     def best(self) -> FrozenTrial | None:
         """The feasible trial of least objective (the earliest among equals), or None."""
-        feasible = [t for t in self.trials(TrialState.COMPLETE) if t.user_attrs.get("feasible")]
-        return min(feasible, key=lambda t: (t.user_attrs["objective"], t.number), default=None)
+        feasible = [t for t in self.trials(TrialState.COMPLETE) if score_of(t)["feasible"]]
+        return min(feasible, key=lambda t: (score_of(t)["objective"], t.number), default=None)
 
 
-def open_study(storage: str, name: str, attempts: int = 5) -> optuna.Study:
-    """The study ``name`` in ``storage``, created if new. Drivers that start together on a new
-    database race to create its tables; the losers retry."""
+def score_of(trial: FrozenTrial) -> dict[str, Any]:
+    """A told trial's score: objective (None if a run failed), violation, failure, feasible."""
+    return trial.user_attrs["score"]
+
+
+#: The default storage, in the output directory: Optuna's journal, an append-only log of every
+#: storage operation that it reads back on resume, and that several processes on one machine may
+#: share (a lock file orders their appends). Chosen over SQLite on measurement: Optuna commits once
+#: per parameter asked, and at 105 trials of 4-12 parameters SQLite took 5.8 s of storage work
+#: against the journal's 2.7 s (scripts/bench_tune.py's study with 0.5 s runs).
+JOURNAL = "study.journal"
+
+
+def storage(location: str | Path) -> optuna.storages.BaseStorage | str:
+    """Optuna's storage: a journal file (a Path), or an RDB URL. An SQLite URL gets write-ahead
+    logging without a sync per commit (consistent; a power cut may lose the last commits, whose
+    trials a resume evaluates again)."""
+    if isinstance(location, Path):
+        return optuna.storages.JournalStorage(JournalFileBackend(str(_whole_lines(location))))
+    if not location.startswith("sqlite:"):
+        return location
+    rdb = optuna.storages.RDBStorage(location, engine_kwargs={"connect_args": {"timeout": 30}})
+
+    @sqlalchemy.event.listens_for(rdb.engine, "connect")
+    def _pragmas(connection, _record) -> None:
+        cursor = connection.cursor()
+        cursor.execute("PRAGMA journal_mode=WAL")
+        cursor.execute("PRAGMA synchronous=NORMAL")
+        cursor.close()
+
+    rdb.engine.dispose()  # the connections made before the listener
+    return rdb
+
+
+def _whole_lines(path: Path) -> Path:
+    """``path`` without a torn last line (a write cut short), which would corrupt the next append."""
+    if path.exists():
+        text = path.read_bytes()
+        if text and not text.endswith(b"\n"):
+            path.write_bytes(text[: text.rfind(b"\n") + 1])
+    return path
+
+
+def open_study(location: str | Path, name: str, attempts: int = 5) -> optuna.Study:
+    """The study ``name`` at ``location`` (see :func:`storage`), created if new. Drivers that
+    start together on a new database race to create its tables; the losers retry."""
     for attempt in range(1, attempts):
         try:
-            return optuna.create_study(storage=storage, study_name=name, direction="minimize", load_if_exists=True)
+            return optuna.create_study(
+                storage=storage(location), study_name=name, direction="minimize", load_if_exists=True
+            )
         except sqlalchemy.exc.SQLAlchemyError:
             time.sleep(0.2 * attempt)
-    return optuna.create_study(storage=storage, study_name=name, direction="minimize", load_if_exists=True)
+    return optuna.create_study(storage=storage(location), study_name=name, direction="minimize", load_if_exists=True)
