@@ -95,8 +95,7 @@ def held_out_table(records: list[dict[str, Any]], conditions: list[str], joints:
                         cells.append(f"{np.nanmean(x):.3g}" if np.isfinite(x).any() else "–")
                 thesis = TABLES_4_3_4_4.get(robot, {}).get(controller)
                 cells += [f"{thesis[0][j]:.4g}" if thesis and j < 2 else "–" for j in range(joints)]
-                lines = f"| {robot} | {controller} | " + " | ".join(cells) + " |"
-                out.append(lines)
+                out.append(f"| {robot} | {controller} | " + " | ".join(cells) + " |")
         failed = [
             r for r in rows(records, ["condition", "seed"]) if r["status"] != "done" and r["condition"] == condition
         ]

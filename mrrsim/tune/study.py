@@ -10,8 +10,8 @@ driver stopped while asking (a few milliseconds) leaves a partial generation; th
 failed (they were never evaluated and do not count) and the generation is asked again.
 
 In shared mode (several drivers on one RDB study) each driver's samplers are also seeded by a
-random salt, each driver evaluates only the trials it asked, and the results are not
-bit-reproducible.
+random salt, each driver evaluates only the trials it asked (a killed shared driver's trials
+stay RUNNING and count against the budget), and the results are not bit-reproducible.
 """
 
 from __future__ import annotations
@@ -117,6 +117,7 @@ class ControllerStudy:
     def tell(self, number: int, result: Score) -> None:
         """Tell ``result``'s value and keep the score itself as the trial's user attribute "score"."""
         score = {"objective": result.objective, "violation": result.violation, "failure": result.failure}
+        # by number through the storage: a trial an earlier driver asked has no Trial object here
         trial_id = self.study._storage.get_trial_id_from_study_id_trial_number(self.study._study_id, number)
         self.study._storage.set_trial_user_attr(trial_id, "score", {**score, "feasible": result.feasible})
         self.study.tell(number, result.value)
