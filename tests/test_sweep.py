@@ -224,8 +224,11 @@ def test_sigint_mid_sweep_keeps_the_finished_points_and_a_rerun_resumes(tmp_path
     path = write_sweep(tmp_path, axes, set={"robots": ["parallel"], "sim.duration": 2.0}, batch_points=1)
     out = tmp_path / "out"
     script = Path(sys.executable).with_name("mrrsim")
-    process = subprocess.Popen(
-        [str(script), "sweep", str(path), "--out", str(out), "--quiet"], stderr=subprocess.PIPE, text=True
+    process = subprocess.Popen(  # SIGINT as a terminal gives it, even where this runs as a background job
+        [str(script), "sweep", str(path), "--out", str(out), "--quiet"],
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and len(list((out / "points").glob("*.json"))) < 2:

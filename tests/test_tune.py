@@ -262,8 +262,8 @@ def test_two_drivers_sharing_one_storage_spend_exactly_the_budget(tmp_path):
     url = f"sqlite:///{tmp_path / 'shared.db'}"
     drivers = [
         subprocess.Popen(
-            [sys.executable, "-m", "mrrsim.cli", "tune", str(config), "--storage", url, "--out", str(tmp_path / d)]
-            + ["--quiet"],
+            [str(Path(sys.executable).with_name("mrrsim")), "tune", str(config), "--storage", url]
+            + ["--out", str(tmp_path / d), "--quiet"],
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
