@@ -149,6 +149,19 @@ def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recor
         np.testing.assert_allclose(translations, want_pos.reshape(-1, 3), atol=1e-6)
 
 
+def test_every_mcap_read_in_file_order_is_in_log_time_order_and_its_chunks_do_not_overlap(recorded):
+    """The order a streaming reader (Foxglove, ``mcap doctor``) sees: the messages in file order,
+    every channel interleaved, never go back in time, and so the chunks' time ranges follow on."""
+    _, _, directory = recorded
+    for path in sorted(directory.glob("*.mcap")):
+        with path.open("rb") as f:
+            reader = make_reader(f)
+            times = [m.log_time for _, _, m in reader.iter_messages(log_time_order=False)]
+            chunks = sorted(reader.get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+        assert len(times) > 300 and np.all(np.diff(times) >= 0), path.name
+        assert all(a.message_end_time <= b.message_start_time for a, b in zip(chunks, chunks[1:]))
+
+
 def test_mcap_metadata_holds_the_config_and_versions(recorded):
     config, results, directory = recorded
     path = Path(f"{recording_stem(directory, results[0].robot, results[0].controller)}.mcap")

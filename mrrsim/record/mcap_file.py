@@ -90,34 +90,46 @@ class McapRecorder:
         return channel
 
     def extend(self, t: np.ndarray, groups: Groups, poses: LinkPoses) -> None:
-        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses."""
+        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses, in
+        log-time order (tick by tick: each group's message, then the tick's link poses), so that
+        the file read in order is in time order and its chunks' time ranges do not overlap."""
         stamps = np.rint(t * 1e9).astype(np.int64).tolist()
-        for group, fields in groups.items():
-            if not fields:
-                continue
-            # The channel's Rust side directly: the Python wrapper's checks for dict messages cost
-            # a microsecond a message, a tenth of the recording's budget.
-            log = self._channel(group, fields).base.log
-            for stamp, message in zip(stamps, _json_messages(fields)):
-                log(message, stamp, None)
-        self._log_poses(poses)
+        # The channels' Rust side directly: the Python wrapper's checks for dict messages cost a
+        # microsecond a message, a tenth of the recording's budget.
+        logs = [self._channel(group, fields).base.log for group, fields in groups.items() if fields]
+        messages = [_json_messages(fields) for fields in groups.values() if fields]
+        pose_stamps = np.rint(poses.t * 1e9).astype(np.int64).tolist()
+        transforms = self._transforms(pose_stamps, poses)
+        tf, p = self.tf.log, 0
+        for k, stamp in enumerate(stamps):
+            for log, per_tick in zip(logs, messages):
+                log(per_tick[k], stamp, None)
+            while p < len(pose_stamps) and pose_stamps[p] <= stamp:
+                for transform in transforms[p]:
+                    tf(transform, log_time=pose_stamps[p])
+                p += 1
+        for q in range(p, len(pose_stamps)):  # poses after the block's last tick (none in practice)
+            for transform in transforms[q]:
+                tf(transform, log_time=pose_stamps[q])
 
-    def _log_poses(self, poses: LinkPoses) -> None:
-        log = self.tf.log
-        stamps = np.rint(poses.t * 1e9).astype(np.int64).tolist()
+    def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[list[FrameTransform]]:
+        """Per pose time, each link frame's FrameTransform (parent: the world)."""
+        out = []
         for stamp, p_links, q_links in zip(stamps, poses.pos.tolist(), poses.quat.tolist()):
             sec, nsec = divmod(stamp, 1_000_000_000)
-            for name, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, p_links, q_links):
-                log(
+            out.append(
+                [
                     FrameTransform(
                         timestamp=Timestamp(sec=sec, nsec=nsec),
                         parent_frame_id=WORLD,
                         child_frame_id=name,
                         translation=Vector3(x=x, y=y, z=z),
                         rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
-                    ),
-                    log_time=stamp,
-                )
+                    )
+                    for name, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, p_links, q_links)
+                ]
+            )
+        return out
 
     def close(self, complete: bool, ticks: int, failure: str | None) -> None:
         """Write the ``end`` metadata and finish the file (summary, statistics); idempotent."""
