@@ -19,6 +19,7 @@ import pytest
 import rerun.chunk
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+from scipy.spatial.transform import Rotation
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
@@ -112,9 +113,16 @@ def test_every_mcap_has_its_channels_counts_and_the_traces_values(recorded):
         assert set(control[0]) | set(internals[0]) >= set(parts)
         assert not {"u_fuzzy", "f_lower", "theta"} - set(parts) & (set(control[0]) | set(internals[0]))
         for name in ("e", "qd_est", *(p for p in parts if not p.startswith("u_"))):
-            np.testing.assert_array_equal(np.array([m[name] for m in internals]), trace.controller[name], err_msg=name)
-        if "theta" in parts:
-            assert np.array([m["theta"] for m in internals]).shape == (n, 2, 18)
+            recorded_values = np.array([_plain(m[name]) for m in internals])
+            np.testing.assert_array_equal(recorded_values, trace.controller[name], err_msg=name)
+        if "theta" in parts:  # per joint an object holding its vector: [{"values": [18 numbers]}, …]
+            assert [list(v) for v in internals[0]["theta"]] == [["values"], ["values"]]
+            assert np.array([_plain(m["theta"]) for m in internals]).shape == (n, 2, 18)
+
+
+def _plain(value):
+    """A per-joint vector as recorded ([{"values": [...]}, ...]) as nested lists; others as they are."""
+    return [item["values"] for item in value] if isinstance(value, list) and isinstance(value[0], dict) else value
 
 
 def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recorded):
@@ -128,16 +136,23 @@ def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recor
             reader = make_reader(stream, decoder_factories=[DecoderFactory()])
             decoded = [(m.log_time, d) for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"])]
         assert len(decoded) == 2 * len(q)
+        local = []
         for k in range(len(q)):
-            for link in range(2):
+            world = {"world": (np.zeros(3), Rotation.identity())}
+            for link in range(2):  # a chain: joint1 hangs from the world, joint2 from joint1
                 stamp, tf = decoded[2 * k + link]
                 assert stamp == round(result.trace.t[2 * k] * 1e9)
-                assert tf.parent_frame_id == "world" and tf.child_frame_id == f"joint{link + 1}"
+                assert (tf.parent_frame_id, tf.child_frame_id) == (["world", "joint1"][link], f"joint{link + 1}")
                 assert tf.timestamp.seconds * 10**9 + tf.timestamp.nanos == stamp
-                got = [tf.translation.x, tf.translation.y, tf.translation.z]
-                np.testing.assert_allclose(got, want_pos[k, link], atol=1e-12)
+                offset = np.array([tf.translation.x, tf.translation.y, tf.translation.z])
                 r = tf.rotation
-                np.testing.assert_allclose([r.w, r.x, r.y, r.z], want_quat[k, link], atol=1e-12)
+                parent_pos, parent_rot = world[tf.parent_frame_id]
+                rot = parent_rot * Rotation.from_quat([r.x, r.y, r.z, r.w])  # composed by SciPy
+                world[tf.child_frame_id] = (parent_pos + parent_rot.apply(offset), rot)
+                np.testing.assert_allclose(world[tf.child_frame_id][0], want_pos[k, link], atol=1e-12)
+                got = rot.as_quat()[[3, 0, 1, 2]]
+                np.testing.assert_allclose(got * np.sign(got @ want_quat[k, link]), want_quat[k, link], atol=1e-12)
+                local.append(offset)
         # Rerun's own MCAP import turns them into Transform3D.
         store = rerun.chunk.McapReader(path).stream().collect()
         chunks = [c.to_record_batch() for c in store.stream() if c.entity_path == "/tf" and c.num_rows > 1]
@@ -146,7 +161,7 @@ def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recor
             [np.array(b.column("Transform3D:translation").to_pylist()).reshape(-1, 3) for b in chunks]
         )
         assert len(translations) == 2 * len(q)
-        np.testing.assert_allclose(translations, want_pos.reshape(-1, 3), atol=1e-6)
+        np.testing.assert_allclose(translations, np.array(local), atol=1e-6)
 
 
 def test_every_mcap_read_in_file_order_is_in_log_time_order_and_its_chunks_do_not_overlap(recorded):
@@ -160,6 +175,35 @@ def test_every_mcap_read_in_file_order_is_in_log_time_order_and_its_chunks_do_no
             chunks = sorted(reader.get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
         assert len(times) > 300 and np.all(np.diff(times) >= 0), path.name
         assert all(a.message_end_time <= b.message_start_time for a, b in zip(chunks, chunks[1:]))
+
+
+def test_every_json_channel_passes_foxglove_rules_and_the_readme_paths_name_numbers(recorded):
+    """Each channel's JSON Schema is of the subset Foxglove parses (the rules refuse the nested
+    arrays mrrsim wrote before), and each Plot path the README shows is valid Foxglove syntax and
+    names a number in a recorded message of the IT2 varying run."""
+    import re
+
+    from foxglove_rules import PATH, resolve, schema_errors
+
+    _, _, directory = recorded
+    nested = {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}
+    assert schema_errors({"type": "object", "properties": {"f_lower": nested}}) == [
+        'Unsupported type "array" for array item f_lower'
+    ]
+    for path in sorted(directory.glob("*.mcap")):
+        with path.open("rb") as f:
+            schemas = make_reader(f).get_summary().schemas.values()
+        json_schemas = [json.loads(s.data) for s in schemas if s.encoding == "jsonschema"]
+        assert len(json_schemas) == 3 and all(schema_errors(s) == [] for s in json_schemas), path.name
+    readme = (TESTS.parent / "README.md").read_text()
+    paths = re.findall(r"`(/(?:joint_state|control|controller)\.[^`]+)`", readme)
+    assert "/controller.theta[0].values[4]" in paths and not PATH.match("/controller.theta[0][4]")
+    with next(directory.glob("parallel__it2_varying.mcap")).open("rb") as f:
+        first = {}
+        for _, channel, message in make_reader(f).iter_messages(topics=["/joint_state", "/control", "/controller"]):
+            first.setdefault(channel.topic, json.loads(message.data))
+    for path in paths:
+        assert isinstance(resolve(path, first), float), path
 
 
 def test_mcap_metadata_holds_the_config_and_versions(recorded):

@@ -83,12 +83,23 @@ def trace_from_channels(groups: Groups, failure: str | None = None) -> Trace:
     )
 
 
+#: The key of a per-joint object that holds one joint's vector (rules, Θ's entries): Foxglove's
+#: JSON-Schema support has no arrays of arrays, so a (joints × K) series is recorded as an array
+#: of objects, ``theta: [{values: [...]}, ...]``, plotted as ``/controller.theta[0].values[4]``.
+VECTOR = "values"
+
+
 def json_schema(group: str, fields: dict[str, np.ndarray]) -> dict[str, Any]:
-    """JSON Schema of one group's per-tick message: a number per scalar, nested arrays per joint."""
+    """JSON Schema of one group's per-tick message: a number per scalar, an array per joint, and
+    an array of per-joint objects ``{values: [...]}`` per joint vector (the subset Foxglove parses)."""
     properties = {}
     for name, values in fields.items():
         node: dict[str, Any] = {"type": "number"}
-        for _ in range(values.ndim - 1):
+        if values.ndim > 3:
+            raise ValueError(f"{group}.{name}: a series has at most joints × entries per tick, got {values.shape[1:]}")
+        if values.ndim == 3:
+            node = {"type": "object", "properties": {VECTOR: {"type": "array", "items": node}}, "required": [VECTOR]}
+        if values.ndim >= 2:
             node = {"type": "array", "items": node}
         properties[name] = {**node, "description": DESCRIPTIONS.get(name, "controller internal")}
     return {
@@ -99,3 +110,10 @@ def json_schema(group: str, fields: dict[str, np.ndarray]) -> dict[str, Any]:
         "properties": properties,
         "required": list(properties),
     }
+
+
+def from_json(value: Any) -> Any:
+    """A recorded value as a plain nested list: per-joint ``{values: [...]}`` objects unwrapped."""
+    if isinstance(value, list) and value and isinstance(value[0], dict):
+        return [item[VECTOR] for item in value]
+    return value

@@ -5,9 +5,9 @@ Channels (log time = simulated time, ns):
 - ``/joint_state``, ``/control``, ``/controller``: JSON messages with a JSON Schema, one per
   control tick per group (:mod:`mrrsim.record.channels`), so that Foxglove's Plot panel plots
   paths such as ``/joint_state.q[0]``;
-- ``/tf``: ``foxglove.FrameTransform`` (Protobuf, Foxglove's well-known schema), the world pose of
-  each link frame (:mod:`mrrsim.record.poses`) every ``pose_decimation`` ticks, which Foxglove's
-  3D panel and Rerun's MCAP import both decode.
+- ``/tf``: ``foxglove.FrameTransform`` (Protobuf, Foxglove's well-known schema), the pose of each
+  link frame in the frame it hangs from (:mod:`mrrsim.record.poses`; a chain from ``world``)
+  every ``pose_decimation`` ticks, which Foxglove's 3D panel and Rerun's MCAP import both decode.
 
 Metadata records: ``run`` (robot, controller, control period, experiment name), ``config``
 (the resolved experiment config as JSON), ``versions`` (mrrsim, mujoco, numpy, Python, git commit,
@@ -29,7 +29,7 @@ from foxglove.channels import FrameTransformChannel
 from foxglove.mcap import MCAPWriteOptions
 from foxglove.messages import FrameTransform, Quaternion, Timestamp, Vector3
 
-from mrrsim.record.channels import Groups, json_schema
+from mrrsim.record.channels import VECTOR, Groups, json_schema
 from mrrsim.record.poses import LinkFrames, LinkPoses
 
 TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
@@ -44,7 +44,8 @@ def _json_messages(fields: dict[str, np.ndarray]) -> list[bytes]:
     exactly; NaN and ±inf, which JSON cannot hold, become null. The block's nested array is cut
     into its per-tick elements at the separators between them (``,`` for a scalar per tick,
     ``],[`` for a vector, ``]],[[`` for a matrix), which no number contains, and the elements are
-    spliced into a per-tick template: no Python float is ever made.
+    spliced into a per-tick template: no Python float is ever made. A matrix (joints × entries)
+    is written as per-joint objects ``[{"values": [...]}, ...]``, which Foxglove can parse.
     """
     if not len(next(iter(fields.values()))):
         return []
@@ -52,10 +53,18 @@ def _json_messages(fields: dict[str, np.ndarray]) -> list[bytes]:
     for name, values in fields.items():
         depth = values.ndim - 1  # nesting of one tick's value
         encoded = orjson.dumps(np.ascontiguousarray(values), option=orjson.OPT_SERIALIZE_NUMPY)
-        pieces.append(encoded[depth + 1 : -(depth + 1)].split(b"]" * depth + b"," + b"[" * depth))
-        template.append(b'"%s":%s%%b%s' % (name.encode(), b"[" * depth, b"]" * depth))
+        ticks = encoded[depth + 1 : -(depth + 1)].split(b"]" * depth + b"," + b"[" * depth)
+        if depth == 2:  # joints × entries: each joint's vector in its own object (channels.VECTOR)
+            ticks = [tick.replace(b"],[", _NEXT_VECTOR) for tick in ticks]
+            template.append(b'"%s":[{"%s":[%%b]}]' % (name.encode(), VECTOR.encode()))
+        else:
+            template.append(b'"%s":%s%%b%s' % (name.encode(), b"[" * depth, b"]" * depth))
+        pieces.append(ticks)
     line = b"{" + b",".join(template) + b"}"
     return [line % parts for parts in zip(*pieces)]
+
+
+_NEXT_VECTOR = b']},{"%s":[' % VECTOR.encode()
 
 
 class McapRecorder:
@@ -113,20 +122,23 @@ class McapRecorder:
                 tf(transform, log_time=pose_stamps[q])
 
     def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[list[FrameTransform]]:
-        """Per pose time, each link frame's FrameTransform (parent: the world)."""
+        """Per pose time, each link frame's FrameTransform in its parent frame: a chain that
+        follows the arm (``joint2`` hangs from ``joint1``, ``joint1`` from ``world``)."""
+        pos, quat = self.frames.relative(poses.pos, poses.quat)
+        parents = [WORLD if p < 0 else self.frames.names[p] for p in self.frames.parents]
         out = []
-        for stamp, p_links, q_links in zip(stamps, poses.pos.tolist(), poses.quat.tolist()):
+        for stamp, p_links, q_links in zip(stamps, pos.tolist(), quat.tolist()):
             sec, nsec = divmod(stamp, 1_000_000_000)
             out.append(
                 [
                     FrameTransform(
                         timestamp=Timestamp(sec=sec, nsec=nsec),
-                        parent_frame_id=WORLD,
+                        parent_frame_id=parent,
                         child_frame_id=name,
                         translation=Vector3(x=x, y=y, z=z),
                         rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
                     )
-                    for name, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, p_links, q_links)
+                    for name, parent, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, parents, p_links, q_links)
                 ]
             )
         return out

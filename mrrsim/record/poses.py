@@ -41,6 +41,8 @@ class LinkFrames:
     bodies: np.ndarray
     qpos_adr: np.ndarray
     geoms: tuple[LinkGeom, ...]
+    parents: tuple[int, ...] = ()
+    """Per link frame, the index of the frame it hangs from (the nearest moving ancestor), −1 for the world."""
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel) -> LinkFrames:
@@ -74,13 +76,30 @@ class LinkFrames:
                     quat=quat,
                 )
             )
-        return cls(names, bodies, np.array([j.qpos_adr for j in robot.joints], dtype=np.intp), tuple(geoms))
+        parents = []
+        for b in bodies:
+            body = int(model.body_parentid[b])
+            while body and body not in frame_of:
+                body = int(model.body_parentid[body])
+            parents.append(names.index(frame_of[body]) if body else -1)
+        qpos_adr = np.array([j.qpos_adr for j in robot.joints], dtype=np.intp)
+        return cls(names, bodies, qpos_adr, tuple(geoms), tuple(parents))
 
     def poses(self, model: mujoco.MjModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World positions (T, L, 3), m, and orientations (T, L, 4) as wxyz quaternions of the
         link frames at the joint angles ``q`` (T, J), rad."""
         pos, quat = chain_kinematics(model, q, self.qpos_adr, int(self.bodies.max(initial=0)) + 1)
         return pos[:, self.bodies], quat[:, self.bodies]
+
+    def relative(self, pos: np.ndarray, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World poses (T, L, 3) and (T, L, 4) as each frame's pose in its parent frame (the world
+        for a frame with no moving ancestor): p = R_parentᵀ(p − p_parent), q = q_parent* ⊗ q."""
+        parents = np.asarray(self.parents, dtype=np.intp)
+        moving = parents >= 0
+        parent_pos = np.where(moving[:, None], pos[:, parents], 0.0)
+        parent_quat = np.where(moving[:, None], quat[:, parents], np.array([1.0, 0.0, 0.0, 0.0]))
+        inverse = parent_quat * np.array([1.0, -1.0, -1.0, -1.0])
+        return _qrot(inverse, pos - parent_pos), _qmul(inverse, quat)
 
 
 def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:

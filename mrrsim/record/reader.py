@@ -12,7 +12,7 @@ import orjson
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
-from mrrsim.record.channels import GROUPS, trace_from_channels
+from mrrsim.record.channels import GROUPS, from_json, trace_from_channels
 from mrrsim.record.mcap_file import TOPICS
 from mrrsim.sim import Trace
 
@@ -52,7 +52,7 @@ def read_run(path: Path) -> RecordedRun:
         raise ValueError(f"{path}: holds no ticks")
     n = min(len(r) for r in rows.values() if r)  # a torn last tick is dropped
     groups = {
-        group: {key: _array([row[key] for row in records[:n]]) for key in records[0]}
+        group: {key: _array([from_json(row[key]) for row in records[:n]]) for key in records[0]}
         for group, records in rows.items()
         if records
     }
