@@ -89,7 +89,13 @@ def test_every_mcap_has_its_channels_counts_and_the_traces_values(recorded):
             summary = reader.get_summary()
             topics = {c.id: c.topic for c in summary.channels.values()}
             counts = {topics[i]: k for i, k in summary.statistics.channel_message_counts.items()}
-            assert counts == {"/joint_state": n, "/control": n, "/controller": n, "/tf": 2 * math.ceil(n / 2)}
+            assert counts == {
+                "/joint_state": n,
+                "/control": n,
+                "/controller": n,
+                "/tf": 2 * math.ceil(n / 2),
+                "/scene": 1,
+            }
             schemas = {c.topic: summary.schemas[c.schema_id] for c in summary.channels.values()}
             assert schemas["/tf"].name == "foxglove.FrameTransform" and schemas["/tf"].encoding == "protobuf"
             for topic in ("/joint_state", "/control", "/controller"):
@@ -162,6 +168,49 @@ def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recor
         )
         assert len(translations) == 2 * len(q)
         np.testing.assert_allclose(translations, np.array(local), atol=1e-6)
+
+
+def test_the_scene_update_holds_every_geom_where_mujoco_puts_it(recorded):
+    """/scene, decoded by Protobuf: per MuJoCo geom type the right primitives (a capsule is a
+    cylinder and two spheres), each entity on a link frame; composed with the first /tf chain (by
+    SciPy), every cube's and cylinder's centre is a geom centre of mj_kinematics at the first tick."""
+    config, results, directory = recorded
+    models = _models(config, results)
+    for result, model in list(zip(results, models))[::5]:  # one run per robot
+        path = Path(f"{recording_stem(directory, result.robot, result.controller)}.mcap")
+        with path.open("rb") as stream:
+            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+            (scene,) = [d for _, _, _, d in reader.iter_decoded_messages(topics=["/scene"])]
+            first = [d for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"]) if m.log_time == 0]
+        kinds = mujoco.mjtGeom
+        types = list(model.geom_type)
+        count = types.count
+        got = {k: sum(len(getattr(e, k)) for e in scene.entities) for k in ("cubes", "cylinders", "spheres")}
+        capsules = count(kinds.mjGEOM_CAPSULE)
+        assert got == {
+            "cubes": count(kinds.mjGEOM_BOX),
+            "cylinders": count(kinds.mjGEOM_CYLINDER) + capsules,
+            "spheres": count(kinds.mjGEOM_SPHERE) + count(kinds.mjGEOM_ELLIPSOID) + 2 * capsules,
+        }
+        assert sum(got.values()) >= len(types) and all(e.frame_locked for e in scene.entities)
+        world = {"world": (np.zeros(3), Rotation.identity())}
+        for tf in first:
+            parent_pos, parent_rot = world[tf.parent_frame_id]
+            r, v = tf.rotation, tf.translation
+            world[tf.child_frame_id] = (
+                parent_pos + parent_rot.apply([v.x, v.y, v.z]),
+                parent_rot * Rotation.from_quat([r.x, r.y, r.z, r.w]),
+            )
+        data = mujoco.MjData(model)
+        robot = RobotReadout.from_model(model)
+        data.qpos[[j.qpos_adr for j in robot.joints]] = result.trace.q[0]
+        mujoco.mj_kinematics(model, data)
+        for entity in scene.entities:
+            frame_pos, frame_rot = world[entity.frame_id]
+            for primitive in [*entity.cubes, *entity.cylinders]:
+                p = primitive.pose.position
+                centre = frame_pos + frame_rot.apply([p.x, p.y, p.z])
+                assert np.min(np.linalg.norm(data.geom_xpos - centre, axis=1)) < 1e-9, entity.id
 
 
 def test_every_mcap_read_in_file_order_is_in_log_time_order_and_its_chunks_do_not_overlap(recorded):
@@ -341,7 +390,7 @@ def _check_partial(directory: Path, reason: str) -> dict[str, int]:
         np.testing.assert_allclose(run.trace.t, np.arange(n) * 0.01, atol=1e-12)
         with path.open("rb") as stream:
             summary = make_reader(stream).get_summary()  # the summary section was written
-        assert summary.statistics.message_count == 3 * n + 2 * n
+        assert summary.statistics.message_count == 3 * n + 2 * n + 1  # 3 channels, 2 link frames, the scene
         _, chunks = _rrd(path.with_suffix(".rrd"))
         stamps, position = _series(chunks["/joint1/position"], "Scalars:scalars")
         np.testing.assert_array_equal(position[:, 0], run.trace.q[:, 0])

@@ -7,7 +7,9 @@ Channels (log time = simulated time, ns):
   paths such as ``/joint_state.q[0]``;
 - ``/tf``: ``foxglove.FrameTransform`` (Protobuf, Foxglove's well-known schema), the pose of each
   link frame in the frame it hangs from (:mod:`mrrsim.record.poses`; a chain from ``world``)
-  every ``pose_decimation`` ticks, which Foxglove's 3D panel and Rerun's MCAP import both decode.
+  every ``pose_decimation`` ticks, which Foxglove's 3D panel and Rerun's MCAP import both decode;
+- ``/scene``: one ``foxglove.SceneUpdate`` at time 0, the MJCF's geoms as primitives locked to
+  their link frames, so that Foxglove's 3D panel draws the arm.
 
 Metadata records: ``run`` (robot, controller, control period, experiment name), ``config``
 (the resolved experiment config as JSON), ``versions`` (mrrsim, mujoco, numpy, Python, git commit,
@@ -25,15 +27,29 @@ from typing import Any
 import foxglove
 import numpy as np
 import orjson
-from foxglove.channels import FrameTransformChannel
+import mujoco
+from foxglove.channels import FrameTransformChannel, SceneUpdateChannel
 from foxglove.mcap import MCAPWriteOptions
-from foxglove.messages import FrameTransform, Quaternion, Timestamp, Vector3
+from foxglove.messages import (
+    Color,
+    CubePrimitive,
+    CylinderPrimitive,
+    FrameTransform,
+    Pose,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    SpherePrimitive,
+    Timestamp,
+    Vector3,
+)
 
 from mrrsim.record.channels import VECTOR, Groups, json_schema
-from mrrsim.record.poses import LinkFrames, LinkPoses
+from mrrsim.record.poses import BASE, LinkFrames, LinkPoses, rotate
 
 TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
 TF_TOPIC = "/tf"
+SCENE_TOPIC = "/scene"
 WORLD = "world"
 
 
@@ -67,6 +83,59 @@ def _json_messages(fields: dict[str, np.ndarray]) -> list[bytes]:
 _NEXT_VECTOR = b']},{"%s":[' % VECTOR.encode()
 
 
+def _pose(pos: np.ndarray, wxyz: np.ndarray) -> Pose:
+    (x, y, z), (w, qx, qy, qz) = pos.tolist(), wxyz.tolist()
+    return Pose(position=Vector3(x=x, y=y, z=z), orientation=Quaternion(x=qx, y=qy, z=qz, w=w))
+
+
+def scene(frames: LinkFrames) -> SceneUpdate:
+    """The MJCF's geoms as Foxglove primitives, one entity per link frame that follows it (the
+    geoms fixed to the world in ``world``): a box as a cube, a cylinder as a cylinder, a capsule as
+    a cylinder and its two end spheres, a sphere or ellipsoid as a sphere; mesh and plane geoms are
+    not drawn (as in the Rerun recording)."""
+    geom = mujoco.mjtGeom
+    entities: dict[str, dict[str, list]] = {}
+    for g in frames.geoms:
+        parts = entities.setdefault(g.link, {"cubes": [], "cylinders": [], "spheres": []})
+        r, g_, b, a = g.rgba.tolist()
+        color = Color(r=r, g=g_, b=b, a=a)
+        size = g.size
+        if g.type == geom.mjGEOM_BOX:
+            parts["cubes"].append(CubePrimitive(pose=_pose(g.pos, g.quat), size=_vector(2 * size), color=color))
+        elif g.type in (geom.mjGEOM_CYLINDER, geom.mjGEOM_CAPSULE):  # along the geom's z, centred
+            extent = _vector([2 * size[0], 2 * size[0], 2 * size[1]])
+            parts["cylinders"].append(
+                CylinderPrimitive(pose=_pose(g.pos, g.quat), size=extent, bottom_scale=1, top_scale=1, color=color)
+            )
+            if g.type == geom.mjGEOM_CAPSULE:
+                axis = rotate(g.quat, np.array([0.0, 0.0, size[1]]))
+                for end in (g.pos + axis, g.pos - axis):
+                    ball = _vector([2 * size[0]] * 3)
+                    parts["spheres"].append(SpherePrimitive(pose=_pose(end, g.quat), size=ball, color=color))
+        elif g.type in (geom.mjGEOM_SPHERE, geom.mjGEOM_ELLIPSOID):
+            half = [size[0]] * 3 if g.type == geom.mjGEOM_SPHERE else size
+            parts["spheres"].append(
+                SpherePrimitive(pose=_pose(g.pos, g.quat), size=_vector(2 * np.asarray(half)), color=color)
+            )
+    return SceneUpdate(
+        entities=[
+            SceneEntity(
+                timestamp=Timestamp(sec=0, nsec=0),
+                frame_id=WORLD if link == BASE else link,
+                id=f"robot/{link}",
+                frame_locked=True,
+                **parts,
+            )
+            for link, parts in entities.items()
+        ]
+    )
+
+
+def _vector(values) -> Vector3:
+    x, y, z = (float(v) for v in values)
+    return Vector3(x=x, y=y, z=z)
+
+
 class McapRecorder:
     """Streams one run's Trace blocks into ``path`` (which must not exist)."""
 
@@ -85,6 +154,7 @@ class McapRecorder:
             self.writer.write_metadata(name, record)
         self.channels: dict[str, foxglove.Channel] = {}
         self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
+        SceneUpdateChannel(SCENE_TOPIC, context=self.context).log(scene(frames), log_time=0)
         self.closed = False
 
     def _channel(self, group: str, fields: dict[str, np.ndarray]) -> foxglove.Channel:

@@ -99,7 +99,7 @@ class LinkFrames:
         parent_pos = np.where(moving[:, None], pos[:, parents], 0.0)
         parent_quat = np.where(moving[:, None], quat[:, parents], np.array([1.0, 0.0, 0.0, 0.0]))
         inverse = parent_quat * np.array([1.0, -1.0, -1.0, -1.0])
-        return _qrot(inverse, pos - parent_pos), _qmul(inverse, quat)
+        return rotate(inverse, pos - parent_pos), _qmul(inverse, quat)
 
 
 def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -117,7 +117,7 @@ def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
-def _qrot(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
+def rotate(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Rotate vectors v (…, 3) by unit wxyz quaternions (…, 4): v + 2w(u×v) + 2u×(u×v)."""
     w, x, y, z = np.moveaxis(quat, -1, 0)
     vx, vy, vz = np.moveaxis(np.broadcast_to(v, quat.shape[:-1] + (3,)), -1, 0)
@@ -144,17 +144,17 @@ def chain_kinematics(
     quat[:, 0, 0] = 1.0
     for b in range(1, n_bodies):
         parent = model.body_parentid[b]
-        p = pos[:, parent] + _qrot(quat[:, parent], model.body_pos[b])
+        p = pos[:, parent] + rotate(quat[:, parent], model.body_pos[b])
         r = _qmul(quat[:, parent], model.body_quat[b])
         for j in range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b]):
             kind, adr, axis = model.jnt_type[j], model.jnt_qposadr[j], model.jnt_axis[j]
             value = (qpos[:, adr] - model.qpos0[adr])[:, None]
             if kind == mujoco.mjtJoint.mjJNT_HINGE:
-                anchor = p + _qrot(r, model.jnt_pos[j])
+                anchor = p + rotate(r, model.jnt_pos[j])
                 r = _qmul(r, np.concatenate([np.cos(value / 2), np.sin(value / 2) * axis], axis=-1))
-                p = anchor - _qrot(r, model.jnt_pos[j])
+                p = anchor - rotate(r, model.jnt_pos[j])
             elif kind == mujoco.mjtJoint.mjJNT_SLIDE:
-                p = p + _qrot(r, axis) * value
+                p = p + rotate(r, axis) * value
             else:
                 raise ValueError(f"link poses support hinge and slide joints, not joint {j} of type {kind}")
         pos[:, b], quat[:, b] = p, r / np.linalg.norm(r, axis=-1, keepdims=True)
