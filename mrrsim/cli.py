@@ -251,18 +251,61 @@ def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     return paths
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def web_viewer(paths: list[Path], port: int | None = None) -> tuple[list[str], str]:
+    """The command that serves Rerun's offline web viewer on loopback with ``paths`` loaded (its
+    gRPC proxy on a free port, the page on ``port`` or a free one), and the URL to open."""
+    import urllib.parse
+
+    web, grpc = port or _free_port(), _free_port()
+    command = [sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1"]
+    command += ["--web-viewer-port", str(web), "--port", str(grpc), *map(str, paths)]
+    source = urllib.parse.quote(f"rerun+http://127.0.0.1:{grpc}/proxy", safe="")
+    return command, f"http://127.0.0.1:{web}/?url={source}"
+
+
 def _view(args: argparse.Namespace) -> int:
-    """Open the Rerun viewer on every .rrd of a run directory."""
+    """Open the Rerun viewer on every .rrd of a run directory, natively or (--web) in a browser."""
+    import os
     import subprocess
 
     paths = _recordings(args, ".rrd")
     if paths is None:
         return 2
-    command = [sys.executable, "-m", "rerun", *map(str, paths)]
+    if args.web:
+        command, url = web_viewer(paths, args.port)
+    else:
+        command, url = [sys.executable, "-m", "rerun", *map(str, paths)], None
+        headless = sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        )
+        if headless and not args.dry_run:
+            print(
+                "mrrsim view: no display here (DISPLAY and WAYLAND_DISPLAY are unset, as over SSH); "
+                "use mrrsim view --web, which serves the viewer to a browser",
+                file=sys.stderr,
+            )
+            return 2
     if args.dry_run:
-        print(" ".join(command))
+        print(" ".join(command) + (f"\n{url}" if url else ""))
         return 0
-    return subprocess.run(command, check=False).returncode
+    if url is None:
+        return subprocess.run(command, check=False).returncode
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL)  # Rerun's own log lines on stderr
+    print(f"Rerun's web viewer, with {len(paths)} recording(s): {url}\n(Ctrl-C stops it)", flush=True)
+    try:
+        return process.wait()
+    except KeyboardInterrupt:
+        process.terminate()
+        process.wait()
+        return 0
 
 
 def _plot(args: argparse.Namespace) -> int:
@@ -399,6 +442,12 @@ def _add_run_readers(commands) -> None:
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")
     view.add_argument("--dry-run", action="store_true", help="print the viewer command instead of running it")
+    view.add_argument(
+        "--web",
+        action="store_true",
+        help="serve Rerun's offline web viewer on 127.0.0.1 and print its URL (for a machine without a display)",
+    )
+    view.add_argument("--port", type=_positive_int, help="the web viewer's port (default: a free one)")
     view.set_defaults(run=_view)
 
     plot = commands.add_parser("plot", help="re-draw a run's figures from its MCAP recordings alone")

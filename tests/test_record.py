@@ -480,3 +480,46 @@ def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_record
     view = mrrsim_cli("view", str(run_dir), "--dry-run")
     assert view.returncode == 0 and "-m rerun" in view.stdout and view.stdout.count(".rrd") == 10
     assert mrrsim_cli("view", str(tmp_path / "nowhere")).returncode == 2
+
+
+def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_it(recorded):
+    """On this machine without a display: plain ``mrrsim view`` refuses with a pointer to --web;
+    ``mrrsim view --web`` prints a loopback URL whose page is Rerun's web viewer, pointing at a
+    gRPC proxy that holds the run's recordings, and stops on Ctrl-C."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    import urllib.parse
+    import urllib.request
+
+    _, _, directory = recorded
+    script = str(Path(sys.executable).with_name("mrrsim"))
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    plain = subprocess.run([script, "view", str(directory)], capture_output=True, text=True, env=env)
+    assert plain.returncode == 2 and "mrrsim view --web" in plain.stderr
+    process = subprocess.Popen(
+        [script, "view", str(directory), "--web"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+        env=env,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    try:
+        line = process.stdout.readline()
+        assert "recording(s): http://127.0.0.1:" in line and line.count(".rrd") == 0
+        url = line.split(": ", 1)[1].strip()
+        assert urllib.parse.unquote(urllib.parse.urlparse(url).query).startswith("url=rerun+http://127.0.0.1:")
+        deadline, page = time.monotonic() + 60, None
+        while time.monotonic() < deadline and page is None:
+            try:
+                page = urllib.request.urlopen(url, timeout=5).read().decode()
+            except OSError:
+                time.sleep(0.2)
+        assert page is not None and "rerun" in page.lower()
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=30)
+    assert process.returncode == 0
