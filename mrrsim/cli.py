@@ -273,7 +273,9 @@ def web_viewer(paths: list[Path], port: int | None = None) -> tuple[list[str], s
 
 def _view(args: argparse.Namespace) -> int:
     """Open the Rerun viewer on every .rrd of a run directory, natively or (--web) in a browser."""
+    import contextlib
     import os
+    import signal
     import subprocess
 
     paths = _recordings(args, ".rrd")
@@ -298,14 +300,18 @@ def _view(args: argparse.Namespace) -> int:
         return 0
     if url is None:
         return subprocess.run(command, check=False).returncode
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL)  # Rerun's own log lines on stderr
+    # Its own session, so that stopping it stops the viewer binary that `python -m rerun` starts
+    # too; Rerun's log lines go to stderr.
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, start_new_session=True)
     print(f"Rerun's web viewer, with {len(paths)} recording(s): {url}\n(Ctrl-C stops it)", flush=True)
     try:
         return process.wait()
     except KeyboardInterrupt:
-        process.terminate()
-        process.wait()
         return 0
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, signal.SIGTERM)
+        process.wait()
 
 
 def _plot(args: argparse.Namespace) -> int:

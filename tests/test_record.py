@@ -523,3 +523,12 @@ def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_
         process.send_signal(signal.SIGINT)
         process.wait(timeout=30)
     assert process.returncode == 0
+    deadline = time.monotonic() + 10  # the viewer's own process stopped with it: nothing serves the page
+    while time.monotonic() < deadline:
+        try:
+            urllib.request.urlopen(url, timeout=1)
+            time.sleep(0.2)
+        except OSError:
+            break
+    else:
+        raise AssertionError(f"{url} is still served after mrrsim view stopped")
