@@ -2,9 +2,11 @@
 
 - Figs. 4.5–4.8 and 4.10–4.13: control effort τ of PD against the T1 controllers, and of PD
   against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<group>.png``);
-- Appendix B: the position errors of all controllers, per joint (``errors_<robot>_joint<j>.png``);
-- the adapted consequent parameters Θ(t) of each varying-parameter controller
-  (``theta_<robot>_<controller>.png``);
+- Appendix B: the position errors of all controllers, per joint, and below them each one's
+  error minus the baseline's, where curves that overlie at the 60 s scale come apart
+  (``errors_<robot>_joint<j>.png``);
+- the drift Θ(t) − Θ(0) of the adapted consequent parameters of each varying-parameter
+  controller (``theta_<robot>_<controller>.png``);
 - for a run of more than one metrics interval, drift curves: MSE, RMS torque and max |Θ − Θ₀|
   per interval (``drift_<robot>.png``).
 
@@ -36,18 +38,44 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def _legend_outside(ax, **kwargs) -> None:
+    """The legend to the right of the axes, where it covers no data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8, **kwargs)
+
+
 def series_figure(
-    path: Path, t: FloatArray, series: dict[str, FloatArray], title: str, ylabel: str, xlabel: str = "time (s)"
+    path: Path,
+    t: FloatArray,
+    series: dict[str, FloatArray],
+    title: str,
+    ylabel: str,
+    xlabel: str = "time (s)",
+    difference_from: str | None = None,
 ) -> Path:
-    """One plot of several named series against t (time in s, or a sample index with ``xlabel``)."""
-    fig, ax = plt.subplots(figsize=(8, 3.6))
-    for name, values in series.items():
-        ax.plot(t[: len(values)], values, label=name, linewidth=1.0)
-    ax.set_xlabel(xlabel)
+    """One plot of several named series against t (time in s, or a sample index with ``xlabel``).
+    With ``difference_from`` (a series' name), a second panel below shows every other series minus
+    that one, where curves that overlie each other at full scale come apart."""
+    rows = 2 if difference_from in series and len(series) > 1 else 1
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 3.6 * rows), squeeze=False, sharex=True)
+    ax = axes[0, 0]
+    for k, (name, values) in enumerate(series.items()):
+        ax.plot(t[: len(values)], values, label=name, linewidth=1.0, color=f"C{k % 10}")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8)
+    _legend_outside(ax)
+    if rows == 2:
+        base, low = series[difference_from], axes[1, 0]
+        for k, (name, values) in enumerate(series.items()):
+            if name != difference_from:
+                n = min(len(values), len(base))
+                low.plot(
+                    t[:n], values[:n] - base[:n], label=f"{name} − {difference_from}", linewidth=1.0, color=f"C{k % 10}"
+                )
+        low.set_ylabel(f"difference from {difference_from}")
+        low.grid(True, alpha=0.3)
+        _legend_outside(low)
+    axes[-1, 0].set_xlabel(xlabel)
     return _save(fig, path)
 
 
@@ -66,17 +94,28 @@ def region_figure(
 
 
 def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str) -> Path:
-    """Θ(t) per joint: the 2M consequent parameters [a¹₁ … aᴹ₁, a¹₂ … aᴹ₂] (4.27), shape (T, J, 2M)."""
+    """Θ(t) − Θ(0) per joint, the drift of the 2M consequent parameters [a¹₁ … aᴹ₁, a¹₂ … aᴹ₂]
+    (4.27) from their first recorded values, shape (T, J, 2M): rule i in colour i, aⁱ₁ solid and
+    aⁱ₂ dashed, so that the 18 curves are told apart."""
     n_joints, size = theta.shape[1], theta.shape[2]
-    fig, axes = plt.subplots(n_joints, 1, figsize=(8, 2.8 * n_joints), squeeze=False, sharex=True)
+    drift = theta - theta[:1]
+    fig, axes = plt.subplots(n_joints, 1, figsize=(9, 2.8 * n_joints), squeeze=False, sharex=True)
     for j, ax in enumerate(axes[:, 0]):
         for p in range(size):
             rule, which = p % (size // 2) + 1, 1 + p // (size // 2)
-            ax.plot(t[: len(theta)], theta[:, j, p], linewidth=0.8, label=f"a{rule}_{which}")
-        ax.set_ylabel(f"joint {j + 1}: Θ")
+            style = "-" if which == 1 else "--"
+            ax.plot(
+                t[: len(theta)],
+                drift[:, j, p],
+                style,
+                linewidth=0.8,
+                color=f"C{(rule - 1) % 10}",
+                label=f"a{rule}_{which}",
+            )
+        ax.set_ylabel(f"joint {j + 1}: Θ − Θ(0)")
         ax.grid(True, alpha=0.3)
     axes[0, 0].set_title(title)
-    axes[0, 0].legend(loc="upper right", fontsize=6, ncol=6)
+    _legend_outside(axes[0, 0], ncol=2)
     axes[-1, 0].set_xlabel("time (s)")
     return _save(fig, path)
 
@@ -116,11 +155,14 @@ def write_figures(
                 {n: e[:, j] for n, e in error_deg.items()},
                 f"Position errors, joint {j + 1}: {robot}",
                 "e (deg)",
+                difference_from=baseline,
             )
         )
     for name, values in theta.items():
         paths.append(
-            theta_figure(directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) of {name}: {robot}")
+            theta_figure(
+                directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) − Θ(0) of {name}: {robot}"
+            )
         )
     return paths
 
@@ -157,6 +199,6 @@ def drift_figure(
     for j in range(n_joints):
         axes[0, j].set_title(f"joint {j + 1}")
         axes[-1, j].set_xlabel("time (min)")
-    axes[0, -1].legend(loc="upper right", fontsize=7)
+    _legend_outside(axes[0, -1])
     fig.suptitle(title, fontsize=10)
     return _save(fig, path)
