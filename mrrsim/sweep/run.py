@@ -70,6 +70,22 @@ def dask_executor(workers: int | None, scheduler: str | None, scratch: Path) -> 
             yield client.get_executor(), n
 
 
+@contextlib.contextmanager
+def executor_for(
+    workers: int | None, scheduler: str | None, scratch: Path
+) -> Iterator[tuple[cf.Executor, int, int | None]]:
+    """The executor a sweep or study runs on, its task slots and physics threads per task: Dask
+    (a new LocalCluster of ``workers``, the cluster at ``scheduler``, or at
+    ``DASK_SCHEDULER_ADDRESS`` when neither is given), one physics thread per single-threaded
+    worker; else in-process, with the configs' ``sim.threads``."""
+    scheduler = scheduler or (None if workers else os.environ.get("DASK_SCHEDULER_ADDRESS"))
+    if workers or scheduler:
+        with dask_executor(workers, scheduler, scratch) as (executor, slots):
+            yield executor, slots, 1
+    else:
+        yield InlineExecutor(), 1, None
+
+
 def load_sweep(path: str | Path, overrides: list[str] = ()) -> SweepConfig:
     data, source = read_with_overrides(path, overrides)
     return validate(data, SweepConfig, source)
@@ -95,13 +111,8 @@ def run_sweep(
 
     stored = {p.key: store.load(p.key) for p in every}
     todo = [p for p in every if stored[p.key] is None or (retry_failed and stored[p.key]["status"] == "failed")]
-    scheduler = scheduler or (None if workers else os.environ.get("DASK_SCHEDULER_ADDRESS"))
     with contextlib.ExitStack() as stack:
-        if workers or scheduler:
-            executor, slots = stack.enter_context(dask_executor(workers, scheduler, directory / "dask-scratch"))
-            threads = 1  # one physics thread per single-threaded worker
-        else:
-            executor, slots, threads = InlineExecutor(), 1, None
+        executor, slots, threads = stack.enter_context(executor_for(workers, scheduler, directory / "dask-scratch"))
         bar = stack.enter_context(
             tqdm(total=len(every), initial=len(every) - len(todo), unit="point", desc=sweep.name, disable=not progress)
         )

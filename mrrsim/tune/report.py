@@ -114,13 +114,18 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
     one slices_<label>.png per controller (each evaluation's objective against each parameter)."""
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullLocator
-
+    matplotlib.use("Agg")  # files only
     from mrrsim.sweep.plots import slug
 
-    paths = []
+    paths = [_convergence(summaries, directory / "convergence.png")]
+    for s in summaries:
+        paths.append(_slices(s, spaces[s.label], directory / f"slices_{slug(s.label)}.png"))
+    return paths
+
+
+def _convergence(summaries: list[StudySummary], path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
     for s in summaries:
         best, curve = np.inf, []
@@ -132,44 +137,41 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
     ax.set(xlabel="evaluations", ylabel="best feasible training objective", yscale="log")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="upper right", framealpha=0.8)
-    paths.append(directory / "convergence.png")
-    fig.savefig(paths[-1], dpi=120)
+    fig.savefig(path, dpi=120)
     plt.close(fig)
+    return path
 
-    for s in summaries:
-        parameters = spaces[s.label]
-        cols = min(4, len(parameters))
-        n_rows = -(-len(parameters) // cols)
-        fig, axes = plt.subplots(n_rows, cols, figsize=(3.2 * cols, 2.6 * n_rows), squeeze=False)
-        # fixed margins: a constrained layout of 12 log-scaled panels took ~1 s per figure
-        height = 2.6 * n_rows  # in: half an inch below the axes, 0.45 in above for the title
-        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / height, top=1 - 0.45 / height, wspace=0.3, hspace=0.6)
-        feasible = [(p, o) for p, o, ok in s.params if ok and o is not None]
-        infeasible = [p for p, _, ok in s.params if not ok]
-        top = max((o for _, o in feasible), default=1.0)
-        for k, parameter in enumerate(parameters):
-            ax = axes[k // cols][k % cols]
-            ax.scatter([p[parameter.key] for p, _ in feasible], [o for _, o in feasible], s=12, label="feasible")
-            ax.scatter(
-                [p[parameter.key] for p in infeasible],
-                [top] * len(infeasible),
-                s=14,
-                marker="x",
-                c="tab:red",
-                label="infeasible (drawn at the top)",
-            )
-            if s.best_params is not None:
-                ax.axvline(s.best_params[parameter.key], color="k", lw=0.8, ls="--")
-            ax.set(xlabel=parameter.key, xscale="log" if parameter.scale == "log" else "linear", yscale="log")
-            ax.set_xlim(parameter.low, parameter.high)
-            for axis in (ax.xaxis, ax.yaxis):  # log axes' minor ticks: overlapping labels, and half the drawing time
-                axis.set_minor_locator(NullLocator())
-        for k in range(len(parameters), n_rows * cols):
-            axes[k // cols][k % cols].axis("off")
-        axes[0][0].set_ylabel("training objective")
-        axes[0][0].legend(fontsize=7, loc="best")
-        fig.suptitle(f"{s.label}: every evaluation (dashed: best)")
-        paths.append(directory / f"slices_{slug(s.label)}.png")
-        fig.savefig(paths[-1], dpi=110)
-        plt.close(fig)
-    return paths
+
+def _slices(s: StudySummary, parameters: list[Any], path: Path) -> Path:
+    """Every evaluation's objective against each parameter (infeasible ones as crosses at the top)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullLocator
+
+    cols = min(4, len(parameters))
+    n_rows = -(-len(parameters) // cols)
+    fig, axes = plt.subplots(n_rows, cols, figsize=(3.2 * cols, 2.6 * n_rows), squeeze=False)
+    # fixed margins: a constrained layout of 12 log-scaled panels took ~1 s per figure
+    height = 2.6 * n_rows  # in: half an inch below the axes, 0.45 in above for the title
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / height, top=1 - 0.45 / height, wspace=0.3, hspace=0.6)
+    feasible = [(p, o) for p, o, ok in s.params if ok and o is not None]
+    infeasible = [p for p, _, ok in s.params if not ok]
+    top = max((o for _, o in feasible), default=1.0)
+    for k, parameter in enumerate(parameters):
+        ax = axes[k // cols][k % cols]
+        ax.scatter([p[parameter.key] for p, _ in feasible], [o for _, o in feasible], s=12, label="feasible")
+        xs = [p[parameter.key] for p in infeasible]
+        ax.scatter(xs, [top] * len(xs), s=14, marker="x", c="tab:red", label="infeasible (drawn at the top)")
+        if s.best_params is not None:
+            ax.axvline(s.best_params[parameter.key], color="k", lw=0.8, ls="--")
+        ax.set(xlabel=parameter.key, xscale="log" if parameter.scale == "log" else "linear", yscale="log")
+        ax.set_xlim(parameter.low, parameter.high)
+        for axis in (ax.xaxis, ax.yaxis):  # log axes' minor ticks: overlapping labels, and half the drawing time
+            axis.set_minor_locator(NullLocator())
+    for k in range(len(parameters), n_rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    axes[0][0].set_ylabel("training objective")
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.suptitle(f"{s.label}: every evaluation (dashed: best)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

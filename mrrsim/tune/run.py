@@ -14,11 +14,9 @@ engine (:func:`mrrsim.sweep.execute.execute`), in-process or on Dask.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import hashlib
 import json
-import os
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -30,9 +28,9 @@ from mrrsim.config import ConfigError, ExperimentConfig, read_with_overrides, re
 from mrrsim.config.tune import Condition, Conditions, TuneConfig
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
-from mrrsim.sweep.execute import InlineExecutor, execute, robot_model
+from mrrsim.sweep.execute import execute, robot_model
 from mrrsim.sweep.points import resolved_base
-from mrrsim.sweep.run import dask_executor
+from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
 from mrrsim.sweep.table import rows, write_tables
 from mrrsim.tune.report import StudySummary, held_out_table, training_table, write_best, write_figures
@@ -236,46 +234,12 @@ def run_tune(
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
     directory.mkdir(parents=True, exist_ok=True)
     shared = storage is not None
-    location = storage or directory / JOURNAL
-    studies = []
-    for space in setup.spaces:
-        study = open_study(location, f"{tune.name}:{space.tuned.tuned_name}")
-        stored = study.user_attrs.get("fingerprint")
-        if stored is None:
-            study.set_user_attr("fingerprint", setup.fingerprint)
-        elif stored != setup.fingerprint:
-            raise ConfigError(
-                f"{location}: study {study.study_name} was run with another tuning config or base (only "
-                f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
-            )
-        studies.append(ControllerStudy(study, space, tune.sampler, tune.budget, shared))
+    studies = _open_studies(setup, storage or directory / JOURNAL, shared)
     (directory / "tune.yaml").write_text(yaml.safe_dump(tune.model_dump(mode="json"), sort_keys=False))
-
-    scheduler = scheduler or (None if workers else os.environ.get("DASK_SCHEDULER_ADDRESS"))
-    with contextlib.ExitStack() as stack:
-        if workers or scheduler:
-            executor, slots = stack.enter_context(dask_executor(workers, scheduler, directory / "dask-scratch"))
-            threads = 1
-        else:
-            executor, slots, threads = InlineExecutor(), 1, None
+    with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
         evaluations = _Evaluations(directory, tune.batch_points, executor, slots, threads)
-
-        total = len(studies) * tune.budget
-        told = sum(len(s.trials(TrialState.COMPLETE)) for s in studies)
-        with tqdm(total=total, initial=told, unit="eval", desc=f"tune {tune.name}", disable=not progress) as bar:
-            pending = {id(s): s.open() for s in studies}
-            limits = None
-            while True:
-                batch: list[tuple[ControllerStudy, Candidate]] = []
-                for s in studies:
-                    batch += [(s, c) for c in (pending.pop(id(s), None) or s.ask())]
-                if not batch:
-                    break
-                limits = _evaluate_generation(setup, evaluations, batch, limits)
-                bar.update(len(batch))
-                bar.set_postfix({s.label: _short(s.best()) for s in studies}, refresh=False)
+        _tune(setup, studies, evaluations, progress)
         summaries = [_summary(s) for s in studies]
-
         best = {s.label: s.space.candidate(t.params) for s in studies if (t := s.best()) is not None}
         held = setup.held_out_points(best)
         with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress) as held_bar:
@@ -307,6 +271,43 @@ def run_tune(
     files.append(directory / "summary.md")
     files += write_figures(summaries, {s.label: s.space.parameters for s in studies}, directory)
     return TuneOutcome(directory, summaries, text, evaluations.simulated, files)
+
+
+def _open_studies(setup: Setup, location: str | Path, shared: bool) -> list[ControllerStudy]:
+    """Each tuned controller's study at ``location``, created or resumed; a study made with
+    another search (its stored fingerprint differs) is refused."""
+    studies = []
+    for space in setup.spaces:
+        study = open_study(location, f"{setup.tune.name}:{space.tuned.tuned_name}")
+        stored = study.user_attrs.get("fingerprint")
+        if stored is None:
+            study.set_user_attr("fingerprint", setup.fingerprint)
+        elif stored != setup.fingerprint:
+            raise ConfigError(
+                f"{location}: study {study.study_name} was run with another tuning config or base (only "
+                f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
+            )
+        studies.append(ControllerStudy(study, space, setup.tune.sampler, setup.tune.budget, shared))
+    return studies
+
+
+def _tune(setup: Setup, studies: list[ControllerStudy], evaluations: _Evaluations, progress: bool) -> None:
+    """Generation after generation until every budget is spent: the trials this driver left open
+    first, then each study's next generation, all evaluated together and told."""
+    told = sum(len(s.trials(TrialState.COMPLETE)) for s in studies)
+    total = len(studies) * setup.tune.budget
+    with tqdm(total=total, initial=told, unit="eval", desc=f"tune {setup.tune.name}", disable=not progress) as bar:
+        pending = {id(s): s.open() for s in studies}
+        limits = None
+        while True:
+            batch: list[tuple[ControllerStudy, Candidate]] = []
+            for s in studies:
+                batch += [(s, c) for c in (pending.pop(id(s), None) or s.ask())]
+            if not batch:
+                return
+            limits = _evaluate_generation(setup, evaluations, batch, limits)
+            bar.update(len(batch))
+            bar.set_postfix({s.label: _short(s.best()) for s in studies}, refresh=False)
 
 
 def _short(best) -> str:
