@@ -168,30 +168,39 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def _sweep(args: argparse.Namespace) -> int:
-    """Run or resume a sweep; print where its table and figures went."""
+def _resumable(args: argparse.Namespace, run, kept: str, **options):
+    """Run a resumable job (a sweep, a study) on the executor the arguments name: its outcome, or
+    the exit code after a clear message for bad input (2) or Ctrl-C (130, saying what was ``kept``)."""
     from mrrsim.config import ConfigError
-    from mrrsim.sweep import run_sweep
 
     if args.workers is not None and args.scheduler is not None:
-        print("mrrsim sweep: give --workers or --scheduler, not both", file=sys.stderr)
+        print(f"mrrsim {args.command}: give --workers or --scheduler, not both", file=sys.stderr)
         return 2
     try:
-        outcome = run_sweep(
+        return run(
             args.config,
             args.set,
             Path(args.out) if args.out else None,
             workers=args.workers,
             scheduler=args.scheduler,
-            retry_failed=args.retry_failed,
             progress=not args.quiet,
+            **options,
         )
     except (ConfigError, ValueError) as err:
-        print(f"mrrsim sweep: {err}", file=sys.stderr)
+        print(f"mrrsim {args.command}: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("mrrsim sweep: interrupted; the finished points are stored, run it again to resume", file=sys.stderr)
+        print(f"mrrsim {args.command}: interrupted; {kept}, run it again to resume", file=sys.stderr)
         return 130
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    """Run or resume a sweep; print where its table and figures went."""
+    from mrrsim.sweep import run_sweep
+
+    outcome = _resumable(args, run_sweep, "the finished points are stored", retry_failed=args.retry_failed)
+    if isinstance(outcome, int):
+        return outcome
     print(
         f"{outcome.points} points: {outcome.ran} run, {outcome.skipped} already stored, {outcome.failed} failed\n"
         f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files)
@@ -201,33 +210,13 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _tune(args: argparse.Namespace) -> int:
     """Run or resume a tuning study; print the fairness rule, the training table and the outputs."""
-    from mrrsim.config import ConfigError
     from mrrsim.tune import run_tune
     from mrrsim.tune.report import training_table
 
-    if args.workers is not None and args.scheduler is not None:
-        print("mrrsim tune: give --workers or --scheduler, not both", file=sys.stderr)
-        return 2
-    try:
-        outcome = run_tune(
-            args.config,
-            args.set,
-            Path(args.out) if args.out else None,
-            storage=args.storage,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            progress=not args.quiet,
-        )
-    except (ConfigError, ValueError) as err:
-        print(f"mrrsim tune: {err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(
-            "mrrsim tune: interrupted; every finished evaluation is stored (the study's database and points/); "
-            "run the same command again to resume",
-            file=sys.stderr,
-        )
-        return 130
+    kept = "every finished evaluation is stored (the study's journal and points/)"
+    outcome = _resumable(args, run_tune, kept, storage=args.storage)
+    if isinstance(outcome, int):
+        return outcome
     print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
     print(
         f"{outcome.evaluated} experiments simulated now; wrote {outcome.directory}: "
