@@ -532,3 +532,44 @@ def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_
             break
     else:
         raise AssertionError(f"{url} is still served after mrrsim view stopped")
+
+
+def test_the_default_blueprint_frames_the_whole_swing_and_views_theta_and_the_firing_strengths(recorded):
+    """The Rerun blueprint of an IT2 varying run, per robot: per joint, views of q, e, τ, Θ and both
+    firing strengths, each on an entity the .rrd holds; and the 3D camera sees every geom of the arm
+    at every recorded tick (by mj_kinematics) within 25° of its line of sight."""
+    import rerun.blueprint as rrb
+
+    from mrrsim.record.rerun_file import blueprint
+
+    config, results, directory = recorded
+    for result, model in zip(results, _models(config, results)):
+        if result.controller != "IT2 varying":
+            continue
+        frames = LinkFrames.from_model(model)
+        plan = blueprint(2, frames.rest_position(model, 0), float(model.stat.extent))
+        views, stack = [], [plan.root_container]
+        while stack:
+            node = stack.pop()
+            if isinstance(node, rrb.View):
+                views.append(node)
+            else:
+                stack += list(node.contents)
+        origins = {v.origin for v in views}
+        entities = ("position", "error", "torque", "theta", "f_lower", "f_upper")
+        assert {f"/joint{j}/{e}" for j in (1, 2) for e in entities} <= origins
+        _, chunks = _rrd(Path(f"{recording_stem(directory, result.robot, result.controller)}.rrd"))
+        assert origins <= set(chunks), origins - set(chunks)
+        (robot,) = [v for v in views if v.origin == "/robot"]
+        eye = robot.properties["EyeControls3D"]
+        position = np.array(eye.position.as_arrow_array().to_pylist()[0])
+        target = np.array(eye.look_target.as_arrow_array().to_pylist()[0])
+        data = mujoco.MjData(model)
+        robot_joints = RobotReadout.from_model(model).joints
+        sight = (target - position) / np.linalg.norm(target - position)
+        for q in result.trace.q:
+            data.qpos[[j.qpos_adr for j in robot_joints]] = q
+            mujoco.mj_kinematics(model, data)
+            rays = data.geom_xpos - position
+            angles = np.degrees(np.arccos(rays @ sight / np.linalg.norm(rays, axis=1)))
+            assert angles.max() < 25.0, (result.robot, angles.max())  # a 50° cone: within Rerun's field of view

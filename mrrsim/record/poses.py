@@ -91,6 +91,11 @@ class LinkFrames:
         pos, quat = chain_kinematics(model, q, self.qpos_adr, int(self.bodies.max(initial=0)) + 1)
         return pos[:, self.bodies], quat[:, self.bodies]
 
+    def rest_position(self, model: mujoco.MjModel, link: int) -> np.ndarray:
+        """World position of link frame ``link`` at the model's rest angles (qpos0), m."""
+        pos, _ = self.poses(model, model.qpos0[self.qpos_adr][None])
+        return pos[0, link]
+
     def relative(self, pos: np.ndarray, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """World poses (T, L, 3) and (T, L, 4) as each frame's pose in its parent frame (the world
         for a frame with no moving ancestor): p = R_parentᵀ(p − p_parent), q = q_parent* ⊗ q."""

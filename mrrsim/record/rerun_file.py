@@ -49,19 +49,33 @@ def entity_series(groups: Groups) -> dict[str, tuple[list[str], np.ndarray]]:
     return out
 
 
-def blueprint(n_joints: int) -> rrb.Blueprint:
-    """The 3D robot on the left; per joint, q against q_d, e and the torques on the right."""
+#: Where the default 3D view's camera sits, in units of the robot's extent from its first joint,
+#: off its front-right and above, far enough that the arm stays in view over its whole swing.
+EYE_OFFSET = np.array([2.0, -2.0, 1.6])
+
+
+def blueprint(n_joints: int, look_target: np.ndarray, extent: float) -> rrb.Blueprint:
+    """The 3D robot on the left, its camera aimed at ``look_target`` (the first joint, m) from
+    ``EYE_OFFSET`` × ``extent`` (m, MuJoCo's model extent); per joint on the right, q against q_d, e
+    and the torques, and in tabs Θ and the lower and upper firing strengths (empty for a controller
+    without them). Values are SI as recorded (rad, N·m): the recording is the Trace, exactly; the
+    figures show degrees."""
     columns = [
         rrb.Vertical(
             rrb.TimeSeriesView(origin=f"/joint{j}/position", name=f"joint {j}: q, q_d (rad)"),
             rrb.TimeSeriesView(origin=f"/joint{j}/error", name=f"joint {j}: e (rad)"),
             rrb.TimeSeriesView(origin=f"/joint{j}/torque", name=f"joint {j}: τ and its parts (N·m)"),
+            rrb.Tabs(
+                rrb.TimeSeriesView(origin=f"/joint{j}/theta", name=f"joint {j}: Θ"),
+                rrb.TimeSeriesView(origin=f"/joint{j}/f_lower", name=f"joint {j}: lower firing"),
+                rrb.TimeSeriesView(origin=f"/joint{j}/f_upper", name=f"joint {j}: upper firing"),
+            ),
         )
         for j in range(1, n_joints + 1)
     ]
-    return rrb.Blueprint(
-        rrb.Horizontal(rrb.Spatial3DView(origin="/robot", name="robot"), rrb.Horizontal(*columns), column_shares=[2, 3])
-    )
+    eye = rrb.EyeControls3D(position=np.asarray(look_target) + EYE_OFFSET * extent, look_target=look_target)
+    robot = rrb.Spatial3DView(origin="/robot", name="robot", eye_controls=eye)
+    return rrb.Blueprint(rrb.Horizontal(robot, rrb.Horizontal(*columns), column_shares=[2, 3]))
 
 
 def _xyzw(wxyz: np.ndarray) -> np.ndarray:
@@ -98,10 +112,13 @@ def _log_geoms(rec: rr.RecordingStream, frames: LinkFrames) -> None:
 class RerunRecorder:
     """Streams one run's Trace blocks into ``path`` as recording ``recording_id``."""
 
-    def __init__(self, path: Path, frames: LinkFrames, recording_id: str, name: str) -> None:
+    def __init__(
+        self, path: Path, frames: LinkFrames, recording_id: str, name: str, view: tuple[np.ndarray, float]
+    ) -> None:
+        """``view``: the default 3D view's look target (m) and the robot's extent (m), see :func:`blueprint`."""
         self.path, self.frames = Path(path), frames
         self.rec = rr.RecordingStream(APPLICATION, recording_id=recording_id, send_properties=False)
-        self.rec.save(self.path, default_blueprint=blueprint(len(self.frames.names)))
+        self.rec.save(self.path, default_blueprint=blueprint(len(self.frames.names), *view))
         self.rec.send_recording_name(name)
         _log_geoms(self.rec, self.frames)
         self.named: set[str] = set()

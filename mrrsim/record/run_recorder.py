@@ -35,7 +35,8 @@ class RunRecorder:
         if mcap:
             self.writers.append(McapRecorder(Path(f"{stem}.mcap"), self.frames, metadata))
         if rerun:
-            self.writers.append(RerunRecorder(Path(f"{stem}.rrd"), self.frames, recording_id, name))
+            view = (self.frames.rest_position(model, 0), float(model.stat.extent))
+            self.writers.append(RerunRecorder(Path(f"{stem}.rrd"), self.frames, recording_id, name, view))
         self.ticks, self.failure = 0, None
         self.t_end = 0.0
         """Time of the last tick recorded, s."""
