@@ -573,3 +573,27 @@ def test_the_default_blueprint_frames_the_whole_swing_and_views_theta_and_the_fi
             rays = data.geom_xpos - position
             angles = np.degrees(np.arccos(rays @ sight / np.linalg.norm(rays, axis=1)))
             assert angles.max() < 25.0, (result.robot, angles.max())  # a 50° cone: within Rerun's field of view
+
+
+def test_extra_figure_formats_write_every_figure_also_as_svg_and_pdf(tmp_path, mrrsim_cli):
+    """``record.extra_figure_formats``: beside each PNG, an SVG that an XML parser reads as SVG of
+    the PNG's proportions with the curves in it as paths, and a PDF with its header and trailer."""
+    import struct
+    import xml.etree.ElementTree as ElementTree
+
+    out = mrrsim_cli(
+        "run", str(PAPER), "--quiet", "--no-record", "--logs", str(tmp_path),
+        "--set", "sim.duration=1", "--set", "robots=[parallel]", "--set", "record.extra_figure_formats=[svg, pdf]",
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    (run_dir,) = tmp_path.iterdir()
+    pngs = sorted(run_dir.glob("*.png"))
+    assert len(pngs) == 8
+    for png in pngs:
+        svg = ElementTree.parse(png.with_suffix(".svg")).getroot()
+        width, height = struct.unpack(">II", png.read_bytes()[16:24])  # the PNG's IHDR
+        aspect = float(svg.get("width").removesuffix("pt")) / float(svg.get("height").removesuffix("pt"))
+        assert svg.tag == "{http://www.w3.org/2000/svg}svg" and aspect == pytest.approx(width / height, rel=0.01)
+        assert len(svg.findall(".//{http://www.w3.org/2000/svg}path")) > 20
+        pdf = png.with_suffix(".pdf").read_bytes()
+        assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")

@@ -202,6 +202,10 @@ class RecordConfig(_Strict):
         ge=1,
         description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)",
     )
+    extra_figure_formats: list[Literal["svg", "pdf"]] = Field(
+        default_factory=list,
+        description="vector formats written beside every PNG figure (the same figure, same name), e.g. [svg, pdf]",
+    )
     trace_points: int = Field(
         6000,
         ge=2,

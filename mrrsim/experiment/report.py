@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
+from collections.abc import Sequence
 from typing import Any, Mapping
 
 import numpy as np
@@ -93,22 +94,31 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             effort_groups,
             config.baseline,
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
+            also=vector_suffixes(config),
         )
     entries = [
         {"robot": r.robot, "controller": r.controller, "intervals": r.intervals.as_dict()}
         for r in results
         if r.intervals is not None
     ]
-    return paths + drift_figures(entries, directory)
+    return paths + drift_figures(entries, directory, also=vector_suffixes(config))
+
+
+def vector_suffixes(config: ExperimentConfig) -> tuple[str, ...]:
+    """The file suffixes of the vector formats the config asks for beside each PNG."""
+    return tuple(f".{kind}" for kind in config.record.extra_figure_formats)
 
 
 #: The per-interval series of results.json's ``intervals`` that drift figures and tables show.
 INTERVAL_SERIES = (("mse_deg2", "MSE (deg²)"), ("rms_torque_nm", "RMS τ (N·m)"), ("max_theta_drift", "max |Θ − Θ₀|"))
 
 
-def drift_figures(runs: list[dict[str, Any]], directory: Path, prefix: str = "drift", label: str = "") -> list[Path]:
+def drift_figures(
+    runs: list[dict[str, Any]], directory: Path, prefix: str = "drift", label: str = "", also: Sequence[str] = ()
+) -> list[Path]:
     """For each robot whose runs (results.json entries) span more than one metrics interval:
-    MSE, RMS τ and max |Θ − Θ₀| per interval, as ``<prefix>_<robot>.png``; ``label`` joins the title."""
+    MSE, RMS τ and max |Θ − Θ₀| per interval, as ``<prefix>_<robot>.png`` (and the ``also``
+    vector formats); ``label`` joins the title."""
     from mrrsim.record.figures import drift_figure
 
     paths = []
@@ -126,7 +136,7 @@ def drift_figures(runs: list[dict[str, Any]], directory: Path, prefix: str = "dr
         minutes = (np.array(longest["start_s"]) + longest["length_s"] / 2) / 60.0
         title = f"{robot}{label}: drift per {longest['length_s']:g} s interval"
         path = directory / f"{prefix}_{slug(robot)}.png"
-        paths.append(drift_figure(path, minutes, curves, title, frozenset({"MSE (deg²)"})))
+        paths.append(drift_figure(path, minutes, curves, title, frozenset({"MSE (deg²)"}), also))
     return paths
 
 

@@ -16,6 +16,7 @@ drawing serves traces in memory and, later, traces read back from recordings.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
@@ -31,11 +32,19 @@ from mrrsim.record.results import slug  # noqa: E402
 FloatArray = NDArray[np.float64]
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, also: Sequence[str] = ()) -> Path:
+    """Write ``path`` (PNG) and, for each suffix in ``also`` (".svg", ".pdf"), the same figure in
+    that vector format beside it; the PNG's path."""
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    for suffix in also:
+        fig.savefig(path.with_suffix(suffix), metadata=_STABLE.get(suffix))
     plt.close(fig)
     return path
+
+
+#: Vector files without their creation date, so that the same figure gives the same bytes.
+_STABLE = {".svg": {"Date": None}, ".pdf": {"CreationDate": None}}
 
 
 def _legend_outside(ax, **kwargs) -> None:
@@ -51,10 +60,11 @@ def series_figure(
     ylabel: str,
     xlabel: str = "time (s)",
     difference_from: str | None = None,
+    also: Sequence[str] = (),
 ) -> Path:
     """One plot of several named series against t (time in s, or a sample index with ``xlabel``).
     With ``difference_from`` (a series' name), a second panel below shows every other series minus
-    that one, where curves that overlie each other at full scale come apart."""
+    that one, where curves that overlie each other at full scale come apart. ``also``: see :func:`_save`."""
     rows = 2 if difference_from in series and len(series) > 1 else 1
     fig, axes = plt.subplots(rows, 1, figsize=(9, 3.6 * rows), squeeze=False, sharex=True)
     ax = axes[0, 0]
@@ -76,7 +86,7 @@ def series_figure(
         low.grid(True, alpha=0.3)
         _legend_outside(low)
     axes[-1, 0].set_xlabel(xlabel)
-    return _save(fig, path)
+    return _save(fig, path, also)
 
 
 def region_figure(
@@ -93,7 +103,7 @@ def region_figure(
     return _save(fig, path)
 
 
-def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str) -> Path:
+def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str, also: Sequence[str] = ()) -> Path:
     """Θ(t) − Θ(0) per joint, the drift of the 2M consequent parameters [a¹₁ … aᴹ₁, a¹₂ … aᴹ₂]
     (4.27) from their first recorded values, shape (T, J, 2M): rule i in colour i, aⁱ₁ solid and
     aⁱ₂ dashed, so that the 18 curves are told apart."""
@@ -117,7 +127,7 @@ def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str) -> Pa
     axes[0, 0].set_title(title)
     _legend_outside(axes[0, 0], ncol=2)
     axes[-1, 0].set_xlabel("time (s)")
-    return _save(fig, path)
+    return _save(fig, path, also)
 
 
 def write_figures(
@@ -129,6 +139,7 @@ def write_figures(
     effort_groups: dict[str, list[str]],
     baseline: str,
     theta: dict[str, FloatArray],
+    also: Sequence[str] = (),
 ) -> list[Path]:
     """All figures of one robot. ``torque`` and ``error_deg`` map controller names to (T, J)
     arrays; ``effort_groups`` maps ``"T1"``/``"IT2"`` to controller names; ``theta`` maps the varying
@@ -146,6 +157,7 @@ def write_figures(
                         shown,
                         f"Control effort of {baseline} and {group} controllers, joint {j + 1}: {robot}",
                         "τ (N·m)",
+                        also=also,
                     )
                 )
         paths.append(
@@ -156,12 +168,13 @@ def write_figures(
                 f"Position errors, joint {j + 1}: {robot}",
                 "e (deg)",
                 difference_from=baseline,
+                also=also,
             )
         )
     for name, values in theta.items():
         paths.append(
             theta_figure(
-                directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) − Θ(0) of {name}: {robot}"
+                directory / f"theta_{slug(robot)}_{slug(name)}.png", t, values, f"Θ(t) − Θ(0) of {name}: {robot}", also
             )
         )
     return paths
@@ -173,6 +186,7 @@ def drift_figure(
     curves: dict[str, dict[str, FloatArray]],
     title: str,
     log: frozenset[str] = frozenset(),
+    also: Sequence[str] = (),
 ) -> Path:
     """Drift curves: for each quantity (a row) and joint (a column), one line per controller of
     its value per interval, against the intervals' midpoints in minutes. ``curves[controller]``
@@ -201,4 +215,4 @@ def drift_figure(
         axes[-1, j].set_xlabel("time (min)")
     _legend_outside(axes[0, -1])
     fig.suptitle(title, fontsize=10)
-    return _save(fig, path)
+    return _save(fig, path, also)
