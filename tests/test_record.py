@@ -369,10 +369,18 @@ def test_link_poses_match_mujoco_on_every_standard_robot():
 
 
 def _cli(*args: str, **popen) -> subprocess.Popen:
+    """The installed mrrsim script with SIGINT as a terminal gives it (a background job's children
+    inherit SIGINT ignored, and a Python started so never raises KeyboardInterrupt)."""
     env = {**os.environ, "PYTHONPATH": str(TESTS)}
     script = Path(sys.executable).with_name("mrrsim")
     return subprocess.Popen(
-        [str(script), *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen
+        [str(script), *args],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        **popen,
     )
 
 
