@@ -97,8 +97,8 @@ def scene(frames: LinkFrames) -> SceneUpdate:
     entities: dict[str, dict[str, list]] = {}
     for g in frames.geoms:
         parts = entities.setdefault(g.link, {"cubes": [], "cylinders": [], "spheres": []})
-        r, g_, b, a = g.rgba.tolist()
-        color = Color(r=r, g=g_, b=b, a=a)
+        red, green, blue, alpha = g.rgba.tolist()
+        color = Color(r=red, g=green, b=blue, a=alpha)
         size = g.size
         if g.type == geom.mjGEOM_BOX:
             parts["cubes"].append(CubePrimitive(pose=_pose(g.pos, g.quat), size=_vector(2 * size), color=color))

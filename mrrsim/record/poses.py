@@ -41,7 +41,7 @@ class LinkFrames:
     bodies: np.ndarray
     qpos_adr: np.ndarray
     geoms: tuple[LinkGeom, ...]
-    parents: tuple[int, ...] = ()
+    parents: tuple[int, ...]
     """Per link frame, the index of the frame it hangs from (the nearest moving ancestor), −1 for the world."""
 
     @classmethod

@@ -59,7 +59,8 @@ def held_out_table(records: list[dict[str, Any]], conditions: list[str], joints:
     """Per held-out condition, robot and controller: MSE (mean ± 95 % interval over the seeds), PIm
     against the hand-tuned baseline and RMS torque (means), and the thesis's MSE for the
     hand-tuned controllers (Tables 4.3/4.4: 60 s, noise-free)."""
-    table = [r for r in rows(records, ["condition", "seed"]) if r["status"] == "done"]
+    every = rows(records, ["condition", "seed"])
+    table = [r for r in every if r["status"] == "done"]
     heads = (
         [f"MSE j{j + 1} (deg²)" for j in range(joints)]
         + [f"PIm j{j + 1} (%)" for j in range(joints)]
@@ -96,9 +97,7 @@ def held_out_table(records: list[dict[str, Any]], conditions: list[str], joints:
                 thesis = TABLES_4_3_4_4.get(robot, {}).get(controller)
                 cells += [f"{thesis[0][j]:.4g}" if thesis and j < 2 else "–" for j in range(joints)]
                 out.append(f"| {robot} | {controller} | " + " | ".join(cells) + " |")
-        failed = [
-            r for r in rows(records, ["condition", "seed"]) if r["status"] != "done" and r["condition"] == condition
-        ]
+        failed = [r for r in every if r["status"] != "done" and r["condition"] == condition]
         if failed:
             out += [
                 "",

@@ -79,8 +79,8 @@ class Setup:
         self.base = resolved_base(base_path, tune.set)
         raw = read_yaml(base_path).get("robots")
         touched = any(k.split(".")[0] == "robots" for k in tune.set)
+        # best.yaml's robots: the base's entries (standard names kept), unless ``set`` changed them
         self.robots = self.base["robots"] if touched or not isinstance(raw, list) else raw
-        """best.yaml's robots: the base's entries (standard names kept), unless ``set`` changed them."""
         self.config = validate(self.base, ExperimentConfig, str(base_path))
         joints = {RobotReadout.from_model(robot_model(r)).n_joints for r in self.config.robots}
         if len(joints) != 1:
@@ -240,7 +240,11 @@ def run_tune(
         evaluations = _Evaluations(directory, tune.batch_points, executor, slots, threads)
         _tune(setup, studies, evaluations, progress)
         summaries = [_summary(s) for s in studies]
-        best = {s.label: s.space.candidate(t.params) for s in studies if (t := s.best()) is not None}
+        best = {
+            summary.label: study.space.candidate(summary.best_params)
+            for study, summary in zip(studies, summaries)
+            if summary.best_params is not None
+        }
         held = setup.held_out_points(best)
         with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress) as held_bar:
             records = evaluations.run(held, on_point=held_bar.update)
