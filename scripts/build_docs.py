@@ -1,4 +1,5 @@
-"""Regenerate docs/config-reference.md from the pydantic config models.
+"""Regenerate docs/config-reference.md from the pydantic config models, and
+docs/foxglove_layout.json, the Foxglove layout of the paper suite's runs.
 
 python scripts/build_docs.py
 """
@@ -7,15 +8,26 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from mrrsim.config import load_experiment
 from mrrsim.config.reference import reference_markdown
+from mrrsim.experiment.recording import layout_json
+from mrrsim.experiment.suite import plan
+from mrrsim.resources import configs_dir
 
-TARGET = Path(__file__).resolve().parent.parent / "docs" / "config-reference.md"
+DOCS = Path(__file__).resolve().parent.parent / "docs"
+
+
+def paper_layout() -> str:
+    """The Foxglove layout that ``mrrsim run configs/paper.yaml`` writes into its run directory."""
+    _, batches = plan(load_experiment(configs_dir() / "paper.yaml"))
+    return layout_json([m for batch in batches for m in batch.models])
 
 
 def main() -> None:
-    TARGET.parent.mkdir(exist_ok=True)
-    TARGET.write_text(reference_markdown())
-    print(f"wrote {TARGET}")
+    DOCS.mkdir(exist_ok=True)
+    for name, text in (("config-reference.md", reference_markdown()), ("foxglove_layout.json", paper_layout())):
+        (DOCS / name).write_text(text)
+        print(f"wrote {DOCS / name}")
 
 
 if __name__ == "__main__":

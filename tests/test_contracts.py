@@ -18,6 +18,8 @@ import yaml
 from mrrsim.config import load_experiment, load_robot, read_yaml, standard_robot, validate
 from mrrsim.config.robustness import example_schema
 from mrrsim.experiment import run_suite
+from mrrsim.experiment.recording import SuiteRecorder, recording_stem
+from mrrsim.record import SINKS
 from mrrsim.resources import configs_dir
 from mrrsim.robot import MODULES, RobotDescription, RobotReadout, build, parameter_table
 from mrrsim.stability.cases import CASES
@@ -106,6 +108,38 @@ def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
         assert len(results) == len(config.robots) * len(config.controllers)
         for r in results:
             assert r.failure is None and np.all(np.isfinite(r.metrics.mse_deg2)), (r.robot, r.controller, r.failure)
+
+
+@pytest.mark.parametrize("name", sorted(SINKS))
+def test_every_recording_sink_writes_every_tick_that_its_formats_reader_reads_back(name, tmp_path):
+    """Contract: a sink named in record.sinks gets one file per run, named by its suffix, written in
+    blocks that end mid-run (37 ticks); after close, the format's own reader finds every tick's time,
+    exactly, and a second close changes nothing."""
+    config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.5", f"record.sinks=[{name}]"])
+    recorder = SuiteRecorder(tmp_path, config)
+    results = run_suite(config, progress=False, on_block=recorder, block_ticks=37)
+    recorder.close(complete=True)
+    entry = SINKS[name]
+    written = sorted(tmp_path.iterdir())
+    assert written == sorted(Path(f"{recording_stem(tmp_path, r.robot, r.controller)}{entry.suffix}") for r in results)
+    sizes = [p.stat().st_size for p in written]
+    recorder.close(complete=True)
+    assert [p.stat().st_size for p in written] == sizes
+    for result in results:
+        times = entry.read_times(Path(f"{recording_stem(tmp_path, result.robot, result.controller)}{entry.suffix}"))
+        np.testing.assert_allclose(times, result.trace.t, rtol=0, atol=1e-9)  # ns stamps where the format keeps them
+
+
+def test_an_unknown_sink_is_refused_before_anything_is_written(tmp_path):
+    from mrrsim.config import ConfigError
+    from mrrsim.experiment import run
+
+    config = load_experiment(configs_dir() / "paper.yaml", ["record.sinks=[mcap,hdf5]"])
+    with pytest.raises(ConfigError, match=r"unknown recording sink 'hdf5'; registered: mcap, parquet, rerun"):
+        run(config, logs=tmp_path, progress=False)
+    assert not list(tmp_path.iterdir())
+    with pytest.raises(ConfigError, match="each sink at most once"):
+        load_experiment(configs_dir() / "paper.yaml", ["record.sinks=[mcap,mcap]"])
 
 
 #: docs/architecture.md's ranks: a layer imports only layers of a lower rank.

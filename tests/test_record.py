@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder, recording_stem
-from mrrsim.record.poses import LinkFrames
+from mrrsim.robot import LinkFrames
 from mrrsim.record.reader import read_run
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
@@ -45,10 +45,12 @@ _PARTS = {
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
-    """The paper suite for 1.5 s, recorded in blocks of 37 ticks (so blocks end mid-second)
-    with link poses every 2nd tick."""
+    """The paper suite for 1.5 s, recorded by every sink in blocks of 37 ticks (so blocks end
+    mid-second) with link poses every 2nd tick."""
     directory = tmp_path_factory.mktemp("run")
-    config = load_experiment(PAPER, ["sim.duration=1.5", "record.pose_decimation=2"])
+    config = load_experiment(
+        PAPER, ["sim.duration=1.5", "record.pose_decimation=2", "record.sinks=[mcap,rerun,parquet]"]
+    )
     recorder = SuiteRecorder(directory, config)
     results = run_suite(config, progress=False, on_block=recorder, block_ticks=37)
     recorder.close(complete=True)
@@ -255,6 +257,46 @@ def test_every_json_channel_passes_foxglove_rules_and_the_readme_paths_name_numb
         assert isinstance(resolve(path, first), float), path
 
 
+def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_the_robot(recorded):
+    """The run directory's foxglove_layout.json (also shipped as docs/foxglove_layout.json): each
+    panel in its tree once; every Plot path valid Foxglove syntax naming a number in the IT2 varying
+    run's messages; per joint, q against q_d, e and τ; the 3D panel on recorded topics, following
+    the frame the /tf chain starts from, looking at the first joint."""
+    from foxglove_rules import PATH, resolve
+
+    _, _, directory = recorded
+    text = (directory / "foxglove_layout.json").read_text()
+    assert text == (TESTS.parent / "docs" / "foxglove_layout.json").read_text(), "stale: run scripts/build_docs.py"
+    layout = json.loads(text)
+
+    def leaves(node):
+        return [node] if isinstance(node, str) else leaves(node["first"]) + leaves(node["second"])
+
+    assert sorted(leaves(layout["layout"])) == sorted(layout["configById"])
+    path = next(directory.glob("parallel__it2_varying.mcap"))
+    with path.open("rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        topics = {c.topic for c in reader.get_summary().channels.values()}
+        parents = {decoded.parent_frame_id for _, _, _, decoded in reader.iter_decoded_messages(topics=["/tf"])}
+        first = {}
+        for _, channel, message in reader.iter_messages(topics=["/joint_state", "/control", "/controller"]):
+            first.setdefault(channel.topic, json.loads(message.data))
+    plots = {k: v for k, v in layout["configById"].items() if k.startswith("Plot!")}
+    assert len(plots) == 3 * 2
+    for j in (0, 1):
+        series = [p["value"] for v in plots.values() for p in v["paths"] if p["value"].endswith(f"[{j}]")]
+        for want in ("/joint_state.q[", "/joint_state.q_d[", "/joint_state.e[", "/control.tau[", "/control.u_fuzzy["):
+            assert f"{want}{j}]" in series
+    for panel in plots.values():
+        for entry in panel["paths"]:
+            assert PATH.match(entry["value"]) and isinstance(resolve(entry["value"], first), float), entry
+    (three_d,) = [v for k, v in layout["configById"].items() if k.startswith("3D!")]
+    assert set(three_d["topics"]) == {"/scene", "/tf"} <= topics
+    assert parents == {"world", "joint1"} and three_d["followTf"] == "world"
+    model = _models(*recorded[:2])[0]
+    np.testing.assert_allclose(three_d["cameraState"]["target"], LinkFrames.from_model(model).rest_position(model, 0))
+
+
 def test_mcap_metadata_holds_the_config_and_versions(recorded):
     config, results, directory = recorded
     path = Path(f"{recording_stem(directory, results[0].robot, results[0].controller)}.mcap")
@@ -321,6 +363,40 @@ def test_every_rrd_has_its_entities_and_the_traces_values(recorded):
             stamps, translation = _series(chunks[f"/robot/joint{link + 1}"], "Transform3D:translation")
             np.testing.assert_array_equal(stamps, np.rint(trace.t[::2] * 1e9).astype(np.int64))
             np.testing.assert_allclose(translation.reshape(-1, 3), want_pos[:, link], atol=1e-6)  # stored as float32
+
+
+def test_every_parquet_column_is_the_traces_series_and_the_metadata_the_runs(recorded):
+    """pyarrow's reader: one row per tick, one row group per 37-tick block, each column the Trace's
+    series of its name, joint and entry; the config and the end record as JSON metadata."""
+    import pyarrow.parquet as pq
+
+    config, results, directory = recorded
+    for result in results:
+        path = Path(f"{recording_stem(directory, result.robot, result.controller)}.parquet")
+        parquet = pq.ParquetFile(path)
+        assert parquet.metadata.num_row_groups == math.ceil(len(result.trace) / 37)
+        table = parquet.read()
+        trace = result.trace
+        np.testing.assert_array_equal(table.column("joint_state.t").to_numpy(), trace.t)
+        for j in (1, 2):
+            np.testing.assert_array_equal(table.column(f"joint_state.q.joint{j}").to_numpy(), trace.q[:, j - 1])
+            np.testing.assert_array_equal(table.column(f"joint_state.e.joint{j}").to_numpy(), trace.e[:, j - 1])
+            np.testing.assert_array_equal(table.column(f"control.tau.joint{j}").to_numpy(), trace.tau[:, j - 1])
+            np.testing.assert_array_equal(
+                table.column(f"controller.e.joint{j}").to_numpy(), trace.controller["e"][:, j - 1]
+            )
+            if "theta" in trace.controller:
+                theta = trace.controller["theta"]
+                assert f"controller.theta.joint{j}.{theta.shape[2]}" not in table.column_names
+                for k in range(theta.shape[2]):
+                    np.testing.assert_array_equal(
+                        table.column(f"controller.theta.joint{j}.{k}").to_numpy(), theta[:, j - 1, k]
+                    )
+        meta = {k.decode(): json.loads(v) for k, v in parquet.schema_arrow.metadata.items()}
+        assert meta["run"]["controller"] == result.controller
+        assert json.loads(meta["config"]["json"])["name"] == config.name
+        footer = {k.decode(): v for k, v in parquet.metadata.metadata.items()}
+        assert json.loads(footer["end"]) == {"complete": True, "ticks": len(trace), "failure": None}
 
 
 def test_read_run_gives_back_the_trace_exactly(recorded):

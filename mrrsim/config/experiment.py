@@ -14,7 +14,15 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import BeforeValidator, Field, SerializeAsAny, ValidationInfo, field_validator, model_validator
+from pydantic import (
+    BeforeValidator,
+    Field,
+    SerializeAsAny,
+    StringConstraints,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
@@ -192,8 +200,11 @@ class WindowConfig(_Strict):
 class RecordConfig(_Strict):
     """What ``mrrsim run`` records of every run, besides results.json and the tables (``--no-record``: nothing)."""
 
-    mcap: bool = Field(True, description="one .mcap per run: every channel at the control rate, for Foxglove")
-    rerun: bool = Field(True, description="one .rrd per run: time series and the 3D robot, for Rerun")
+    sinks: list[Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]] = Field(
+        default_factory=lambda: ["mcap", "rerun"],
+        description="one file per run for each: mcap (every channel and the robot, for Foxglove; mrrsim plot reads "
+        "it), rerun (.rrd, for Rerun), parquet (the trace as a table), or a registered sink",
+    )
     pose_decimation: int = Field(
         1, ge=1, description="link poses every this many control ticks (MCAP FrameTransforms, Rerun's 3D robot)"
     )
@@ -212,6 +223,13 @@ class RecordConfig(_Strict):
         description="ticks per run kept in memory for the figures: a longer run keeps every k-th tick (the metrics and "
         "recordings see every tick)",
     )
+
+    @field_validator("sinks")
+    @classmethod
+    def _unique(cls, sinks: list[str]) -> list[str]:
+        if len(set(sinks)) != len(sinks):
+            raise ValueError(f"each sink at most once, got {sinks}")
+        return sinks
 
 
 class ExperimentConfig(_Strict):

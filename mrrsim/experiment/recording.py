@@ -1,8 +1,10 @@
-"""Record every run of a suite into its run directory: one .mcap and one .rrd per run.
+"""Record every run of a suite into its run directory: one file per run and sink of ``record.sinks``.
 
-Files are named ``<robot>__<controller>`` (slugged), e.g. ``parallel__it2_fixed.mcap``. Each
-MCAP carries the resolved config and versions as metadata, so that the recordings alone can
-re-draw the run's figures (``mrrsim plot``).
+Files are named ``<robot>__<controller>`` (slugged) with the sink's suffix, e.g.
+``parallel__it2_fixed.mcap``. Each file carries the resolved config and versions as metadata, so
+that the recordings alone can re-draw the run's figures (``mrrsim plot`` reads the MCAP). The sinks
+(:mod:`mrrsim.record.sinks`) write what they are given: the channel groups and the link poses are
+computed here, once per block for all of them.
 """
 
 from __future__ import annotations
@@ -10,27 +12,81 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import mujoco
+
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import SuiteBatch, robot_labels
-from mrrsim.record import provenance, slug
+from mrrsim.record import Block, RunEnd, RunHeader, Sink, provenance, sink_type, slug
+from mrrsim.record.channels import channel_fields
+from mrrsim.record.foxglove_layout import LAYOUT, layout
 from mrrsim.record.interrupts import deferred_interrupt
-from mrrsim.record.run_recorder import RunRecorder
+from mrrsim.robot import LinkFrames
 from mrrsim.sim import Trace
+
+
+def layout_json(models: list[mujoco.MjModel]) -> str:
+    """The Foxglove layout (:mod:`mrrsim.record.foxglove_layout`) for runs on these robots, as
+    JSON: a column per joint of the robot with the most, the camera on that robot's first joint."""
+    frames = [LinkFrames.from_model(m) for m in models]
+    k = max(range(len(models)), key=lambda i: len(frames[i].names))
+    view = layout(len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent))
+    return json.dumps(view, indent=1) + "\n"
 
 
 def recording_stem(directory: Path, robot: str, controller: str) -> Path:
     return directory / f"{slug(robot)}__{slug(controller)}"
 
 
+class RunRecorder:
+    """One run's sinks, fed blocks of its Trace; the link poses are computed once for all of them."""
+
+    def __init__(self, model: mujoco.MjModel, stem: Path, header: RunHeader, sinks: list[str], decimation: int) -> None:
+        self.model, self.frames, self.decimation = model, header.frames, decimation
+        self.sinks: list[Sink] = []
+        for name in sinks:
+            entry = sink_type(name)
+            self.sinks.append(entry.open(Path(f"{stem}{entry.suffix}"), header))
+        self.ticks, self.failure = 0, None
+        self.t_end = 0.0
+        """Time of the last tick recorded, s."""
+
+    def extend(self, trace: Trace) -> None:
+        """Append a block of the run's Trace (in time order; empty once the run has stopped)."""
+        if trace.failure is not None:
+            self.failure = trace.failure
+        if not len(trace):
+            return
+        if self.sinks:
+            poses = self.frames.sampled(self.model, trace.t, trace.q, self.ticks, self.decimation)
+            block = Block(trace.t, channel_fields(trace), poses)
+            for sink in self.sinks:
+                sink.write(block)
+        self.ticks += len(trace)
+        self.t_end = float(trace.t[-1])
+
+    def close(self, complete: bool) -> None:
+        """Finish every file, even if one of them fails to close."""
+        errors = []
+        for sink in self.sinks:
+            try:
+                sink.close(RunEnd(complete, self.ticks, self.failure))
+            except Exception as err:  # noqa: BLE001 - close the others, then report
+                errors.append(err)
+        if errors:
+            raise errors[0]
+
+
 class SuiteRecorder:
     """Opens a :class:`RunRecorder` per run as its batch first reports, feeds it, closes all.
 
-    Use as ``on_block`` of :func:`~mrrsim.experiment.suite.run_batches`. With ``mcap`` and
-    ``rerun`` both off it writes nothing and only keeps count of how far each run got.
+    Use as ``on_block`` of :func:`~mrrsim.experiment.suite.run_batches`. ``sinks`` are registered
+    sink names (default: the config's ``record.sinks``); with none it writes nothing and only keeps
+    count of how far each run got.
     """
 
-    def __init__(self, directory: Path, config: ExperimentConfig, mcap: bool = True, rerun: bool = True) -> None:
-        self.directory, self.config, self.mcap, self.rerun = Path(directory), config, mcap, rerun
+    def __init__(self, directory: Path, config: ExperimentConfig, sinks: list[str] | None = None) -> None:
+        self.directory, self.config = Path(directory), config
+        self.sinks = list(config.record.sinks if sinks is None else sinks)
         self.labels = robot_labels(config)
         self.recorders: dict[tuple[str, str], RunRecorder] = {}
         self._config_json = json.dumps(config.model_dump(mode="json", by_alias=True), ensure_ascii=False)
@@ -52,16 +108,17 @@ class SuiteRecorder:
                     "config": {"json": self._config_json},
                     "versions": self._versions,
                 }
-                self.recorders[key] = RunRecorder(
-                    model,
-                    recording_stem(self.directory, robot, controller),
-                    metadata,
+                frames = LinkFrames.from_model(model)
+                header = RunHeader(
                     name=f"{robot} / {controller}",
                     recording_id=f"{self.directory.name}/{slug(robot)}__{slug(controller)}",
-                    mcap=self.mcap,
-                    rerun=self.rerun,
-                    pose_decimation=self.config.record.pose_decimation,
+                    metadata=metadata,
+                    frames=frames,
+                    look_target=frames.rest_position(model, 0),
+                    extent=float(model.stat.extent),
                 )
+                stem = recording_stem(self.directory, robot, controller)
+                self.recorders[key] = RunRecorder(model, stem, header, self.sinks, self.config.record.pose_decimation)
             opened.append(self.recorders[key])
         return opened
 
@@ -76,9 +133,12 @@ class SuiteRecorder:
 
     @property
     def paths(self) -> list[Path]:
-        return [p for r in self.recorders.values() for p in r.paths]
+        return [s.path for r in self.recorders.values() for s in r.sinks]
 
     def close(self, complete: bool) -> None:
+        """Close every run's files; with the ``mcap`` sink, also write ``foxglove_layout.json``."""
         with deferred_interrupt():
             for recorder in self.recorders.values():
                 recorder.close(complete)
+            if "mcap" in self.sinks and self.recorders:
+                (self.directory / LAYOUT).write_text(layout_json([r.model for r in self.recorders.values()]))

@@ -18,7 +18,7 @@ from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.recording import SuiteRecorder
 from mrrsim.experiment.report import results_document, write_run_figures
 from mrrsim.experiment.suite import RunResult, plan, robot_labels, run_batches
-from mrrsim.record import new_run_dir, write_run
+from mrrsim.record import new_run_dir, sink_type, write_run
 
 
 @dataclasses.dataclass
@@ -58,12 +58,12 @@ def run(
     """
     try:
         planned = plan(config)
+        for sink in config.record.sinks if record else []:
+            sink_type(sink)
     except ValueError as err:
         raise ConfigError(str(err)) from None
     directory = new_run_dir(Path(logs), config.name)
-    recorder = SuiteRecorder(
-        directory, config, mcap=record and config.record.mcap, rerun=record and config.record.rerun
-    )
+    recorder = SuiteRecorder(directory, config, None if record else [])
     results: list[RunResult] = []
     stopped = None
     try:

@@ -43,9 +43,12 @@ from foxglove.messages import (
     Timestamp,
     Vector3,
 )
+from mcap.reader import make_reader
 
-from mrrsim.record.channels import VECTOR, Groups, json_schema
-from mrrsim.record.poses import BASE, LinkFrames, LinkPoses, rotate
+from mrrsim.record.channels import VECTOR, json_schema
+from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
+from mrrsim.robot import BASE, LinkFrames, LinkPoses
+from mrrsim.robot.kinematics import rotate
 
 TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
 TF_TOPIC = "/tf"
@@ -136,11 +139,11 @@ def _vector(values) -> Vector3:
     return Vector3(x=x, y=y, z=z)
 
 
-class McapRecorder:
-    """Streams one run's Trace blocks into ``path`` (which must not exist)."""
+class McapSink:
+    """Streams one run's blocks into ``path`` (which must not exist)."""
 
-    def __init__(self, path: Path, frames: LinkFrames, metadata: dict[str, dict[str, str]]) -> None:
-        self.path, self.frames = Path(path), frames
+    def __init__(self, path: Path, header: RunHeader) -> None:
+        self.path, self.frames = Path(path), header.frames
         self.context = foxglove.Context()
         # zstd level 1 on the logging thread: full-precision floats compress poorly, and on the
         # paper suite the default level 3 costs twice the time for files 6 % smaller, while
@@ -150,11 +153,11 @@ class McapRecorder:
             context=self.context,
             writer_options=MCAPWriteOptions(compression_level=1, compression_threads=0),
         )
-        for name, record in metadata.items():
+        for name, record in header.metadata.items():
             self.writer.write_metadata(name, record)
         self.channels: dict[str, foxglove.Channel] = {}
         self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
-        SceneUpdateChannel(SCENE_TOPIC, context=self.context).log(scene(frames), log_time=0)
+        SceneUpdateChannel(SCENE_TOPIC, context=self.context).log(scene(self.frames), log_time=0)
         self.closed = False
 
     def _channel(self, group: str, fields: dict[str, np.ndarray]) -> foxglove.Channel:
@@ -168,11 +171,12 @@ class McapRecorder:
             )
         return channel
 
-    def extend(self, t: np.ndarray, groups: Groups, poses: LinkPoses) -> None:
-        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses, in
-        log-time order (tick by tick: each group's message, then the tick's link poses), so that
-        the file read in order is in time order and its chunks' time ranges do not overlap."""
-        stamps = np.rint(t * 1e9).astype(np.int64).tolist()
+    def write(self, block: Block) -> None:
+        """Append a block's channel groups and link poses in log-time order (tick by tick: each
+        group's message, then the tick's link poses), so that the file read in order is in time
+        order and its chunks' time ranges do not overlap."""
+        groups, poses = block.groups, block.poses
+        stamps = np.rint(block.t * 1e9).astype(np.int64).tolist()
         # The channels' Rust side directly: the Python wrapper's checks for dict messages cost a
         # microsecond a message, a tenth of the recording's budget.
         logs = [self._channel(group, fields).base.log for group, fields in groups.items() if fields]
@@ -213,13 +217,29 @@ class McapRecorder:
             )
         return out
 
-    def close(self, complete: bool, ticks: int, failure: str | None) -> None:
+    def close(self, end: RunEnd) -> None:
         """Write the ``end`` metadata and finish the file (summary, statistics); idempotent."""
         if self.closed:
             return
         self.closed = True
-        end: dict[str, Any] = {"complete": str(complete).lower(), "ticks": str(ticks)}
-        if failure is not None:
-            end["failure"] = failure
-        self.writer.write_metadata("end", end)
+        record: dict[str, Any] = {"complete": str(end.complete).lower(), "ticks": str(end.ticks)}
+        if end.failure is not None:
+            record["failure"] = end.failure
+        self.writer.write_metadata("end", record)
         self.writer.close()
+
+
+def read_times(path: Path) -> np.ndarray:
+    """Log times of the ``/joint_state`` messages, s, by the ``mcap`` reader."""
+    with open(path, "rb") as stream:
+        reader = make_reader(stream)
+        return np.array([m.log_time for _, _, m in reader.iter_messages(topics=[TOPICS["joint_state"]])]) / 1e9
+
+
+register_sink(
+    "mcap",
+    ".mcap",
+    McapSink,
+    read_times,
+    "every channel at the control rate, the robot's frames and geoms; for Foxglove",
+)

@@ -27,7 +27,8 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from mrrsim.record.channels import Groups
-from mrrsim.record.poses import LinkFrames, LinkPoses
+from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
+from mrrsim.robot import LinkFrames
 
 TIMELINE = "sim_time"
 APPLICATION = "mrrsim"
@@ -58,7 +59,7 @@ def blueprint(n_joints: int, look_target: np.ndarray, extent: float) -> rrb.Blue
     """The 3D robot on the left, its camera aimed at ``look_target`` (the first joint, m) from
     ``EYE_OFFSET`` × ``extent`` (m, MuJoCo's model extent); per joint on the right, q against q_d, e
     and the torques, and in tabs Θ and the lower and upper firing strengths (empty for a controller
-    without them). Values are SI as recorded (rad, N·m): the recording is the Trace, exactly; the
+    without them); the time panel on ``sim_time``. Values are SI as recorded (rad, N·m): the recording is the Trace, exactly; the
     figures show degrees."""
     columns = [
         rrb.Vertical(
@@ -75,7 +76,9 @@ def blueprint(n_joints: int, look_target: np.ndarray, extent: float) -> rrb.Blue
     ]
     eye = rrb.EyeControls3D(position=np.asarray(look_target) + EYE_OFFSET * extent, look_target=look_target)
     robot = rrb.Spatial3DView(origin="/robot", name="robot", eye_controls=eye)
-    return rrb.Blueprint(rrb.Horizontal(robot, rrb.Horizontal(*columns), column_shares=[2, 3]))
+    return rrb.Blueprint(
+        rrb.Horizontal(robot, rrb.Horizontal(*columns), column_shares=[2, 3]), rrb.TimePanel(timeline=TIMELINE)
+    )
 
 
 def _xyzw(wxyz: np.ndarray) -> np.ndarray:
@@ -109,25 +112,24 @@ def _log_geoms(rec: rr.RecordingStream, frames: LinkFrames) -> None:
         rec.log(path, shape, static=True)
 
 
-class RerunRecorder:
-    """Streams one run's Trace blocks into ``path`` as recording ``recording_id``."""
+class RerunSink:
+    """Streams one run's blocks into ``path`` as the recording ``header.recording_id``."""
 
-    def __init__(
-        self, path: Path, frames: LinkFrames, recording_id: str, name: str, view: tuple[np.ndarray, float]
-    ) -> None:
-        """``view``: the default 3D view's look target (m) and the robot's extent (m), see :func:`blueprint`."""
-        self.path, self.frames = Path(path), frames
-        self.rec = rr.RecordingStream(APPLICATION, recording_id=recording_id, send_properties=False)
-        self.rec.save(self.path, default_blueprint=blueprint(len(self.frames.names), *view))
-        self.rec.send_recording_name(name)
+    def __init__(self, path: Path, header: RunHeader) -> None:
+        self.path, self.frames = Path(path), header.frames
+        self.rec = rr.RecordingStream(APPLICATION, recording_id=header.recording_id, send_properties=False)
+        layout = blueprint(len(self.frames.names), header.look_target, header.extent)
+        self.rec.save(self.path, default_blueprint=layout)
+        self.rec.send_recording_name(header.name)
         _log_geoms(self.rec, self.frames)
         self.named: set[str] = set()
         self.closed = False
 
-    def extend(self, t: np.ndarray, groups: Groups, poses: LinkPoses) -> None:
-        """Append a block of ticks at times ``t`` (s): its channel groups and its link poses."""
-        send, time = self.rec.send_columns, [rr.TimeColumn(TIMELINE, duration=t)]
-        for entity, (names, values) in entity_series(groups).items():
+    def write(self, block: Block) -> None:
+        """Append a block's channel groups and link poses, one ``send_columns`` per entity."""
+        send, time = self.rec.send_columns, [rr.TimeColumn(TIMELINE, duration=block.t)]
+        poses = block.poses
+        for entity, (names, values) in entity_series(block.groups).items():
             for j in range(values.shape[1]):
                 path = f"/joint{j + 1}/{entity}"
                 if path not in self.named:
@@ -144,12 +146,29 @@ class RerunRecorder:
                     columns=rr.Transform3D.columns(translation=poses.pos[:, i], quaternion=_xyzw(poses.quat[:, i])),
                 )
 
-    def close(self, complete: bool, ticks: int, failure: str | None) -> None:
+    def close(self, end: RunEnd) -> None:
         """Record whether the run completed, flush and close the file; idempotent."""
         if self.closed:
             return
         self.closed = True
-        end = {"complete": complete, "ticks": ticks, "failure": failure or ""}
-        self.rec.send_property("end", rr.AnyValues(**end))
+        record = {"complete": end.complete, "ticks": end.ticks, "failure": end.failure or ""}
+        self.rec.send_property("end", rr.AnyValues(**record))
         self.rec.flush()
         self.rec.disconnect()
+
+
+def read_times(path: Path) -> np.ndarray:
+    """Times of joint 1's position samples on the ``sim_time`` timeline, s, sorted, by Rerun's ``RrdReader``."""
+    import rerun.chunk
+
+    stamps = [
+        chunk.to_record_batch().column(TIMELINE).cast("int64").to_numpy()
+        for chunk in rerun.chunk.RrdReader(path).stream().collect().stream()
+        if chunk.entity_path == "/joint1/position" and TIMELINE in chunk.to_record_batch().schema.names
+    ]
+    return np.sort(np.concatenate(stamps)) / 1e9 if stamps else np.empty(0)
+
+
+register_sink(
+    "rerun", ".rrd", RerunSink, read_times, "time series in SI units and the 3D robot, with a default layout; for Rerun"
+)

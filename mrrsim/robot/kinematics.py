@@ -1,4 +1,4 @@
-"""The robot's rigid links, their poses from recorded joint angles, and the geoms they carry.
+"""The robot's rigid links, their poses at given joint angles, and the geoms they carry.
 
 A link frame is a body that a joint turns, named after its joint module (``joint1`` is the MJCF
 body ``base/joint1/output`` with everything rigidly mounted on it, up to the next joint);
@@ -15,8 +15,7 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from mrrsim.robot import RobotReadout
-from mrrsim.sim import Trace
+from mrrsim.robot.readout import RobotReadout
 
 BASE = "base"
 
@@ -30,6 +29,15 @@ class LinkGeom:
     type: int
     size: np.ndarray
     rgba: np.ndarray
+    pos: np.ndarray
+    quat: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True)
+class LinkPoses:
+    """Link frame poses at some ticks: times (T,), s; positions (T, L, 3), m; wxyz quaternions (T, L, 4)."""
+
+    t: np.ndarray
     pos: np.ndarray
     quat: np.ndarray
 
@@ -90,6 +98,16 @@ class LinkFrames:
         link frames at the joint angles ``q`` (T, J), rad."""
         pos, quat = chain_kinematics(model, q, self.qpos_adr, int(self.bodies.max(initial=0)) + 1)
         return pos[:, self.bodies], quat[:, self.bodies]
+
+    def sampled(
+        self, model: mujoco.MjModel, t: np.ndarray, q: np.ndarray, ticks_before: int, decimation: int
+    ) -> LinkPoses:
+        """The poses of a block of a run, ticks at times ``t`` (T,), s, with angles ``q`` (T, J),
+        rad, at every ``decimation``-th tick of the whole run; the block follows ``ticks_before``
+        earlier ticks."""
+        pick = slice((-ticks_before) % decimation, None, decimation)
+        pos, quat = self.poses(model, q[pick])
+        return LinkPoses(t[pick], pos, quat)
 
     def rest_position(self, model: mujoco.MjModel, link: int) -> np.ndarray:
         """World position of link frame ``link`` at the model's rest angles (qpos0), m."""
@@ -164,22 +182,3 @@ def chain_kinematics(
                 raise ValueError(f"link poses support hinge and slide joints, not joint {j} of type {kind}")
         pos[:, b], quat[:, b] = p, r / np.linalg.norm(r, axis=-1, keepdims=True)
     return pos, quat
-
-
-@dataclasses.dataclass(frozen=True)
-class LinkPoses:
-    """Link frame poses at some ticks: times (T,), s; positions (T, L, 3), m; wxyz quaternions (T, L, 4)."""
-
-    t: np.ndarray
-    pos: np.ndarray
-    quat: np.ndarray
-
-
-def block_poses(
-    frames: LinkFrames, model: mujoco.MjModel, trace: Trace, ticks_before: int, decimation: int
-) -> LinkPoses:
-    """The poses of a block of a run at every ``decimation``-th tick of the whole run; the block
-    follows ``ticks_before`` earlier ticks."""
-    pick = slice((-ticks_before) % decimation, None, decimation)
-    pos, quat = frames.poses(model, trace.q[pick])
-    return LinkPoses(trace.t[pick], pos, quat)
