@@ -261,15 +261,30 @@ def web_viewer(paths: list[Path], port: int | None = None) -> tuple[list[str], s
 
 
 def _view(args: argparse.Namespace) -> int:
-    """Open the Rerun viewer on every .rrd of a run directory, natively or (--web) in a browser."""
+    """Open the Rerun viewer on every .rrd of a run directory, or (--compare) on the controllers
+    overlaid, natively or (--web) in a browser."""
     import contextlib
     import os
     import signal
     import subprocess
 
-    paths = _recordings(args, ".rrd")
-    if paths is None:
-        return 2
+    from mrrsim.record.compare import COMPARE, write_comparison
+
+    if args.compare:
+        sources = _recordings(args, ".mcap")
+        if sources is None:
+            return 2
+        try:
+            paths = [write_comparison(sources, Path(args.run_dir) / COMPARE)]
+        except ValueError as err:
+            print(f"mrrsim view: {err}", file=sys.stderr)
+            return 2
+        print(f"wrote {paths[0]} from {len(sources)} recordings", flush=True)
+    else:
+        paths = _recordings(args, ".rrd")
+        if paths is None:
+            return 2
+        paths = [p for p in paths if p.name != COMPARE] or paths
     if args.web:
         command, url = web_viewer(paths, args.port)
     else:
@@ -293,6 +308,9 @@ def _view(args: argparse.Namespace) -> int:
     # too; Rerun's log lines go to stderr.
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, start_new_session=True)
     print(f"Rerun's web viewer, with {len(paths)} recording(s): {url}\n(Ctrl-C stops it)", flush=True)
+    # SIGTERM (kill, a job's end) stops it as Ctrl-C does: otherwise this process would die without
+    # stopping the viewer, which keeps serving, and using CPU, in its own session.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         return process.wait()
     except KeyboardInterrupt:
@@ -371,7 +389,7 @@ def _add_run_and_validate(commands) -> None:
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
             sub.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-            sub.add_argument("--no-record", action="store_true", help="skip the MCAP and Rerun recordings")
+            sub.add_argument("--no-record", action="store_true", help="skip every recording (record.sinks)")
         sub.set_defaults(run=fn)
 
 
@@ -443,6 +461,12 @@ def _add_run_readers(commands) -> None:
         help="serve Rerun's offline web viewer on 127.0.0.1 and print its URL (for a machine without a display)",
     )
     view.add_argument("--port", type=_positive_int, help="the web viewer's port (default: a free one)")
+    view.add_argument(
+        "--compare",
+        action="store_true",
+        help="write RUN_DIR/compare.rrd from the MCAP files (every controller's error and torque per joint in "
+        "shared plots) and open it instead of the runs' own recordings",
+    )
     view.set_defaults(run=_view)
 
     plot = commands.add_parser("plot", help="re-draw a run's figures from its MCAP recordings alone")

@@ -120,7 +120,7 @@ def test_every_recording_sink_writes_every_tick_that_its_formats_reader_reads_ba
     results = run_suite(config, progress=False, on_block=recorder, block_ticks=37)
     recorder.close(complete=True)
     entry = SINKS[name]
-    written = sorted(tmp_path.iterdir())
+    written = sorted(tmp_path.glob(f"*{entry.suffix}"))
     assert written == sorted(Path(f"{recording_stem(tmp_path, r.robot, r.controller)}{entry.suffix}") for r in results)
     sizes = [p.stat().st_size for p in written]
     recorder.close(complete=True)

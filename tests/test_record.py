@@ -566,10 +566,11 @@ def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_record
     assert mrrsim_cli("view", str(tmp_path / "nowhere")).returncode == 2
 
 
-def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_it(recorded):
+@pytest.mark.parametrize("stop", ["SIGINT", "SIGTERM"])
+def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_it(recorded, stop):
     """On this machine without a display: plain ``mrrsim view`` refuses with a pointer to --web;
     ``mrrsim view --web`` prints a loopback URL whose page is Rerun's web viewer, pointing at a
-    gRPC proxy that holds the run's recordings, and stops on Ctrl-C."""
+    gRPC proxy that holds the run's recordings, and stops, with the viewer, on Ctrl-C or SIGTERM."""
     import os
     import signal
     import subprocess
@@ -604,7 +605,7 @@ def test_view_web_serves_the_viewer_on_loopback_and_a_headless_view_says_to_use_
                 time.sleep(0.2)
         assert page is not None and "rerun" in page.lower()
     finally:
-        process.send_signal(signal.SIGINT)
+        process.send_signal(getattr(signal, stop))
         process.wait(timeout=30)
     assert process.returncode == 0
     deadline = time.monotonic() + 10  # the viewer's own process stopped with it: nothing serves the page
@@ -681,3 +682,49 @@ def test_extra_figure_formats_write_every_figure_also_as_svg_and_pdf(tmp_path, m
         assert len(svg.findall(".//{http://www.w3.org/2000/svg}path")) > 20
         pdf = png.with_suffix(".pdf").read_bytes()
         assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
+
+
+def test_the_comparison_recording_overlays_every_controllers_error_in_deg_and_torque_per_joint(recorded, tmp_path):
+    """compare.rrd from the run's MCAP files, read by Rerun's RrdReader: per robot and joint, each
+    controller's e (in deg) and τ on its own entity under one plot's origin, equal to the Trace's,
+    on sim_time; the blueprint has a tab per robot and for each joint an error and a torque plot."""
+    import rerun.blueprint as rrb
+
+    from mrrsim.record import slug
+    from mrrsim.record.compare import blueprint, write_comparison
+
+    config, results, directory = recorded
+    out = write_comparison(sorted(directory.glob("*.mcap")), tmp_path / "compare.rrd")
+    _, chunks = _rrd(out)
+    for result in results:
+        for j in (1, 2):
+            stem = f"/{slug(result.robot)}/joint{j}"
+            stamps, error = _series(chunks[f"{stem}/error/{slug(result.controller)}"], "Scalars:scalars")
+            np.testing.assert_array_equal(stamps, np.rint(result.trace.t * 1e9).astype(np.int64))
+            np.testing.assert_allclose(error[:, 0], result.trace.e[:, j - 1] * 180 / np.pi, rtol=1e-12)
+            _, torque = _series(chunks[f"{stem}/torque/{slug(result.controller)}"], "Scalars:scalars")
+            np.testing.assert_array_equal(torque[:, 0], result.trace.tau[:, j - 1])
+    plan = blueprint(["parallel", "perpendicular"], {"parallel": 2, "perpendicular": 2})
+    tabs = plan.root_container
+    assert isinstance(tabs, rrb.Tabs) and [t.name for t in tabs.contents] == ["parallel", "perpendicular"]
+    for tab, robot in zip(tabs.contents, ("parallel", "perpendicular")):
+        columns = list(tab.contents)
+        assert [[v.origin for v in c.contents] for c in columns] == [
+            [f"/{robot}/joint{j}/error", f"/{robot}/joint{j}/torque"] for j in (1, 2)
+        ]
+
+
+def test_view_compare_writes_the_comparison_and_opens_it_alone(recorded, tmp_path):
+    import shutil
+
+    _, _, directory = recorded
+    run = tmp_path / "run"
+    shutil.copytree(directory, run)
+    mrrsim = Path(sys.executable).with_name("mrrsim")
+    done = subprocess.run([mrrsim, "view", str(run), "--compare", "--web", "--dry-run"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert f"wrote {run / 'compare.rrd'} from 10 recordings" in done.stdout
+    command = done.stdout.splitlines()[1]
+    assert command.endswith(str(run / "compare.rrd")) and "__pd.rrd" not in command
+    plain = subprocess.run([mrrsim, "view", str(run), "--web", "--dry-run"], capture_output=True, text=True)
+    assert plain.stdout.count(".rrd") == 10 and "compare.rrd" not in plain.stdout
