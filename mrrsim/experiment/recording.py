@@ -27,6 +27,7 @@ from mrrsim.sim import Trace
 def layout_json(models: list[mujoco.MjModel]) -> str:
     """The Foxglove layout (:mod:`mrrsim.record.foxglove_layout`) for runs on these robots, as
     JSON: a column per joint of the robot with the most, the camera on that robot's first joint."""
+    models = list({id(m): m for m in models}.values())  # the runs on one robot share its model
     frames = [LinkFrames.from_model(m) for m in models]
     k = max(range(len(models)), key=lambda i: len(frames[i].names))
     view = layout(len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent))

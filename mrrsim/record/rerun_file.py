@@ -59,8 +59,8 @@ def blueprint(n_joints: int, look_target: np.ndarray, extent: float) -> rrb.Blue
     """The 3D robot on the left, its camera aimed at ``look_target`` (the first joint, m) from
     ``EYE_OFFSET`` × ``extent`` (m, MuJoCo's model extent); per joint on the right, q against q_d, e
     and the torques, and in tabs Θ and the lower and upper firing strengths (empty for a controller
-    without them); the time panel on ``sim_time``. Values are SI as recorded (rad, N·m): the recording is the Trace, exactly; the
-    figures show degrees."""
+    without them); the time panel on ``sim_time``. Values are SI as recorded (rad, N·m): the
+    recording is the Trace, exactly; the figures show degrees."""
     columns = [
         rrb.Vertical(
             rrb.TimeSeriesView(origin=f"/joint{j}/position", name=f"joint {j}: q, q_d (rad)"),
@@ -161,11 +161,9 @@ def read_times(path: Path) -> np.ndarray:
     """Times of joint 1's position samples on the ``sim_time`` timeline, s, sorted, by Rerun's ``RrdReader``."""
     import rerun.chunk
 
-    stamps = [
-        chunk.to_record_batch().column(TIMELINE).cast("int64").to_numpy()
-        for chunk in rerun.chunk.RrdReader(path).stream().collect().stream()
-        if chunk.entity_path == "/joint1/position" and TIMELINE in chunk.to_record_batch().schema.names
-    ]
+    chunks = rerun.chunk.RrdReader(path).stream().collect().stream()
+    batches = (c.to_record_batch() for c in chunks if c.entity_path == "/joint1/position")
+    stamps = [b.column(TIMELINE).cast("int64").to_numpy() for b in batches if TIMELINE in b.schema.names]
     return np.sort(np.concatenate(stamps)) / 1e9 if stamps else np.empty(0)
 
 
