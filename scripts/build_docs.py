@@ -1,5 +1,6 @@
-"""Regenerate docs/config-reference.md from the pydantic config models, and
-docs/foxglove_layout.json, the Foxglove layout of the paper suite's runs.
+"""Regenerate docs/config-reference.md from the pydantic config models,
+docs/foxglove_layout.json, the Foxglove layout of the paper suite's runs, and
+docs/thesis-errata.md from mrrsim.analysis.errata and the arithmetic audit.
 
 python scripts/build_docs.py
 """
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from mrrsim.analysis.errata import errata_markdown
 from mrrsim.config import load_experiment
 from mrrsim.config.reference import reference_markdown
 from mrrsim.experiment.recording import layout_json
@@ -25,7 +27,11 @@ def paper_layout() -> str:
 
 def main() -> None:
     DOCS.mkdir(exist_ok=True)
-    for name, text in (("config-reference.md", reference_markdown()), ("foxglove_layout.json", paper_layout())):
+    for name, text in (
+        ("config-reference.md", reference_markdown()),
+        ("foxglove_layout.json", paper_layout()),
+        ("thesis-errata.md", errata_markdown()),
+    ):
         (DOCS / name).write_text(text)
         print(f"wrote {DOCS / name}")
 

@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+from mrrsim.analysis.errata import errata_markdown
 from mrrsim.config.reference import reference_markdown
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -10,6 +11,14 @@ DOCS = Path(__file__).resolve().parent.parent / "docs"
 def test_config_reference_is_current():
     """docs/config-reference.md is what scripts/build_docs.py writes from today's models."""
     assert (DOCS / "config-reference.md").read_text() == reference_markdown(), "stale: run scripts/build_docs.py"
+
+
+def test_thesis_errata_is_current_and_linked_from_the_readme():
+    """docs/thesis-errata.md is what scripts/build_docs.py writes, with the audit's cells in it."""
+    text = (DOCS / "thesis-errata.md").read_text()
+    assert text == errata_markdown(), "stale: run scripts/build_docs.py"
+    assert "| Table 4.4 (perpendicular) | T1 varying, joint 2 | PIm | 8.34 | 10.16 |" in text
+    assert "docs/thesis-errata.md" in (DOCS.parent / "README.md").read_text()
 
 
 def test_config_reference_covers_every_section():

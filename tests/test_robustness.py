@@ -238,6 +238,9 @@ def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tm
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "example_1a_allowances.png").read_bytes()[:4] == b"\x89PNG"
     assert "| thesis's sets, IT2 | 0.880 | 1.100 |" in out.stdout and "R_T1 = (0.5073)" in out.stdout
+    # Quoted as printed (Sec. 5.5, Table 5.2), and the oracle over [1, 3]: |f′| = |1 − 2/x³| is 1 at x = 1.
+    assert "RPI at the first: 16.60 %" in out.stdout and "EPI 74.00 %, 71.80 %, 73.74 %" in out.stdout
+    assert "over the domain 1.0000." in out.stdout
     for setting, message in (
         ("dy_des=[0.0]", "dy_des must be > 0"),
         ("points=1", "points"),

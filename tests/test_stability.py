@@ -239,6 +239,13 @@ def test_the_reduced_set_reproduces_3_108_only_for_symmetric_weights():
     np.testing.assert_allclose(
         reduced_closed_loop(loop, 0.4, 0.7, even, even, even), ts_closed_loop(loop, 0.4, 0.7, even, even, even)
     )
+    # T1 weights too (w̲ = w̄ = q = (0.3, 0.7) on two rules): g₁₂₂ = 0.3·0.7·0.7 = 0.147 but
+    # g₂₁₁ = 0.7·0.3·0.3 = 0.063, so pairing G₁₂₂ with G₂₁₁ at equal weight is not (3.108).
+    two = _random_ts(np.random.default_rng(6), r=2)
+    t1 = np.array([0.3, 0.7])
+    g = np.einsum("i,j,l->ijl", t1, t1, t1)
+    assert (g[0, 1, 1], g[1, 0, 0]) == pytest.approx((0.147, 0.063))
+    assert not np.allclose(reduced_closed_loop(two, 0.4, 0.7, t1, t1, t1), ts_closed_loop(two, 0.4, 0.7, t1, t1, t1))
 
 
 def test_ts_lmis_agree_with_lyapunov_theory_on_one_rule():

@@ -33,7 +33,15 @@ class PublishedDesign(_Strict):
     n: float
 
 
-class ThesisResults(_Strict):
+class _Printed(_Strict):
+    """What every block of printed results names: the table it quotes."""
+
+    table: str = Field(
+        "", description="the printed table these come from (mrrsim.robustness.printed), whose EPI and RPI are quoted"
+    )
+
+
+class ThesisResults(_Printed):
     """What the thesis prints for the example, to show beside ours."""
 
     e_t1: list[float] = Field(default_factory=list, description="e of T1 per ΔY_des")
@@ -92,7 +100,7 @@ class Signal(_Strict):
     period: float = Field(gt=1, description="samples per cycle")
 
 
-class PlantResults(_Strict):
+class PlantResults(_Printed):
     """What the thesis prints for the deviated-input simulations (Tables 5.13, 5.16, 5.21)."""
 
     e_t1: list[float] = Field(default_factory=list, description="e of T1 per deviation")

@@ -25,6 +25,7 @@ from mrrsim.robustness.allowable import allowable_deviations, epi, robustness_in
 from mrrsim.robustness.design import RobustDesign, design_robust, fit_type1
 from mrrsim.robustness.figures import function_figure, plant_figure
 from mrrsim.robustness.plants import PLANTS, respond, sinusoid
+from mrrsim.robustness.printed import indices, table
 
 FUNCTIONS = {  # name -> (inputs, f of the columns)
     "x + 1/x^2": (1, lambda x: x + 1 / x**2),  # Example 1, Part A
@@ -166,14 +167,24 @@ def report(example: FunctionExample, result: Study) -> str:
     if k == 1 and example.alpha >= max(example.dy_des) and example.beta >= max(example.dy_des):
         # One input: the allowance at a point is ΔY_des/|ŷ′|, so R → 1/max|f′| as ŷ → f (an
         # oracle from the true function, by central differences at the sampling points).
+        # Over the domain (a grid of 10⁶ intervals), 1/max|f′| is the R of an exact fit on points
+        # that cover it.
         f, h = FUNCTIONS[example.function][1], 1e-6
         slope = np.max(np.abs(f(result.x[:, 0] + h) - f(result.x[:, 0] - h)) / (2 * h))
-        lines.append(f"The true f gives 1/max|f′| over the points = {1 / slope:.4f}, the R an exact fit approaches.")
+        grid = np.linspace(*example.domain[0], 1_000_001)
+        steepest = np.max(np.abs(f(grid + h) - f(grid - h)) / (2 * h))
+        lines.append(
+            f"The true f gives 1/max|f′| over the points = {1 / slope:.4f}, the R an exact fit approaches; "
+            f"over the domain {1 / steepest:.4f}."
+        )
     t = example.thesis
+    printed = table(t.table) if t.table else None
     if t.r_t1 and t.r_it2:
         shown = lambda rows: "; ".join("(" + ", ".join(f"{v:g}" for v in row) + ")" for row in rows)  # noqa: E731
+        quoted = ", ".join(f"{i.rpi} %" for i in indices(printed.what)[:k]) if printed else "–"
         lines.append(
-            f"The thesis prints R_T1 = {shown(t.r_t1)}, R_IT2 = {shown(t.r_it2)}; RPI at the first: {rpis(t.r_t1[0], t.r_it2[0])}."
+            f"The thesis prints R_T1 = {shown(t.r_t1)}, R_IT2 = {shown(t.r_it2)}; RPI at the first: {quoted} "
+            f"(recomputed from the printed R: {rpis(t.r_t1[0], t.r_it2[0])})."
         )
     if t.e_t1 and t.e_it2:
         lines.append(
@@ -181,6 +192,7 @@ def report(example: FunctionExample, result: Study) -> str:
             + ", ".join(f"{v:g}" for v in t.e_t1)
             + "; IT2 "
             + ", ".join(f"{v:g}" for v in t.e_it2)
+            + (f"; EPI {', '.join(f'{v} %' for v in printed.epi)}" if printed else "")
             + "."
         )
     return "\n".join(lines)
@@ -265,6 +277,8 @@ def analyse_plant(example: PlantExample, figures: Path | None = None) -> str:
     for who, t1, it2 in pairs:
         shown = ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(errors[t1][1:], errors[it2][1:]))
         lines.append(f"EPI (5.47) of {who} per δ: {shown}.")
-    if t.e_t1 and t.e_it2:
-        lines.append("The thesis prints EPI: " + ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(t.e_t1, t.e_it2)) + ".")
+    if t.table:
+        recomputed = ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(t.e_t1, t.e_it2))
+        quoted = ", ".join(f"{v} %" for v in table(t.table).epi)
+        lines.append(f"The thesis prints EPI: {quoted} (recomputed from its printed e: {recomputed}).")
     return "\n\n".join(parts + ["\n".join(lines)])

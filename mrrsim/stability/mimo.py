@@ -6,9 +6,10 @@ Substituted, x(k+1) = Σ g_ijl G_ijl x(k) (3.108) with G_ijl = A_i + m′b_iF_j 
 and g_ijl = q_i w̲_j w̄_l over the normalised weights (3.109), which are ≥ 0 and sum to 1.
 
 - :func:`reduced_set`: the thesis's H_t (3.114), r(r²+1)/2 matrices. They pair G_ijl with G_ilj
-  and G_ijj with G_jii, which reproduces (3.108) only if g_ijl = g_ilj and g_ijj = g_jii; for IT2
-  weights (w̲ ≠ w̄) neither holds in general (:func:`reduced_closed_loop` against
-  :func:`closed_loop`), so the H_t LMIs are the thesis's condition but not a proof. They depend
+  and G_ijj with G_jii, which reproduces (3.108) only if g_ijl = g_ilj and g_ijj = g_jii; neither
+  holds in general, for IT2 weights (w̲ ≠ w̄) nor for T1 ones (q = w̲ = w̄ = (0.3, 0.7): g₁₂₂ = 0.147,
+  g₂₁₁ = 0.063; :func:`reduced_closed_loop` against :func:`closed_loop`), so the H_t LMIs are the
+  thesis's condition but not a proof. They depend
   on m′ and n′ only through m′ + n′.
 - :func:`vertex_set`: all r³ G_ijl. (3.108) is their convex combination, so a common P over
   them is sufficient (discrete: G_vᵀPG_v − P ≺ 0, through the Schur complement; continuous:
