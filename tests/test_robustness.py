@@ -361,3 +361,24 @@ def test_every_robustness_config_validates_and_its_function_matches_its_inputs()
     raw["thesis"]["e_t1"] = [0.1]
     with pytest.raises(ConfigError, match="e_t1 needs one value per dy_des"):
         validate(raw, FunctionExample, "example_1a")
+
+
+def test_table_5_5_resampling_runs_the_thesis_sets_on_fresh_draws():
+    """Example 1B's sets on 3 draws of 100 points: distinct draws; R_T1 near 1/max|f′| over each
+    draw's points (f′ = 2x ln x + x, by hand), as an accurate fit's R must be; the report quotes
+    Table 5.5 as printed."""
+    from mrrsim.config.loading import read_yaml, validate
+    from mrrsim.config.robustness import FunctionExample
+    from mrrsim.resources import configs_dir
+    from mrrsim.robustness.examples import data, resample_report, resampled
+
+    raw = read_yaml(configs_dir() / "robustness" / "example_1b.yaml")
+    example = validate({**raw, "resample": {"points": 100, "seeds": 3, "table": "5.5"}}, FunctionExample, "1b")
+    found = resampled(example)
+    assert len(set(found["e_T1"].round(12))) == 3
+    for seed, r in enumerate(found["R_T1"]):
+        x = data(example.model_copy(update={"points": 100, "seed": seed}))[0][:, 0]
+        oracle = 1 / np.max(2 * x * np.log(x) + x)
+        assert abs(r - oracle) < 0.07 * oracle, (seed, r, oracle)
+    text = resample_report(example)
+    assert "| e_IT2 |" in text and "0.0385, 0.0389, 0.0399, 0.0415, 0.0439" in text and "| 0.1093 |" in text

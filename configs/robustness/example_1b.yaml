@@ -16,6 +16,9 @@ alpha: 1.0
 beta: 1.0
 iterations: 30
 seed: 0
+# Table 5.5 repeats the example with 100 points on the thesis's own random draw; its values count
+# as reproduced where they fall within our 95 % range over 20 draws.
+resample: {points: 100, seeds: 20, table: "5.5"}
 published:
   m: 0.007
   n: 0.29

@@ -41,6 +41,14 @@ class _Printed(_Strict):
     )
 
 
+class Resample(_Strict):
+    """The thesis's sets on fresh data: its table at ``points`` against our range over ``seeds`` draws."""
+
+    points: int = Field(ge=3, description="sampling points of each draw")
+    seeds: int = Field(20, ge=2, description="draws, seeds 0 … seeds − 1")
+    table: str = Field(description="the printed table to hold against the range (mrrsim.robustness.printed)")
+
+
 class ThesisResults(_Printed):
     """What the thesis prints for the example, to show beside ours."""
 
@@ -72,6 +80,9 @@ class FunctionExample(_Strict):
     seed: int = Field(0, ge=0)
     published: PublishedDesign | None = None
     thesis: ThesisResults = ThesisResults()
+    resample: Resample | None = Field(
+        None, description="also run the thesis's sets on other draws (Table 5.5: Example 1B with 100 points)"
+    )
 
     @model_validator(mode="after")
     def _check(self) -> FunctionExample:

@@ -198,13 +198,53 @@ def report(example: FunctionExample, result: Study) -> str:
     return "\n".join(lines)
 
 
+def resampled(example: FunctionExample) -> dict[str, np.ndarray]:
+    """The thesis's sets, consequents by (5.44), on ``resample.seeds`` draws of ``resample.points``
+    points: e and R (at the first ΔY_des, first input) of T1 and IT2 per draw."""
+    if example.published is None or example.resample is None:
+        raise ValueError(f"{example.name}: resampling needs published sets and a resample block")
+    caps, d = ([example.alpha], [example.beta]), min(example.dy_des)
+    out: dict[str, list[float]] = {"e_T1": [], "R_T1": [], "e_IT2": [], "R_IT2": []}
+    for seed in range(example.resample.seeds):
+        draw = example.model_copy(update={"points": example.resample.points, "seed": seed})
+        x, y = data(draw)
+        for kind, type1 in (("T1", True), ("IT2", False)):
+            base, m, n, e = _published(draw, x, y, type1)
+            out[f"e_{kind}"].append(e)
+            out[f"R_{kind}"].append(float(robustness_index(allowable_deviations(base, m, n, x, d, *caps), d)[0]))
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def resample_report(example: FunctionExample) -> str:
+    """Each printed value of the resample table against our 95 % range (2.5–97.5th percentiles)."""
+    found, printed = resampled(example), table(example.resample.table)
+    (index,) = indices(printed.what)
+    quoted = {"e_T1": printed.e_t1, "e_IT2": printed.e_it2, "R_T1": (index.r_t1,), "R_IT2": (index.r_it2,)}
+    lines = [
+        f"The thesis's sets on {example.resample.seeds} draws of {example.resample.points} points (seeds 0 … "
+        f"{example.resample.seeds - 1}), against Table {printed.table} (its e per ΔY_des, its R):",
+        "",
+        "| quantity | ours: 2.5 % | median | 97.5 % | printed | printed within |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, values in found.items():
+        low, mid, high = np.percentile(values, [2.5, 50, 97.5])
+        inside = sum(low <= float(v) <= high for v in quoted[name])
+        lines.append(
+            f"| {name} | {low:.4f} | {mid:.4f} | {high:.4f} | {', '.join(quoted[name])} | "
+            f"{inside} of {len(quoted[name])} |"
+        )
+    return "\n".join(lines)
+
+
 def analyse(example: FunctionExample, figures: Path | None = None) -> str:
     """Run a function-approximation example and return its report; with ``figures``, draw its
     allowances there too."""
     result = study(example)
     if figures is not None:
         function_figure(example, result, figures, FUNCTIONS[example.function][1])
-    return report(example, result)
+    text = report(example, result)
+    return text + ("\n\n" + resample_report(example) if example.resample is not None else "")
 
 
 @dataclasses.dataclass(frozen=True)
