@@ -290,6 +290,8 @@ from scipy.optimize import brentq  # noqa: E402
 from mrrsim.config.stability import PendulumCase  # noqa: E402
 from mrrsim.stability.pendulum import Pendulum, memberships, respond  # noqa: E402
 from mrrsim.stability.pendulum_case import analyse as analyse_pendulum  # noqa: E402
+from mrrsim.stability.pendulum_case import report_text as pendulum_report  # noqa: E402
+from mrrsim.stability.pendulum_case import sweep_angles  # noqa: E402
 
 
 def test_nonlinear_controller_places_the_linearised_poles_at_e1_e2():
@@ -337,6 +339,13 @@ def test_case_b_reproduces_table_3_2_qualitatively():
     assert linear[0].rise == pytest.approx(1.72, abs=0.05)  # the thesis's linear rise time
     assert report.certificates.reduced.feasible and report.certificates.thesis_P_reduced.feasible
     assert not report.certificates.vertex.feasible
+    # Fig. 3.7's "all x₁(0) in (0, π/2)" on the 24-angle sweep: T1, nonlinear and IT2 settle from
+    # every angle; the linear loop from none at or past Table 3.2's unstable 0.873 rad.
+    angles = sweep_angles(case)
+    assert len(angles) == 24 and 0 < angles[0] and angles[-1] < np.pi / 2
+    assert all(all(report.sweep[k]) for k in ("T1", "nonlinear", "IT2"))
+    assert report.sweep["linear"][0] and not any(ok for a, ok in zip(angles, report.sweep["linear"]) if a >= 0.873)
+    assert "- IT2: 24 of 24" in pendulum_report(report)
 
 
 # --- Example 2, cases c and d ---------------------------------------------------------------

@@ -149,6 +149,9 @@ class PendulumCase(_Strict):
     )
     thesis_table: list[TransientRow] = Field(default_factory=list, description="Table 3.2 as printed")
     seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")
+    angle_sweep: int = Field(
+        24, ge=0, le=1000, description="x₁(0) evenly inside (0, π/2), to test Fig. 3.7's 'stable for all' (0: none)"
+    )
 
     @model_validator(mode="after")
     def _shapes(self) -> PendulumCase:

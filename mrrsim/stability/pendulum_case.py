@@ -21,6 +21,13 @@ class PendulumReport:
     case: PendulumCase
     certificates: TsCertificates
     responses: dict[str, list[Response]]
+    sweep: dict[str, list[bool]]
+    """Per controller, whether it settles from each of ``sweep_angles(case)``."""
+
+
+def sweep_angles(case: PendulumCase) -> np.ndarray:
+    """``case.angle_sweep`` initial angles evenly inside (0, π/2), rad."""
+    return np.linspace(0.0, HALF_PI, case.angle_sweep + 2)[1:-1]
 
 
 def analyse(case: PendulumCase) -> PendulumReport:
@@ -45,7 +52,15 @@ def analyse(case: PendulumCase) -> PendulumReport:
         name: [respond(plant, control, x0, case.duration) for x0 in case.initial_angles]
         for name, control in controls.items()
     }
-    return PendulumReport(case, certificates, responses)
+    sweep = {
+        name: [_settles(respond(plant, control, x0, case.duration)) for x0 in sweep_angles(case)]
+        for name, control in controls.items()
+    }
+    return PendulumReport(case, certificates, responses, sweep)
+
+
+def _settles(r: Response) -> bool:
+    return r.stable and r.settling is not None
 
 
 def _times(r: Response | None) -> str:
@@ -68,6 +83,21 @@ def report_text(report: PendulumReport) -> str:
             printed = "unstable" if name in thesis and t is None else ("–" if t is None else f"{t[0]:.2f} / {t[1]:.2f}")
             cells += [_times(r), printed]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    angles = sweep_angles(case)
+    if len(angles):
+        lines += [
+            "",
+            f"Fig. 3.7 claims the nonlinear, T1 and IT2 controllers stabilise every x₁(0) in (0, π/2); on "
+            f"{len(angles)} angles evenly inside it ({angles[0]:.3f} … {angles[-1]:.3f} rad), settled within "
+            f"{case.duration:g} s:",
+            "",
+        ]
+        for name in CONTROLLERS:
+            settled = report.sweep[name]
+            failed = [f"{a:.3f}" for a, ok in zip(angles, settled) if not ok]
+            lines.append(
+                f"- {name}: {sum(settled)} of {len(angles)}" + (f" (not from {', '.join(failed)})" if failed else "")
+            )
     return "\n".join(lines)
 
 
