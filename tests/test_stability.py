@@ -550,3 +550,15 @@ def test_bad_stability_configs_name_what_is_wrong(mrrsim_cli):
     ):
         out = mrrsim_cli("stability", str(folder / f"{name}.yaml"), "--set", setting)
         assert out.returncode == 2 and message in out.stderr and "Traceback" not in out.stderr, out.stderr
+
+
+def test_chua_transients_by_hand():
+    """x₁ = 1 − 2t until it reaches −0.2 at t = 0.6 s, then −0.2: rise 90 % → 10 % from t = 0.05 to
+    0.45 s, never settles into 2 %, overshoot 20 %; from −1 mirrored, the same; a monotone
+    approach has none."""
+    t = np.arange(0.0, 3.0, 0.001)
+    x1 = np.maximum(1 - 2 * t, -0.2)
+    rise, settling, overshoot = chua_case.transients(t, x1)
+    assert rise == pytest.approx(0.4, abs=2e-3) and settling is None and overshoot == pytest.approx(20.0)
+    assert chua_case.transients(t, -x1)[2] == pytest.approx(20.0)
+    assert chua_case.transients(t, np.exp(-t))[2] == 0.0

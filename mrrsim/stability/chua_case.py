@@ -16,7 +16,9 @@ model for |x₁| ≤ 6.35. The IT2 sets move M1 by ∓``spread`` (lower, upper, 
 the complements.
 
 Transients, measured from the switch-on time t₀ on x₁: rise from 90 % to 10 % of |x₁(t₀)|,
-settling into 2 % of |x₁(t₀)|, both in seconds after t₀.
+settling into 2 % of |x₁(t₀)|, both in seconds after t₀; overshoot in [t₀, t₀ + 1 s] (the thesis's
+"30 s ≤ t ≤ 31 s"), as its footnote 9 defines it, past the starting value towards the other side:
+max(0, −sign(x₁(t₀))·x₁(t)) / |x₁(t₀)|, %.
 """
 
 from __future__ import annotations
@@ -74,6 +76,8 @@ class ChuaRun:
     x: np.ndarray
     rise: float | None
     settling: float | None
+    overshoot: float
+    """%, of |x₁(t₀)|, in the first second after the switch-on."""
 
 
 def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> ChuaRun:
@@ -90,13 +94,20 @@ def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> Chu
     solution = solve_ivp(rhs, (0.0, case.duration), case.initial, t_eval=t, rtol=1e-9, atol=1e-11, max_step=0.005)
     x = solution.y.T
     after = t >= case.control_on
-    t0, x1 = t[after][0], x[after, 0]
-    size = abs(x1[0])
+    return ChuaRun(t, x, *transients(t[after], x[after, 0]))
+
+
+def transients(t: np.ndarray, x1: np.ndarray) -> tuple[float | None, float | None, float]:
+    """Rise and settling times (s after t[0]; None where x₁ never gets there) and the overshoot in
+    the first second (%) of a regulation of x₁ to 0 from x₁(t[0]), as the module docstring defines them."""
+    t0, size = t[0], abs(x1[0])
     below90, below10 = np.flatnonzero(np.abs(x1) <= 0.9 * size), np.flatnonzero(np.abs(x1) <= 0.1 * size)
-    rise = float(t[after][below10[0]] - t[after][below90[0]]) if below10.size and below90.size else None
+    rise = float(t[below10[0]] - t[below90[0]]) if below10.size and below90.size else None
     outside = np.flatnonzero(np.abs(x1) > 0.02 * size)
-    settling = float(t[after][outside[-1] + 1] - t0) if outside.size and outside[-1] < len(x1) - 1 else None
-    return ChuaRun(t, x, rise, settling)
+    settling = float(t[outside[-1] + 1] - t0) if outside.size and outside[-1] < len(x1) - 1 else None
+    first_second = x1[t <= t0 + 1.0]
+    overshoot = 100 * max(0.0, float(np.max(-np.sign(x1[0]) * first_second))) / size
+    return rise, settling, overshoot
 
 
 @dataclasses.dataclass
@@ -124,13 +135,20 @@ def report_text(report: ChuaReport) -> str:
     case = report.case
     lines = [f"## {case.title or case.name}", ""] + certificate_lines(report.certificates)
     lines += ["", f"Transients of x₁ after the switch-on at t = {case.control_on:g} s (s):", ""]
-    lines += ["| controller | ours t_r | ours t_s | thesis t_r | thesis t_s |", "|---|---|---|---|---|"]
+    lines += [
+        "| controller | ours t_r | ours t_s | ours overshoot in the first second (%) | thesis t_r | thesis t_s |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, r in report.runs.items():
         thesis = case.thesis_transients.get(name)
         fmt = lambda v: "–" if v is None else f"{v:.2f}"  # noqa: E731
         lines.append(
-            f"| {name} | {fmt(r.rise)} | {fmt(r.settling)} | {fmt(thesis and thesis[0])} | {fmt(thesis and thesis[1])} |"
+            f"| {name} | {fmt(r.rise)} | {fmt(r.settling)} | {r.overshoot:.1f} | {fmt(thesis and thesis[0])} | "
+            f"{fmt(thesis and thesis[1])} |"
         )
+    lines.append(
+        'The thesis: the IT2 controller "produces much less overshoot" than T1 in 30 s ≤ t ≤ 31 s (not quantified).'
+    )
     return "\n".join(lines)
 
 
