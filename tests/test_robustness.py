@@ -241,6 +241,8 @@ def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tm
     # Quoted as printed (Sec. 5.5, Table 5.2), and the oracle over [1, 3]: |f′| = |1 − 2/x³| is 1 at x = 1.
     assert "RPI at the first: 16.60 %" in out.stdout and "EPI 74.00 %, 71.80 %, 73.74 %" in out.stdout
     assert "over the domain 1.0000." in out.stdout
+    assert "| thesis μ | 0.8375 | 1.4490 | 2.1370 | 2.7950 |" in out.stdout  # Table 5.1, beside our sets
+    assert "| ours, IT2 σ_u |" in out.stdout
     for setting, message in (
         ("dy_des=[0.0]", "dy_des must be > 0"),
         ("points=1", "points"),

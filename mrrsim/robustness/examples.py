@@ -134,6 +134,32 @@ def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[str, s
     return {name: f"{low} | {high}" for name, (low, high) in shown.items()}
 
 
+def sets_table(example: FunctionExample, design: RobustDesign) -> list[str]:
+    """Our designed sets beside the thesis's MF table: per input, μ and σ of T1, σ_l and σ_u of IT2."""
+    lines = []
+    for j in range(len(example.domain)):
+        rows = {
+            "ours, T1 μ": design.t1.means[j],
+            "ours, T1 σ": design.t1.sigma_lower[j],
+            "ours, IT2 σ_l": design.it2.sigma_lower[j],
+            "ours, IT2 σ_u": design.it2.sigma_upper[j],
+        }
+        if example.published is not None:
+            sets = example.published.inputs[j]
+            rows |= {"thesis μ": sets.mean, "thesis σ": sets.sigma, "thesis σ_l": sets.sigma_lower}
+            rows |= {"thesis σ_u": sets.sigma_upper}
+        k = max(len(v) for v in rows.values())
+        lines += [
+            f"Sets on input {j + 1} (MF1 … MF{k}):",
+            "",
+            "| | " + " | ".join(f"MF{i + 1}" for i in range(k)) + " |",
+        ]
+        lines.append("|---" * (k + 1) + "|")
+        lines += [f"| {name} | " + " | ".join(f"{v:.4f}" for v in values) + " |" for name, values in rows.items()]
+        lines.append("")
+    return lines
+
+
 def report(example: FunctionExample, result: Study) -> str:
     """The analogue of the example's tables (Tables 5.2–5.20): our systems and the thesis's sets
     side by side with the printed numbers."""
@@ -152,6 +178,7 @@ def report(example: FunctionExample, result: Study) -> str:
         widths = ratios.get(name, "1 | 1")
         lines.append(f"| {name} | {m:.3f} | {n:.3f} | {widths} | {error:.4g} | {shown} |")
     lines += ["", f"ΔY_des: {', '.join(f'{d:g}' for d in example.dy_des)}", ""]
+    lines += sets_table(example, result.design)
 
     def rpis(a, b) -> str:
         return ", ".join(f"{rpi(u, v) + 0.0:.2f} %" for u, v in zip(a, b))
