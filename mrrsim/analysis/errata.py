@@ -117,9 +117,14 @@ ERRATA: tuple[Erratum, ...] = (
         "Tables 5.2–5.20",
         "unstated",
         "e changes with ΔY_des",
-        "e is defined as the root of the sum of squared approximation errors of a fixed system, which no ΔY_des "
-        "enters; R is constant in ΔY_des by the thesis's own (5.52)",
-        "one e per design",
+        "each example prints one system (one MF table, one m, n) for every ΔY_des, and e, the root of the sum of "
+        "squared errors of a fixed system on fixed points (5.43)/(5.45), is one number; R is constant in ΔY_des by "
+        "(5.52): no definition of the thesis's lets ΔY_des in. Nor do the rows follow one law: Table 5.4's e² = "
+        "e₀² + bΔY_des² (b = 0.0124 T1, 0.0167 IT2, residuals < 10⁻⁵), Table 5.10's e ∝ ΔY_des^1.9, Table 5.12's "
+        "∝ ΔY_des^0.9, and Table 5.2's T1 e falls as ΔY_des grows. An e at inputs deviated within the allowances "
+        "(5.24) would let each of the n outputs move by ΔY_des, √n·ΔY_des in norm (1.7 at 0.2 in Table 5.4, where "
+        "e moves by 0.005)",
+        "one e per design; the per-ΔY_des e and EPI rows are quoted, not reproduced",
     ),
     Erratum(
         "Tables 5.7, 5.10",
