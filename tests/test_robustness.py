@@ -315,6 +315,7 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
     from mrrsim.config.robustness import PlantExample
     from mrrsim.resources import configs_dir
     from mrrsim.robustness.examples import identify
+    from mrrsim.robustness.examples import OURS_IT2, OURS_T1, THESIS_IT2, THESIS_T1
     from mrrsim.robustness.plants import PLANTS, respond, sinusoid
 
     config = configs_dir() / "robustness" / "example_4b.yaml"
@@ -326,12 +327,13 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
     u = sinusoid(0.0, 1.0, 25, 101)
     plant = PLANTS["0.4 y(k) + f(u(k))"]
     np.testing.assert_allclose(truth, respond(plant, [u / (1 + u**2)], 0.01))
-    assert errors["ours, T1"][0] < 1e-5 and errors["thesis's sets, T1"][0] > errors["ours, T1"][0]
-    for delta, e in zip(example.deviations, errors["ours, T1"][1:]):
+    assert errors[OURS_T1][0] < 1e-5 and errors[THESIS_T1][0] > errors[OURS_T1][0]
+    for delta, e in zip(example.deviations, errors[OURS_T1][1:]):
         moved = u * (1 + delta)
         oracle = np.sqrt(np.mean(respond(plant, [moved / (1 + moved**2) - u / (1 + u**2)], 0.0)[1:] ** 2))
         assert abs(e - oracle) < 1e-3 * oracle
-    assert set(errors) == {"ours, T1", "ours, IT2", "thesis's sets, T1", "thesis's sets, IT2"}
+    assert set(errors) == {OURS_T1, OURS_IT2, THESIS_T1, THESIS_IT2}
+    assert [str(k) for k in (OURS_T1, THESIS_IT2)] == ["ours, T1", "thesis's sets, IT2"]
     assert all(r.shape == (1 + len(example.deviations), 102) for r in found.responses.values())
     from mrrsim.robustness.figures import plant_figure
 

@@ -41,6 +41,27 @@ FUNCTIONS = {  # name -> (inputs, f of the columns)
 }
 
 
+@dataclasses.dataclass(frozen=True)
+class System:
+    """Which system a row of a study is: whose (``ours``: our fit and design; ``thesis``: the
+    thesis's printed sets, consequents by (5.44)) and which type (``T1`` or ``IT2``)."""
+
+    origin: str
+    kind: str
+
+    @property
+    def owner(self) -> str:
+        """How a report names the origin: ``ours`` or ``thesis's sets``."""
+        return "ours" if self.origin == "ours" else "thesis's sets"
+
+    def __str__(self) -> str:
+        return f"{self.owner}, {self.kind}"
+
+
+OURS_T1, OURS_IT2 = System("ours", "T1"), System("ours", "IT2")
+THESIS_T1, THESIS_IT2 = System("thesis", "T1"), System("thesis", "IT2")
+
+
 def data(example: FunctionExample) -> tuple[np.ndarray, np.ndarray]:
     if example.function not in FUNCTIONS:
         raise ValueError(f"function {example.function!r} is not one of {sorted(FUNCTIONS)}")
@@ -74,14 +95,14 @@ def _published(
 
 @dataclasses.dataclass(frozen=True)
 class Study:
-    """One function's designs and indices: ``systems`` maps a row name ("ours, T1", "thesis's
-    sets, IT2", …) to (rule base, m, n, e), ``r`` the same names to R per ΔY_des per input."""
+    """One function's designs and indices: ``systems`` maps each :class:`System` to (rule base,
+    m, n, e), ``r`` the same keys to R per ΔY_des per input."""
 
     x: np.ndarray
     """The sampling points (P, n)."""
     design: RobustDesign
-    systems: dict[str, tuple[RuleBase, float, float, float]]
-    r: dict[str, list[np.ndarray]]
+    systems: dict[System, tuple[RuleBase, float, float, float]]
+    r: dict[System, list[np.ndarray]]
 
 
 def study(example: FunctionExample) -> Study:
@@ -103,12 +124,12 @@ def study(example: FunctionExample) -> Study:
         widths=example.widths,
     )
     systems = {
-        "ours, T1": (t1.base, 1.0, 0.0, t1.error),
-        "ours, IT2": (design.it2.base, design.it2.m, design.it2.n, design.it2.error),
+        OURS_T1: (t1.base, 1.0, 0.0, t1.error),
+        OURS_IT2: (design.it2.base, design.it2.m, design.it2.n, design.it2.error),
     }
     if example.published is not None:
-        systems["thesis's sets, T1"] = _published(example, x, y, True)
-        systems["thesis's sets, IT2"] = _published(example, x, y, False)
+        systems[THESIS_T1] = _published(example, x, y, True)
+        systems[THESIS_IT2] = _published(example, x, y, False)
     r = {
         name: [robustness_index(allowable_deviations(base, m, n, x, d, *caps), d) for d in example.dy_des]
         for name, (base, m, n, _) in systems.items()
@@ -116,7 +137,7 @@ def study(example: FunctionExample) -> Study:
     return Study(x, design, systems, r)
 
 
-def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[str, str]:
+def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[System, str]:
     """σ_l/σ and σ_u/σ of the IT2 rows against their T1 widths, as 'low–high' ranges."""
 
     def span(ratio) -> str:
@@ -124,11 +145,11 @@ def _width_ratios(example: FunctionExample, design: RobustDesign) -> dict[str, s
         return f"{low:.3f}" if np.isclose(low, high, rtol=1e-3) else f"{low:.3f}–{high:.3f}"
 
     t1 = design.t1.sigma_lower
-    shown = {"ours, IT2": (span(design.it2.sigma_lower / t1), span(design.it2.sigma_upper / t1))}
+    shown = {OURS_IT2: (span(design.it2.sigma_lower / t1), span(design.it2.sigma_upper / t1))}
     if example.published is not None:
         inputs = example.published.inputs
         sigma = np.concatenate([i.sigma for i in inputs])
-        shown["thesis's sets, IT2"] = tuple(
+        shown[THESIS_IT2] = tuple(
             span(np.concatenate([getattr(i, side) for i in inputs]) / sigma) for side in ("sigma_lower", "sigma_upper")
         )
     return {name: f"{low} | {high}" for name, (low, high) in shown.items()}
@@ -186,10 +207,10 @@ def report(example: FunctionExample, result: Study) -> str:
     r, e = result.r, {name: row[3] for name, row in result.systems.items()}
     lines.append(
         f"Our design: (5.46) chooses {result.design.chosen}; RPI (5.48) at the first ΔY_des = "
-        f"{rpis(r['ours, T1'][0], r['ours, IT2'][0])}, EPI (5.47) = {epi(e['ours, T1'], e['ours, IT2']):.2f} %."
+        f"{rpis(r[OURS_T1][0], r[OURS_IT2][0])}, EPI (5.47) = {epi(e[OURS_T1], e[OURS_IT2]):.2f} %."
     )
     if example.published is not None:
-        t1, it2 = "thesis's sets, T1", "thesis's sets, IT2"
+        t1, it2 = THESIS_T1, THESIS_IT2
         lines.append(f"The thesis's sets: RPI = {rpis(r[t1][0], r[it2][0])}, EPI = {epi(e[t1], e[it2]):.2f} %.")
     if k == 1 and example.alpha >= max(example.dy_des) and example.beta >= max(example.dy_des):
         # One input: the allowance at a point is ΔY_des/|ŷ′|, so R → 1/max|f′| as ŷ → f (an
@@ -282,8 +303,8 @@ class Identification:
 
     studies: list[Study]
     truth: np.ndarray
-    responses: dict[str, np.ndarray]
-    errors: dict[str, list[float]]
+    responses: dict[System, np.ndarray]
+    errors: dict[System, list[float]]
 
 
 def identify(example: PlantExample) -> Identification:
@@ -340,10 +361,10 @@ def analyse_plant(example: PlantExample, figures: Path | None = None) -> str:
         lines.append("| thesis, T1 | – | " + " | ".join(f"{v:g}" for v in t.e_t1) + " |")
         lines.append("| thesis, IT2 | – | " + " | ".join(f"{v:g}" for v in t.e_it2) + " |")
     lines.append("")
-    pairs = [(who, f"{who}, T1", f"{who}, IT2") for who in ("ours", "thesis's sets") if f"{who}, IT2" in errors]
-    for who, t1, it2 in pairs:
+    pairs = [(t1, it2) for t1, it2 in ((OURS_T1, OURS_IT2), (THESIS_T1, THESIS_IT2)) if it2 in errors]
+    for t1, it2 in pairs:
         shown = ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(errors[t1][1:], errors[it2][1:]))
-        lines.append(f"EPI (5.47) of {who} per δ: {shown}.")
+        lines.append(f"EPI (5.47) of {t1.owner} per δ: {shown}.")
     if t.table:
         recomputed = ", ".join(f"{epi(a, b):.2f} %" for a, b in zip(t.e_t1, t.e_it2))
         quoted = ", ".join(f"{v} %" for v in table(t.table).epi)
