@@ -14,6 +14,7 @@ from mrrsim.fuzzy import (
     GeneralizedBell,
     IntervalSet,
     Trapezoidal,
+    VShape,
     gaussian_uncertain_mean,
     gaussian_uncertain_std,
     triangular,
@@ -26,13 +27,15 @@ heights = st.floats(0.2, 1.0)
 
 @st.composite
 def membership_functions(draw):
-    kind = draw(st.sampled_from(["gauss", "trap", "tri", "left", "right", "bell", "plateau", "farthest"]))
+    kind = draw(st.sampled_from(["gauss", "trap", "tri", "left", "right", "bell", "plateau", "farthest", "v"]))
     c = draw(st.floats(-2, 2))
     h = draw(heights)
     if kind == "gauss":
         return Gaussian(c, draw(widths), h)
     if kind == "bell":
         return GeneralizedBell(draw(widths), draw(st.floats(0.6, 4.0)), c, h)
+    if kind == "v":
+        return VShape(c, draw(widths), h)
     if kind in ("plateau", "farthest"):
         cls = GaussianPlateau if kind == "plateau" else GaussianFarthestMean
         return cls(c, c + draw(st.floats(0, 2)), draw(widths), h)
@@ -49,7 +52,7 @@ def membership_functions(draw):
 
 
 def _kinks(mf):
-    if isinstance(mf, Trapezoidal):
+    if isinstance(mf, (Trapezoidal, VShape)):
         return mf.breakpoints()
     if isinstance(mf, GaussianFarthestMean):
         return np.array([0.5 * (mf.left_mean + mf.right_mean)])
@@ -67,6 +70,19 @@ def test_derivative_equals_central_difference(mf, x):
     assume(np.all(np.abs(x - _kinks(mf)) > 1e-4))
     fd = (mf(x + h) - mf(x - h)) / (2 * h)
     assert float(mf.derivative(x)) == pytest.approx(float(fd), rel=1e-5, abs=1e-6)
+
+
+def test_v_shape_is_the_triangles_complement_by_hand():
+    """ "About ±2" around 0: μ(1) = 1/2, μ(±3) = 1, μ(0) = 0; ∂μ/∂x = ±1/2 inside, 0 outside; and
+    1 − triangular(−2, 0, 2) everywhere (the pendulum's "about ±π/2" beside its "about 0")."""
+    v = VShape(0.0, 2.0)
+    assert (v(1.0), v(-3.0), v(3.0), v(0.0)) == (0.5, 1.0, 1.0, 0.0)
+    assert (v.derivative(1.0), v.derivative(-1.0), v.derivative(2.5)) == (0.5, -0.5, 0.0)
+    x = np.linspace(-5, 5, 1001)
+    np.testing.assert_allclose(v(x), 1 - triangular(-2.0, 0.0, 2.0)(x), atol=1e-15)
+    assert np.all(v.second_derivative(x) == 0) and sorted(v.breakpoints()) == [-2.0, 0.0, 2.0]
+    with pytest.raises(ValueError, match="half_width must be finite and > 0"):
+        VShape(0.0, 0.0)
 
 
 def test_gaussian_hand_values():

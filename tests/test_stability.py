@@ -26,7 +26,7 @@ from mrrsim.stability import (
 from mrrsim.stability.lmi import Lmi
 from mrrsim.stability.siso import vertex_matrices
 from mrrsim.stability.siso_case import loop_and_sets
-from mrrsim.stability.siso_sim import falsify_rules, falsify_weights, firing_interval, simulate
+from mrrsim.stability.siso_sim import falsify_rules, falsify_weights, simulate
 
 CASE_A = SisoLoop(a=[[2.3, -2.0], [1.5, -1.0]], b=[0.7, 0.01], c=[[-0.9, -1.08], [1.4, -2.1]])
 TABLE_3_1 = {
@@ -160,8 +160,12 @@ def test_bad_loops_are_rejected():
 def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsification():
     case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
     loop, sets = loop_and_sets(case)
-    lower, upper = firing_interval(sets.plant, np.array([0.5, -1.0]))
+    lower, upper = sets.plant_rules.firing_interval(np.array([0.5, -1.0]))
     assert (lower <= upper).all() and (lower > 0).all()
+    # The core's rule base against the product of each rule's grades by hand (3.56)–(3.57).
+    for k, got in enumerate((lower, upper)):
+        hand = [np.prod([float(s.interval(x)[k]) for s, x in zip(rule, (0.5, -1.0))]) for rule in sets.plant]
+        np.testing.assert_allclose(got, hand, rtol=1e-15)
     x = simulate(loop, sets, case.m, case.n, 0.2, 0.2, case.history, 40)
     assert x[:2].tolist() == [0.1, 0.01] and abs(x[-5:]).max() < 1e-6  # Fig. 3.3: settles within ~15 samples
     P = solve(vertex_lmis(loop, case.m, case.n, 0.2, 0.2), 2).P
@@ -434,13 +438,13 @@ def test_tuning_bounds_contain_every_sampled_m_and_n_and_tighten_with_the_tolera
     case = validate(read_yaml(configs_dir() / "stability" / "case_a.yaml"), SisoStabilityCase, "case_a")
     loop, sets = loop_and_sets(case)
     box = np.array([case.state_box] * 2)
-    firing = lambda x: firing_interval(sets.controller, x)  # noqa: E731
+    firing = sets.controller_rules.firing_interval
     loose, tight = (tuning_bounds(loop.c, firing, box, 21, tol) for tol in (0.01, 0.05))
     assert loose.excluded < tight.excluded
     assert loose.m[0] <= tight.m[0] <= tight.m[1] <= loose.m[1]
     rng = np.random.default_rng(6)
     for state in rng.uniform(*case.state_box, size=(200, 2)):
-        lower, upper = firing_interval(sets.controller, state)
+        lower, upper = sets.controller_rules.firing_interval(state)
         y = loop.c @ state
         if min(abs(lower @ y / lower.sum()), abs(upper @ y / upper.sum())) > 0.3:  # far from the excluded zeros
             m, n = wu_mendel_weights(lower, upper, y)
@@ -525,7 +529,7 @@ def test_algorithm1_recovers_a_plant_up_to_the_scale_of_m_and_n():
     _, sets = loop_and_sets(case)
     rng = np.random.default_rng(8)
     x = rng.uniform(*case.state_box, size=(300, 2))
-    firing = [firing_interval(sets.plant, s) for s in x]
+    firing = [sets.plant_rules.firing_interval(s) for s in x]
     fl, fu = np.array([f[0] for f in firing]), np.array([f[1] for f in firing])
     theta = np.array([0.5, -0.2, 2.3, 1.5, -2.0, -1.0])  # [a¹₀, a²₀, a¹₁, a²₁, a¹₂, a²₂]
     phi_l, phi_u = regressors(fl, fu, x)

@@ -5,7 +5,7 @@ the inference engines of Chapters 2–3 (exact KM, EKM, EIASC, the Wu–Mendel b
 Nie–Tan, the T1 weighted average), and :class:`FuzzySystem` tying them together.
 """
 
-from mrrsim.fuzzy.closed_form import nie_tan, tsk1, tsk2, tsk3, tsk4, tsk5, weighted_average
+from mrrsim.fuzzy.closed_form import nie_tan, normalised_firing, tsk1, tsk2, tsk3, tsk4, tsk5, weighted_average
 from mrrsim.fuzzy.coverage import CoverageError
 from mrrsim.fuzzy.engines import ENGINES, Engine, resolve_engine
 from mrrsim.fuzzy.interval_sets import IntervalSet, gaussian_uncertain_mean, gaussian_uncertain_std
@@ -17,6 +17,7 @@ from mrrsim.fuzzy.membership import (
     GeneralizedBell,
     MembershipFunction,
     Trapezoidal,
+    VShape,
     triangular,
 )
 from mrrsim.fuzzy.rules import LinearConsequents, RuleBase
@@ -41,6 +42,7 @@ __all__ = [
     "RuleBase",
     "TNORMS",
     "Trapezoidal",
+    "VShape",
     "TypeReduced",
     "UncertaintyBounds",
     "eiasc",
@@ -50,6 +52,7 @@ __all__ = [
     "karnik_mendel",
     "macvicar_whelan_rule_base",
     "nie_tan",
+    "normalised_firing",
     "resolve_engine",
     "triangular",
     "tsk1",

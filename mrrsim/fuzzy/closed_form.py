@@ -108,6 +108,15 @@ def tsk3_weights(f: ArrayLike, q: ArrayLike) -> FloatArray:
     return tsk4_weights(f, q, 1.0 - np.asarray(q, dtype=float))
 
 
+def normalised_firing(f: ArrayLike, bound: str = "lower") -> FloatArray:
+    """w = fⁱ/Σf over the last axis, the normalised firing strengths of (3.109) and (5.2)–(5.3);
+    raises :class:`~mrrsim.fuzzy.CoverageError` naming ``bound`` where Σf is not positive."""
+    f = np.asarray(f, dtype=float)
+    s = f.sum(axis=-1, keepdims=True)
+    require_coverage(s[..., 0], bound)
+    return f / s
+
+
 def weighted_average_weights(f: ArrayLike) -> FloatArray:
     """φ of the T1 output (2.3): fⁱ / Σf, from the lower (= T1) firing strengths."""
     f, s = _firing_sums(f)

@@ -214,6 +214,40 @@ def triangular(a: ArrayLike, b: ArrayLike, c: ArrayLike, height: ArrayLike = 1.0
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
+class VShape(MembershipFunction):
+    """μ(x) = h·min(1, |x − c|/w): "about ±w" around ``center`` c, the complement 1 − μ of the
+    triangle ``triangular(c − w, c, c + w)`` (h = 1), as the pendulum and car cases of Sec. 3.5
+    pair them. At x = c the derivative is taken as 0 (the two one-sided ones are ±h/w)."""
+
+    center: ArrayLike
+    half_width: ArrayLike
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("center", "half_width", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        if np.any(~(self.half_width > 0)) or np.any(~np.isfinite(self.half_width)):
+            raise ValueError(f"VShape.half_width must be finite and > 0, got {self.half_width}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        distance = np.abs(np.asarray(x, dtype=float) - self.center)
+        return self.height * np.minimum(1.0, distance / self.half_width)
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        offset = np.asarray(x, dtype=float) - self.center
+        inside = np.abs(offset) < self.half_width
+        return self.height * np.where(inside, np.sign(offset) / self.half_width, 0.0)
+
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        """0: piecewise linear."""
+        return np.zeros(np.broadcast_shapes(np.shape(np.asarray(x, dtype=float)), np.shape(self.center)))
+
+    def breakpoints(self) -> FloatArray:
+        c, w = np.ravel(self.center), np.ravel(self.half_width)
+        return np.concatenate([c - w, c, c + w])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
 class GeneralizedBell(MembershipFunction):
     """μ(x) = h / (1 + |(x − c)/a|^(2b)), with width ``a`` > 0 and slope ``b`` > 0.
 

@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-from mrrsim.fuzzy import wu_mendel_weights
+from mrrsim.fuzzy import weighted_average, wu_mendel_weights
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,7 +48,7 @@ def tuning_bounds(
     for state in states:
         lower, upper = firing(state)
         y = coefficients @ state
-        low, up = lower @ y / lower.sum(), upper @ y / upper.sum()
+        low, up = weighted_average(lower, y), weighted_average(upper, y)
         if abs(low) < tol * scale or abs(up) < tol * scale:
             excluded += 1
             continue

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from mrrsim.config.stability import TsCase
+from mrrsim.fuzzy import tsk5
 from mrrsim.stability.bounds import TuningBounds, bounds_table, tuning_bounds
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import memberships
@@ -55,8 +56,7 @@ def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> Car
     for _ in range(int(case.duration)):
         q = memberships(x[0], 0.0, math.pi)[0]
         lower, upper = memberships(x[0], spread, math.pi)
-        rules = np.einsum("jpn,n->jp", loop.F, x)
-        u = mp * (lower @ rules) / lower.sum() + np_ * (upper @ rules) / upper.sum()
+        u = tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), mp, np_)
         if case.steering_limit is not None:
             u = np.clip(u, -case.steering_limit, case.steering_limit)
         x = np.einsum("i,ink,k->n", q / q.sum(), loop.A, x) + np.einsum("i,inp,p->n", q / q.sum(), loop.b, u)

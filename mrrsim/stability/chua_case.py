@@ -30,6 +30,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from mrrsim.config.stability import TsCase
+from mrrsim.fuzzy import tsk5
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
 
@@ -87,8 +88,7 @@ def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> Chu
         if t < case.control_on:
             return circuit(x, np.zeros(3))
         lower, upper = memberships(x[0], slopes, spread)
-        rules = np.einsum("jpn,n->jp", loop.F, x)
-        return circuit(x, mp * (lower @ rules) / lower.sum() + np_ * (upper @ rules) / upper.sum())
+        return circuit(x, tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), mp, np_))
 
     t = np.arange(0.0, case.duration, 0.001)
     solution = solve_ivp(rhs, (0.0, case.duration), case.initial, t_eval=t, rtol=1e-9, atol=1e-11, max_step=0.005)

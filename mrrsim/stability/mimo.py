@@ -25,6 +25,7 @@ from typing import Callable
 import cvxpy as cp
 import numpy as np
 
+from mrrsim.fuzzy import normalised_firing
 from mrrsim.stability.lmi import Falsification, Lmi, Matrix
 
 
@@ -90,22 +91,20 @@ def vertex_set(loop: TsLoop, mp: float, np_: float) -> dict[str, np.ndarray]:
     return {f"G{i + 1}{j + 1}{l + 1}": G[i, j, l] for i, j, l in itertools.product(range(loop.rules), repeat=3)}
 
 
-def _weights(values) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
-    if not values.sum() > 0:
-        raise ValueError("firing strengths must not all be zero")
-    return values / values.sum()
+def _normalised(q, w_lower, w_upper) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The plant's and the controller's lower and upper normalised firing strengths (3.109)."""
+    return normalised_firing(q, "plant"), normalised_firing(w_lower, "lower"), normalised_firing(w_upper, "upper")
 
 
 def closed_loop(loop: TsLoop, mp: float, np_: float, q, w_lower, w_upper) -> np.ndarray:
     """The closed-loop matrix of (3.108) at given firing strengths."""
-    g = np.einsum("i,j,l->ijl", _weights(q), _weights(w_lower), _weights(w_upper))
+    g = np.einsum("i,j,l->ijl", *_normalised(q, w_lower, w_upper))
     return np.einsum("ijl,ijlnk->nk", g, loop.G(mp, np_))
 
 
 def reduced_closed_loop(loop: TsLoop, mp: float, np_: float, q, w_lower, w_upper) -> np.ndarray:
     """(3.117): Σ v_t H_t / Σ v_t with the weights v_t of (3.115)."""
-    g = np.einsum("i,j,l->ijl", _weights(q), _weights(w_lower), _weights(w_upper))
+    g = np.einsum("i,j,l->ijl", *_normalised(q, w_lower, w_upper))
     G, r = loop.G(mp, np_), loop.rules
     total, weight = np.zeros((loop.order,) * 2), 0.0
     for i in range(r):

@@ -4,7 +4,7 @@ controllers, simulated with ``scipy.integrate.solve_ivp``.
 The T1 TS model (3.134)–(3.135) and its gains (3.136) come from Tanaka and Wang's design
 [141]. Controllers: linear u = f¹x; T1 TS u = Σw_jf^jx/Σw_j; the nonlinear controller (3.133);
 IT2 TS u = m′Σw̲_jf^jx/Σw̲_j + n′Σw̄_jf^jx/Σw̄_j (3.104). Fig. 3.5's MFs are not in the text;
-:func:`memberships` documents the choice.
+:func:`angle_sets` documents the choice.
 
 Transient measures, for a regulation from x₁(0) to 0: the **rise time** is the time from the
 first |x₁| ≤ 0.9|x₁(0)| to the first |x₁| ≤ 0.1|x₁(0)|; the **settling time** is the last time
@@ -15,11 +15,14 @@ first |x₁| ≤ 0.9|x₁(0)| to the first |x₁| ≤ 0.1|x₁(0)|; the **settli
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
+
+from mrrsim.fuzzy import IntervalSet, VShape, triangular, tsk5
 
 HALF_PI = math.pi / 2
 
@@ -56,18 +59,28 @@ class Pendulum:
         )
 
 
-def memberships(x1: float, spread: float, half_width: float = HALF_PI) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper grades of "about 0" and "about ±``half_width``" on an angle (rad).
+@functools.lru_cache(maxsize=32)
+def angle_sets(spread: float, half_width: float = HALF_PI) -> tuple[IntervalSet, IntervalSet]:
+    """The IT2 sets "about 0" and "about ±``half_width``" on an angle (rad), from the fuzzy core.
 
     Chosen for Figs. 3.5 and 3.9: the T1 sets are the triangle μ₀ = max(0, 1 − |x|/w) and its
-    complement μ₁ = 1 − μ₀ (a partition of unity on |x| ≤ w); the IT2 sets widen and narrow
-    the triangle by ``spread``: upper μ̄₀ uses half-width (1 + spread)·w, lower μ̲₀ uses
+    complement μ₁ = 1 − μ₀ = min(1, |x|/w) (a partition of unity on |x| ≤ w); the IT2 sets widen
+    and narrow the triangle by ``spread``: upper μ̄₀ has half-width (1 + spread)·w, lower μ̲₀
     (1 − spread)·w, and "about ±w" takes the complements (μ̲₁ = 1 − μ̄₀, μ̄₁ = 1 − μ̲₀).
     ``spread`` = 0 gives the T1 sets."""
-    r = abs(x1)
-    upper0 = max(0.0, 1 - r / ((1 + spread) * half_width))
-    lower0 = max(0.0, 1 - r / ((1 - spread) * half_width)) if spread < 1 else 0.0
-    return np.array([lower0, 1 - upper0]), np.array([upper0, 1 - lower0])
+    if not 0 <= spread < 1:
+        raise ValueError(f"spread must lie in [0, 1), got {spread}")
+    narrow, wide = (1 - spread) * half_width, (1 + spread) * half_width
+    about_zero = IntervalSet(triangular(-narrow, 0.0, narrow), triangular(-wide, 0.0, wide))
+    about_w = IntervalSet(VShape(0.0, wide), VShape(0.0, narrow))
+    return about_zero, about_w
+
+
+def memberships(x1: float, spread: float, half_width: float = HALF_PI) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper grades of "about 0" and "about ±``half_width``" at the angle ``x1``
+    (:func:`angle_sets`): ([μ̲₀, μ̲₁], [μ̄₀, μ̄₁])."""
+    (lower0, upper0), (lower1, upper1) = (s.interval(x1) for s in angle_sets(spread, half_width))
+    return np.array([lower0, lower1], dtype=float), np.array([upper0, upper1], dtype=float)
 
 
 def ts_control(F: np.ndarray, mp: float, np_: float, spread: float) -> Callable[[np.ndarray], float]:
@@ -75,8 +88,7 @@ def ts_control(F: np.ndarray, mp: float, np_: float, spread: float) -> Callable[
 
     def control(x: np.ndarray) -> float:
         lower, upper = memberships(x[0], spread)
-        rules = F @ x
-        return mp * (lower @ rules) / lower.sum() + np_ * (upper @ rules) / upper.sum()
+        return float(tsk5(lower, upper, F @ x, mp, np_))
 
     return control
 

@@ -27,6 +27,7 @@ import itertools
 import cvxpy as cp
 import numpy as np
 
+from mrrsim.fuzzy import normalised_firing
 from mrrsim.stability.lmi import Certificate, Lmi, LmiProblem, Matrix
 
 
@@ -209,19 +210,14 @@ class TuningSearch:
         return self.problem.solve(check=self.lmis(mp, np_))
 
 
-def _normalised(weights: np.ndarray) -> np.ndarray:
-    weights = np.asarray(weights, dtype=float)
-    total = weights.sum()
-    if not total > 0:
-        raise ValueError("firing strengths must not all be zero")
-    return weights / total
+_BOUNDS = ("plant lower", "plant upper", "controller lower", "controller upper")
 
 
 def closed_loop(
     loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
 ) -> np.ndarray:
     """C(x) of the loop itself at given firing strengths: (3.55) substituted into (3.62)."""
-    wl, wu, vl, vu = (_normalised(w) for w in (f_lower, f_upper, v_lower, v_upper))
+    wl, wu, vl, vu = (normalised_firing(w, b) for w, b in zip((f_lower, f_upper, v_lower, v_upper), _BOUNDS))
     gain = m * wl @ loop.b + n * wu @ loop.b
     row = m * wl @ loop.a + n * wu @ loop.a + gain * (mp * vl @ loop.c + np_ * vu @ loop.c)
     return companion(row)
@@ -231,7 +227,7 @@ def thesis_closed_loop(
     loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
 ) -> np.ndarray:
     """C of (3.69) at given firing strengths: the weighted sum of A_i and B_{i,l} as printed."""
-    wl, wu, vl, vu = (_normalised(w) for w in (f_lower, f_upper, v_lower, v_upper))
+    wl, wu, vl, vu = (normalised_firing(w, b) for w, b in zip((f_lower, f_upper, v_lower, v_upper), _BOUNDS))
     A, B = loop.A, loop.B
     return (
         m * np.einsum("i,ikj->kj", wl, A)

@@ -14,7 +14,7 @@ from mrrsim.fuzzy import IntervalSet, gaussian_uncertain_std
 from mrrsim.stability.bounds import TuningBounds, bounds_table, inside, tuning_bounds
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
-from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, firing_interval, simulate
+from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, simulate
 
 
 def _set(g: IT2Gaussian) -> IntervalSet:
@@ -121,10 +121,11 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
     bounds = {}
     states = np.array([box] * loop.order)
     for tol in (0.01, 0.05):
-        for name, coefficients, rules in (("controller", loop.c, sets.controller), ("plant", loop.a, sets.plant)):
-            bounds[f"{name}, tol {tol:.0%}"] = tuning_bounds(
-                coefficients, lambda x, rules=rules: firing_interval(rules, x), states, tol=tol
-            )
+        for name, coefficients, rules in (
+            ("controller", loop.c, sets.controller_rules),
+            ("plant", loop.a, sets.plant_rules),
+        ):
+            bounds[f"{name}, tol {tol:.0%}"] = tuning_bounds(coefficients, rules.firing_interval, states, tol=tol)
     grid_mp = grid_np = grid_thesis = grid_vertex = None
     choice = {}
     if case.grid is not None:

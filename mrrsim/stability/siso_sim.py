@@ -9,13 +9,23 @@ Rule antecedents are IT2 sets, one per delayed state x(k−j+1), combined by the
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Callable, Sequence
 
 import numpy as np
 
-from mrrsim.fuzzy import IntervalSet
+from mrrsim.fuzzy import IntervalSet, LinearConsequents, RuleBase
 from mrrsim.stability.lmi import Falsification
 from mrrsim.stability.siso import SisoLoop, closed_loop
+
+
+def rule_base(rules: Sequence[Sequence[IntervalSet]]) -> RuleBase:
+    """The antecedents as a fuzzy-core rule base over the delay-line state: rule i has the set
+    ``rules[i][j]`` on x(k−j), product t-norm (3.56)–(3.57); its consequents are unused (zero)."""
+    order = len(rules[0])
+    terms = [[sets[j] for sets in rules] for j in range(order)]
+    antecedents = np.repeat(np.arange(len(rules))[:, None], order, axis=1)
+    return RuleBase(terms, antecedents, LinearConsequents(np.zeros((len(rules), order + 1))))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -25,16 +35,13 @@ class SisoSets:
     plant: Sequence[Sequence[IntervalSet]]
     controller: Sequence[Sequence[IntervalSet]]
 
+    @functools.cached_property
+    def plant_rules(self) -> RuleBase:
+        return rule_base(self.plant)
 
-def firing_interval(rules: Sequence[Sequence[IntervalSet]], state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper firing strength of every rule at the delay-line state, product t-norm."""
-    lower, upper = np.ones(len(rules)), np.ones(len(rules))
-    for r, sets in enumerate(rules):
-        for s, x in zip(sets, state):
-            lo, up = s.interval(x)
-            lower[r] *= float(lo)
-            upper[r] *= float(up)
-    return lower, upper
+    @functools.cached_property
+    def controller_rules(self) -> RuleBase:
+        return rule_base(self.controller)
 
 
 def simulate(
@@ -47,8 +54,8 @@ def simulate(
         raise ValueError(f"need {order} initial samples, got {len(x)}")
     for _ in range(steps):
         state = np.array(x[::-1][:order])  # [x(k), x(k−1), …]
-        vl, vu = firing_interval(sets.controller, state)
-        fl, fu = firing_interval(sets.plant, state)
+        vl, vu = sets.controller_rules.firing_interval(state)
+        fl, fu = sets.plant_rules.firing_interval(state)
         C = closed_loop(loop, m, n, mp, np_, fl, fu, vl, vu)
         x.append(float(C[0] @ state))
     return np.array(x)
