@@ -13,6 +13,7 @@ from mrrsim.fuzzy import (
     GaussianPlateau,
     GeneralizedBell,
     IntervalSet,
+    SectorWeight,
     Trapezoidal,
     VShape,
     gaussian_uncertain_mean,
@@ -27,7 +28,8 @@ heights = st.floats(0.2, 1.0)
 
 @st.composite
 def membership_functions(draw):
-    kind = draw(st.sampled_from(["gauss", "trap", "tri", "left", "right", "bell", "plateau", "farthest", "v"]))
+    kinds = ["gauss", "trap", "tri", "left", "right", "bell", "plateau", "farthest", "v", "sector"]
+    kind = draw(st.sampled_from(kinds))
     c = draw(st.floats(-2, 2))
     h = draw(heights)
     if kind == "gauss":
@@ -36,6 +38,9 @@ def membership_functions(draw):
         return GeneralizedBell(draw(widths), draw(st.floats(0.6, 4.0)), c, h)
     if kind == "v":
         return VShape(c, draw(widths), h)
+    if kind == "sector":  # Chua's resistor: slope −2 inside |x| ≤ corner, 0.1 beyond
+        shift, complement = draw(st.floats(-0.3, 0.3)), draw(st.sampled_from([0.0, 1.0]))
+        return SectorWeight(-2.0, 0.1, draw(st.floats(0.3, 1.5)), -2.0, -0.23, shift, complement, h)
     if kind in ("plateau", "farthest"):
         cls = GaussianPlateau if kind == "plateau" else GaussianFarthestMean
         return cls(c, c + draw(st.floats(0, 2)), draw(widths), h)
@@ -52,7 +57,7 @@ def membership_functions(draw):
 
 
 def _kinks(mf):
-    if isinstance(mf, (Trapezoidal, VShape)):
+    if isinstance(mf, (Trapezoidal, VShape, SectorWeight)):
         return mf.breakpoints()
     if isinstance(mf, GaussianFarthestMean):
         return np.array([0.5 * (mf.left_mean + mf.right_mean)])
@@ -83,6 +88,20 @@ def test_v_shape_is_the_triangles_complement_by_hand():
     assert np.all(v.second_derivative(x) == 0) and sorted(v.breakpoints()) == [-2.0, 0.0, 2.0]
     with pytest.raises(ValueError, match="half_width must be finite and > 0"):
         VShape(0.0, 0.0)
+
+
+def test_sector_weight_by_hand():
+    """Chua's resistor (slope −2 inside |x| ≤ 1, 0.1 beyond) in the sector [−2, −0.23]: at x = 2,
+    φ = g(2)/2 = (0.2 − 2.1)/2 = −0.95, so m = (−0.23 + 0.95)/1.77 = 0.40678; inside, φ = −2 and
+    m = 1; m = 0 at |x| = 2.1/0.33 = 6.364; shifted by +0.1 it is 0.50678, its complement 0.59322."""
+    m1 = SectorWeight(-2.0, 0.1, 1.0, -2.0, -0.23)
+    assert m1(2.0) == pytest.approx(0.72 / 1.77) and m1(-2.0) == pytest.approx(0.72 / 1.77)
+    assert m1(0.5) == 1.0 and m1(0.0) == 1.0 and m1(6.4) == 0.0 and m1(6.3) > 0
+    assert SectorWeight(-2.0, 0.1, 1.0, -2.0, -0.23, 0.1)(2.0) == pytest.approx(0.72 / 1.77 + 0.1)
+    assert SectorWeight(-2.0, 0.1, 1.0, -2.0, -0.23, 0.1, 1)(2.0) == pytest.approx(1 - 0.72 / 1.77 - 0.1)
+    assert np.isclose(np.abs(m1.breakpoints()), 2.1 / 0.33).any()
+    with pytest.raises(ValueError, match="corner > 0"):
+        SectorWeight(-2.0, 0.1, 0.0, -2.0, -0.23)
 
 
 def test_gaussian_hand_values():

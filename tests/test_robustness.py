@@ -142,7 +142,7 @@ def test_bad_input_names_the_argument():
 
 
 def test_mf_second_derivatives_against_central_differences():
-    from mrrsim.fuzzy import GaussianFarthestMean, GaussianPlateau, GeneralizedBell, Trapezoidal
+    from mrrsim.fuzzy import GaussianFarthestMean, GaussianPlateau, GeneralizedBell, SectorWeight, Trapezoidal
 
     x = np.linspace(-2, 2, 41) + 0.0123  # off the kinks
     for mf in (
@@ -152,6 +152,8 @@ def test_mf_second_derivatives_against_central_differences():
         GeneralizedBell(0.8, 2.5, 0.1),
         GeneralizedBell(0.8, 0.8, 0.1),
         Trapezoidal(-1, -0.5, 0.5, 1),
+        SectorWeight(-2.0, 0.1, 0.5, -2.0, -0.23, 0.1),
+        SectorWeight(-2.0, 0.1, 0.5, -2.0, -0.23, -0.1, complement=1),
     ):
         h = 1e-5
         fd = (mf.derivative(x + h) - mf.derivative(x - h)) / (2 * h)

@@ -214,6 +214,89 @@ def triangular(a: ArrayLike, b: ArrayLike, c: ArrayLike, height: ArrayLike = 1.0
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
+class SectorWeight(MembershipFunction):
+    """The weight of the lower sector in an exact sector model of a saturating piecewise-linear
+    nonlinearity g (slope ``inner`` on |x| ≤ ``corner``, ``outer`` beyond, through 0): with
+    φ(x) = g(x)/x, m(x) = clip((G₂ − φ(x))/(G₂ − G₁), 0, 1) for the sector slopes G₁ = ``low``
+    and G₂ = ``high``, and μ(x) = clip(m(x) + ``shift``, 0, 1), or 1 − that with ``complement``
+    = 1 (the other sector's weight). A ``shift`` of ∓s gives an IT2 pair's lower and upper
+    functions, as Chua's circuit in case d of Sec. 3.5 uses them (M1, M2 of Fig. 3.13).
+
+    Outside the corner φ = outer + (inner − outer)·corner/|x|, so m′ = B·sign(x)/x² and
+    m″ = −2B/|x|³ with B = (inner − outer)·corner/(G₂ − G₁); inside, and where a clip binds,
+    both are 0. ``height`` scales the whole function, as for every set.
+    """
+
+    inner: ArrayLike
+    outer: ArrayLike
+    corner: ArrayLike
+    low: ArrayLike
+    high: ArrayLike
+    shift: ArrayLike = 0.0
+    complement: ArrayLike = 0.0
+    height: ArrayLike = 1.0
+    _fields: ClassVar[tuple[str, ...]] = ("inner", "outer", "corner", "low", "high", "shift", "complement", "height")
+
+    def __post_init__(self) -> None:
+        self._init_arrays()
+        if (
+            np.any(~(self.corner > 0))
+            or np.any(self.low == self.high)
+            or np.any((self.complement != 0) & (self.complement != 1))
+        ):
+            raise ValueError(
+                f"SectorWeight needs corner > 0, low != high and complement 0 or 1; got corner={self.corner}, "
+                f"low={self.low}, high={self.high}, complement={self.complement}"
+            )
+
+    def _sector(self, x: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """m(x) unclipped, |x| and whether |x| is past the corner."""
+        x = np.asarray(x, dtype=float)
+        r = np.abs(x)
+        outside = r >= self.corner
+        g = np.where(outside, self.outer * x + np.sign(x) * (self.inner - self.outer) * self.corner, self.inner * x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(r < 1e-12, self.inner, g / x)  # φ = g(x)/x, its limit at 0
+        return (self.high - ratio) / (self.high - self.low), r, outside
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        m, _, _ = self._sector(x)
+        mu = np.clip(np.clip(m, 0.0, 1.0) + self.shift, 0.0, 1.0)
+        return self.height * np.where(self.complement == 1, 1.0 - mu, mu)
+
+    def _active(self, x: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """B, |x|, and where neither clip binds and |x| is past the corner (the derivatives live there)."""
+        m, r, outside = self._sector(x)
+        shifted = m + self.shift
+        active = outside & (m > 0) & (m < 1) & (shifted > 0) & (shifted < 1)
+        b = (self.inner - self.outer) * self.corner / (self.high - self.low)
+        sign = np.where(self.complement == 1, -1.0, 1.0)
+        return self.height * sign * b, r, active
+
+    def derivative(self, x: ArrayLike) -> FloatArray:
+        b, r, active = self._active(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(active, b * np.sign(np.asarray(x, dtype=float)) / (r * r), 0.0)
+
+    def second_derivative(self, x: ArrayLike) -> FloatArray:
+        b, r, active = self._active(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(active, -2.0 * b / (r * r * r), 0.0)
+
+    def breakpoints(self) -> FloatArray:
+        """±corner, 0, and ± every radius past the corner where m or m + shift reaches 0 or 1."""
+        a = (self.high - self.outer) / (self.high - self.low)
+        b = (self.inner - self.outer) * self.corner / (self.high - self.low)
+        points = [np.zeros(1), np.ravel(self.corner), -np.ravel(self.corner)]
+        for level in (0.0, 1.0, -self.shift, 1.0 - self.shift):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                radius = np.ravel(b / (a - level))  # m(r) = a − b/r = level
+            radius = radius[np.isfinite(radius) & (radius > np.min(self.corner))]
+            points += [radius, -radius]
+        return np.concatenate(points)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
 class VShape(MembershipFunction):
     """μ(x) = h·min(1, |x − c|/w): "about ±w" around ``center`` c, the complement 1 − μ of the
     triangle ``triangular(c − w, c, c + w)`` (h = 1), as the pendulum and car cases of Sec. 3.5

@@ -10,7 +10,7 @@ With the printed values the uncontrolled circuit settles to an equilibrium near 
 oscillating as Fig. 3.14 shows.
 
 Fig. 3.13's sets M1, M2 on x₁ are not in the text. Chosen: the sector weights of the model,
-M1 = clip((G₂ − g(x₁)/x₁)/(G₂ − G₁), 0, 1) and M2 = 1 − M1, where G₁ = Ga = −2 and G₂ ≈ −0.23
+M1 = clip((G₂ − g(x₁)/x₁)/(G₂ − G₁), 0, 1) (the fuzzy core's SectorWeight) and M2 = 1 − M1, where G₁ = Ga = −2 and G₂ ≈ −0.23
 are the resistor slopes A1 and A2 imply (G_i = −C₁(A_i[0, 0] + A_i[0, 1])): an exact sector
 model for |x₁| ≤ 6.35. The IT2 sets move M1 by ∓``spread`` (lower, upper, clipped) and M2 takes
 the complements.
@@ -24,13 +24,14 @@ max(0, −sign(x₁(t₀))·x₁(t)) / |x₁(t₀)|, %.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from mrrsim.config.stability import TsCase
-from mrrsim.fuzzy import tsk5
+from mrrsim.fuzzy import IntervalSet, SectorWeight, tsk5
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
 
@@ -63,12 +64,22 @@ def sector_slopes(A: np.ndarray) -> tuple[float, float]:
     return tuple(float(-C1 * (row[0] + row[1])) for row in A[:, 0])
 
 
+@functools.lru_cache(maxsize=8)
+def sector_sets(slopes: tuple[float, float], spread: float) -> tuple[IntervalSet, IntervalSet]:
+    """M1 and M2 as IT2 sets of the fuzzy core: the resistor's sector weights (module docstring),
+    M1 moved by ∓``spread`` for its lower and upper functions, M2 their complements."""
+    low, high = slopes
+
+    def weight(shift: float, complement: int) -> SectorWeight:
+        return SectorWeight(GA, GB, E, low, high, shift, complement)
+
+    return IntervalSet(weight(-spread, 0), weight(spread, 0)), IntervalSet(weight(spread, 1), weight(-spread, 1))
+
+
 def memberships(x1: float, slopes: tuple[float, float], spread: float) -> tuple[np.ndarray, np.ndarray]:
-    g1, g2 = slopes
-    ratio = GA if abs(x1) < 1e-12 else resistor(x1) / x1
-    m1 = float(np.clip((g2 - ratio) / (g2 - g1), 0.0, 1.0))
-    lower1, upper1 = max(0.0, m1 - spread), min(1.0, m1 + spread)
-    return np.array([lower1, 1 - upper1]), np.array([upper1, 1 - lower1])
+    """([M̲1, M̲2], [M̄1, M̄2]) at x₁ (:func:`sector_sets`)."""
+    (lower1, upper1), (lower2, upper2) = (s.interval(x1) for s in sector_sets(tuple(slopes), spread))
+    return np.array([lower1, lower2], dtype=float), np.array([upper1, upper2], dtype=float)
 
 
 @dataclasses.dataclass
