@@ -129,13 +129,13 @@ def _stability(args: argparse.Namespace) -> int:
             return 2
         return 0
     try:
-        name, text, report, module = run_case(*read_with_overrides(args.config, args.set))
+        name, result = run_case(*read_with_overrides(args.config, args.set))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim stability: {err}", file=sys.stderr)
         return 2
     directory = new_run_dir(Path(args.logs), f"stability-{name}")
-    plots = write_case(name, text, report, module, directory)
-    print(text)
+    plots = write_case(result, directory)
+    print(result.markdown())
     print(f"\nwrote {directory} ({len(plots)} figures)")
     return 0
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ast
 import inspect
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -64,16 +65,18 @@ def test_every_robot_module_compiles_and_each_parameter_override_reaches_the_mod
 
 @pytest.mark.parametrize("kind", sorted(CASES))
 def test_every_stability_case_has_a_shipped_config_and_the_case_interface(kind):
-    """Contract: a shipped config of the kind validates with the case's schema, and its module
-    gives analyse(case), report_text(report) and write_plots(report, directory)."""
-    schema, module = CASES[kind]
+    """Contract: a shipped config of the kind validates with the case's schema, and its analyse(case)
+    returns a result with markdown() and plot(directory)."""
+    schema, analyse = CASES[kind]
     shipped = [p for p in CONFIGS if p.startswith("stability/") and read_yaml(configs_dir() / p).get("kind") == kind]
     assert shipped, f"no config under configs/stability/ is of kind {kind!r}"
     for p in shipped:
         validate(read_yaml(configs_dir() / p), schema, p)
-    for name, arity in (("analyse", 1), ("report_text", 1), ("write_plots", 2)):
-        function = getattr(module, name)
-        assert callable(function) and len(inspect.signature(function).parameters) == arity, name
+    assert len(inspect.signature(analyse).parameters) == 1
+    result = typing.get_type_hints(analyse)["return"]
+    for name, arity in (("markdown", 1), ("plot", 2)):
+        method = getattr(result, name)
+        assert callable(method) and len(inspect.signature(method).parameters) == arity, name
 
 
 def _is_experiment(data) -> bool:

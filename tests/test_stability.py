@@ -294,7 +294,6 @@ from scipy.optimize import brentq  # noqa: E402
 from mrrsim.config.stability import PendulumCase  # noqa: E402
 from mrrsim.stability.pendulum import Pendulum, memberships, respond  # noqa: E402
 from mrrsim.stability.pendulum_case import analyse as analyse_pendulum  # noqa: E402
-from mrrsim.stability.pendulum_case import report_text as pendulum_report  # noqa: E402
 from mrrsim.stability.pendulum_case import sweep_angles  # noqa: E402
 
 
@@ -349,7 +348,7 @@ def test_case_b_reproduces_table_3_2_qualitatively():
     assert len(angles) == 24 and 0 < angles[0] and angles[-1] < np.pi / 2
     assert all(all(report.sweep[k]) for k in ("T1", "nonlinear", "IT2"))
     assert report.sweep["linear"][0] and not any(ok for a, ok in zip(angles, report.sweep["linear"]) if a >= 0.873)
-    assert "- IT2: 24 of 24" in pendulum_report(report)
+    assert "- IT2: 24 of 24" in report.markdown()
 
 
 # --- Example 2, cases c and d ---------------------------------------------------------------

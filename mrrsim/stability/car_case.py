@@ -73,6 +73,62 @@ class CarReport:
     bounds: dict[str, TuningBounds]
     """The controller's m′, n′ bounds (3.94)–(3.97) at two tolerances (see mrrsim.stability.bounds)."""
 
+    def markdown(self) -> str:
+        """The certificates, bounds and the parking run beside the thesis's, as markdown."""
+        case, c = self.case, self.certificates
+        lines = [f"## {case.title or case.name}", ""]
+        if self.bounds:
+            lines += ["Bounds on m′, n′ (3.94)–(3.97) over the state box (see case a for the method):", ""]
+            lines += bounds_table(self.bounds, case.thesis_bounds)
+            lines.append("")
+        lines += certificate_lines(c)
+        if case.thesis_H is not None:
+            lines += ["", "H_t (3.142), ours against the thesis's:", ""]
+            lines += ["| H | ours | thesis | max difference |", "|---|---|---|---|"]
+            for name, printed in case.thesis_H.items():
+                ours = c.H.get(name)
+                diff = "–" if ours is None else f"{np.abs(ours - np.array(printed)).max():.4f}"
+                lines.append(f"| {name} | {matrix_text(ours)} | {matrix_text(np.array(printed))} | {diff} |")
+        if c.thesis_P is not None:
+            lines += ["", "HᵀPH − P with the thesis's P (3.144):", ""]
+            for name, H in c.H.items():
+                lines.append(f"- {name}: {matrix_text(H.T @ c.thesis_P @ H - c.thesis_P, 3)}")
+        lines += [
+            "",
+            "| controller | overshoot of x₁ (m) | undershoot of x₁ (m) | settling step (2 %) | peak steering (rad) |",
+            "|---|---|---|---|---|",
+        ]
+        for name, r in self.runs.items():
+            settle = "not settled" if r.settling is None else str(r.settling)
+            lines.append(f"| {name} | {r.overshoot:.3f} | {r.undershoot:.3f} | {settle} | {np.abs(r.u).max():.3f} |")
+        lines.append("")
+        lines.append("The thesis (Figs. 3.10–3.12) reports less overshoot, faster settling and no undershoot for IT2.")
+        return "\n".join(lines)
+
+    def plot(self, directory: Path) -> list[Path]:
+        """Figs. 3.10–3.12: position x₁, angle x₀ and steering u of both controllers."""
+        from mrrsim.record.figures import series_figure
+
+        case, runs = self.case, self.runs
+        k = np.arange(len(next(iter(runs.values())).x), dtype=float)
+        title = case.title or case.name
+        return [
+            series_figure(
+                directory / f"{case.name}_x1.png", k, {n: r.x[:, 1] for n, r in runs.items()}, title, "x₁ (m)", "k (s)"
+            ),
+            series_figure(
+                directory / f"{case.name}_x0.png",
+                k,
+                {n: r.x[:, 0] for n, r in runs.items()},
+                title,
+                "x₀ (rad)",
+                "k (s)",
+            ),
+            series_figure(
+                directory / f"{case.name}_u.png", k[:-1], {n: r.u for n, r in runs.items()}, title, "u (rad)", "k (s)"
+            ),
+        ]
+
 
 def analyse(case: TsCase) -> CarReport:
     loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
@@ -92,55 +148,3 @@ def analyse(case: TsCase) -> CarReport:
                 gains, lambda x: memberships(x[0], case.spread, math.pi), np.array(case.state_box), tol=tol
             )
     return CarReport(case, certificates, runs, bounds)
-
-
-def report_text(report: CarReport) -> str:
-    case, c = report.case, report.certificates
-    lines = [f"## {case.title or case.name}", ""]
-    if report.bounds:
-        lines += ["Bounds on m′, n′ (3.94)–(3.97) over the state box (see case a for the method):", ""]
-        lines += bounds_table(report.bounds, case.thesis_bounds)
-        lines.append("")
-    lines += certificate_lines(c)
-    if case.thesis_H is not None:
-        lines += ["", "H_t (3.142), ours against the thesis's:", ""]
-        lines += ["| H | ours | thesis | max difference |", "|---|---|---|---|"]
-        for name, printed in case.thesis_H.items():
-            ours = c.H.get(name)
-            diff = "–" if ours is None else f"{np.abs(ours - np.array(printed)).max():.4f}"
-            lines.append(f"| {name} | {matrix_text(ours)} | {matrix_text(np.array(printed))} | {diff} |")
-    if c.thesis_P is not None:
-        lines += ["", "HᵀPH − P with the thesis's P (3.144):", ""]
-        for name, H in c.H.items():
-            lines.append(f"- {name}: {matrix_text(H.T @ c.thesis_P @ H - c.thesis_P, 3)}")
-    lines += [
-        "",
-        "| controller | overshoot of x₁ (m) | undershoot of x₁ (m) | settling step (2 %) | peak steering (rad) |",
-        "|---|---|---|---|---|",
-    ]
-    for name, r in report.runs.items():
-        settle = "not settled" if r.settling is None else str(r.settling)
-        lines.append(f"| {name} | {r.overshoot:.3f} | {r.undershoot:.3f} | {settle} | {np.abs(r.u).max():.3f} |")
-    lines.append("")
-    lines.append("The thesis (Figs. 3.10–3.12) reports less overshoot, faster settling and no undershoot for IT2.")
-    return "\n".join(lines)
-
-
-def write_plots(report: CarReport, directory: Path) -> list[Path]:
-    """Figs. 3.10–3.12: position x₁, angle x₀ and steering u of both controllers."""
-    from mrrsim.record.figures import series_figure
-
-    case, runs = report.case, report.runs
-    k = np.arange(len(next(iter(runs.values())).x), dtype=float)
-    title = case.title or case.name
-    return [
-        series_figure(
-            directory / f"{case.name}_x1.png", k, {n: r.x[:, 1] for n, r in runs.items()}, title, "x₁ (m)", "k (s)"
-        ),
-        series_figure(
-            directory / f"{case.name}_x0.png", k, {n: r.x[:, 0] for n, r in runs.items()}, title, "x₀ (rad)", "k (s)"
-        ),
-        series_figure(
-            directory / f"{case.name}_u.png", k[:-1], {n: r.u for n, r in runs.items()}, title, "u (rad)", "k (s)"
-        ),
-    ]

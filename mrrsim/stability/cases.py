@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from types import ModuleType
-from typing import Any
+from typing import Any, Callable, Protocol
 
 from pydantic import BaseModel
 
@@ -12,26 +11,35 @@ from mrrsim.config import ConfigError, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.stability import car_case, chua_case, pendulum_case, siso_case
 
-#: kind -> (config schema, module with analyse(case), report_text(report), write_plots(report, dir))
-CASES: dict[str, tuple[type[BaseModel], ModuleType]] = {
-    "siso": (SisoStabilityCase, siso_case),
-    "pendulum": (PendulumCase, pendulum_case),
-    "car": (TsCase, car_case),
-    "chua": (TsCase, chua_case),
+
+class CaseResult(Protocol):
+    """What a case's ``analyse`` returns: its tables beside the thesis's, and its figures."""
+
+    def markdown(self) -> str: ...
+
+    def plot(self, directory: Path) -> list[Path]: ...
+
+
+#: kind -> (config schema, analyse(case) -> CaseResult)
+CASES: dict[str, tuple[type[BaseModel], Callable[[Any], CaseResult]]] = {
+    "siso": (SisoStabilityCase, siso_case.analyse),
+    "pendulum": (PendulumCase, pendulum_case.analyse),
+    "car": (TsCase, car_case.analyse),
+    "chua": (TsCase, chua_case.analyse),
 }
 
 
-def run_case(data: Any, source: str) -> tuple[str, str, Any, ModuleType]:
-    """Validate and analyse one case: its name, the report's text, the report, its module."""
+def run_case(data: Any, source: str) -> tuple[str, CaseResult]:
+    """Validate and analyse one case: its name and its result."""
     kind = data.get("kind") if isinstance(data, dict) else None
     if kind not in CASES:
         raise ConfigError(f"{source}: kind: {kind!r} is not a stability case; one of {sorted(CASES)}")
-    schema, module = CASES[kind]
+    schema, analyse = CASES[kind]
     case = validate(data, schema, source)
-    report = module.analyse(case)
-    return case.name, module.report_text(report), report, module
+    return case.name, analyse(case)
 
 
-def write_case(name: str, text: str, report: Any, module: ModuleType, directory: Path) -> list[Path]:
-    (directory / "report.md").write_text(text + "\n")
-    return module.write_plots(report, directory)
+def write_case(result: CaseResult, directory: Path) -> list[Path]:
+    """``report.md`` and the case's figures in ``directory``."""
+    (directory / "report.md").write_text(result.markdown() + "\n")
+    return result.plot(directory)

@@ -127,6 +127,48 @@ class ChuaReport:
     certificates: TsCertificates
     runs: dict[str, ChuaRun]
 
+    def markdown(self) -> str:
+        """The certificates and the transients after the switch-on beside the thesis's, as markdown."""
+        case = self.case
+        lines = [f"## {case.title or case.name}", ""] + certificate_lines(self.certificates)
+        lines += ["", f"Transients of x₁ after the switch-on at t = {case.control_on:g} s (s):", ""]
+        lines += [
+            "| controller | ours t_r | ours t_s | ours overshoot in the first second (%) | thesis t_r | thesis t_s |",
+            "|---|---|---|---|---|---|",
+        ]
+        for name, r in self.runs.items():
+            thesis = case.thesis_transients.get(name)
+            fmt = lambda v: "–" if v is None else f"{v:.2f}"  # noqa: E731
+            lines.append(
+                f"| {name} | {fmt(r.rise)} | {fmt(r.settling)} | {r.overshoot:.1f} | {fmt(thesis and thesis[0])} | "
+                f"{fmt(thesis and thesis[1])} |"
+            )
+        lines.append(
+            'The thesis: the IT2 controller "produces much less overshoot" than T1 in 30 s ≤ t ≤ 31 s (not quantified).'
+        )
+        return "\n".join(lines)
+
+    def plot(self, directory: Path) -> list[Path]:
+        """Figs. 3.14–3.15: x₁(t) under both controllers, whole run and after the switch-on."""
+        from mrrsim.record.figures import series_figure
+
+        case, runs = self.case, self.runs
+        t = next(iter(runs.values())).t
+        title = case.title or case.name
+        zoom = (t >= case.control_on) & (t <= case.control_on + 2.0)
+        return [
+            series_figure(
+                directory / f"{case.name}_x1.png", t, {n: r.x[:, 0] for n, r in runs.items()}, title, "x₁ = v_c1 (V)"
+            ),
+            series_figure(
+                directory / f"{case.name}_x1_after.png",
+                t[zoom],
+                {n: r.x[zoom, 0] for n, r in runs.items()},
+                f"{title}: after the switch-on",
+                "x₁ = v_c1 (V)",
+            ),
+        ]
+
 
 def analyse(case: TsCase) -> ChuaReport:
     loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
@@ -140,46 +182,3 @@ def analyse(case: TsCase) -> ChuaReport:
     certificates = certify(loop, case.mp, case.np_, P_t, True, box, np.random.default_rng(case.seed), own_weights)
     runs = {"T1": run(loop, case, 1.0, 0.0, 0.0), "IT2": run(loop, case, case.mp, case.np_, case.spread)}
     return ChuaReport(case, certificates, runs)
-
-
-def report_text(report: ChuaReport) -> str:
-    case = report.case
-    lines = [f"## {case.title or case.name}", ""] + certificate_lines(report.certificates)
-    lines += ["", f"Transients of x₁ after the switch-on at t = {case.control_on:g} s (s):", ""]
-    lines += [
-        "| controller | ours t_r | ours t_s | ours overshoot in the first second (%) | thesis t_r | thesis t_s |",
-        "|---|---|---|---|---|---|",
-    ]
-    for name, r in report.runs.items():
-        thesis = case.thesis_transients.get(name)
-        fmt = lambda v: "–" if v is None else f"{v:.2f}"  # noqa: E731
-        lines.append(
-            f"| {name} | {fmt(r.rise)} | {fmt(r.settling)} | {r.overshoot:.1f} | {fmt(thesis and thesis[0])} | "
-            f"{fmt(thesis and thesis[1])} |"
-        )
-    lines.append(
-        'The thesis: the IT2 controller "produces much less overshoot" than T1 in 30 s ≤ t ≤ 31 s (not quantified).'
-    )
-    return "\n".join(lines)
-
-
-def write_plots(report: ChuaReport, directory: Path) -> list[Path]:
-    """Figs. 3.14–3.15: x₁(t) under both controllers, whole run and after the switch-on."""
-    from mrrsim.record.figures import series_figure
-
-    case, runs = report.case, report.runs
-    t = next(iter(runs.values())).t
-    title = case.title or case.name
-    zoom = (t >= case.control_on) & (t <= case.control_on + 2.0)
-    return [
-        series_figure(
-            directory / f"{case.name}_x1.png", t, {n: r.x[:, 0] for n, r in runs.items()}, title, "x₁ = v_c1 (V)"
-        ),
-        series_figure(
-            directory / f"{case.name}_x1_after.png",
-            t[zoom],
-            {n: r.x[zoom, 0] for n, r in runs.items()},
-            f"{title}: after the switch-on",
-            "x₁ = v_c1 (V)",
-        ),
-    ]

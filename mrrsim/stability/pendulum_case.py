@@ -24,6 +24,60 @@ class PendulumReport:
     sweep: dict[str, list[bool]]
     """Per controller, whether it settles from each of ``sweep_angles(case)``."""
 
+    def markdown(self) -> str:
+        """The certificates, Table 3.2 beside the thesis's and the sweep of Fig. 3.7's claim, as markdown."""
+        case = self.case
+        lines = [f"## {case.title or case.name}", ""] + certificate_lines(self.certificates)
+        thesis = {row.controller: row.times for row in case.thesis_table}
+        header = " | ".join(f"x₁(0) = {x0:g}: ours t_r / t_s | thesis" for x0 in case.initial_angles)
+        lines += ["", "Table 3.2, rise / settling times (s): rise 90 % → 10 % of x₁(0), settling into 2 % of x₁(0)", ""]
+        lines += [f"| controller | {header} |", "|---" * (1 + 2 * len(case.initial_angles)) + "|"]
+        for name in CONTROLLERS:
+            cells = []
+            for k, r in enumerate(self.responses[name]):
+                t = thesis.get(name, [None] * len(case.initial_angles))[k] if name in thesis else None
+                printed = (
+                    "unstable" if name in thesis and t is None else ("–" if t is None else f"{t[0]:.2f} / {t[1]:.2f}")
+                )
+                cells += [_times(r), printed]
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        angles = sweep_angles(case)
+        if len(angles):
+            lines += [
+                "",
+                f"Fig. 3.7 claims the nonlinear, T1 and IT2 controllers stabilise every x₁(0) in (0, π/2); on "
+                f"{len(angles)} angles evenly inside it ({angles[0]:.3f} … {angles[-1]:.3f} rad), settled within "
+                f"{case.duration:g} s:",
+                "",
+            ]
+            for name in CONTROLLERS:
+                settled = self.sweep[name]
+                failed = [f"{a:.3f}" for a, ok in zip(angles, settled) if not ok]
+                lines.append(
+                    f"- {name}: {sum(settled)} of {len(angles)}"
+                    + (f" (not from {', '.join(failed)})" if failed else "")
+                )
+        return "\n".join(lines)
+
+    def plot(self, directory: Path) -> list[Path]:
+        """Fig. 3.6 (the first initial angle) and Fig. 3.7 (all of them), x₁(t) per controller."""
+        from mrrsim.record.figures import series_figure
+
+        case, paths = self.case, []
+        for k, x0 in enumerate(case.initial_angles):
+            runs = {name: self.responses[name][k] for name in CONTROLLERS}
+            t = max((r.t for r in runs.values()), key=len)
+            paths.append(
+                series_figure(
+                    directory / f"{case.name}_x1_{k + 1}.png",
+                    t,
+                    {name: r.x1 for name, r in runs.items()},
+                    f"{case.title or case.name}: x₁(0) = {x0:g} rad",
+                    "x₁ (rad)",
+                )
+            )
+        return paths
+
 
 def sweep_angles(case: PendulumCase) -> np.ndarray:
     """``case.angle_sweep`` initial angles evenly inside (0, π/2), rad."""
@@ -67,55 +121,3 @@ def _times(r: Response | None) -> str:
     if r is None:
         return "–"
     return "unstable" if not r.stable or r.rise is None else f"{r.rise:.2f} / {r.settling:.2f}"
-
-
-def report_text(report: PendulumReport) -> str:
-    case = report.case
-    lines = [f"## {case.title or case.name}", ""] + certificate_lines(report.certificates)
-    thesis = {row.controller: row.times for row in case.thesis_table}
-    header = " | ".join(f"x₁(0) = {x0:g}: ours t_r / t_s | thesis" for x0 in case.initial_angles)
-    lines += ["", "Table 3.2, rise / settling times (s): rise 90 % → 10 % of x₁(0), settling into 2 % of x₁(0)", ""]
-    lines += [f"| controller | {header} |", "|---" * (1 + 2 * len(case.initial_angles)) + "|"]
-    for name in CONTROLLERS:
-        cells = []
-        for k, r in enumerate(report.responses[name]):
-            t = thesis.get(name, [None] * len(case.initial_angles))[k] if name in thesis else None
-            printed = "unstable" if name in thesis and t is None else ("–" if t is None else f"{t[0]:.2f} / {t[1]:.2f}")
-            cells += [_times(r), printed]
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    angles = sweep_angles(case)
-    if len(angles):
-        lines += [
-            "",
-            f"Fig. 3.7 claims the nonlinear, T1 and IT2 controllers stabilise every x₁(0) in (0, π/2); on "
-            f"{len(angles)} angles evenly inside it ({angles[0]:.3f} … {angles[-1]:.3f} rad), settled within "
-            f"{case.duration:g} s:",
-            "",
-        ]
-        for name in CONTROLLERS:
-            settled = report.sweep[name]
-            failed = [f"{a:.3f}" for a, ok in zip(angles, settled) if not ok]
-            lines.append(
-                f"- {name}: {sum(settled)} of {len(angles)}" + (f" (not from {', '.join(failed)})" if failed else "")
-            )
-    return "\n".join(lines)
-
-
-def write_plots(report: PendulumReport, directory: Path) -> list[Path]:
-    """Fig. 3.6 (the first initial angle) and Fig. 3.7 (all of them), x₁(t) per controller."""
-    from mrrsim.record.figures import series_figure
-
-    case, paths = report.case, []
-    for k, x0 in enumerate(case.initial_angles):
-        runs = {name: report.responses[name][k] for name in CONTROLLERS}
-        t = max((r.t for r in runs.values()), key=len)
-        paths.append(
-            series_figure(
-                directory / f"{case.name}_x1_{k + 1}.png",
-                t,
-                {name: r.x1 for name, r in runs.items()},
-                f"{case.title or case.name}: x₁(0) = {x0:g} rad",
-                "x₁ (rad)",
-            )
-        )
-    return paths

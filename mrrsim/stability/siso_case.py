@@ -89,6 +89,97 @@ class SisoReport:
     """Algorithm 2's choice per certificate: (m′, n′, ISE) of the feasible point of least ISE."""
     responses: dict[str, np.ndarray]
 
+    def markdown(self) -> str:
+        """Table 3.1 beside ours, the thesis's P under both sets of LMIs, falsification, the grid."""
+        case = self.case
+        lines = [
+            f"## {case.title or case.name}",
+            "",
+            f"m = {case.m:g}, n = {case.n:g}; states in {list(case.state_box)}",
+            "",
+        ]
+        lines += [
+            "Bounds (3.94)–(3.97) and (3.38)–(3.41), by Proposition 1 over a 41-point grid per state; points where Y̲ or Ȳ "
+            "is within tol of 0 (of the largest rule output) are left out, since g₁, g₂ ∝ 1/Y there:",
+            "",
+            *bounds_table(self.bounds, case.thesis_bounds),
+        ]
+        notes = []
+        for point in case.tuning:
+            outside = [
+                n for n, b in self.bounds.items() if n.startswith("controller") and not inside(b, point.mp, point.np_)
+            ]
+            if outside:
+                notes.append(
+                    f"- (m′, n′) = ({point.mp:g}, {point.np_:g}) lies outside our bounds ({', '.join(outside)})."
+                )
+        lines += ["", *notes, ""] if notes else [""]
+        lines += [
+            "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for t, point in zip(self.tunings, case.tuning):
+            P_t = None if point.thesis_P is None else np.array(point.thesis_P)
+            ours = t.thesis.P
+            if ours is not None and P_t is not None:
+                ours = ours * (P_t[0, 0] / ours[0, 0])
+            lines.append(
+                f"| {t.mp:g} | {t.np_:g} | {_matrix(P_t)} | {t.thesis.status} | {_matrix(ours)} | "
+                f"{_verdict(t.thesis_P_thesis)} | {t.vertex.status} | {_verdict(t.thesis_P_vertex)} |"
+            )
+        lines += [
+            "",
+            "Falsification (random initial states in the box; random firing strengths redrawn every step):",
+            "",
+        ]
+        lines += [
+            "| m′ | n′ | (3.85)–(3.87) P on (3.69)'s loop | same P on the loop itself | vertex P on the loop itself | vertex P on the rules' loop |",
+            "|---|---|---|---|---|---|",
+        ]
+        for t in self.tunings:
+            lines.append(
+                f"| {t.mp:g} | {t.np_:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
+                f"{_falsified(t.falsified_vertex)} | {_falsified(t.falsified_rules)} |"
+            )
+        if self.grid_thesis is not None:
+            total = self.grid_thesis.size
+            lines += [
+                "",
+                f"Over a {len(self.grid_mp)} × {len(self.grid_np)} grid of m′ ∈ [{self.grid_mp[0]:g}, {self.grid_mp[-1]:g}], "
+                f"n′ ∈ [{self.grid_np[0]:g}, {self.grid_np[-1]:g}]: (3.85)–(3.87) feasible at "
+                f"{int(self.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(self.grid_vertex.sum())}/{total}; "
+                f"both at {int((self.grid_thesis & self.grid_vertex).sum())}.",
+            ]
+            for name, (mp, np_, value) in self.choice.items():
+                lines.append(
+                    f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
+                    f"Σx(k)² from the initial samples is m′ = {mp:.3f}, n′ = {np_:.3f} (Σx² = {value:.5f})."
+                )
+        return "\n".join(lines)
+
+    def plot(self, directory: Path) -> list[Path]:
+        """Fig. 3.3's responses, and the certified (m′, n′) region under each certificate."""
+        from mrrsim.record.figures import region_figure, series_figure
+
+        case = self.case
+        k = np.arange(1, len(next(iter(self.responses.values()))) + 1, dtype=float)
+        paths = [
+            series_figure(directory / f"{case.name}_response.png", k, self.responses, case.title or case.name, "x(k)")
+        ]
+        if self.grid_thesis is not None:
+            paths.append(
+                region_figure(
+                    directory / f"{case.name}_certified.png",
+                    self.grid_mp,
+                    self.grid_np,
+                    {"(3.85)–(3.87)": self.grid_thesis, "vertex LMIs of the loop": self.grid_vertex},
+                    "m′",
+                    "n′",
+                    f"(m′, n′) certified: {case.name}",
+                )
+            )
+        return paths
+
 
 def analyse(case: SisoStabilityCase) -> SisoReport:
     loop, sets = loop_and_sets(case)
@@ -162,90 +253,3 @@ def _falsified(f: Falsification | None) -> str:
         return "–"
     verdict = "V fell at every step" if f.passed else f"V rose at {f.violations} steps"
     return f"{verdict} (max V⁺/V {f.worst_ratio:.3f}, {f.trajectories} runs × {f.steps} steps)"
-
-
-def report_text(report: SisoReport) -> str:
-    """Table 3.1 beside ours, the thesis's P under both sets of LMIs, falsification, the grid."""
-    case = report.case
-    lines = [
-        f"## {case.title or case.name}",
-        "",
-        f"m = {case.m:g}, n = {case.n:g}; states in {list(case.state_box)}",
-        "",
-    ]
-    lines += [
-        "Bounds (3.94)–(3.97) and (3.38)–(3.41), by Proposition 1 over a 41-point grid per state; points where Y̲ or Ȳ "
-        "is within tol of 0 (of the largest rule output) are left out, since g₁, g₂ ∝ 1/Y there:",
-        "",
-        *bounds_table(report.bounds, case.thesis_bounds),
-    ]
-    notes = []
-    for point in case.tuning:
-        outside = [
-            n for n, b in report.bounds.items() if n.startswith("controller") and not inside(b, point.mp, point.np_)
-        ]
-        if outside:
-            notes.append(f"- (m′, n′) = ({point.mp:g}, {point.np_:g}) lies outside our bounds ({', '.join(outside)}).")
-    lines += ["", *notes, ""] if notes else [""]
-    lines += [
-        "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for t, point in zip(report.tunings, case.tuning):
-        P_t = None if point.thesis_P is None else np.array(point.thesis_P)
-        ours = t.thesis.P
-        if ours is not None and P_t is not None:
-            ours = ours * (P_t[0, 0] / ours[0, 0])
-        lines.append(
-            f"| {t.mp:g} | {t.np_:g} | {_matrix(P_t)} | {t.thesis.status} | {_matrix(ours)} | "
-            f"{_verdict(t.thesis_P_thesis)} | {t.vertex.status} | {_verdict(t.thesis_P_vertex)} |"
-        )
-    lines += ["", "Falsification (random initial states in the box; random firing strengths redrawn every step):", ""]
-    lines += [
-        "| m′ | n′ | (3.85)–(3.87) P on (3.69)'s loop | same P on the loop itself | vertex P on the loop itself | vertex P on the rules' loop |",
-        "|---|---|---|---|---|---|",
-    ]
-    for t in report.tunings:
-        lines.append(
-            f"| {t.mp:g} | {t.np_:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
-            f"{_falsified(t.falsified_vertex)} | {_falsified(t.falsified_rules)} |"
-        )
-    if report.grid_thesis is not None:
-        total = report.grid_thesis.size
-        lines += [
-            "",
-            f"Over a {len(report.grid_mp)} × {len(report.grid_np)} grid of m′ ∈ [{report.grid_mp[0]:g}, {report.grid_mp[-1]:g}], "
-            f"n′ ∈ [{report.grid_np[0]:g}, {report.grid_np[-1]:g}]: (3.85)–(3.87) feasible at "
-            f"{int(report.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(report.grid_vertex.sum())}/{total}; "
-            f"both at {int((report.grid_thesis & report.grid_vertex).sum())}.",
-        ]
-        for name, (mp, np_, value) in report.choice.items():
-            lines.append(
-                f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
-                f"Σx(k)² from the initial samples is m′ = {mp:.3f}, n′ = {np_:.3f} (Σx² = {value:.5f})."
-            )
-    return "\n".join(lines)
-
-
-def write_plots(report: SisoReport, directory: Path) -> list[Path]:
-    """Fig. 3.3's responses, and the certified (m′, n′) region under each certificate."""
-    from mrrsim.record.figures import region_figure, series_figure
-
-    case = report.case
-    k = np.arange(1, len(next(iter(report.responses.values()))) + 1, dtype=float)
-    paths = [
-        series_figure(directory / f"{case.name}_response.png", k, report.responses, case.title or case.name, "x(k)")
-    ]
-    if report.grid_thesis is not None:
-        paths.append(
-            region_figure(
-                directory / f"{case.name}_certified.png",
-                report.grid_mp,
-                report.grid_np,
-                {"(3.85)–(3.87)": report.grid_thesis, "vertex LMIs of the loop": report.grid_vertex},
-                "m′",
-                "n′",
-                f"(m′, n′) certified: {case.name}",
-            )
-        )
-    return paths
