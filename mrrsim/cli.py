@@ -150,11 +150,12 @@ def _robustness(args: argparse.Namespace) -> int:
         data, source = read_with_overrides(args.config, args.set)
         schema = example_schema(data)
         run = analyse_plant if schema is PlantExample else analyse
-        figures = None
+        result = run(validate(data, schema, source))
         if args.figures is not None:
             figures = Path(args.figures)
             figures.mkdir(parents=True, exist_ok=True)
-        print(run(validate(data, schema, source), figures))
+            result.plot(figures)
+        print(result.markdown())
     except (ConfigError, ValueError) as err:
         print(f"mrrsim robustness: {err}", file=sys.stderr)
         return 2

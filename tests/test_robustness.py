@@ -386,5 +386,5 @@ def test_table_5_5_resampling_runs_the_thesis_sets_on_fresh_draws():
         x = data(example.model_copy(update={"points": 100, "seed": seed}))[0][:, 0]
         oracle = 1 / np.max(2 * x * np.log(x) + x)
         assert abs(r - oracle) < 0.07 * oracle, (seed, r, oracle)
-    text = resample_report(example)
+    text = resample_report(example, found)
     assert "| e_IT2 |" in text and "0.0385, 0.0389, 0.0399, 0.0415, 0.0439" in text and "| 0.1093 |" in text

@@ -263,9 +263,10 @@ def resampled(example: FunctionExample) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in out.items()}
 
 
-def resample_report(example: FunctionExample) -> str:
-    """Each printed value of the resample table against our 95 % range (2.5–97.5th percentiles)."""
-    found, printed = resampled(example), table(example.resample.table)
+def resample_report(example: FunctionExample, found: dict[str, np.ndarray]) -> str:
+    """Each printed value of the resample table against our 95 % range (2.5–97.5th percentiles) of
+    ``found`` (:func:`resampled`)."""
+    printed = table(example.resample.table)
     (index,) = indices(printed.what)
     quoted = {"e_T1": printed.e_t1, "e_IT2": printed.e_it2, "R_T1": (index.r_t1,), "R_IT2": (index.r_it2,)}
     lines = [
@@ -285,14 +286,27 @@ def resample_report(example: FunctionExample) -> str:
     return "\n".join(lines)
 
 
-def analyse(example: FunctionExample, figures: Path | None = None) -> str:
-    """Run a function-approximation example and return its report; with ``figures``, draw its
-    allowances there too."""
-    result = study(example)
-    if figures is not None:
-        function_figure(example, result, figures, FUNCTIONS[example.function][1])
-    text = report(example, result)
-    return text + ("\n\n" + resample_report(example) if example.resample is not None else "")
+@dataclasses.dataclass(frozen=True)
+class FunctionResult:
+    """A function-approximation example run: its study and, with a resample block, the draws."""
+
+    example: FunctionExample
+    study: Study
+    resampled: dict[str, np.ndarray] | None
+
+    def markdown(self) -> str:
+        """The example's tables beside the thesis's (Tables 5.1–5.10), as markdown."""
+        text = report(self.example, self.study)
+        return text + ("\n\n" + resample_report(self.example, self.resampled) if self.resampled is not None else "")
+
+    def plot(self, directory: Path) -> list[Path]:
+        """The allowances per point (and, with one input, the fits) in ``directory``."""
+        return [function_figure(self.example, self.study, directory, FUNCTIONS[self.example.function][1])]
+
+
+def analyse(example: FunctionExample) -> FunctionResult:
+    """Run a function-approximation example."""
+    return FunctionResult(example, study(example), resampled(example) if example.resample is not None else None)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -334,15 +348,34 @@ def identify(example: PlantExample) -> Identification:
     return Identification(studies, truth, responses, errors)
 
 
-def analyse_plant(example: PlantExample, figures: Path | None = None) -> str:
-    """Run an identification example: every function's report, then the deviated-input table;
-    with ``figures``, draw each function's allowances and the plant's responses there."""
-    found = identify(example)
+@dataclasses.dataclass(frozen=True)
+class PlantResult:
+    """An identification example run (Examples 4–5)."""
+
+    example: PlantExample
+    found: Identification
+
+    def markdown(self) -> str:
+        """Every function's report, then the deviated-input table (Tables 5.11–5.21), as markdown."""
+        return _plant_markdown(self.example, self.found)
+
+    def plot(self, directory: Path) -> list[Path]:
+        """Each function's allowances and the plant's responses in ``directory``."""
+        example, studies = self.example, self.found.studies
+        paths = [
+            function_figure(f, st, directory, FUNCTIONS[f.function][1], f"{example.name}_{f.name}")
+            for f, st in zip(example.functions, studies)
+        ]
+        return paths + [plant_figure(example, self.found, directory)]
+
+
+def analyse_plant(example: PlantExample) -> PlantResult:
+    """Run an identification example."""
+    return PlantResult(example, identify(example))
+
+
+def _plant_markdown(example: PlantExample, found: Identification) -> str:
     studies, errors = found.studies, found.errors
-    if figures is not None:
-        for f, st in zip(example.functions, studies):
-            function_figure(f, st, figures, FUNCTIONS[f.function][1], f"{example.name}_{f.name}")
-        plant_figure(example, found, figures)
     parts = [report(f, st) for f, st in zip(example.functions, studies)]
     heads = " | ".join(f"e at δ = {d:g}" for d in [0.0, *example.deviations])
     lines = [
