@@ -28,6 +28,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.stability.lmi import solve
 from mrrsim.stability.mimo import TsLoop, continuous_lmis, discrete_lmis, reduced_set, vertex_set
 from mrrsim.stability.siso import thesis_lmis, vertex_lmis
+from mrrsim.stability.weights import Weights
 from mrrsim.stability.siso_case import algorithm2, loop_and_sets
 
 
@@ -45,7 +46,7 @@ def main() -> None:
     case_a = validate(read_yaml(folder / "case_a.yaml"), SisoStabilityCase, "case_a")
     loop, sets = loop_and_sets(case_a)
     for label, build in (("(3.85)-(3.87)", thesis_lmis), ("vertex LMIs of the loop", vertex_lmis)):
-        lmis = build(loop, case_a.m, case_a.n, 0.2, 0.2)
+        lmis = build(loop, Weights(case_a.m, case_a.n, 0.2, 0.2))
         wall = median_time(lambda: solve(lmis, loop.order), args.repeats)
         print(f"{'a':<8} {label:<34} {len(lmis):>5} {wall:>10.3f}  {solve(lmis, loop.order).status}")
 
@@ -54,14 +55,14 @@ def main() -> None:
         ts = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
         form = discrete_lmis if getattr(case, "kind", "") == "car" else continuous_lmis
         for label, matrices in (("reduced set H_t", reduced_set), ("vertex set G_ijl", vertex_set)):
-            lmis = form(matrices(ts, case.mp, case.np_))
+            lmis = form(matrices(ts, Weights(m_prime=case.m_prime, n_prime=case.n_prime)))
             wall = median_time(lambda: solve(lmis, ts.order), args.repeats)
             print(f"{name:<8} {label:<34} {len(lmis):>5} {wall:>10.3f}  {solve(lmis, ts.order).status}")
 
-    grid_mp = np.linspace(*case_a.grid.mp, args.grid)
-    grid_np = np.linspace(*case_a.grid.np_, args.grid)
+    grid_mp = np.linspace(*case_a.grid.m_prime, args.grid)
+    grid_np = np.linspace(*case_a.grid.n_prime, args.grid)
     print(
-        f"\nAlgorithm 2, case a, {args.grid} × {args.grid} grid over m′ ∈ {list(case_a.grid.mp)}, n′ ∈ {list(case_a.grid.np_)}"
+        f"\nAlgorithm 2, case a, {args.grid} × {args.grid} grid over m′ ∈ {list(case_a.grid.m_prime)}, n′ ∈ {list(case_a.grid.n_prime)}"
     )
     print(f"{'certificate':<34} {'wall (s)':>9} {'feasible':>9}  choice (least Σx²)")
     for name, label in (("thesis", "(3.85)-(3.87)"), ("vertex", "vertex LMIs of the loop")):

@@ -27,6 +27,7 @@ from mrrsim.stability.lmi import Lmi
 from mrrsim.stability.siso import vertex_matrices
 from mrrsim.stability.siso_case import loop_and_sets
 from mrrsim.stability.siso_sim import falsify_rules, falsify_weights, simulate
+from mrrsim.stability.weights import Weights
 
 CASE_A = SisoLoop(a=[[2.3, -2.0], [1.5, -1.0]], b=[0.7, 0.01], c=[[-0.9, -1.08], [1.4, -2.1]])
 TABLE_3_1 = {
@@ -47,10 +48,10 @@ def test_matrices_are_the_thesis_3_128_to_3_130():
     np.testing.assert_allclose(B[1, 1], [[0.014, -0.021], [1, 0]], atol=5e-4)
 
 
-def _one_step_by_hand(loop, m, n, mp, np_, fl, fu, vl, vu, x):
+def _one_step_by_hand(loop, m, n, m_p, n_p, fl, fu, vl, vu, x):
     """(3.55) into (3.62), written out: the loop's next state from the rules."""
     rules_u = loop.c @ x
-    u = mp * (vl @ rules_u) / vl.sum() + np_ * (vu @ rules_u) / vu.sum()
+    u = m_p * (vl @ rules_u) / vl.sum() + n_p * (vu @ rules_u) / vu.sum()
     rules_x = loop.a @ x + loop.b * u
     return m * (fl @ rules_x) / fl.sum() + n * (fu @ rules_x) / fu.sum()
 
@@ -58,43 +59,47 @@ def _one_step_by_hand(loop, m, n, mp, np_, fl, fu, vl, vu, x):
 def test_closed_loop_is_the_rules_substituted_and_3_69_differs_below_the_first_row():
     rng = np.random.default_rng(0)
     for _ in range(50):
-        m, n, mp, np_ = rng.uniform(0.05, 1.0, 4)
+        m, n, m_p, n_p = rng.uniform(0.05, 1.0, 4)
         fl, fu, vl, vu = (rng.uniform(0.01, 1, 2) for _ in range(4))
         x = rng.normal(size=2)
-        C = closed_loop(CASE_A, m, n, mp, np_, fl, fu, vl, vu)
-        assert (C @ x)[0] == pytest.approx(_one_step_by_hand(CASE_A, m, n, mp, np_, fl, fu, vl, vu, x), rel=1e-12)
+        C = closed_loop(CASE_A, Weights(m, n, m_p, n_p), fl, fu, vl, vu)
+        assert (C @ x)[0] == pytest.approx(_one_step_by_hand(CASE_A, m, n, m_p, n_p, fl, fu, vl, vu, x), rel=1e-12)
         np.testing.assert_array_equal(C[1], [1.0, 0.0])  # the delay line shifts exactly
-        T = thesis_closed_loop(CASE_A, m, n, mp, np_, fl, fu, vl, vu)
+        T = thesis_closed_loop(CASE_A, Weights(m, n, m_p, n_p), fl, fu, vl, vu)
         np.testing.assert_allclose(T[0], C[0], rtol=1e-12)
         # (3.69) weights every shift row by m + n + (m + n)(m′ + n′), not by 1.
-        np.testing.assert_allclose(T[1], [(m + n) * (1 + mp + np_), 0.0], rtol=1e-12)
+        np.testing.assert_allclose(T[1], [(m + n) * (1 + m_p + n_p), 0.0], rtol=1e-12)
     # ... so the two agree only where that weight is 1.
     m = n = 0.25
-    mp, np_ = 0.6, 0.4
+    m_p, n_p = 0.6, 0.4
     w = [np.array([0.3, 0.7])] * 4
-    np.testing.assert_allclose(thesis_closed_loop(CASE_A, m, n, mp, np_, *w), closed_loop(CASE_A, m, n, mp, np_, *w))
+    np.testing.assert_allclose(
+        thesis_closed_loop(CASE_A, Weights(m, n, m_p, n_p), *w), closed_loop(CASE_A, Weights(m, n, m_p, n_p), *w)
+    )
 
 
 def test_closed_loop_is_the_convex_combination_of_the_vertex_matrices():
     rng = np.random.default_rng(1)
-    vertices = vertex_matrices(CASE_A, 0.1, 0.1, 0.3, 0.7)
+    vertices = vertex_matrices(CASE_A, Weights(0.1, 0.1, 0.3, 0.7))
     for _ in range(20):
         wl, wu, vl, vu = (rng.dirichlet(np.ones(2)) for _ in range(4))
         combined = sum(wl[i] * wu[j] * vl[l] * vu[q] * C for (i, j, l, q), C in vertices.items())
-        np.testing.assert_allclose(closed_loop(CASE_A, 0.1, 0.1, 0.3, 0.7, wl, wu, vl, vu), combined, atol=1e-14)
+        np.testing.assert_allclose(
+            closed_loop(CASE_A, Weights(0.1, 0.1, 0.3, 0.7), wl, wu, vl, vu), combined, atol=1e-14
+        )
 
 
 def test_vertex_certificate_agrees_with_lyapunov_theory_on_a_single_vertex():
     """With one plant and one controller rule the loop is linear: a P exists iff ρ(C) < 1."""
     for gain, stable in ((-0.3, True), (0.5, False)):
         loop = SisoLoop(a=[[1.2, -0.5]], b=[1.0], c=[[gain, 0.0]])
-        C = vertex_matrices(loop, 0.5, 0.5, 0.5, 0.5)[0, 0, 0, 0]
+        C = vertex_matrices(loop, Weights(0.5, 0.5, 0.5, 0.5))[0, 0, 0, 0]
         assert (max(abs(np.linalg.eigvals(C))) < 1) == stable
-        found = solve(vertex_lmis(loop, 0.5, 0.5, 0.5, 0.5), 2)
+        found = solve(vertex_lmis(loop, Weights(0.5, 0.5, 0.5, 0.5)), 2)
         assert found.feasible == stable
         if stable:  # the discrete Lyapunov equation's P passes the checker too
             P = solve_discrete_lyapunov(C.T, np.eye(2))
-            assert check(vertex_lmis(loop, 0.5, 0.5, 0.5, 0.5), P).feasible
+            assert check(vertex_lmis(loop, Weights(0.5, 0.5, 0.5, 0.5)), P).feasible
         else:
             assert found.status == "infeasible" and min(found.margins.values()) <= 0
 
@@ -113,20 +118,22 @@ def test_the_thesis_p_satisfies_its_lmis_but_not_the_loop():
     """Table 3.1's P pass (3.85)-(3.87), as the thesis says; on the loop itself V = xᵀPx rises
     (falsified by simulation), while the vertex certificate's P makes it fall everywhere."""
     rng = np.random.default_rng(2)
-    for (mp, np_), P in TABLE_3_1.items():
+    for (m_p, n_p), P in TABLE_3_1.items():
         P = np.array(P)
-        assert check(thesis_lmis(CASE_A, 0.1, 0.1, mp, np_), P).feasible
-        assert not check(vertex_lmis(CASE_A, 0.1, 0.1, mp, np_), P).feasible
-        on_3_69 = falsify_weights(CASE_A, P, 0.1, 0.1, mp, np_, (-3, 1), rng, form=thesis_closed_loop, trajectories=40)
-        on_loop = falsify_weights(CASE_A, P, 0.1, 0.1, mp, np_, (-3, 1), rng, trajectories=40)
+        assert check(thesis_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), P).feasible
+        assert not check(vertex_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), P).feasible
+        on_3_69 = falsify_weights(
+            CASE_A, P, Weights(0.1, 0.1, m_p, n_p), (-3, 1), rng, form=thesis_closed_loop, trajectories=40
+        )
+        on_loop = falsify_weights(CASE_A, P, Weights(0.1, 0.1, m_p, n_p), (-3, 1), rng, trajectories=40)
         assert on_3_69.passed and not on_loop.passed
-        vertex = solve(vertex_lmis(CASE_A, 0.1, 0.1, mp, np_), 2)
-        assert vertex.feasible and falsify_weights(CASE_A, vertex.P, 0.1, 0.1, mp, np_, (-3, 1), rng).passed
+        vertex = solve(vertex_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), 2)
+        assert vertex.feasible and falsify_weights(CASE_A, vertex.P, Weights(0.1, 0.1, m_p, n_p), (-3, 1), rng).passed
 
 
 def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
-    for mp, np_ in TABLE_3_1:
-        found = solve(thesis_lmis(CASE_A, 0.1, 0.1, mp, np_), 2)
+    for m_p, n_p in TABLE_3_1:
+        found = solve(thesis_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), 2)
         assert found.feasible and found.P is not None and np.trace(found.P) == pytest.approx(1)
         assert min(found.margins.values()) > 0 and found.binding in found.margins
         assert len(found.margins) == 1 + 3 * 3 + 8 * 6 + 10 * 9
@@ -134,17 +141,17 @@ def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
 
 def test_dpp_search_gives_the_same_verdicts_as_solving_afresh():
     for certificate, make_lmis in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
-        search = TuningSearch(CASE_A, 0.1, 0.1, certificate)
-        for mp, np_ in itertools.product((0.176, 0.35, 0.5), (0.149, 0.7, 1.299)):
-            assert search.solve(mp, np_).feasible == solve(make_lmis(CASE_A, 0.1, 0.1, mp, np_), 2).feasible
+        search = TuningSearch(CASE_A, Weights(0.1, 0.1), certificate)
+        for m_p, n_p in itertools.product((0.176, 0.35, 0.5), (0.149, 0.7, 1.299)):
+            assert search.solve(m_p, n_p).feasible == solve(make_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), 2).feasible
     with pytest.raises(ValueError, match="certificate"):
-        TuningSearch(CASE_A, 0.1, 0.1, "lucky")
+        TuningSearch(CASE_A, Weights(0.1, 0.1), "lucky")
 
 
 def test_solver_failure_is_told_apart_from_infeasibility():
-    failed = solve(vertex_lmis(CASE_A, 0.1, 0.1, 0.2, 0.2), 2, solver="NO_SUCH_SOLVER")
+    failed = solve(vertex_lmis(CASE_A, Weights(0.1, 0.1, 0.2, 0.2)), 2, solver="NO_SUCH_SOLVER")
     assert failed.status.startswith("solver failure") and not failed.feasible and failed.P is None
-    infeasible = solve(vertex_lmis(CASE_A, 0.1, 0.1, 0.5, 1.299), 2)
+    infeasible = solve(vertex_lmis(CASE_A, Weights(0.1, 0.1, 0.5, 1.299)), 2)
     assert infeasible.status == "infeasible"
 
 
@@ -166,10 +173,12 @@ def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsifi
     for k, got in enumerate((lower, upper)):
         hand = [np.prod([float(s.interval(x)[k]) for s, x in zip(rule, (0.5, -1.0))]) for rule in sets.plant]
         np.testing.assert_allclose(got, hand, rtol=1e-15)
-    x = simulate(loop, sets, case.m, case.n, 0.2, 0.2, case.history, 40)
+    x = simulate(loop, sets, Weights(case.m, case.n, 0.2, 0.2), case.history, 40)
     assert x[:2].tolist() == [0.1, 0.01] and abs(x[-5:]).max() < 1e-6  # Fig. 3.3: settles within ~15 samples
-    P = solve(vertex_lmis(loop, case.m, case.n, 0.2, 0.2), 2).P
-    result = falsify_rules(loop, sets, P, case.m, case.n, 0.2, 0.2, case.state_box, np.random.default_rng(3), 30)
+    P = solve(vertex_lmis(loop, Weights(case.m, case.n, 0.2, 0.2)), 2).P
+    result = falsify_rules(
+        loop, sets, P, Weights(case.m, case.n, 0.2, 0.2), case.state_box, np.random.default_rng(3), 30
+    )
     assert result.passed and result.worst_ratio < 1
 
 
@@ -220,14 +229,14 @@ def test_g_and_the_reduced_set_of_3_110_and_3_114():
     rng = np.random.default_rng(4)
     for r in (2, 3):
         loop = _random_ts(rng, r)
-        G = loop.G(0.3, 0.8)
+        G = loop.G(Weights(m_prime=0.3, n_prime=0.8))
         for i, j, l in itertools.product(range(r), repeat=3):
             by_hand = loop.A[i] + 0.3 * loop.b[i] @ loop.F[j] + 0.8 * loop.b[i] @ loop.F[l]
             np.testing.assert_allclose(G[i, j, l], by_hand, atol=1e-12)
-        H = reduced_set(loop, 0.3, 0.8)
-        assert len(H) == r * (r * r + 1) // 2 and len(vertex_set(loop, 0.3, 0.8)) == r**3
+        H = reduced_set(loop, Weights(m_prime=0.3, n_prime=0.8))
+        assert len(H) == r * (r * r + 1) // 2 and len(vertex_set(loop, Weights(m_prime=0.3, n_prime=0.8))) == r**3
         # The H_t see m′ and n′ only through m′ + n′.
-        for a, b in zip(H.values(), reduced_set(loop, 0.9, 0.2).values()):
+        for a, b in zip(H.values(), reduced_set(loop, Weights(m_prime=0.9, n_prime=0.2)).values()):
             np.testing.assert_allclose(a, b, atol=1e-12)
 
 
@@ -235,13 +244,16 @@ def test_the_reduced_set_reproduces_3_108_only_for_symmetric_weights():
     rng = np.random.default_rng(5)
     loop = _random_ts(rng)
     q, wl, wu = (rng.uniform(0.05, 1, 3) for _ in range(3))
-    exact = ts_closed_loop(loop, 0.4, 0.7, q, wl, wu)
-    G, g = loop.G(0.4, 0.7), np.einsum("i,j,l->ijl", q / q.sum(), wl / wl.sum(), wu / wu.sum())
+    exact = ts_closed_loop(loop, Weights(m_prime=0.4, n_prime=0.7), q, wl, wu)
+    G, g = loop.G(Weights(m_prime=0.4, n_prime=0.7)), np.einsum("i,j,l->ijl", q / q.sum(), wl / wl.sum(), wu / wu.sum())
     np.testing.assert_allclose(exact, np.einsum("ijl,ijlnk->nk", g, G), atol=1e-12)  # a convex combination
-    assert not np.allclose(reduced_closed_loop(loop, 0.4, 0.7, q, wl, wu), exact)  # IT2 weights: (3.117) ≠ (3.108)
+    assert not np.allclose(
+        reduced_closed_loop(loop, Weights(m_prime=0.4, n_prime=0.7), q, wl, wu), exact
+    )  # IT2 weights: (3.117) ≠ (3.108)
     even = np.ones(3)
     np.testing.assert_allclose(
-        reduced_closed_loop(loop, 0.4, 0.7, even, even, even), ts_closed_loop(loop, 0.4, 0.7, even, even, even)
+        reduced_closed_loop(loop, Weights(m_prime=0.4, n_prime=0.7), even, even, even),
+        ts_closed_loop(loop, Weights(m_prime=0.4, n_prime=0.7), even, even, even),
     )
     # T1 weights too (w̲ = w̄ = q = (0.3, 0.7) on two rules): g₁₂₂ = 0.3·0.7·0.7 = 0.147 but
     # g₂₁₁ = 0.7·0.3·0.3 = 0.063, so pairing G₁₂₂ with G₂₁₁ at equal weight is not (3.108).
@@ -249,13 +261,16 @@ def test_the_reduced_set_reproduces_3_108_only_for_symmetric_weights():
     t1 = np.array([0.3, 0.7])
     g = np.einsum("i,j,l->ijl", t1, t1, t1)
     assert (g[0, 1, 1], g[1, 0, 0]) == pytest.approx((0.147, 0.063))
-    assert not np.allclose(reduced_closed_loop(two, 0.4, 0.7, t1, t1, t1), ts_closed_loop(two, 0.4, 0.7, t1, t1, t1))
+    assert not np.allclose(
+        reduced_closed_loop(two, Weights(m_prime=0.4, n_prime=0.7), t1, t1, t1),
+        ts_closed_loop(two, Weights(m_prime=0.4, n_prime=0.7), t1, t1, t1),
+    )
 
 
 def test_ts_lmis_agree_with_lyapunov_theory_on_one_rule():
     for gain, stable in ((-2.0, True), (1.0, False)):
         loop = TsLoop(A=[[[0.0, 1.0], [-1.0, -0.5]]], b=[[0.0, 1.0]], F=[[gain, gain]])
-        H = vertex_set(loop, 0.5, 0.5)
+        H = vertex_set(loop, Weights(m_prime=0.5, n_prime=0.5))
         assert (np.linalg.eigvals(H["G111"]).real.max() < 0) == stable
         assert solve(continuous_lmis(H), 2).feasible == stable
         D = {k: np.eye(2) + 0.05 * v for k, v in H.items()}  # Euler discretisation: Schur iff Hurwitz for small steps
@@ -270,11 +285,11 @@ def test_case_b_p_3_138_fits_the_reduced_set_with_the_pole_placed_gain():
     printed = TsLoop(A=PENDULUM_A, b=PENDULUM_B, F=[[120.6667, 22.6667], [2551.6, 0.7640]])
     placed = TsLoop(A=PENDULUM_A, b=PENDULUM_B, F=[[120.6667, 22.6667], [2551.6, 764.0]])
     np.testing.assert_allclose(np.linalg.eigvals(placed.A[1] + placed.b[1] @ placed.F[1]).real, [-2, -2], atol=0.25)
-    assert not check(continuous_lmis(reduced_set(printed, 1.0, 0.9)), P_3_138).feasible
-    assert check(continuous_lmis(reduced_set(placed, 1.0, 0.9)), P_3_138).feasible
-    ours = solve(continuous_lmis(reduced_set(placed, 1.0, 0.9)), 2)
+    assert not check(continuous_lmis(reduced_set(printed, Weights(m_prime=1.0, n_prime=0.9))), P_3_138).feasible
+    assert check(continuous_lmis(reduced_set(placed, Weights(m_prime=1.0, n_prime=0.9))), P_3_138).feasible
+    ours = solve(continuous_lmis(reduced_set(placed, Weights(m_prime=1.0, n_prime=0.9))), 2)
     np.testing.assert_allclose(ours.P * P_3_138[0, 0] / ours.P[0, 0], P_3_138, atol=0.006)
-    vertices = vertex_set(placed, 1.0, 0.9)
+    vertices = vertex_set(placed, Weights(m_prime=1.0, n_prime=0.9))
     assert np.linalg.eigvals(vertices["G211"]).real.max() > 0
     assert solve(continuous_lmis(vertices), 2).status == "infeasible"
 
@@ -458,10 +473,10 @@ def test_algorithm2_picks_the_feasible_point_of_least_ise():
     grid_mp, grid_np = np.array([0.2, 0.45]), np.array([0.2, 1.299])
     feasible, best = algorithm2(loop, sets, case, "vertex", grid_mp, grid_np)
     expected = {
-        (mp, np_): ise(simulate(loop, sets, case.m, case.n, mp, np_, case.history, case.steps))
-        for r, np_ in enumerate(grid_np)
-        for k, mp in enumerate(grid_mp)
-        if solve(vertex_lmis(loop, case.m, case.n, mp, np_), 2).feasible
+        (m_p, n_p): ise(simulate(loop, sets, Weights(case.m, case.n, m_p, n_p), case.history, case.steps))
+        for r, n_p in enumerate(grid_np)
+        for k, m_p in enumerate(grid_mp)
+        if solve(vertex_lmis(loop, Weights(case.m, case.n, m_p, n_p)), 2).feasible
     }
     assert int(feasible.sum()) == len(expected) and 0 < len(expected) < 4
     assert (best[0], best[1]) == min(expected, key=expected.get)

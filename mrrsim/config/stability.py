@@ -60,16 +60,16 @@ class IT2Gaussian(_Strict):
 class TuningPoint(_Strict):
     """One controller tuning (m′, n′), with the P the thesis printed for it, if any."""
 
-    mp: float = Field(gt=0, description="m′, the controller's lower-term weight (3.55)")
-    np_: float = Field(gt=0, alias="np", description="n′, the controller's upper-term weight (3.55)")
+    m_prime: float = Field(gt=0, alias="mp", description="m′, the controller's lower-term weight (3.55)")
+    n_prime: float = Field(gt=0, alias="np", description="n′, the controller's upper-term weight (3.55)")
     thesis_P: list[list[float]] | None = Field(None, description="the thesis's P for this tuning")
 
 
 class Grid(_Strict):
     """A uniform grid of (m′, n′) over which the certificates are compared."""
 
-    mp: tuple[float, float] = Field(description="m′ range [low, high]")
-    np_: tuple[float, float] = Field(alias="np", description="n′ range [low, high]")
+    m_prime: tuple[float, float] = Field(alias="mp", description="m′ range [low, high]")
+    n_prime: tuple[float, float] = Field(alias="np", description="n′ range [low, high]")
     points: int = Field(12, ge=2, le=200, description="points per axis")
 
 
@@ -116,7 +116,7 @@ class SisoStabilityCase(_Strict):
             if point.thesis_P is not None and (
                 len(point.thesis_P) != order or any(len(r) != order for r in point.thesis_P)
             ):
-                raise ValueError(f"thesis_P of (m′, n′) = ({point.mp}, {point.np_}) must be {order}×{order}")
+                raise ValueError(f"thesis_P of (m′, n′) = ({point.m_prime}, {point.n_prime}) must be {order}×{order}")
         return self
 
 
@@ -137,8 +137,8 @@ class PendulumCase(_Strict):
     A: list[list[list[float]]] = Field(description="plant rule matrices A_i")
     b: list[list[float]] = Field(description="plant rule input vectors b_i")
     F: list[list[float]] = Field(description="controller rule gains f^j (u = f^j x)")
-    mp: float = Field(gt=0, description="m′ (3.104)")
-    np_: float = Field(gt=0, alias="np", description="n′ (3.104)")
+    m_prime: float = Field(gt=0, alias="mp", description="m′ (3.104)")
+    n_prime: float = Field(gt=0, alias="np", description="n′ (3.104)")
     thesis_P: list[list[float]] | None = Field(None, description="the thesis's P (3.138)")
     spread: float = Field(0.2, ge=0, lt=1, description="relative width of the IT2 sets' footprint (Fig. 3.5)")
     e1: float = Field(-2.0, lt=0, description="closed-loop eigenvalue of the nonlinear controller (3.133)")
@@ -172,8 +172,8 @@ class TsCase(_Strict):
     A: list[list[list[float]]] = Field(description="plant rule matrices A_i")
     b: list[list[list[float]]] = Field(description="plant rule input matrices b_i (n × inputs)")
     F: list[list[list[float]]] = Field(description="controller rule gains F_j (inputs × n)")
-    mp: float = Field(description="m′ (3.104)")
-    np_: float = Field(alias="np", description="n′ (3.104)")
+    m_prime: float = Field(alias="mp", description="m′ (3.104)")
+    n_prime: float = Field(alias="np", description="n′ (3.104)")
     thesis_P: list[list[float]] | None = Field(None, description="the thesis's P")
     thesis_H: dict[str, list[list[float]]] | None = Field(
         None, description="the thesis's printed H_t by the G's they pair (e.g. '(G112+G121)/2'), to compare"

@@ -21,6 +21,7 @@ from mrrsim.stability.bounds import TuningBounds, bounds_table, tuning_bounds
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import memberships
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify, matrix_text
+from mrrsim.stability.weights import Weights
 
 
 @dataclasses.dataclass
@@ -50,13 +51,13 @@ class CarRun:
         return int(outside[-1] + 1) if outside[-1] < len(inside) - 1 else None
 
 
-def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> CarRun:
+def run(loop: TsLoop, case: TsCase, w: Weights, spread: float) -> CarRun:
     x = np.array(case.initial, dtype=float)
     xs, us = [x], []
     for _ in range(int(case.duration)):
         q = memberships(x[0], 0.0, math.pi)[0]
         lower, upper = memberships(x[0], spread, math.pi)
-        u = tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), mp, np_)
+        u = tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), w.m_prime, w.n_prime)
         if case.steering_limit is not None:
             u = np.clip(u, -case.steering_limit, case.steering_limit)
         x = np.einsum("i,ink,k->n", q / q.sum(), loop.A, x) + np.einsum("i,inp,p->n", q / q.sum(), loop.b, u)
@@ -138,8 +139,9 @@ def analyse(case: TsCase) -> CarReport:
         return (memberships(x[0], 0.0, math.pi)[0], *memberships(x[0], case.spread, math.pi))
 
     P_t = None if case.thesis_P is None else np.array(case.thesis_P)
-    certificates = certify(loop, case.mp, case.np_, P_t, False, box, np.random.default_rng(case.seed), own_weights)
-    runs = {"T1": run(loop, case, 1.0, 0.0, 0.0), "IT2": run(loop, case, case.mp, case.np_, case.spread)}
+    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
+    certificates = certify(loop, it2, P_t, False, box, np.random.default_rng(case.seed), own_weights)
+    runs = {"T1": run(loop, case, Weights(), 0.0), "IT2": run(loop, case, it2, case.spread)}
     bounds = {}
     if case.state_box is not None:
         gains = loop.F[:, 0, :]  # one input: the rule outputs are u^j = f^j·x

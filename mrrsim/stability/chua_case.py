@@ -34,6 +34,7 @@ from mrrsim.config.stability import TsCase
 from mrrsim.fuzzy import IntervalSet, SectorWeight, tsk5
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
+from mrrsim.stability.weights import Weights
 
 R, R0, C1, C2, L, GA, GB, E = 0.7, 0.0, 0.1, 2.0, 1 / 7, -2.0, 0.1, 1.0
 
@@ -92,14 +93,14 @@ class ChuaRun:
     """%, of |x₁(t₀)|, in the first second after the switch-on."""
 
 
-def run(loop: TsLoop, case: TsCase, mp: float, np_: float, spread: float) -> ChuaRun:
+def run(loop: TsLoop, case: TsCase, w: Weights, spread: float) -> ChuaRun:
     slopes = sector_slopes(loop.A)
 
     def rhs(t, x):
         if t < case.control_on:
             return circuit(x, np.zeros(3))
         lower, upper = memberships(x[0], slopes, spread)
-        return circuit(x, tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), mp, np_))
+        return circuit(x, tsk5(lower, upper, np.einsum("jpn,n->pj", loop.F, x), w.m_prime, w.n_prime))
 
     t = np.arange(0.0, case.duration, 0.001)
     solution = solve_ivp(rhs, (0.0, case.duration), case.initial, t_eval=t, rtol=1e-9, atol=1e-11, max_step=0.005)
@@ -179,6 +180,7 @@ def analyse(case: TsCase) -> ChuaReport:
         return (memberships(x[0], slopes, 0.0)[0], *memberships(x[0], slopes, case.spread))
 
     P_t = None if case.thesis_P is None else np.array(case.thesis_P)
-    certificates = certify(loop, case.mp, case.np_, P_t, True, box, np.random.default_rng(case.seed), own_weights)
-    runs = {"T1": run(loop, case, 1.0, 0.0, 0.0), "IT2": run(loop, case, case.mp, case.np_, case.spread)}
+    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
+    certificates = certify(loop, it2, P_t, True, box, np.random.default_rng(case.seed), own_weights)
+    runs = {"T1": run(loop, case, Weights(), 0.0), "IT2": run(loop, case, it2, case.spread)}
     return ChuaReport(case, certificates, runs)

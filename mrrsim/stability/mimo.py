@@ -27,6 +27,7 @@ import numpy as np
 
 from mrrsim.fuzzy import normalised_firing
 from mrrsim.stability.lmi import Falsification, Lmi, Matrix
+from mrrsim.stability.weights import Weights
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,15 +66,15 @@ class TsLoop:
     def order(self) -> int:
         return self.A.shape[-1]
 
-    def G(self, mp: float, np_: float) -> np.ndarray:
+    def G(self, w: Weights) -> np.ndarray:
         """G_ijl of (3.110), (r, r, r, n, n)."""
         bF = np.einsum("inp,jpk->ijnk", self.b, self.F)  # b_i F_j
-        return self.A[:, None, None] + mp * bF[:, :, None] + np_ * bF[:, None, :]
+        return self.A[:, None, None] + w.m_prime * bF[:, :, None] + w.n_prime * bF[:, None, :]
 
 
-def reduced_set(loop: TsLoop, mp: float, np_: float) -> dict[str, np.ndarray]:
+def reduced_set(loop: TsLoop, w: Weights) -> dict[str, np.ndarray]:
     """H_t of (3.114), named by the G's they pair."""
-    G, r = loop.G(mp, np_), loop.rules
+    G, r = loop.G(w), loop.rules
     out = {}
     for i in range(r):
         out[f"G{i + 1}{i + 1}{i + 1}"] = G[i, i, i]
@@ -85,9 +86,9 @@ def reduced_set(loop: TsLoop, mp: float, np_: float) -> dict[str, np.ndarray]:
     return out
 
 
-def vertex_set(loop: TsLoop, mp: float, np_: float) -> dict[str, np.ndarray]:
+def vertex_set(loop: TsLoop, w: Weights) -> dict[str, np.ndarray]:
     """All r³ G_ijl."""
-    G = loop.G(mp, np_)
+    G = loop.G(w)
     return {f"G{i + 1}{j + 1}{l + 1}": G[i, j, l] for i, j, l in itertools.product(range(loop.rules), repeat=3)}
 
 
@@ -96,16 +97,16 @@ def _normalised(q, w_lower, w_upper) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return normalised_firing(q, "plant"), normalised_firing(w_lower, "lower"), normalised_firing(w_upper, "upper")
 
 
-def closed_loop(loop: TsLoop, mp: float, np_: float, q, w_lower, w_upper) -> np.ndarray:
+def closed_loop(loop: TsLoop, w: Weights, q, w_lower, w_upper) -> np.ndarray:
     """The closed-loop matrix of (3.108) at given firing strengths."""
     g = np.einsum("i,j,l->ijl", *_normalised(q, w_lower, w_upper))
-    return np.einsum("ijl,ijlnk->nk", g, loop.G(mp, np_))
+    return np.einsum("ijl,ijlnk->nk", g, loop.G(w))
 
 
-def reduced_closed_loop(loop: TsLoop, mp: float, np_: float, q, w_lower, w_upper) -> np.ndarray:
+def reduced_closed_loop(loop: TsLoop, w: Weights, q, w_lower, w_upper) -> np.ndarray:
     """(3.117): Σ v_t H_t / Σ v_t with the weights v_t of (3.115)."""
     g = np.einsum("i,j,l->ijl", *_normalised(q, w_lower, w_upper))
-    G, r = loop.G(mp, np_), loop.rules
+    G, r = loop.G(w), loop.rules
     total, weight = np.zeros((loop.order,) * 2), 0.0
     for i in range(r):
         total, weight = total + g[i, i, i] * G[i, i, i], weight + g[i, i, i]
@@ -138,8 +139,7 @@ def continuous_lmis(matrices: dict[str, np.ndarray]) -> list[Lmi]:
 def falsify(
     loop: TsLoop,
     P: np.ndarray,
-    mp: float,
-    np_: float,
+    w: Weights,
     box: np.ndarray,
     rng: np.random.Generator,
     continuous: bool,
@@ -154,7 +154,7 @@ def falsify(
     for _ in range(samples):
         x = rng.uniform(box[:, 0], box[:, 1])
         q, wl, wu = weights(x) if weights is not None else (rng.dirichlet(np.ones(r)) for _ in range(3))
-        C = closed_loop(loop, mp, np_, q, wl, wu)
+        C = closed_loop(loop, w, q, wl, wu)
         v = float(x @ P @ x)
         ratio = float(x @ (C.T @ P + P @ C) @ x) / v if continuous else float((C @ x) @ P @ (C @ x)) / v
         worst = max(worst, ratio)

@@ -23,6 +23,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from mrrsim.fuzzy import IntervalSet, VShape, triangular, tsk5
+from mrrsim.stability.weights import Weights
 
 HALF_PI = math.pi / 2
 
@@ -83,12 +84,12 @@ def memberships(x1: float, spread: float, half_width: float = HALF_PI) -> tuple[
     return np.array([lower0, lower1], dtype=float), np.array([upper0, upper1], dtype=float)
 
 
-def ts_control(F: np.ndarray, mp: float, np_: float, spread: float) -> Callable[[np.ndarray], float]:
+def ts_control(F: np.ndarray, w: Weights, spread: float) -> Callable[[np.ndarray], float]:
     """u = m′Σw̲_jF_jx/Σw̲_j + n′Σw̄_jF_jx/Σw̄_j (3.104); with spread 0 and m′ + n′ = 1, T1's (3.102)."""
 
     def control(x: np.ndarray) -> float:
         lower, upper = memberships(x[0], spread)
-        return float(tsk5(lower, upper, F @ x, mp, np_))
+        return float(tsk5(lower, upper, F @ x, w.m_prime, w.n_prime))
 
     return control
 

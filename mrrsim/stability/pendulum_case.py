@@ -12,6 +12,7 @@ from mrrsim.config.stability import PendulumCase
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import HALF_PI, Pendulum, Response, memberships, respond, ts_control
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
+from mrrsim.stability.weights import Weights
 
 CONTROLLERS = ("linear", "T1", "nonlinear", "IT2")
 
@@ -94,13 +95,14 @@ def analyse(case: PendulumCase) -> PendulumReport:
         lower, upper = memberships(x[0], case.spread)
         return plant, lower, upper
 
-    certificates = certify(loop, case.mp, case.np_, P_t, True, box, np.random.default_rng(case.seed), own_weights)
+    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
+    certificates = certify(loop, it2, P_t, True, box, np.random.default_rng(case.seed), own_weights)
     plant, F = Pendulum(), np.array(case.F)
     controls = {
         "linear": lambda x: float(F[0] @ x),
-        "T1": ts_control(F, 1.0, 0.0, 0.0),
+        "T1": ts_control(F, Weights(), 0.0),
         "nonlinear": lambda x: plant.nonlinear_control(x, case.e1, case.e2),
-        "IT2": ts_control(F, case.mp, case.np_, case.spread),
+        "IT2": ts_control(F, it2, case.spread),
     }
     responses = {
         name: [respond(plant, control, x0, case.duration) for x0 in case.initial_angles]

@@ -29,6 +29,7 @@ import numpy as np
 
 from mrrsim.fuzzy import normalised_firing
 from mrrsim.stability.lmi import Certificate, Lmi, LmiProblem, Matrix
+from mrrsim.stability.weights import Weights
 
 
 def companion(first_row: np.ndarray) -> np.ndarray:
@@ -77,33 +78,32 @@ class SisoLoop:
         return np.stack([np.stack([companion(bi * cl) for cl in self.c]) for bi in self.b])
 
 
-def coefficient_sets(m: float, n: float, mp: float, np_: float) -> tuple[list[float], list[float], list[float]]:
+def coefficient_sets(w: Weights) -> tuple[list[float], list[float], list[float]]:
     """a (3.78), b (3.80) and c (3.82), every member (equal values included, so that the lists
     keep their length whatever m, n, m′ and n′ are)."""
+    m, n, m_p, n_p = w.m, w.n, w.m_prime, w.n_prime
     a = [m * m, m * n, n * n]
-    b = [m * m * mp, m * n * mp, m * m * np_, m * n * np_, n * n * mp, n * n * np_]
+    b = [m * m * m_p, m * n * m_p, m * m * n_p, m * n * n_p, n * n * m_p, n * n * n_p]
     c = [
-        m * m * mp * mp,
-        n * n * np_ * np_,
-        m * m * mp * np_,
-        m * n * mp * np_,
-        m * m * np_ * np_,
-        m * n * np_ * np_,
-        m * n * mp * mp,
-        n * n * mp * mp,
-        n * n * mp * np_,
+        m * m * m_p * m_p,
+        n * n * n_p * n_p,
+        m * m * m_p * n_p,
+        m * n * m_p * n_p,
+        m * m * n_p * n_p,
+        m * n * n_p * n_p,
+        m * n * m_p * m_p,
+        n * n * m_p * m_p,
+        n * n * m_p * n_p,
     ]
     return a, b, c
 
 
-def thesis_lmis(
-    loop: SisoLoop, m: float, n: float, mp: float, np_: float, coefficients: tuple[list, list, list] | None = None
-) -> list[Lmi]:
+def thesis_lmis(loop: SisoLoop, w: Weights, coefficients: tuple[list, list, list] | None = None) -> list[Lmi]:
     """(3.85)–(3.87) for all i, j ≤ M and l, q ≤ Q, with (3.87)'s second term as Bⱼ,qᵀPBᵢ,ₗ (the
     symmetric part of (3.81); the thesis prints Bⱼ,ₗᵀPBᵢ,q). ``coefficients`` replaces the sets
     a, b, c (for cvxpy Parameters, see :class:`TuningSearch`)."""
     A, B = loop.A, loop.B
-    a_set, b_set, c_set = coefficient_sets(m, n, mp, np_) if coefficients is None else coefficients
+    a_set, b_set, c_set = coefficient_sets(w) if coefficients is None else coefficients
     M, Q = B.shape[:2]
     out = []
     for i, j in itertools.combinations_with_replacement(range(M), 2):
@@ -138,12 +138,12 @@ def thesis_lmis(
     return out
 
 
-def vertex_parts(loop: SisoLoop, m: float, n: float) -> dict[tuple[int, int, int, int], tuple[np.ndarray, ...]]:
+def vertex_parts(loop: SisoLoop, w: Weights) -> dict[tuple[int, int, int, int], tuple[np.ndarray, ...]]:
     """C_ijlq = C0 + m′·E1 + n′·E2 at each vertex: the loop's closed-loop matrix when the lower
     plant weight sits on rule i, the upper on rule j, the lower controller weight on rule l and
     the upper on rule q. C0 = companion(m aⁱ + n aʲ); E1, E2 hold only the first rows
     (m bⁱ + n bʲ) cˡ and (m bⁱ + n bʲ) c^q."""
-    out = {}
+    out, m, n = {}, w.m, w.n
     M, Q = len(loop.b), len(loop.c)
     for i, j, l, q in itertools.product(range(M), range(M), range(Q), range(Q)):
         gain = m * loop.b[i] + n * loop.b[j]
@@ -153,11 +153,9 @@ def vertex_parts(loop: SisoLoop, m: float, n: float) -> dict[tuple[int, int, int
     return out
 
 
-def vertex_matrices(
-    loop: SisoLoop, m: float, n: float, mp: float, np_: float
-) -> dict[tuple[int, int, int, int], np.ndarray]:
+def vertex_matrices(loop: SisoLoop, w: Weights) -> dict[tuple[int, int, int, int], np.ndarray]:
     """The vertex matrices C_ijlq at given (m′, n′)."""
-    return {v: C0 + mp * E1 + np_ * E2 for v, (C0, E1, E2) in vertex_parts(loop, m, n).items()}
+    return {v: C0 + w.m_prime * E1 + w.n_prime * E2 for v, (C0, E1, E2) in vertex_parts(loop, w).items()}
 
 
 def _schur(P: Matrix, C: Matrix) -> Matrix:
@@ -167,12 +165,13 @@ def _schur(P: Matrix, C: Matrix) -> Matrix:
     return cp.bmat([[P, C.T @ P], [P @ C, P]])
 
 
-def vertex_lmis(loop: SisoLoop, m: float, n: float, mp, np_) -> list[Lmi]:
-    """The sound certificate: C_vᵀPC_v − P ≺ 0 at all M²Q² vertices (Schur form). ``mp`` and
-    ``np_`` may be cvxpy Parameters: C_v is affine in them, so the LMIs stay DPP."""
+def vertex_lmis(loop: SisoLoop, w: Weights) -> list[Lmi]:
+    """The sound certificate: C_vᵀPC_v − P ≺ 0 at all M²Q² vertices (Schur form). ``w.m_prime``
+    and ``w.n_prime`` may be cvxpy Parameters: C_v is affine in them, so the LMIs stay DPP."""
+    m_p, n_p = w.m_prime, w.n_prime
     return [
-        Lmi(f"vertex i={i + 1} j={j + 1} l={l + 1} q={q + 1}", lambda P, C=C0 + mp * E1 + np_ * E2: _schur(P, C))
-        for (i, j, l, q), (C0, E1, E2) in vertex_parts(loop, m, n).items()
+        Lmi(f"vertex i={i + 1} j={j + 1} l={l + 1} q={q + 1}", lambda P, C=C0 + m_p * E1 + n_p * E2: _schur(P, C))
+        for (i, j, l, q), (C0, E1, E2) in vertex_parts(loop, w).items()
     ]
 
 
@@ -181,59 +180,60 @@ class TuningSearch:
     Parameters (DPP) and re-solved at each point. ``certificate`` is ``"vertex"`` (the loop's,
     sound) or ``"thesis"`` ((3.85)–(3.87))."""
 
-    def __init__(
-        self, loop: SisoLoop, m: float, n: float, certificate: str = "vertex", solver: str = "CLARABEL"
-    ) -> None:
+    def __init__(self, loop: SisoLoop, plant: Weights, certificate: str = "vertex", solver: str = "CLARABEL") -> None:
+        """``plant``: its m and n hold; its m′, n′ are what :meth:`solve` varies."""
         if certificate not in ("vertex", "thesis"):
             raise ValueError(f"certificate must be 'vertex' or 'thesis', got {certificate!r}")
-        self.loop, self.m, self.n, self.certificate = loop, m, n, certificate
-        self.mp, self.np_ = cp.Parameter(), cp.Parameter()
+        self.loop, self.plant, self.certificate = loop, plant, certificate
+        self.parameters = plant.controller(cp.Parameter(), cp.Parameter())
         if certificate == "vertex":
-            lmis = vertex_lmis(loop, m, n, self.mp, self.np_)
+            lmis = vertex_lmis(loop, self.parameters)
         else:
-            sizes = [len(s) for s in coefficient_sets(m, n, 1.0, 1.0)]
+            sizes = [len(s) for s in coefficient_sets(plant.controller(1.0, 1.0))]
             self.coefficients = tuple([cp.Parameter() for _ in range(k)] for k in sizes)
-            lmis = thesis_lmis(loop, m, n, 1.0, 1.0, self.coefficients)
+            lmis = thesis_lmis(loop, plant.controller(1.0, 1.0), self.coefficients)
         self.problem = LmiProblem(lmis, loop.order, solver)
 
-    def lmis(self, mp: float, np_: float) -> list[Lmi]:
+    def lmis(self, m_prime: float, n_prime: float) -> list[Lmi]:
         """The same LMIs with plain numbers at (m′, n′)."""
         build = vertex_lmis if self.certificate == "vertex" else thesis_lmis
-        return build(self.loop, self.m, self.n, mp, np_)
+        return build(self.loop, self.plant.controller(m_prime, n_prime))
 
-    def solve(self, mp: float, np_: float) -> Certificate:
-        self.mp.value, self.np_.value = mp, np_
+    def solve(self, m_prime: float, n_prime: float) -> Certificate:
+        self.parameters.m_prime.value, self.parameters.n_prime.value = m_prime, n_prime
         if self.certificate == "thesis":
-            for params, values in zip(self.coefficients, coefficient_sets(self.m, self.n, mp, np_)):
-                for param, value in zip(params, values):
+            values = coefficient_sets(self.plant.controller(m_prime, n_prime))
+            for params, row in zip(self.coefficients, values):
+                for param, value in zip(params, row):
                     param.value = value
-        return self.problem.solve(check=self.lmis(mp, np_))
+        return self.problem.solve(check=self.lmis(m_prime, n_prime))
 
 
-_BOUNDS = ("plant lower", "plant upper", "controller lower", "controller upper")
+def _normalised(*firing) -> tuple[np.ndarray, ...]:
+    """The plant's lower and upper and the controller's lower and upper normalised firing strengths."""
+    bounds = ("plant lower", "plant upper", "controller lower", "controller upper")
+    return tuple(normalised_firing(f, bound) for f, bound in zip(firing, bounds))
 
 
-def closed_loop(
-    loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
-) -> np.ndarray:
+def closed_loop(loop: SisoLoop, w: Weights, f_lower, f_upper, v_lower, v_upper) -> np.ndarray:
     """C(x) of the loop itself at given firing strengths: (3.55) substituted into (3.62)."""
-    wl, wu, vl, vu = (normalised_firing(w, b) for w, b in zip((f_lower, f_upper, v_lower, v_upper), _BOUNDS))
+    wl, wu, vl, vu = _normalised(f_lower, f_upper, v_lower, v_upper)
+    m, n = w.m, w.n
     gain = m * wl @ loop.b + n * wu @ loop.b
-    row = m * wl @ loop.a + n * wu @ loop.a + gain * (mp * vl @ loop.c + np_ * vu @ loop.c)
+    row = m * wl @ loop.a + n * wu @ loop.a + gain * (w.m_prime * vl @ loop.c + w.n_prime * vu @ loop.c)
     return companion(row)
 
 
-def thesis_closed_loop(
-    loop: SisoLoop, m: float, n: float, mp: float, np_: float, f_lower, f_upper, v_lower, v_upper
-) -> np.ndarray:
+def thesis_closed_loop(loop: SisoLoop, w: Weights, f_lower, f_upper, v_lower, v_upper) -> np.ndarray:
     """C of (3.69) at given firing strengths: the weighted sum of A_i and B_{i,l} as printed."""
-    wl, wu, vl, vu = (normalised_firing(w, b) for w, b in zip((f_lower, f_upper, v_lower, v_upper), _BOUNDS))
+    wl, wu, vl, vu = _normalised(f_lower, f_upper, v_lower, v_upper)
     A, B = loop.A, loop.B
+    m, n, m_p, n_p = w.m, w.n, w.m_prime, w.n_prime
     return (
         m * np.einsum("i,ikj->kj", wl, A)
         + n * np.einsum("i,ikj->kj", wu, A)
-        + m * mp * np.einsum("i,l,ilkj->kj", wl, vl, B)
-        + m * np_ * np.einsum("i,l,ilkj->kj", wl, vu, B)
-        + n * mp * np.einsum("i,l,ilkj->kj", wu, vl, B)
-        + n * np_ * np.einsum("i,l,ilkj->kj", wu, vu, B)
+        + m * m_p * np.einsum("i,l,ilkj->kj", wl, vl, B)
+        + m * n_p * np.einsum("i,l,ilkj->kj", wl, vu, B)
+        + n * m_p * np.einsum("i,l,ilkj->kj", wu, vl, B)
+        + n * n_p * np.einsum("i,l,ilkj->kj", wu, vu, B)
     )

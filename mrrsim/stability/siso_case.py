@@ -15,6 +15,7 @@ from mrrsim.stability.bounds import TuningBounds, bounds_table, inside, tuning_b
 from mrrsim.stability.lmi import Certificate, Falsification, check, solve
 from mrrsim.stability.siso import SisoLoop, TuningSearch, thesis_closed_loop, thesis_lmis, vertex_lmis
 from mrrsim.stability.siso_sim import SisoSets, falsify_rules, falsify_weights, simulate
+from mrrsim.stability.weights import Weights
 
 
 def _set(g: IT2Gaussian) -> IntervalSet:
@@ -32,8 +33,7 @@ def loop_and_sets(case: SisoStabilityCase) -> tuple[SisoLoop, SisoSets]:
 
 @dataclasses.dataclass
 class TuningResult:
-    mp: float
-    np_: float
+    weights: Weights
     thesis: Certificate
     """(3.85)–(3.87) solved."""
     vertex: Certificate
@@ -63,12 +63,13 @@ def algorithm2(
     through a negative bound): feasibility of ``certificate`` at every (m′, n′), one DPP problem
     re-solved, and the feasible point of least :func:`ise` from ``case.history``. Returns the
     feasibility map (n′ rows, m′ columns) and (m′, n′, ISE), or None if nothing is feasible."""
-    search = TuningSearch(loop, case.m, case.n, certificate)
-    feasible = np.array([[search.solve(mp, np_).feasible for mp in grid_mp] for np_ in grid_np])
+    plant = Weights(case.m, case.n)
+    search = TuningSearch(loop, plant, certificate)
+    feasible = np.array([[search.solve(m_p, n_p).feasible for m_p in grid_mp] for n_p in grid_np])
     scored = [
-        (float(mp), float(np_), ise(simulate(loop, sets, case.m, case.n, mp, np_, case.history, case.steps)))
-        for r, np_ in enumerate(grid_np)
-        for k, mp in enumerate(grid_mp)
+        (float(m_p), float(n_p), ise(simulate(loop, sets, plant.controller(m_p, n_p), case.history, case.steps)))
+        for r, n_p in enumerate(grid_np)
+        for k, m_p in enumerate(grid_mp)
         if feasible[r, k]
     ]
     return feasible, (min(scored, key=lambda item: item[2]) if scored else None)
@@ -107,11 +108,13 @@ class SisoReport:
         notes = []
         for point in case.tuning:
             outside = [
-                n for n, b in self.bounds.items() if n.startswith("controller") and not inside(b, point.mp, point.np_)
+                n
+                for n, b in self.bounds.items()
+                if n.startswith("controller") and not inside(b, point.m_prime, point.n_prime)
             ]
             if outside:
                 notes.append(
-                    f"- (m′, n′) = ({point.mp:g}, {point.np_:g}) lies outside our bounds ({', '.join(outside)})."
+                    f"- (m′, n′) = ({point.m_prime:g}, {point.n_prime:g}) lies outside our bounds ({', '.join(outside)})."
                 )
         lines += ["", *notes, ""] if notes else [""]
         lines += [
@@ -124,7 +127,7 @@ class SisoReport:
             if ours is not None and P_t is not None:
                 ours = ours * (P_t[0, 0] / ours[0, 0])
             lines.append(
-                f"| {t.mp:g} | {t.np_:g} | {_matrix(P_t)} | {t.thesis.status} | {_matrix(ours)} | "
+                f"| {t.weights.m_prime:g} | {t.weights.n_prime:g} | {_matrix(P_t)} | {t.thesis.status} | {_matrix(ours)} | "
                 f"{_verdict(t.thesis_P_thesis)} | {t.vertex.status} | {_verdict(t.thesis_P_vertex)} |"
             )
         lines += [
@@ -138,7 +141,7 @@ class SisoReport:
         ]
         for t in self.tunings:
             lines.append(
-                f"| {t.mp:g} | {t.np_:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
+                f"| {t.weights.m_prime:g} | {t.weights.n_prime:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
                 f"{_falsified(t.falsified_vertex)} | {_falsified(t.falsified_rules)} |"
             )
         if self.grid_thesis is not None:
@@ -150,10 +153,10 @@ class SisoReport:
                 f"{int(self.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(self.grid_vertex.sum())}/{total}; "
                 f"both at {int((self.grid_thesis & self.grid_vertex).sum())}.",
             ]
-            for name, (mp, np_, value) in self.choice.items():
+            for name, (m_p, n_p, value) in self.choice.items():
                 lines.append(
                     f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
-                    f"Σx(k)² from the initial samples is m′ = {mp:.3f}, n′ = {np_:.3f} (Σx² = {value:.5f})."
+                    f"Σx(k)² from the initial samples is m′ = {m_p:.3f}, n′ = {n_p:.3f} (Σx² = {value:.5f})."
                 )
         return "\n".join(lines)
 
@@ -183,30 +186,25 @@ class SisoReport:
 
 def analyse(case: SisoStabilityCase) -> SisoReport:
     loop, sets = loop_and_sets(case)
-    m, n, box = case.m, case.n, case.state_box
+    plant, box = Weights(case.m, case.n), case.state_box
     rng = np.random.default_rng(case.seed)
     tunings = []
     for point in case.tuning:
-        mp, np_ = point.mp, point.np_
-        th_lmis, vx_lmis = thesis_lmis(loop, m, n, mp, np_), vertex_lmis(loop, m, n, mp, np_)
+        w = plant.controller(point.m_prime, point.n_prime)
+        th_lmis, vx_lmis = thesis_lmis(loop, w), vertex_lmis(loop, w)
         thesis, vertex = solve(th_lmis, loop.order), solve(vx_lmis, loop.order)
         P_t = None if point.thesis_P is None else np.array(point.thesis_P)
         tunings.append(
             TuningResult(
-                mp,
-                np_,
+                w,
                 thesis,
                 vertex,
                 None if P_t is None else check(th_lmis, P_t),
                 None if P_t is None else check(vx_lmis, P_t),
-                falsify_weights(loop, thesis.P, m, n, mp, np_, box, rng, form=thesis_closed_loop)
-                if thesis.feasible
-                else None,
-                falsify_weights(loop, thesis.P, m, n, mp, np_, box, rng) if thesis.feasible else None,
-                falsify_weights(loop, vertex.P, m, n, mp, np_, box, rng) if vertex.feasible else None,
-                falsify_rules(loop, sets, vertex.P, m, n, mp, np_, box, rng, trajectories=50)
-                if vertex.feasible
-                else None,
+                falsify_weights(loop, thesis.P, w, box, rng, form=thesis_closed_loop) if thesis.feasible else None,
+                falsify_weights(loop, thesis.P, w, box, rng) if thesis.feasible else None,
+                falsify_weights(loop, vertex.P, w, box, rng) if vertex.feasible else None,
+                falsify_rules(loop, sets, vertex.P, w, box, rng, trajectories=50) if vertex.feasible else None,
             )
         )
     bounds = {}
@@ -220,8 +218,8 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
     grid_mp = grid_np = grid_thesis = grid_vertex = None
     choice = {}
     if case.grid is not None:
-        grid_mp = np.linspace(*case.grid.mp, case.grid.points)
-        grid_np = np.linspace(*case.grid.np_, case.grid.points)
+        grid_mp = np.linspace(*case.grid.m_prime, case.grid.points)
+        grid_np = np.linspace(*case.grid.n_prime, case.grid.points)
         found = {}
         for name in ("thesis", "vertex"):
             found[name], best = algorithm2(loop, sets, case, name, grid_mp, grid_np)
@@ -229,7 +227,9 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
                 choice[name] = best
         grid_thesis, grid_vertex = found["thesis"], found["vertex"]
     responses = {
-        f"m′ = {p.mp:g}, n′ = {p.np_:g}": simulate(loop, sets, m, n, p.mp, p.np_, case.history, case.steps)
+        f"m′ = {p.m_prime:g}, n′ = {p.n_prime:g}": simulate(
+            loop, sets, plant.controller(p.m_prime, p.n_prime), case.history, case.steps
+        )
         for p in case.tuning
     }
     return SisoReport(case, bounds, tunings, grid_mp, grid_np, grid_thesis, grid_vertex, choice, responses)

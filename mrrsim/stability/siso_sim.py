@@ -17,6 +17,7 @@ import numpy as np
 from mrrsim.fuzzy import IntervalSet, LinearConsequents, RuleBase
 from mrrsim.stability.lmi import Falsification
 from mrrsim.stability.siso import SisoLoop, closed_loop
+from mrrsim.stability.weights import Weights
 
 
 def rule_base(rules: Sequence[Sequence[IntervalSet]]) -> RuleBase:
@@ -44,9 +45,7 @@ class SisoSets:
         return rule_base(self.controller)
 
 
-def simulate(
-    loop: SisoLoop, sets: SisoSets, m: float, n: float, mp: float, np_: float, history: Sequence[float], steps: int
-) -> np.ndarray:
+def simulate(loop: SisoLoop, sets: SisoSets, w: Weights, history: Sequence[float], steps: int) -> np.ndarray:
     """x(1), x(2), …: ``history`` holds the first n samples in time order, then ``steps`` more."""
     order = loop.order
     x = list(map(float, history))
@@ -56,7 +55,7 @@ def simulate(
         state = np.array(x[::-1][:order])  # [x(k), x(k−1), …]
         vl, vu = sets.controller_rules.firing_interval(state)
         fl, fu = sets.plant_rules.firing_interval(state)
-        C = closed_loop(loop, m, n, mp, np_, fl, fu, vl, vu)
+        C = closed_loop(loop, w, fl, fu, vl, vu)
         x.append(float(C[0] @ state))
     return np.array(x)
 
@@ -64,10 +63,7 @@ def simulate(
 def falsify_weights(
     loop: SisoLoop,
     P: np.ndarray,
-    m: float,
-    n: float,
-    mp: float,
-    np_: float,
+    w: Weights,
     box: tuple[float, float],
     rng: np.random.Generator,
     form: Callable[..., np.ndarray] = closed_loop,
@@ -84,7 +80,7 @@ def falsify_weights(
         x = rng.uniform(*box, size=loop.order)
         for _ in range(steps):
             weights = [rng.dirichlet(np.ones(k)) for k in (M, M, Q, Q)]
-            nxt = form(loop, m, n, mp, np_, *weights) @ x
+            nxt = form(loop, w, *weights) @ x
             before, after = x @ P @ x, nxt @ P @ nxt
             if before < 1e-300:
                 break
@@ -99,10 +95,7 @@ def falsify_rules(
     loop: SisoLoop,
     sets: SisoSets,
     P: np.ndarray,
-    m: float,
-    n: float,
-    mp: float,
-    np_: float,
+    w: Weights,
     box: tuple[float, float],
     rng: np.random.Generator,
     trajectories: int = 200,
@@ -111,7 +104,7 @@ def falsify_rules(
     """The loop itself, from random initial histories in ``box``: does V fall along it?"""
     violations, worst = 0, 0.0
     for _ in range(trajectories):
-        x = simulate(loop, sets, m, n, mp, np_, rng.uniform(*box, size=loop.order), steps)
+        x = simulate(loop, sets, w, rng.uniform(*box, size=loop.order), steps)
         states = np.lib.stride_tricks.sliding_window_view(x, loop.order)[:, ::-1]
         v = np.einsum("ki,ij,kj->k", states, P, states)
         live = v[:-1] > 1e-300

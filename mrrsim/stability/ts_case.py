@@ -19,13 +19,13 @@ from mrrsim.stability.mimo import (
     reduced_set,
     vertex_set,
 )
+from mrrsim.stability.weights import Weights
 
 
 @dataclasses.dataclass
 class TsCertificates:
     continuous: bool
-    mp: float
-    np_: float
+    weights: Weights
     thesis_P: np.ndarray | None
     reduced: Certificate
     vertex: Certificate
@@ -42,8 +42,7 @@ class TsCertificates:
 
 def certify(
     loop: TsLoop,
-    mp: float,
-    np_: float,
+    w: Weights,
     thesis_P: np.ndarray | None,
     continuous: bool,
     box: np.ndarray,
@@ -51,12 +50,12 @@ def certify(
     own_weights: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]],
 ) -> TsCertificates:
     lmis = continuous_lmis if continuous else discrete_lmis
-    H, G = reduced_set(loop, mp, np_), vertex_set(loop, mp, np_)
+    H, G = reduced_set(loop, w), vertex_set(loop, w)
     pairing_error = 0.0
     for x in rng.uniform(box[:, 0], box[:, 1], size=(500, len(box))):
         weights = own_weights(x)
-        exact = closed_loop(loop, mp, np_, *weights)
-        pairing_error = max(pairing_error, float(np.abs(reduced_closed_loop(loop, mp, np_, *weights) - exact).max()))
+        exact = closed_loop(loop, w, *weights)
+        pairing_error = max(pairing_error, float(np.abs(reduced_closed_loop(loop, w, *weights) - exact).max()))
     reduced_lmis, vertex_lmis = lmis(H), lmis(G)
     reduced, vertex = solve(reduced_lmis, loop.order), solve(vertex_lmis, loop.order)
     falsified = {}
@@ -67,12 +66,11 @@ def certify(
     ):
         if P is None:
             continue
-        falsified[f"{label}, random weights"] = falsify(loop, P, mp, np_, box, rng, continuous)
-        falsified[f"{label}, the MFs' weights"] = falsify(loop, P, mp, np_, box, rng, continuous, own_weights)
+        falsified[f"{label}, random weights"] = falsify(loop, P, w, box, rng, continuous)
+        falsified[f"{label}, the MFs' weights"] = falsify(loop, P, w, box, rng, continuous, own_weights)
     return TsCertificates(
         continuous,
-        mp,
-        np_,
+        w,
         thesis_P,
         reduced,
         vertex,
@@ -99,7 +97,8 @@ def certificate_lines(c: TsCertificates) -> list[str]:
     def verdict(x: Certificate | None) -> str:
         return "–" if x is None else f"{x.status} (margin {min(x.margins.values()):.3g}, binding {x.binding})"
 
-    lines = [f"m′ = {c.mp:g}, n′ = {c.np_:g} (the reduced set sees only m′ + n′ = {c.mp + c.np_:g}); {form}", ""]
+    m_p, n_p = c.weights.m_prime, c.weights.n_prime
+    lines = [f"m′ = {m_p:g}, n′ = {n_p:g} (the reduced set sees only m′ + n′ = {m_p + n_p:g}); {form}", ""]
     lines += [
         "| certificate | LMIs | feasible | P (scaled to the thesis's P₁₁) | thesis P satisfies them |",
         "|---|---|---|---|---|",
