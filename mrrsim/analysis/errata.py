@@ -22,6 +22,13 @@ class Erratum:
 
 ERRATA: tuple[Erratum, ...] = (
     Erratum(
+        "(3.87)",
+        "misprint",
+        "P − 18c(Bᵢ,ₗᵀPBⱼ,q + Bⱼ,ₗᵀPBᵢ,q) ≻ 0",
+        "the symmetric part of (3.81), of which (3.85)–(3.87) are the terms, has Bⱼ,qᵀPBᵢ,ₗ as the second term",
+        "Bⱼ,qᵀPBᵢ,ₗ (mrrsim/stability/siso.py, thesis_lmis)",
+    ),
+    Erratum(
         "(3.136)",
         "misprint",
         "f² = [2551.6, 0.7640]",
@@ -60,6 +67,41 @@ ERRATA: tuple[Erratum, ...] = (
         "Table 3.2 gives 1.72 / 3.42 s, the text itself says the linear and nonlinear responses almost coincide "
         "there, and 0.49 / 0.90 s are the IT2 controller's; our simulation gives 1.68 / 2.92 s",
         "the table",
+    ),
+    Erratum(
+        "Sec. 3.5, case c",
+        "unstated",
+        "the reduced set H_t for m′ + n′ = 1, not m′ and n′",
+        "the H_t depend on m′ and n′ only through m′ + n′, but the vertex set and the simulation need both",
+        "m′ = n′ = 0.5 (configs/stability/case_c.yaml)",
+    ),
+    Erratum(
+        "(4.23) against Sec. 4.4",
+        "contradiction",
+        "u_PD = K_PD·r",
+        "Sec. 4.4 tunes the PD as Kp = 0.25 and Kd = 0.65, a PD on e and ė, not one gain on r",
+        "u_PD = Kp·e + Kd·ė",
+    ),
+    Erratum(
+        "(4.25) against its text",
+        "contradiction",
+        "u_Fuzzy = XΘ with one Θ for the p joints",
+        "the text adjusts the parameters 'for each joint'",
+        "one Θ per joint by default; shared_theta: true gives (4.25) as printed",
+    ),
+    Erratum(
+        "(4.26)–(4.29)",
+        "unstated",
+        "X, whose parts (4.28)–(4.29) the text omits",
+        "XΘ must reproduce (4.7)",
+        "a joint's row [(m w̲ⁱ + n w̄ⁱ)·e]ᵢ ⊕ [(m w̲ⁱ + n w̄ⁱ)·ė]ᵢ (shared/EQUATIONS.md)",
+    ),
+    Erratum(
+        "(4.52)",
+        "unstated",
+        "MSE = Σe²/n without a unit",
+        "A = 90° and the tables' magnitudes fit degrees",
+        "deg²",
     ),
     Erratum(
         "(4.53)",
