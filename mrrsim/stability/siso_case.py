@@ -105,17 +105,7 @@ class SisoReport:
             "",
             *bounds_table(self.bounds, case.thesis_bounds),
         ]
-        notes = []
-        for point in case.tuning:
-            outside = [
-                n
-                for n, b in self.bounds.items()
-                if n.startswith("controller") and not inside(b, point.m_prime, point.n_prime)
-            ]
-            if outside:
-                notes.append(
-                    f"- (m′, n′) = ({point.m_prime:g}, {point.n_prime:g}) lies outside our bounds ({', '.join(outside)})."
-                )
+        notes = self._outside_bounds()
         lines += ["", *notes, ""] if notes else [""]
         lines += [
             "| m′ | n′ | thesis P (Table 3.1) | (3.85)–(3.87) feasible | our P, scaled to the thesis's P₁₁ | thesis P in (3.85)–(3.87) | loop's vertex LMIs | thesis P in the vertex LMIs |",
@@ -144,21 +134,41 @@ class SisoReport:
                 f"| {t.weights.m_prime:g} | {t.weights.n_prime:g} | {_falsified(t.falsified_thesis_form)} | {_falsified(t.falsified_thesis_on_loop)} | "
                 f"{_falsified(t.falsified_vertex)} | {_falsified(t.falsified_rules)} |"
             )
-        if self.grid_thesis is not None:
-            total = self.grid_thesis.size
-            lines += [
-                "",
-                f"Over a {len(self.grid_mp)} × {len(self.grid_np)} grid of m′ ∈ [{self.grid_mp[0]:g}, {self.grid_mp[-1]:g}], "
-                f"n′ ∈ [{self.grid_np[0]:g}, {self.grid_np[-1]:g}]: (3.85)–(3.87) feasible at "
-                f"{int(self.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(self.grid_vertex.sum())}/{total}; "
-                f"both at {int((self.grid_thesis & self.grid_vertex).sum())}.",
+        return "\n".join(lines + self._grid_lines())
+
+    def _outside_bounds(self) -> list[str]:
+        """A note for each tuning of the thesis's table outside our bounds on m′, n′."""
+        notes = []
+        for point in self.case.tuning:
+            outside = [
+                n
+                for n, b in self.bounds.items()
+                if n.startswith("controller") and not inside(b, point.m_prime, point.n_prime)
             ]
-            for name, (m_p, n_p, value) in self.choice.items():
-                lines.append(
-                    f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
-                    f"Σx(k)² from the initial samples is m′ = {m_p:.3f}, n′ = {n_p:.3f} (Σx² = {value:.5f})."
+            if outside:
+                notes.append(
+                    f"- (m′, n′) = ({point.m_prime:g}, {point.n_prime:g}) lies outside our bounds ({', '.join(outside)})."
                 )
-        return "\n".join(lines)
+        return notes
+
+    def _grid_lines(self) -> list[str]:
+        """Algorithm 2 over the grid: where each certificate is feasible, and its choice."""
+        if self.grid_thesis is None:
+            return []
+        total = self.grid_thesis.size
+        lines = [
+            "",
+            f"Over a {len(self.grid_mp)} × {len(self.grid_np)} grid of m′ ∈ [{self.grid_mp[0]:g}, {self.grid_mp[-1]:g}], "
+            f"n′ ∈ [{self.grid_np[0]:g}, {self.grid_np[-1]:g}]: (3.85)–(3.87) feasible at "
+            f"{int(self.grid_thesis.sum())}/{total} points, the loop's vertex LMIs at {int(self.grid_vertex.sum())}/{total}; "
+            f"both at {int((self.grid_thesis & self.grid_vertex).sum())}.",
+        ]
+        for name, (m_p, n_p, value) in self.choice.items():
+            lines.append(
+                f"- Algorithm 2 ({'(3.85)–(3.87)' if name == 'thesis' else 'vertex LMIs'}): the feasible point of least "
+                f"Σx(k)² from the initial samples is m′ = {m_p:.3f}, n′ = {n_p:.3f} (Σx² = {value:.5f})."
+            )
+        return lines
 
     def plot(self, directory: Path) -> list[Path]:
         """Fig. 3.3's responses, and the certified (m′, n′) region under each certificate."""
