@@ -37,8 +37,8 @@ def _chromium() -> str:
     """The system chromium, or a skip (outside CI) / failure (in CI) that says what is missing."""
     path = os.environ.get("MRRSIM_CHROMIUM") or shutil.which("chromium")
     missing = []
-    if path is None:
-        missing.append("no chromium on PATH (apt-get install chromium, or set MRRSIM_CHROMIUM)")
+    if path is None or not os.access(path, os.X_OK):
+        missing.append(f"no chromium at {path or 'PATH'} (apt-get install chromium, or set MRRSIM_CHROMIUM)")
     try:
         import playwright.sync_api  # noqa: F401
     except ImportError:
