@@ -71,14 +71,14 @@ def cells() -> list[Cell]:
     return out
 
 
-def inconsistent_markdown() -> str:
-    """A markdown table of every inconsistent cell: printed, implied by the printed primaries, and
-    the range those primaries' rounding allows."""
+def inconsistent_markdown(found: list[Cell] | None = None) -> str:
+    """A markdown table of every inconsistent cell of ``found`` (default: all :func:`cells`):
+    printed, implied by the printed primaries, and the range those primaries' rounding allows."""
     lines = [
         "| where | cell | quantity | printed (%) | implied (%) | within rounding (%) |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
-    for c in cells():
+    for c in cells() if found is None else found:
         if not c.consistent:
             lines.append(
                 f"| {c.where} | {c.what} | {c.quantity} | {c.printed} | {c.implied:.2f} | {c.low:.2f} … {c.high:.2f} |"

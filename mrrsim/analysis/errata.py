@@ -181,7 +181,8 @@ ERRATA: tuple[Erratum, ...] = (
 
 def errata_markdown() -> str:
     """``docs/thesis-errata.md``: every erratum, then the audit's inconsistent cells."""
-    n, bad = len(cells()), sum(not c.consistent for c in cells())
+    found = cells()
+    n, bad = len(found), sum(not c.consistent for c in found)
     lines = [
         "# The thesis's errata, as mrrsim reads them",
         "",
@@ -203,7 +204,7 @@ def errata_markdown() -> str:
         "within half a unit of the cell's. mrrsim's reports quote the printed value and show a "
         "recomputation as such.",
         "",
-        inconsistent_markdown().rstrip(),
+        inconsistent_markdown(found).rstrip(),
         "",
     ]
     return "\n".join(lines)

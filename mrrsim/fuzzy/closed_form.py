@@ -119,8 +119,7 @@ def normalised_firing(f: ArrayLike, bound: str = "lower") -> FloatArray:
 
 def weighted_average_weights(f: ArrayLike) -> FloatArray:
     """φ of the T1 output (2.3): fⁱ / Σf, from the lower (= T1) firing strengths."""
-    f, s = _firing_sums(f)
-    return f[..., 0, :] / s[..., 0, :]
+    return normalised_firing(np.asarray(f, dtype=float)[..., 0, :])
 
 
 def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:

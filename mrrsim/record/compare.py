@@ -26,23 +26,6 @@ from mrrsim.record.results import slug
 
 COMPARE = "compare.rrd"
 
-#: matplotlib's default colour cycle (tab10), as the figures colour controller k with "C{k}".
-PALETTE = np.array(
-    [
-        [31, 119, 180],
-        [255, 127, 14],
-        [44, 160, 44],
-        [214, 39, 40],
-        [148, 103, 189],
-        [140, 86, 75],
-        [227, 119, 194],
-        [127, 127, 127],
-        [188, 189, 34],
-        [23, 190, 207],
-    ],
-    dtype=np.uint8,
-)
-
 
 def _order(runs: list[RecordedRun]) -> tuple[list[str], list[str], dict[str, int]]:
     """Robots and controllers in the config's order, and each robot's joint count."""
@@ -81,9 +64,11 @@ def write_comparison(paths: list[Path], out: Path) -> Path:
     rec = rr.RecordingStream(APPLICATION, recording_id=f"{out.parent.name}/compare", send_properties=False)
     rec.save(out, default_blueprint=blueprint(robots, joints))
     rec.send_recording_name(f"{runs[0].config['name']}: controllers compared")
+    from matplotlib.colors import to_rgb
+
     for run in runs:
         index = controllers.index(run.controller) if run.controller in controllers else len(controllers)
-        color = PALETTE[index % len(PALETTE)]
+        color = np.round(np.array(to_rgb(f"C{index % 10}")) * 255).astype(np.uint8)  # the figures' colour
         time = [rr.TimeColumn(TIMELINE, duration=run.trace.t)]
         for j in range(joints[run.robot]):
             for entity, values in (("error", np.degrees(run.trace.e[:, j])), ("torque", run.trace.tau[:, j])):

@@ -14,13 +14,16 @@ from typing import Any
 import numpy as np
 
 from mrrsim.record.mcap_file import SCENE_TOPIC, TF_TOPIC, TOPICS, WORLD
+from mrrsim.record.rerun_file import EYE_OFFSET
 
 #: The layout's file name in a run directory.
 LAYOUT = "foxglove_layout.json"
 
-#: The 3D panel's camera: from this far in units of the robot's extent (the Rerun view's distance,
-#: ``rerun_file.EYE_OFFSET``), this many degrees from the vertical, and this azimuth.
-DISTANCE, PHI, THETA = 3.3, 60.0, 45.0
+#: The 3D panel's camera, where the Rerun view's is (``rerun_file.EYE_OFFSET``): this far in units of
+#: the robot's extent, this many degrees from the vertical; and this azimuth (Foxglove's thetaOffset).
+DISTANCE = float(np.linalg.norm(EYE_OFFSET))
+PHI = float(np.degrees(np.arccos(EYE_OFFSET[2] / DISTANCE)))
+THETA = 45.0
 
 _PLOTS = {
     "q": ("q, q_d (rad)", [("joint_state", "q"), ("joint_state", "q_d")]),

@@ -236,10 +236,4 @@ def read_times(path: Path) -> np.ndarray:
         return np.array([m.log_time for _, _, m in reader.iter_messages(topics=[TOPICS["joint_state"]])]) / 1e9
 
 
-register_sink(
-    "mcap",
-    ".mcap",
-    McapSink,
-    read_times,
-    "every channel at the control rate, the robot's frames and geoms; for Foxglove",
-)
+register_sink("mcap", ".mcap", McapSink, read_times)

@@ -78,4 +78,4 @@ def read_times(path: Path) -> np.ndarray:
     return pq.read_table(path, columns=[TIME]).column(TIME).to_numpy()
 
 
-register_sink("parquet", ".parquet", ParquetSink, read_times, "the trace as a table, one row per tick; for pandas")
+register_sink("parquet", ".parquet", ParquetSink, read_times)

@@ -167,6 +167,4 @@ def read_times(path: Path) -> np.ndarray:
     return np.sort(np.concatenate(stamps)) / 1e9 if stamps else np.empty(0)
 
 
-register_sink(
-    "rerun", ".rrd", RerunSink, read_times, "time series in SI units and the 3D robot, with a default layout; for Rerun"
-)
+register_sink("rerun", ".rrd", RerunSink, read_times)

@@ -82,21 +82,18 @@ class SinkType:
     suffix: str
     open: Opener
     read_times: Callable[[Path], np.ndarray]
-    description: str
 
 
 SINKS: dict[str, SinkType] = {}
 
 
-def register_sink(
-    name: str, suffix: str, open: Opener, read_times: Callable[[Path], np.ndarray], description: str
-) -> SinkType:
+def register_sink(name: str, suffix: str, open: Opener, read_times: Callable[[Path], np.ndarray]) -> SinkType:
     """Make ``name`` usable in ``record.sinks``; a run's file is ``<robot>__<controller><suffix>``."""
     if name in SINKS:
         raise ValueError(f"sink {name!r} is already registered")
     if not suffix.startswith(".") or any(s.suffix == suffix for s in SINKS.values()):
         raise ValueError(f"sink {name!r}: suffix {suffix!r} must start with '.' and be unused")
-    SINKS[name] = entry = SinkType(name, suffix, open, read_times, description)
+    SINKS[name] = entry = SinkType(name, suffix, open, read_times)
     return entry
 
 
