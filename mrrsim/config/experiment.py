@@ -211,7 +211,8 @@ class RecordConfig(_Strict):
     block_ticks: int = Field(
         3000,
         ge=1,
-        description="control ticks handed to the recorders at a time (Ctrl-C loses none; a killed process up to this many)",
+        description="control ticks handed to the recorders at a time, each flushed to disk, and results.json "
+        "checkpointed after each (Ctrl-C loses none; a killed process at most the last block)",
     )
     extra_figure_formats: list[Literal["svg", "pdf"]] = Field(
         default_factory=list,

@@ -10,6 +10,7 @@ computed here, once per block for all of them.
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import mujoco
@@ -17,6 +18,7 @@ import mujoco
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import SuiteBatch, robot_labels
 from mrrsim.record import Block, RunEnd, RunHeader, Sink, provenance, sink_type, slug
+from mrrsim.record.files import MiB, write_atomic
 from mrrsim.record.channels import channel_fields
 from mrrsim.record.foxglove_layout import LAYOUT, layout
 from mrrsim.record.interrupts import deferred_interrupt
@@ -38,21 +40,37 @@ def recording_stem(directory: Path, robot: str, controller: str) -> Path:
     return directory / f"{slug(robot)}__{slug(controller)}"
 
 
+#: Room kept free for what a run writes last (the recordings' summaries, results.json, the tables
+#: and figures) besides two blocks' worth of recordings: the recording stops before it is used.
+RESERVE = 8 * MiB
+
+
+class RecordingFailed(Exception):
+    """A sink could not write its file: ``str`` names the file and the error."""
+
+
 class RunRecorder:
     """One run's sinks, fed blocks of its Trace; the link poses are computed once for all of them."""
 
     def __init__(self, model: mujoco.MjModel, stem: Path, header: RunHeader, sinks: list[str], decimation: int) -> None:
         self.model, self.frames, self.decimation = model, header.frames, decimation
         self.sinks: list[Sink] = []
+        self.ticks, self.failure = 0, None
+        self.torn: list[Path] = []
+        """Files left unfinished: a write or the close failed."""
         for name in sinks:
             entry = sink_type(name)
-            self.sinks.append(entry.open(Path(f"{stem}{entry.suffix}"), header))
-        self.ticks, self.failure = 0, None
-        self.t_end = 0.0
-        """Time of the last tick recorded, s."""
+            path = Path(f"{stem}{entry.suffix}")
+            try:
+                self.sinks.append(entry.open(path, header))
+            except (OSError, RuntimeError) as err:
+                self.torn.append(path)
+                self.close(complete=False)
+                raise RecordingFailed(_failure(path, err)) from err
 
     def extend(self, trace: Trace) -> None:
-        """Append a block of the run's Trace (in time order; empty once the run has stopped)."""
+        """Append a block of the run's Trace (in time order; empty once the run has stopped);
+        :class:`RecordingFailed` if a sink cannot write."""
         if trace.failure is not None:
             self.failure = trace.failure
         if not len(trace):
@@ -61,28 +79,44 @@ class RunRecorder:
             poses = self.frames.sampled(self.model, trace.t, trace.q, self.ticks, self.decimation)
             block = Block(trace.t, channel_fields(trace), poses)
             for sink in self.sinks:
-                sink.write(block)
+                try:
+                    sink.write(block)
+                except (OSError, RuntimeError) as err:
+                    self.torn.append(sink.path)
+                    raise RecordingFailed(_failure(sink.path, err)) from err
         self.ticks += len(trace)
-        self.t_end = float(trace.t[-1])
 
-    def close(self, complete: bool) -> None:
-        """Finish every file, even if one of them fails to close."""
-        errors = []
+    def size(self) -> int:
+        """Bytes in the run's files now."""
+        return sum(s.path.stat().st_size for s in self.sinks if s.path.exists())
+
+    def close(self, complete: bool) -> list[Path]:
+        """Finish every file, even if one of them fails to close; those left unfinished."""
         for sink in self.sinks:
             try:
                 sink.close(RunEnd(complete, self.ticks, self.failure))
-            except Exception as err:  # noqa: BLE001 - close the others, then report
-                errors.append(err)
-        if errors:
-            raise errors[0]
+            except (OSError, RuntimeError):
+                if sink.path not in self.torn:
+                    self.torn.append(sink.path)
+        return self.torn
+
+
+def _failure(path: Path, err: Exception) -> str:
+    """What went wrong writing ``path``, in a line."""
+    reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+    return f"writing {path} failed: {reason}"
 
 
 class SuiteRecorder:
     """Opens a :class:`RunRecorder` per run as its batch first reports, feeds it, closes all.
 
-    Use as ``on_block`` of :func:`~mrrsim.experiment.suite.run_batches`. ``sinks`` are registered
-    sink names (default: the config's ``record.sinks``); with none it writes nothing and only keeps
-    count of how far each run got.
+    Call it with each block of :func:`~mrrsim.experiment.suite.run_batches`. ``sinks`` are
+    registered sink names (default: the config's ``record.sinks``); with none it writes nothing.
+
+    Recording stops, for every run at once and for good, at the first write that fails (a full
+    disk, a file system gone read-only) or as soon as the file system holding the run directory
+    has less room than two more blocks of recordings and :data:`RESERVE` need; the files are then
+    finished where they can be, and :attr:`stopped` says once what happened. The suite goes on.
     """
 
     def __init__(self, directory: Path, config: ExperimentConfig, sinks: list[str] | None = None) -> None:
@@ -92,6 +126,9 @@ class SuiteRecorder:
         self.recorders: dict[tuple[str, str], RunRecorder] = {}
         self._config_json = json.dumps(config.model_dump(mode="json", by_alias=True), ensure_ascii=False)
         self._versions = {k: str(v) for k, v in provenance(config.seed).items()}
+        self.stopped: str | None = None
+        """None while recording; else, once, why and when recording stopped early."""
+        self._bytes = 0
 
     def _open(self, batch: SuiteBatch) -> list[RunRecorder]:
         opened = []
@@ -123,14 +160,50 @@ class SuiteRecorder:
             opened.append(self.recorders[key])
         return opened
 
-    def __call__(self, batch: SuiteBatch, traces: list[Trace]) -> None:
+    def __call__(self, batch: SuiteBatch, traces: list[Trace], metrics: object = None) -> None:
+        """A block of the batch's runs into their files (a :data:`~mrrsim.experiment.suite.BlockObserver`;
+        the metrics are not recorded)."""
+        if self.stopped is not None or not self.sinks:
+            return
+        t = max((float(trace.t[-1]) for trace in traces if len(trace)), default=0.0)
         with deferred_interrupt():  # every run gets the whole block, or none does
-            for recorder, trace in zip(self._open(batch), traces):
-                recorder.extend(trace)
+            try:
+                for recorder, trace in zip(self._open(batch), traces):
+                    recorder.extend(trace)
+            except RecordingFailed as err:
+                free = shutil.disk_usage(self.directory).free / MiB
+                self._stop(t, f"{err} ({free:.1f} MiB free on its file system)")
+                return
+            self._check_room(t)
 
-    def recorded_until(self) -> dict[tuple[str, str], float]:
-        """(robot, controller) -> time of the last tick recorded, s, for every run that started."""
-        return {key: r.t_end for key, r in self.recorders.items()}
+    def _check_room(self, t: float) -> None:
+        """Stop recording if the next two blocks and the reserve may not fit on the file system."""
+        size = sum(r.size() for r in self.recorders.values())
+        grown, self._bytes = size - self._bytes, size
+        free, needed = shutil.disk_usage(self.directory).free, 2 * grown + RESERVE
+        if free < needed:
+            self._stop(
+                t,
+                f"{free / MiB:.1f} MiB left on the file system of {self.directory}, less than two more blocks of "
+                f"recordings and the reserve for the run's last files need ({needed / MiB:.1f} MiB)",
+            )
+
+    def _stop(self, t: float, reason: str) -> None:
+        """Stop recording for good: finish every file where it can be, and say so once."""
+        torn = self._finish(complete=False)
+        self.stopped = f"recording stopped at t = {t:.2f} s: {reason}; " + (
+            torn or "every recording is finished up to there"
+        )
+
+    def _finish(self, complete: bool) -> str | None:
+        """Close every run's files; None, or which could not be finished and what to do."""
+        torn = [p.name for r in self.recorders.values() for p in r.close(complete)]
+        if not torn:
+            return None
+        return (
+            f"{len(torn)} file(s) could not be finished ({', '.join(torn)}): `mrrsim recover {self.directory}` "
+            "finishes the MCAP and Rerun files once there is room"
+        )
 
     @property
     def paths(self) -> list[Path]:
@@ -139,7 +212,10 @@ class SuiteRecorder:
     def close(self, complete: bool) -> None:
         """Close every run's files; with the ``mcap`` sink, also write ``foxglove_layout.json``."""
         with deferred_interrupt():
-            for recorder in self.recorders.values():
-                recorder.close(complete)
+            if self.stopped is None:
+                self.stopped = self._finish(complete)
             if "mcap" in self.sinks and self.recorders:
-                (self.directory / LAYOUT).write_text(layout_json([r.model for r in self.recorders.values()]))
+                try:
+                    write_atomic(self.directory / LAYOUT, layout_json([r.model for r in self.recorders.values()]))
+                except OSError as err:
+                    self.stopped = self.stopped or f"{LAYOUT} could not be written: {err}"

@@ -10,7 +10,7 @@ from typing import Any, Mapping
 import numpy as np
 from pydantic import ValidationError
 
-from mrrsim.analysis import Window, pim
+from mrrsim.analysis import Metrics, Window, pim
 from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
@@ -23,49 +23,59 @@ def results_document(
     config: ExperimentConfig,
     results: list[RunResult],
     complete: bool = True,
-    unfinished: Mapping[tuple[str, str], str] | None = None,
+    unfinished: Mapping[tuple[str, str], dict[str, Any]] | None = None,
+    provenance_record: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """results.json: every run's metrics and PIm, in config order.
 
-    An interrupted suite passes ``complete=False`` and, for each (robot, controller) without a
-    result, why it did not finish; those runs appear as failed with that reason."""
+    A suite that has not finished (a checkpoint, an interruption) passes ``complete=False`` and,
+    for each (robot, controller) without a result, what to say of it (``failure``: why it did not
+    finish; ``partial``: its metrics so far); those runs appear as failed. ``provenance_record``
+    defaults to :func:`~mrrsim.record.provenance` now."""
     return {
         "name": config.name,
         "complete": complete,
         "window_s": [config.window.start, config.window.end],
         "baseline": config.baseline,
         "units": {"mse": "deg^2", "error": "deg", "torque": "N*m (joint side)"},
-        "provenance": provenance(config.seed),
+        "provenance": provenance(config.seed) if provenance_record is None else provenance_record,
         "runs": run_entries(config, results, unfinished),
     }
 
 
 def run_entries(
-    config: ExperimentConfig, results: list[RunResult], unfinished: Mapping[tuple[str, str], str] | None = None
+    config: ExperimentConfig,
+    results: list[RunResult],
+    unfinished: Mapping[tuple[str, str], dict[str, Any]] | None = None,
 ) -> list[dict[str, Any]]:
-    """results.json's ``runs``: each run's metrics, PIm against the baseline, or failure."""
+    """results.json's ``runs``: each run's metrics, PIm against the baseline, or failure; a run
+    without a result but in ``unfinished`` gets that entry, marked failed."""
     baselines = {r.robot: r.metrics for r in results if r.controller == config.baseline and r.metrics is not None}
     by_key = {(r.robot, r.controller): r for r in results}
     runs = []
     for robot, controller in itertools.product(robot_labels(config), (c.name for c in config.controllers)):
         r = by_key.get((robot, controller))
         if r is None:
-            reason = (unfinished or {}).get((robot, controller))
-            if reason is not None:
-                runs.append({"robot": robot, "controller": controller, "failed": True, "failure": reason})
+            entry = (unfinished or {}).get((robot, controller))
+            if entry is not None:
+                runs.append({"robot": robot, "controller": controller, "failed": True, **entry})
             continue
-        entry: dict[str, Any] = {"robot": r.robot, "controller": r.controller, "failed": r.failure is not None}
-        if r.failure is not None:
-            entry["failure"] = r.failure
-        if r.metrics is not None:
-            entry.update(r.metrics.as_dict())
-            base = baselines.get(r.robot)
-            if base is not None and r.controller != config.baseline:
-                entry["pim_percent"] = pim(base.mse_deg2, r.metrics.mse_deg2).tolist()
-        if r.intervals is not None:
-            entry["intervals"] = r.intervals.as_dict()
-        runs.append(entry)
+        runs.append(run_entry(r, baselines.get(r.robot) if r.controller != config.baseline else None))
     return runs
+
+
+def run_entry(r: RunResult, baseline: Metrics | None = None) -> dict[str, Any]:
+    """One run's entry: failed or not, why, its metrics, PIm against ``baseline``, its intervals."""
+    entry: dict[str, Any] = {"robot": r.robot, "controller": r.controller, "failed": r.failure is not None}
+    if r.failure is not None:
+        entry["failure"] = r.failure
+    if r.metrics is not None:
+        entry.update(r.metrics.as_dict())
+        if baseline is not None:
+            entry["pim_percent"] = pim(baseline.mse_deg2, r.metrics.mse_deg2).tolist()
+    if r.intervals is not None:
+        entry["intervals"] = r.intervals.as_dict()
+    return entry
 
 
 def write_run_figures(config: ExperimentConfig, results: list[RunResult], directory: Path) -> list[Path]:
@@ -150,10 +160,11 @@ def _intervals(config: ExperimentConfig, controller: str, trace: Trace) -> Inter
     return m.intervals()
 
 
-def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path], int, list[str]]:
+def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path], int, list[str], list[str]]:
     """A run's figures drawn again from its MCAP recordings alone, into ``directory``: (the
-    figures, how many recordings were read, "robot / controller" of those that are incomplete).
-    A recording that cannot be read, or whose config does not validate, raises ValueError."""
+    figures, how many recordings were read, "robot / controller" of those that are incomplete,
+    and for each file torn by a killed run how far it was read). A recording that cannot be read,
+    or whose config does not validate, raises ValueError."""
     try:
         runs = [read_run(p) for p in recordings]
         config = ExperimentConfig.model_validate(runs[0].config)
@@ -161,6 +172,11 @@ def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path],
         raise ValueError(str(err)) from None
     pairs = itertools.product(robot_labels(config), (c.name for c in config.controllers))
     order = {pair: i for i, pair in enumerate(pairs)}  # config order, as mrrsim run drew them
+    torn = [
+        f"{p.name} has no summary (a killed run?): read up to t = {r.until:.2f} s, its last complete chunk"
+        for p, r in zip(recordings, runs)
+        if r.torn
+    ]
     runs.sort(key=lambda r: order.get((r.robot, r.controller), len(order)))
     results = [
         RunResult(r.robot, r.controller, r.trace, None, r.trace.failure, _intervals(config, r.controller, r.trace))
@@ -168,4 +184,5 @@ def redraw_figures(recordings: list[Path], directory: Path) -> tuple[list[Path],
     ]
     directory.mkdir(parents=True, exist_ok=True)
     figures = write_run_figures(config, results, directory)
-    return figures, len(runs), [f"{r.robot} / {r.controller}" for r in runs if not r.complete]
+    incomplete = [f"{r.robot} / {r.controller}" for r in runs if not r.complete]
+    return figures, len(runs), incomplete, torn

@@ -8,17 +8,25 @@
 from __future__ import annotations
 
 import dataclasses
-import itertools
 from pathlib import Path
+
+import yaml
 
 from mrrsim.analysis import Window
 from mrrsim.analysis.tables import all_tables
 from mrrsim.config import ConfigError
 from mrrsim.config.experiment import ExperimentConfig
-from mrrsim.experiment.recording import SuiteRecorder
-from mrrsim.experiment.report import results_document, write_run_figures
-from mrrsim.experiment.suite import RunResult, plan, robot_labels, run_batches
-from mrrsim.record import new_run_dir, sink_type, write_run
+from mrrsim.experiment.checkpoint import Checkpoint
+from mrrsim.experiment.recording import RESERVE, SuiteRecorder
+from mrrsim.experiment.report import write_run_figures
+from mrrsim.experiment.suite import RunResult, SuiteBatch, plan, run_batches
+from mrrsim.record import new_run_dir, sink_type
+from mrrsim.record.files import MiB, check_output, write_atomic
+from mrrsim.record.interrupts import deferred_interrupt
+from mrrsim.robot import RobotReadout
+
+#: What figures and tables take per robot, bytes (the paper suite's: 1.3 MB), rounded up.
+FIGURES_PER_ROBOT = 2 * MiB
 
 
 @dataclasses.dataclass
@@ -32,11 +40,25 @@ class Outcome:
     """None if the suite ran to the end; else why it stopped (an interrupt)."""
     figures: list[Path]
     recordings: list[Path]
+    lost: list[str] = dataclasses.field(default_factory=list)
+    """What the run could not write (a full disk): empty if every output is whole."""
 
     @property
     def failed(self) -> list[RunResult]:
         """Runs that ended early (diverged, or a controller error) with their reasons."""
         return [r for r in self.results if r.failure is not None]
+
+
+def output_estimate(config: ExperimentConfig, batches: list[SuiteBatch], sinks: list[str], figures: bool) -> int:
+    """About how many bytes the run writes: its recordings (:attr:`~mrrsim.record.sinks.SinkType.bytes_per_tick`
+    per tick and joint), its figures, and the reserve its last files need."""
+    per_tick = sum(sink_type(s).bytes_per_tick for s in sinks)
+    joints = sum(RobotReadout.from_model(b.models[0]).n_joints * len(b.runs) for b in batches)
+    return (
+        int(config.sim.n_ticks * joints * per_tick)
+        + (FIGURES_PER_ROBOT * len(config.robots) if figures else 0)
+        + RESERVE
+    )
 
 
 def run(
@@ -48,27 +70,45 @@ def run(
 ) -> Outcome:
     """Run every robot × controller of ``config`` into a new directory under ``logs``.
 
+    Before anything runs: a config that cannot be built (an unknown module, a per-joint list of
+    the wrong length, a user law that does not import) raises :class:`ConfigError`, and a
+    ``logs`` that cannot be written, or whose file system has less room than the run's
+    :func:`output_estimate`, raises :class:`~mrrsim.record.files.OutputError`.
+
     The recordings (``record``, as the config's ``record`` section allows) stream to disk as the
-    suite runs. An interruption (Ctrl-C, SIGINT) still finishes every recording up to the last
-    tick and writes results.json marked incomplete, with how far each unfinished run got, and
-    returns an :class:`Outcome` whose ``stopped`` says so; any other error does the same and
-    then propagates. A config that cannot be built (an unknown module, a per-joint list of the
-    wrong length, a user law that does not import) raises :class:`ConfigError` before anything
-    is written. Figures are drawn only for a suite that finished.
+    suite runs, and results.json is rewritten after every block (:mod:`mrrsim.experiment.checkpoint`),
+    so that a killed run leaves its metrics up to its last block. An interruption (Ctrl-C,
+    SIGINT) still finishes every recording up to the last tick and writes results.json marked
+    incomplete, with how far each unfinished run got, and returns an :class:`Outcome` whose
+    ``stopped`` says so; any other error does the same and then propagates. A write that fails
+    mid-run (a full disk) stops the recordings and is listed in ``lost``; the simulation goes on
+    to its end and its metrics are kept. Figures are drawn only for a suite that finished.
     """
+    sinks = list(config.record.sinks) if record else []
     try:
         planned = plan(config)
-        for sink in config.record.sinks if record else []:
+        for sink in sinks:
             sink_type(sink)
     except ValueError as err:
         raise ConfigError(str(err)) from None
+    needed = output_estimate(config, planned[1], sinks, figures)
+    check_output(Path(logs), needed, f"{', '.join(sinks) or 'no'} recordings, figures and results")
     directory = new_run_dir(Path(logs), config.name)
-    recorder = SuiteRecorder(directory, config, None if record else [])
-    results: list[RunResult] = []
+    document = config.model_dump(mode="json", by_alias=True)
+    write_atomic(directory / "config.yaml", yaml.safe_dump(document, sort_keys=False, allow_unicode=True))
+    recorder = SuiteRecorder(directory, config, sinks)
+    checkpoint = Checkpoint(directory, config)
+    checkpoint.write()  # a run killed before its first block still says what it was
+
+    def on_block(batch: SuiteBatch, block, metrics) -> None:
+        with deferred_interrupt():  # the checkpoint and the recordings both get the block, or neither
+            checkpoint.update(batch, block, metrics)
+            recorder(batch, block)
+
     stopped = None
     try:
-        for batch in run_batches(config, progress, recorder, config.record.block_ticks, planned):
-            results += batch
+        for batch in run_batches(config, progress, on_block, config.record.block_ticks, planned):
+            checkpoint.finish(batch)
     except KeyboardInterrupt:
         stopped = "interrupted (SIGINT)"
     except BaseException as err:
@@ -76,27 +116,26 @@ def run(
         raise
     finally:
         recorder.close(complete=stopped is None)
-        table = _write(config, directory, results, stopped, recorder.recorded_until())
-    drawn = write_run_figures(config, results, directory) if figures and stopped is None else []
-    return Outcome(directory, results, table, stopped, drawn, list(recorder.paths))
+        written = checkpoint.write(stopped, recorded=bool(sinks) and recorder.stopped is None)
+        table, table_error = _write_table(config, directory, checkpoint.results)
+    lost = [recorder.stopped] if recorder.stopped else []
+    lost += [] if written else [f"results.json could not be written: {checkpoint.error}"]
+    lost += [table_error] if table_error else []
+    drawn = []
+    if figures and stopped is None:
+        try:
+            drawn = write_run_figures(config, checkpoint.results, directory)
+        except OSError as err:
+            lost.append(f"figures could not be written: {err}")
+    return Outcome(directory, checkpoint.results, table, stopped, drawn, list(recorder.paths), lost)
 
 
-def _write(
-    config: ExperimentConfig,
-    directory: Path,
-    results: list[RunResult],
-    stopped: str | None,
-    until: dict[tuple[str, str], float],
-) -> str:
-    """config.yaml, results.json (incomplete runs say how far they got) and table.md; the table."""
-    unfinished = {
-        key: f"{stopped} at t = {until[key]:.2f} s; recorded up to there"
-        if key in until
-        else f"{stopped} before it started"
-        for key in itertools.product(robot_labels(config), (c.name for c in config.controllers))
-    }
+def _write_table(config: ExperimentConfig, directory: Path, results: list[RunResult]) -> tuple[str, str | None]:
+    """table.md; the table, and why table.md could not be written (None if it was)."""
     window = Window(config.window.start, config.window.end).describe()
     table = all_tables(results, config.baseline, window) if results else "(no run finished)"
-    document = results_document(config, results, complete=stopped is None, unfinished=unfinished)
-    write_run(directory, config.model_dump(mode="json", by_alias=True), document, table)
-    return table
+    try:
+        write_atomic(directory / "table.md", table + "\n")
+    except OSError as err:
+        return table, f"table.md could not be written: {err}"
+    return table, None

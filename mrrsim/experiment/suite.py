@@ -59,6 +59,10 @@ class SuiteBatch:
     pairs: list[tuple[int, int]]  # (robot index, controller index) per run, in the runs' order
 
 
+BlockObserver = Callable[[SuiteBatch, list[Trace], list[StreamingMetrics]], None]
+"""Called with a batch, a block of its runs' traces and the runs' streaming metrics (fed the block)."""
+
+
 def robot_labels(config: ExperimentConfig) -> list[str]:
     """Each robot's label: the standard robot's name, or an inline robot's name."""
     return [item if isinstance(item, str) else item.name for item in config.robots]
@@ -123,14 +127,15 @@ def run_results(
 def run_batches(
     config: ExperimentConfig,
     progress: bool = True,
-    on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
+    on_block: BlockObserver | None = None,
     block_ticks: int = 3000,
     planned: tuple[list[str], list[SuiteBatch]] | None = None,
 ) -> Iterator[list[RunResult]]:
     """Simulate the suite batch by batch, yielding each batch's results as it finishes.
 
-    ``on_block(batch, traces)`` receives every ``block_ticks`` ticks of the batch's runs while
-    they run (see :func:`~mrrsim.sim.simulate`), so that a recorder can stream them; a caller
+    ``on_block(batch, traces, metrics)`` receives every ``block_ticks`` ticks of the batch's runs
+    while they run (see :func:`~mrrsim.sim.simulate`), with the runs' streaming metrics already
+    fed them, so that a recorder can stream them and a checkpoint keep the metrics so far; a caller
     that is interrupted keeps the batches already yielded. ``planned`` is :func:`plan`'s result,
     for a caller that planned first to report config errors before anything runs.
     """
@@ -161,16 +166,16 @@ def feed(streamed: list[StreamingMetrics], block: list[Trace]) -> None:
 
 
 def _hand_on(batch: SuiteBatch, streamed: list[StreamingMetrics], on_block, block: list[Trace]) -> None:
-    """A block of the batch's runs: into their metrics, then to ``on_block`` (a recorder)."""
+    """A block of the batch's runs: into their metrics, then to ``on_block`` (a recorder, a checkpoint)."""
     feed(streamed, block)
     if on_block is not None:
-        on_block(batch, block)
+        on_block(batch, block, streamed)
 
 
 def run_suite(
     config: ExperimentConfig,
     progress: bool = True,
-    on_block: Callable[[SuiteBatch, list[Trace]], None] | None = None,
+    on_block: BlockObserver | None = None,
     block_ticks: int = 3000,
 ) -> list[RunResult]:
     """Every robot × controller of ``config``, in config order.

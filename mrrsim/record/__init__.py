@@ -4,7 +4,7 @@ Importing it registers mrrsim's own sinks (``mcap``, ``rerun``, ``parquet``; :mo
 """
 
 from mrrsim.record import mcap_file, parquet_file, rerun_file  # noqa: F401 - each registers its sink
-from mrrsim.record.results import new_run_dir, provenance, slug, write_run
+from mrrsim.record.results import new_run_dir, provenance, slug
 from mrrsim.record.sinks import SINKS, Block, RunEnd, RunHeader, Sink, register_sink, sink_type
 
 __all__ = [
@@ -18,5 +18,4 @@ __all__ = [
     "register_sink",
     "sink_type",
     "slug",
-    "write_run",
 ]

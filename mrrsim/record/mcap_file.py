@@ -21,8 +21,14 @@ would alone exceed the recording budget; ``mcap``'s reader reads the files back.
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import logging
+import os
+import re
+import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import foxglove
 import numpy as np
@@ -139,8 +145,58 @@ def _vector(values) -> Vector3:
     return Vector3(x=x, y=y, z=z)
 
 
+class _Collect(logging.Handler):
+    def __init__(self, into: list[str]) -> None:
+        super().__init__(logging.WARNING)
+        self.into = into
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.into.append(record.getMessage())
+
+
+@contextlib.contextmanager
+def _write_errors() -> Iterator[list[str]]:
+    """The foxglove SDK's write errors while the block runs, collected instead of printed: it
+    neither raises nor stops on a failed write, but logs one warning per message (on the logger
+    ``foxglove.log_sink_set``), which on a full disk is a flood of hundreds of thousands."""
+    errors: list[str] = []
+    handler = _Collect(errors)
+    loggers = [logging.getLogger(name) for name in ("foxglove", "foxglove_py")]
+    propagate = [logger.propagate for logger in loggers]
+    for logger in loggers:
+        logger.addHandler(handler)
+        logger.propagate = False
+    try:
+        yield errors
+    finally:
+        for logger, before in zip(loggers, propagate):
+            logger.removeHandler(handler)
+            logger.propagate = before
+
+
+def _os_error(path: Path, message: str) -> OSError:
+    """An OSError naming ``path`` from the SDK's message: its errno and text where it gives them;
+    else the kernel's answer to a probe write beside the file (the SDK wraps some failures, such
+    as one inside its compressor, without the OS error), or EIO with the SDK's words."""
+    found = re.search(r'code: (\d+),.*?message: "([^"]*)"', message)
+    if found:
+        return OSError(int(found.group(1)), found.group(2), str(path))
+    try:
+        with tempfile.TemporaryFile(dir=path.parent) as probe:
+            probe.write(b"\0" * 65536)
+            probe.flush()
+            os.fsync(probe.fileno())
+    except OSError as err:
+        return OSError(err.errno, f"{err.strerror} ({message})", str(path))
+    return OSError(errno.EIO, message, str(path))
+
+
 class McapSink:
-    """Streams one run's blocks into ``path`` (which must not exist)."""
+    """Streams one run's blocks into ``path`` (which must not exist).
+
+    Each block ends its chunk and is flushed to the file, so that a killed run's file holds every
+    block before the last one in complete chunks (``mrrsim recover`` reads them); a write that
+    fails raises OSError naming the file, once, and the sink is then closed."""
 
     def __init__(self, path: Path, header: RunHeader) -> None:
         self.path, self.frames = Path(path), header.frames
@@ -184,16 +240,38 @@ class McapSink:
         pose_stamps = np.rint(poses.t * 1e9).astype(np.int64).tolist()
         transforms = self._transforms(pose_stamps, poses)
         tf, p = self.tf.log, 0
-        for k, stamp in enumerate(stamps):
-            for log, per_tick in zip(logs, messages):
-                log(per_tick[k], stamp, None)
-            while p < len(pose_stamps) and pose_stamps[p] <= stamp:
-                for transform in transforms[p]:
-                    tf(transform, log_time=pose_stamps[p])
-                p += 1
-        for q in range(p, len(pose_stamps)):  # poses after the block's last tick (none in practice)
-            for transform in transforms[q]:
-                tf(transform, log_time=pose_stamps[q])
+        with _write_errors() as errors:
+            for k, stamp in enumerate(stamps):
+                for log, per_tick in zip(logs, messages):
+                    log(per_tick[k], stamp, None)
+                while p < len(pose_stamps) and pose_stamps[p] <= stamp:
+                    for transform in transforms[p]:
+                        tf(transform, log_time=pose_stamps[p])
+                    p += 1
+            for q in range(p, len(pose_stamps)):  # poses after the block's last tick (none in practice)
+                for transform in transforms[q]:
+                    tf(transform, log_time=pose_stamps[q])
+            try:
+                self.writer.flush()
+            except RuntimeError as err:
+                errors.append(str(err))
+        if errors:
+            self._abandon()
+            raise _os_error(self.path, errors[0])
+
+    def _abandon(self) -> None:
+        """Close a file that can no longer be written, quietly (its close fails too)."""
+        with _write_errors():
+            with contextlib.suppress(RuntimeError):
+                self.writer.close()
+            self._drop()
+
+    def _drop(self) -> None:
+        """Let go of the SDK's writer now, while its errors are collected: dropped later, at the
+        interpreter's exit, a writer that failed logs through a Python that is gone, and panics."""
+        self.closed = True
+        self.writer = self.context = self.tf = None
+        self.channels.clear()
 
     def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[list[FrameTransform]]:
         """Per pose time, each link frame's FrameTransform in its parent frame: a chain that
@@ -225,8 +303,15 @@ class McapSink:
         record: dict[str, Any] = {"complete": str(end.complete).lower(), "ticks": str(end.ticks)}
         if end.failure is not None:
             record["failure"] = end.failure
-        self.writer.write_metadata("end", record)
-        self.writer.close()
+        with _write_errors() as errors:
+            try:
+                self.writer.write_metadata("end", record)
+                self.writer.close()
+            except RuntimeError as err:
+                errors.append(str(err))
+            self._drop()
+        if errors:
+            raise _os_error(self.path, errors[0])
 
 
 def read_times(path: Path) -> np.ndarray:
@@ -236,4 +321,8 @@ def read_times(path: Path) -> np.ndarray:
         return np.array([m.log_time for _, _, m in reader.iter_messages(topics=[TOPICS["joint_state"]])]) / 1e9
 
 
-register_sink("mcap", ".mcap", McapSink, read_times)
+#: Bytes per tick and joint of the paper suite's most verbose run (IT2 varying: 5.40 MB for 6001
+#: ticks of 2 joints), rounded up.
+BYTES_PER_TICK = 460
+
+register_sink("mcap", ".mcap", McapSink, read_times, BYTES_PER_TICK)

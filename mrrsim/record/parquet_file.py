@@ -78,4 +78,8 @@ def read_times(path: Path) -> np.ndarray:
     return pq.read_table(path, columns=[TIME]).column(TIME).to_numpy()
 
 
-register_sink("parquet", ".parquet", ParquetSink, read_times)
+#: Bytes per tick and joint of the paper suite's most verbose run (IT2 varying: 4.55 MB for 6001
+#: ticks of 2 joints), rounded up.
+BYTES_PER_TICK = 390
+
+register_sink("parquet", ".parquet", ParquetSink, read_times, BYTES_PER_TICK)

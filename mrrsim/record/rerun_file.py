@@ -19,16 +19,24 @@ Everything is sent with ``send_columns``: one call per entity per block of ticks
 
 from __future__ import annotations
 
+import errno
+import os
+import threading
 from pathlib import Path
 
-import mujoco
-import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
+# Rerun's file writer reports a failed write (a full disk) on stderr from Rust, a few lines per
+# file, and then stops; the sink reports it itself, once, from the flush that fails. Unless the
+# user set RUST_LOG, those two modules' lines are off (read when the bindings first load).
+os.environ.setdefault("RUST_LOG", "warn,re_log_encoding::rrd=off,re_sdk::recording_stream=off")
 
-from mrrsim.record.channels import Groups
-from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
-from mrrsim.robot import LinkFrames
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import rerun as rr  # noqa: E402
+import rerun.blueprint as rrb  # noqa: E402
+
+from mrrsim.record.channels import Groups  # noqa: E402
+from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink  # noqa: E402
+from mrrsim.robot import LinkFrames  # noqa: E402
 
 TIMELINE = "sim_time"
 APPLICATION = "mrrsim"
@@ -112,8 +120,15 @@ def _log_geoms(rec: rr.RecordingStream, frames: LinkFrames) -> None:
         rec.log(path, shape, static=True)
 
 
+#: Seconds a flush may wait for the file: a block takes milliseconds, but on a full disk a flush
+#: can wait for a file writer that has stopped, forever.
+FLUSH_TIMEOUT = 10.0
+
+
 class RerunSink:
-    """Streams one run's blocks into ``path`` as the recording ``header.recording_id``."""
+    """Streams one run's blocks into ``path`` as the recording ``header.recording_id``.
+
+    Each block is flushed to the file; a write that fails raises OSError naming the file."""
 
     def __init__(self, path: Path, header: RunHeader) -> None:
         self.path, self.frames = Path(path), header.frames
@@ -145,6 +160,22 @@ class RerunSink:
                     indexes=posed,
                     columns=rr.Transform3D.columns(translation=poses.pos[:, i], quaternion=_xyzw(poses.quat[:, i])),
                 )
+        try:
+            self._flush()
+        except OSError:
+            self.closed = True
+            self._disconnect()
+            raise
+
+    def _flush(self) -> None:
+        """Block until everything sent is in the file; OSError if Rerun's file writer has stopped,
+        or has not written it within :data:`FLUSH_TIMEOUT`."""
+        try:
+            self.rec.flush(timeout_sec=FLUSH_TIMEOUT)
+        except RuntimeError as err:
+            raise OSError(
+                errno.EIO, f"Rerun's file writer stopped ({err}; is the disk full?)", str(self.path)
+            ) from None
 
     def close(self, end: RunEnd) -> None:
         """Record whether the run completed, flush and close the file; idempotent."""
@@ -153,8 +184,20 @@ class RerunSink:
         self.closed = True
         record = {"complete": end.complete, "ticks": end.ticks, "failure": end.failure or ""}
         self.rec.send_property("end", rr.AnyValues(**record))
-        self.rec.flush()
-        self.rec.disconnect()
+        try:
+            self._flush()
+        finally:
+            self._disconnect()
+
+    def _disconnect(self) -> None:
+        """Close the file: Rerun writes its footer. On a full disk Rerun's disconnect can wait for
+        its stopped file writer forever, so it runs on a thread of its own, waited for at most
+        :data:`FLUSH_TIMEOUT`; OSError if it did not finish (the file then lacks its footer)."""
+        closing = threading.Thread(target=self.rec.disconnect, name=f"close {self.path.name}", daemon=True)
+        closing.start()
+        closing.join(FLUSH_TIMEOUT)
+        if closing.is_alive():
+            raise OSError(errno.EIO, "Rerun's file writer did not finish the file (is the disk full?)", str(self.path))
 
 
 def read_times(path: Path) -> np.ndarray:
@@ -167,4 +210,8 @@ def read_times(path: Path) -> np.ndarray:
     return np.sort(np.concatenate(stamps)) / 1e9 if stamps else np.empty(0)
 
 
-register_sink("rerun", ".rrd", RerunSink, read_times)
+#: Bytes per tick and joint of the paper suite's most verbose run (IT2 varying: 6.35 MB for 6001
+#: ticks of 2 joints), rounded up.
+BYTES_PER_TICK = 540
+
+register_sink("rerun", ".rrd", RerunSink, read_times, BYTES_PER_TICK)

@@ -1,9 +1,8 @@
-"""Run directories under logs/: the resolved config, results.json with provenance, table.md."""
+"""Run directories under logs/, and the provenance results.json carries."""
 
 from __future__ import annotations
 
 import datetime as dt
-import json
 import platform
 import re
 import subprocess
@@ -12,7 +11,6 @@ from typing import Any
 
 import mujoco
 import numpy as np
-import yaml
 
 import mrrsim
 
@@ -62,10 +60,3 @@ def provenance(seed: int) -> dict[str, Any]:
         "seed": seed,
         "utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
     }
-
-
-def write_run(directory: Path, config: dict[str, Any], results: dict[str, Any], table: str) -> None:
-    """Write ``config.yaml``, ``results.json`` and ``table.md`` into ``directory``."""
-    (directory / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True))
-    (directory / "results.json").write_text(json.dumps(results, indent=2, ensure_ascii=False) + "\n")
-    (directory / "table.md").write_text(table + "\n")

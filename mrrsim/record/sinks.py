@@ -82,18 +82,26 @@ class SinkType:
     suffix: str
     open: Opener
     read_times: Callable[[Path], np.ndarray]
+    bytes_per_tick: float
+    """About how many bytes the file takes per control tick and joint: what a run's check of the
+    free space before it starts assumes."""
 
 
 SINKS: dict[str, SinkType] = {}
 
 
-def register_sink(name: str, suffix: str, open: Opener, read_times: Callable[[Path], np.ndarray]) -> SinkType:
-    """Make ``name`` usable in ``record.sinks``; a run's file is ``<robot>__<controller><suffix>``."""
+def register_sink(
+    name: str, suffix: str, open: Opener, read_times: Callable[[Path], np.ndarray], bytes_per_tick: float
+) -> SinkType:
+    """Make ``name`` usable in ``record.sinks``; a run's file is ``<robot>__<controller><suffix>``,
+    of about ``bytes_per_tick`` bytes per control tick and joint."""
     if name in SINKS:
         raise ValueError(f"sink {name!r} is already registered")
     if not suffix.startswith(".") or any(s.suffix == suffix for s in SINKS.values()):
         raise ValueError(f"sink {name!r}: suffix {suffix!r} must start with '.' and be unused")
-    SINKS[name] = entry = SinkType(name, suffix, open, read_times)
+    if not bytes_per_tick > 0:
+        raise ValueError(f"sink {name!r}: bytes_per_tick must be > 0, got {bytes_per_tick}")
+    SINKS[name] = entry = SinkType(name, suffix, open, read_times, bytes_per_tick)
     return entry
 
 
