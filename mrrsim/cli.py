@@ -87,6 +87,7 @@ def _run(args: argparse.Namespace) -> int:
     """Run an experiment suite (:func:`mrrsim.experiment.run`), print its tables and where it wrote."""
     from mrrsim.config import ConfigError
     from mrrsim.experiment import run
+    from mrrsim.record.files import OutputError
 
     config = _load_experiment(args)
     if config is None:
@@ -95,6 +96,14 @@ def _run(args: argparse.Namespace) -> int:
         outcome = run(config, Path(args.logs), not args.no_record, not args.no_figures, not args.quiet)
     except ConfigError as err:
         print(f"mrrsim run: {err}", file=sys.stderr)
+        return 2
+    except OutputError as err:
+        remedy = (
+            "free some space, pass another --logs, or record less (--set record.sinks=[mcap], --no-record)"
+            if err.no_room
+            else "pass a writable directory as --logs"
+        )
+        print(f"mrrsim run: {err}; nothing ran ({remedy})", file=sys.stderr)
         return 2
     if outcome.stopped is not None:
         print(
@@ -107,6 +116,11 @@ def _run(args: argparse.Namespace) -> int:
     made = [f"{len(outcome.figures)} figures"] if outcome.figures else []
     made += [f"{len(outcome.recordings)} recordings"] if outcome.recordings else []
     print(f"\nwrote {outcome.directory}" + (f" ({', '.join(made)})" if made else ""))
+    for note in outcome.lost:
+        print(f"mrrsim run: INCOMPLETE OUTPUT: {note}", file=sys.stderr)
+    if outcome.lost:
+        print("mrrsim run: the simulation ran to its end and the tables above hold its metrics", file=sys.stderr)
+        return 3
     return 1 if outcome.failed else 0
 
 
@@ -171,8 +185,10 @@ def _positive_int(text: str) -> int:
 
 def _resumable(args: argparse.Namespace, run, kept: str, **options):
     """Run a resumable job (a sweep, a study) on the executor the arguments name: its outcome, or
-    the exit code after a clear message for bad input (2) or Ctrl-C (130, saying what was ``kept``)."""
+    the exit code after a clear message for bad input or an output directory it cannot write (2),
+    a write that failed mid-job, as on a full disk (3), or Ctrl-C (130), saying what was ``kept``."""
     from mrrsim.config import ConfigError
+    from mrrsim.record.files import OutputError
 
     if args.workers is not None and args.scheduler is not None:
         print(f"mrrsim {args.command}: give --workers or --scheduler, not both", file=sys.stderr)
@@ -187,9 +203,12 @@ def _resumable(args: argparse.Namespace, run, kept: str, **options):
             progress=not args.quiet,
             **options,
         )
-    except (ConfigError, ValueError) as err:
+    except (ConfigError, ValueError, OutputError) as err:
         print(f"mrrsim {args.command}: {err}", file=sys.stderr)
         return 2
+    except OSError as err:
+        print(f"mrrsim {args.command}: stopped: {err}; {kept}: make room and run it again to resume", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print(f"mrrsim {args.command}: interrupted; {kept}, run it again to resume", file=sys.stderr)
         return 130
@@ -231,7 +250,7 @@ def _recordings(args: argparse.Namespace, suffix: str) -> list[Path] | None:
     if not directory.is_dir():
         print(f"mrrsim {args.command}: {directory} is not a directory", file=sys.stderr)
         return None
-    paths = sorted(directory.glob(f"*{suffix}"))
+    paths = sorted(p for p in directory.glob(f"*{suffix}") if not p.name.startswith("."))
     if not paths:
         print(
             f"mrrsim {args.command}: {directory} holds no {suffix} recordings (was it run with --no-record?)",
@@ -261,6 +280,19 @@ def web_viewer(paths: list[Path], port: int | None = None) -> tuple[list[str], s
     return command, f"http://127.0.0.1:{web}/?url={source}"
 
 
+def _note_torn(paths: list[Path], run_dir: str) -> None:
+    """Say which Rerun files lack their footer (a killed run's), and how to finish them."""
+    from mrrsim.record.recover import rrd_intact
+
+    torn = [p.name for p in paths if not rrd_intact(p)]
+    if torn:
+        print(
+            f"note: {len(torn)} recording(s) lack their footer (a killed run?): {', '.join(torn)}; the viewer "
+            f"reads them up to their last complete message, `mrrsim recover {run_dir}` finishes them",
+            file=sys.stderr,
+        )
+
+
 def _view(args: argparse.Namespace) -> int:
     """Open the Rerun viewer on every .rrd of a run directory, or (--compare) on the controllers
     overlaid, natively or (--web) in a browser."""
@@ -286,6 +318,7 @@ def _view(args: argparse.Namespace) -> int:
         if paths is None:
             return 2
         paths = [p for p in paths if p.name != COMPARE] or paths
+        _note_torn(paths, args.run_dir)
     if args.web:
         command, url = web_viewer(paths, args.port)
     else:
@@ -331,13 +364,44 @@ def _plot(args: argparse.Namespace) -> int:
         return 2
     out = Path(args.out) if args.out else Path(args.run_dir)
     try:
-        figures, runs, partial = redraw_figures(paths, out)
+        figures, runs, partial, torn = redraw_figures(paths, out)
     except ValueError as err:
         print(f"mrrsim plot: {err}", file=sys.stderr)
         return 2
     if partial:
         print(f"note: incomplete recordings (interrupted runs): {', '.join(partial)}", file=sys.stderr)
+    for note in torn:
+        print(f"note: {note}", file=sys.stderr)
+    if torn:
+        print(f"note: `mrrsim recover {args.run_dir}` rewrites them with their summary and index", file=sys.stderr)
     print(f"re-drew {len(figures)} figures from {runs} recordings into {out}")
+    return 0
+
+
+def _recover(args: argparse.Namespace) -> int:
+    """Finish a killed run's recordings: MCAP files get their summary and index, Rerun files their footer."""
+    from mrrsim.record.recover import recover_run
+
+    directory = Path(args.run_dir)
+    if not directory.is_dir():
+        print(f"mrrsim recover: {directory} is not a directory", file=sys.stderr)
+        return 2
+    try:
+        done = recover_run(directory, progress=not args.quiet)
+    except (OSError, ValueError) as err:
+        print(f"mrrsim recover: {err}", file=sys.stderr)
+        return 1
+    if not done:
+        print(f"mrrsim recover: {directory} holds no .mcap or .rrd recordings", file=sys.stderr)
+        return 2
+    for r in done:
+        print(f"{r.path.name}: {r.action}")
+    rewritten, intact = sum(r.rewritten for r in done), sum(r.action == "intact" for r in done)
+    left = len(done) - rewritten - intact
+    print(
+        f"\n{rewritten} of {len(done)} recordings rewritten, {intact} were intact"
+        + (f", {left} had nothing to recover" if left else "")
+    )
     return 0
 
 
@@ -474,6 +538,13 @@ def _add_run_readers(commands) -> None:
     plot.add_argument("run_dir", help="a run directory written by mrrsim run")
     plot.add_argument("--out", help="directory for the PNGs (default: the run directory)")
     plot.set_defaults(run=_plot)
+
+    recover = commands.add_parser(
+        "recover", help="finish a killed run's recordings (MCAP summary and index, Rerun footer), in place"
+    )
+    recover.add_argument("run_dir", help="a run directory written by mrrsim run")
+    recover.add_argument("--quiet", action="store_true", help="no progress bar")
+    recover.set_defaults(run=_recover)
 
     compare = commands.add_parser("compare", help="print two runs' tables side by side, with the differences")
     compare.add_argument("run_a", help="a run directory written by mrrsim run")

@@ -38,9 +38,10 @@ class McapStream:
                 except StopIteration:
                     break
                 except (McapError, ValueError, EOFError) as err:
+                    detail = str(err) or type(err).__name__
                     if not started:
-                        raise ValueError(f"{self.path}: not an MCAP file: {err}") from None
-                    self.torn = f"torn at byte {stream.tell()} of {self.path.stat().st_size}: {err}"
+                        raise ValueError(f"{self.path}: not an MCAP file ({detail})") from None
+                    self.torn = f"torn at byte {stream.tell()} of {self.path.stat().st_size}: {detail}"
                     return
                 started = True
                 ended = ended or isinstance(record, DataEnd)

@@ -115,7 +115,8 @@ def recover_rrd(path: Path) -> str:
         ]
         done = subprocess.run(command, capture_output=True, text=True, check=False)
         if done.returncode != 0 or not rrd_intact(temporary):
-            raise ValueError(f"{path}: rerun rrd merge could not finish it: {done.stderr.strip()[-500:]}")
+            why = done.stderr.strip()[-500:] or f"exit {done.returncode}, no output"
+            raise ValueError(f"{path}: rerun rrd merge could not finish it ({why})")
     return "rewrote with its footer (rerun rrd merge)"
 
 
@@ -124,13 +125,17 @@ RECOVERABLE = {".mcap": (mcap_intact, recover_mcap), ".rrd": (rrd_intact, recove
 
 
 def recover_run(directory: Path, progress: bool = False) -> list[Recovery]:
-    """Every MCAP and Rerun file of a run directory, finished where it was not (``progress``: a bar)."""
+    """Every MCAP and Rerun file of a run directory, finished where it was not (``progress``: a
+    bar); a file with nothing readable in it is left as it is, and says so."""
     paths = sorted(p for p in Path(directory).iterdir() if p.suffix in RECOVERABLE and not p.name.startswith("."))
     out = []
     for path in tqdm(paths, unit="file", desc="recover", disable=not progress):
         intact, recover = RECOVERABLE[path.suffix]
         if intact(path):
             out.append(Recovery(path, "intact", False))
-        else:
+            continue
+        try:
             out.append(Recovery(path, recover(path), True))
+        except ValueError as err:  # e.g. a file created on a full disk, empty: nothing to keep
+            out.append(Recovery(path, f"left as it is, nothing to recover: {err}", False))
     return out

@@ -23,6 +23,7 @@ from tqdm import tqdm
 
 from mrrsim.config import read_with_overrides, validate
 from mrrsim.config.sweep import SweepConfig
+from mrrsim.record.files import check_output
 from mrrsim.sweep.execute import InlineExecutor, execute
 from mrrsim.sweep.plots import plot
 from mrrsim.sweep.points import points
@@ -106,6 +107,7 @@ def run_sweep(
     sweep = load_sweep(path, list(overrides))
     every = points(sweep, path.parent)
     directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name
+    check_output(directory)
     store = PointStore(directory / "points")
     (directory / "sweep.yaml").write_text(yaml.safe_dump(sweep.model_dump(mode="json"), sort_keys=False))
 

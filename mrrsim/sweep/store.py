@@ -1,15 +1,14 @@
-"""Each finished point of a sweep as ``points/<key>.json``, written atomically (a temporary file
-in the same directory, then a rename), so that an interrupted sweep leaves only whole files and
+"""Each finished point of a sweep as ``points/<key>.json``, written atomically
+(:func:`~mrrsim.record.files.write_atomic`), so that an interrupted sweep leaves only whole files and
 a re-run skips what is there."""
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
+from mrrsim.record.files import write_atomic
 from mrrsim.sweep.points import Point
 
 
@@ -46,14 +45,5 @@ class PointStore:
 
     def write(self, record: dict[str, Any]) -> Path:
         target = self.path(record["key"])
-        handle, temporary = tempfile.mkstemp(dir=self.directory, prefix=f".{record['key']}.", suffix=".tmp")
-        try:
-            with os.fdopen(handle, "w") as f:
-                json.dump(record, f, indent=1)
-                f.flush()
-                os.fsync(f.fileno())
-            os.replace(temporary, target)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        write_atomic(target, json.dumps(record, indent=1))
         return target

@@ -29,6 +29,7 @@ from mrrsim.config.tune import Condition, Conditions, TuneConfig
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
 from mrrsim.sweep.execute import execute, robot_model
+from mrrsim.record.files import check_output
 from mrrsim.sweep.points import resolved_base
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
@@ -232,7 +233,7 @@ def run_tune(
     tune = load_tune(path, list(overrides))
     setup = Setup(tune, path.parent)
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
-    directory.mkdir(parents=True, exist_ok=True)
+    check_output(directory)
     shared = storage is not None
     studies = _open_studies(setup, storage or directory / JOURNAL, shared)
     (directory / "tune.yaml").write_text(yaml.safe_dump(tune.model_dump(mode="json"), sort_keys=False))
