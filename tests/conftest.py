@@ -28,3 +28,31 @@ def mrrsim_cli():
         return subprocess.run([str(script), *args], capture_output=True, text=True, check=False)
 
     return run
+
+
+@pytest.fixture
+def tmpfs(tmp_path):
+    """Mount a real tmpfs: ``tmpfs("6m")``, or ``tmpfs("1m", "ro")`` read-only. Where mounting is
+    not permitted (not root, a container without the capability) the test is skipped with the
+    reason, except in CI (``CI`` set), which runs as root and fails instead."""
+    mounted: list[Path] = []
+
+    def mount(size: str, *options: str) -> Path:
+        where = tmp_path / f"tmpfs{len(mounted)}"
+        where.mkdir()
+        command = ["mount", "-t", "tmpfs", "-o", ",".join([f"size={size}", *options]), "tmpfs", str(where)]
+        try:
+            done = subprocess.run(command, capture_output=True, text=True, check=False)
+            reason = done.stderr.strip() if done.returncode else None
+        except OSError as err:
+            reason = str(err)
+        if reason is not None:
+            if os.environ.get("CI"):
+                pytest.fail(f"CI runs as root and must be able to mount a tmpfs: {reason}")
+            pytest.skip(f"mounting a tmpfs is not permitted here: {reason}")
+        mounted.append(where)
+        return where
+
+    yield mount
+    for where in reversed(mounted):
+        subprocess.run(["umount", "-l", str(where)], capture_output=True, check=False)

@@ -214,13 +214,16 @@ def test_plant_parameter_axes_reach_the_compiled_models(tmp_path):
         assert model.actuator_ctrlrange[motor, 1] == pytest.approx(80.0 / point.values["gear"])
 
 
-def test_sigint_mid_sweep_keeps_the_finished_points_and_a_rerun_resumes(tmp_path):
+@pytest.mark.parametrize("kill", ["SIGINT", "SIGKILL"])
+def test_a_sweep_stopped_mid_way_keeps_the_finished_points_and_a_rerun_resumes(tmp_path, kill):
+    """Ctrl-C, or a real SIGKILL (an OOM kill, a killed cluster job), once two points are stored:
+    only whole point files are left, and a re-run runs exactly the others."""
     import signal
     import subprocess
     import sys
     import time
 
-    axes = [{"key": "tuning.m", "linspace": {"start": 0.1, "stop": 1.0, "num": 40}}]
+    axes = [{"key": "tuning.m", "linspace": {"start": 0.1, "stop": 1.0, "num": 16}}]
     path = write_sweep(tmp_path, axes, set={"robots": ["parallel"], "sim.duration": 2.0}, batch_points=1)
     out = tmp_path / "out"
     script = Path(sys.executable).with_name("mrrsim")
@@ -233,14 +236,35 @@ def test_sigint_mid_sweep_keeps_the_finished_points_and_a_rerun_resumes(tmp_path
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and len(list((out / "points").glob("*.json"))) < 2:
         time.sleep(0.05)
-    process.send_signal(signal.SIGINT)
+    process.send_signal(getattr(signal, kill))
     _, err = process.communicate(timeout=120)
-    assert process.returncode == 130 and "run it again to resume" in err, err
+    if kill == "SIGINT":
+        assert process.returncode == 130 and "run it again to resume" in err, err
+    else:
+        assert process.returncode == -signal.SIGKILL
     stored = list((out / "points").glob("*.json"))
-    assert 2 <= len(stored) < 40
+    assert 2 <= len(stored) < 16
     assert all(json.loads(p.read_text())["status"] == "done" for p in stored)  # whole files only
     again = run_sweep(path, out=out, progress=False)
-    assert (again.ran, again.skipped, again.failed) == (40 - len(stored), len(stored), 0)
+    assert (again.ran, again.skipped, again.failed) == (16 - len(stored), len(stored), 0)
+
+
+def test_a_full_disk_mid_sweep_is_one_clear_error_and_a_rerun_resumes(tmp_path, tmpfs, mrrsim_cli):
+    import subprocess
+
+    """A sweep whose output is a 24 KiB tmpfs: the point that does not fit stops it with one
+    line naming the file and the kernel's error, exit 3; given room, a re-run resumes."""
+    axes = [{"key": "tuning.m", "linspace": {"start": 0.1, "stop": 1.0, "num": 12}}]
+    path = write_sweep(tmp_path, axes, set={"robots": ["parallel"], "sim.duration": 0.3}, batch_points=1)
+    disk = tmpfs("24k")
+    done = mrrsim_cli("sweep", str(path), "--out", str(disk / "out"), "--quiet")
+    assert done.returncode == 3 and "Traceback" not in done.stderr, done.stderr
+    assert done.stderr.count("\n") == 1 and "No space left on device" in done.stderr and "make room" in done.stderr
+    stored = len(list((disk / "out" / "points").glob("*.json")))
+    assert 0 < stored < 12
+    subprocess.run(["mount", "-o", "remount,size=1m", str(disk)], check=True)  # room made
+    again = run_sweep(path, out=disk / "out", progress=False)
+    assert (again.ran, again.skipped, again.failed) == (12 - stored, stored, 0)
 
 
 def test_a_batch_that_raises_fails_its_points_only(tmp_path):

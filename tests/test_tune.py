@@ -182,6 +182,32 @@ def test_budgets_are_equal_and_a_resumed_study_equals_an_uninterrupted_one(tmp_p
     assert [s.evaluations for s in more.summaries] == [11, 11]  # a larger budget continues both equally
 
 
+def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_study(tmp_path):
+    """A real SIGKILL of ``mrrsim tune`` once some evaluations are stored (the journal may end in
+    a torn line, trials stay RUNNING): run again, its trials equal an uninterrupted study's."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    config = _write(tmp_path, _two_controllers(budget=6))
+    whole = run_tune(config, out=tmp_path / "whole", progress=False)
+    killed = tmp_path / "killed"
+    script = Path(sys.executable).with_name("mrrsim")
+    process = subprocess.Popen(
+        [str(script), "tune", str(config), "--out", str(killed), "--quiet"], stderr=subprocess.PIPE
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list((killed / "points").glob("*.json"))) < 4:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGKILL)
+    process.communicate(timeout=60)
+    assert process.returncode == -signal.SIGKILL
+    resumed = run_tune(config, out=killed, progress=False)
+    assert resumed.evaluated < whole.evaluated  # what was stored is not run again
+    assert _trials(killed) == _trials(tmp_path / "whole")
+
+
 def test_held_out_conditions_are_never_evaluated_during_training(tmp_path):
     """From the evaluation log: the baseline and training phases use only training (condition,
     seed) pairs, the held-out phase comes after them and uses only held-out pairs, and every
