@@ -23,8 +23,11 @@ from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import recording_stem
 from mrrsim.record import Block, RunEnd
+from mrrsim.record.files import OutputError
 from mrrsim.record.reader import read_run
+from mrrsim.record.recover import recover_run, rrd_intact
 from mrrsim.resources import configs_dir
+from mrrsim.sweep import run_sweep
 from mrrsim.record import RunHeader
 from mrrsim.record.channels import channel_fields
 from mrrsim.robot import LinkFrames, build
@@ -119,7 +122,7 @@ def test_a_killed_run_reads_plots_and_recovers_up_to_its_last_block(tmp_path):
     )
     assert plot.returncode == 0 and plot.stderr.count("has no summary") == 2, plot.stderr
     assert len(list((tmp_path / "figs").glob("*.png"))) == 5  # effort and errors per joint, Θ
-    assert all(_rrd_verify(p).returncode != 0 for p in directory.glob("*.rrd"))  # torn: no footer
+    assert not any(rrd_intact(p) for p in directory.glob("*.rrd"))  # torn: no footer
 
     recover = subprocess.run(
         [str(MRRSIM), "recover", str(directory), "--quiet"], capture_output=True, text=True, check=False
@@ -134,8 +137,7 @@ def test_a_killed_run_reads_plots_and_recovers_up_to_its_last_block(tmp_path):
         assert back.torn is None and len(back.trace) == n
         verified = _rrd_verify(path.with_suffix(".rrd"))
         assert verified.returncode == 0, verified.stderr
-    again_recover = subprocess.run([str(MRRSIM), "recover", str(directory), "--quiet"], capture_output=True, text=True)
-    assert "0 of 4 recordings rewritten, 4 were intact" in again_recover.stdout
+    assert [r.action for r in recover_run(directory)] == ["intact"] * 4  # a second pass changes nothing
 
 
 def test_a_disk_too_small_for_the_run_is_refused_before_anything_runs(tmpfs):
@@ -151,7 +153,7 @@ def test_a_disk_too_small_for_the_run_is_refused_before_anything_runs(tmpfs):
     assert list((logs / "logs").iterdir()) == []  # no run directory
 
 
-def test_an_unwritable_logs_directory_is_refused_before_anything_runs(tmpfs, tmp_path):
+def test_an_unwritable_logs_directory_is_refused_before_anything_runs(tmpfs):
     read_only = tmpfs("1m", "ro")
     done = subprocess.run(
         [str(MRRSIM), "run", str(PAPER), "--quiet", "--logs", str(read_only / "logs")],
@@ -160,20 +162,8 @@ def test_an_unwritable_logs_directory_is_refused_before_anything_runs(tmpfs, tmp
         check=False,
     )
     assert done.returncode == 2 and "cannot write to" in done.stderr and "Read-only file system" in done.stderr
-    sweep = subprocess.run(
-        [
-            str(MRRSIM),
-            "sweep",
-            str(configs_dir() / "sweeps" / "mn_grid.yaml"),
-            "--out",
-            str(read_only / "sweep"),
-            "--quiet",
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert sweep.returncode == 2 and "Read-only file system" in sweep.stderr and "Traceback" not in sweep.stderr
+    with pytest.raises(OutputError, match="Read-only file system"):
+        run_sweep(configs_dir() / "sweeps" / "mn_grid.yaml", out=read_only / "sweep", progress=False)
 
 
 @pytest.mark.parametrize("leave_kib", [0, 4096], ids=["full", "nearly-full"])

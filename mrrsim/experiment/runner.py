@@ -101,9 +101,11 @@ def run(
     checkpoint.write()  # a run killed before its first block still says what it was
 
     def on_block(batch: SuiteBatch, block, metrics) -> None:
-        with deferred_interrupt():  # the checkpoint and the recordings both get the block, or neither
-            checkpoint.update(batch, block, metrics)
+        # Both get the block, or neither; the recordings first, so that results.json never claims
+        # more than the files hold (a kill between the two leaves the files a block ahead).
+        with deferred_interrupt():
             recorder(batch, block)
+            checkpoint.update(batch, block, metrics)
 
     stopped = None
     try:
