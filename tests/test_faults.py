@@ -248,3 +248,21 @@ def test_a_sink_that_hits_a_full_disk_raises_once_naming_its_file_and_logs_nothi
     sink.close(RunEnd(False, 0, None))  # already closed: nothing more is written or logged
     _, err = capfd.readouterr()
     assert err == ""
+
+
+def test_a_nested_deferred_interrupt_raises_only_after_the_outermost_block():
+    """The run hands each block to its recordings and its checkpoint inside one deferred SIGINT,
+    and the recorder defers again inside it: a Ctrl-C landing in the inner block must not skip
+    the rest of the outer one (as it did, leaving results.json a block behind the files)."""
+    from mrrsim.record.interrupts import deferred_interrupt
+
+    done = []
+    with pytest.raises(KeyboardInterrupt):
+        with deferred_interrupt():
+            with deferred_interrupt():
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.05)  # the handler runs here
+                done.append("inner")
+            done.append("outer")
+    assert done == ["inner", "outer"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

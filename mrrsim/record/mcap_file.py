@@ -146,32 +146,41 @@ def _vector(values) -> Vector3:
 
 
 class _Collect(logging.Handler):
-    def __init__(self, into: list[str]) -> None:
-        super().__init__(logging.WARNING)
-        self.into = into
+    """Keeps the SDK's records: the write errors' messages, and any other record to pass on."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.DEBUG)
+        self.errors: list[str] = []
+        self.others: list[logging.LogRecord] = []
 
     def emit(self, record: logging.LogRecord) -> None:
-        self.into.append(record.getMessage())
+        message = record.getMessage()
+        if "error" in message.lower():
+            self.errors.append(message)
+        else:
+            self.others.append(record)
 
 
 @contextlib.contextmanager
 def _write_errors() -> Iterator[list[str]]:
     """The foxglove SDK's write errors while the block runs, collected instead of printed: it
     neither raises nor stops on a failed write, but logs one warning per message (on the logger
-    ``foxglove.log_sink_set``), which on a full disk is a flood of hundreds of thousands."""
-    errors: list[str] = []
-    handler = _Collect(errors)
+    ``foxglove.log_sink_set``), which on a full disk is a flood of hundreds of thousands. Its
+    other records are passed on after the block."""
+    handler = _Collect()
     loggers = [logging.getLogger(name) for name in ("foxglove", "foxglove_py")]
     propagate = [logger.propagate for logger in loggers]
     for logger in loggers:
         logger.addHandler(handler)
         logger.propagate = False
     try:
-        yield errors
+        yield handler.errors
     finally:
         for logger, before in zip(loggers, propagate):
             logger.removeHandler(handler)
             logger.propagate = before
+        for record in handler.others:
+            logging.getLogger(record.name).handle(record)
 
 
 def _os_error(path: Path, message: str) -> OSError:
