@@ -11,25 +11,17 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import statistics
 import tempfile
 import time
 from pathlib import Path
+
+from _timing import median_time
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run
 from mrrsim.experiment.checkpoint import Checkpoint
 from mrrsim.record.recover import RECOVERABLE
 from mrrsim.resources import configs_dir
-
-
-def _median(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -44,7 +36,7 @@ def main() -> None:
         suite = time.perf_counter() - started
         checkpoint = Checkpoint(outcome.directory, config)
         checkpoint.results = outcome.results
-        write = _median(checkpoint.write, args.repeats)
+        write = median_time(checkpoint.write, args.repeats)
         blocks = config.sim.n_ticks / config.record.block_ticks * 2  # two batches of the suite
         print(f"paper suite, {args.duration:g} s, recording on: {suite:.2f} s wall; medians of {args.repeats}\n")
         print(f"{'what':<48} {'median':>10}  note")
@@ -66,7 +58,7 @@ def main() -> None:
                 for p in sorted(cut.iterdir()):
                     recover(p)
 
-            seconds = _median(recover_all, args.repeats)
+            seconds = median_time(recover_all, args.repeats)
             print(
                 f"{f'recover {len(files)} {suffix} cut at 90 %':<48} {seconds:>8.2f} s   "
                 f"{size * 0.9 / seconds / 2**20:.1f} MiB/s"
