@@ -256,7 +256,7 @@ def test_a_nested_deferred_interrupt_raises_only_after_the_outermost_block():
     the rest of the outer one (as it did, leaving results.json a block behind the files)."""
     from mrrsim.record.interrupts import deferred_interrupt
 
-    done = []
+    done, before = [], signal.getsignal(signal.SIGINT)  # SIG_IGN where this runs as a background job
     with pytest.raises(KeyboardInterrupt):
         with deferred_interrupt():
             with deferred_interrupt():
@@ -265,4 +265,4 @@ def test_a_nested_deferred_interrupt_raises_only_after_the_outermost_block():
                 done.append("inner")
             done.append("outer")
     assert done == ["inner", "outer"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
