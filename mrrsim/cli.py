@@ -137,7 +137,7 @@ def _stability(args: argparse.Namespace) -> int:
         if config is None:
             return 2
         try:
-            print(uub_text(experiment_uub(config, args.epsilon), args.epsilon))
+            print(uub_text(experiment_uub(config, args.epsilon)))
         except ValueError as err:
             print(f"mrrsim stability: {err}", file=sys.stderr)
             return 2
@@ -470,7 +470,12 @@ def _add_stability(commands) -> None:
         action="store_true",
         help="CONFIG is an experiment config: evaluate Chapter 4's UUB condition (4.47)-(4.49)",
     )
-    stability.add_argument("--epsilon", type=float, default=0.0, help="ε_N of (4.48) for --uub, N·m (default 0)")
+    stability.add_argument(
+        "--epsilon",
+        type=float,
+        default=None,
+        help="ε_N of (4.48) for --uub, N·m (default: measured along the baseline's run, without and with u_e)",
+    )
     stability.set_defaults(run=_stability)
 
 

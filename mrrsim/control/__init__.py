@@ -1,15 +1,17 @@
-"""Controllers: references, rate estimates, batch-first control laws, and the registry of
-controller types (PD, fixed and varying fuzzy PD, a user's law) that experiment configs name.
+"""Controllers: references, rate estimates, batch-first control laws, the RBF compensator u_e,
+and the registry of controller types (PD, fixed and varying fuzzy PD, a user's law) that
+experiment configs name.
 
 Pure numerics and their config entries: nothing here knows MuJoCo, so a controller runs the
 same in the simulator and on a robot (see :class:`TrackingController`).
 """
 
-from mrrsim.control.laws import ControlLaw
+from mrrsim.control.laws import ControlLaw, JointState
 from mrrsim.control.pd import PD, PDController
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.fuzzy_controllers import FixedFuzzyController, MembershipConfig, VaryingFuzzyController
 from mrrsim.control.custom import CustomController
+from mrrsim.control.compensator import CompensatorConfig, RBFBasis, RBFCompensator
 from mrrsim.control.registry import (
     CONTROLLERS,
     ControllerRow,
@@ -26,6 +28,7 @@ from mrrsim.control.tracking import TrackingController
 
 __all__ = [
     "CONTROLLERS",
+    "CompensatorConfig",
     "PD",
     "ControlLaw",
     "ControllerConfig",
@@ -34,10 +37,13 @@ __all__ = [
     "CustomController",
     "FixedFuzzyController",
     "FuzzyPD",
+    "JointState",
     "MembershipConfig",
     "MultiSine",
     "PDController",
     "PointToPoint",
+    "RBFBasis",
+    "RBFCompensator",
     "RateEstimator",
     "Reference",
     "Stack",

@@ -2,7 +2,7 @@
 
 Both build rows of one :class:`~mrrsim.control.fuzzy_pd.FuzzyPD` law, so that fixed and
 varying controllers of any sets, tuning, consequents and membership functions stack, as long as
-they use one inference engine.
+they use one inference engine and compensators of one size (or none).
 """
 
 from __future__ import annotations
@@ -14,9 +14,10 @@ import numpy as np
 from pydantic import Field, field_validator, model_validator
 from typing_extensions import TypeAliasType
 
+from mrrsim.control.compensator import CompensatorConfig, build_compensator
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.registry import ControllerRow, register_controller
-from mrrsim.control.robust import NoRobustness, RobustConfig, noise_band
+from mrrsim.control.robust import NoRobustness, RobustConfig, as_list, noise_band, robust_parameters, sized, unsized
 from mrrsim.control.schema import ControllerConfig, PerJoint, Sensing, Strict, TuningConfig, per_joint
 from mrrsim.fuzzy import ENGINES, IntervalSet, RuleBase, Trapezoidal, macvicar_whelan_rule_base, resolve_engine
 from mrrsim.fuzzy.coverage import first_uncovered
@@ -117,6 +118,11 @@ class FuzzyController(ControllerConfig):
         None,
         description="the sets; null: Fig. 4.1's partition with tuning.fou_half_width (mrrsim.fuzzy.macvicar_whelan)",
     )
+    compensator: CompensatorConfig | None = Field(
+        None,
+        description="the RBF compensator u_e of (4.22) (mrrsim.control.compensator); null: omitted, as in the "
+        "thesis's experiments",
+    )
 
     @field_validator("engine")
     @classmethod
@@ -140,6 +146,13 @@ class FuzzyController(ControllerConfig):
     def effort_group(self) -> str | None:
         return self.sets.upper()
 
+    def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> FuzzyController:
+        """The compensator's dead zone without a width sized from the run's sensor."""
+        if self.compensator is None:
+            return self
+        where = f"controllers[{self.name}].compensator"
+        return self.model_copy(update={"compensator": self.compensator.sensed(sensing, tuning, n_joints, where)})
+
     def rule_base(self, tuning: TuningConfig) -> RuleBase:
         """The 9-rule base of Tables 4.1–4.2 with this controller's sets and consequents."""
         terms = None if self.membership is None else self.membership.terms()
@@ -152,7 +165,7 @@ class FuzzyController(ControllerConfig):
 
     def robustness(self, n_joints: int) -> dict[str, Any]:
         """FuzzyPD's (sigma, nu, radius, dead_zone) of the robust modification: none for a fixed controller."""
-        return {"sigma": 0.0, "nu": 0.0, "radius": np.inf, "dead_zone": np.zeros(n_joints)}
+        return robust_parameters([], n_joints, f"controllers[{self.name}].robust")
 
 
 class FixedFuzzyController(FuzzyController):
@@ -190,7 +203,7 @@ class VaryingFuzzyController(FuzzyController):
     @property
     def modifications(self) -> list:
         """The robust modifications, as a list."""
-        return list(self.robust) if isinstance(self.robust, list) else [self.robust]
+        return as_list(self.robust)
 
     @field_validator("engine")
     @classmethod
@@ -214,46 +227,21 @@ class VaryingFuzzyController(FuzzyController):
         return self.law, per_joint(self.lambda_, n_joints, f"controllers[{self.name}].lambda"), self.shared_theta
 
     def robustness(self, n_joints: int) -> dict[str, Any]:
-        out: dict[str, Any] = super().robustness(n_joints)
-        for m in self.modifications:
-            if m.kind == "sigma":
-                out["sigma"] = m.sigma
-            elif m.kind == "e_modification":
-                out["nu"] = m.nu
-            elif m.kind == "projection":
-                out["radius"] = m.radius
-            elif m.kind == "dead_zone":
-                if m.width is None:
-                    raise ValueError(
-                        f"controllers[{self.name}].robust: a dead zone's null width is sized from the run's sensor, "
-                        "and no run is planned"
-                    )
-                out["dead_zone"] = per_joint(m.width, n_joints, f"controllers[{self.name}].robust.width")
-        return out
+        return robust_parameters(self.modifications, n_joints, f"controllers[{self.name}].robust")
 
     def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> VaryingFuzzyController:
         """A dead zone without a width gets ``sigmas`` standard deviations of r's sensor noise,
-        per joint (:func:`~mrrsim.control.robust.noise_band`)."""
-        if not any(m.kind == "dead_zone" and m.width is None for m in self.modifications):
-            return self
+        per joint (:func:`~mrrsim.control.robust.noise_band`); the compensator's likewise."""
+        out = super().sensed(sensing, tuning, n_joints)
+        if not unsized(self.robust):
+            return out
         lam = self.adaptation(n_joints)[1]
         e, e_dot = (
             np.radians(per_joint(getattr(tuning, k), n_joints, self.tuning_key(k)))
             for k in ("e_range_deg", "e_dot_range_deg_s")
         )
-        band = [
-            noise_band(
-                sensing.noise_std, sensing.resolution, sensing.period, sensing.rate_cutoff_hz, e[j], e_dot[j], lam[j]
-            )
-            for j in range(n_joints)
-        ]
-        sized = [
-            m.model_copy(update={"width": [m.sigmas * b for b in band]})
-            if m.kind == "dead_zone" and m.width is None
-            else m
-            for m in self.modifications
-        ]
-        return self.model_copy(update={"robust": sized if isinstance(self.robust, list) else sized[0]})
+        band = [noise_band(*sensing, e[j], e_dot[j], lam[j]) for j in range(n_joints)]
+        return out.model_copy(update={"robust": sized(self.robust, band)})
 
 
 def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:
@@ -283,12 +271,19 @@ def build_fuzzy_pd(rows: Sequence[ControllerRow], n_joints: int) -> FuzzyPD:
         f=[np.asarray(t.adaptation_gain, dtype=float) for _, t in rows],
         **{k: [r[k] for r in robust] for k in ("sigma", "nu", "radius")},
         dead_zone=np.array([r["dead_zone"] for r in robust]),
+        compensator=None
+        if rows[0].config.compensator is None
+        else build_compensator(
+            [(cfg.compensator, t, f"controllers[{cfg.name}].compensator") for cfg, t in rows], n_joints
+        ),
     )
 
 
-def _engine_of(row: ControllerRow) -> str:
-    return row.config.engine
+def _structure(row: ControllerRow) -> tuple[str, int | None]:
+    """What rows of one law share: the engine, and the compensator's centres (None: no compensator)."""
+    compensator = row.config.compensator
+    return row.config.engine, None if compensator is None else compensator.centres
 
 
-register_controller("fuzzy_fixed", FixedFuzzyController, build_fuzzy_pd, stack_key=_engine_of)
-register_controller("fuzzy_varying", VaryingFuzzyController, build_fuzzy_pd, stack_key=_engine_of)
+register_controller("fuzzy_fixed", FixedFuzzyController, build_fuzzy_pd, stack_key=_structure)
+register_controller("fuzzy_varying", VaryingFuzzyController, build_fuzzy_pd, stack_key=_structure)

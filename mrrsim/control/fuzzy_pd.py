@@ -32,9 +32,10 @@ joint); 0, 0, ∞ and 0 leave the plain law.
 ``theta`` still reports it per joint), or one Θ per joint (False: decentralised, as "for each
 joint" in the text suggests).
 
-The compensator u_e of (4.22), an RBF network approximating V_m(q̇_d + Λe) (4.34), is
-omitted, as in the thesis's experiments (Sec. 4.4.1: its magnitude is small for the
-sinusoidal references used).
+``compensator``: the RBF network u_e of (4.22) that approximates V_m(q, q̇)(q̇_d + Λe) (4.34)
+(:mod:`mrrsim.control.compensator`), for every row, added to τ; None (the default) omits it, as
+the thesis's experiments do (Sec. 4.4.1: its magnitude is small for the sinusoidal references
+used). With it, the law ``reads_state`` (q, q̇, q̇_d).
 """
 
 from __future__ import annotations
@@ -44,8 +45,10 @@ from typing import Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from mrrsim.control.laws import ControlLaw, FloatArray, Parts
+from mrrsim.control.compensator import RBFCompensator
+from mrrsim.control.laws import ControlLaw, FloatArray, JointState, Parts
 from mrrsim.control.pd import PD
+from mrrsim.control.robust import dead_zoned, projected
 from mrrsim.fuzzy import RuleBase, resolve_engine
 
 ADAPTATION_LAWS = ("none", "gradient", "algebraic")
@@ -83,6 +86,7 @@ class FuzzyPD(ControlLaw):
         nu: ArrayLike = 0.0,
         radius: ArrayLike = np.inf,
         dead_zone: ArrayLike = 0.0,
+        compensator: RBFCompensator | None = None,
     ) -> None:
         rows = len(rule_bases)
         if rows < 1:
@@ -129,6 +133,8 @@ class FuzzyPD(ControlLaw):
             raise ValueError("robust modifications apply to the gradient law, not the algebraic one")
         self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (diagonal F)
         self.theta: FloatArray | None = None
+        self.compensator = compensator
+        self.reads_state = compensator is not None
 
     @property
     def rows(self) -> int:
@@ -138,6 +144,8 @@ class FuzzyPD(ControlLaw):
         if self.rows not in (1, batch):
             raise ValueError(f"a law of {self.rows} controller rows cannot run a batch of {batch}")
         self.theta = np.broadcast_to(self.theta0[:, None, :], (batch, n_joints, self.theta0.shape[1])).copy()
+        if self.compensator is not None:
+            self.compensator.reset(batch, n_joints)
 
     def normalised(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
         """x = [e_n, ė_n] of shape (B, J, 2), clipped to [-1, 1] (Sec. 4.2.2's normalised universe)."""
@@ -151,7 +159,9 @@ class FuzzyPD(ControlLaw):
         phi = self.engine.weights(f, **self.params)
         return (x[..., :, None] * phi[..., None, :]).reshape(phi.shape[:-1] + (2 * phi.shape[-1],))
 
-    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
+    def __call__(
+        self, e: FloatArray, e_dot: FloatArray, dt: float, state: JointState | None = None
+    ) -> tuple[FloatArray, Parts]:
         if self.theta is None:
             raise RuntimeError("call reset() before the first tick")
         u_pd = self.pd.kp * e + self.pd.kd * e_dot  # PD.torque, inline on the hot path
@@ -170,11 +180,16 @@ class FuzzyPD(ControlLaw):
             y = np.vecdot(big_x, self.theta)
         u_fuzzy = self.gain * y
         parts["u_fuzzy"] = u_fuzzy
-        return u_pd + u_fuzzy, parts
+        if self.compensator is None:
+            return u_pd + u_fuzzy, parts
+        if state is None:
+            raise ValueError("a fuzzy-PD law with a compensator needs the joint state (state=JointState(...))")
+        parts["u_e"] = u_e = self.compensator(e, e_dot, state, dt)
+        return u_pd + u_fuzzy + u_e, parts
 
     def _adapt(self, big_x: FloatArray, r: FloatArray, dt: float) -> None:
         """Θ from X (B, J, 2M) and r (B, J) by each row's law and robust modification."""
-        seen = np.sign(r) * np.maximum(np.abs(r) - self._dead_zone, 0.0) if self._robust else r
+        seen = dead_zoned(r, self._dead_zone) if self._robust else r
         xtr = big_x * seen[..., None]
         if self._any_shared:
             xtr = np.where(self._shared, xtr.sum(axis=-2, keepdims=True), xtr)
@@ -193,11 +208,7 @@ class FuzzyPD(ControlLaw):
             step = step - self._times_f_inv((self._sigma + self._nu * size[..., None]) * (self.theta - theta0))
         moved = self.theta + self._gradient * (dt * step)
         if self._projects:
-            drift = moved - theta0
-            norm = np.linalg.norm(drift, axis=-1, keepdims=True)
-            outside = norm > self._radius
-            scale = np.where(outside, self._radius, 1.0) / np.where(outside, norm, 1.0)  # no ∞/∞ where inside
-            moved = np.where(outside, theta0 + drift * scale, moved)
+            moved = projected(moved, theta0, self._radius)
         self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
 
     def _times_f_inv(self, v: FloatArray) -> FloatArray:
@@ -209,7 +220,8 @@ class FuzzyPD(ControlLaw):
     def row_parts(self, row: int) -> frozenset[str] | None:
         """Θ and r only for the rows that adapt."""
         if self._any_adapts and not self._adapts[row if self.rows > 1 else 0]:
-            return frozenset({"u_pd", "u_fuzzy", "e_n", "e_dot_n", "f_lower", "f_upper"})
+            fixed = frozenset({"u_pd", "u_fuzzy", "e_n", "e_dot_n", "f_lower", "f_upper"})
+            return fixed if self.compensator is None else fixed | {"u_e"}
         return None
 
 

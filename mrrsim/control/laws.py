@@ -2,13 +2,17 @@
 
 Every law is batch-first: ``law(e, e_dot, dt)`` takes tracking errors of shape (B, J) (rad,
 rad/s; B runs, J joints) and returns the joint-side torque τ (B, J) in N·m with a dict of its
-components and internals, each an array with leading (B, J) or (B,) axes. State (an adapted
-Θ) lives in attributes and :meth:`ControlLaw.reset` restores it. A law built from config rows
+components and internals, each an array with leading (B, J) or (B,) axes. A law that needs more
+than the errors (the compensator u_e of (4.22) needs q, q̇ and q̇_d) sets ``reads_state`` and is
+called ``law(e, e_dot, dt, state=JointState(...))``. State (an adapted Θ) lives in attributes
+and :meth:`ControlLaw.reset` restores it. A law built from config rows
 (:mod:`mrrsim.control.registry`) has one row per controller: row b of its parameters is
 controller b's.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,8 +21,24 @@ FloatArray = NDArray[np.float64]
 Parts = dict[str, FloatArray]
 
 
+class JointState(NamedTuple):
+    """What a law that ``reads_state`` gets beside the errors, each (B, J): the measured angles q
+    (rad), their estimated rates q̇ (rad/s) and the reference's rates q̇_d (rad/s)."""
+
+    q: FloatArray
+    qd: FloatArray
+    qd_d: FloatArray
+
+    def rows(self, rows: slice | np.ndarray) -> JointState:
+        """The state of batch rows ``rows``."""
+        return JointState(self.q[rows], self.qd[rows], self.qd_d[rows])
+
+
 class ControlLaw:
     """τ = law(e, ė): the interface every controller implements, mrrsim's or a user's."""
+
+    reads_state: bool = False
+    """Whether the law is called with ``state=JointState(...)`` besides the errors."""
 
     def reset(self, batch: int, n_joints: int) -> None:
         """Prepare for ``batch`` runs of ``n_joints`` joints, restoring any initial state."""

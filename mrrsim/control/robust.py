@@ -24,11 +24,13 @@ Every step is integrated over the control period T like the plain law (explicit 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, Any, Literal, Sequence, Union
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from pydantic import Field
 
-from mrrsim.control.schema import Strict
+from mrrsim.control.schema import Strict, per_joint
 
 
 class NoRobustness(Strict):
@@ -73,6 +75,62 @@ class DeadZone(Strict):
 RobustConfig = Annotated[
     Union[NoRobustness, SigmaModification, EModification, Projection, DeadZone], Field(discriminator="kind")
 ]
+
+
+def robust_parameters(modifications: Sequence[Any], n_joints: int, where: str) -> dict[str, Any]:
+    """The (sigma, nu, radius, dead_zone) a law takes for a list of modifications; the plain law's
+    0, 0, ∞ and zeros for those absent. ``where`` names the config key in errors."""
+    out: dict[str, Any] = {"sigma": 0.0, "nu": 0.0, "radius": np.inf, "dead_zone": np.zeros(n_joints)}
+    for m in modifications:
+        if m.kind == "sigma":
+            out["sigma"] = m.sigma
+        elif m.kind == "e_modification":
+            out["nu"] = m.nu
+        elif m.kind == "projection":
+            out["radius"] = m.radius
+        elif m.kind == "dead_zone":
+            if m.width is None:
+                raise ValueError(
+                    f"{where}: a dead zone's null width is sized from the run's sensor, and no run is planned"
+                )
+            out["dead_zone"] = per_joint(m.width, n_joints, f"{where}.width")
+    return out
+
+
+def as_list(robust: Any) -> list[Any]:
+    """A ``robust:`` value (one modification or a list) as a list."""
+    return list(robust) if isinstance(robust, list) else [robust]
+
+
+def sized(robust: Any, band: Sequence[float]) -> Any:
+    """``robust`` (one modification or a list, returned in the same form) with every dead zone of null
+    width given ``sigmas`` × ``band``, the per-joint standard deviation of r's sensor noise."""
+    out = [
+        m.model_copy(update={"width": [m.sigmas * b for b in band]}) if m.kind == "dead_zone" and m.width is None else m
+        for m in as_list(robust)
+    ]
+    return out if isinstance(robust, list) else out[0]
+
+
+def unsized(robust: Any) -> bool:
+    """Whether ``robust`` has a dead zone whose width the run's sensor is to size."""
+    return any(m.kind == "dead_zone" and m.width is None for m in as_list(robust))
+
+
+def dead_zoned(r: NDArray[np.float64], width: ArrayLike) -> NDArray[np.float64]:
+    """r_δ = sign(r)·max(|r| − δ, 0): what the law sees of r through a dead zone of width δ."""
+    return np.sign(r) * np.maximum(np.abs(r) - width, 0.0)
+
+
+def projected(
+    theta: NDArray[np.float64], theta0: ArrayLike, radius: ArrayLike, axis: int | tuple[int, ...] = -1
+) -> NDArray[np.float64]:
+    """Θ put back on the ball ‖Θ − Θ₀‖ ≤ M (the norm over ``axis``) where it left it."""
+    drift = theta - theta0
+    norm = np.linalg.norm(drift, axis=axis, keepdims=True)
+    outside = norm > radius
+    scale = np.where(outside, radius, 1.0) / np.where(outside, norm, 1.0)  # no ∞/∞ where inside
+    return np.where(outside, theta0 + drift * scale, theta)
 
 
 def noise_band(

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from mrrsim.control.laws import ControlLaw, FloatArray, Parts
+from mrrsim.control.laws import ControlLaw, FloatArray, JointState, Parts
 
 
 class Stack(ControlLaw):
@@ -36,6 +36,8 @@ class Stack(ControlLaw):
         for k, index in enumerate(self._index):
             self._owner[index] = k
         self._keys: list[frozenset[str]] = [frozenset()] * len(members)
+        self._reads = [getattr(law, "reads_state", False) for law, _ in members]
+        self.reads_state = any(self._reads)
 
     @property
     def rows(self) -> int:
@@ -47,11 +49,16 @@ class Stack(ControlLaw):
         for (law, _), index in zip(self.members, self._index):
             law.reset(index.size, n_joints)
 
-    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, StackedParts]:
+    def __call__(
+        self, e: FloatArray, e_dot: FloatArray, dt: float, state: JointState | None = None
+    ) -> tuple[FloatArray, StackedParts]:
         tau = np.empty_like(e)
         blocks = []
         for k, (law, rows) in enumerate(self.members):
-            tau[rows], parts = law(e[rows], e_dot[rows], dt)
+            if self._reads[k]:
+                tau[rows], parts = law(e[rows], e_dot[rows], dt, state=state.rows(rows))
+            else:
+                tau[rows], parts = law(e[rows], e_dot[rows], dt)
             if not self._keys[k]:
                 self._keys[k] = frozenset(parts)
             blocks.append((rows, parts))

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mrrsim.control.laws import ControlLaw, Parts
+from mrrsim.control.laws import ControlLaw, JointState, Parts
 from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import Reference
 
@@ -24,7 +24,8 @@ _OWN_PARTS = frozenset({"q_d", "qd_d", "e", "e_dot", "qd_est", "tau"})
 
 
 class TrackingController:
-    """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė).
+    """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė) (with q_meas, q̇_est and
+    q̇_d as its ``state`` for a law that ``reads_state``).
 
     ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered).
     After each :meth:`step`, :attr:`last` holds what the controller saw and computed
@@ -39,6 +40,7 @@ class TrackingController:
         self.own: Parts = {}
         self.parts: Parts = {}
         self._single = False
+        self._reads_state = getattr(law, "reads_state", False)
 
     def reset(self, q_measured: ArrayLike, t: float = 0.0) -> None:
         """Start at time ``t`` from angles of shape (J,) or (B, J), assuming the robot is on the reference's rate."""
@@ -59,7 +61,11 @@ class TrackingController:
         q_ref, qd_ref = self.reference(t)
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est
-        tau, parts = self.law(e, e_dot, self.period)
+        if self._reads_state:
+            state = JointState(q, qd_est, np.broadcast_to(qd_ref, q.shape))
+            tau, parts = self.law(e, e_dot, self.period, state=state)
+        else:
+            tau, parts = self.law(e, e_dot, self.period)
         self.own = {"q_d": q_ref[None], "qd_d": qd_ref[None], "e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau}
         self.parts = parts
         return tau[0] if self._single else tau

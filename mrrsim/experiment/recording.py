@@ -20,20 +20,29 @@ from mrrsim.experiment.suite import SuiteBatch, robot_labels
 from mrrsim.record import Block, RunEnd, RunHeader, Sink, provenance, sink_type, slug
 from mrrsim.record.files import MiB, write_atomic
 from mrrsim.record.channels import channel_fields
-from mrrsim.record.foxglove_layout import LAYOUT, layout
+from mrrsim.record.foxglove_layout import LAYOUT, TORQUE_PARTS, layout
 from mrrsim.record.interrupts import deferred_interrupt
 from mrrsim.robot import LinkFrames
 from mrrsim.sim import Trace
 
 
-def layout_json(models: list[mujoco.MjModel]) -> str:
+def layout_json(models: list[mujoco.MjModel], torque_parts: tuple[str, ...] = TORQUE_PARTS) -> str:
     """The Foxglove layout (:mod:`mrrsim.record.foxglove_layout`) for runs on these robots, as
-    JSON: a column per joint of the robot with the most, the camera on that robot's first joint."""
+    JSON: a column per joint of the robot with the most, the camera on that robot's first joint,
+    ``torque_parts`` plotted beside τ."""
     models = list({id(m): m for m in models}.values())  # the runs on one robot share its model
     frames = [LinkFrames.from_model(m) for m in models]
     k = max(range(len(models)), key=lambda i: len(frames[i].names))
-    view = layout(len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent))
+    view = layout(
+        len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent), torque_parts
+    )
     return json.dumps(view, indent=1) + "\n"
+
+
+def torque_parts(config: ExperimentConfig) -> tuple[str, ...]:
+    """The parts of τ the config's controllers report, for the layout: u_PD, u_Fuzzy, and u_e with a compensator."""
+    compensated = any(getattr(c, "compensator", None) is not None for c in config.controllers)
+    return TORQUE_PARTS + (("u_e",) if compensated else ())
 
 
 def recording_stem(directory: Path, robot: str, controller: str) -> Path:
@@ -216,6 +225,7 @@ class SuiteRecorder:
                 self.stopped = self._finish(complete)
             if "mcap" in self.sinks and self.recorders:
                 try:
-                    write_atomic(self.directory / LAYOUT, layout_json([r.model for r in self.recorders.values()]))
+                    models = [r.model for r in self.recorders.values()]
+                    write_atomic(self.directory / LAYOUT, layout_json(models, torque_parts(self.config)))
                 except OSError as err:
                     self.stopped = self.stopped or f"{LAYOUT} could not be written: {err}"

@@ -105,6 +105,7 @@ def write_run_figures(config: ExperimentConfig, results: list[RunResult], direct
             config.baseline,
             {r.controller: r.trace.controller["theta"] for r in rows if r.controller in varying},
             also=vector_suffixes(config),
+            compensation={r.controller: r.trace.controller["u_e"] for r in rows if "u_e" in r.trace.controller},
         )
     entries = [
         {"robot": r.robot, "controller": r.controller, "intervals": r.intervals.as_dict()}

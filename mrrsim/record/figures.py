@@ -1,7 +1,8 @@
 """The thesis's figures for a run, as PNG files (matplotlib, no display needed).
 
 - Figs. 4.5–4.8 and 4.10–4.13: control effort τ of PD against the T1 controllers, and of PD
-  against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<group>.png``);
+  against the IT2 controllers, per joint and configuration (``effort_<robot>_joint<j>_<group>.png``),
+  with the compensator's part u_e of each controller that has one;
 - Appendix B: the position errors of all controllers, per joint, and below them each one's
   error minus the baseline's, where curves that overlie at the 60 s scale come apart
   (``errors_<robot>_joint<j>.png``);
@@ -140,15 +141,19 @@ def write_figures(
     baseline: str,
     theta: dict[str, FloatArray],
     also: Sequence[str] = (),
+    compensation: dict[str, FloatArray] | None = None,
 ) -> list[Path]:
     """All figures of one robot. ``torque`` and ``error_deg`` map controller names to (T, J)
     arrays; ``effort_groups`` maps ``"T1"``/``"IT2"`` to controller names; ``theta`` maps the varying
-    controllers to their (T, J, 2M) parameters."""
+    controllers to their (T, J, 2M) parameters; ``compensation`` the controllers with a
+    compensator to their u_e (T, J), drawn in the effort figures beside their τ."""
     paths = []
+    compensation = compensation or {}
     n_joints = next(iter(torque.values())).shape[1]
     for j in range(n_joints):
         for group, names in effort_groups.items():
             shown = {n: torque[n][:, j] for n in [baseline, *names] if n in torque}
+            shown |= {f"{n}: u_e": compensation[n][:, j] for n in [baseline, *names] if n in compensation}
             if len(shown) > 1:
                 paths.append(
                     series_figure(

@@ -25,11 +25,19 @@ DISTANCE = float(np.linalg.norm(EYE_OFFSET))
 PHI = float(np.degrees(np.arccos(EYE_OFFSET[2] / DISTANCE)))
 THETA = 45.0
 
-_PLOTS = {
-    "q": ("q, q_d (rad)", [("joint_state", "q"), ("joint_state", "q_d")]),
-    "e": ("e (rad)", [("joint_state", "e")]),
-    "tau": ("τ, u_PD, u_Fuzzy (N·m)", [("control", "tau"), ("control", "u_pd"), ("control", "u_fuzzy")]),
-}
+#: The parts of τ plotted beside it by default, and their names in the panel's title.
+TORQUE_PARTS = ("u_pd", "u_fuzzy")
+_PART_TITLES = {"u_pd": "u_PD", "u_fuzzy": "u_Fuzzy", "u_e": "u_e"}
+
+
+def _plots(torque_parts: tuple[str, ...]) -> dict[str, tuple[str, list[tuple[str, str]]]]:
+    """Each joint's panels: title and (group, series) per key."""
+    names = ", ".join(["τ", *(_PART_TITLES.get(p, p) for p in torque_parts)])
+    return {
+        "q": ("q, q_d (rad)", [("joint_state", "q"), ("joint_state", "q_d")]),
+        "e": ("e (rad)", [("joint_state", "e")]),
+        "tau": (f"{names} (N·m)", [("control", "tau"), *(("control", p) for p in torque_parts)]),
+    }
 
 
 def _split(items: list[Any], direction: str) -> Any:
@@ -60,9 +68,12 @@ def _plot(title: str, series: list[tuple[str, str]], joint: int) -> dict[str, An
     }
 
 
-def layout(n_joints: int, look_target: np.ndarray, extent: float) -> dict[str, Any]:
+def layout(
+    n_joints: int, look_target: np.ndarray, extent: float, torque_parts: tuple[str, ...] = TORQUE_PARTS
+) -> dict[str, Any]:
     """The layout for robots of up to ``n_joints`` joints, its camera aimed at ``look_target`` (m,
-    world frame) from ``DISTANCE`` × ``extent`` (m)."""
+    world frame) from ``DISTANCE`` × ``extent`` (m), the parts ``torque_parts`` of /control drawn
+    beside τ."""
     if n_joints < 1:
         raise ValueError(f"a layout needs at least one joint, got {n_joints}")
     panels: dict[str, dict[str, Any]] = {
@@ -88,7 +99,7 @@ def layout(n_joints: int, look_target: np.ndarray, extent: float) -> dict[str, A
     columns = []
     for j in range(n_joints):
         column = []
-        for key, (title, series) in _PLOTS.items():
+        for key, (title, series) in _plots(torque_parts).items():
             panel = f"Plot!joint{j + 1}_{key}"
             panels[panel] = _plot(f"joint {j + 1}: {title}", series, j)
             column.append(panel)
