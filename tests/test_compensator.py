@@ -173,6 +173,10 @@ def test_compensator_config_errors_and_defaults():
         CompensatorConfig(centres=0)
     with pytest.raises(ValidationError, match="gain"):
         CompensatorConfig(gain=-1.0)
+    with pytest.raises(ValidationError, match="each modification at most once"):
+        CompensatorConfig(robust=[{"kind": "sigma", "sigma": 1.0}, {"kind": "sigma", "sigma": 2.0}])
+    with pytest.raises(ValueError, match="a compensator of 3 rows cannot run a batch of 2"):
+        RBFCompensator(RBFBasis(2), gain=[0.1, 0.2, 0.3], lam=1.0).reset(2, 2)
     entry = VaryingFuzzyController.model_validate(
         {
             "name": "V",

@@ -40,7 +40,7 @@ import itertools
 import math
 import numpy as np
 from numpy.typing import ArrayLike
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from mrrsim.control.laws import FloatArray, JointState
 from mrrsim.control.robust import (
@@ -48,6 +48,7 @@ from mrrsim.control.robust import (
     RobustConfig,
     as_list,
     dead_zoned,
+    kinds,
     noise_band,
     projected,
     robust_parameters,
@@ -73,7 +74,7 @@ class RBFBasis:
     def __init__(self, n_joints: int, centres: int = 8) -> None:
         if n_joints < 1 or centres < 1:
             raise ValueError(f"an RBF basis needs at least one joint and one centre, got {n_joints} and {centres}")
-        self.n_joints, self.per_joint = n_joints, centres
+        self.n_joints = n_joints
         self.spacing = 2.0 * math.pi / centres
         grid = np.arange(centres) * self.spacing
         points = list(itertools.product(grid, repeat=n_joints - 1))  # one empty point for one joint
@@ -104,7 +105,9 @@ class RBFBasis:
         phi, s = self.gaussians(q, width), self.products(qd, w)
         return (phi[..., :, None] * s[..., None, :]).reshape(phi.shape[:-1] + (self.size,))
 
-    def fit(self, q: FloatArray, qd: FloatArray, w: FloatArray, target: FloatArray, width: float | None = None):
+    def fit(
+        self, q: FloatArray, qd: FloatArray, w: FloatArray, target: FloatArray, width: float | None = None
+    ) -> tuple[FloatArray, FloatArray]:
         """Ŵ (size, J) by least squares of ψ(q, q̇, w)Ŵ ≈ target over N samples (each (N, J)), and the
         residual norms ‖target − ψŴ‖ per sample (N,): max of which is ε_N of (4.34) on those samples."""
         psi = self.features(q, qd, w, self.spacing if width is None else width)
@@ -144,12 +147,18 @@ class RBFCompensator:
             raise ValueError("the compensator's lambda, sigma, nu and dead_zone must be >= 0")
         if np.any(self.radius <= 0):
             raise ValueError("the compensator's radius must be > 0")
+        sizes = {len(v) for v in (self.gain, self.sigma, self.nu, self.width, self.radius)} - {1}
+        if len(sizes) > 1:
+            raise ValueError(f"the compensator's per-row values disagree on the number of rows: {sorted(sizes)}")
+        self.rows = sizes.pop() if sizes else 1
         self._leaks = bool(np.any(self.sigma > 0) or np.any(self.nu > 0))
         self._projects = bool(np.any(np.isfinite(self.radius)))
         self._dead = bool(np.any(self.dead_zone > 0))
         self.weights: FloatArray | None = None
 
     def reset(self, batch: int, n_joints: int) -> None:
+        if self.rows not in (1, batch):
+            raise ValueError(f"a compensator of {self.rows} rows cannot run a batch of {batch}")
         if n_joints != self.basis.n_joints:
             raise ValueError(f"the compensator's basis is for {self.basis.n_joints} joints, not {n_joints}")
         self.weights = np.zeros((batch, self.basis.size, n_joints))
@@ -193,6 +202,11 @@ class CompensatorConfig(Strict):
         description="robust modification of Ŵ's law (mrrsim.control.robust), around Ŵ₀ = 0; default: Lewis's "
         "e-modification",
     )
+
+    @model_validator(mode="after")
+    def _once(self) -> CompensatorConfig:
+        kinds(self.robust)
+        return self
 
     def lam(self, tuning: TuningConfig, n_joints: int, where: str) -> np.ndarray:
         """Λ_SI per joint, 1/s."""

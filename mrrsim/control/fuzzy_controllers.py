@@ -17,7 +17,16 @@ from typing_extensions import TypeAliasType
 from mrrsim.control.compensator import CompensatorConfig, build_compensator
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.registry import ControllerRow, register_controller
-from mrrsim.control.robust import NoRobustness, RobustConfig, as_list, noise_band, robust_parameters, sized, unsized
+from mrrsim.control.robust import (
+    NoRobustness,
+    RobustConfig,
+    as_list,
+    kinds,
+    noise_band,
+    robust_parameters,
+    sized,
+    unsized,
+)
 from mrrsim.control.schema import ControllerConfig, PerJoint, Sensing, Strict, TuningConfig, per_joint
 from mrrsim.fuzzy import ENGINES, IntervalSet, RuleBase, Trapezoidal, macvicar_whelan_rule_base, resolve_engine
 from mrrsim.fuzzy.coverage import first_uncovered
@@ -193,11 +202,9 @@ class VaryingFuzzyController(FuzzyController):
 
     @model_validator(mode="after")
     def _robust_gradient(self) -> VaryingFuzzyController:
-        kinds = [m.kind for m in self.modifications if m.kind != "none"]
-        if len(set(kinds)) != len(kinds):
-            raise ValueError(f"robust: each modification at most once, got {kinds}")
-        if kinds and self.law != "gradient":
-            raise ValueError(f"robust: {kinds[0]} modifies the gradient law, and law is {self.law!r}")
+        found = kinds(self.robust)
+        if found and self.law != "gradient":
+            raise ValueError(f"robust: {found[0]} modifies the gradient law, and law is {self.law!r}")
         return self
 
     @property

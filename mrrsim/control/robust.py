@@ -5,7 +5,8 @@ measurement noise, which keeps r from averaging to zero, drives Θ without bound
 parameter drift of adaptive control (Ioannou & Sun, *Robust Adaptive Control*, 1996, Sec. 8.4).
 Each row of a :class:`~mrrsim.control.fuzzy_pd.FuzzyPD` law may use any of the standard fixes (a
 varying controller's ``robust:`` is one or a list), written around the configured consequents
-Θ₀ rather than around 0:
+Θ₀ rather than around 0; the compensator's weights Ŵ (:mod:`mrrsim.control.compensator`) take the
+same, around Ŵ₀ = 0:
 
 - σ-modification (Ioannou & Kokotović 1983; Ioannou & Sun Sec. 8.5.2, fixed σ):
   Θ̇ = F⁻¹(Xᵀr − σ(Θ − Θ₀)). Without excitation Θ − Θ₀ decays as exp(−σF⁻¹t).
@@ -100,6 +101,14 @@ def robust_parameters(modifications: Sequence[Any], n_joints: int, where: str) -
 def as_list(robust: Any) -> list[Any]:
     """A ``robust:`` value (one modification or a list) as a list."""
     return list(robust) if isinstance(robust, list) else [robust]
+
+
+def kinds(robust: Any) -> list[str]:
+    """The modifications' kinds other than none; each may appear once."""
+    found = [m.kind for m in as_list(robust) if m.kind != "none"]
+    if len(set(found)) != len(found):
+        raise ValueError(f"robust: each modification at most once, got {found}")
+    return found
 
 
 def sized(robust: Any, band: Sequence[float]) -> Any:
