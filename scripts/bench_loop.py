@@ -14,10 +14,10 @@ controller latency for two joints.
    - the same Batch replaying the suite's applied torques open loop: the physics of the moving
      robots alone, which costs more than the floor's, where nothing moves under control;
    - serial single-threaded mj_step of the same runs.
-2. One controller tick (TrackingController.step on a (J,) angle vector): each controller of the
-   suite for two joints, the IT2 fixed controller with TSK5 against exact KM, and the IT2
-   controllers with and without the compensator u_e for two and three joints; then TSK5 and KM
-   inside the loop (the parallel robot simulated with that one controller).
+2. One controller tick for two joints (TrackingController.step on a (2,) angle vector): each
+   controller of the suite, the IT2 fixed controller with TSK5 against exact KM; the IT2
+   controllers without and with the compensator u_e for two and three joints, interleaved; then
+   TSK5 and KM inside the loop (the parallel robot simulated with that one controller).
 Medians over repeats; the suite, the recorded suite, the floor and the replay are interleaved in
 each repeat, and each ratio is the median of the per-repeat ratios.
 """
@@ -43,6 +43,19 @@ from mrrsim.experiment.build import control_law, reference, robot_description
 from mrrsim.control import CompensatorConfig, TrackingController
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout, build
+
+
+def controller_ticks(law, ref, settings, n: int):
+    """A function that resets a TrackingController with ``law`` and steps it ``n`` ticks at a fixed angle."""
+    controller = TrackingController(law, ref, settings.control_period)
+    q = ref(0.0)[0] + 0.01
+
+    def ticks() -> None:
+        controller.reset(q)
+        for k in range(n):
+            controller.step(k * settings.control_period, q)
+
+    return ticks
 
 
 def main() -> None:
@@ -124,31 +137,32 @@ def main() -> None:
     print(f"{'physics replay (suite torques, open loop)':<44} {med['replay']:9.2f} {ratio['replay']:13.2f}")
     print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {med['suite'] / t_serial:13.2f}")
 
-    print(f"\nper-tick controller latency (median of {args.repeats} × {args.ticks} ticks)")
-    print(f"{'controller':<36} {'joints':>6} {'µs / tick':>10}")
-    rows = [(c.name, c, 2) for c in config.controllers]
+    print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
+    print(f"{'controller':<28} {'µs / tick':>10}")
+    rows = [(c.name, c) for c in config.controllers]
     it2 = next(c for c in config.controllers if c.name == "IT2 fixed")
+    rows += [("IT2 fixed, engine tsk5", it2), ("IT2 fixed, engine km", it2.model_copy(update={"engine": "km"}))]
+    for label, cfg in rows:
+        ticks = controller_ticks(control_law(cfg, config, 2), reference(config.reference, 2), settings, args.ticks)
+        print(f"{label:<28} {median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+
+    print(f"\nthe compensator u_e: the same controller without and with it, interleaved (medians of {args.repeats})")
+    print(f"{'controller':<14} {'joints':>6} {'without (µs)':>13} {'with u_e (µs)':>14} {'with / without':>15}")
     varying = next(c for c in config.controllers if c.name == "IT2 varying")
-    rows += [("IT2 fixed, engine tsk5", it2, 2), ("IT2 fixed, engine km", it2.model_copy(update={"engine": "km"}), 2)]
-    compensated = {"compensator": CompensatorConfig()}
-    three = varying.model_copy(update={"lambda_": [1.0, 1.9, 1.9]})
-    rows += [("IT2 fixed", it2, 3), ("IT2 varying", three, 3)]
-    for n_joints, varying_n in ((2, varying), (3, three)):  # u_e's basis: 8 × 3 features for 2 joints, 64 × 6 for 3
-        rows += [
-            ("IT2 fixed + u_e", it2.model_copy(update=compensated), n_joints),
-            ("IT2 varying + u_e", varying_n.model_copy(update=compensated), n_joints),
-        ]
-    for label, cfg, n_joints in rows:
+    for n_joints in (2, 3):  # u_e's basis: 8 × 3 features for two joints, 64 × 6 for three
         ref = reference(config.reference, n_joints)
-        controller = TrackingController(control_law(cfg, config, n_joints), ref, settings.control_period)
-        q = ref(0.0)[0] + 0.01
-
-        def ticks():
-            controller.reset(q)
-            for k in range(args.ticks):
-                controller.step(k * settings.control_period, q)
-
-        print(f"{label:<36} {n_joints:>6} {median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+        for label, cfg in (
+            ("IT2 fixed", it2),
+            ("IT2 varying", varying.model_copy(update={"lambda_": [1.0, 1.9, 1.9][:n_joints]})),
+        ):
+            pair = [
+                controller_ticks(control_law(c, config, n_joints), ref, settings, args.ticks)
+                for c in (cfg, cfg.model_copy(update={"compensator": CompensatorConfig()}))
+            ]
+            walls = [[median_time(fn, 1) for fn in pair] for _ in range(args.repeats)]
+            plain, with_ue = (statistics.median(w[i] for w in walls) / args.ticks * 1e6 for i in (0, 1))
+            ratio = statistics.median(w[1] / w[0] for w in walls)
+            print(f"{label:<14} {n_joints:>6} {plain:13.1f} {with_ue:14.1f} {ratio:15.2f}")
 
     print("\ninside the loop: the parallel robot with only the IT2 fixed controller, per control tick")
     print(f"{'engine':<28} {'µs / tick':>10}")

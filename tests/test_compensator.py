@@ -245,3 +245,27 @@ def test_tracking_controller_hands_the_state_to_a_compensated_law():
     psi = law.compensator.basis.features(q1, qd_est, qd_d + lam * e, law.compensator.basis.spacing)
     weights = 0.01 * 2.0 * psi[:, None] * (e_dot + lam * e)[None, :]  # Ŵ₀ = 0: the leak is zero on the first step
     np.testing.assert_allclose(controller.parts["u_e"][0], psi @ weights, rtol=1e-10)
+
+
+def test_a_tuner_can_vary_the_compensator():
+    """compensator.gain and compensator.robust.nu are numbers of the entry, so a study's space reaches them."""
+    from mrrsim.config.tune import TunedController
+    from mrrsim.tune.space import resolve_space
+
+    config = load_experiment(
+        configs_dir() / "paper.yaml",
+        ["controllers=[{name: PD, type: pd}, {name: IT2, type: fuzzy_fixed, sets: it2, compensator: {}}]"],
+    )
+    tuned = TunedController(
+        name="IT2",
+        space=[
+            {"key": "compensator.gain", "low": 0.01, "high": 1.0, "scale": "log"},
+            {"key": "compensator.robust.nu", "low": 0.0, "high": 1.0},
+        ],
+    )
+    space = resolve_space(tuned, config, 2)
+    assert space.start == {"compensator.gain": 0.1, "compensator.robust.nu": 0.1}
+    candidate = config.controllers[1].model_validate(
+        space.candidate({"compensator.gain": 0.3, "compensator.robust.nu": 0.5})
+    )
+    assert candidate.compensator.gain == 0.3 and candidate.compensator.robust.nu == 0.5
