@@ -16,7 +16,6 @@ from pydantic import ValidationError
 from mrrsim.config import load_experiment, standard_robot
 from mrrsim.control import JointState, TrackingController, VaryingFuzzyController
 from mrrsim.control.compensator import CompensatorConfig, RBFBasis, RBFCompensator
-from mrrsim.control.robust import noise_band
 from mrrsim.control.schema import Sensing, TuningConfig
 from mrrsim.experiment import run
 from mrrsim.experiment.build import control_law, reference
@@ -186,9 +185,15 @@ def test_compensator_config_errors_and_defaults():
             "compensator": {"robust": {"kind": "dead_zone"}},
         }
     )
-    sensing = Sensing(math.radians(0.01), 2 * math.pi / 409600, 0.01, 10.0)
-    sized = entry.sensed(sensing, tuning, 2).compensator.robust
-    want = [3.0 * noise_band(*sensing, 1.0, 1.0, lam) for lam in (10.0, 8.0)]
+    noise, counts, period, cutoff = math.radians(0.01), 409600, 0.01, 10.0
+    sized = entry.sensed(Sensing(noise, 2 * math.pi / counts, period, cutoff), tuning, 2).compensator.robust
+    # r = ė + Λe in SI through the filtered difference, by hand (robust.noise_band's formula, scales 1):
+    variance = noise**2 + (2 * math.pi / counts) ** 2 / 12
+    alpha = 1 - math.exp(-2 * math.pi * cutoff * period)
+    want = [
+        3 * math.sqrt(variance * ((alpha / period + lam) ** 2 + alpha**3 / ((2 - alpha) * period**2)))
+        for lam in (10, 8)
+    ]
     np.testing.assert_allclose(sized.width, want, rtol=1e-12)
 
 
@@ -241,8 +246,11 @@ def test_tracking_controller_hands_the_state_to_a_compensated_law():
     qd_est = controller.own["qd_est"][0]  # the rate estimate's own value (tested in test_control)
     q_d, qd_d = ref(0.01)
     e, e_dot = q_d - q1, qd_d - qd_est
-    lam = np.array([10.0, 10.0])
-    psi = law.compensator.basis.features(q1, qd_est, qd_d + lam * e, law.compensator.basis.spacing)
+    w = qd_d + 10.0 * e  # Λ_SI = Kp/Kd = 150/15
+    sigma = 2 * math.pi / 8
+    phi = [math.exp(-(1 - math.cos(q1[1] - c * sigma)) / sigma**2) for c in range(8)]
+    psi = np.outer(phi, [qd_est[0] * w[0], qd_est[0] * w[1] + qd_est[1] * w[0], qd_est[1] * w[1]]).ravel()
+    lam = 10.0
     weights = 0.01 * 2.0 * psi[:, None] * (e_dot + lam * e)[None, :]  # Ŵ₀ = 0: the leak is zero on the first step
     np.testing.assert_allclose(controller.parts["u_e"][0], psi @ weights, rtol=1e-10)
 

@@ -31,7 +31,6 @@ class CoriolisFit:
     centres: int
     f2_max: float
     epsilon_n: float
-    weights: FloatArray
 
     @property
     def relative(self) -> float:
@@ -61,7 +60,7 @@ def fit_compensator(config: ExperimentConfig, progress: bool = False) -> list[Co
     alone = config.model_copy(update={"controllers": [entry]})
     labels, batches = plan(alone)
     model_of = {labels[r]: m for b in batches for (r, _), m in zip(b.pairs, b.models)}
-    tuning = next(c for c in config.controllers if c.name in (owner, config.baseline)).tuned(config.tuning)
+    tuning = next((c for c in config.controllers if c.name == owner), entry).tuned(config.tuning)
     basis_width = None if compensator.width_deg is None else np.radians(compensator.width_deg)
     out = []
     for result in (r for results in run_batches(alone, progress, planned=(labels, batches)) for r in results):
@@ -70,7 +69,7 @@ def fit_compensator(config: ExperimentConfig, progress: bool = False) -> list[Co
         n_joints = result.trace.q.shape[1]
         lam = compensator.lam(tuning, n_joints, f"controllers[{owner}].compensator")
         q, qd, w, f2 = f2_along(model_of[result.robot], result, lam)
-        weights, residual = RBFBasis(n_joints, compensator.centres).fit(q, qd, w, f2, basis_width)
+        residual = RBFBasis(n_joints, compensator.centres).fit(q, qd, w, f2, basis_width)[1]
         f2_max = float(np.linalg.norm(f2, axis=-1).max())
-        out.append(CoriolisFit(result.robot, len(q), compensator.centres, f2_max, float(residual.max()), weights))
+        out.append(CoriolisFit(result.robot, len(q), compensator.centres, f2_max, float(residual.max())))
     return out
