@@ -193,7 +193,14 @@ def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cl
     )
     assert out.returncode == 0, out.stderr
     assert "| 0.2 | 0.2 | [24.691 -23.500; -23.500 44.044] | feasible |" in out.stdout
-    pendulum = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_b.yaml"), "--logs", str(tmp_path / "b"))
+    pendulum = mrrsim_cli(  # without the 24-angle sweep, which test_case_b_reproduces_table_3_2_qualitatively runs
+        "stability",
+        str(configs_dir() / "stability" / "case_b.yaml"),
+        "--logs",
+        str(tmp_path / "b"),
+        "--set",
+        "angle_sweep=0",
+    )
     assert pendulum.returncode == 0 and "| IT2 | 0.52 / 0.82 | 0.49 / 0.90 |" in pendulum.stdout, pendulum.stderr
     assert len(list((tmp_path / "b").glob("*/*.png"))) == 3
     (directory,) = (tmp_path / "a").iterdir()

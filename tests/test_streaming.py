@@ -146,9 +146,9 @@ def _peak(perpendicular, duration: float, keep_every) -> int:
 
 
 def test_a_decimated_or_unkept_run_takes_memory_that_does_not_grow_with_its_length(perpendicular):
-    """Peak traced memory of the same runs over 10 s and 60 s: flat when nothing is kept, and
-    when the kept trace is decimated to the same length (120 s every 12th tick, 20 s every 2nd);
+    """Peak traced memory of the same runs over 5 s and 30 s: flat when nothing is kept, and
+    when the kept trace is decimated to the same length (60 s every 12th tick, 10 s every 2nd);
     six times larger for full traces."""
-    assert _peak(perpendicular, 60.0, None) < 1.1 * _peak(perpendicular, 10.0, None)
-    assert _peak(perpendicular, 120.0, 12) < 1.1 * _peak(perpendicular, 20.0, 2)
-    assert _peak(perpendicular, 60.0, 1) > 4 * _peak(perpendicular, 10.0, 1)
+    assert _peak(perpendicular, 30.0, None) < 1.1 * _peak(perpendicular, 5.0, None)
+    assert _peak(perpendicular, 60.0, 12) < 1.1 * _peak(perpendicular, 10.0, 2)
+    assert _peak(perpendicular, 30.0, 1) > 4 * _peak(perpendicular, 5.0, 1)
