@@ -13,7 +13,8 @@ also at 0.2 Hz.
 Printed per robot: max ‖f₂‖ = max ‖V_m(q, q̇)(q̇_d + Λ_SI e)‖ along the PD run (N·m; what u_e is to
 approximate), the MSE (deg²) per joint of each fuzzy controller without → with u_e, and, as (b)
 of the issue asks, the online weights' error: the RMS of ‖f₂ − u_e‖ over the run's last quarter
-against the RMS of ‖f₂‖ there (f₂ from MuJoCo along the compensated run's own trajectory).
+against the RMS of ‖f₂‖ there (f₂ from MuJoCo along the compensated run's own trajectory), and how
+much of that miss a multiple of the gravity torque G(q) explains.
 """
 
 from __future__ import annotations
@@ -78,12 +79,32 @@ def condition(assignments: dict, duration: float) -> ExperimentConfig:
     return validate(data, ExperimentConfig, "compensator_effect")
 
 
-def online_error(model, result, lam: np.ndarray) -> tuple[float, float]:
-    """RMS ‖f₂ − u_e‖ and RMS ‖f₂‖ over the run's last quarter, N·m."""
+def online_error(model, result, lam: np.ndarray) -> tuple[float, float, tuple[float, float] | None]:
+    """RMS ‖f₂ − u_e‖ and RMS ‖f₂‖ over the run's last quarter (N·m), and the multiple k of the
+    gravity torque G(q) that fits u_e − f₂ there by least squares with the share of ‖u_e − f₂‖² it
+    explains (None without gravity)."""
     _, _, _, f2 = f2_along(model, result, lam)
     last = slice(3 * len(f2) // 4, None)
-    miss = np.linalg.norm(f2[last] - result.trace.controller["u_e"][last], axis=-1)
-    return float(np.sqrt(np.mean(miss**2))), float(np.sqrt(np.mean(np.linalg.norm(f2[last], axis=-1) ** 2)))
+    miss = result.trace.controller["u_e"][last] - f2[last]
+    gravity = gravity_along(model, result.trace.q[last])
+    rms = float(np.sqrt(np.mean(np.sum(miss**2, axis=-1))))
+    size = float(np.sqrt(np.mean(np.sum(f2[last] ** 2, axis=-1))))
+    if not np.any(gravity):
+        return rms, size, None
+    k = np.sum(miss * gravity) / np.sum(gravity**2)
+    return rms, size, (float(k), float(1.0 - np.sum((miss - k * gravity) ** 2) / np.sum(miss**2)))
+
+
+def gravity_along(model, q: np.ndarray) -> np.ndarray:
+    """G(q) in N·m at each sample of joint angles q (N, J): MuJoCo's bias force at rest."""
+    robot = RobotReadout.from_model(model)
+    data = mujoco.MjData(model)
+    out = np.empty(q.shape)
+    for n, angles in enumerate(q):
+        data.qpos[robot.qpos_adr], data.qvel[:] = angles, 0.0
+        mujoco.mj_forward(model, data)
+        out[n] = data.qfrc_bias[robot.dof_adr]
+    return out
 
 
 def hour_long() -> None:
@@ -129,9 +150,10 @@ def main() -> None:
         "MSE in deg² per joint, without → with u_e (ratio); online: RMS ‖f₂ − u_e‖ / RMS ‖f₂‖ over the last quarter\n"
     )
     print(
-        "| condition | robot | max ‖f₂‖ (N·m) | controller | MSE without u_e | MSE with u_e | with / without | online ‖f₂ − u_e‖ / ‖f₂‖ |"
+        "| condition | robot | max ‖f₂‖ (N·m) | controller | MSE without u_e | MSE with u_e | with / without "
+        "| online ‖f₂ − u_e‖ / ‖f₂‖ | share of ‖u_e − f₂‖² that k·G(q) explains |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, assignments in CONDITIONS.items():
         if args.only and name not in args.only:
             continue
@@ -161,11 +183,14 @@ def main() -> None:
                     )
                 if plain.metrics is not None and comp.metrics is not None:
                     ratio = " / ".join(f"{v:.2f}" for v in comp.metrics.mse_deg2 / plain.metrics.mse_deg2)
-                    miss, size = online_error(model, comp, lam)
+                    miss, size, share = online_error(model, comp, lam)
                     online = f"{miss:.3g} / {size:.3g} = {miss / size:.2f}"
+                    explained = "–" if share is None else f"{100 * share[1]:.0f} % (k = {share[0]:.2f})"
                 else:
-                    ratio = online = "–"
-                print(f"| {name} | {robot} | {f2_max} | {c.name} | {cells[0]} | {cells[1]} | {ratio} | {online} |")
+                    ratio = online = explained = "–"
+                print(
+                    f"| {name} | {robot} | {f2_max} | {c.name} | {cells[0]} | {cells[1]} | {ratio} | {online} | {explained} |"
+                )
         print(f"<!-- {name}: {len(results)} runs in {wall:.1f} s -->")
 
 
