@@ -21,6 +21,7 @@ from mrrsim.experiment import run
 from mrrsim.experiment.build import control_law, reference
 from mrrsim.experiment.coriolis_fit import fit_compensator
 from mrrsim.experiment.recording import recording_stem
+from mrrsim.experiment.report import redraw_figures
 from mrrsim.resources import configs_dir
 from mrrsim.robot import build
 from mrrsim.robot.coriolis import coriolis
@@ -200,7 +201,8 @@ def test_compensator_config_errors_and_defaults():
 def test_compensator_lowers_the_error_where_coriolis_is_large_and_is_recorded(tmp_path):
     """At 0.2 Hz on the perpendicular robot, V_m(q̇_d + Λe) reaches 12 N·m: the fixed IT2 controller
     with u_e tracks joint 2 with less than half the MSE of the same controller without it. The
-    recorded /control holds u_e as the trace has it, and τ = u_PD + u_Fuzzy + u_e."""
+    recorded /control holds u_e as the trace has it, τ = u_PD + u_Fuzzy + u_e, and the effort figure
+    that draws u_e is drawn again the same from the recordings alone."""
     config = load_experiment(
         configs_dir() / "paper.yaml",
         [
@@ -226,7 +228,9 @@ def test_compensator_lowers_the_error_where_coriolis_is_large_and_is_recorded(tm
     np.testing.assert_array_equal(np.array([m["u_e"] for m in control]), parts["u_e"])
     layout = json.loads((outcome.directory / "foxglove_layout.json").read_text())
     assert any(p["value"] == "/control.u_e[1]" for v in layout["configById"].values() for p in v.get("paths", []))
-    assert (outcome.directory / "effort_perpendicular_joint2_it2.png").is_file()
+    effort = "effort_perpendicular_joint2_it2.png"
+    redraw_figures(sorted(outcome.directory.glob("*.mcap")), tmp_path / "again")  # mrrsim plot: u_e read back
+    assert (tmp_path / "again" / effort).read_bytes() == (outcome.directory / effort).read_bytes()
 
 
 def test_tracking_controller_hands_the_state_to_a_compensated_law():
