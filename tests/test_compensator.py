@@ -133,7 +133,7 @@ def test_rows_are_separate_compensators():
 
 def test_basis_fits_f2_along_a_simulated_run_below_the_bound():
     """(a) of the issue: f₂ = V_m(q, q̇)(q̇_d + Λe) from MuJoCo along the PD's run at 0.2 Hz, where it
-    is not small (max 8–14 N·m), fitted offline by least squares. 2 centres per joint do not reach
+    is not small (max 8–17 N·m), fitted offline by least squares. 2 centres per joint do not reach
     the bound, so the bound separates a basis that covers q₂ … q_J from one that does not."""
     config = load_experiment(
         configs_dir() / "paper.yaml",

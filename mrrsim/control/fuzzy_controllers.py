@@ -155,6 +155,10 @@ class FuzzyController(ControllerConfig):
     def effort_group(self) -> str | None:
         return self.sets.upper()
 
+    @property
+    def compensated(self) -> bool:
+        return self.compensator is not None
+
     def sensed(self, sensing: Sensing, tuning: TuningConfig, n_joints: int) -> FuzzyController:
         """The compensator's dead zone without a width sized from the run's sensor."""
         if self.compensator is None:

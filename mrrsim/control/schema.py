@@ -143,6 +143,11 @@ class ControllerConfig(Strict):
         return False
 
     @property
+    def compensated(self) -> bool:
+        """Whether its law adds the compensator u_e (its ``compensator`` entry), so that u_e is plotted."""
+        return False
+
+    @property
     def theta0(self) -> np.ndarray | None:
         """Θ₀, where the adapted parameters ``theta`` start (per joint), for their drift |Θ − Θ₀|;
         None: nothing adapts."""

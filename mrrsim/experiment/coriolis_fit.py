@@ -41,7 +41,7 @@ class CoriolisFit:
 def compensator_of(config: ExperimentConfig) -> tuple[CompensatorConfig, str]:
     """The first controller's compensator (and the controller's name), or the default one ("default")."""
     for c in config.controllers:
-        if getattr(c, "compensator", None) is not None:
+        if c.compensated:
             return c.compensator, c.name
     return CompensatorConfig(), "default"
 

@@ -41,8 +41,7 @@ def layout_json(models: list[mujoco.MjModel], torque_parts: tuple[str, ...] = TO
 
 def torque_parts(config: ExperimentConfig) -> tuple[str, ...]:
     """The parts of τ the config's controllers report, for the layout: u_PD, u_Fuzzy, and u_e with a compensator."""
-    compensated = any(getattr(c, "compensator", None) is not None for c in config.controllers)
-    return TORQUE_PARTS + (("u_e",) if compensated else ())
+    return TORQUE_PARTS + (("u_e",) if any(c.compensated for c in config.controllers) else ())
 
 
 def recording_stem(directory: Path, robot: str, controller: str) -> Path:
