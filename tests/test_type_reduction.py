@@ -8,6 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from mrrsim.fuzzy import CoverageError, eiasc, enhanced_karnik_mendel, karnik_mendel
+from mrrsim.fuzzy import kernels
 from oracles import brute_force_interval, exact_switch_points
 
 REDUCERS = [karnik_mendel, enhanced_karnik_mendel, eiasc]
@@ -156,3 +157,31 @@ def test_rejects_inverted_firing_interval():
     """f̲ > f̄ is not a firing interval (2.18)-(2.19): refused."""
     with pytest.raises(ValueError, match="f_lower <= f_upper"):
         karnik_mendel([0.5, 0.2], [0.4, 0.3], [0.0, 1.0])
+
+
+def _compiled(code):
+    """The compiled kernel (mrrsim.fuzzy.kernels) of one engine as a function of one box."""
+
+    def reduce(lo, up, y_left, y_right=None):
+        y_right = y_left if y_right is None else y_right
+        out = np.empty((1, 2))
+        rows = [np.atleast_2d(np.asarray(v, dtype=float)) for v in (lo, up, y_left, y_right)]
+        kernels.reduce_rows(code, *rows, out)
+        return out[0]
+
+    return reduce
+
+
+@pytest.mark.parametrize("code", [kernels.KM, kernels.EKM, kernels.EIASC], ids=["km", "ekm", "eiasc"])
+@given(box=any_box(), data=st.data())
+def test_compiled_kernels_equal_brute_force_over_all_corners(code, box, data):
+    """The compiled KM, EKM and EIASC: [y_l, y_r] of (2.15) by brute force over all 2^M corners,
+    with crisp and with interval consequents."""
+    lo, up, y = box
+    spread = np.array(data.draw(st.lists(st.floats(0, 3), min_size=len(y), max_size=len(y))))
+    scale = 1e-12 * max(1.0, np.abs(y).max() + 3)
+    for y_left, y_right in ((y, y), (y - spread, y + spread)):
+        y_l, y_r = brute_force_interval(lo, up, y_left, y_right)
+        out = _compiled(code)(lo, up, y_left, y_right)
+        assert out[0] == pytest.approx(y_l, abs=scale)
+        assert out[1] == pytest.approx(y_r, abs=scale)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mrrsim.fuzzy import CoverageError, wu_mendel
+from mrrsim.fuzzy import CoverageError, kernels, wu_mendel
 from oracles import brute_force_interval
 from test_type_reduction import any_box, firing_box
 
@@ -77,3 +77,18 @@ def test_crisp_output_equals_the_closed_form_3_16(box):
     right = c * (e / (c + e)) if c + e > 0 else 0.0
     expected = 0.5 * ((lo * y).sum() / s_lo + (up * y).sum() / s_up) - 0.25 * d * left + 0.25 * d * right
     assert float(wu_mendel(lo, up, y).y) == pytest.approx(expected, rel=1e-9, abs=1e-9 * max(1.0, np.abs(y).max()))
+
+
+@given(box=any_box(), data=st.data())
+def test_compiled_bounds_contain_the_exact_interval_and_equal_numpy(box, data):
+    """The compiled Wu–Mendel kernel (mrrsim.fuzzy.kernels): its bounds contain [y_l, y_r] by brute
+    force over 2^M corners and equal (3.5)–(3.8) as NumPy evaluates them, crisp and interval."""
+    lo, up, y = box
+    spread = np.array(data.draw(st.lists(st.floats(0, 3), min_size=len(y), max_size=len(y))))
+    tol = 1e-10 * max(1.0, np.abs(y).max() + 3)
+    for y_left, y_right in ((y, y), (y - spread, y + spread)):
+        out = np.empty((1, 4))
+        kernels.reduce_rows(kernels.WU_MENDEL, *(np.atleast_2d(v) for v in (lo, up, y_left, y_right)), out)
+        y_l, y_r = brute_force_interval(lo, up, y_left, y_right)
+        assert out[0, 0] - tol <= y_l <= out[0, 1] + tol and out[0, 2] - tol <= y_r <= out[0, 3] + tol
+        np.testing.assert_allclose(out[0], list(wu_mendel(lo, up, y_left, y_right)), rtol=1e-12, atol=1e-12 * tol)

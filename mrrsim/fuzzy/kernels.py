@@ -1,0 +1,273 @@
+"""Compiled (numba) kernels of the fuzzy core for one input at a time: trapezoidal memberships,
+firing, and every inference engine of :data:`~mrrsim.fuzzy.engines.ENGINES`.
+
+They are what a controller tick evaluates on the compiled path (:mod:`mrrsim.control.kernels`),
+where NumPy's cost per call on arrays of nine rules is most of the work. Each follows its NumPy
+counterpart operation for operation, so that the two agree to rounding (the tests hold them to
+1e-12 relative, and the KM family to the same brute-force oracles as the NumPy engines):
+
+- the closed forms' weights φ of (3.25)–(3.29) and of the T1 average (2.3), :mod:`~mrrsim.fuzzy.closed_form`;
+- exact KM, EKM and EIASC (Sec. 2.2), :mod:`~mrrsim.fuzzy.type_reduction`: the rules sorted
+  (stably) by their end points, the centroid at every switch point from prefix and suffix sums,
+  and each algorithm's pick of the switch point;
+- the Wu–Mendel bounds (3.5)–(3.9), :mod:`~mrrsim.fuzzy.wu_mendel`.
+
+:data:`KERNELS` maps each engine's name to its kernel: an integer code and how its parameters
+become the two (p, p′) the kernels take. An engine without an entry (a user's) runs on the NumPy
+path. Numba compiles on first use and caches the machine code beside this file.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Mapping
+
+import numba
+import numpy as np
+
+from mrrsim.fuzzy.membership import FloatArray
+
+T1, TSK1, TSK4, TSK5, KM, EKM, EIASC, WU_MENDEL = range(8)
+
+
+def _mn(params: Mapping[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
+    return params["m"], params["n"]
+
+
+def _q(params: Mapping[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """tsk2 is tsk5 and tsk3 is tsk4 with m = q, n = 1 − q, as closed_form computes them."""
+    return params["q"], 1.0 - np.asarray(params["q"], dtype=float)
+
+
+def _none(params: Mapping[str, FloatArray]) -> tuple[float, float]:
+    return 0.0, 0.0
+
+
+KERNELS: dict[str, tuple[int, Callable[[Mapping[str, FloatArray]], tuple]]] = {
+    "t1": (T1, _none),
+    "tsk1": (TSK1, _none),
+    "nie_tan": (TSK1, _none),  # for crisp consequents exactly TSK1
+    "tsk2": (TSK5, _q),
+    "tsk3": (TSK4, _q),
+    "tsk4": (TSK4, _mn),
+    "tsk5": (TSK5, _mn),
+    "km": (KM, _none),
+    "ekm": (EKM, _none),
+    "eiasc": (EIASC, _none),
+    "wu_mendel": (WU_MENDEL, _none),
+}
+"""Engine name → (kernel code, the engine's parameters → (p, p′)): m, n for the m/n engines."""
+
+_TINY = np.finfo(float).tiny
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+
+@_jit
+def trapezoid(x: float, inv_rise: float, rise_offset: float, inv_fall: float, fall_offset: float, height: float):
+    """A trapezoid's membership at x from its edges, as :class:`~mrrsim.fuzzy.membership.Trapezoidal`:
+    h·clip(min(x/(b − a) − a/(b − a), d/(d − c) − x/(d − c)), 0, 1)."""
+    rise = x * inv_rise + rise_offset
+    fall = fall_offset - x * inv_fall
+    mu = min(rise, fall)
+    mu = max(min(mu, 1.0), 0.0)
+    return mu if height == 1.0 else height * mu
+
+
+@_jit
+def covered(f_lower) -> bool:
+    """Whether Σf̲ is a normal positive number (:func:`~mrrsim.fuzzy.coverage.require_coverage`)."""
+    return f_lower.sum() >= _TINY
+
+
+@_jit
+def weights(code: int, f_lower, f_upper, p: float, q: float, phi) -> None:
+    """φ of a linear engine into ``phi`` (M,): y = Σφⁱyⁱ, (2.3), (3.25), (3.28), (3.29)."""
+    s_lo, s_up = f_lower.sum(), f_upper.sum()
+    for i in range(phi.size):
+        if code == T1:
+            phi[i] = f_lower[i] / s_lo
+        elif code == TSK1:
+            phi[i] = (f_lower[i] + f_upper[i]) / (s_lo + s_up)
+        elif code == TSK4:
+            phi[i] = (p * f_lower[i] + q * f_upper[i]) / (p * s_lo + q * s_up)
+        else:  # TSK5: m·w̲ⁱ + n·w̄ⁱ
+            phi[i] = (f_lower[i] / s_lo) * p + (f_upper[i] / s_up) * q
+
+
+@_jit
+def _sorted_by(y, order) -> None:
+    """Stable insertion sort of the indices 0 … M−1 by y, into ``order``."""
+    for i in range(y.size):
+        order[i] = i
+    for i in range(1, y.size):
+        k = order[i]
+        j = i - 1
+        while j >= 0 and y[order[j]] > y[k]:
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = k
+
+
+@_jit
+def _centroids(y, f_lower, f_upper, first_upper: bool, order, ys, centroids) -> None:
+    """Rules sorted by y into ``ys``; the centroid at every switch point k = 1 … K with rules 1 … k
+    at f̄ (``first_upper``) or f̲ and the rest at the other, from prefix and suffix sums."""
+    m = y.size
+    k_max = centroids.size
+    _sorted_by(y, order)
+    num_prefix = den_prefix = 0.0
+    num_suffix = np.empty(m + 1)
+    den_suffix = np.empty(m + 1)
+    num_suffix[m] = den_suffix[m] = 0.0
+    acc_num = acc_den = 0.0
+    for j in range(m - 1, -1, -1):  # suffix sums from the end, as np.cumsum over the reversed rules
+        i = order[j]
+        second = f_lower[i] if first_upper else f_upper[i]
+        acc_num += second * y[i]
+        acc_den += second
+        num_suffix[j], den_suffix[j] = acc_num, acc_den
+    for j in range(m):
+        ys[j] = y[order[j]]
+    for k in range(k_max):
+        i = order[k]
+        first = f_upper[i] if first_upper else f_lower[i]
+        num_prefix += first * y[i]
+        den_prefix += first
+        centroids[k] = (num_prefix + num_suffix[k + 1]) / (den_prefix + den_suffix[k + 1])
+
+
+@_jit
+def _exact(ys, centroids, maximise: bool) -> float:
+    best = centroids[0]
+    for k in range(1, centroids.size):
+        if (centroids[k] > best) if maximise else (centroids[k] < best):
+            best = centroids[k]
+    return best
+
+
+@_jit
+def _ekm(ys, centroids, maximise: bool) -> float:
+    """EKM from k = round(M/1.7) (y_r) or round(M/2.4) (y_l), moving to the better bracket
+    y_k ≤ y ≤ y_{k+1} while the centroid improves (type_reduction._ekm)."""
+    m = ys.size
+    k_max = centroids.size
+    k = int(np.round(m / (1.7 if maximise else 2.4)))
+    k = min(max(k, 1), k_max)
+    y = centroids[k - 1]
+    for _ in range(m):
+        below = at_or_below = 0
+        for i in range(m):
+            below += ys[i] < y
+            at_or_below += ys[i] <= y
+        b0, b1 = min(max(below, 1), k_max), min(max(at_or_below, 1), k_max)
+        v0, v1 = centroids[b0 - 1], centroids[b1 - 1]
+        if maximise:
+            k_new, y_new = (b1, v1) if v1 > v0 else (b0, v0)
+            better = y_new > y
+        else:
+            k_new, y_new = (b1, v1) if v1 < v0 else (b0, v0)
+            better = y_new < y
+        if not better:
+            break
+        k, y = k_new, y_new
+    return y
+
+
+@_jit
+def _eiasc(ys, centroids, maximise: bool) -> float:
+    """EIASC: y_l at the first L with y_l ≤ y_{L+1}; y_r at the last R with y_r ≥ y_R (type_reduction._eiasc)."""
+    k_max = centroids.size
+    if maximise:
+        for k in range(k_max, 0, -1):
+            if k == 1 or centroids[k - 1] >= ys[k - 1]:
+                return centroids[k - 1]
+    for k in range(1, k_max + 1):
+        if k == k_max or ys.size == 1 or centroids[k - 1] <= ys[k]:
+            return centroids[k - 1]
+    return centroids[k_max - 1]
+
+
+@_jit
+def interval(code: int, f_lower, f_upper, y_left, y_right, out) -> None:
+    """The type-reduced [y_l, y_r] of exact KM, EKM or EIASC into out[0], out[1] (Sec. 2.2)."""
+    m = y_left.size
+    k_max = max(m - 1, 1)
+    order = np.empty(m, dtype=np.intp)
+    ys = np.empty(m)
+    centroids = np.empty(k_max)
+    for side in range(2):
+        maximise = side == 1
+        _centroids(y_right if maximise else y_left, f_lower, f_upper, not maximise, order, ys, centroids)
+        if code == KM:
+            out[side] = _exact(ys, centroids, maximise)
+        elif code == EKM:
+            out[side] = _ekm(ys, centroids, maximise)
+        else:
+            out[side] = _eiasc(ys, centroids, maximise)
+
+
+@_jit
+def _correction(p: float, q: float) -> float:
+    total = p + q
+    return p * (q / total) if total > 0 else 0.0
+
+
+@_jit
+def uncertainty_bounds(f_lower, f_upper, y_left, y_right, out) -> None:
+    """Wu–Mendel's y̲_l, ȳ_l, y̲_r, ȳ_r (3.5)–(3.8) into out[0:4] (wu_mendel.wu_mendel)."""
+    m = y_left.size
+    s_lo, s_up = f_lower.sum(), f_upper.sum()
+    tmp = np.empty(m)
+    for i in range(m):
+        tmp[i] = f_lower[i] * y_left[i]
+    yl_0 = tmp.sum() / s_lo
+    for i in range(m):
+        tmp[i] = f_upper[i] * y_left[i]
+    yl_m = tmp.sum() / s_up
+    for i in range(m):
+        tmp[i] = f_upper[i] * y_right[i]
+    yr_0 = tmp.sum() / s_up
+    for i in range(m):
+        tmp[i] = f_lower[i] * y_right[i]
+    yr_m = tmp.sum() / s_lo
+    for i in range(m):
+        tmp[i] = f_upper[i] - f_lower[i]
+    d = tmp.sum() / s_lo / s_up
+    yl_1, yl_max, yr_1, yr_max = y_left.min(), y_left.max(), y_right.min(), y_right.max()
+    for i in range(m):
+        tmp[i] = f_lower[i] * (y_left[i] - yl_1)
+    a = tmp.sum()
+    for i in range(m):
+        tmp[i] = f_upper[i] * (yl_max - y_left[i])
+    b = tmp.sum()
+    for i in range(m):
+        tmp[i] = f_upper[i] * (y_right[i] - yr_1)
+    c = tmp.sum()
+    for i in range(m):
+        tmp[i] = f_lower[i] * (yr_max - y_right[i])
+    e = tmp.sum()
+    yl_upper = min(yl_0, yl_m)
+    yr_lower = max(yr_0, yr_m)
+    out[0] = yl_upper - d * _correction(a, b)
+    out[1] = yl_upper
+    out[2] = yr_lower
+    out[3] = yr_lower + d * _correction(c, e)
+
+
+@_jit
+def reduced(code: int, f_lower, f_upper, y_left, y_right, scratch) -> float:
+    """The crisp output of a type-reducing engine: (y_l + y_r)/2 (2.22), or Y_WM (3.9); ``scratch`` (4,)."""
+    if code == WU_MENDEL:
+        uncertainty_bounds(f_lower, f_upper, y_left, y_right, scratch)
+        return 0.25 * (scratch[0] + scratch[1] + scratch[2] + scratch[3])
+    interval(code, f_lower, f_upper, y_left, y_right, scratch)
+    return 0.5 * (scratch[0] + scratch[1])
+
+
+@numba.njit(cache=True)
+def reduce_rows(code: int, f_lower, f_upper, y_left, y_right, out) -> None:
+    """:func:`interval` (out (N, 2)) or :func:`uncertainty_bounds` (out (N, 4)) for N inputs, each (N, M)."""
+    for b in range(f_lower.shape[0]):
+        if code == WU_MENDEL:
+            uncertainty_bounds(f_lower[b], f_upper[b], y_left[b], y_right[b], out[b])
+        else:
+            interval(code, f_lower[b], f_upper[b], y_left[b], y_right[b], out[b])
