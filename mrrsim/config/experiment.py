@@ -64,6 +64,11 @@ class SimConfig(_Strict):
     q_limit_deg: float | None = Field(175.0, gt=0, description="a run stops if any |q| exceeds this, deg")
     qd_limit_deg_s: float | None = Field(720.0, gt=0, description="a run stops if any |q̇| exceeds this, deg/s")
     threads: int = Field(0, ge=0, description="physics threads for mujoco.batch; 0: all CPUs")
+    kernels: Literal["numba", "numpy"] = Field(
+        "numba",
+        description="the controllers' per-tick path: numba, compiled where the law compiles (mrrsim.control.compiled), "
+        "or numpy, the reference laws; the environment variable MRRSIM_KERNELS overrides it",
+    )
 
     @field_validator("duration")
     @classmethod

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from mrrsim.control.compiled import CompiledTracking, chosen_path, compile_tracking
 from mrrsim.control.laws import ControlLaw, JointState, Parts
 from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import Reference
@@ -28,12 +29,25 @@ class TrackingController:
     q̇_d as its ``state`` for a law that ``reads_state``).
 
     ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered).
-    After each :meth:`step`, :attr:`last` holds what the controller saw and computed
-    (:attr:`blocks`: the same by rows, without merging a stack's parts).
+    ``kernels``: ``"numba"`` runs each tick compiled where the law compiles
+    (:mod:`mrrsim.control.compiled`; the environment variable ``MRRSIM_KERNELS`` overrides it),
+    ``"numpy"`` on the NumPy laws. After each :meth:`step`, :attr:`last` holds what the controller
+    saw and computed (:attr:`blocks`: the same by rows, without merging a stack's parts); on the
+    compiled path these are views of buffers that the next step overwrites.
     """
 
-    def __init__(self, law: ControlLaw, reference: Reference, period: float, rate_cutoff_hz: float | None = None):
+    def __init__(
+        self,
+        law: ControlLaw,
+        reference: Reference,
+        period: float,
+        rate_cutoff_hz: float | None = None,
+        kernels: str = "numba",
+    ):
+        chosen_path(kernels)
         self.law = law
+        self.kernels = kernels
+        self.compiled: CompiledTracking | None = None
         self.reference = reference
         self.period = float(period)
         self.rate = RateEstimator(period, rate_cutoff_hz)
@@ -50,14 +64,21 @@ class TrackingController:
         _, qd_ref = self.reference(t)
         self.rate.reset(q, np.broadcast_to(qd_ref, q.shape))
         self.law.reset(*q.shape)
+        self.compiled = (
+            compile_tracking(self.law, self.reference, self.rate, q) if chosen_path(self.kernels) == "numba" else None
+        )
+        if self.compiled is not None:
+            self.own, self.parts = self.compiled.own, self.compiled.parts
 
     def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
         """Joint-side torque for angles measured at time ``t``."""
-        q = (
-            q_measured
-            if isinstance(q_measured, np.ndarray) and q_measured.ndim == 2
-            else np.atleast_2d(np.asarray(q_measured, dtype=float))
-        )
+        if isinstance(q_measured, np.ndarray) and q_measured.dtype == np.float64 and 1 <= q_measured.ndim <= 2:
+            q = q_measured if q_measured.ndim == 2 else q_measured[None]
+        else:
+            q = np.atleast_2d(np.asarray(q_measured, dtype=float))
+        if self.compiled is not None:
+            tau = self.compiled.step(t, q)
+            return tau[0].copy() if self._single else tau.copy()
         q_ref, qd_ref = self.reference(t)
         qd_est = self.rate(q)
         e, e_dot = q_ref - q, qd_ref - qd_est

@@ -65,10 +65,12 @@ def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> Con
     return controller_type(cfg.type).build([_row(config, cfg, n_joints)], n_joints)
 
 
-def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
-    """What the runs of one :class:`TrackingController` share: the reference, the control period
-    and the rate filter. Runs of configs with equal keys (the points of a sweep, say) share one."""
-    return config.reference.model_dump_json(), config.sim.control_period, config.sensor.rate_filter_hz
+def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None, str]:
+    """What the runs of one :class:`TrackingController` share: the reference, the control period,
+    the rate filter and the kernels' path. Runs of configs with equal keys (the points of a sweep,
+    say) share one."""
+    sim = config.sim
+    return config.reference.model_dump_json(), sim.control_period, config.sensor.rate_filter_hz, sim.kernels
 
 
 def sensing(config: ExperimentConfig) -> Sensing:
@@ -147,6 +149,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
             reference(config.reference, n_joints),
             config.sim.control_period,
             config.sensor.rate_filter_hz,
+            config.sim.kernels,
         )
         for p, config, r, c in (planned[i] for m in members for i in m):
             sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)
