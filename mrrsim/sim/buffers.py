@@ -9,6 +9,8 @@ every k-th tick of it).
 
 from __future__ import annotations
 
+import functools
+import math
 from typing import Callable
 
 import numpy as np
@@ -30,7 +32,8 @@ class TraceBuffers:
         self.record["tau_d"] = np.zeros((capacity, n_runs, n_joints))
         self.groups = groups
         self.internals: list[dict[str, np.ndarray]] = [{} for _ in range(len(groups))]  # key -> (capacity, rows, ...)
-        self._plans: list[list | None] = [None] * len(groups)  # per group: (block, key, buffer) to copy each tick
+        self._plans: list[tuple | None] = [None] * len(groups)  # per group: how each tick fills its buffers
+        self._flat: list[np.ndarray | None] = [None] * len(groups)  # per group: (capacity, columns), all its internals
         self.length = np.full(n_runs, n_ticks)
         self.failure: list[str | None] = [None] * n_runs
         self.active = np.ones(n_runs, dtype=bool)
@@ -43,27 +46,58 @@ class TraceBuffers:
 
     def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, controller) -> None:
         """Tick k of group g: what its encoders measured and what its controller reported, each
-        block of the controller's series copied once into the group's buffers."""
+        block of the controller's series copied once into the group's buffers; on the compiled
+        path, where every series is a view of the controller's workspaces, one gather per workspace."""
         r, own, slot = self.record, controller.own, k % self.capacity
         r["q_meas"][slot, rows], r["q_d"][slot, rows], r["qd_d"][slot, rows] = q_meas, own["q_d"], own["qd_d"]
-        blocks = controller.blocks
         plan = self._plans[g]
-        if plan is None:  # the first tick: a buffer per series, and which block fills which rows
-            self.internals[g] = self._allocate(blocks, self.groups.sizes[g])
-            plan = self._plans[g] = [
-                (b, key, self.internals[g][key])
-                for b, (_, series) in enumerate(blocks)
-                for key in series
-                if key not in _IN_TRACE
-            ]
-        for b, key, buffer in plan:
+        if plan is None:  # the first tick: the buffers, and which block fills which rows
+            plan = self._plans[g] = self._plan(g, controller)
+        if plan[0] == "gather":
+            row = self._flat[g][slot]
+            for source, src, dst in plan[1]:
+                gather(row, source, src, dst)
+            return
+        blocks = controller.blocks
+        for b, key, buffer in plan[1]:
             block_rows, series = blocks[b]
             buffer[slot, block_rows] = series[key]
 
-    def _allocate(self, blocks, rows: int) -> dict[str, np.ndarray]:
-        """A NaN-filled (capacity, rows, …) buffer for every series of the blocks but those the Trace holds."""
+    def _plan(self, g: int, controller) -> tuple[str, list]:
+        """A NaN-filled (capacity, rows, …) buffer for every series of the controller's blocks but
+        those the Trace holds, all views of one (capacity, columns) array; and how each tick fills
+        them: a gather of indices from each of the controller's ``workspaces`` if it has them and
+        every series lies in one, else a copy per block and series."""
+        blocks, rows = controller.blocks, self.groups.sizes[g]
         shapes = {key: np.shape(v)[1:] for _, series in blocks for key, v in series.items() if key not in _IN_TRACE}
-        return {key: np.full((self.capacity, rows) + shape, np.nan) for key, shape in shapes.items()}
+        sizes = {key: rows * math.prod(shape) for key, shape in shapes.items()}
+        self._flat[g] = flat = np.full((self.capacity, sum(sizes.values())), np.nan)
+        columns = dict(zip(sizes, np.cumsum([0, *sizes.values()])))
+        self.internals[g] = {
+            key: flat[:, columns[key] : columns[key] + sizes[key]].reshape((self.capacity, rows) + shape)
+            for key, shape in shapes.items()
+        }
+        copies = [(b, key, self.internals[g][key]) for b, (_, s) in enumerate(blocks) for key in s if key in shapes]
+        workspaces = getattr(getattr(controller, "compiled", None), "workspaces", None)
+        if not workspaces:
+            return "copy", copies
+        indices = [([], []) for _ in workspaces]
+        for b, key, _ in copies:
+            block_rows, series = blocks[b]
+            value = series[key]
+            found = _position(value, workspaces)
+            if found is None:
+                return "copy", copies
+            w, start = found
+            columns_of = np.arange(sizes[key]).reshape((rows,) + shapes[key])[block_rows]
+            src, dst = indices[w]
+            src.append(start + np.arange(value.size))
+            dst.append(columns[key] + columns_of.ravel())
+        return "gather", [
+            (space, np.concatenate(src).astype(np.intp), np.concatenate(dst).astype(np.intp))
+            for space, (src, dst) in zip(workspaces, indices)
+            if src
+        ]
 
     def plant_tick(self, k: int, q, qd, commands, tau, tau_d) -> None:
         """Tick k's true state, commanded and applied torques and disturbance."""
@@ -94,6 +128,31 @@ class TraceBuffers:
             ended = self.failure[i] if self.length[i] <= stop else None
             out.append(Trace(t=t[:n], controller=controller, failure=ended, **fields))
         return out
+
+
+def _position(value: np.ndarray, workspaces: list[np.ndarray]) -> tuple[int, int] | None:
+    """(which workspace, the offset in it) of a C-contiguous float64 view into one of them, or None."""
+    if not (isinstance(value, np.ndarray) and value.dtype == np.float64 and value.flags.c_contiguous):
+        return None
+    address = value.__array_interface__["data"][0]
+    for w, space in enumerate(workspaces):
+        start = space.__array_interface__["data"][0]
+        offset, inside = divmod(address - start, space.itemsize)
+        if inside == 0 and 0 <= offset and offset + value.size <= space.size and np.shares_memory(value, space):
+            return w, offset
+    return None
+
+
+def gather(row: np.ndarray, source: np.ndarray, src: np.ndarray, dst: np.ndarray) -> None:
+    """row[dst] = source[src], compiled (mrrsim.sim.kernels.gather) where it is on the compiled path."""
+    _gather()(row, source, src, dst)
+
+
+@functools.cache
+def _gather():
+    from mrrsim.sim.kernels import gather as compiled
+
+    return compiled
 
 
 class KeptTraces:

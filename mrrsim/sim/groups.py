@@ -12,13 +12,13 @@ from mrrsim.sim.sensors import Encoder
 class ControllerGroups:
     """The runs' controllers and encoders, by group; ``group_of``/``row_of`` place each run."""
 
-    def __init__(self, runs) -> None:
+    def __init__(self, runs, compiled: bool = False) -> None:
         groups: dict[int, list[int]] = {}
         for i, run in enumerate(runs):
             groups.setdefault(id(run.controller), []).append(i)
         self.members = [as_slice(np.array(g)) for g in groups.values()]
         self.controllers = [runs[g[0]].controller for g in groups.values()]
-        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
+        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g], compiled) for g in groups.values()]
         self.sizes = [len(g) for g in groups.values()]
         self.row_of = np.empty(len(runs), dtype=np.intp)
         self.group_of = np.empty(len(runs), dtype=np.intp)

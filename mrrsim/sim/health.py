@@ -18,12 +18,20 @@ class HealthCheck:
     """A run stops when its state turns non-finite or leaves the configured limits, or when its
     controller commands a non-finite torque (MuJoCo would zero a NaN control silently)."""
 
-    def __init__(self, settings: SimConfig, robot: RobotReadout) -> None:
+    def __init__(self, settings: SimConfig, robot: RobotReadout, compiled: bool = False) -> None:
         self.q_limit, self.qd_limit, self.robot = settings.q_limit, settings.qd_limit, robot
+        self._within = self._finite = None
+        if compiled:  # the fast paths in one call each (mrrsim.sim.kernels)
+            from mrrsim.sim.kernels import finite, within
+
+            self._within, self._finite = within, finite
 
     def unhealthy(self, q: np.ndarray, qd: np.ndarray, active: np.ndarray) -> np.ndarray | None:
         """Active runs whose state must stop them; None when every run is healthy (the fast path)."""
-        if (
+        if self._within is not None and self.q_limit is not None and self.qd_limit is not None:
+            if self._within(q, qd, self.q_limit, self.qd_limit):
+                return None
+        elif (
             self.q_limit is not None
             and self.qd_limit is not None
             and np.abs(q).max() <= self.q_limit  # False for NaN, which max propagates
@@ -49,10 +57,11 @@ class HealthCheck:
                 return f"{joint_name(self.robot, j)} rate {qd[j]:.3g} rad/s exceeds ±{self.qd_limit:.3g} rad/s"
         return "state outside its limits"
 
-    @staticmethod
-    def bad_commands(commands: np.ndarray, active: np.ndarray) -> np.ndarray | None:
+    def bad_commands(self, commands: np.ndarray, active: np.ndarray) -> np.ndarray | None:
         """Active runs with a non-finite commanded torque; None when all are finite (the fast path)."""
-        return None if np.isfinite(commands.sum()) else active & ~np.isfinite(commands).all(axis=1)
+        if self._finite(commands) if self._finite is not None else np.isfinite(commands.sum()):
+            return None
+        return active & ~np.isfinite(commands).all(axis=1)
 
     def command_reason(self, command: np.ndarray) -> str:
         joint = int(np.flatnonzero(~np.isfinite(command))[0])

@@ -30,6 +30,7 @@ from mujoco.batch import Batch
 
 from mrrsim.config.experiment import DisturbanceConfig, PayloadChangeConfig, SimConfig
 from mrrsim.control import TrackingController
+from mrrsim.control.compiled import chosen_path
 from mrrsim.control.stack import as_slice
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.actuator import Actuator
@@ -143,13 +144,14 @@ class _Loop:
         self.qpos, self.qvel, ctrl, qfrc = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
         self.qadr, self.dadr, act = (as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
         self.period, self.substeps, self.n_runs = settings.control_period, settings.substeps, len(runs)
-        self.groups = ControllerGroups(runs)
+        compiled = chosen_path(settings.kernels) == "numba"
+        self.groups = ControllerGroups(runs, compiled)
         self.groups.start(self.qpos, self.qvel, self.qadr, self.dadr)
         self.batch.forward()
         self.groups.reset(self.qpos[:, self.qadr])
-        self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)
+        self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act, compiled)
         self.events = PlantEvents(runs, self.batch, models, robot, qfrc, self.dadr)
-        self.health = HealthCheck(settings, robot)
+        self.health = HealthCheck(settings, robot, compiled)
         self.buffers = TraceBuffers(settings.n_ticks, capacity, len(runs), robot.n_joints, self.period, self.groups)
         self.ids = np.arange(len(runs))  # the active runs
 

@@ -28,11 +28,16 @@ class Encoder:
         self.rng = rng
 
     @staticmethod
-    def for_rows(encoders: list[Encoder]) -> Callable[[FloatArray], FloatArray]:
+    def for_rows(encoders: list[Encoder], compiled: bool = False) -> Callable[[FloatArray], FloatArray]:
         """A function measuring row b of q (shape (B, J)) with ``encoders[b]``: one vectorised
-        rounding when no encoder adds noise and all share a resolution (or there is one)."""
+        rounding when no encoder adds noise and all share a resolution (or there is one), compiled
+        (:func:`mrrsim.sim.kernels.quantised`) if asked and nothing adds noise."""
         first = encoders[0]
         if len(encoders) == 1 or all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
+            if compiled and first.noise_std == 0 and first.resolution is not None:
+                from mrrsim.sim.kernels import quantised
+
+                return lambda q: quantised(q, first.resolution)
             return first
         return lambda q: np.stack([e(row) for e, row in zip(encoders, q)])
 
