@@ -13,9 +13,13 @@ from mrrsim.resources import configs_dir
 
 #: One period of the 0.05 Hz reference: all ten runs of the paper suite, short.
 OVERRIDES = ["sim.duration=20"]
-#: Relative tolerance on each MSE. Runs are bit-identical on one machine; this leaves room for
-#: another CPU's floating-point rounding, and is far below any controller's effect.
-RTOL = 1e-4
+#: Relative tolerance on each MSE. Runs are bit-identical on one machine and path; this leaves
+#: room for another CPU's rounding or the other kernels' path (sim.kernels), where a one-ulp
+#: difference can flip an encoder count. Measured on the NumPy path: Kp = 150 one ulp up
+#: (150.00000000000003) moves the perpendicular T1 varying joint 2 MSE by 0.35 % (its dead zone
+#: switches adaptation on and off at a threshold) and T1 fixed joint 2 by 0.013 %; the compiled
+#: path moves T1 fixed joint 2 by 0.019 %. 1 % is above those and below the controllers' differences.
+RTOL = 1e-2
 
 
 def current_mse() -> dict[str, dict[str, list[float]]]:
