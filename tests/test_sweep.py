@@ -198,7 +198,7 @@ def test_plant_parameter_axes_reach_the_compiled_models(tmp_path):
     simulates: the joint's frictionloss, the motor's gear and its command range (limit / gear)."""
     import mujoco
 
-    from mrrsim.sweep.execute import robot_model
+    from mrrsim.experiment.build import robot_model
 
     axes = [
         {"key": "robots.parallel.modules.joint2.params.friction", "label": "friction", "values": [0.5, 3.0]},

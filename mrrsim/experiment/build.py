@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from typing import Hashable, NamedTuple, Sequence
 
+import mujoco
 import numpy as np
 
 from mrrsim.config import standard_robot
@@ -29,7 +31,7 @@ from mrrsim.control import (
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
-from mrrsim.robot import RobotDescription
+from mrrsim.robot import RobotDescription, build
 from mrrsim.sim import Encoder, Run
 
 log = logging.getLogger(__name__)
@@ -37,6 +39,18 @@ log = logging.getLogger(__name__)
 
 def robot_description(item: str | RobotDescription) -> RobotDescription:
     return standard_robot(item) if isinstance(item, str) else item
+
+
+@functools.lru_cache(maxsize=256)
+def _compiled(description_json: str) -> mujoco.MjModel:
+    return build(RobotDescription.model_validate_json(description_json))[0]
+
+
+def robot_model(item: str | RobotDescription) -> mujoco.MjModel:
+    """The compiled model of a config's robot entry, cached per description (the suites of a
+    process, and the points of a sweep, share few robots). Shared: callers copy it before
+    changing it, as ``simulate`` does."""
+    return _compiled(robot_description(item).model_dump_json())
 
 
 def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import itertools
@@ -13,8 +14,8 @@ from tqdm import tqdm
 from mrrsim.analysis import Metrics, Window
 from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
-from mrrsim.experiment.build import robot_description, runs
-from mrrsim.robot import RobotReadout, build
+from mrrsim.experiment.build import robot_description, robot_model, runs
+from mrrsim.robot import RobotReadout
 from mrrsim.sim import Run, Trace, simulate
 
 
@@ -75,7 +76,7 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     surfaces here, before anything runs."""
     descriptions = [robot_description(item) for item in config.robots]
     labels = robot_labels(config)
-    models = [build(d)[0] for d in descriptions]
+    models = [copy.copy(robot_model(d)) for d in descriptions]
     by_structure: dict[tuple[int, ...], list[int]] = {}
     for r_index, model in enumerate(models):
         by_structure.setdefault(structure(model), []).append(r_index)

@@ -24,32 +24,20 @@ import functools
 import math
 import time
 
-import mujoco
 from collections.abc import Callable
 from typing import Any
 
 from mrrsim.config import ExperimentConfig
-from mrrsim.experiment.build import robot_description, runs
+from mrrsim.experiment.build import robot_model, runs
 from mrrsim.experiment.report import run_entries
 from mrrsim.experiment.suite import feed, run_results, streaming_metrics, structure
-from mrrsim.robot import RobotDescription, RobotReadout, build
+from mrrsim.robot import RobotReadout
 from mrrsim.sim import simulate
 from mrrsim.sweep.points import Point
 from mrrsim.sweep.store import PointStore
 
 Part = tuple[str, dict[str, Any], list[int]]
 """(point key, experiment config as a JSON document, robot indices) — one task's unit."""
-
-
-@functools.lru_cache(maxsize=256)
-def _compiled(description_json: str) -> mujoco.MjModel:
-    return build(RobotDescription.model_validate_json(description_json))[0]
-
-
-def robot_model(item: str | RobotDescription) -> mujoco.MjModel:
-    """The compiled model of a config's robot entry, cached per description (the points of a
-    sweep share few robots). Shared: callers copy it before changing it, as ``simulate`` does."""
-    return _compiled(robot_description(item).model_dump_json())
 
 
 def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, Any]]:
