@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _timing import median_time
+from _timing import machine, median_time
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run
@@ -38,6 +38,7 @@ def main() -> None:
         checkpoint.results = outcome.results
         write = median_time(checkpoint.write, args.repeats)
         blocks = config.sim.n_ticks / config.record.block_ticks * 2  # two batches of the suite
+        print(machine())
         print(f"paper suite, {args.duration:g} s, recording on: {suite:.2f} s wall; medians of {args.repeats}\n")
         print(f"{'what':<48} {'median':>10}  note")
         print(

@@ -16,11 +16,11 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
-import platform  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from _timing import machine  # noqa: E402
 
 from mrrsim.fuzzy import ENGINES, FuzzySystem, macvicar_whelan_rule_base  # noqa: E402
 
@@ -51,7 +51,7 @@ def main() -> None:
     rng = np.random.default_rng(0)
     x_big = rng.uniform(-1.0, 1.0, size=(args.batch, 2))
     x1, x2 = x_big[:1], x_big[:2]
-    print(f"numpy {np.__version__}, Python {platform.python_version()}, {platform.processor() or platform.machine()}")
+    print(machine())
     print(f"9-rule 2-input controller; medians of {args.repeats} repeats; large batch {args.batch:,}\n")
     header = f"{'engine':<10} {'batch 1 (µs)':>13} {'batch 2 (µs)':>13} {'evals/s (large)':>16}  target"
     print(header)

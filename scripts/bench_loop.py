@@ -1,11 +1,13 @@
-"""Benchmark the closed loop: the paper suite against the bare physics floor, and per-tick
-controller latency for two joints.
+"""Benchmark the closed loop: the paper suite on the compiled (numba) and NumPy paths against the
+physics, per-tick controller latency for two joints on both paths, and the compiled kernels'
+first-call compile time.
 
     python scripts/bench_loop.py [--repeats 3] [--duration 60]
 
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
-   100 Hz control), recording off, against
-   - the same suite recording every channel at the control rate, as ``mrrsim run`` does by
+   100 Hz control), recording off, on the compiled path (``sim.kernels: numba``, the default)
+   and on the NumPy path, against
+   - the compiled suite recording every channel at the control rate, as ``mrrsim run`` does by
      default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
      directory;
    - the physics floor: the same models stepped the same number of steps with no controller,
@@ -14,19 +16,24 @@ controller latency for two joints.
    - the same Batch replaying the suite's applied torques open loop: the physics of the moving
      robots alone, which costs more than the floor's, where nothing moves under control;
    - serial single-threaded mj_step of the same runs.
-2. One controller tick for two joints (TrackingController.step on a (2,) angle vector): each
-   controller of the suite, the IT2 fixed controller with TSK5 against exact KM; the IT2
-   controllers without and with the compensator u_e for two and three joints, interleaved; then
-   TSK5 and KM inside the loop (the parallel robot simulated with that one controller).
-Medians over repeats; the suite, the recorded suite, the floor and the replay are interleaved in
+2. One controller tick for two joints (TrackingController.step on a (2,) angle vector), on both
+   paths: each controller of the suite, the IT2 fixed controller with every type-reducing engine;
+   the IT2 controllers without and with the compensator u_e for two and three joints,
+   interleaved (compiled path); then TSK5 and KM inside the loop (the parallel robot simulated
+   with that one controller), on both paths.
+3. The compiled kernels' first call in a fresh process: with an empty numba cache (the compile,
+   as in a fresh clone) and with the cache that run left (the load).
+Medians over repeats; the suites, the recorded suite, the floor and the replay are interleaved in
 each repeat, and each ratio is the median of the per-repeat ratios.
 """
 
 from __future__ import annotations
 
 import argparse
-import platform
+import os
 import statistics
+import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
@@ -34,20 +41,50 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
-from _timing import median_time
+from _timing import machine, median_time
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder
-from mrrsim.experiment.build import control_law, reference, robot_description
+from mrrsim.experiment.build import control_law, reference, robot_model
 from mrrsim.control import CompensatorConfig, TrackingController
 from mrrsim.resources import configs_dir
-from mrrsim.robot import RobotReadout, build
+from mrrsim.robot import RobotReadout
+
+PATHS = ("numba", "numpy")
+ENGINES = ("km", "ekm", "eiasc", "wu_mendel")
+
+#: Run in a fresh process: the first reset-and-step of a controller for each kernel, and a short
+#: suite for the loop's own kernels; seconds per line.
+FIRST_CALLS = """
+import time
+t0 = time.perf_counter()
+from mrrsim.config import load_experiment
+from mrrsim.control import TrackingController
+from mrrsim.experiment import run_suite
+from mrrsim.experiment.build import control_law, reference
+from mrrsim.resources import configs_dir
+config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.05"])
+ref = reference(config.reference, 2)
+print(f"imports (mrrsim, numba) {time.perf_counter() - t0:.3f}")
+it2 = next(c for c in config.controllers if c.name == "IT2 varying")
+fixed = next(c for c in config.controllers if c.name == "IT2 fixed")
+for label, cfg in (("PD", config.controllers[0]), ("fuzzy-PD, linear engines", it2),
+                   ("fuzzy-PD, type-reducing engines", fixed.model_copy(update={"engine": "km"}))):
+    start = time.perf_counter()
+    controller = TrackingController(control_law(cfg, config, 2), ref, 0.01)
+    controller.reset(ref(0.0)[0])
+    controller.step(0.01, ref(0.0)[0])
+    print(f"{label} {time.perf_counter() - start:.3f}")
+start = time.perf_counter()
+run_suite(config, progress=False)
+print(f"the loop's bookkeeping (a 0.05 s suite) {time.perf_counter() - start:.3f}")
+"""
 
 
-def controller_ticks(law, ref, settings, n: int):
+def controller_ticks(law, ref, settings, n: int, kernels: str = "numba"):
     """A function that resets a TrackingController with ``law`` and steps it ``n`` ticks at a fixed angle."""
-    controller = TrackingController(law, ref, settings.control_period)
+    controller = TrackingController(law, ref, settings.control_period, kernels=kernels)
     q = ref(0.0)[0] + 0.01
 
     def ticks() -> None:
@@ -58,6 +95,18 @@ def controller_ticks(law, ref, settings, n: int):
     return ticks
 
 
+def first_calls() -> list[tuple[str, float, float]]:
+    """(what, cold s, cached s): FIRST_CALLS in a fresh process with an empty numba cache, then again."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        runs = [
+            subprocess.run([sys.executable, "-c", FIRST_CALLS], env=env, check=True, capture_output=True, text=True)
+            for _ in range(2)
+        ]
+    lines = [[line.rsplit(" ", 1) for line in r.stdout.strip().splitlines()] for r in runs]
+    return [(what, float(cold), float(warm)) for (what, cold), (_, warm) in zip(*lines)]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -65,14 +114,18 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
     args = parser.parse_args()
 
-    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
+    configs = {
+        path: load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}", f"sim.kernels={path}"])
+        for path in PATHS
+    }
+    config = configs["numba"]
     settings = config.sim
-    models = [build(robot_description(r))[0] for r in config.robots]
+    models = [robot_model(r) for r in config.robots]
     n_runs = len(config.controllers)
     steps = settings.n_ticks * settings.substeps
 
-    def suite():
-        run_suite(config, progress=False)
+    def suite(path: str):
+        return lambda: run_suite(configs[path], progress=False)
 
     def recorded():
         with tempfile.TemporaryDirectory() as directory:
@@ -111,42 +164,53 @@ def main() -> None:
                 for _ in range(steps):
                     mujoco.mj_step(model, data)
 
-    print(
-        f"mujoco {mujoco.__version__}, numpy {np.__version__}, Python {platform.python_version()}, {platform.machine()}"
-    )
+    print(machine())
     print(
         f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
         f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
     )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
-    walls: dict[str, list[float]] = {"suite": [], "recorded": [], "floor": [], "replay": []}
+    timed = {"numba": suite("numba"), "numpy": suite("numpy"), "recorded": recorded, "floor": floor, "replay": replay}
+    walls: dict[str, list[float]] = {name: [] for name in timed}
     for _ in range(args.repeats):
-        for name, fn in (("suite", suite), ("recorded", recorded), ("floor", floor), ("replay", replay)):
+        for name, fn in timed.items():
             walls[name].append(median_time(fn, 1))
     t_serial = median_time(serial, max(1, args.repeats // 2))
     med = {k: statistics.median(v) for k, v in walls.items()}
-    ratio = {k: statistics.median(s / o for s, o in zip(walls["suite"], v)) for k, v in walls.items()}
-    print(f"{'what':<44} {'wall (s)':>9} {'suite / this':>13}")
-    print(f"{'paper suite (mrrsim run, recording off)':<44} {med['suite']:9.2f} {1.0:13.2f}")
-    recorded_ratio = statistics.median(r / s for r, s in zip(walls["recorded"], walls["suite"]))
-    print(
-        f"{'paper suite, recording on (MCAP + .rrd)':<44} {med['recorded']:9.2f} {1 / recorded_ratio:13.2f}"
-        f"   recorded / off = {recorded_ratio:.2f}, target <= 2"
-    )
-    print(f"{'physics floor (same Batch, no controller)':<44} {med['floor']:9.2f} {ratio['floor']:13.2f}   target <= 2")
-    print(f"{'physics replay (suite torques, open loop)':<44} {med['replay']:9.2f} {ratio['replay']:13.2f}")
-    print(f"{'serial single-threaded mj_step':<44} {t_serial:9.2f} {med['suite'] / t_serial:13.2f}")
+
+    def over(a: str, b: str) -> float:
+        return statistics.median(x / y for x, y in zip(walls[a], walls[b]))
+
+    print(f"{'what':<48} {'wall (s)':>9} {'÷ replay':>9} {'÷ floor':>8}")
+    rows = [
+        ("paper suite, compiled (numba), recording off", "numba", "target ÷ replay <= 1.15"),
+        ("paper suite, NumPy path, recording off", "numpy", ""),
+        ("paper suite, compiled, recording on", "recorded", f"recorded / off = {over('recorded', 'numba'):.2f}"),
+        ("physics replay (suite torques, open loop)", "replay", ""),
+        ("physics floor (same Batch, no controller)", "floor", ""),
+    ]
+    for label, key, note in rows:
+        print(f"{label:<48} {med[key]:9.2f} {over(key, 'replay'):9.2f} {over(key, 'floor'):8.2f}   {note}")
+    print(f"{'serial single-threaded mj_step':<48} {t_serial:9.2f}")
+    print(f"NumPy path / compiled path: {over('numpy', 'numba'):.2f}")
 
     print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
-    print(f"{'controller':<28} {'µs / tick':>10}")
-    rows = [(c.name, c) for c in config.controllers]
+    print(f"{'controller':<28} {'numba (µs)':>11} {'numpy (µs)':>11} {'numpy/numba':>12}  target (numba)")
     it2 = next(c for c in config.controllers if c.name == "IT2 fixed")
-    rows += [("IT2 fixed, engine tsk5", it2), ("IT2 fixed, engine km", it2.model_copy(update={"engine": "km"}))]
+    targets = {"PD": "<= 2", "IT2 varying": "<= 5", "IT2 fixed": "<= 5", "IT2 fixed, engine km": "<= 15"}
+    rows = [(c.name, c) for c in config.controllers]
+    rows += [(f"IT2 fixed, engine {e}", it2.model_copy(update={"engine": e})) for e in ENGINES]
+    ref2 = reference(config.reference, 2)
     for label, cfg in rows:
-        ticks = controller_ticks(control_law(cfg, config, 2), reference(config.reference, 2), settings, args.ticks)
-        print(f"{label:<28} {median_time(ticks, args.repeats) / args.ticks * 1e6:10.1f}")
+        pair = [controller_ticks(control_law(cfg, config, 2), ref2, settings, args.ticks, path) for path in PATHS]
+        walls_pair = [[median_time(fn, 1) for fn in pair] for _ in range(args.repeats)]
+        fast, slow = (statistics.median(w[i] for w in walls_pair) / args.ticks * 1e6 for i in (0, 1))
+        ratio = statistics.median(w[1] / w[0] for w in walls_pair)
+        print(f"{label:<28} {fast:11.2f} {slow:11.1f} {ratio:12.1f}  {targets.get(label, '')}")
 
-    print(f"\nthe compensator u_e: the same controller without and with it, interleaved (medians of {args.repeats})")
+    print(
+        f"\nthe compensator u_e, compiled: each controller without and with it, interleaved (medians of {args.repeats})"
+    )
     print(f"{'controller':<14} {'joints':>6} {'without (µs)':>13} {'with u_e (µs)':>14} {'with / without':>15}")
     varying = next(c for c in config.controllers if c.name == "IT2 varying")
     for n_joints in (2, 3):  # u_e's basis: 8 × 3 features for two joints, 64 × 6 for three
@@ -159,25 +223,35 @@ def main() -> None:
                 controller_ticks(control_law(c, config, n_joints), ref, settings, args.ticks)
                 for c in (cfg, cfg.model_copy(update={"compensator": CompensatorConfig()}))
             ]
-            walls = [[median_time(fn, 1) for fn in pair] for _ in range(args.repeats)]
-            plain, with_ue = (statistics.median(w[i] for w in walls) / args.ticks * 1e6 for i in (0, 1))
-            ratio = statistics.median(w[1] / w[0] for w in walls)
-            print(f"{label:<14} {n_joints:>6} {plain:13.1f} {with_ue:14.1f} {ratio:15.2f}")
+            walls_pair = [[median_time(fn, 1) for fn in pair] for _ in range(args.repeats)]
+            plain, with_ue = (statistics.median(w[i] for w in walls_pair) / args.ticks * 1e6 for i in (0, 1))
+            ratio = statistics.median(w[1] / w[0] for w in walls_pair)
+            print(f"{label:<14} {n_joints:>6} {plain:13.2f} {with_ue:14.2f} {ratio:15.2f}")
 
     print("\ninside the loop: the parallel robot with only the IT2 fixed controller, per control tick")
-    print(f"{'engine':<28} {'µs / tick':>10}")
+    print(f"{'engine':<10} {'numba (µs)':>11} {'numpy (µs)':>11}")
     for engine in ("tsk5", "km"):
-        only = load_experiment(
-            configs_dir() / "paper.yaml",
-            [
-                f"sim.duration={args.duration}",
-                "robots=[parallel]",
-                "baseline=IT2 fixed",
-                f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
-            ],
+        wall = {}
+        for path in PATHS:
+            only = load_experiment(
+                configs_dir() / "paper.yaml",
+                [
+                    f"sim.duration={args.duration}",
+                    f"sim.kernels={path}",
+                    "robots=[parallel]",
+                    "baseline=IT2 fixed",
+                    f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
+                ],
+            )
+            wall[path] = median_time(lambda: run_suite(only, progress=False), args.repeats)
+        print(
+            f"{engine:<10} {wall['numba'] / settings.n_ticks * 1e6:11.1f} {wall['numpy'] / settings.n_ticks * 1e6:11.1f}"
         )
-        wall = median_time(lambda: run_suite(only, progress=False), args.repeats)
-        print(f"{engine:<28} {wall / settings.n_ticks * 1e6:10.1f}")
+
+    print("\nfirst call in a fresh process (s): an empty numba cache (the compile), then the cache it left (the load)")
+    print(f"{'what':<44} {'cold':>7} {'cached':>7}")
+    for what, cold, warm in first_calls():
+        print(f"{what:<44} {cold:7.2f} {warm:7.2f}")
 
 
 if __name__ == "__main__":

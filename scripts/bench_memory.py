@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import subprocess
 import sys
 import tempfile
 import time
+
+from _timing import machine
 
 CHILD = """
 import json, resource, sys
@@ -36,7 +37,7 @@ def main() -> None:
     parser.add_argument("--durations", type=float, nargs="+", default=[60.0, 3600.0])
     parser.add_argument("--no-record", action="store_true", help="run without MCAP and Rerun recordings")
     args = parser.parse_args()
-    print(f"Python {platform.python_version()}, {platform.machine()}; recording {'off' if args.no_record else 'on'}\n")
+    print(f"{machine()}; recording {'off' if args.no_record else 'on'}\n")
     print(f"{'duration (s)':>12} {'wall (s)':>9} {'peak RSS (MiB)':>15} {'run dir (MiB)':>14} {'RSS / first':>12}")
     first = None
     for duration in args.durations:

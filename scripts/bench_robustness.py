@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import platform
 
 import numpy as np
 import scipy
-from _timing import median_time
+from _timing import machine, median_time
 
 from mrrsim.fuzzy import LinearConsequents, RuleBase, gaussian_uncertain_std
 from mrrsim.fuzzy.identification import least_squares, regressors
@@ -47,7 +46,7 @@ def main() -> None:
     base = RuleBase(terms, rules, LinearConsequents(theta.reshape(4, -1).T))
 
     print(
-        f"numpy {np.__version__}, scipy {scipy.__version__}, Python {platform.python_version()}; medians of {args.repeats}"
+        f"{machine()}, scipy {scipy.__version__}; medians of {args.repeats}"
     )
     print(f"{len(rules)} rules, {args.points} points, fit e = {np.sqrt(error):.4g}\n")
     print(f"{'step':<52} {'wall (s)':>9}")

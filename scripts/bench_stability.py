@@ -14,13 +14,12 @@
 from __future__ import annotations
 
 import argparse
-import platform
 import time
 
 import cvxpy
 import numpy as np
 
-from _timing import median_time
+from _timing import machine, median_time
 
 from mrrsim.config import read_yaml, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
@@ -39,7 +38,7 @@ def main() -> None:
     args = parser.parse_args()
     folder = configs_dir() / "stability"
     print(
-        f"cvxpy {cvxpy.__version__}, numpy {np.__version__}, Python {platform.python_version()}; medians of {args.repeats}\n"
+        f"{machine()}, cvxpy {cvxpy.__version__}; medians of {args.repeats}\n"
     )
     print(f"{'case':<8} {'certificate':<34} {'LMIs':>5} {'solve (s)':>10}  status")
 

@@ -14,19 +14,21 @@ robot) with the IT2 fixed controller alone, so that a point is one run. Modes:
 - serial: one point per ``simulate`` call, one physics thread (``--serial-points`` of them,
   scaled; a serial sweep's cost is linear in its points);
 - batched, 1 thread / 2 threads: the whole sweep in one process, in lock-step batches of
-  ``batch_points`` (mrrsim's in-process default), physics on 1 or 2 threads;
+  ``batch_points`` (mrrsim's in-process default), physics on 1 or 2 threads, on the compiled
+  path (``sim.kernels: numba``, the default); batched, 1 thread, NumPy path: the same on the
+  NumPy laws;
 - Dask, 2 workers: a LocalCluster of two single-threaded worker processes (started outside the
   timing, as a running cluster would be).
 
 Each mode's wall time is the median of ``--repeats``; "÷ floor" is its wall time over the
-floor's for the same number of runs; "× 1 process" its throughput over batched, 1 thread.
+floor's for the same number of runs, "÷ physics" over the moving robots' physics; "× 1 process"
+its throughput over batched, 1 thread.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-import platform
 import statistics
 import tempfile
 import time
@@ -36,8 +38,11 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
+from _timing import machine
+
 from mrrsim.resources import configs_dir
-from mrrsim.sweep.execute import InlineExecutor, execute, robot_model
+from mrrsim.experiment.build import robot_model
+from mrrsim.sweep.execute import InlineExecutor, execute
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import dask_executor, load_sweep
 from mrrsim.sweep.store import PointStore
@@ -52,16 +57,15 @@ def main() -> None:
 
     path = configs_dir() / "sweeps" / "mn_grid.yaml"
     side = round(args.points**0.5)
-    sweep = load_sweep(
-        path,
-        [
-            "set.controllers=[{name: IT2 fixed, type: fuzzy_fixed, sets: it2}]",
-            "set.baseline=IT2 fixed",
-            f"axes.0.linspace.num={side}",
-            f"axes.1.linspace.num={args.points // side}",
-        ],
-    )
+    overrides = [
+        "set.controllers=[{name: IT2 fixed, type: fuzzy_fixed, sets: it2}]",
+        "set.baseline=IT2 fixed",
+        f"axes.0.linspace.num={side}",
+        f"axes.1.linspace.num={args.points // side}",
+    ]
+    sweep = load_sweep(path, overrides)
     every = points(sweep, path.parent)
+    on_numpy = points(load_sweep(path, [*overrides, "set.sim.kernels=numpy"]), path.parent)
     config = every[0].config
     steps = round(config.sim.duration / config.sim.physics_dt)
     model = robot_model(config.robots[0])
@@ -103,23 +107,32 @@ def main() -> None:
                 lambda: [sweep_with(InlineExecutor(), [p], 1, 1) for p in serial],
             )
             timed("batched, 1 process, 1 physics thread", lambda: sweep_with(InlineExecutor(), every, 1, 1))
+            timed(
+                "batched, 1 process, 1 physics thread, NumPy path", lambda: sweep_with(InlineExecutor(), on_numpy, 1, 1)
+            )
             timed("batched, 1 process, 2 physics threads", lambda: sweep_with(InlineExecutor(), every, 1, 2))
             timed("Dask LocalCluster, 2 single-threaded workers", lambda: sweep_with(dask, every, slots, 1))
 
     median = {name: statistics.median(t) * (scale if name.startswith("serial") else 1.0) for name, t in timings.items()}
     floor_s = median["floor (serial mj_step, 1 thread)"]
     one = median["batched, 1 process, 1 physics thread"]
+    physics = median["physics of moving robots (Batch, 1 thread, no controller)"]
+    print(machine())
     print(
         f"{len(every)} points × {config.sim.duration:g} s ({steps} steps of {config.sim.physics_dt * 1e3:g} ms, "
-        f"{round(config.sim.control_period / config.sim.physics_dt)} per control tick), medians of {args.repeats}; "
-        f"{platform.processor() or platform.machine()}, Python {platform.python_version()}, mujoco {mujoco.__version__}"
+        f"{round(config.sim.control_period / config.sim.physics_dt)} per control tick), medians of {args.repeats}"
     )
     print(f"serial: {len(serial)} points timed, scaled ×{scale:g}\n")
-    print("| mode | wall (s) | runs/s | ÷ floor | × 1 process |")
-    print("| --- | ---: | ---: | ---: | ---: |")
+    print("| mode | wall (s) | runs/s | ÷ floor | ÷ physics | × 1 process |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: |")
     for name, wall in median.items():
-        print(f"| {name} | {wall:.2f} | {len(every) / wall:.1f} | {wall / floor_s:.2f} | {one / wall:.2f} |")
-    print("\ntargets: batched ÷ floor ≤ 1.5 (one process); Dask 2 workers × 1 process ≥ 1.6")
+        print(
+            f"| {name} | {wall:.2f} | {len(every) / wall:.1f} | {wall / floor_s:.2f} | {wall / physics:.2f} | "
+            f"{one / wall:.2f} |"
+        )
+    print(
+        "\ntargets: batched (compiled) ÷ physics ≤ 1.1 and ÷ floor ≤ 1.5 (one process); Dask 2 workers × 1 process ≥ 1.6"
+    )
 
 
 if __name__ == "__main__":

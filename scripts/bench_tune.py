@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 
 import yaml
+from _timing import machine
 
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.execute import InlineExecutor, execute
@@ -85,6 +86,7 @@ def main() -> None:
             sweep = time.perf_counter() - started
         rows.append((study, sweep, study / sweep, len(points)))
         print(f"repeat {repeat + 1}: study {study:.2f} s, sweep {sweep:.2f} s, ratio {study / sweep:.3f}", flush=True)
+    print(machine())
     print(f"\n{rows[0][3]} experiments of {args.duration:g} s (5 controllers, budget {args.budget}), in-process\n")
     print("| repeat | study (s) | sweep of the same runs (s) | study / sweep |")
     print("|---|---|---|---|")
