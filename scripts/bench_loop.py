@@ -7,8 +7,8 @@ first-call compile time.
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
    100 Hz control), recording off, on the compiled path (``sim.kernels: numba``, the default)
    and on the NumPy path, against
-   - the compiled suite recording every channel at the control rate, as ``mrrsim run`` does by
-     default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
+   - the suite on each path recording every channel at the control rate, as ``mrrsim run`` does
+     by default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
      directory;
    - the physics floor: the same models stepped the same number of steps with no controller,
      the way the suite steps them (both configurations, which share one structure, in one
@@ -127,11 +127,14 @@ def main() -> None:
     def suite(path: str):
         return lambda: run_suite(configs[path], progress=False)
 
-    def recorded():
-        with tempfile.TemporaryDirectory() as directory:
-            recorder = SuiteRecorder(Path(directory), config)
-            run_suite(config, progress=False, on_block=recorder, block_ticks=config.record.block_ticks)
-            recorder.close(complete=True)
+    def recorded(path: str):
+        def run() -> None:
+            with tempfile.TemporaryDirectory() as directory:
+                recorder = SuiteRecorder(Path(directory), configs[path])
+                run_suite(configs[path], progress=False, on_block=recorder, block_ticks=config.record.block_ticks)
+                recorder.close(complete=True)
+
+        return run
 
     def floor():
         # As the suite steps them: robots of one structure in one Batch, one model per run.
@@ -170,7 +173,14 @@ def main() -> None:
         f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
     )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
-    timed = {"numba": suite("numba"), "numpy": suite("numpy"), "recorded": recorded, "floor": floor, "replay": replay}
+    timed = {
+        "numba": suite("numba"),
+        "numpy": suite("numpy"),
+        "recorded": recorded("numba"),
+        "recorded numpy": recorded("numpy"),
+        "floor": floor,
+        "replay": replay,
+    }
     walls: dict[str, list[float]] = {name: [] for name in timed}
     for _ in range(args.repeats):
         for name, fn in timed.items():
@@ -186,6 +196,11 @@ def main() -> None:
         ("paper suite, compiled (numba), recording off", "numba", "target ÷ replay <= 1.15"),
         ("paper suite, NumPy path, recording off", "numpy", ""),
         ("paper suite, compiled, recording on", "recorded", f"recorded / off = {over('recorded', 'numba'):.2f}"),
+        (
+            "paper suite, NumPy path, recording on",
+            "recorded numpy",
+            f"compiled / NumPy = {over('recorded', 'recorded numpy'):.2f}",
+        ),
         ("physics replay (suite torques, open loop)", "replay", ""),
         ("physics floor (same Batch, no controller)", "floor", ""),
     ]

@@ -45,9 +45,7 @@ def main() -> None:
     theta, error = least_squares(phi_l, phi_u, y, 0.1, 0.1)
     base = RuleBase(terms, rules, LinearConsequents(theta.reshape(4, -1).T))
 
-    print(
-        f"{machine()}, scipy {scipy.__version__}; medians of {args.repeats}"
-    )
+    print(f"{machine()}, scipy {scipy.__version__}; medians of {args.repeats}")
     print(f"{len(rules)} rules, {args.points} points, fit e = {np.sqrt(error):.4g}\n")
     print(f"{'step':<52} {'wall (s)':>9}")
     rows = {

@@ -37,9 +37,7 @@ def main() -> None:
     parser.add_argument("--grid", type=int, default=40)
     args = parser.parse_args()
     folder = configs_dir() / "stability"
-    print(
-        f"{machine()}, cvxpy {cvxpy.__version__}; medians of {args.repeats}\n"
-    )
+    print(f"{machine()}, cvxpy {cvxpy.__version__}; medians of {args.repeats}\n")
     print(f"{'case':<8} {'certificate':<34} {'LMIs':>5} {'solve (s)':>10}  status")
 
     case_a = validate(read_yaml(folder / "case_a.yaml"), SisoStabilityCase, "case_a")

@@ -19,8 +19,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+#: bench_loop's lines before the compiled path (suite wall; floor wall and suite / floor) and since
+#: (suite wall, ÷ replay, ÷ floor; floor wall).
 SUITE = re.compile(r"^paper suite \(mrrsim run, recording off\)\s+([\d.]+)", re.M)
 FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+([\d.]+)", re.M)
+COMPILED = re.compile(r"^paper suite, compiled \(numba\), recording off\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", re.M)
 
 
 def own_data(tree: Path) -> None:
@@ -42,7 +45,9 @@ def measure(tree: Path, duration: float, inner: int) -> tuple[float, float, floa
     script = tree.resolve() / "scripts" / "bench_loop.py"
     cmd = [sys.executable, str(script), "--repeats", str(inner), "--duration", str(duration), "--ticks", "300"]
     out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=tree).stdout
-    suite, floor = SUITE.search(out), FLOOR.search(out)
+    suite, floor, compiled = SUITE.search(out), FLOOR.search(out), COMPILED.search(out)
+    if compiled is not None and floor is not None:
+        return float(compiled.group(1)), float(floor.group(1)), float(compiled.group(3))
     if suite is None or floor is None:
         raise RuntimeError(f"unexpected bench_loop output on {tree}:\n{out}")
     return float(suite.group(1)), float(floor.group(1)), float(floor.group(2))

@@ -124,7 +124,8 @@ class CompiledTracking:
         space = Workspace(ck.TRACK, values, head=(rate.alpha, rate.period))
         self.tf = space.data
         components = reference.amplitude.shape[0] if sine else 0
-        self.ti = np.array([batch, n_joints, components, int(rate._fresh), *space.offsets], dtype=np.int64)
+        head = {ck.T_B: batch, ck.T_J: n_joints, ck.T_K: components, ck.T_FRESH: int(rate._fresh)}
+        self.ti = np.array([head[k] for k in range(ck.T_HEAD)] + list(space.offsets), dtype=np.int64)
         self._given = None if sine else (space.view("q_d"), space.view("qd_d"))
         self.members = [m for m, _ in law_members]
         self.workspaces = [self.tf, *(m.ws for m in self.members)]
@@ -154,7 +155,7 @@ class CompiledTracking:
             status = m.kernel(t, q, tracked, tf, ti, m.ws, m.wi)
             if status:
                 self._uncovered(status)
-        ti[3] = 0  # T_FRESH: the rate estimate has its first sample
+        ti[self._ck.T_FRESH] = 0  # the rate estimate has had its first sample
         return self.tau
 
     def call(self, e: FloatArray, e_dot: FloatArray, state: JointState | None = None) -> tuple[FloatArray, Parts]:
