@@ -19,6 +19,8 @@ from mrrsim.control import (
     ControllerRow,
     FuzzyPD,
     JointState,
+    MultiSine,
+    PointToPoint,
     RateEstimator,
     Stack,
     TrackingController,
@@ -27,7 +29,7 @@ from mrrsim.control import (
 from mrrsim.control.compiled import ENV, chosen_path, compile_tracking
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import runs
-from mrrsim.fuzzy import ENGINES, macvicar_whelan_rule_base
+from mrrsim.fuzzy import ENGINES, CoverageError, macvicar_whelan_rule_base, triangular
 from mrrsim.resources import configs_dir
 
 PAPER = configs_dir() / "paper.yaml"
@@ -91,7 +93,7 @@ def _full_f() -> FuzzyPD:
                    params={"m": 0.45, "n": 0.55}, lam=[1.0, 1.9], adaptation="gradient", f=f, sigma=0.2)  # fmt: skip
 
 
-def _law(entries: list[dict]):
+def _law(entries: list[dict], n_joints: int = 2):
     """One law whose row b is entries[b] (each with the paper's tuning), as the loop builds it:
     controllers of one builder and stack key in one law, the rest stacked."""
     config = load_experiment(PAPER, [])
@@ -106,7 +108,7 @@ def _law(entries: list[dict]):
     laws, start = [], 0
     for members in groups.values():
         kind = CONTROLLERS[rows[members[0]].config.type]
-        laws.append((kind.build([rows[i] for i in members], 2), range(start, start + len(members))))
+        laws.append((kind.build([rows[i] for i in members], n_joints), range(start, start + len(members))))
         start += len(members)
     return laws[0][0] if len(laws) == 1 else Stack(laws)
 
@@ -238,3 +240,52 @@ def test_the_record_gathered_from_the_workspaces_equals_the_record_copied_series
         for key in a.controller:
             np.testing.assert_array_equal(a.controller[key], b.controller[key], err_msg=key)
         np.testing.assert_array_equal(a.q, b.q)
+
+
+@pytest.mark.parametrize(
+    "reference",
+    [
+        MultiSine(
+            [[0.5, 0.3, -0.2], [0.1, 0.05, 0.2]], [[0.2, 0.4, 0.1], [1.5, 2.0, 0.7]], [[0, 1, 2], [0.5, 0, 1]], 0.1
+        ),
+        PointToPoint([0.0, 0.2, -0.1], [0.8, -0.5, 0.4], 0.6, t0=0.05),
+    ],
+    ids=["two-component multi-sine", "point-to-point"],
+)
+def test_the_controllers_own_work_agrees_with_numpy(reference):
+    """The kernels' reference (a MultiSine in the kernel, any other reference handed in), filtered
+    rate estimate and errors: three joints, two runs, the IT2 varying law with u_e, 80 ticks open loop
+    on noisy angles; q_d, q̇_d, e, ė, q̇_est and τ within 1e-12 of the NumPy path's."""
+    law = {path: _law([{"type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9, 1.5], "compensator": {}}] * 2, 3)
+           for path in ("numba", "numpy")}  # fmt: skip
+    controllers = {p: TrackingController(law[p], reference, PERIOD, rate_cutoff_hz=8.0, kernels=p) for p in law}
+    rng = np.random.default_rng(4)
+    q0 = reference(0.0)[0] + rng.normal(0, 0.01, (2, 3))
+    for c in controllers.values():
+        c.reset(q0)
+    assert controllers["numba"].compiled is not None and controllers["numpy"].compiled is None
+    for k in range(1, 80):
+        q = reference(k * PERIOD)[0] + 0.02 * np.sin(0.3 * k + np.arange(3)) + rng.normal(0, 1e-4, (2, 3))
+        taus = {p: c.step(k * PERIOD, q) for p, c in controllers.items()}
+        _agree(taus["numpy"], taus["numba"], f"tau at tick {k}")
+        for key in ("q_d", "qd_d", "e", "e_dot", "qd_est", "u_e", "theta"):
+            _agree(controllers["numpy"].last[key], controllers["numba"].last[key], f"{key} at tick {k}")
+
+
+@pytest.mark.parametrize("engine", ["tsk5", "km"])
+def test_an_input_no_lower_set_covers_raises_the_numpy_paths_coverage_error(engine):
+    """Sets that leave e_n > 0.5 uncovered: both paths raise CoverageError naming the same batch
+    index (run 1, joint 2), and the minimum t-norm takes the same path."""
+    terms = [triangular(-1.0, -0.5, 0.0), triangular(-0.5, 0.0, 0.5), triangular(0.0, 0.25, 0.5)]
+    base = macvicar_whelan_rule_base("t1", tnorm="minimum", terms=[terms, terms])
+    messages = {}
+    for path in ("numba", "numpy"):
+        params = {"m": 0.5, "n": 0.5} if engine == "tsk5" else {}
+        law = FuzzyPD([base], engine, 150.0, 15.0, 10.0, 1.0, 1.0, params=params)
+        controller = TrackingController(law, sine(0.0, 0.05, 2), PERIOD, kernels=path)
+        controller.reset(np.zeros((2, 2)))
+        controller.step(PERIOD, np.zeros((2, 2)))  # e = 0: covered
+        with pytest.raises(CoverageError) as caught:
+            controller.step(2 * PERIOD, np.array([[0.0, 0.0], [0.0, -0.8]]))  # e_n = 0.8 on run 1, joint 2
+        messages[path] = str(caught.value)
+    assert messages["numba"] == messages["numpy"] and "(1, 1)" in messages["numba"]
