@@ -192,6 +192,15 @@ def _tables(wi):
 
 
 @_jit
+def _begin(t: float, q, mode: int, tf, ti, ws, wi):
+    """What both fuzzy ticks start with: the tables, the controller's own work for the law's rows
+    (:func:`track`) and the tick's scratch."""
+    atom_input, rule_atoms, rows = _tables(wi)
+    track(t, q, mode, tf, ti, rows)
+    return atom_input, rule_atoms, rows, _scratch(ws, wi)
+
+
+@_jit
 def _fire(b: int, g: int, j: int, tf, ti, ws, wi, atom_input, rule_atoms, mu, f_lower, f_upper) -> bool:
     """Row b's joint j (batch row g): u_PD (4.23), e_n and ė_n clipped to [-1, 1], the rules' firing
     (f̲, f̄) into ``f_lower``/``f_upper``, all recorded as parts; whether Σf̲ covers the input."""
@@ -232,10 +241,9 @@ def fuzzy_linear_tick(t: float, q, mode: int, tf, ti, ws, wi) -> int:
     """τ = u_PD + K_u·XΘ (+ u_e) for an engine linear in the rule outputs, with each row's
     adaptation of Θ (fuzzy_pd.FuzzyPD)."""
     nb, j_n, m_n = wi[Z_NB], wi[Z_J], wi[Z_M]
-    atom_input, rule_atoms, rows = _tables(wi)
-    track(t, q, mode, tf, ti, rows)
+    atom_input, rule_atoms, rows, scratch = _begin(t, q, mode, tf, ti, ws, wi)
     two_m = 2 * m_n
-    mu, f_lower, f_upper, phi, _, _, x_big, step, r_row, seen, work, c_work = _scratch(ws, wi)
+    mu, f_lower, f_upper, phi, _, _, x_big, step, r_row, seen, work, c_work = scratch
     for b in range(nb):
         g = rows[b]
         for j in range(j_n):
@@ -266,9 +274,8 @@ def fuzzy_reduced_tick(t: float, q, mode: int, tf, ti, ws, wi) -> int:
     """τ = u_PD + K_u·y (+ u_e) for a type-reducing engine (KM, EKM, EIASC, Wu–Mendel) of the rule
     outputs uⁱ = aⁱ₁e_n + aⁱ₂ė_n (fuzzy_pd.FuzzyPD, fixed consequents)."""
     nb, j_n, m_n = wi[Z_NB], wi[Z_J], wi[Z_M]
-    atom_input, rule_atoms, rows = _tables(wi)
-    track(t, q, mode, tf, ti, rows)
-    mu, f_lower, f_upper, _, y_left, scratch, _, _, _, _, _, c_work = _scratch(ws, wi)
+    atom_input, rule_atoms, rows, scratch = _begin(t, q, mode, tf, ti, ws, wi)
+    mu, f_lower, f_upper, _, y_left, four, _, _, _, _, _, c_work = scratch
     for b in range(nb):
         g = rows[b]
         for j in range(j_n):
@@ -277,7 +284,7 @@ def fuzzy_reduced_tick(t: float, q, mode: int, tf, ti, ws, wi) -> int:
             x0, x1 = ws[wi[O_EN] + b * j_n + j], ws[wi[O_EDN] + b * j_n + j]
             for i in range(m_n):
                 y_left[i] = x0 * ws[wi[O_A1] + b * m_n + i] + x1 * ws[wi[O_A2] + b * m_n + i]
-            y = fk.reduced(wi[Z_ENGINE], f_lower, f_upper, y_left, y_left, scratch)
+            y = fk.reduced(wi[Z_ENGINE], f_lower, f_upper, y_left, y_left, four)
             ws[wi[O_UFZ] + b * j_n + j] = ws[wi[O_GAIN] + b * j_n + j] * y
         _finish(b, g, tf, ti, ws, wi, c_work)
     return 0

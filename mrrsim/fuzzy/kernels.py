@@ -212,39 +212,27 @@ def _correction(p: float, q: float) -> float:
 
 
 @_jit
+def _weighted(f, y, pivot: float, sign: float) -> float:
+    """Σfⁱ·sign·(yⁱ − pivot): Σfⁱyⁱ for pivot 0 and sign 1, the spreads a, b, c, d of (3.7)–(3.8) otherwise."""
+    total = 0.0
+    for i in range(f.size):
+        total += f[i] * (sign * (y[i] - pivot))
+    return total
+
+
+@_jit
 def uncertainty_bounds(f_lower, f_upper, y_left, y_right, out) -> None:
     """Wu–Mendel's y̲_l, ȳ_l, y̲_r, ȳ_r (3.5)–(3.8) into out[0:4] (wu_mendel.wu_mendel)."""
-    m = y_left.size
     s_lo, s_up = f_lower.sum(), f_upper.sum()
-    tmp = np.empty(m)
-    for i in range(m):
-        tmp[i] = f_lower[i] * y_left[i]
-    yl_0 = tmp.sum() / s_lo
-    for i in range(m):
-        tmp[i] = f_upper[i] * y_left[i]
-    yl_m = tmp.sum() / s_up
-    for i in range(m):
-        tmp[i] = f_upper[i] * y_right[i]
-    yr_0 = tmp.sum() / s_up
-    for i in range(m):
-        tmp[i] = f_lower[i] * y_right[i]
-    yr_m = tmp.sum() / s_lo
-    for i in range(m):
-        tmp[i] = f_upper[i] - f_lower[i]
-    d = tmp.sum() / s_lo / s_up
+    yl_0, yl_m = _weighted(f_lower, y_left, 0.0, 1.0) / s_lo, _weighted(f_upper, y_left, 0.0, 1.0) / s_up
+    yr_0, yr_m = _weighted(f_upper, y_right, 0.0, 1.0) / s_up, _weighted(f_lower, y_right, 0.0, 1.0) / s_lo
+    spread = 0.0
+    for i in range(f_lower.size):  # Σ(f̄ⁱ − f̲ⁱ), not S̄ − S̲, which cancels where f̲ ≈ f̄
+        spread += f_upper[i] - f_lower[i]
+    d = spread / s_lo / s_up
     yl_1, yl_max, yr_1, yr_max = y_left.min(), y_left.max(), y_right.min(), y_right.max()
-    for i in range(m):
-        tmp[i] = f_lower[i] * (y_left[i] - yl_1)
-    a = tmp.sum()
-    for i in range(m):
-        tmp[i] = f_upper[i] * (yl_max - y_left[i])
-    b = tmp.sum()
-    for i in range(m):
-        tmp[i] = f_upper[i] * (y_right[i] - yr_1)
-    c = tmp.sum()
-    for i in range(m):
-        tmp[i] = f_lower[i] * (yr_max - y_right[i])
-    e = tmp.sum()
+    a, b = _weighted(f_lower, y_left, yl_1, 1.0), _weighted(f_upper, y_left, yl_max, -1.0)
+    c, e = _weighted(f_upper, y_right, yr_1, 1.0), _weighted(f_lower, y_right, yr_max, -1.0)
     yl_upper = min(yl_0, yl_m)
     yr_lower = max(yr_0, yr_m)
     out[0] = yl_upper - d * _correction(a, b)
