@@ -11,9 +11,11 @@ from mrrsim.experiment.regression import RTOL, current_mse, diff_table, differen
 GOLDEN = Path(__file__).parent / "golden" / "paper_short.json"
 
 
-def test_paper_suite_mse_matches_golden():
-    """All ten runs of configs/paper.yaml over one period: each MSE (4.52) within RTOL of the golden file."""
-    rows = differences(current_mse(), read_golden(GOLDEN))
+@pytest.mark.parametrize("kernels", ["numba", "numpy"])
+def test_paper_suite_mse_matches_golden(kernels):
+    """All ten runs of configs/paper.yaml over one period: each MSE (4.52) within RTOL of the golden
+    file, on the compiled path (the default) and on the NumPy laws it is tested against."""
+    rows = differences(current_mse(kernels), read_golden(GOLDEN))
     bad = [r for r in rows if not r[-1]]
     if bad:
         pytest.fail(

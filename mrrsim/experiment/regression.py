@@ -22,9 +22,10 @@ OVERRIDES = ["sim.duration=20"]
 RTOL = 1e-2
 
 
-def current_mse() -> dict[str, dict[str, list[float]]]:
-    """robot -> controller -> MSE per joint (deg²) of the short paper suite."""
-    config = load_experiment(configs_dir() / "paper.yaml", OVERRIDES)
+def current_mse(kernels: str = "numba") -> dict[str, dict[str, list[float]]]:
+    """robot -> controller -> MSE per joint (deg²) of the short paper suite, its controllers on
+    the ``kernels`` path (sim.kernels)."""
+    config = load_experiment(configs_dir() / "paper.yaml", [*OVERRIDES, f"sim.kernels={kernels}"])
     out: dict[str, dict[str, list[float]]] = {}
     for r in run_suite(config, progress=False):
         if r.metrics is None:
