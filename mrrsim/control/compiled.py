@@ -21,6 +21,11 @@ On the compiled path the law's state lives in the workspace, and the law's own a
 views of it (``FuzzyPD.theta``, ``RBFCompensator.weights``); the parts a step reports, and
 :attr:`~mrrsim.control.TrackingController.last`, are views of buffers the next step
 overwrites: copy what you keep.
+
+Numba compiles each kernel on its first call and caches the machine code beside its source
+(``__pycache__``). The cache notices edits to a kernel's own file, not to the kernels it calls
+in another module: after editing :mod:`mrrsim.fuzzy.kernels`, delete the caches
+(``find mrrsim -name '*.nb[ic]' -delete``).
 """
 
 from __future__ import annotations
