@@ -62,7 +62,36 @@ def _fuzzy_pd(law: FuzzyPD, rows: np.ndarray, n_joints: int):
     atoms = _atoms(law, rows.size)
     if kernel is None or atoms is None or law.rule_base.tnorm not in ("product", "minimum") or law.theta is None:
         return None
-    nb, j_n = rows.size, n_joints
+    values, flags = _fuzzy_values(law, rows.size, n_joints, kernel, atoms[0])
+    flags["atoms"] = atoms[1].size
+    comp = law.compensator
+    if comp is not None:
+        values |= _compensator(comp, rows.size, n_joints)
+        basis = comp.basis
+        flags |= dict(
+            features=basis.size, centres=basis.n_centres, pairs=basis._i.size, c_leaks=comp._leaks,
+            c_projects=comp._projects, c_dead=comp._dead,
+        )  # fmt: skip
+    values["scratch"] = np.zeros(
+        ck.scratch_size(*(flags.get(k, 0) for k in ("atoms", "rules", "joints", "pairs", "features")))
+    )
+    space = Workspace(ck.FUZZY, values)
+    header = [int(flags.get(name, 0)) for name in ck.FUZZY_FLAGS]
+    rule_atoms = np.stack(law.rule_base._input_atoms).ravel()  # (input, lower/upper, rule)
+    wi = np.array([*header, *space.offsets, *atoms[1], *rule_atoms, *rows], dtype=np.int64)
+    law.theta = space.view("theta")
+    if comp is not None:
+        comp.weights = space.view("weights")
+    keys = ["u_pd", "e_n", "e_dot_n", "f_lower", "f_upper"]
+    keys += ["r", "theta"] if law._any_adapts and law.engine.linear else []
+    keys += ["u_fuzzy"] + (["u_e"] if comp is not None else [])
+    tick = ck.fuzzy_linear_tick if law.engine.linear else ck.fuzzy_reduced_tick
+    return [(Member(tick, space.data, wi, {k: space.view(k) for k in keys}), as_slice(rows))]
+
+
+def _fuzzy_values(law: FuzzyPD, nb: int, j_n: int, kernel, atoms: np.ndarray) -> tuple[dict, dict]:
+    """The fuzzy-PD law's segments for :data:`~mrrsim.control.kernels.FUZZY` (every parameter
+    broadcast to nb rows, Θ, zeroed parts) and its flags, without the compensator's."""
     code, engine_params = kernel
     p, p_prime = engine_params(law.params)
     a = law.rule_base.consequents.coefficients  # (rows, M, 3)
@@ -77,57 +106,26 @@ def _fuzzy_pd(law: FuzzyPD, rows: np.ndarray, n_joints: int):
     )}  # fmt: skip
     diagonal = law._f_inv_diag is not None
     f_inv = law._f_inv_diag[:, 0] if diagonal else law._f_inv_t[:, 0]
-    parts_shape = {"u_pd": (j_n,), "e_n": (j_n,), "e_dot_n": (j_n,), "f_lower": (j_n, m_n), "f_upper": (j_n, m_n)}
-    parts_shape |= {"r": (j_n,), "u_fuzzy": (j_n,), "u_e": (j_n,)}
+    parts = {"u_pd": (j_n,), "e_n": (j_n,), "e_dot_n": (j_n,), "f_lower": (j_n, m_n), "f_upper": (j_n, m_n)}
+    parts |= {"r": (j_n,), "u_fuzzy": (j_n,), "u_e": (j_n,)}
     values = {
         **per_joint,
         **per_row,
-        "atoms": atoms[0],
+        "atoms": atoms,
         "a1": _rows(a[..., 1], nb, (m_n,)),
         "a2": _rows(a[..., 2], nb, (m_n,)),
         "theta0": _rows(law.theta0, nb, law.theta0.shape[1:]),
         "f_inv": _rows(f_inv, nb, f_inv.shape[1:]),
         "theta": law.theta,
-        **{k: np.zeros((nb, *shape)) for k, shape in parts_shape.items()},
+        **{k: np.zeros((nb, *shape)) for k, shape in parts.items()},
     }
-    comp = law.compensator
     flags = dict(
-        rows=nb, joints=j_n, rules=m_n, engine=code, minimum=law.rule_base.tnorm == "minimum", atoms=atoms[1].size,
-        adapts=law._any_adapts,
-        folded=diagonal and not (law._any_algebraic or law._robust), leaks=law._leaks, projects=law._projects,
-        diagonal=diagonal, robust=law._robust, algebraic=law._any_algebraic, shared=law._any_shared,
-        compensated=comp is not None,
+        rows=nb, joints=j_n, rules=m_n, engine=code, minimum=law.rule_base.tnorm == "minimum",
+        adapts=law._any_adapts, folded=diagonal and not (law._any_algebraic or law._robust), leaks=law._leaks,
+        projects=law._projects, diagonal=diagonal, robust=law._robust, algebraic=law._any_algebraic,
+        shared=law._any_shared, compensated=law.compensator is not None,
     )  # fmt: skip
-    if comp is not None:
-        values |= _compensator(comp, nb, j_n)
-        basis = comp.basis
-        flags |= dict(
-            features=basis.size, centres=basis.n_centres, pairs=basis._i.size, c_leaks=comp._leaks,
-            c_projects=comp._projects, c_dead=comp._dead,
-        )  # fmt: skip
-    sizes = [flags.get(k, 0) for k in ("atoms", "rules", "joints", "pairs", "features")]
-    values["scratch"] = np.zeros(ck.scratch_size(*sizes))
-    space = Workspace(ck.FUZZY, values)
-    header = [int(flags.get(name, 0)) for name in ck.FUZZY_FLAGS]
-    rule_atoms = np.stack(law.rule_base._input_atoms).ravel()  # (input, lower/upper, rule)
-    wi = np.array([*header, *space.offsets, *atoms[1], *rule_atoms, *rows], dtype=np.int64)
-    law.theta = space.view("theta")
-    if comp is not None:
-        comp.weights = space.view("weights")
-    keys = ["u_pd", "e_n", "e_dot_n", "f_lower", "f_upper"]
-    keys += ["r", "theta"] if law._any_adapts and law.engine.linear else []
-    keys += ["u_fuzzy"] + (["u_e"] if comp is not None else [])
-    return [
-        (
-            Member(
-                ck.fuzzy_linear_tick if law.engine.linear else ck.fuzzy_reduced_tick,
-                space.data,
-                wi,
-                {k: space.view(k) for k in keys},
-            ),
-            as_slice(rows),
-        )
-    ]
+    return values, flags
 
 
 def _compensator(comp: RBFCompensator, nb: int, j_n: int) -> dict[str, np.ndarray]:
