@@ -9,7 +9,6 @@ every k-th tick of it).
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Callable
 
@@ -54,7 +53,7 @@ class TraceBuffers:
         if plan is None:  # the first tick: the buffers, and which block fills which rows
             plan = self._plans[g] = self._plan(g, controller)
         if plan[0] == "gather":
-            row = self._flat[g][slot]
+            row, gather = self._flat[g][slot], plan[2]
             for source, src, dst in plan[1]:
                 gather(row, source, src, dst)
             return
@@ -63,11 +62,12 @@ class TraceBuffers:
             block_rows, series = blocks[b]
             buffer[slot, block_rows] = series[key]
 
-    def _plan(self, g: int, controller) -> tuple[str, list]:
+    def _plan(self, g: int, controller) -> tuple:
         """A NaN-filled (capacity, rows, …) buffer for every series of the controller's blocks but
         those the Trace holds, all views of one (capacity, columns) array; and how each tick fills
         them: a gather of indices from each of the controller's ``workspaces`` if it has them and
-        every series lies in one, else a copy per block and series."""
+        every series lies in one (with the compiled gather, :func:`mrrsim.sim.kernels.gather`), else a
+        copy per block and series."""
         blocks, rows = controller.blocks, self.groups.sizes[g]
         shapes = {key: np.shape(v)[1:] for _, series in blocks for key, v in series.items() if key not in _IN_TRACE}
         sizes = {key: rows * math.prod(shape) for key, shape in shapes.items()}
@@ -93,11 +93,14 @@ class TraceBuffers:
             src, dst = indices[w]
             src.append(start + np.arange(value.size))
             dst.append(columns[key] + columns_of.ravel())
-        return "gather", [
+        from mrrsim.sim.kernels import gather
+
+        plan = [
             (space, np.concatenate(src).astype(np.intp), np.concatenate(dst).astype(np.intp))
             for space, (src, dst) in zip(workspaces, indices)
             if src
         ]
+        return "gather", plan, gather
 
     def plant_tick(self, k: int, q, qd, commands, tau, tau_d) -> None:
         """Tick k's true state, commanded and applied torques and disturbance."""
@@ -141,18 +144,6 @@ def _position(value: np.ndarray, workspaces: list[np.ndarray]) -> tuple[int, int
         if inside == 0 and 0 <= offset and offset + value.size <= space.size and np.shares_memory(value, space):
             return w, offset
     return None
-
-
-def gather(row: np.ndarray, source: np.ndarray, src: np.ndarray, dst: np.ndarray) -> None:
-    """row[dst] = source[src], compiled (mrrsim.sim.kernels.gather) where it is on the compiled path."""
-    _gather()(row, source, src, dst)
-
-
-@functools.cache
-def _gather():
-    from mrrsim.sim.kernels import gather as compiled
-
-    return compiled
 
 
 class KeptTraces:

@@ -15,7 +15,10 @@ The parts, each with one job: :class:`~mrrsim.sim.groups.ControllerGroups` (the 
 :class:`~mrrsim.sim.actuator.Actuator` (delay and saturation), :class:`~mrrsim.sim.events.PlantEvents`
 (disturbances and payload changes), :class:`~mrrsim.sim.health.HealthCheck` (when a run must
 stop) and :class:`~mrrsim.sim.buffers.TraceBuffers` with its :class:`~mrrsim.sim.buffers.BlockStream`
-(the record, and the blocks streamed to a recorder).
+(the record, and the blocks streamed to a recorder). With ``sim.kernels: numba`` (the default;
+``MRRSIM_KERNELS`` overrides it) the health checks' fast path, the encoder's rounding, the
+actuator and the record's copy of a compiled controller's series run compiled
+(:mod:`mrrsim.sim.kernels`), as the controllers do (:mod:`mrrsim.control.compiled`).
 """
 
 from __future__ import annotations
