@@ -120,7 +120,7 @@ class CompiledTracking:
         self.reference = reference
         sine = isinstance(reference, MultiSine)
         rows = (batch, n_joints)
-        values = {name: np.zeros(rows) for name in ck.TRACK[3:]}
+        values = {name: np.zeros(rows) for name in ("e", "e_dot", "qd_est", "tau", "q", "qd_d_rows")}
         values["q_d"], values["qd_d"] = np.zeros(n_joints), np.zeros(n_joints)
         if sine:
             r = reference

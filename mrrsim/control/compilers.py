@@ -73,7 +73,7 @@ def _fuzzy_pd(law: FuzzyPD, rows: np.ndarray, n_joints: int):
             c_projects=comp._projects, c_dead=comp._dead,
         )  # fmt: skip
     values["scratch"] = np.zeros(
-        ck.scratch_size(*(flags.get(k, 0) for k in ("atoms", "rules", "joints", "pairs", "features")))
+        sum(ck.scratch_sizes(*(int(flags.get(k, 0)) for k in ("atoms", "rules", "joints", "pairs", "features"))))
     )
     space = Workspace(ck.FUZZY, values)
     header = [int(flags.get(name, 0)) for name in ck.FUZZY_FLAGS]
@@ -149,7 +149,7 @@ def _stack(law: Stack, rows: np.ndarray, n_joints: int):
         compiled = members(member, rows[index], n_joints)
         if compiled is None:
             return None
-        law._keys[k] = frozenset(key for m, _ in compiled for key in m.parts)  # what Stack.__call__ would note
+        law.note_parts(k, (key for m, _ in compiled for key in m.parts))
         out += compiled
     return out
 

@@ -53,7 +53,7 @@ FUZZY = (
 )  # fmt: skip
 """The fuzzy-PD law's float segments: parameters per row (rows, J) or (rows,), the atoms' trapezoid
 edges (rows, atoms, 5), Θ (rows, J, 2M), its parts, then the compensator's (Ŵ (rows, P, J)), and
-scratch for one tick (:func:`scratch_size`), so that a tick allocates nothing."""
+scratch for one tick (:func:`scratch_sizes`), so that a tick allocates nothing."""
 FUZZY_FLAGS = (
     "rows", "joints", "rules", "engine", "minimum", "atoms", "adapts", "folded", "leaks", "projects",
     "diagonal", "robust", "algebraic", "shared", "compensated", "features", "centres", "pairs", "c_leaks",
@@ -76,48 +76,53 @@ Z_TABLES = Z_HEAD + len(FUZZY)
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
-def scratch_size(atoms: int, rules: int, joints: int, pairs: int, features: int) -> int:
-    """Floats of scratch a fuzzy tick carves (:func:`_scratch`)."""
-    return atoms + 4 * rules + 4 + 4 * joints * rules + 2 * joints + 6 * rules + 4 * joints + pairs + features
+@_jit
+def scratch_sizes(atoms: int, rules: int, joints: int, pairs: int, features: int):
+    """The sizes of the tick's scratch, in the order :func:`_scratch` carves them: μ (atoms), f̲, f̄,
+    φ, y (M each), 4 floats, X and a step (J, 2M each), r and the r seen (J each), 3 × 2M for the
+    adaptation, then the compensator's (4J + pairs + features). The compiler allocates their sum."""
+    two_jm = 2 * joints * rules
+    return (
+        atoms,
+        rules,
+        rules,
+        rules,
+        rules,
+        4,
+        two_jm,
+        two_jm,
+        joints,
+        joints,
+        6 * rules,
+        4 * joints + pairs + features,
+    )
 
 
 @_jit
-def _carve(ws, at: int, size: int):
-    return ws[at : at + size], at + size
+def _part(ws, base: int, sizes, i: int):
+    """Scratch part i: ``sizes[i]`` floats after the parts before it, from ws[base]."""
+    at = base
+    for k in range(i):
+        at += sizes[k]
+    return ws[at : at + sizes[i]]
 
 
 @_jit
 def _scratch(ws, wi):
-    """The tick's scratch, carved from the workspace: μ (atoms), f̲, f̄, φ, y (M each), 4 floats, X and
-    a step (J, 2M), r and the r seen (J), 3 × 2M for the adaptation, then the compensator's."""
-    n_atoms, m_n, j_n = wi[Z_ATOMS], wi[Z_M], wi[Z_J]
-    mu, at = _carve(ws, wi[O_SCRATCH], n_atoms)
-    f_lower, at = _carve(ws, at, m_n)
-    f_upper, at = _carve(ws, at, m_n)
-    phi, at = _carve(ws, at, m_n)
-    y, at = _carve(ws, at, m_n)
-    four, at = _carve(ws, at, 4)
-    x_big, at = _carve(ws, at, 2 * j_n * m_n)
-    step, at = _carve(ws, at, 2 * j_n * m_n)
-    r, at = _carve(ws, at, j_n)
-    seen, at = _carve(ws, at, j_n)
-    work, at = _carve(ws, at, 6 * m_n)
-    compensator, at = _carve(ws, at, 4 * j_n + wi[Z_PAIRS] + wi[Z_P])
-    shape, work_shape = (j_n, 2 * m_n), (3, 2 * m_n)
-    return (
-        mu,
-        f_lower,
-        f_upper,
-        phi,
-        y,
-        four,
-        x_big.reshape(shape),
-        step.reshape(shape),
-        r,
-        seen,
-        work.reshape(work_shape),
-        compensator,
+    """The tick's scratch (:func:`scratch_sizes`), carved from the workspace, X, the step and the
+    adaptation's work shaped (J, 2M), (J, 2M) and (3, 2M)."""
+    m_n, j_n = wi[Z_M], wi[Z_J]
+    sizes = scratch_sizes(wi[Z_ATOMS], m_n, j_n, wi[Z_PAIRS], wi[Z_P])
+    base, shape = wi[O_SCRATCH], (j_n, 2 * m_n)
+    mu, f_lower, f_upper = _part(ws, base, sizes, 0), _part(ws, base, sizes, 1), _part(ws, base, sizes, 2)
+    phi, y, four = _part(ws, base, sizes, 3), _part(ws, base, sizes, 4), _part(ws, base, sizes, 5)
+    x_big, step = _part(ws, base, sizes, 6).reshape(shape), _part(ws, base, sizes, 7).reshape(shape)
+    r, seen, work = (
+        _part(ws, base, sizes, 8),
+        _part(ws, base, sizes, 9),
+        _part(ws, base, sizes, 10).reshape((3, 2 * m_n)),
     )
+    return mu, f_lower, f_upper, phi, y, four, x_big, step, r, seen, work, _part(ws, base, sizes, 11)
 
 
 @_jit

@@ -60,9 +60,14 @@ class Stack(ControlLaw):
             else:
                 tau[rows], parts = law(e[rows], e_dot[rows], dt)
             if not self._keys[k]:
-                self._keys[k] = frozenset(parts)
+                self.note_parts(k, parts)
             blocks.append((rows, parts))
         return tau, StackedParts(self.rows, blocks)
+
+    def note_parts(self, k: int, keys) -> None:
+        """Member k reports the parts ``keys``: noted at its first call, or by whoever runs it instead
+        (the compiled path, :mod:`mrrsim.control.compilers`)."""
+        self._keys[k] = frozenset(keys)
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         k = self._owner[row]
