@@ -1,13 +1,11 @@
-"""Benchmark the closed loop: the paper suite on the compiled (numba) and NumPy paths against the
-physics, per-tick controller latency for two joints on both paths, and the compiled kernels'
-first-call compile time.
+"""Benchmark the closed loop: the paper suite against the physics, per-tick controller latency for
+two joints, and the kernels' first-call compile time.
 
     python scripts/bench_loop.py [--repeats 3] [--duration 60]
 
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
-   100 Hz control), recording off, on the compiled path (``sim.kernels: numba``, the default)
-   and on the NumPy path, against
-   - the suite on each path recording every channel at the control rate, as ``mrrsim run`` does
+   100 Hz control), recording off, against
+   - the suite recording every channel at the control rate, as ``mrrsim run`` does
      by default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
      directory;
    - the physics floor: the same models stepped the same number of steps with no controller,
@@ -16,12 +14,11 @@ first-call compile time.
    - the same Batch replaying the suite's applied torques open loop: the physics of the moving
      robots alone, which costs more than the floor's, where nothing moves under control;
    - serial single-threaded mj_step of the same runs.
-2. One controller tick for two joints (TrackingController.step on a (2,) angle vector), on both
-   paths: each controller of the suite, the IT2 fixed controller with every type-reducing engine;
-   the IT2 controllers without and with the compensator u_e for two and three joints,
-   interleaved (compiled path); then TSK5 and KM inside the loop (the parallel robot simulated
-   with that one controller), on both paths.
-3. The compiled kernels' first call in a fresh process: with an empty numba cache (the compile,
+2. One controller tick for two joints (TrackingController.step on a (2,) angle vector): each
+   controller of the suite, the IT2 fixed controller with every type-reducing engine; the IT2
+   controllers without and with the compensator u_e for two and three joints, interleaved; then
+   TSK5 and KM inside the loop (the parallel robot simulated with that one controller).
+3. The kernels' first call in a fresh process: with an empty numba cache (the compile,
    as in a fresh clone) and with the cache that run left (the load).
 Medians over repeats; the suites, the recorded suite, the floor and the replay are interleaved in
 each repeat, and each ratio is the median of the per-repeat ratios.
@@ -51,7 +48,6 @@ from mrrsim.control import CompensatorConfig, TrackingController
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 
-PATHS = ("numba", "numpy")
 ENGINES = ("km", "ekm", "eiasc", "wu_mendel")
 
 #: Run in a fresh process: the first reset-and-step of a controller for each kernel, and a short
@@ -82,9 +78,9 @@ print(f"the loop's bookkeeping (a 0.05 s suite) {time.perf_counter() - start:.3f
 """
 
 
-def controller_ticks(law, ref, settings, n: int, kernels: str = "numba"):
+def controller_ticks(law, ref, settings, n: int):
     """A function that resets a TrackingController with ``law`` and steps it ``n`` ticks at a fixed angle."""
-    controller = TrackingController(law, ref, settings.control_period, kernels=kernels)
+    controller = TrackingController(law, ref, settings.control_period)
     q = ref(0.0)[0] + 0.01
 
     def ticks() -> None:
@@ -114,27 +110,20 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
     args = parser.parse_args()
 
-    configs = {
-        path: load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}", f"sim.kernels={path}"])
-        for path in PATHS
-    }
-    config = configs["numba"]
+    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
     settings = config.sim
     models = [robot_model(r) for r in config.robots]
     n_runs = len(config.controllers)
     steps = settings.n_ticks * settings.substeps
 
-    def suite(path: str):
-        return lambda: run_suite(configs[path], progress=False)
+    def suite() -> None:
+        run_suite(config, progress=False)
 
-    def recorded(path: str):
-        def run() -> None:
-            with tempfile.TemporaryDirectory() as directory:
-                recorder = SuiteRecorder(Path(directory), configs[path])
-                run_suite(configs[path], progress=False, on_block=recorder, block_ticks=config.record.block_ticks)
-                recorder.close(complete=True)
-
-        return run
+    def recorded() -> None:
+        with tempfile.TemporaryDirectory() as directory:
+            recorder = SuiteRecorder(Path(directory), config)
+            run_suite(config, progress=False, on_block=recorder, block_ticks=config.record.block_ticks)
+            recorder.close(complete=True)
 
     def floor():
         # As the suite steps them: robots of one structure in one Batch, one model per run.
@@ -173,14 +162,7 @@ def main() -> None:
         f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
     )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
-    timed = {
-        "numba": suite("numba"),
-        "numpy": suite("numpy"),
-        "recorded": recorded("numba"),
-        "recorded numpy": recorded("numpy"),
-        "floor": floor,
-        "replay": replay,
-    }
+    timed = {"suite": suite, "recorded": recorded, "floor": floor, "replay": replay}
     walls: dict[str, list[float]] = {name: [] for name in timed}
     for _ in range(args.repeats):
         for name, fn in timed.items():
@@ -193,39 +175,27 @@ def main() -> None:
 
     print(f"{'what':<48} {'wall (s)':>9} {'÷ replay':>9} {'÷ floor':>8}")
     rows = [
-        ("paper suite, compiled (numba), recording off", "numba", "target ÷ replay <= 1.15"),
-        ("paper suite, NumPy path, recording off", "numpy", ""),
-        ("paper suite, compiled, recording on", "recorded", f"recorded / off = {over('recorded', 'numba'):.2f}"),
-        (
-            "paper suite, NumPy path, recording on",
-            "recorded numpy",
-            f"compiled / NumPy = {over('recorded', 'recorded numpy'):.2f}",
-        ),
+        ("paper suite, recording off", "suite", "target ÷ replay <= 1.15"),
+        ("paper suite, recording on", "recorded", f"recorded / off = {over('recorded', 'suite'):.2f}"),
         ("physics replay (suite torques, open loop)", "replay", ""),
         ("physics floor (same Batch, no controller)", "floor", ""),
     ]
     for label, key, note in rows:
         print(f"{label:<48} {med[key]:9.2f} {over(key, 'replay'):9.2f} {over(key, 'floor'):8.2f}   {note}")
     print(f"{'serial single-threaded mj_step':<48} {t_serial:9.2f}")
-    print(f"NumPy path / compiled path: {over('numpy', 'numba'):.2f}")
 
     print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
-    print(f"{'controller':<28} {'numba (µs)':>11} {'numpy (µs)':>11} {'numpy/numba':>12}  target (numba)")
+    print(f"{'controller':<28} {'tick (µs)':>10}  target")
     it2 = next(c for c in config.controllers if c.name == "IT2 fixed")
     targets = {"PD": "<= 2", "IT2 varying": "<= 5", "IT2 fixed": "<= 5", "IT2 fixed, engine km": "<= 15"}
     rows = [(c.name, c) for c in config.controllers]
     rows += [(f"IT2 fixed, engine {e}", it2.model_copy(update={"engine": e})) for e in ENGINES]
     ref2 = reference(config.reference, 2)
     for label, cfg in rows:
-        pair = [controller_ticks(control_law(cfg, config, 2), ref2, settings, args.ticks, path) for path in PATHS]
-        walls_pair = [[median_time(fn, 1) for fn in pair] for _ in range(args.repeats)]
-        fast, slow = (statistics.median(w[i] for w in walls_pair) / args.ticks * 1e6 for i in (0, 1))
-        ratio = statistics.median(w[1] / w[0] for w in walls_pair)
-        print(f"{label:<28} {fast:11.2f} {slow:11.1f} {ratio:12.1f}  {targets.get(label, '')}")
+        tick = median_time(controller_ticks(control_law(cfg, config, 2), ref2, settings, args.ticks), args.repeats)
+        print(f"{label:<28} {tick / args.ticks * 1e6:10.2f}  {targets.get(label, '')}")
 
-    print(
-        f"\nthe compensator u_e, compiled: each controller without and with it, interleaved (medians of {args.repeats})"
-    )
+    print(f"\nthe compensator u_e: each controller without and with it, interleaved (medians of {args.repeats})")
     print(f"{'controller':<14} {'joints':>6} {'without (µs)':>13} {'with u_e (µs)':>14} {'with / without':>15}")
     varying = next(c for c in config.controllers if c.name == "IT2 varying")
     for n_joints in (2, 3):  # u_e's basis: 8 × 3 features for two joints, 64 × 6 for three
@@ -244,24 +214,19 @@ def main() -> None:
             print(f"{label:<14} {n_joints:>6} {plain:13.2f} {with_ue:14.2f} {ratio:15.2f}")
 
     print("\ninside the loop: the parallel robot with only the IT2 fixed controller, per control tick")
-    print(f"{'engine':<10} {'numba (µs)':>11} {'numpy (µs)':>11}")
+    print(f"{'engine':<10} {'tick (µs)':>10}")
     for engine in ("tsk5", "km"):
-        wall = {}
-        for path in PATHS:
-            only = load_experiment(
-                configs_dir() / "paper.yaml",
-                [
-                    f"sim.duration={args.duration}",
-                    f"sim.kernels={path}",
-                    "robots=[parallel]",
-                    "baseline=IT2 fixed",
-                    f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
-                ],
-            )
-            wall[path] = median_time(lambda: run_suite(only, progress=False), args.repeats)
-        print(
-            f"{engine:<10} {wall['numba'] / settings.n_ticks * 1e6:11.1f} {wall['numpy'] / settings.n_ticks * 1e6:11.1f}"
+        only = load_experiment(
+            configs_dir() / "paper.yaml",
+            [
+                f"sim.duration={args.duration}",
+                "robots=[parallel]",
+                "baseline=IT2 fixed",
+                f"controllers=[{{name: IT2 fixed, type: fuzzy_fixed, sets: it2, engine: {engine}}}]",
+            ],
         )
+        wall = median_time(lambda: run_suite(only, progress=False), args.repeats)
+        print(f"{engine:<10} {wall / settings.n_ticks * 1e6:10.1f}")
 
     print("\nfirst call in a fresh process (s): an empty numba cache (the compile), then the cache it left (the load)")
     print(f"{'what':<44} {'cold':>7} {'cached':>7}")

@@ -14,9 +14,7 @@ robot) with the IT2 fixed controller alone, so that a point is one run. Modes:
 - serial: one point per ``simulate`` call, one physics thread (``--serial-points`` of them,
   scaled; a serial sweep's cost is linear in its points);
 - batched, 1 thread / 2 threads: the whole sweep in one process, in lock-step batches of
-  ``batch_points`` (mrrsim's in-process default), physics on 1 or 2 threads, on the compiled
-  path (``sim.kernels: numba``, the default); batched, 1 thread, NumPy path: the same on the
-  NumPy laws;
+  ``batch_points`` (mrrsim's in-process default), physics on 1 or 2 threads;
 - Dask, 2 workers: a LocalCluster of two single-threaded worker processes (started outside the
   timing, as a running cluster would be).
 
@@ -65,7 +63,6 @@ def main() -> None:
     ]
     sweep = load_sweep(path, overrides)
     every = points(sweep, path.parent)
-    on_numpy = points(load_sweep(path, [*overrides, "set.sim.kernels=numpy"]), path.parent)
     config = every[0].config
     steps = round(config.sim.duration / config.sim.physics_dt)
     model = robot_model(config.robots[0])
@@ -107,9 +104,6 @@ def main() -> None:
                 lambda: [sweep_with(InlineExecutor(), [p], 1, 1) for p in serial],
             )
             timed("batched, 1 process, 1 physics thread", lambda: sweep_with(InlineExecutor(), every, 1, 1))
-            timed(
-                "batched, 1 process, 1 physics thread, NumPy path", lambda: sweep_with(InlineExecutor(), on_numpy, 1, 1)
-            )
             timed("batched, 1 process, 2 physics threads", lambda: sweep_with(InlineExecutor(), every, 1, 2))
             timed("Dask LocalCluster, 2 single-threaded workers", lambda: sweep_with(dask, every, slots, 1))
 
@@ -130,9 +124,7 @@ def main() -> None:
             f"| {name} | {wall:.2f} | {len(every) / wall:.1f} | {wall / floor_s:.2f} | {wall / physics:.2f} | "
             f"{one / wall:.2f} |"
         )
-    print(
-        "\ntargets: batched (compiled) ÷ physics ≤ 1.1 and ÷ floor ≤ 1.5 (one process); Dask 2 workers × 1 process ≥ 1.6"
-    )
+    print("\ntargets: batched ÷ physics ≤ 1.1 and ÷ floor ≤ 1.5 (one process); Dask 2 workers × 1 process ≥ 1.6")
 
 
 if __name__ == "__main__":

@@ -14,11 +14,12 @@ from mcap.reader import make_reader
 from pydantic import ValidationError
 
 from mrrsim.config import load_experiment, standard_robot
-from mrrsim.control import JointState, TrackingController, VaryingFuzzyController
+from mrrsim.control import FuzzyPD, JointState, TrackingController, VaryingFuzzyController
 from mrrsim.control.compensator import CompensatorConfig, RBFBasis, RBFCompensator
 from mrrsim.control.schema import Sensing, TuningConfig
 from mrrsim.experiment import run
 from mrrsim.experiment.build import control_law, reference
+from mrrsim.fuzzy import macvicar_whelan_rule_base
 from mrrsim.experiment.coriolis_fit import fit_compensator
 from mrrsim.experiment.recording import recording_stem
 from mrrsim.experiment.report import redraw_figures
@@ -83,11 +84,18 @@ def test_basis_features_by_hand():
     assert basis.size == 12 and RBFBasis(3, 8).size == 64 * 6 and RBFBasis(1).size == 1
 
 
+def _running(comp: RBFCompensator, batch: int, n_joints: int):
+    """u_e(e, ė, state, dt) of ``comp`` as it runs: inside the kernel of a fuzzy-PD law whose own
+    terms are zero (Kp = Kd = K_u = 0), reset for ``batch`` rows; the compensator's Ŵ is then live."""
+    law = FuzzyPD([macvicar_whelan_rule_base("t1")], "t1", 0.0, 0.0, 0.0, 1.0, 1.0, compensator=comp)
+    law.reset(batch, n_joints)
+    return lambda e, e_dot, state, dt: law(e, e_dot, dt, state=state)[1]["u_e"].copy()
+
+
 def test_law_steps_by_hand():
     """One joint: ψ = q̇w (one constant Gaussian). Ŵ₁ = Tγψr, then Ŵ₂ = Ŵ₁ + Tγ(ψr − ν|r|Ŵ₁)."""
     gamma, lam, nu, dt = 0.5, 2.0, 0.3, 0.01
-    law = RBFCompensator(RBFBasis(1), gain=gamma, lam=lam, nu=nu)
-    law.reset(1, 1)
+    law = _running(RBFCompensator(RBFBasis(1), gain=gamma, lam=lam, nu=nu), 1, 1)
     e, e_dot, qd, qd_d = 0.1, 0.2, 1.5, 1.7
     state = JointState(np.zeros((1, 1)), np.array([[qd]]), np.array([[qd_d]]))
     psi, r = qd * (qd_d + lam * e), e_dot + lam * e
@@ -100,13 +108,12 @@ def test_law_steps_by_hand():
 def test_dead_zone_and_projection():
     state = JointState(np.zeros((1, 2)), np.ones((1, 2)), np.ones((1, 2)))
     quiet = RBFCompensator(RBFBasis(2, 4), gain=1.0, lam=0.0, dead_zone=0.5)
-    quiet.reset(1, 2)
-    quiet(np.zeros((1, 2)), np.full((1, 2), 0.4), state, 0.01)  # |r| = 0.4 ≤ δ
+    _running(quiet, 1, 2)(np.zeros((1, 2)), np.full((1, 2), 0.4), state, 0.01)  # |r| = 0.4 ≤ δ
     assert not quiet.weights.any()
     ball = RBFCompensator(RBFBasis(2, 4), gain=100.0, lam=0.0, radius=0.25)
-    ball.reset(1, 2)
+    step = _running(ball, 1, 2)
     for _ in range(20):
-        ball(np.zeros((1, 2)), np.ones((1, 2)), state, 0.01)
+        step(np.zeros((1, 2)), np.ones((1, 2)), state, 0.01)
     assert np.linalg.norm(ball.weights) == pytest.approx(0.25)
 
 
@@ -118,16 +125,15 @@ def test_rows_are_separate_compensators():
     alone = [
         RBFCompensator(basis, g, np.array(lam), w, nu=nu) for g, lam, w, nu in zip(gains, lams, widths, [0, 0.1, 0.2])
     ]
-    rows.reset(3, 2)
-    for law in alone:
-        law.reset(1, 2)
+    together_step = _running(rows, 3, 2)
+    alone_steps = [_running(law, 1, 2) for law in alone]
     for _ in range(5):
         e, e_dot = rng.normal(size=(3, 2)), rng.normal(size=(3, 2))
         state = JointState(*rng.normal(size=(3, 3, 2)))
-        together = rows(e, e_dot, state, 0.01)
-        for b, law in enumerate(alone):
+        together = together_step(e, e_dot, state, 0.01)
+        for b, step in enumerate(alone_steps):
             np.testing.assert_allclose(
-                together[b], law(e[b : b + 1], e_dot[b : b + 1], state.rows(slice(b, b + 1)), 0.01)[0], rtol=1e-12
+                together[b], step(e[b : b + 1], e_dot[b : b + 1], state.rows(slice(b, b + 1)), 0.01)[0], rtol=1e-12
             )
 
 
@@ -176,7 +182,7 @@ def test_compensator_config_errors_and_defaults():
     with pytest.raises(ValidationError, match="each modification at most once"):
         CompensatorConfig(robust=[{"kind": "sigma", "sigma": 1.0}, {"kind": "sigma", "sigma": 2.0}])
     with pytest.raises(ValueError, match="a compensator of 3 rows cannot run a batch of 2"):
-        RBFCompensator(RBFBasis(2), gain=[0.1, 0.2, 0.3], lam=1.0).reset(2, 2)
+        _running(RBFCompensator(RBFBasis(2), gain=[0.1, 0.2, 0.3], lam=1.0), 2, 2)
     entry = VaryingFuzzyController.model_validate(
         {
             "name": "V",

@@ -59,27 +59,37 @@ def test_references_rates_equal_finite_differences():
     assert p2p(3.0)[1] == pytest.approx([0.0, 0.0])
 
 
+def _estimates(cutoff_hz, angles):
+    """The controller's rate estimates (its kernel's) for angles (ticks, J) measured from t = 0 on a
+    reference at rest."""
+    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, angles.shape[1]), 0.01, cutoff_hz)
+    controller.reset(angles[0])
+    out = []
+    for k, q in enumerate(angles):
+        controller.step(0.01 * k, q)
+        out.append(controller.last["qd_est"][0].copy())
+    return np.array(out)
+
+
 def test_rate_estimator_difference_and_filter():
     """Backward difference is exact on a ramp; the low-pass tends to it with α = 1 − exp(−2πf_cT)."""
-    est = RateEstimator(0.01)
-    est.reset(np.zeros((1, 2)), np.array([[5.0, 5.0]]))
-    assert est(np.zeros((1, 2))).tolist() == [[5.0, 5.0]]  # first tick: the assumed rate
-    for k in range(1, 4):
-        rate = est(np.array([[0.02 * k, -0.01 * k]]))
-    assert rate == pytest.approx(np.array([[2.0, -1.0]]))
-    lp = RateEstimator(0.01, cutoff_hz=5.0)
-    lp.reset(np.zeros((1, 1)))
-    lp(np.zeros((1, 1)))
-    first = lp(np.array([[0.01]]))
-    assert first[0, 0] == pytest.approx(1.0 - np.exp(-2 * np.pi * 5.0 * 0.01))
+    ramp = np.array([[0.02 * k, -0.01 * k] for k in range(4)])
+    rates = _estimates(None, ramp)
+    assert rates[0].tolist() == [0.0, 0.0]  # first tick: the reference's rate at reset
+    assert rates[-1] == pytest.approx([2.0, -1.0])
+    first = _estimates(5.0, np.array([[0.0], [0.01]]))[1, 0]
+    assert first == pytest.approx(1.0 - np.exp(-2 * np.pi * 5.0 * 0.01))
+    assert RateEstimator(0.01, 5.0).alpha == pytest.approx(1.0 - np.exp(-2 * np.pi * 5.0 * 0.01))
 
 
 def test_pd():
     """u_PD = Kp·e + Kd·ė per joint (Sec. 4.4.1)."""
     e, ed = _errors()
-    tau, parts = PD([3.0, 4.0], [0.5, 0.25])(e, ed, 0.01)
-    np.testing.assert_allclose(tau, e * [3.0, 4.0] + ed * [0.5, 0.25])
-    assert parts["u_pd"] is tau
+    law = PD([3.0, 4.0], [0.5, 0.25])
+    law.reset(*e.shape)
+    tau, parts = law(e, ed, 0.01)
+    np.testing.assert_allclose(tau, e * [3.0, 4.0] + ed * [0.5, 0.25], rtol=1e-15)
+    np.testing.assert_array_equal(parts["u_pd"], tau)
 
 
 @pytest.mark.parametrize("sets", ["it2", "t1"])
@@ -105,13 +115,19 @@ def test_any_engine_runs_in_the_law_as_the_fuzzy_core_evaluates_it(engine):
     np.testing.assert_allclose(tau, GAIN * FuzzySystem(macvicar_whelan_rule_base("it2"), engine).evaluate(_x(e, ed)))
 
 
+def _regressor(law, x):
+    """X = [φe_n, φė_n] from the fuzzy core's engine weights φ of the law's rule base."""
+    phi = law.engine.weights(law.rule_base.firing(x), **{k: v[:, None] for k, v in law.params.items()})
+    return np.concatenate([x[..., :1] * phi, x[..., 1:] * phi], axis=-1)
+
+
 @pytest.mark.parametrize("sets", ["it2", "t1"])
 def test_regressor_times_table_4_2_is_the_fixed_controller(sets):
     """The reading X = [φe_n, φė_n], φ = m·w̲ + n·w̄: X·Θ₀ with Θ₀ from Table 4.2 is (4.7)."""
     e, ed = _errors()
     law = _law([sets], adaptation="gradient", lam=[0.01, 0.02])
     x = _x(e, ed)
-    big_x = law.regressor(x, law.rule_base.firing(x))
+    big_x = _regressor(law, x)
     np.testing.assert_allclose(law.theta0[0], np.concatenate([A1, A2]))
     np.testing.assert_allclose(big_x @ law.theta0[0], _mn_by_hand(sets, x), rtol=1e-12)
 
@@ -126,7 +142,7 @@ def test_gradient_law_updates_theta_by_f_inverse_x_transpose_r(f):
         law.reset(3, 2)
         tau, parts = law(e, ed, dt)
         x = _x(e, ed)
-        big_x = law.regressor(x, law.rule_base.firing(x))
+        big_x = _regressor(law, x)
         r = x[..., 1] + lam * x[..., 0]
         xtr = big_x * r[..., None]
         if shared:
@@ -146,7 +162,7 @@ def test_gradient_law_with_a_full_f_matrix():
     law.reset(3, 2)
     _, parts = law(e, ed, 0.01)
     x = _x(e, ed)
-    xtr = law.regressor(x, law.rule_base.firing(x)) * (x[..., 1] + 0.5 * x[..., 0])[..., None]
+    xtr = _regressor(law, x) * (x[..., 1] + 0.5 * x[..., 0])[..., None]
     want = np.concatenate([A1, A2]) + 0.01 * np.linalg.solve(f, xtr.reshape(-1, 18).T).T.reshape(3, 2, 18)
     np.testing.assert_allclose(parts["theta"], want, rtol=1e-12)
 
@@ -158,7 +174,7 @@ def test_algebraic_law_gives_x_f_inverse_x_transpose_r():
     law.reset(3, 2)
     tau, parts = law(e, ed, 0.01)
     x = _x(e, ed)
-    big_x = law.regressor(x, law.rule_base.firing(x))
+    big_x = _regressor(law, x)
     np.testing.assert_allclose(tau, GAIN * (big_x**2).sum(-1) * parts["r"] / 10.0)
 
 

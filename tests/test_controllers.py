@@ -223,12 +223,12 @@ def test_the_paper_suite_is_one_tracking_group_with_one_stacked_fuzzy_law():
     planned = runs([(config, [0, 1])], 2)
     law = planned[0].run.controller.law
     assert all(p.run.controller is planned[0].run.controller for p in planned)
-    assert isinstance(law, Stack) and [type(m) for m, _ in law.members] == [PD, FuzzyPD]
-    assert law.members[1][0].rows == 8 and law.members[0][0].kp.shape == (2, 2)
+    assert isinstance(law, Stack) and [type(m) for m in law.laws] == [PD, FuzzyPD]
+    assert law.laws[1].rows == 8 and law.laws[0].kp.shape == (2, 2)
     km = load_experiment(PAPER, ["controllers.3.engine=km", "controllers.1.engine=km"])
-    members = runs([(km, [0, 1])], 2)[0].run.controller.law.members
-    assert [(type(m), getattr(m, "rows", 2)) for m, _ in members] == [(PD, 2), (FuzzyPD, 4), (FuzzyPD, 4)]
-    assert {m.engine.name for m, _ in members[1:]} == {"tsk5", "km"}
+    members = runs([(km, [0, 1])], 2)[0].run.controller.law.laws
+    assert [(type(m), getattr(m, "rows", 2)) for m in members] == [(PD, 2), (FuzzyPD, 4), (FuzzyPD, 4)]
+    assert {m.engine.name for m in members[1:]} == {"tsk5", "km"}
 
 
 def test_a_controller_that_cannot_stack_says_so_in_the_log(caplog):
@@ -244,4 +244,4 @@ def test_a_controller_that_cannot_stack_says_so_in_the_log(caplog):
     assert [m for m in caplog.messages if "does not stack" in m] == [
         "controller 'mine' (custom) does not stack: one law per run"
     ]
-    assert len(planned[0].run.controller.law.members) == 3  # PD for both robots, and a law per custom run
+    assert len(planned[0].run.controller.law.laws) == 3  # PD for both robots, and a law per custom run

@@ -1,5 +1,5 @@
 """The robust modifications of the gradient law against one-step updates worked by hand, and the
-noise band against a Monte Carlo run of the rate estimator it models."""
+noise band against a Monte Carlo run of the rate estimate it models (the controller kernel's)."""
 
 import math
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from mrrsim.config import ConfigError, load_experiment
-from mrrsim.control import RateEstimator
+from mrrsim.control import PD, TrackingController, sine
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.robust import noise_band
 from mrrsim.experiment.build import control_law, runs
@@ -46,7 +46,7 @@ E, E_DOT = np.array([[0.5]]), np.array([[0.0]])
 
 
 def _step(law: FuzzyPD, theta: np.ndarray) -> np.ndarray:
-    law.theta = theta[None, None, :].copy()
+    law.theta[:] = theta
     law(E, E_DOT, DT)
     return law.theta[0, 0]
 
@@ -87,7 +87,7 @@ def test_projection_step_by_hand_and_keeps_theta_in_its_ball():
     np.testing.assert_allclose(_step(law, start), theta0 + 0.5 * drift / np.linalg.norm(drift), rtol=0, atol=1e-15)
     rng = np.random.default_rng(0)
     for _ in range(200):  # any inputs, any start inside the ball: Θ never leaves it
-        law.theta = (theta0 + rng.uniform(-0.1, 0.1, 18))[None, None, :]
+        law.theta[:] = theta0 + rng.uniform(-0.1, 0.1, 18)
         for _ in range(20):
             law(rng.uniform(-3, 3, (1, 1)), rng.uniform(-3, 3, (1, 1)), 1.0)
             assert np.linalg.norm(law.theta[0, 0] - theta0) <= 0.5 + 1e-12
@@ -96,7 +96,7 @@ def test_projection_step_by_hand_and_keeps_theta_in_its_ball():
 def test_sigma_modification_decays_theta_without_excitation_at_its_rate():
     law = _law(sigma=4.0)
     theta0, drift = law.theta0[0], np.linspace(-1.0, 1.0, 18)
-    law.theta = (theta0 + drift)[None, None, :]
+    law.theta[:] = theta0 + drift
     ticks = 500
     for _ in range(ticks):  # e = ė = 0: X = 0, nothing excites Θ
         law(np.zeros((1, 1)), np.zeros((1, 1)), DT)
@@ -127,9 +127,12 @@ def test_noise_band_matches_a_monte_carlo_run_of_the_rate_estimator(cutoff):
     rng = np.random.default_rng(1)
     n = 200_000
     q = noise * rng.standard_normal(n) + rng.uniform(-resolution / 2, resolution / 2, n)  # the angle error
-    rate = RateEstimator(period, cutoff)
-    rate.reset(q[:1, None])
-    q_dot = np.array([rate(q[k : k + 1, None])[0, 0] for k in range(n)])
+    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, 1), period, cutoff)  # its kernel's estimate
+    controller.reset(q[:1, None])
+    q_dot = np.empty(n)
+    for k in range(n):
+        controller.step(k * period, q[k : k + 1, None])
+        q_dot[k] = controller.last["qd_est"][0, 0]
     r = (-q_dot / e_dot_scale - lam * q / e_scale)[1000:]  # e = −q, past the filter's start
     expected = noise_band(noise, resolution, period, cutoff, e_scale, e_dot_scale, lam)
     assert np.std(r) == pytest.approx(expected, rel=0.01)
@@ -160,7 +163,7 @@ def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
         )
         for lam in (1.0, 1.9)
     ]
-    np.testing.assert_allclose(law._dead_zone[0], expected, rtol=1e-12)
+    np.testing.assert_allclose(law.dead_zone[0], expected, rtol=1e-12)
 
 
 def test_sigma_modification_with_a_dead_zone_step_by_hand():
@@ -182,4 +185,4 @@ def test_a_paper_controller_built_alone_sizes_its_dead_zone_from_the_config():
     """control_law (one controller, no run planned) takes the config's sensing too."""
     config = load_experiment(configs_dir() / "paper.yaml")
     law = control_law(next(c for c in config.controllers if c.name == "IT2 varying"), config, 2)
-    assert law._dead_zone.shape == (1, 2) and np.all(law._dead_zone > 0) and np.all(law._sigma == 0.03)
+    assert law.dead_zone.shape == (1, 2) and np.all(law.dead_zone > 0) and np.all(law.sigma == 0.03)

@@ -11,7 +11,7 @@ paper suite does not. The controller entries are the registered types of
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, Any, Literal, Union
 
 import numpy as np
 from pydantic import (
@@ -64,11 +64,16 @@ class SimConfig(_Strict):
     q_limit_deg: float | None = Field(175.0, gt=0, description="a run stops if any |q| exceeds this, deg")
     qd_limit_deg_s: float | None = Field(720.0, gt=0, description="a run stops if any |q̇| exceeds this, deg/s")
     threads: int = Field(0, ge=0, description="physics threads for mujoco.batch; 0: all CPUs")
-    kernels: Literal["numba", "numpy"] = Field(
-        "numba",
-        description="the controllers' per-tick path: numba, compiled where the law compiles (mrrsim.control.compiled), "
-        "or numpy, the reference laws; the environment variable MRRSIM_KERNELS overrides it",
-    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _removed(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "kernels" in data:
+            raise ValueError(
+                "sim.kernels was removed: every control law now runs as its one compiled kernel (the NumPy laws it "
+                "chose are the tests' oracle), so there is no path to choose; delete the key (and MRRSIM_KERNELS)"
+            )
+        return data
 
     @field_validator("duration")
     @classmethod

@@ -2,11 +2,15 @@
 and the registry of controller types (PD, fixed and varying fuzzy PD, a user's law) that
 experiment configs name.
 
-Pure numerics and their config entries: nothing here knows MuJoCo, so a controller runs the
-same in the simulator and on a robot (see :class:`TrackingController`).
+Each law mrrsim ships is written once, as its compiled kernel (:mod:`mrrsim.control.kernels`);
+its class packs its parameters and state into a public workspace. Pure numerics and their config
+entries: nothing here knows MuJoCo, so a controller runs the same in the simulator and on a
+robot (see :class:`TrackingController`).
 """
 
 from mrrsim.control.laws import ControlLaw, JointState
+from mrrsim.control.runner import KernelLaw
+from mrrsim.control.workspace import Workspace
 from mrrsim.control.pd import PD, PDController
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.fuzzy_controllers import FixedFuzzyController, MembershipConfig, VaryingFuzzyController
@@ -38,6 +42,7 @@ __all__ = [
     "FixedFuzzyController",
     "FuzzyPD",
     "JointState",
+    "KernelLaw",
     "MembershipConfig",
     "MultiSine",
     "PDController",
@@ -50,6 +55,7 @@ __all__ = [
     "TrackingController",
     "TuningConfig",
     "VaryingFuzzyController",
+    "Workspace",
     "controller_type",
     "register_controller",
     "sine",

@@ -42,20 +42,19 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import Field, model_validator
 
-from mrrsim.control.laws import FloatArray, JointState
+from mrrsim.control.laws import FloatArray
 from mrrsim.control.robust import (
     EModification,
     RobustConfig,
     as_list,
-    dead_zoned,
     kinds,
     noise_band,
-    projected,
     robust_parameters,
     sized,
     unsized,
 )
 from mrrsim.control.schema import PerJoint, Sensing, Strict, TuningConfig, per_joint
+from mrrsim.control.workspace import broadcast_rows
 
 
 GAIN = 0.1
@@ -83,13 +82,18 @@ class RBFBasis:
         self._cross = (self._i != self._j).astype(float)
 
     @property
+    def pairs(self) -> int:
+        """The products sᵢⱼ per centre: J(J+1)/2."""
+        return self._i.size
+
+    @property
     def n_centres(self) -> int:
         return self.centres.shape[0]
 
     @property
     def size(self) -> int:
         """Features per sample: centres × J(J+1)/2."""
-        return self.n_centres * self._i.size
+        return self.n_centres * self.pairs
 
     def gaussians(self, q: FloatArray, width: ArrayLike) -> FloatArray:
         """φ_c(q) of shape (..., C) for angles q (..., J) in rad and σ (rad) broadcasting against (..., 1)."""
@@ -118,7 +122,9 @@ class RBFBasis:
 
 
 class RBFCompensator:
-    """Rows of u_e = Ŵᵀψ(q, q̇, q̇_d + Λ_SI·e) with Ŵ adapted online; see the module docstring.
+    """Rows of u_e = Ŵᵀψ(q, q̇, q̇_d + Λ_SI·e) with Ŵ adapted online; see the module docstring. It
+    runs inside its fuzzy-PD law's kernel (:func:`mrrsim.control.kernels._compensate`), with its
+    parameters and Ŵ in that law's workspace.
 
     ``gain`` (γ of Γ = γI), ``width`` (σ, rad) and the robust ``sigma``, ``nu``, ``radius`` are one
     value per row or one for all; ``lam`` (Λ_SI, 1/s) and ``dead_zone`` (δ on r, rad/s) broadcast
@@ -139,7 +145,7 @@ class RBFCompensator:
         self.basis = basis
         self.gain, self.sigma, self.nu = _column(gain), _column(sigma), _column(nu)
         self.width = _column(basis.spacing if width is None else width)
-        self.radius = _column(radius)[..., None]  # vs ‖Ŵ‖ (B, 1, 1)
+        self.radius = _column(radius)
         self.lam, self.dead_zone = np.asarray(lam, dtype=float), np.asarray(dead_zone, dtype=float)
         if np.any(self.gain <= 0) or np.any(self.width <= 0):
             raise ValueError("the compensator's gain and width must be > 0")
@@ -151,33 +157,38 @@ class RBFCompensator:
         if len(sizes) > 1:
             raise ValueError(f"the compensator's per-row values disagree on the number of rows: {sorted(sizes)}")
         self.rows = sizes.pop() if sizes else 1
-        self._leaks = bool(np.any(self.sigma > 0) or np.any(self.nu > 0))
-        self._projects = bool(np.any(np.isfinite(self.radius)))
-        self._dead = bool(np.any(self.dead_zone > 0))
-        self.weights: FloatArray | None = None
+        self.workspace = None
+        """The fuzzy-PD law's workspace this compensator's parameters and Ŵ live in, after its reset."""
 
-    def reset(self, batch: int, n_joints: int) -> None:
+    @property
+    def weights(self) -> FloatArray | None:
+        """Ŵ (B, P, J) as the kernel adapts it, a view of the workspace; None before a reset."""
+        return None if self.workspace is None else self.workspace.view("weights")
+
+    def segments(self, batch: int, n_joints: int) -> tuple[dict[str, FloatArray], dict[str, int]]:
+        """The compensator's segments of the fuzzy-PD workspace (:data:`~mrrsim.control.kernels.FUZZY`,
+        Ŵ = 0) and its flags, for ``batch`` rows."""
         if self.rows not in (1, batch):
             raise ValueError(f"a compensator of {self.rows} rows cannot run a batch of {batch}")
         if n_joints != self.basis.n_joints:
             raise ValueError(f"the compensator's basis is for {self.basis.n_joints} joints, not {n_joints}")
-        self.weights = np.zeros((batch, self.basis.size, n_joints))
-
-    def __call__(self, e: FloatArray, e_dot: FloatArray, state: JointState, dt: float) -> FloatArray:
-        """u_e (B, J) in N·m, after one Euler step of Ŵ over ``dt`` s."""
-        if self.weights is None:
-            raise RuntimeError("call reset() before the first tick")
-        w = state.qd_d + self.lam * e
-        r = e_dot + self.lam * e
-        psi = self.basis.features(state.q, state.qd, w, self.width)  # (B, P)
-        seen = dead_zoned(r, self.dead_zone) if self._dead else r
-        step = psi[:, :, None] * seen[:, None, :]  # ψrᵀ
-        if self._leaks:
-            size = np.linalg.norm(r, axis=-1, keepdims=True)
-            step -= (self.sigma + self.nu * size)[..., None] * self.weights
-        moved = self.weights + (dt * self.gain)[..., None] * step
-        self.weights = projected(moved, 0.0, self.radius, axis=(-2, -1)) if self._projects else moved
-        return np.matmul(psi[:, None, :], self.weights)[:, 0, :]
+        per_row = {
+            f"c_{k}": broadcast_rows(np.reshape(getattr(self, k), (-1,)), batch, ())
+            for k in ("gain", "width", "sigma", "nu", "radius")
+        }
+        values = {
+            "centres": self.basis.centres,
+            **per_row,
+            "c_lam": broadcast_rows(self.lam, batch, (n_joints,)),
+            "c_dead_zone": broadcast_rows(self.dead_zone, batch, (n_joints,)),
+            "weights": np.zeros((batch, self.basis.size, n_joints)),
+        }
+        flags = dict(
+            features=self.basis.size, centres=self.basis.n_centres, pairs=self.basis.pairs,
+            c_leaks=bool(np.any(self.sigma > 0) or np.any(self.nu > 0)), c_projects=bool(np.any(np.isfinite(self.radius))),
+            c_dead=bool(np.any(self.dead_zone > 0)),
+        )  # fmt: skip
+        return values, flags
 
 
 def _column(value: ArrayLike) -> FloatArray:

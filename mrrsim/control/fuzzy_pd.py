@@ -45,27 +45,31 @@ from typing import Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from mrrsim.control import kernels as ck
 from mrrsim.control.compensator import RBFCompensator
-from mrrsim.control.laws import ControlLaw, FloatArray, JointState, Parts
-from mrrsim.control.pd import PD
-from mrrsim.control.robust import dead_zoned, projected
+from mrrsim.control.laws import FloatArray
+from mrrsim.control.runner import KernelLaw
+from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 from mrrsim.fuzzy import RuleBase, resolve_engine
 
 ADAPTATION_LAWS = ("none", "gradient", "algebraic")
-_ADAPTED_PARTS = frozenset({"r", "theta"})
 
 
-class FuzzyPD(ControlLaw):
+class FuzzyPD(KernelLaw):
     """Rows of τ = u_PD + K_u·y(e_n, ė_n); see the module docstring for y, X, Θ and the laws.
 
     ``rule_bases``: one 9-rule base over (e_n, ė_n) per row, with first-order consequents
-    without offsets (4.1). ``kp``, ``kd``, ``gain`` (K_u, N·m per unit), ``e_scale`` (rad),
-    ``e_dot_scale`` (rad/s) and ``lam`` (Λ) broadcast to (rows, J); ``params`` are the engine's,
-    each a number or one per row; ``adaptation`` and ``shared`` are one value or one per row; ``f``
-    is F (a scalar f for F = f·I, an array of 2M diagonal entries or a 2M×2M positive definite
-    matrix) for every row, or a list with each row's F.
+    without offsets (4.1), of any membership functions and t-norm of :mod:`mrrsim.fuzzy`.
+    ``kp``, ``kd``, ``gain`` (K_u, N·m per unit), ``e_scale`` (rad), ``e_dot_scale`` (rad/s) and
+    ``lam`` (Λ) broadcast to (rows, J); ``params`` are the engine's, each a number or one per row;
+    ``adaptation`` and ``shared`` are one value or one per row; ``f`` is F (a scalar f for F = f·I,
+    an array of 2M diagonal entries or a 2M×2M positive definite matrix) for every row, or a list
+    with each row's F.
 
-    With a single row, the law runs any batch (every run with that row's parameters).
+    With a single row, the law runs any batch (every run with that row's parameters). Its tick is
+    :func:`mrrsim.control.kernels.fuzzy_linear_tick` (engines linear in the rule outputs) or
+    :func:`~mrrsim.control.kernels.fuzzy_reduced_tick` (type reducers); after :meth:`reset`,
+    :attr:`workspace` holds every parameter per batch row, Θ (:attr:`theta`), Ŵ and the parts.
     """
 
     def __init__(
@@ -91,7 +95,7 @@ class FuzzyPD(ControlLaw):
         rows = len(rule_bases)
         if rows < 1:
             raise ValueError("a fuzzy-PD law needs at least one row")
-        self.pd = PD(kp, kd)
+        self.kp, self.kd = np.asarray(kp, dtype=float), np.asarray(kd, dtype=float)
         self.gain, self.lam = np.asarray(gain, dtype=float), np.asarray(lam, dtype=float)
         self.e_scale, self.e_dot_scale = np.asarray(e_scale, dtype=float), np.asarray(e_dot_scale, dtype=float)
         if np.any(self.e_scale <= 0) or np.any(self.e_dot_scale <= 0):
@@ -100,7 +104,7 @@ class FuzzyPD(ControlLaw):
         params = dict(params or {})
         if set(params) != set(self.engine.params):
             raise ValueError(f"engine {engine!r} takes parameters {list(self.engine.params)}, got {sorted(params)}")
-        self.params = {k: np.array(_per_row(v, rows, k), dtype=float)[:, None] for k, v in params.items()}  # vs (B, J)
+        self.params = {k: np.array(_per_row(v, rows, k), dtype=float) for k, v in params.items()}
         self.rule_base = RuleBase.stack_rows(rule_bases)
         a = self.rule_base.consequents.coefficients  # (rows, M, 3)
         if a.shape[-1] != 3 or np.any(a[..., 0] != 0) or self.rule_base.consequents.is_interval:
@@ -110,116 +114,106 @@ class FuzzyPD(ControlLaw):
         for law in self.adaptation:
             if law not in ADAPTATION_LAWS:
                 raise ValueError(f"adaptation law must be one of {ADAPTATION_LAWS}, got {law!r}")
-        self._adapts = np.array([law != "none" for law in self.adaptation])
-        self._any_adapts = bool(self._adapts.any())
-        if self._any_adapts and not self.engine.linear:
+        self.adapts = np.array([law != "none" for law in self.adaptation])
+        if self.adapts.any() and not self.engine.linear:
             raise ValueError(f"engine {engine!r} is not linear in the consequents, so they cannot adapt")
-        self._gradient = np.array([law == "gradient" for law in self.adaptation], dtype=float)[:, None, None]
-        self._algebraic = np.array([law == "algebraic" for law in self.adaptation])[:, None, None]
-        self._shared = np.array(_per_row(shared, rows, "shared"), dtype=bool)[:, None, None]
-        self._any_shared, self._any_algebraic = bool(self._shared.any()), bool(self._algebraic.any())
-        self._f_inv_diag, self._f_inv_t = _inverse_gains(f, rows, self.theta0.shape[1])
-        self._sigma, self._nu, self._radius = (
-            np.array(_per_row(v, rows, k), dtype=float)[:, None, None]
-            for k, v in (("sigma", sigma), ("nu", nu), ("radius", radius))
+        self.shared = np.array(_per_row(shared, rows, "shared"), dtype=bool)
+        self.f_inverse = _inverse_gains(f, rows, self.theta0.shape[1])
+        """F⁻¹ per row: (rows, 2M) diagonals if every F is diagonal, else (rows, 2M, 2M)."""
+        self.sigma, self.nu, self.radius = (
+            np.array(_per_row(v, rows, k), dtype=float) for k, v in (("sigma", sigma), ("nu", nu), ("radius", radius))
         )
-        self._dead_zone = np.asarray(dead_zone, dtype=float)  # vs r (B, J)
-        if np.any(self._sigma < 0) or np.any(self._nu < 0) or np.any(self._radius <= 0) or np.any(self._dead_zone < 0):
+        self.dead_zone = np.asarray(dead_zone, dtype=float)  # vs r (B, J)
+        if np.any(self.sigma < 0) or np.any(self.nu < 0) or np.any(self.radius <= 0) or np.any(self.dead_zone < 0):
             raise ValueError("sigma, nu and dead_zone must be >= 0 and radius > 0")
-        self._leaks = bool(np.any(self._sigma > 0) or np.any(self._nu > 0))
-        self._projects = bool(np.any(np.isfinite(self._radius)))
-        self._robust = self._leaks or self._projects or bool(np.any(self._dead_zone > 0))
-        if np.any(((self._sigma > 0) | (self._nu > 0) | np.isfinite(self._radius)) & self._algebraic):
+        algebraic = np.array([law == "algebraic" for law in self.adaptation])
+        if np.any(((self.sigma > 0) | (self.nu > 0) | np.isfinite(self.radius)) & algebraic):
             raise ValueError("robust modifications apply to the gradient law, not the algebraic one")
-        self._rates: dict[float, FloatArray] = {}  # dt -> per-row dt·F⁻¹ of the gradient rows (diagonal F)
-        self.theta: FloatArray | None = None
         self.compensator = compensator
         self.reads_state = compensator is not None
+        self.workspace: Workspace | None = None
 
     @property
     def rows(self) -> int:
         return self.theta0.shape[0]
 
+    @property
+    def theta(self) -> FloatArray | None:
+        """Θ (B, J, 2M) as the kernel adapts it, a view of the workspace; None before :meth:`reset`."""
+        return None if self.workspace is None else self.workspace.view("theta")
+
     def reset(self, batch: int, n_joints: int) -> None:
         if self.rows not in (1, batch):
             raise ValueError(f"a law of {self.rows} controller rows cannot run a batch of {batch}")
-        self.theta = np.broadcast_to(self.theta0[:, None, :], (batch, n_joints, self.theta0.shape[1])).copy()
-        if self.compensator is not None:
-            self.compensator.reset(batch, n_joints)
+        values, flags = self._values(batch, n_joints)
+        comp = self.compensator
+        if comp is not None:
+            comp_values, comp_flags = comp.segments(batch, n_joints)
+            values, flags = values | comp_values, flags | comp_flags
+        sizes = (int(flags.get(k, 0)) for k in ("atoms", "rules", "joints", "pairs", "features"))
+        values["scratch"] = np.zeros(sum(ck.scratch_sizes(*sizes)))
+        self.workspace = space = Workspace(ck.FUZZY, values)
+        atom_inputs = self.rule_base.kernel_atoms()[1]
+        rule_atoms = np.stack(self.rule_base.input_atoms).ravel()  # (input, lower/upper, rule)
+        header = [int(flags.get(name, 0)) for name in ck.FUZZY_FLAGS]
+        layout = np.array([*header, *space.offsets, *atom_inputs, *rule_atoms, *range(batch)], dtype=np.int64)
+        if comp is not None:
+            comp.workspace = space
+        tick = ck.fuzzy_linear_tick if self.engine.linear else ck.fuzzy_reduced_tick
+        parts = {k: space.view(k) for k in self._part_names()}
+        self._packed([Member(np.arange(batch), tick, space.data, layout, parts)])
 
-    def normalised(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
-        """x = [e_n, ė_n] of shape (B, J, 2), clipped to [-1, 1] (Sec. 4.2.2's normalised universe)."""
-        x = np.empty(np.shape(e) + (2,))
-        np.divide(e, self.e_scale, out=x[..., 0])
-        np.divide(e_dot, self.e_dot_scale, out=x[..., 1])
-        return np.maximum(np.minimum(x, 1.0, out=x), -1.0, out=x)
+    def _part_names(self) -> list[str]:
+        keys = ["u_pd", "e_n", "e_dot_n", "f_lower", "f_upper"]
+        keys += ["r", "theta"] if self.adapts.any() else []
+        return keys + ["u_fuzzy"] + (["u_e"] if self.compensator is not None else [])
 
-    def regressor(self, x: FloatArray, f: FloatArray) -> FloatArray:
-        """X of shape (B, J, 2M) for normalised inputs x (B, J, 2) and their stacked firing f (B, J, 2, M)."""
-        phi = self.engine.weights(f, **self.params)
-        return (x[..., :, None] * phi[..., None, :]).reshape(phi.shape[:-1] + (2 * phi.shape[-1],))
-
-    def __call__(
-        self, e: FloatArray, e_dot: FloatArray, dt: float, state: JointState | None = None
-    ) -> tuple[FloatArray, Parts]:
-        if self.theta is None:
-            raise RuntimeError("call reset() before the first tick")
-        u_pd = self.pd.kp * e + self.pd.kd * e_dot  # PD.torque, inline on the hot path
-        x = self.normalised(e, e_dot)
-        f = self.rule_base.firing(x)  # (B, J, 2, M): lower, upper
-        f_lower, f_upper = f[..., 0, :], f[..., 1, :]
-        parts = {"u_pd": u_pd, "e_n": x[..., 0], "e_dot_n": x[..., 1], "f_lower": f_lower, "f_upper": f_upper}
-        if not self.engine.linear:
-            y = self.engine.output(f_lower, f_upper, *self.rule_base.rule_outputs(x), **self.params)
-        else:
-            big_x = self.regressor(x, f)
-            if self._any_adapts:
-                parts["r"] = r = x[..., 1] + self.lam * x[..., 0]
-                self._adapt(big_x, r, dt)
-                parts["theta"] = self.theta  # replaced, never modified in place, so no copy is needed
-            y = np.vecdot(big_x, self.theta)
-        u_fuzzy = self.gain * y
-        parts["u_fuzzy"] = u_fuzzy
-        if self.compensator is None:
-            return u_pd + u_fuzzy, parts
-        if state is None:
-            raise ValueError("a fuzzy-PD law with a compensator needs the joint state (state=JointState(...))")
-        parts["u_e"] = u_e = self.compensator(e, e_dot, state, dt)
-        return u_pd + u_fuzzy + u_e, parts
-
-    def _adapt(self, big_x: FloatArray, r: FloatArray, dt: float) -> None:
-        """Θ from X (B, J, 2M) and r (B, J) by each row's law and robust modification."""
-        seen = dead_zoned(r, self._dead_zone) if self._robust else r
-        xtr = big_x * seen[..., None]
-        if self._any_shared:
-            xtr = np.where(self._shared, xtr.sum(axis=-2, keepdims=True), xtr)
-        if self._f_inv_diag is not None and not (self._any_algebraic or self._robust):  # the common case, folded
-            rate = self._rates.get(dt)
-            if rate is None:
-                rate = self._rates[dt] = self._gradient * (dt * self._f_inv_diag)
-            self.theta = self.theta + xtr * rate
-            return
-        step = self._times_f_inv(xtr)
-        theta0 = self.theta0[:, None, :]
-        if self._leaks:
-            size = np.abs(r)
-            if self._any_shared:
-                size = np.where(self._shared[..., 0], size.sum(axis=-1, keepdims=True), size)
-            step = step - self._times_f_inv((self._sigma + self._nu * size[..., None]) * (self.theta - theta0))
-        moved = self.theta + self._gradient * (dt * step)
-        if self._projects:
-            moved = projected(moved, theta0, self._radius)
-        self.theta = np.where(self._algebraic, step, moved) if self._any_algebraic else moved
-
-    def _times_f_inv(self, v: FloatArray) -> FloatArray:
-        """F⁻¹v for each row's F, v of shape (B, J, 2M)."""
-        if self._f_inv_diag is not None:
-            return v * self._f_inv_diag
-        return np.matmul(v[..., None, :], self._f_inv_t)[..., 0, :]
+    def _values(self, nb: int, j_n: int) -> tuple[dict, dict]:
+        """The segments of :data:`~mrrsim.control.kernels.FUZZY` (every parameter broadcast to nb
+        rows, Θ = Θ₀, zeroed parts) and the header's flags, without the compensator's."""
+        code, engine_params = self.engine.kernel
+        p, p_prime = engine_params(self.params)
+        a = self.rule_base.consequents.coefficients  # (rows, M, 3)
+        m_n, two_m = a.shape[-2], self.theta0.shape[1]
+        atoms = self.rule_base.kernel_atoms()[0]
+        per_joint = {k: broadcast_rows(v, nb, (j_n,)) for k, v in (
+            ("kp", self.kp), ("kd", self.kd), ("gain", self.gain), ("e_scale", self.e_scale),
+            ("e_dot_scale", self.e_dot_scale), ("lam", self.lam), ("dead_zone", self.dead_zone),
+        )}  # fmt: skip
+        algebraic = np.array([law == "algebraic" for law in self.adaptation])
+        gradient = np.array([law == "gradient" for law in self.adaptation])
+        per_row = {k: broadcast_rows(np.reshape(v, (-1,)), nb, ()) for k, v in (
+            ("p", p), ("p_prime", p_prime), ("gradient", gradient), ("algebraic", algebraic),
+            ("shared", self.shared), ("sigma", self.sigma), ("nu", self.nu), ("radius", self.radius),
+        )}  # fmt: skip
+        parts = {"u_pd": (j_n,), "e_n": (j_n,), "e_dot_n": (j_n,), "f_lower": (j_n, m_n), "f_upper": (j_n, m_n)}
+        parts |= {"r": (j_n,), "u_fuzzy": (j_n,), "u_e": (j_n,)}
+        values = {
+            **per_joint,
+            **per_row,
+            "atoms": broadcast_rows(atoms, nb, atoms.shape[-2:]),
+            "a1": broadcast_rows(a[..., 1], nb, (m_n,)),
+            "a2": broadcast_rows(a[..., 2], nb, (m_n,)),
+            "theta0": broadcast_rows(self.theta0, nb, (two_m,)),
+            "f_inv": broadcast_rows(self.f_inverse, nb, self.f_inverse.shape[1:]),
+            "theta": np.broadcast_to(broadcast_rows(self.theta0, nb, (two_m,))[:, None, :], (nb, j_n, two_m)),
+            **{k: np.zeros((nb, *shape)) for k, shape in parts.items()},
+        }
+        diagonal = self.f_inverse.ndim == 2
+        leaks = bool(np.any(self.sigma > 0) or np.any(self.nu > 0))
+        projects = bool(np.any(np.isfinite(self.radius)))
+        robust = leaks or projects or bool(np.any(self.dead_zone > 0))
+        flags = dict(
+            rows=nb, joints=j_n, rules=m_n, engine=code, minimum=self.rule_base.tnorm == "minimum",
+            atoms=atoms.shape[-2], adapts=self.adapts.any(), folded=diagonal and not (algebraic.any() or robust),
+            leaks=leaks, projects=projects, diagonal=diagonal, robust=robust, algebraic=algebraic.any(),
+            shared=self.shared.any(), compensated=self.compensator is not None,
+        )  # fmt: skip
+        return values, flags
 
     def row_parts(self, row: int) -> frozenset[str] | None:
         """Θ and r only for the rows that adapt."""
-        if self._any_adapts and not self._adapts[row if self.rows > 1 else 0]:
+        if self.adapts.any() and not self.adapts[row if self.rows > 1 else 0]:
             fixed = frozenset({"u_pd", "u_fuzzy", "e_n", "e_dot_n", "f_lower", "f_upper"})
             return fixed if self.compensator is None else fixed | {"u_e"}
         return None
@@ -233,8 +227,8 @@ def _per_row(value, rows: int, name: str) -> list:
     return values
 
 
-def _inverse_gains(f, rows: int, size: int) -> tuple[FloatArray | None, FloatArray | None]:
-    """F⁻¹ per row: (rows, 1, size) diagonals if every F is diagonal, else (rows, 1, size, size) transposed."""
+def _inverse_gains(f, rows: int, size: int) -> FloatArray:
+    """F⁻¹ per row: (rows, size) diagonals if every F is diagonal, else (rows, size, size) transposed."""
     matrices = []
     for g in _per_row(f, rows, "F") if isinstance(f, (list, tuple)) else [f] * rows:
         g = np.asarray(g, dtype=float)
@@ -246,5 +240,5 @@ def _inverse_gains(f, rows: int, size: int) -> tuple[FloatArray | None, FloatArr
         matrices.append(np.linalg.inv(g))
     inverse = np.array(matrices)
     if all(np.array_equal(m, np.diag(np.diag(m))) for m in matrices):
-        return np.diagonal(inverse, axis1=-2, axis2=-1)[:, None, :].copy(), None
-    return None, np.swapaxes(inverse, -1, -2)[:, None]
+        return np.diagonal(inverse, axis1=-2, axis2=-1).copy()
+    return np.swapaxes(inverse, -1, -2).copy()

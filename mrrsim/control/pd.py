@@ -7,25 +7,30 @@ from typing import Any, ClassVar, Literal, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from mrrsim.control.laws import ControlLaw, FloatArray, Parts
+from mrrsim.control import kernels as ck
 from mrrsim.control.registry import ControllerRow, register_controller
+from mrrsim.control.runner import KernelLaw
 from mrrsim.control.schema import ControllerConfig, per_joint
+from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 
 
-class PD(ControlLaw):
+class PD(KernelLaw):
     """u_PD = Kp·e + Kd·ė per joint (4.23); Kp in N·m/rad, Kd in N·m·s/rad, each of shape (), (J,)
-    or (rows, J)."""
+    or (rows, J). Its tick is :func:`mrrsim.control.kernels.pd_tick`; after :meth:`reset`,
+    :attr:`workspace` holds Kp, Kd and u_PD per batch row."""
 
     def __init__(self, kp: ArrayLike, kd: ArrayLike) -> None:
         self.kp = np.asarray(kp, dtype=float)
         self.kd = np.asarray(kd, dtype=float)
+        self.workspace: Workspace | None = None
 
-    def torque(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
-        return self.kp * e + self.kd * e_dot
-
-    def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
-        u = self.torque(e, e_dot)
-        return u, {"u_pd": u}
+    def reset(self, batch: int, n_joints: int) -> None:
+        rows = (n_joints,)
+        values = {"kp": broadcast_rows(self.kp, batch, rows), "kd": broadcast_rows(self.kd, batch, rows)}
+        self.workspace = space = Workspace(ck.PD, {**values, "u_pd": np.zeros((batch, n_joints))})
+        layout = np.array([batch, n_joints, *space.offsets, *range(batch)], dtype=np.int64)
+        parts = {"u_pd": space.view("u_pd")}
+        self._packed([Member(np.arange(batch), ck.pd_tick, space.data, layout, parts)])
 
 
 class PDController(ControllerConfig):

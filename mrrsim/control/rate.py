@@ -17,7 +17,8 @@ class RateEstimator:
 
     ``cutoff_hz`` None gives the plain difference. Otherwise the difference is filtered by the
     exact discretisation of 1/(τs + 1), τ = 1/(2π·cutoff): y_k = y_{k−1} + α(d_k − y_{k−1}),
-    α = 1 − exp(−T/τ). The first tick after :meth:`reset` returns ``initial_rate``.
+    α = 1 − exp(−T/τ). The first tick after :meth:`reset` returns ``initial_rate``. The estimate
+    runs in the controller's kernel; this holds its settings and initial state.
     """
 
     def __init__(self, period: float, cutoff_hz: float | None = None) -> None:
@@ -28,24 +29,13 @@ class RateEstimator:
         self.period = period
         self.cutoff_hz = cutoff_hz
         self.alpha = 1.0 if cutoff_hz is None else 1.0 - np.exp(-2 * np.pi * cutoff_hz * period)
-        self._previous: FloatArray | None = None
-        self._rate: FloatArray | None = None
+        self.previous: FloatArray | None = None
+        self.rate: FloatArray | None = None
+        self.fresh = True
 
     def reset(self, q: FloatArray, initial_rate: FloatArray | None = None) -> None:
-        """Start from measured angles ``q`` (shape (B, J)) and an assumed rate (default 0)."""
-        self._previous = np.array(q, dtype=float)
-        self._rate = np.zeros_like(self._previous) if initial_rate is None else np.array(initial_rate, dtype=float)
-        self._fresh = True
-
-    def __call__(self, q: FloatArray) -> FloatArray:
-        """The rate estimate after measuring ``q`` (a new array each call)."""
-        if self._previous is None:
-            raise RuntimeError("call reset() before the first measurement")
-        if self._fresh:
-            self._fresh = False
-            self._previous = np.array(q, dtype=float)
-            return self._rate.copy()
-        difference = (q - self._previous) / self.period
-        self._previous = np.array(q, dtype=float)
-        self._rate = self._rate + self.alpha * (difference - self._rate)
-        return self._rate
+        """Start from measured angles ``q`` (shape (B, J)) and an assumed rate (default 0): the state
+        the controller's kernel (:func:`mrrsim.control.kernels.track`) then carries on from."""
+        self.previous = np.array(q, dtype=float)
+        self.rate = np.zeros_like(self.previous) if initial_rate is None else np.array(initial_rate, dtype=float)
+        self.fresh = True

@@ -44,13 +44,13 @@ class MultiSine(Reference):
             object.__setattr__(self, name, np.broadcast_to(getattr(self, name), shape).copy())
         object.__setattr__(self, "offset", np.broadcast_to(np.asarray(self.offset, dtype=float), shape[1:]).copy())
         object.__setattr__(self, "n_joints", shape[1])
-        object.__setattr__(self, "_omega", 2 * np.pi * self.frequency)
-        object.__setattr__(self, "_rate_amplitude", self.amplitude * self._omega)
+        object.__setattr__(self, "omega", 2 * np.pi * self.frequency)
+        object.__setattr__(self, "rate_amplitude", self.amplitude * self.omega)
 
     def __call__(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        arg = self._omega * np.asarray(t, dtype=float)[..., None, None] + self.phase
+        arg = self.omega * np.asarray(t, dtype=float)[..., None, None] + self.phase
         return self.offset + np.add.reduce(self.amplitude * np.sin(arg), axis=-2), np.add.reduce(
-            self._rate_amplitude * np.cos(arg), axis=-2
+            self.rate_amplitude * np.cos(arg), axis=-2
         )
 
 

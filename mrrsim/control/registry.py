@@ -22,6 +22,7 @@ from typing import Any, Callable, Hashable, NamedTuple, Sequence
 
 from mrrsim.control.laws import ControlLaw
 from mrrsim.control.schema import ControllerConfig, TuningConfig
+from mrrsim.registry import Registry
 
 
 class ControllerRow(NamedTuple):
@@ -43,7 +44,7 @@ class ControllerType:
     """What rows must share to stack into one law; None: one law per run."""
 
 
-CONTROLLERS: dict[str, ControllerType] = {}
+CONTROLLERS: Registry[ControllerType] = Registry("controller type")
 
 
 def register_controller(
@@ -57,20 +58,12 @@ def register_controller(
         raise TypeError(f"controller type {name!r}: its config must subclass ControllerConfig, got {config!r}")
     if typing.get_args(config.model_fields["type"].annotation) != (name,):
         raise ValueError(f"controller type {name!r}: {config.__name__}.type must be Literal[{name!r}]")
-    entry = ControllerType(name, config, build, stack_key)
-    known = CONTROLLERS.get(name)
-    if known is not None and known != entry:
-        raise ValueError(f"controller type {name!r} is already registered (by {known.config.__module__})")
-    CONTROLLERS[name] = entry
-    return entry
+    return CONTROLLERS.register(name, ControllerType(name, config, build, stack_key))
 
 
 def controller_type(name: str) -> ControllerType:
     """The registered type ``name``, with an error that lists the known ones."""
-    try:
-        return CONTROLLERS[name]
-    except KeyError:
-        raise ValueError(f"unknown controller type {name!r}; registered: {sorted(CONTROLLERS)}") from None
+    return CONTROLLERS.resolve(name)
 
 
 def validate_controller(value: Any) -> ControllerConfig:
@@ -78,5 +71,5 @@ def validate_controller(value: Any) -> ControllerConfig:
     if isinstance(value, ControllerConfig):
         return value
     if not isinstance(value, dict) or "type" not in value:
-        raise ValueError(f"a controller entry needs a 'type', one of {sorted(CONTROLLERS)}")
+        raise ValueError(f"a controller entry needs a 'type', one of: {CONTROLLERS.listing()}")
     return controller_type(value["type"]).config.model_validate(value)

@@ -19,7 +19,9 @@ same, around Ŵ₀ = 0:
   δ defaults to three standard deviations of r's noise (:func:`noise_band`).
 
 Every step is integrated over the control period T like the plain law (explicit Euler), so
-σ-modification alone shrinks Θ − Θ₀ by the factor (1 − Tσ/f) per tick for F = f·I.
+σ-modification alone shrinks Θ − Θ₀ by the factor (1 − Tσ/f) per tick for F = f·I. The
+modifications run inside the fuzzy-PD kernel (:func:`mrrsim.control.kernels._adapt`, and
+:func:`~mrrsim.control.kernels._compensate` for Ŵ); this module holds their configs.
 """
 
 from __future__ import annotations
@@ -28,7 +30,6 @@ import math
 from typing import Annotated, Any, Literal, Sequence, Union
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
 from pydantic import Field
 
 from mrrsim.control.schema import Strict, per_joint
@@ -124,22 +125,6 @@ def sized(robust: Any, band: Sequence[float]) -> Any:
 def unsized(robust: Any) -> bool:
     """Whether ``robust`` has a dead zone whose width the run's sensor is to size."""
     return any(m.kind == "dead_zone" and m.width is None for m in as_list(robust))
-
-
-def dead_zoned(r: NDArray[np.float64], width: ArrayLike) -> NDArray[np.float64]:
-    """r_δ = sign(r)·max(|r| − δ, 0): what the law sees of r through a dead zone of width δ."""
-    return np.sign(r) * np.maximum(np.abs(r) - width, 0.0)
-
-
-def projected(
-    theta: NDArray[np.float64], theta0: ArrayLike, radius: ArrayLike, axis: int | tuple[int, ...] = -1
-) -> NDArray[np.float64]:
-    """Θ put back on the ball ‖Θ − Θ₀‖ ≤ M (the norm over ``axis``) where it left it."""
-    drift = theta - theta0
-    norm = np.linalg.norm(drift, axis=axis, keepdims=True)
-    outside = norm > radius
-    scale = np.where(outside, radius, 1.0) / np.where(outside, norm, 1.0)  # no ∞/∞ where inside
-    return np.where(outside, theta0 + drift * scale, theta)
 
 
 def noise_band(

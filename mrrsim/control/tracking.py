@@ -14,10 +14,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from mrrsim.control.compiled import CompiledTracking, chosen_path, compile_tracking
-from mrrsim.control.laws import ControlLaw, JointState, Parts
+from mrrsim.control.laws import ControlLaw, Parts
 from mrrsim.control.rate import RateEstimator
 from mrrsim.control.reference import Reference
+from mrrsim.control.runner import Runner, members_of
 
 FloatArray = NDArray[np.float64]
 #: What the controller itself adds to the law's parts in :attr:`TrackingController.last`.
@@ -28,33 +28,23 @@ class TrackingController:
     """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė) (with q_meas, q̇_est and
     q̇_d as its ``state`` for a law that ``reads_state``).
 
-    ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered).
-    ``kernels``: ``"numba"`` runs each tick compiled where the law compiles
-    (:mod:`mrrsim.control.compiled`; the environment variable ``MRRSIM_KERNELS`` overrides it),
-    ``"numpy"`` on the NumPy laws. After each :meth:`step`, :attr:`last` holds what the controller
-    saw and computed (:attr:`blocks`: the same by rows, without merging a stack's parts); on the
-    compiled path these are views of buffers that the next step overwrites.
+    ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered). Each tick
+    is one kernel call per member of the law (:mod:`mrrsim.control.runner`), the reference, rate
+    estimate and errors fused into it; a user's law without a kernel is called on its rows' errors.
+    After each :meth:`step`, :attr:`last` holds what the controller saw and computed
+    (:attr:`blocks`: the same by rows, without merging a stack's parts), views of buffers that the
+    next step overwrites.
     """
 
-    def __init__(
-        self,
-        law: ControlLaw,
-        reference: Reference,
-        period: float,
-        rate_cutoff_hz: float | None = None,
-        kernels: str = "numba",
-    ):
-        chosen_path(kernels)
+    def __init__(self, law: ControlLaw, reference: Reference, period: float, rate_cutoff_hz: float | None = None):
         self.law = law
-        self.kernels = kernels
-        self.compiled: CompiledTracking | None = None
+        self.runner: Runner | None = None
         self.reference = reference
         self.period = float(period)
         self.rate = RateEstimator(period, rate_cutoff_hz)
         self.own: Parts = {}
         self.parts: Parts = {}
         self._single = False
-        self._reads_state = getattr(law, "reads_state", False)
 
     def reset(self, q_measured: ArrayLike, t: float = 0.0) -> None:
         """Start at time ``t`` from angles of shape (J,) or (B, J), assuming the robot is on the reference's rate."""
@@ -64,11 +54,8 @@ class TrackingController:
         _, qd_ref = self.reference(t)
         self.rate.reset(q, np.broadcast_to(qd_ref, q.shape))
         self.law.reset(*q.shape)
-        self.compiled = (
-            compile_tracking(self.law, self.reference, self.rate, q) if chosen_path(self.kernels) == "numba" else None
-        )
-        if self.compiled is not None:
-            self.own, self.parts = self.compiled.own, self.compiled.parts
+        self.runner = Runner(members_of(self.law, q.shape[0]), *q.shape, self.reference, self.rate)
+        self.own, self.parts = self.runner.own, self.runner.parts
 
     def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
         """Joint-side torque for angles measured at time ``t``."""
@@ -76,20 +63,10 @@ class TrackingController:
             q = q_measured if q_measured.ndim == 2 else q_measured[None]
         else:
             q = np.atleast_2d(np.asarray(q_measured, dtype=float))
-        if self.compiled is not None:
-            tau = self.compiled.step(t, q)
-            return tau[0].copy() if self._single else tau.copy()
-        q_ref, qd_ref = self.reference(t)
-        qd_est = self.rate(q)
-        e, e_dot = q_ref - q, qd_ref - qd_est
-        if self._reads_state:
-            state = JointState(q, qd_est, np.broadcast_to(qd_ref, q.shape))
-            tau, parts = self.law(e, e_dot, self.period, state=state)
-        else:
-            tau, parts = self.law(e, e_dot, self.period)
-        self.own = {"q_d": q_ref[None], "qd_d": qd_ref[None], "e": e, "e_dot": e_dot, "qd_est": qd_est, "tau": tau}
-        self.parts = parts
-        return tau[0] if self._single else tau
+        if self.runner is None:
+            raise RuntimeError("call reset() before the first step")
+        tau = self.runner.step(t, q)
+        return tau[0].copy() if self._single else tau.copy()
 
     @property
     def last(self) -> Parts:

@@ -76,15 +76,13 @@ def reference(cfg: Reference, n_joints: int) -> ReferenceTrajectory:
 
 def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> ControlLaw:
     """The law of one controller entry alone, with its tuning (the shared block and its own keys)."""
-    return controller_type(cfg.type).build([_row(config, cfg, n_joints)], n_joints)
+    return controller_type(cfg.type).build([controller_row(config, cfg, n_joints)], n_joints)
 
 
-def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None, str]:
-    """What the runs of one :class:`TrackingController` share: the reference, the control period,
-    the rate filter and the kernels' path. Runs of configs with equal keys (the points of a sweep,
-    say) share one."""
-    sim = config.sim
-    return config.reference.model_dump_json(), sim.control_period, config.sensor.rate_filter_hz, sim.kernels
+def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
+    """What the runs of one :class:`TrackingController` share: the reference, the control period
+    and the rate filter. Runs of configs with equal keys (the points of a sweep, say) share one."""
+    return config.reference.model_dump_json(), config.sim.control_period, config.sensor.rate_filter_hz
 
 
 def sensing(config: ExperimentConfig) -> Sensing:
@@ -98,7 +96,7 @@ def sensing(config: ExperimentConfig) -> Sensing:
     )
 
 
-def _row(config: ExperimentConfig, cfg: Controller, n_joints: int) -> ControllerRow:
+def controller_row(config: ExperimentConfig, cfg: Controller, n_joints: int) -> ControllerRow:
     """One controller of ``config`` as its builder sees it: its tuning, and what it sizes from the sensing resolved."""
     tuning = cfg.tuned(config.tuning)
     return ControllerRow(cfg.sensed(sensing(config), tuning, n_joints), tuning)
@@ -130,13 +128,17 @@ def _members(rows: list[ControllerRow], told: set[str]) -> list[list[int]]:
     return list(members.values())
 
 
-def _law(laws: list[list[ControllerRow]], n_joints: int) -> ControlLaw:
-    """One law over consecutive rows: each list of rows built into one law, joined by a :class:`Stack`."""
+def stacked_law(rows: list[ControllerRow], n_joints: int, told: set[str] | None = None) -> tuple[ControlLaw, list[int]]:
+    """One law for a tracking group's controller rows, as the loop runs them: the rows grouped into
+    laws (:func:`_members`), each group built into one law over consecutive rows, joined by a
+    :class:`Stack`; and the order of ``rows`` the law's rows follow."""
+    members = _members(rows, set() if told is None else told)
     built, start = [], 0
-    for rows in laws:
-        built.append((controller_type(rows[0].config.type).build(rows, n_joints), range(start, start + len(rows))))
-        start += len(rows)
-    return built[0][0] if len(built) == 1 else Stack(built)
+    for m in members:
+        law = controller_type(rows[m[0]].config.type).build([rows[i] for i in m], n_joints)
+        built.append((law, range(start, start + len(m))))
+        start += len(m)
+    return built[0][0] if len(built) == 1 else Stack(built), [i for m in members for i in m]
 
 
 def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> list[PlannedRun]:
@@ -155,17 +157,16 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
     told: set[str] = set()
     out = []
     for planned in groups.values():
-        rows = [_row(config, config.controllers[c], n_joints) for _, config, _, c in planned]
-        members = _members(rows, told)
+        rows = [controller_row(config, config.controllers[c], n_joints) for _, config, _, c in planned]
+        law, order = stacked_law(rows, n_joints, told)
         config = planned[0][1]
         controller = TrackingController(
-            _law([[rows[i] for i in m] for m in members], n_joints),
+            law,
             reference(config.reference, n_joints),
             config.sim.control_period,
             config.sensor.rate_filter_hz,
-            config.sim.kernels,
         )
-        for p, config, r, c in (planned[i] for m in members for i in m):
+        for p, config, r, c in (planned[i] for i in order):
             sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)
             noise = sensing(config).noise_std
             encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))

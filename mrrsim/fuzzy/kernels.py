@@ -1,10 +1,14 @@
-"""Compiled (numba) kernels of the fuzzy core for one input at a time: trapezoidal memberships,
-firing, and every inference engine of :data:`~mrrsim.fuzzy.engines.ENGINES`.
+"""Compiled (numba) kernels of the fuzzy core for one input at a time: every membership function
+class, firing, and every inference engine of :data:`~mrrsim.fuzzy.engines.ENGINES`.
 
-They are what a controller tick evaluates on the compiled path (:mod:`mrrsim.control.kernels`),
-where NumPy's cost per call on arrays of nine rules is most of the work. Each follows its NumPy
-counterpart operation for operation, so that the two agree to rounding (the tests hold them to
-1e-12 relative, and the KM family to the same brute-force oracles as the NumPy engines):
+They are what a controller tick evaluates (:mod:`mrrsim.control.kernels`), where NumPy's cost per
+call on arrays of nine rules would be most of the work; the batched NumPy functions of this
+package remain the library's API for large batches. Each kernel follows its NumPy counterpart
+operation for operation, so that the two agree to rounding (the tests hold them to 1e-12
+relative, and the KM family to the same brute-force oracles as the NumPy engines):
+
+- every membership function of :mod:`~mrrsim.fuzzy.membership` (:func:`membership`, by the class's
+  ``kernel_code``);
 
 - the closed forms' weights φ of (3.25)–(3.29) and of the T1 average (2.3), :mod:`~mrrsim.fuzzy.closed_form`;
 - exact KM, EKM and EIASC (Sec. 2.2), :mod:`~mrrsim.fuzzy.type_reduction`: the rules sorted
@@ -12,50 +16,33 @@ counterpart operation for operation, so that the two agree to rounding (the test
   and each algorithm's pick of the switch point;
 - the Wu–Mendel bounds (3.5)–(3.9), :mod:`~mrrsim.fuzzy.wu_mendel`.
 
-:data:`KERNELS` maps each engine's name to its kernel: an integer code and how its parameters
-become the two (p, p′) the kernels take. An engine without an entry (a user's) runs on the NumPy
-path. Numba compiles on first use and caches the machine code beside this file.
+Each engine's entry in :data:`~mrrsim.fuzzy.engines.ENGINES` names its kernel: an integer code and
+how its parameters become the two (p, p′) the kernels take. Numba compiles on first use and
+caches the machine code beside this file.
 """
 
 from __future__ import annotations
 
-from typing import Callable, Mapping
+import math
 
 import numba
 import numpy as np
 
-from mrrsim.fuzzy.membership import FloatArray
+from mrrsim.fuzzy.engines import EKM, KM, T1, TSK1, TSK4, WU_MENDEL
+from mrrsim.fuzzy.membership import (
+    Gaussian,
+    GaussianFarthestMean,
+    GaussianPlateau,
+    GeneralizedBell,
+    SectorWeight,
+    Trapezoidal,
+    VShape,
+)
 
-T1, TSK1, TSK4, TSK5, KM, EKM, EIASC, WU_MENDEL = range(8)
-
-
-def _mn(params: Mapping[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
-    return params["m"], params["n"]
-
-
-def _q(params: Mapping[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
-    """tsk2 is tsk5 and tsk3 is tsk4 with m = q, n = 1 − q, as closed_form computes them."""
-    return params["q"], 1.0 - np.asarray(params["q"], dtype=float)
-
-
-def _none(params: Mapping[str, FloatArray]) -> tuple[float, float]:
-    return 0.0, 0.0
-
-
-KERNELS: dict[str, tuple[int, Callable[[Mapping[str, FloatArray]], tuple]]] = {
-    "t1": (T1, _none),
-    "tsk1": (TSK1, _none),
-    "nie_tan": (TSK1, _none),  # for crisp consequents exactly TSK1
-    "tsk2": (TSK5, _q),
-    "tsk3": (TSK4, _q),
-    "tsk4": (TSK4, _mn),
-    "tsk5": (TSK5, _mn),
-    "km": (KM, _none),
-    "ekm": (EKM, _none),
-    "eiasc": (EIASC, _none),
-    "wu_mendel": (WU_MENDEL, _none),
-}
-"""Engine name → (kernel code, the engine's parameters → (p, p′)): m, n for the m/n engines."""
+TRAPEZOID, GAUSSIAN, PLATEAU, FARTHEST = (
+    c.kernel_code for c in (Trapezoidal, Gaussian, GaussianPlateau, GaussianFarthestMean)
+)
+BELL, V_SHAPE, SECTOR = (c.kernel_code for c in (GeneralizedBell, VShape, SectorWeight))
 
 _TINY = np.finfo(float).tiny
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -70,6 +57,37 @@ def trapezoid(x: float, inv_rise: float, rise_offset: float, inv_fall: float, fa
     mu = min(rise, fall)
     mu = max(min(mu, 1.0), 0.0)
     return mu if height == 1.0 else height * mu
+
+
+@_jit
+def membership(x: float, code: int, p) -> float:
+    """μ(x) of one set from its code and parameters ``p`` (:meth:`~mrrsim.fuzzy.membership.MembershipFunction.kernel_parameters`),
+    each formula as its class evaluates it."""
+    if code == TRAPEZOID:
+        return trapezoid(x, p[0], p[1], p[2], p[3], p[4])
+    if code == GAUSSIAN or code == PLATEAU or code == FARTHEST:
+        if code == GAUSSIAN:
+            distance, sigma, height = x - p[0], p[1], p[2]
+        else:
+            sigma, height = p[2], p[3]
+            if code == PLATEAU:
+                distance = min(x - p[0], 0.0) + max(x - p[1], 0.0)
+            else:
+                distance = x - p[1] if x < 0.5 * (p[0] + p[1]) else x - p[0]
+        z = distance / sigma
+        return height * math.exp(-0.5 * z * z)
+    if code == BELL:
+        z = abs((x - p[2]) / p[0])
+        return p[3] / (1.0 + z ** (2.0 * p[1]))
+    if code == V_SHAPE:
+        return p[2] * min(1.0, abs(x - p[0]) / p[1])
+    inner, outer, corner, low, high, shift, complement, height = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    r = abs(x)
+    g = outer * x + np.sign(x) * (inner - outer) * corner if r >= corner else inner * x
+    ratio = inner if r < 1e-12 else g / x
+    m = (high - ratio) / (high - low)
+    mu = min(max(min(max(m, 0.0), 1.0) + shift, 0.0), 1.0)
+    return height * (1.0 - mu if complement == 1 else mu)
 
 
 @_jit

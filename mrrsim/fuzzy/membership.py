@@ -21,6 +21,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+#: Floats per set in :meth:`MembershipFunction.kernel_parameters` (the widest, SectorWeight's, has 8).
+KERNEL_WIDTH = 8
 #: Inputs of at most this many values get their parameters broadcast once (see Trapezoidal).
 _BROADCAST_ONCE = 4096
 
@@ -30,6 +32,20 @@ class MembershipFunction:
 
     #: Fields that ``__post_init__`` turns into broadcast float arrays.
     _fields: ClassVar[tuple[str, ...]] = ()
+    #: The class's code in the compiled membership (:func:`mrrsim.fuzzy.kernels.membership`).
+    kernel_code: ClassVar[int]
+    #: The attributes that kernel reads, in its order (the fields unless a class says otherwise).
+    _kernel_fields: ClassVar[tuple[str, ...] | None] = None
+
+    def kernel_parameters(self) -> FloatArray:
+        """The bank's parameters as the compiled membership reads them: shape (..., :data:`KERNEL_WIDTH`),
+        the bank's own shape first, zero-padded."""
+        names = self._fields if self._kernel_fields is None else self._kernel_fields
+        values = np.broadcast_arrays(*(np.asarray(getattr(self, name), dtype=float) for name in names))
+        out = np.zeros(values[0].shape + (KERNEL_WIDTH,))
+        for k, value in enumerate(values):
+            out[..., k] = value
+        return out
 
     def _init_arrays(self) -> None:
         values = np.broadcast_arrays(*(np.asarray(getattr(self, f), dtype=float) for f in self._fields))
@@ -110,6 +126,7 @@ class Gaussian(_GaussianProfile):
     sigma: ArrayLike
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("mean", "sigma", "height")
+    kernel_code: ClassVar[int] = 1
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -138,6 +155,8 @@ class Trapezoidal(MembershipFunction):
     d: ArrayLike
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d", "height")
+    kernel_code: ClassVar[int] = 0
+    _kernel_fields: ClassVar[tuple[str, ...]] = ("_inv_rise", "_rise_offset", "_inv_fall", "_fall_offset", "height")
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -236,6 +255,7 @@ class SectorWeight(MembershipFunction):
     complement: ArrayLike = 0.0
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("inner", "outer", "corner", "low", "high", "shift", "complement", "height")
+    kernel_code: ClassVar[int] = 6
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -306,6 +326,7 @@ class VShape(MembershipFunction):
     half_width: ArrayLike
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("center", "half_width", "height")
+    kernel_code: ClassVar[int] = 5
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -342,6 +363,7 @@ class GeneralizedBell(MembershipFunction):
     c: ArrayLike
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "height")
+    kernel_code: ClassVar[int] = 4
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -415,6 +437,8 @@ class GaussianPlateau(_UncertainMeanBound):
     (1 on the interval, a Gaussian flank on either side).
     """
 
+    kernel_code: ClassVar[int] = 2
+
     def _signed_distance(self, x: FloatArray) -> FloatArray:
         return np.minimum(x - self.left_mean, 0.0) + np.maximum(x - self.right_mean, 0.0)
 
@@ -429,6 +453,8 @@ class GaussianFarthestMean(_UncertainMeanBound):
     The lower membership function of a Gaussian whose mean is uncertain in
     [left_mean, right_mean]: the minimum of the two extreme Gaussians.
     """
+
+    kernel_code: ClassVar[int] = 3
 
     def _signed_distance(self, x: FloatArray) -> FloatArray:
         midpoint = 0.5 * (self.left_mean + self.right_mean)

@@ -172,7 +172,7 @@ class RuleBase:
         order = [i for cls in classes for i, (mf, _) in enumerate(atoms) if type(mf) is cls]
         position = np.empty(len(atoms), dtype=np.intp)
         position[order] = np.arange(len(atoms))
-        self._banks = [
+        self.banks: list[tuple[MembershipFunction, np.ndarray]] = [
             (
                 cls.stack([mf for mf, _ in atoms if type(mf) is cls]),
                 np.array([j for mf, j in atoms if type(mf) is cls], dtype=np.intp),
@@ -184,7 +184,8 @@ class RuleBase:
         for i, rule in enumerate(self.antecedents):
             for j, k in enumerate(rule):
                 index[j, :, i] = position[list(term_atoms[j][k])]
-        self._input_atoms = list(index)
+        self.input_atoms = list(index)
+        """Per input, (2, M): the atom (of :attr:`banks`, in order) of rule i's lower and upper membership."""
         self.is_type1 = all(isinstance(t, MembershipFunction) for ts in self.terms for t in ts)
         self.rows: int | None = None
         """None for an ordinary base; B for one made by :meth:`stack_rows`."""
@@ -218,8 +219,8 @@ class RuleBase:
                 and b.tnorm == first.tnorm
                 and b.consequents.coefficients.shape == first.consequents.coefficients.shape
                 and b.consequents.is_interval == first.consequents.is_interval
-                and [type(bank) for bank, _ in b._banks] == [type(bank) for bank, _ in first._banks]
-                and all(np.array_equal(i, j) for (_, i), (_, j) in zip(b._banks, first._banks))
+                and [type(bank) for bank, _ in b.banks] == [type(bank) for bank, _ in first.banks]
+                and all(np.array_equal(i, j) for (_, i), (_, j) in zip(b.banks, first.banks))
             )
             if not same:
                 raise ValueError("stack_rows needs rule bases that differ only in their MF and consequent parameters")
@@ -228,14 +229,14 @@ class RuleBase:
             np.stack([b.consequents.coefficients for b in as_interval]),
             None if spreads[0] is None else np.stack(spreads),
         )
-        first._banks = [
+        first.banks = [
             (
                 type(bank)(
-                    **{f: np.stack([getattr(b._banks[g][0], f) for b in as_interval])[:, None, :] for f in bank._fields}
+                    **{f: np.stack([getattr(b.banks[g][0], f) for b in as_interval])[:, None, :] for f in bank._fields}
                 ),
                 inputs,
             )
-            for g, (bank, inputs) in enumerate(first._banks)
+            for g, (bank, inputs) in enumerate(first.banks)
         ]
         first.rows = len(bases)
         return first
@@ -248,10 +249,21 @@ class RuleBase:
     def n_rules(self) -> int:
         return int(self.antecedents.shape[0])
 
+    def kernel_atoms(self) -> tuple[FloatArray, np.ndarray]:
+        """Every atom for the compiled firing: (..., atoms, 1 + KERNEL_WIDTH) floats, each its class's
+        ``kernel_code`` then its :meth:`~mrrsim.fuzzy.membership.MembershipFunction.kernel_parameters`
+        (a row-stacked base has a leading row axis), and each atom's input (atoms,)."""
+        packed = []
+        for bank, _ in self.banks:
+            p = bank.kernel_parameters()
+            p = p.reshape((p.shape[0], -1, p.shape[-1]) if self.rows is not None else (-1, p.shape[-1]))
+            packed.append(np.concatenate([np.full(p.shape[:-1] + (1,), float(bank.kernel_code)), p], axis=-1))
+        return np.concatenate(packed, axis=-2), np.concatenate([inputs for _, inputs in self.banks])
+
     def memberships(self, x: ArrayLike) -> FloatArray:
         """Every lower and upper membership of every term, shape (..., n_atoms)."""
         x = np.asarray(x, dtype=float)
-        parts = [bank(x[..., inputs]) for bank, inputs in self._banks]
+        parts = [bank(x[..., inputs]) for bank, inputs in self.banks]
         return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=-1)
 
     def firing_interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -265,8 +277,8 @@ class RuleBase:
     def firing(self, x: ArrayLike) -> FloatArray:
         """f̲ and f̄ stacked, shape (..., 2, M): [..., 0, :] lower, [..., 1, :] upper."""
         mu = self.memberships(x)
-        f = mu[..., self._input_atoms[0]]
-        for atoms in self._input_atoms[1:]:  # T(T(μ₁, μ₂), μ₃) …: one ufunc call per input
+        f = mu[..., self.input_atoms[0]]
+        for atoms in self.input_atoms[1:]:  # T(T(μ₁, μ₂), μ₃) …: one ufunc call per input
             self._tnorm(f, mu[..., atoms], out=f)
         return f
 

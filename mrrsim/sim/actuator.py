@@ -6,24 +6,18 @@ from __future__ import annotations
 import numpy as np
 
 from mrrsim.robot import RobotReadout
+from mrrsim.sim.kernels import actuate
 
 
 class Actuator:
     """A ring of ``delay_ticks + 1`` command slots per run; :meth:`slot` is tick k's to fill."""
 
-    def __init__(
-        self, delay_ticks: int, n_runs: int, robot: RobotReadout, ctrl: np.ndarray, act, compiled: bool = False
-    ) -> None:
+    def __init__(self, delay_ticks: int, n_runs: int, robot: RobotReadout, ctrl: np.ndarray, act) -> None:
         self.delay = delay_ticks
         self.commands = np.zeros((delay_ticks + 1, n_runs, robot.n_joints))
         self.limit, self.gear = np.asarray(robot.torque_limit, dtype=float), np.asarray(robot.gear, dtype=float)
-        self.ctrl, self.act = ctrl, act
-        self._kernel = None
-        if compiled:  # the saturation and motor commands in one call (mrrsim.sim.kernels)
-            from mrrsim.sim.kernels import actuate
-
-            self._kernel, self._tau = actuate, np.zeros((n_runs, robot.n_joints))
-            self._act = np.arange(ctrl.shape[1], dtype=np.intp)[act]
+        self.ctrl, self._tau = ctrl, np.zeros((n_runs, robot.n_joints))
+        self._act = np.arange(ctrl.shape[1], dtype=np.intp)[act]
 
     def slot(self, k: int) -> np.ndarray:
         """The commands of tick k, (runs, J), N·m joint side, to be filled by the controllers."""
@@ -34,9 +28,5 @@ class Actuator:
         delayed = (
             self.commands[(k - self.delay) % len(self.commands)] if k >= self.delay else np.zeros_like(self.slot(k))
         )
-        if self._kernel is not None:
-            self._kernel(delayed, self.limit, self.gear, self.ctrl, self._act, self._tau)
-            return self._tau
-        tau = np.minimum(np.maximum(delayed, -self.limit), self.limit)
-        self.ctrl[:, self.act] = tau / self.gear
-        return tau
+        actuate(delayed, self.limit, self.gear, self.ctrl, self._act, self._tau)  # saturation and τ/gear, compiled
+        return self._tau

@@ -14,6 +14,7 @@ from typing import Callable
 
 import numpy as np
 
+from mrrsim.sim.kernels import gather
 from mrrsim.sim.trace import Trace
 
 #: Controller outputs that the Trace records in its own fields.
@@ -44,9 +45,9 @@ class TraceBuffers:
         return np.flatnonzero(self.active)
 
     def group_tick(self, g: int, k: int, rows, q_meas: np.ndarray, controller) -> None:
-        """Tick k of group g: what its encoders measured and what its controller reported, each
-        block of the controller's series copied once into the group's buffers; on the compiled
-        path, where every series is a view of the controller's workspaces, one gather per workspace."""
+        """Tick k of group g: what its encoders measured and what its controller reported: one
+        gather per workspace where every series is a view of the controller's workspaces, else each
+        block of the controller's series copied once into the group's buffers (a user's law's parts)."""
         r, own, slot = self.record, controller.own, k % self.capacity
         r["q_meas"][slot, rows], r["q_d"][slot, rows], r["qd_d"][slot, rows] = q_meas, own["q_d"], own["qd_d"]
         plan = self._plans[g]
@@ -78,7 +79,7 @@ class TraceBuffers:
             for key, shape in shapes.items()
         }
         copies = [(b, key, self.internals[g][key]) for b, (_, s) in enumerate(blocks) for key in s if key in shapes]
-        workspaces = getattr(getattr(controller, "compiled", None), "workspaces", None)
+        workspaces = getattr(getattr(controller, "runner", None), "workspaces", None)
         if not workspaces:
             return "copy", copies
         indices = [([], []) for _ in workspaces]
@@ -93,8 +94,6 @@ class TraceBuffers:
             src, dst = indices[w]
             src.append(start + np.arange(value.size))
             dst.append(columns[key] + columns_of.ravel())
-        from mrrsim.sim.kernels import gather
-
         plan = [
             (space, np.concatenate(src).astype(np.intp), np.concatenate(dst).astype(np.intp))
             for space, (src, dst) in zip(workspaces, indices)

@@ -5,20 +5,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from mrrsim.control.stack import as_slice
+from mrrsim.control.workspace import as_slice
 from mrrsim.sim.sensors import Encoder
 
 
 class ControllerGroups:
     """The runs' controllers and encoders, by group; ``group_of``/``row_of`` place each run."""
 
-    def __init__(self, runs, compiled: bool = False) -> None:
+    def __init__(self, runs) -> None:
         groups: dict[int, list[int]] = {}
         for i, run in enumerate(runs):
             groups.setdefault(id(run.controller), []).append(i)
         self.members = [as_slice(np.array(g)) for g in groups.values()]
         self.controllers = [runs[g[0]].controller for g in groups.values()]
-        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g], compiled) for g in groups.values()]
+        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
         self.sizes = [len(g) for g in groups.values()]
         self.row_of = np.empty(len(runs), dtype=np.intp)
         self.group_of = np.empty(len(runs), dtype=np.intp)

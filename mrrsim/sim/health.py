@@ -8,6 +8,7 @@ import numpy as np
 
 from mrrsim.config.experiment import SimConfig
 from mrrsim.robot import RobotReadout
+from mrrsim.sim.kernels import finite, within
 
 
 def joint_name(robot: RobotReadout, index: int) -> str:
@@ -18,25 +19,12 @@ class HealthCheck:
     """A run stops when its state turns non-finite or leaves the configured limits, or when its
     controller commands a non-finite torque (MuJoCo would zero a NaN control silently)."""
 
-    def __init__(self, settings: SimConfig, robot: RobotReadout, compiled: bool = False) -> None:
+    def __init__(self, settings: SimConfig, robot: RobotReadout) -> None:
         self.q_limit, self.qd_limit, self.robot = settings.q_limit, settings.qd_limit, robot
-        self._within = self._finite = None
-        if compiled:  # the fast paths in one call each (mrrsim.sim.kernels)
-            from mrrsim.sim.kernels import finite, within
-
-            self._within, self._finite = within, finite
 
     def unhealthy(self, q: np.ndarray, qd: np.ndarray, active: np.ndarray) -> np.ndarray | None:
         """Active runs whose state must stop them; None when every run is healthy (the fast path)."""
-        if self._within is not None and self.q_limit is not None and self.qd_limit is not None:
-            if self._within(q, qd, self.q_limit, self.qd_limit):
-                return None
-        elif (
-            self.q_limit is not None
-            and self.qd_limit is not None
-            and np.abs(q).max() <= self.q_limit  # False for NaN, which max propagates
-            and np.abs(qd).max() <= self.qd_limit
-        ):
+        if self.q_limit is not None and self.qd_limit is not None and within(q, qd, self.q_limit, self.qd_limit):
             return None
         q_ok = np.abs(q) <= self.q_limit if self.q_limit is not None else np.isfinite(q)
         qd_ok = np.abs(qd) <= self.qd_limit if self.qd_limit is not None else np.isfinite(qd)
@@ -59,7 +47,7 @@ class HealthCheck:
 
     def bad_commands(self, commands: np.ndarray, active: np.ndarray) -> np.ndarray | None:
         """Active runs with a non-finite commanded torque; None when all are finite (the fast path)."""
-        if self._finite(commands) if self._finite is not None else np.isfinite(commands.sum()):
+        if finite(commands):
             return None
         return active & ~np.isfinite(commands).all(axis=1)
 

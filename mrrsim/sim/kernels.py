@@ -1,8 +1,7 @@
 """Compiled (numba) bookkeeping of one control tick, where NumPy's cost per call on (runs, J) arrays
-is most of the loop's own work: the health checks' fast path, the encoder's quantization and the
-actuator's saturation and motor commands. Each mirrors the NumPy code it replaces
-(:mod:`~mrrsim.sim.health`, :mod:`~mrrsim.sim.sensors`, :mod:`~mrrsim.sim.actuator`); the loop
-takes them on the compiled path (``sim.kernels``, :mod:`mrrsim.control.compiled`)."""
+would be most of the loop's own work: the health checks' fast path (:mod:`~mrrsim.sim.health`),
+the encoder's quantization (:mod:`~mrrsim.sim.sensors`), the actuator's saturation and motor
+commands (:mod:`~mrrsim.sim.actuator`) and the record's gather (:mod:`~mrrsim.sim.buffers`)."""
 
 from __future__ import annotations
 

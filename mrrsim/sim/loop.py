@@ -15,10 +15,9 @@ The parts, each with one job: :class:`~mrrsim.sim.groups.ControllerGroups` (the 
 :class:`~mrrsim.sim.actuator.Actuator` (delay and saturation), :class:`~mrrsim.sim.events.PlantEvents`
 (disturbances and payload changes), :class:`~mrrsim.sim.health.HealthCheck` (when a run must
 stop) and :class:`~mrrsim.sim.buffers.TraceBuffers` with its :class:`~mrrsim.sim.buffers.BlockStream`
-(the record, and the blocks streamed to a recorder). With ``sim.kernels: numba`` (the default;
-``MRRSIM_KERNELS`` overrides it) the health checks' fast path, the encoder's rounding, the
-actuator and the record's copy of a compiled controller's series run compiled
-(:mod:`mrrsim.sim.kernels`), as the controllers do (:mod:`mrrsim.control.compiled`).
+(the record, and the blocks streamed to a recorder). The health checks' fast path, the encoder's
+rounding, the actuator and the record's gather of the controllers' series are compiled
+(:mod:`mrrsim.sim.kernels`), as the controllers are (:mod:`mrrsim.control.kernels`).
 """
 
 from __future__ import annotations
@@ -33,8 +32,7 @@ from mujoco.batch import Batch
 
 from mrrsim.config.experiment import DisturbanceConfig, PayloadChangeConfig, SimConfig
 from mrrsim.control import TrackingController
-from mrrsim.control.compiled import chosen_path
-from mrrsim.control.stack import as_slice
+from mrrsim.control.workspace import as_slice
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.actuator import Actuator
 from mrrsim.sim.buffers import BlockStream, KeptTraces, TraceBuffers
@@ -147,14 +145,13 @@ class _Loop:
         self.qpos, self.qvel, ctrl, qfrc = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
         self.qadr, self.dadr, act = (as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
         self.period, self.substeps, self.n_runs = settings.control_period, settings.substeps, len(runs)
-        compiled = chosen_path(settings.kernels) == "numba"
-        self.groups = ControllerGroups(runs, compiled)
+        self.groups = ControllerGroups(runs)
         self.groups.start(self.qpos, self.qvel, self.qadr, self.dadr)
         self.batch.forward()
         self.groups.reset(self.qpos[:, self.qadr])
-        self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act, compiled)
+        self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)
         self.events = PlantEvents(runs, self.batch, models, robot, qfrc, self.dadr)
-        self.health = HealthCheck(settings, robot, compiled)
+        self.health = HealthCheck(settings, robot)
         self.buffers = TraceBuffers(settings.n_ticks, capacity, len(runs), robot.n_joints, self.period, self.groups)
         self.ids = np.arange(len(runs))  # the active runs
 

@@ -7,6 +7,8 @@ from typing import Callable
 import numpy as np
 from numpy.typing import NDArray
 
+from mrrsim.sim.kernels import quantised
+
 FloatArray = NDArray[np.float64]
 
 
@@ -28,15 +30,13 @@ class Encoder:
         self.rng = rng
 
     @staticmethod
-    def for_rows(encoders: list[Encoder], compiled: bool = False) -> Callable[[FloatArray], FloatArray]:
-        """A function measuring row b of q (shape (B, J)) with ``encoders[b]``: one vectorised
-        rounding when no encoder adds noise and all share a resolution (or there is one), compiled
-        (:func:`mrrsim.sim.kernels.quantised`) if asked and nothing adds noise."""
+    def for_rows(encoders: list[Encoder]) -> Callable[[FloatArray], FloatArray]:
+        """A function measuring row b of q (shape (B, J)) with ``encoders[b]``: one rounding when no
+        encoder adds noise and all share a resolution (or there is one), compiled
+        (:func:`mrrsim.sim.kernels.quantised`) where nothing adds noise."""
         first = encoders[0]
         if len(encoders) == 1 or all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
-            if compiled and first.noise_std == 0 and first.resolution is not None:
-                from mrrsim.sim.kernels import quantised
-
+            if first.noise_std == 0 and first.resolution is not None:
                 return lambda q: quantised(q, first.resolution)
             return first
         return lambda q: np.stack([e(row) for e, row in zip(encoders, q)])
