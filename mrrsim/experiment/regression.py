@@ -5,7 +5,9 @@ scripts/update_golden.py."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
+from typing import Sequence
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment.suite import run_suite
@@ -13,20 +15,27 @@ from mrrsim.resources import configs_dir
 
 #: One period of the 0.05 Hz reference: all ten runs of the paper suite, short.
 OVERRIDES = ["sim.duration=20"]
-#: Relative tolerance on each MSE. Runs are bit-identical on one machine and path; this leaves
-#: room for another CPU's rounding or the other kernels' path (sim.kernels), where a one-ulp
-#: difference can flip an encoder count. Measured on the NumPy path: Kp = 150 one ulp up
-#: (150.00000000000003) moves the perpendicular T1 varying joint 2 MSE by 0.35 % (its dead zone
-#: switches adaptation on and off at a threshold) and T1 fixed joint 2 by 0.013 %; the compiled
-#: path moves T1 fixed joint 2 by 0.019 %. 1 % is above those and below the controllers' differences.
-RTOL = 1e-2
+#: Each cell's tolerance is its measured rounding sensitivity times SAFETY, and at least FLOOR.
+#: The sensitivity is the largest relative move of that MSE when Kp or Kd moves one ulp up or down
+#: (:data:`ROUNDING_PROBES`): runs are bit-identical on one machine, and a one-ulp difference (another
+#: CPU's rounding) can flip an encoder count, which moves a cell whose dead zone switches adaptation
+#: on and off at a threshold far more than the others (perpendicular T1 varying joint 2: 0.35 %).
+SAFETY = 4.0
+FLOOR = 1e-4
+#: The paper's Kp = 150 and Kd = 15, each one ulp up and one ulp down.
+ROUNDING_PROBES = [
+    f"tuning.{key}={value!r}"
+    for key, base in (("kp", 150.0), ("kd", 15.0))
+    for value in (math.nextafter(base, math.inf), math.nextafter(base, -math.inf))
+]
+
+Cells = dict[str, dict[str, list[float]]]
 
 
-def current_mse(kernels: str = "numba") -> dict[str, dict[str, list[float]]]:
-    """robot -> controller -> MSE per joint (deg²) of the short paper suite, its controllers on
-    the ``kernels`` path (sim.kernels)."""
-    config = load_experiment(configs_dir() / "paper.yaml", [*OVERRIDES, f"sim.kernels={kernels}"])
-    out: dict[str, dict[str, list[float]]] = {}
+def current_mse(overrides: Sequence[str] = ()) -> Cells:
+    """robot -> controller -> MSE per joint (deg²) of the short paper suite, with ``overrides``."""
+    config = load_experiment(configs_dir() / "paper.yaml", [*OVERRIDES, *overrides])
+    out: Cells = {}
     for r in run_suite(config, progress=False):
         if r.metrics is None:
             raise RuntimeError(f"regression run {r.robot} / {r.controller} failed: {r.failure}")
@@ -34,10 +43,27 @@ def current_mse(kernels: str = "numba") -> dict[str, dict[str, list[float]]]:
     return out
 
 
+def tolerances(mse: Cells) -> Cells:
+    """Each cell's relative tolerance: max(FLOOR, SAFETY × its largest relative move under
+    :data:`ROUNDING_PROBES`), from one short suite per probe."""
+    moved = [current_mse([probe]) for probe in ROUNDING_PROBES]
+    return {
+        robot: {
+            name: [
+                max(FLOOR, SAFETY * max(abs(p[robot][name][j] - v) / abs(v) for p in moved))
+                for j, v in enumerate(values)
+            ]
+            for name, values in controllers.items()
+        }
+        for robot, controllers in mse.items()
+    }
+
+
 def differences(
-    current: dict, golden: dict, rtol: float = RTOL
+    current: Cells, golden: Cells, rtol: Cells
 ) -> list[tuple[str, str, int, float | None, float | None, bool]]:
-    """(robot, controller, joint, golden, current, ok) for every MSE in either."""
+    """(robot, controller, joint, golden, current, ok) for every MSE in either, each within its
+    cell's relative tolerance in ``rtol``."""
     rows = []
     for robot in sorted(set(golden) | set(current)):
         for name in sorted(set(golden.get(robot, {})) | set(current.get(robot, {}))):
@@ -45,7 +71,8 @@ def differences(
             for j in range(max(len(g or []), len(c or []))):
                 gv = g[j] if g is not None and j < len(g) else None
                 cv = c[j] if c is not None and j < len(c) else None
-                ok = gv is not None and cv is not None and abs(cv - gv) <= rtol * abs(gv) + 1e-12
+                tol = rtol.get(robot, {}).get(name, [])
+                ok = gv is not None and cv is not None and j < len(tol) and abs(cv - gv) <= tol[j] * abs(gv) + 1e-12
                 rows.append((robot, name, j + 1, gv, cv, ok))
     return rows
 
@@ -65,17 +92,21 @@ def diff_table(rows: list[tuple[str, str, int, float | None, float | None, bool]
     return "\n".join(lines)
 
 
-def read_golden(path: Path) -> dict:
-    return json.loads(path.read_text())["mse_deg2"]
+def read_golden(path: Path) -> tuple[Cells, Cells]:
+    """The golden MSEs and each cell's relative tolerance."""
+    doc = json.loads(path.read_text())
+    return doc["mse_deg2"], doc["rtol"]
 
 
-def write_golden(path: Path, mse: dict) -> None:
+def write_golden(path: Path, mse: Cells, rtol: Cells) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
         "about": "MSE (deg²) of configs/paper.yaml with "
         + ", ".join(OVERRIDES)
         + "; refresh with scripts/update_golden.py",
-        "rtol": RTOL,
+        "tolerance": f"per cell, relative: max({FLOOR:g}, {SAFETY:g} x the largest relative move of that MSE over "
+        f"the short suite run with {', '.join(ROUNDING_PROBES)} (Kp and Kd one ulp up and down))",
+        "rtol": rtol,
         "mse_deg2": mse,
     }
     path.write_text(json.dumps(doc, indent=2) + "\n")
