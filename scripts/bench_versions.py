@@ -1,29 +1,71 @@
-"""Compare the paper suite's cost on two source trees: scripts/bench_loop.py run on each in turn,
-interleaved, so that both see the same machine load.
+"""Compare the closed loop's cost on two source trees: one probe run on each in turn, interleaved,
+so that both see the same machine load.
 
     git worktree add /tmp/old <commit>
-    python scripts/bench_versions.py --old /tmp/old --new . --repeats 9
+    python scripts/bench_versions.py --old /tmp/old --new . --repeats 7
 
-Each repeat runs the tree's own ``scripts/bench_loop.py --repeats INNER`` once per tree (old first,
-then new, alternating the order every repeat) with that tree first on PYTHONPATH, and reads its
-suite wall time and its suite / floor ratio. Prints the per-tree medians and the median of new/old ratio pairs.
+Each repeat runs :data:`PROBE` once per tree (old first, then new, alternating the order every
+repeat) in a fresh process with that tree first on PYTHONPATH. The probe uses only what both
+trees have (``load_experiment``, ``run_suite``, ``robot_model``, ``control_law``,
+``TrackingController``) and times, medians of ``--inner``: the paper suite, the physics floor (the
+same models in one mujoco.batch.Batch, no controller), their ratio, and one controller tick for
+two joints of PD, IT2 fixed and IT2 varying. Prints the per-tree medians and the median of the
+paired new/old ratios.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
-import re
 import statistics
 import subprocess
 import sys
 from pathlib import Path
 
-#: bench_loop's lines before the compiled path (suite wall; floor wall and suite / floor) and since
-#: (suite wall, ÷ replay, ÷ floor; floor wall).
-SUITE = re.compile(r"^paper suite \(mrrsim run, recording off\)\s+([\d.]+)", re.M)
-FLOOR = re.compile(r"^physics floor \(same Batch, no controller\)\s+([\d.]+)\s+([\d.]+)", re.M)
-COMPILED = re.compile(r"^paper suite, compiled \(numba\), recording off\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", re.M)
+PROBE = """
+import json, statistics, sys, time
+from mujoco.batch import Batch
+from mrrsim.config import load_experiment
+from mrrsim.control import TrackingController
+from mrrsim.experiment import run_suite
+from mrrsim.experiment.build import control_law, reference, robot_model
+from mrrsim.resources import configs_dir
+
+duration, inner, ticks = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
+config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={duration}"])
+settings, n = config.sim, len(config.controllers)
+models = [robot_model(r) for r in config.robots]
+
+def timed(fn):
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+def floor():
+    batch = Batch(models[0], len(models) * n, nthread=settings.threads, persistent=True)
+    batch.set_models([m for m in models for _ in range(n)])
+    for _ in range(settings.n_ticks):
+        batch.step(nstep=settings.substeps)
+
+run_suite(config, progress=False)  # the kernels compiled or loaded, the models cached
+out = {"suite": [], "floor": [], "suite/floor": []}
+for _ in range(inner):
+    s, f = timed(lambda: run_suite(config, progress=False)), timed(floor)
+    out["suite"].append(s), out["floor"].append(f), out["suite/floor"].append(s / f)
+ref = reference(config.reference, 2)
+q = ref(0.0)[0] + 0.01
+for name in ("PD", "IT2 fixed", "IT2 varying"):
+    cfg = next(c for c in config.controllers if c.name == name)
+    controller = TrackingController(control_law(cfg, config, 2), ref, settings.control_period)
+    def steps():
+        controller.reset(q)
+        for k in range(ticks):
+            controller.step(k * settings.control_period, q)
+    steps()
+    out[f"tick {name} (us)"] = [timed(steps) / ticks * 1e6 for _ in range(inner)]
+print(json.dumps({k: statistics.median(v) for k, v in out.items()}))
+"""
 
 
 def own_data(tree: Path) -> None:
@@ -37,44 +79,39 @@ def own_data(tree: Path) -> None:
             link.symlink_to(Path("..") / name)
 
 
-def measure(tree: Path, duration: float, inner: int) -> tuple[float, float, float]:
-    """(suite s, floor s, suite / floor) of one bench_loop run on ``tree``'s sources (its medians
-    over ``inner`` interleaved repeats)."""
+def measure(tree: Path, duration: float, inner: int, ticks: int) -> dict[str, float]:
+    """The probe's medians on ``tree``'s sources."""
     own_data(tree)
     env = {**os.environ, "PYTHONPATH": f"{tree.resolve()}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    script = tree.resolve() / "scripts" / "bench_loop.py"
-    cmd = [sys.executable, str(script), "--repeats", str(inner), "--duration", str(duration), "--ticks", "300"]
-    out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=tree).stdout
-    suite, floor, compiled = SUITE.search(out), FLOOR.search(out), COMPILED.search(out)
-    if compiled is not None and floor is not None:
-        return float(compiled.group(1)), float(floor.group(1)), float(compiled.group(3))
-    if suite is None or floor is None:
-        raise RuntimeError(f"unexpected bench_loop output on {tree}:\n{out}")
-    return float(suite.group(1)), float(floor.group(1)), float(floor.group(2))
+    cmd = [sys.executable, "-c", PROBE, str(duration), str(inner), str(ticks)]
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=tree)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", type=Path, required=True, help="source tree of the old code")
     parser.add_argument("--new", type=Path, default=Path("."), help="source tree of the new code")
-    parser.add_argument("--repeats", type=int, default=9)
+    parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--duration", type=float, default=60.0)
-    parser.add_argument(
-        "--inner", type=int, default=1, help="repeats inside each bench_loop run (its median; 3 steadies a noisy machine)"
-    )
+    parser.add_argument("--inner", type=int, default=3, help="repeats inside each probe (its median)")
+    parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency measurement")
     args = parser.parse_args()
-    rows: dict[str, list[tuple[float, float, float]]] = {"old": [], "new": []}
+    rows: dict[str, list[dict[str, float]]] = {"old": [], "new": []}
     for k in range(args.repeats):
         order = ("old", "new") if k % 2 == 0 else ("new", "old")
         for name in order:
-            rows[name].append(measure(getattr(args, name), args.duration, args.inner))
-        print(f"repeat {k + 1}: " + ", ".join(f"{n} {rows[n][-1][2]:.3f}" for n in ("old", "new")), flush=True)
-    print(f"\n{'tree':<6} {'suite (s)':>10} {'floor (s)':>10} {'suite/floor':>12}   median of {args.repeats}")
-    for name in ("old", "new"):
-        suite, floor, ratio = (statistics.median(v) for v in zip(*rows[name]))
-        print(f"{name:<6} {suite:10.2f} {floor:10.2f} {ratio:12.3f}")
-    pairs = [n[2] / o[2] for n, o in zip(rows["new"], rows["old"])]
-    print(f"\nnew / old suite-floor ratio: median {statistics.median(pairs):.3f} (target <= 1.03)")
+            rows[name].append(measure(getattr(args, name), args.duration, args.inner, args.ticks))
+        print(
+            f"repeat {k + 1}: " + ", ".join(f"{n} {rows[n][-1]['suite/floor']:.3f}" for n in ("old", "new")), flush=True
+        )
+    keys = list(rows["old"][0])
+    print("\n| what | old | new | median of new/old pairs |\n| --- | ---: | ---: | ---: |")
+    for key in keys:
+        old, new = (statistics.median(r[key] for r in rows[n]) for n in ("old", "new"))
+        paired = statistics.median(n[key] / o[key] for n, o in zip(rows["new"], rows["old"]))
+        print(f"| {key} | {old:.3f} | {new:.3f} | {paired:.3f} |")
+    print(f"\n{args.repeats} interleaved repeats; target: suite/floor and ticks, new/old ≤ 1.05")
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ import yaml
 
 from mrrsim.config import standard_robot
 from mrrsim.resources import configs_dir
-from mrrsim.robot import LinkFrames, build
+from mrrsim.robot import build, link_frames
 
 SHOT = Path(__file__).resolve().parent.parent / "logs" / "browser" / "mrrsim_view_web.png"
 VIEWPORT = {"width": 1600, "height": 900}
@@ -65,7 +65,7 @@ def robot_colour_pixels(image: np.ndarray) -> dict[str, int]:
     model = build(standard_robot("parallel"))[0]
     hsv = _hsv(_region(image, VIEW_3D))
     counts = {}
-    for geom in LinkFrames.from_model(model).geoms:
+    for geom in link_frames(model).geoms:
         h, s, _ = colorsys.rgb_to_hsv(*geom.rgba[:3])
         if s < 0.4 or geom.type not in (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CYLINDER):
             continue

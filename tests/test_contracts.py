@@ -148,20 +148,54 @@ def test_an_unknown_sink_is_refused_before_anything_is_written(tmp_path):
 #: docs/architecture.md's ranks: a layer imports only layers of a lower rank.
 RANKS = {
     "resources": 0,
-    "fuzzy": 0,
-    "control": 1,
-    "robot": 1,
-    "config": 2,
-    "sim": 3,
-    "robustness": 3,
-    "analysis": 4,
-    "record": 4,
-    "stability": 5,
+    "frames": 0,
+    "plots": 0,
+    "registry": 0,
+    "fuzzy": 1,
+    "control": 2,
+    "robot": 2,
+    "config": 3,
+    "sim": 4,
+    "robustness": 4,
+    "stability": 4,
+    "analysis": 5,
+    "record": 5,
     "experiment": 6,
     "sweep": 7,
     "tune": 8,
     "cli": 9,
 }
+
+#: What a layer must not import even where the ranks would allow it (docs/architecture.md lists the
+#: same): (layer, module prefix, why).
+FORBIDDEN = [
+    ("fuzzy", "mujoco", "the fuzzy core knows nothing of robots"),
+    ("control", "mujoco", "a controller runs the same in the simulator and on a robot"),
+    ("sim", "mcap", "the loop knows no file format"),
+    ("sim", "rerun", "the loop knows no file format"),
+    ("sim", "foxglove", "the loop knows no file format"),
+    ("record", "mrrsim.robot", "record writes the frames and poses it is handed (mrrsim.frames)"),
+    ("record", "mrrsim.control", "record writes what it is handed"),
+    ("stability", "mrrsim.record", "stability returns results; its plots use mrrsim.plots"),
+    ("stability", "mrrsim.robot", "stability builds on fuzzy; its UUB takes PlantBounds"),
+    ("stability", "mrrsim.sim", "stability builds on fuzzy, not on the simulator"),
+    ("robustness", "mrrsim.record", "robustness returns results"),
+    ("robustness", "mrrsim.robot", "robustness builds on fuzzy"),
+    ("robustness", "mrrsim.sim", "robustness builds on fuzzy, not on the simulator"),
+]
+
+
+def _imports() -> list[tuple[Path, str, str]]:
+    """(file, its layer, an absolute module it imports) for every import in mrrsim, at module level or inside a function."""
+    package = Path(__file__).resolve().parent.parent / "mrrsim"
+    out = []
+    for path in package.rglob("*.py"):
+        layer = path.relative_to(package).parts[0].removesuffix(".py")
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [node.module] if isinstance(node, ast.ImportFrom) and node.module and not node.level else []
+            names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            out += [(path.relative_to(package), layer, name) for name in names]
+    return out
 
 
 def test_no_layer_imports_a_layer_above_it():
@@ -172,19 +206,58 @@ def test_no_layer_imports_a_layer_above_it():
     layers -= {"__init__", "__pycache__", "models", "configs"}
     assert layers == set(RANKS), "a layer is missing from RANKS (and docs/architecture.md)"
     upward = []
-    for path in package.rglob("*.py"):
-        parts = path.relative_to(package).parts
-        layer = parts[0].removesuffix(".py")
-        if layer == "__init__":
-            continue
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else []
-            names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
-            for name in names:
-                other = name.split(".")[1] if name.startswith("mrrsim.") else None
-                if other in RANKS and other != layer and RANKS[other] >= RANKS[layer]:
-                    upward.append(f"{path.relative_to(package)} imports {name}")
+    for path, layer, name in _imports():
+        other = name.split(".")[1] if name.startswith("mrrsim.") else None
+        if layer != "__init__" and other in RANKS and other != layer and RANKS[other] >= RANKS[layer]:
+            upward.append(f"{path} imports {name}")
     assert not upward, upward
     text = (package.parent / "docs" / "architecture.md").read_text()
     for layer, rank in RANKS.items():
         assert f"| {rank} | `mrrsim.{layer}` |" in text, layer
+
+
+def test_no_layer_makes_a_forbidden_import():
+    """The forbidden imports, each with its reason; docs/architecture.md lists every one."""
+    found = [
+        f"{path} imports {name}: {why}"
+        for path, layer, name in _imports()
+        for banned_layer, prefix, why in FORBIDDEN
+        if layer == banned_layer and (name == prefix or name.startswith(prefix + "."))
+    ]
+    assert not found, found
+    text = (Path(__file__).resolve().parent.parent / "docs" / "architecture.md").read_text()
+    for layer, prefix, _ in FORBIDDEN:
+        assert f"| `{layer}` | `{prefix}` |" in text, (layer, prefix)
+
+
+#: Each registry's contract test: a test (by its name, in tests/) that runs every entry.
+CONTRACTS = {
+    "inference engine": "test_every_engine_evaluates_any_batch_shape",
+    "t-norm": "test_every_tnorm_fires_the_kernel_as_the_rule_base_does",
+    "controller type": "test_every_controller_type_validates_builds_runs_and_stacks",
+    "robot module": "test_every_robot_module_compiles_and_each_parameter_override_reaches_the_model",
+    "recording sink": "test_every_recording_sink_writes_every_tick_that_its_formats_reader_reads_back",
+    "stability case": "test_every_stability_case_has_a_shipped_config_and_the_case_interface",
+}
+
+
+def test_every_registry_is_one_registry_type_with_its_contract_test():
+    """Every extension point is a mrrsim.registry.Registry (so: duplicate names refused, unknown
+    names answered with the listing), and each has a contract test over all its entries."""
+    import mrrsim.cli  # noqa: F401  (imports every layer, so every registry is made)
+    from mrrsim.registry import REGISTRIES, Registry
+
+    assert set(REGISTRIES) == set(CONTRACTS)
+    sources = "\n".join(p.read_text() for p in Path(__file__).resolve().parent.rglob("test_*.py"))
+    for what, test in CONTRACTS.items():
+        assert f"def {test}(" in sources, f"the {what} registry's contract test {test} is missing"
+    demo = Registry("demo entry")
+    try:
+        demo.register("a", 1)
+        demo.register("a", 1)  # the same entry again: a module imported twice
+        with pytest.raises(ValueError, match="demo entry 'a' is registered already"):
+            demo.register("a", 2)
+        with pytest.raises(ValueError, match=r"unknown demo entry 'b'; registered: a"):
+            demo.resolve("b")
+    finally:
+        REGISTRIES.pop("demo entry")

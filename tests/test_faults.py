@@ -30,7 +30,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.sweep import run_sweep
 from mrrsim.record import RunHeader
 from mrrsim.record.channels import channel_fields
-from mrrsim.robot import LinkFrames, build
+from mrrsim.robot import build, link_frames
 from mrrsim.experiment.build import robot_description
 
 PAPER = configs_dir() / "paper.yaml"
@@ -234,7 +234,7 @@ def test_a_sink_that_hits_a_full_disk_raises_once_naming_its_file_and_logs_nothi
         progress=False,
     )
     model = build(robot_description("parallel"))[0]
-    frames = LinkFrames.from_model(model)
+    frames = link_frames(model)
     header = RunHeader(
         "parallel / PD", "t/parallel__pd", {"run": {"robot": "parallel"}}, frames, frames.rest_position(model, 0), 1.0
     )

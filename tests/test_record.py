@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder, recording_stem
-from mrrsim.robot import LinkFrames
+from mrrsim.robot import link_frames
 from mrrsim.record.reader import read_run
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
@@ -294,7 +294,7 @@ def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_t
     assert set(three_d["topics"]) == {"/scene", "/tf"} <= topics
     assert parents == {"world", "joint1"} and three_d["followTf"] == "world"
     model = _models(*recorded[:2])[0]
-    np.testing.assert_allclose(three_d["cameraState"]["target"], LinkFrames.from_model(model).rest_position(model, 0))
+    np.testing.assert_allclose(three_d["cameraState"]["target"], link_frames(model).rest_position(model, 0))
 
 
 def test_mcap_metadata_holds_the_config_and_versions(recorded):
@@ -355,7 +355,7 @@ def test_every_rrd_has_its_entities_and_the_traces_values(recorded):
                 _, theta = _series(chunks[f"/joint{j}/theta"], "Scalars:scalars")
                 np.testing.assert_array_equal(theta, trace.controller["theta"][:, j - 1])
         # The 3D robot: every MJCF geom under its link, and the links' poses every 2nd tick.
-        frames = LinkFrames.from_model(model)
+        frames = link_frames(model)
         geoms = {f"/robot/{g.link}/{g.name.replace('/', '_')}" for g in frames.geoms}
         assert geoms <= set(chunks) and len(geoms) == model.ngeom
         want_pos, _ = _kinematics(model, trace.q[::2])
@@ -419,7 +419,7 @@ def test_link_poses_match_mujoco_on_every_standard_robot():
     rng = np.random.default_rng(3)
     for name in ("parallel", "perpendicular", "three_joint"):
         model = build(standard_robot(name))[0]
-        frames = LinkFrames.from_model(model)
+        frames = link_frames(model)
         q = rng.uniform(-np.pi, np.pi, (50, len(frames.names)))
         pos, quat = frames.poses(model, q)
         want_pos, want_quat = _kinematics(model, q)
@@ -631,7 +631,7 @@ def test_the_default_blueprint_frames_the_whole_swing_and_views_theta_and_the_fi
     for result, model in zip(results, _models(config, results)):
         if result.controller != "IT2 varying":
             continue
-        frames = LinkFrames.from_model(model)
+        frames = link_frames(model)
         plan = blueprint(2, frames.rest_position(model, 0), float(model.stat.extent))
         views, stack = [], [plan.root_container]
         while stack:

@@ -495,19 +495,19 @@ import mujoco  # noqa: E402
 
 from mrrsim.config import standard_robot  # noqa: E402
 from mrrsim.robot import build  # noqa: E402
-from mrrsim.robot.bounds import DynamicsBounds, dynamics_bounds  # noqa: E402
-from mrrsim.stability.uub import uub  # noqa: E402
+from mrrsim.robot.bounds import dynamics_bounds  # noqa: E402
+from mrrsim.stability.uub import PlantBounds, uub  # noqa: E402
 
 
 def test_uub_a_and_b_by_hand():
     """(4.47)-(4.48) with round numbers: A = −10 + 2·2 + 1 = −5, B = 2·2 + 1·1 + 0.5 + 3 + 0.1 + 0.2 = 8.8."""
-    result = uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [20.0, 20.0], [10.0, 10.0], 1.0, 2.0, 0.1, 0.2)
+    result = uub(PlantBounds(2.0, 1.0, 0.5, 3.0), [20.0, 20.0], [10.0, 10.0], 1.0, 2.0, 0.1, 0.2)
     assert result.A == pytest.approx(-5.0) and result.B == pytest.approx(8.8) and result.bounded
     assert result.R == pytest.approx(1.76) and result.error_bound == pytest.approx(0.88)
-    unbounded = uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [200.0, 200.0], [10.0, 10.0], 1.0, 2.0)
+    unbounded = uub(PlantBounds(2.0, 1.0, 0.5, 3.0), [200.0, 200.0], [10.0, 10.0], 1.0, 2.0)
     assert not unbounded.bounded and unbounded.R is None
     with pytest.raises(ValueError, match="positive"):
-        uub(DynamicsBounds(2.0, 9.0, 1.0, 0.5, 3.0), [20.0, 0.0], [10.0, 10.0], 1.0, 2.0)
+        uub(PlantBounds(2.0, 1.0, 0.5, 3.0), [20.0, 0.0], [10.0, 10.0], 1.0, 2.0)
 
 
 def test_dynamics_bounds_hold_at_random_poses_and_match_the_model():

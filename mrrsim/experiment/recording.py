@@ -22,7 +22,7 @@ from mrrsim.record.files import MiB, write_atomic
 from mrrsim.record.channels import channel_fields
 from mrrsim.record.foxglove_layout import LAYOUT, TORQUE_PARTS, layout
 from mrrsim.record.interrupts import deferred_interrupt
-from mrrsim.robot import LinkFrames
+from mrrsim.robot import link_frames
 from mrrsim.sim import Trace
 
 
@@ -31,7 +31,7 @@ def layout_json(models: list[mujoco.MjModel], torque_parts: tuple[str, ...] = TO
     JSON: a column per joint of the robot with the most, the camera on that robot's first joint,
     ``torque_parts`` plotted beside τ."""
     models = list({id(m): m for m in models}.values())  # the runs on one robot share its model
-    frames = [LinkFrames.from_model(m) for m in models]
+    frames = [link_frames(m) for m in models]
     k = max(range(len(models)), key=lambda i: len(frames[i].names))
     view = layout(
         len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent), torque_parts
@@ -154,7 +154,7 @@ class SuiteRecorder:
                     "config": {"json": self._config_json},
                     "versions": self._versions,
                 }
-                frames = LinkFrames.from_model(model)
+                frames = link_frames(model)
                 header = RunHeader(
                     name=f"{robot} / {controller}",
                     recording_id=f"{self.directory.name}/{slug(robot)}__{slug(controller)}",

@@ -16,7 +16,7 @@ from mrrsim.experiment.coriolis_fit import CoriolisFit, fit_compensator
 from mrrsim.experiment.suite import robot_labels
 from mrrsim.robot import RobotReadout, build
 from mrrsim.robot.bounds import DynamicsBounds, dynamics_bounds
-from mrrsim.stability.uub import UubResult, uub
+from mrrsim.stability.uub import PlantBounds, UubResult, uub
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,7 +55,19 @@ def experiment_uub(config: ExperimentConfig, epsilon: float | None = None) -> li
         )
         kp, kd = (per_joint(getattr(config.tuning, k), n_joints, f"tuning.{k}") for k in ("kp", "kd"))
         results = [
-            (case, eps, uub(bounds, kp, kd, rate_peak, acceleration_peak, float(np.linalg.norm(torque)), eps))
+            (
+                case,
+                eps,
+                uub(
+                    PlantBounds(bounds.M_B, bounds.F_B, bounds.K_B, bounds.G_B),
+                    kp,
+                    kd,
+                    rate_peak,
+                    acceleration_peak,
+                    float(np.linalg.norm(torque)),
+                    eps,
+                ),
+            )
             for case, eps in cases
         ]
         out.append(UubRow(label, bounds, results, fit))

@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from mrrsim.registry import Registry
+
 TNorm = np.ufunc
 
-#: The algebraic product (the one the thesis's examples use) and the minimum.
-TNORMS: dict[str, TNorm] = {"product": np.multiply, "minimum": np.minimum}
+#: The algebraic product (the one the thesis's examples use) and the minimum; the compiled firing
+#: (mrrsim.control.kernels) takes both.
+TNORMS: Registry[TNorm] = Registry("t-norm")
+TNORMS.register("product", np.multiply)
+TNORMS.register("minimum", np.minimum)
 
 
 def resolve_tnorm(name: str) -> TNorm:
     """The t-norm called ``name``, with an error that lists the known ones."""
-    try:
-        return TNORMS[name]
-    except KeyError:
-        raise ValueError(f"unknown t-norm {name!r}; expected one of {sorted(TNORMS)}") from None
+    return TNORMS.resolve(name)

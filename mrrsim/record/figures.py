@@ -28,80 +28,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+from mrrsim.plots import legend_outside, save, series_figure  # noqa: E402
 from mrrsim.record.results import slug  # noqa: E402
 
 FloatArray = NDArray[np.float64]
-
-
-def _save(fig, path: Path, also: Sequence[str] = ()) -> Path:
-    """Write ``path`` (PNG) and, for each suffix in ``also`` (".svg", ".pdf"), the same figure in
-    that vector format beside it; the PNG's path."""
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    for suffix in also:
-        fig.savefig(path.with_suffix(suffix), metadata=_STABLE.get(suffix))
-    plt.close(fig)
-    return path
-
-
-#: Vector files without their creation date, so that the same figure gives the same bytes.
-_STABLE = {".svg": {"Date": None}, ".pdf": {"CreationDate": None}}
-
-
-def _legend_outside(ax, **kwargs) -> None:
-    """The legend to the right of the axes, where it covers no data."""
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8, **kwargs)
-
-
-def series_figure(
-    path: Path,
-    t: FloatArray,
-    series: dict[str, FloatArray],
-    title: str,
-    ylabel: str,
-    xlabel: str = "time (s)",
-    difference_from: str | None = None,
-    also: Sequence[str] = (),
-) -> Path:
-    """One plot of several named series against t (time in s, or a sample index with ``xlabel``).
-    With ``difference_from`` (a series' name), a second panel below shows every other series minus
-    that one, where curves that overlie each other at full scale come apart. ``also``: see :func:`_save`."""
-    rows = 2 if difference_from in series and len(series) > 1 else 1
-    fig, axes = plt.subplots(rows, 1, figsize=(9, 3.6 * rows), squeeze=False, sharex=True)
-    ax = axes[0, 0]
-    for k, (name, values) in enumerate(series.items()):
-        ax.plot(t[: len(values)], values, label=name, linewidth=1.0, color=f"C{k % 10}")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    _legend_outside(ax)
-    if rows == 2:
-        base, low = series[difference_from], axes[1, 0]
-        for k, (name, values) in enumerate(series.items()):
-            if name != difference_from:
-                n = min(len(values), len(base))
-                low.plot(
-                    t[:n], values[:n] - base[:n], label=f"{name} − {difference_from}", linewidth=1.0, color=f"C{k % 10}"
-                )
-        low.set_ylabel(f"difference from {difference_from}")
-        low.grid(True, alpha=0.3)
-        _legend_outside(low)
-    axes[-1, 0].set_xlabel(xlabel)
-    return _save(fig, path, also)
-
-
-def region_figure(
-    path: Path, x: FloatArray, y: FloatArray, regions: dict[str, np.ndarray], xlabel: str, ylabel: str, title: str
-) -> Path:
-    """Where on an (x, y) grid each named boolean region (shape (len(y), len(x))) holds, side by side."""
-    fig, axes = plt.subplots(1, len(regions), figsize=(4.2 * len(regions), 3.8), squeeze=False, sharey=True)
-    for ax, (name, region) in zip(axes[0], regions.items()):
-        ax.pcolormesh(x, y, region.astype(float), cmap="Greens", vmin=0, vmax=1.25, shading="nearest")
-        ax.set_title(f"{name}: {int(region.sum())}/{region.size}", fontsize=9)
-        ax.set_xlabel(xlabel)
-    axes[0, 0].set_ylabel(ylabel)
-    fig.suptitle(title, fontsize=10)
-    return _save(fig, path)
 
 
 def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str, also: Sequence[str] = ()) -> Path:
@@ -126,9 +56,9 @@ def theta_figure(path: Path, t: FloatArray, theta: FloatArray, title: str, also:
         ax.set_ylabel(f"joint {j + 1}: Θ − Θ(0)")
         ax.grid(True, alpha=0.3)
     axes[0, 0].set_title(title)
-    _legend_outside(axes[0, 0], ncol=2)
+    legend_outside(axes[0, 0], ncol=2)
     axes[-1, 0].set_xlabel("time (s)")
-    return _save(fig, path, also)
+    return save(fig, path, also)
 
 
 def write_figures(
@@ -218,6 +148,6 @@ def drift_figure(
     for j in range(n_joints):
         axes[0, j].set_title(f"joint {j + 1}")
         axes[-1, j].set_xlabel("time (min)")
-    _legend_outside(axes[0, -1])
+    legend_outside(axes[0, -1])
     fig.suptitle(title, fontsize=10)
-    return _save(fig, path, also)
+    return save(fig, path, also)

@@ -53,8 +53,7 @@ from mcap.reader import make_reader
 
 from mrrsim.record.channels import VECTOR, json_schema
 from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
-from mrrsim.robot import BASE, LinkFrames, LinkPoses
-from mrrsim.robot.kinematics import rotate
+from mrrsim.frames import BASE, LinkFrames, LinkPoses, rotate
 
 TOPICS = {"joint_state": "/joint_state", "control": "/control", "controller": "/controller"}
 TF_TOPIC = "/tf"

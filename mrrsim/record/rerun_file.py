@@ -36,7 +36,7 @@ import rerun.blueprint as rrb  # noqa: E402
 
 from mrrsim.record.channels import Groups  # noqa: E402
 from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink  # noqa: E402
-from mrrsim.robot import LinkFrames  # noqa: E402
+from mrrsim.frames import LinkFrames  # noqa: E402
 
 TIMELINE = "sim_time"
 APPLICATION = "mrrsim"

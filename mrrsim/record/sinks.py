@@ -17,7 +17,8 @@ from typing import Callable, Protocol
 import numpy as np
 
 from mrrsim.record.channels import Groups
-from mrrsim.robot import LinkFrames, LinkPoses
+from mrrsim.frames import LinkFrames, LinkPoses
+from mrrsim.registry import Registry
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,7 +88,7 @@ class SinkType:
     free space before it starts assumes."""
 
 
-SINKS: dict[str, SinkType] = {}
+SINKS: Registry[SinkType] = Registry("recording sink")
 
 
 def register_sink(
@@ -96,18 +97,14 @@ def register_sink(
     """Make ``name`` usable in ``record.sinks``; a run's file is ``<robot>__<controller><suffix>``,
     of about ``bytes_per_tick`` bytes per control tick and joint."""
     if name in SINKS:
-        raise ValueError(f"sink {name!r} is already registered")
+        raise ValueError(f"recording sink {name!r} is registered already")
     if not suffix.startswith(".") or any(s.suffix == suffix for s in SINKS.values()):
         raise ValueError(f"sink {name!r}: suffix {suffix!r} must start with '.' and be unused")
     if not bytes_per_tick > 0:
         raise ValueError(f"sink {name!r}: bytes_per_tick must be > 0, got {bytes_per_tick}")
-    SINKS[name] = entry = SinkType(name, suffix, open, read_times, bytes_per_tick)
-    return entry
+    return SINKS.register(name, SinkType(name, suffix, open, read_times, bytes_per_tick))
 
 
 def sink_type(name: str) -> SinkType:
     """The registered sink ``name``, or an error that lists the registered ones."""
-    try:
-        return SINKS[name]
-    except KeyError:
-        raise ValueError(f"unknown recording sink {name!r}; registered: {', '.join(sorted(SINKS))}") from None
+    return SINKS.resolve(name)

@@ -1,4 +1,4 @@
-"""Robots assembled from modules: descriptions, MJCF assembly, model readouts, link kinematics.
+"""Robots assembled from modules: descriptions, MJCF assembly, model readouts, link frames.
 
 ``MUJOCO_GL`` defaults to ``disable`` here: mrrsim uses dm_control only to compose MJCF, and
 its import would otherwise try to open an X display for rendering.
@@ -18,18 +18,14 @@ from mrrsim.robot.assembly import (  # noqa: E402
     write_model,
 )
 from mrrsim.robot.description import Mount, RobotDescription  # noqa: E402
-from mrrsim.robot.kinematics import BASE, LinkFrames, LinkGeom, LinkPoses  # noqa: E402
+from mrrsim.robot.kinematics import link_frames  # noqa: E402
 from mrrsim.robot.modules import MODULES  # noqa: E402
 from mrrsim.robot.readout import JointReadout, RobotReadout  # noqa: E402
 from mrrsim.robot.scene import scene_xml  # noqa: E402
 
 __all__ = [
-    "BASE",
     "MODULES",
     "JointReadout",
-    "LinkFrames",
-    "LinkGeom",
-    "LinkPoses",
     "Mount",
     "RobotBuildError",
     "RobotDescription",
@@ -37,6 +33,7 @@ __all__ = [
     "assemble",
     "build",
     "compile_xml",
+    "link_frames",
     "parameter_table",
     "scene_xml",
     "to_xml",

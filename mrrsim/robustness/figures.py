@@ -16,13 +16,8 @@ import numpy as np  # noqa: E402
 
 from mrrsim.config.robustness import FunctionExample, PlantExample  # noqa: E402
 from mrrsim.fuzzy import FuzzySystem  # noqa: E402
+from mrrsim.plots import save  # noqa: E402
 from mrrsim.robustness.allowable import allowable_deviations  # noqa: E402
-
-
-def _save(fig, path: Path) -> Path:
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
 
 
 def function_figure(example: FunctionExample, result, directory: Path, truth: Callable, stem: str = "") -> Path:
@@ -56,7 +51,7 @@ def function_figure(example: FunctionExample, result, directory: Path, truth: Ca
         axes[-1][j].grid(alpha=0.3)
     axes[-1][0].legend(fontsize=8)
     fig.suptitle(f"{example.title or example.name}\nallowable input deviation per point (R is its minimum)")
-    return _save(fig, directory / f"{stem or example.name}_allowances.png")
+    return save(fig, directory / f"{stem or example.name}_allowances.png", tight=False)
 
 
 def plant_figure(example: PlantExample, found, directory: Path) -> Path:
@@ -75,4 +70,4 @@ def plant_figure(example: PlantExample, found, directory: Path) -> Path:
     bottom.set_xlabel("k")
     bottom.grid(alpha=0.3)
     fig.suptitle(f"{example.title or example.name}: models fed u(k)(1 + {delta:g})")
-    return _save(fig, directory / f"{example.name}_plant.png")
+    return save(fig, directory / f"{example.name}_plant.png", tight=False)

@@ -108,7 +108,7 @@ class CarReport:
 
     def plot(self, directory: Path) -> list[Path]:
         """Figs. 3.10–3.12: position x₁, angle x₀ and steering u of both controllers."""
-        from mrrsim.record.figures import series_figure
+        from mrrsim.plots import series_figure
 
         case, runs = self.case, self.runs
         k = np.arange(len(next(iter(runs.values())).x), dtype=float)

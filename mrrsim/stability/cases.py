@@ -9,6 +9,7 @@ from pydantic import BaseModel
 
 from mrrsim.config import ConfigError, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
+from mrrsim.registry import Registry
 from mrrsim.stability import car_case, chua_case, pendulum_case, siso_case
 
 
@@ -21,19 +22,18 @@ class CaseResult(Protocol):
 
 
 #: kind -> (config schema, analyse(case) -> CaseResult)
-CASES: dict[str, tuple[type[BaseModel], Callable[[Any], CaseResult]]] = {
-    "siso": (SisoStabilityCase, siso_case.analyse),
-    "pendulum": (PendulumCase, pendulum_case.analyse),
-    "car": (TsCase, car_case.analyse),
-    "chua": (TsCase, chua_case.analyse),
-}
+CASES: Registry[tuple[type[BaseModel], Callable[[Any], CaseResult]]] = Registry("stability case")
+CASES.register("siso", (SisoStabilityCase, siso_case.analyse))
+CASES.register("pendulum", (PendulumCase, pendulum_case.analyse))
+CASES.register("car", (TsCase, car_case.analyse))
+CASES.register("chua", (TsCase, chua_case.analyse))
 
 
 def run_case(data: Any, source: str) -> tuple[str, CaseResult]:
     """Validate and analyse one case: its name and its result."""
     kind = data.get("kind") if isinstance(data, dict) else None
     if kind not in CASES:
-        raise ConfigError(f"{source}: kind: {kind!r} is not a stability case; one of {sorted(CASES)}")
+        raise ConfigError(f"{source}: kind: {kind!r} is not a stability case; one of: {CASES.listing()}")
     schema, analyse = CASES[kind]
     case = validate(data, schema, source)
     return case.name, analyse(case)

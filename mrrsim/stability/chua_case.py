@@ -151,7 +151,7 @@ class ChuaReport:
 
     def plot(self, directory: Path) -> list[Path]:
         """Figs. 3.14–3.15: x₁(t) under both controllers, whole run and after the switch-on."""
-        from mrrsim.record.figures import series_figure
+        from mrrsim.plots import series_figure
 
         case, runs = self.case, self.runs
         t = next(iter(runs.values())).t

@@ -62,7 +62,7 @@ class PendulumReport:
 
     def plot(self, directory: Path) -> list[Path]:
         """Fig. 3.6 (the first initial angle) and Fig. 3.7 (all of them), x₁(t) per controller."""
-        from mrrsim.record.figures import series_figure
+        from mrrsim.plots import series_figure
 
         case, paths = self.case, []
         for k, x0 in enumerate(case.initial_angles):

@@ -172,7 +172,7 @@ class SisoReport:
 
     def plot(self, directory: Path) -> list[Path]:
         """Fig. 3.3's responses, and the certified (m′, n′) region under each certificate."""
-        from mrrsim.record.figures import region_figure, series_figure
+        from mrrsim.plots import region_figure, series_figure
 
         case = self.case
         k = np.arange(1, len(next(iter(self.responses.values()))) + 1, dtype=float)

@@ -19,7 +19,16 @@ import dataclasses
 
 import numpy as np
 
-from mrrsim.robot.bounds import DynamicsBounds
+
+@dataclasses.dataclass(frozen=True)
+class PlantBounds:
+    """The plant's bounds that (4.47)–(4.48) use: M_B = max ‖M(q)‖ (kg·m²), F_B the viscous
+    friction bound (N·m·s/rad), K_B the Coulomb friction bound (N·m) and G_B = max ‖G(q)‖ (N·m)."""
+
+    M_B: float
+    F_B: float
+    K_B: float
+    G_B: float
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,7 +58,7 @@ class UubResult:
 
 
 def uub(
-    bounds: DynamicsBounds,
+    bounds: PlantBounds,
     kp: np.ndarray,
     kd: np.ndarray,
     qd_max: float,

@@ -1,4 +1,4 @@
-"""The registry of module kinds. A new kind is one file here plus one entry in ``MODULES``."""
+"""The registry of module kinds. A new kind is one file here plus one registration line below."""
 
 from mrrsim.robot.modules._kind import ModuleKind, ModuleParams, Parameter
 from mrrsim.robot.modules.base import BASE
@@ -6,6 +6,10 @@ from mrrsim.robot.modules.joint import JOINT
 from mrrsim.robot.modules.link import LINK
 from mrrsim.robot.modules.payload import PAYLOAD
 
-MODULES: dict[str, ModuleKind] = {kind.name: kind for kind in (BASE, JOINT, LINK, PAYLOAD)}
+from mrrsim.registry import Registry
+
+MODULES: Registry[ModuleKind] = Registry("robot module")
+for _kind in (BASE, JOINT, LINK, PAYLOAD):
+    MODULES.register(_kind.name, _kind)
 
 __all__ = ["MODULES", "ModuleKind", "ModuleParams", "Parameter"]
