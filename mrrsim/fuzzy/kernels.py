@@ -28,7 +28,7 @@ import math
 import numba
 import numpy as np
 
-from mrrsim.fuzzy.engines import EKM, KM, T1, TSK1, TSK4, WU_MENDEL
+from mrrsim.fuzzy.engines import EIASC, EKM, KM, T1, TSK1, TSK4, WU_MENDEL  # noqa: F401  (EIASC: the else branches)
 from mrrsim.fuzzy.membership import (
     Gaussian,
     GaussianFarthestMean,
