@@ -3,7 +3,7 @@
     python scripts/build_models.py
 
 Writes models/mrr_<configuration>.xml and models/mrr_<configuration>_scene.xml for each
-standard configuration. tests/test_robot_models.py fails if the committed files differ from
+standard configuration. tests/robot/test_robot_models.py fails if the committed files differ from
 what this produces.
 """
 

@@ -5,7 +5,7 @@
 
 Runs configs/paper.yaml over one period (mrrsim.experiment.regression), and once more per
 rounding probe (Kp and Kd one ulp up and down) to measure each cell's tolerance, then rewrites
-tests/golden/paper_short.json, printing what moved. Commit the new file with a message that says
+tests/experiment/golden/paper_short.json, printing what moved. Commit the new file with a message that says
 why the numbers changed.
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 
 from mrrsim.experiment.regression import current_mse, diff_table, differences, read_golden, tolerances, write_golden
 
-GOLDEN = Path(__file__).resolve().parent.parent / "tests" / "golden" / "paper_short.json"
+GOLDEN = Path(__file__).resolve().parent.parent / "tests" / "experiment" / "golden" / "paper_short.json"
 
 
 def main() -> None:

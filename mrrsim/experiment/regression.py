@@ -1,5 +1,5 @@
 """The CI regression on MSE: configs/paper.yaml over one period of its reference, against a
-committed golden file (tests/golden/paper_short.json), refreshed on purpose by
+committed golden file (tests/experiment/golden/paper_short.json), refreshed on purpose by
 scripts/update_golden.py."""
 
 from __future__ import annotations

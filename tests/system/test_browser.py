@@ -24,7 +24,7 @@ from mrrsim.config import standard_robot
 from mrrsim.resources import configs_dir
 from mrrsim.robot import build, link_frames
 
-SHOT = Path(__file__).resolve().parent.parent / "logs" / "browser" / "mrrsim_view_web.png"
+SHOT = Path(__file__).resolve().parents[2] / "logs" / "browser" / "mrrsim_view_web.png"
 VIEWPORT = {"width": 1600, "height": 900}
 #: Where Rerun 0.41 puts the default blueprint's views in a 1600×900 page, px (x0, x1, y0, y1): its
 #: sources/blueprint panel takes x < 200, the selection panel x > 1300, the time panel y > 750; the
@@ -102,6 +102,7 @@ def _short_run(tmp_path: Path) -> Path:
     return run
 
 
+@pytest.mark.slow
 def test_the_web_viewer_shows_the_robot_and_plotted_data_in_a_real_browser(tmp_path):
     from playwright.sync_api import sync_playwright
 

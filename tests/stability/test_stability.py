@@ -114,6 +114,7 @@ def test_checker_margins_are_the_smallest_eigenvalues():
         check(lmis, np.ones((2, 3)))
 
 
+@pytest.mark.slow
 def test_the_thesis_p_satisfies_its_lmis_but_not_the_loop():
     """Table 3.1's P pass (3.85)-(3.87), as the thesis says; on the loop itself V = xᵀPx rises
     (falsified by simulation), while the vertex certificate's P makes it fall everywhere."""
@@ -139,6 +140,7 @@ def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
         assert len(found.margins) == 1 + 3 * 3 + 8 * 6 + 10 * 9
 
 
+@pytest.mark.slow
 def test_dpp_search_gives_the_same_verdicts_as_solving_afresh():
     for certificate, make_lmis in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
         search = TuningSearch(CASE_A, Weights(0.1, 0.1), certificate)
@@ -182,6 +184,7 @@ def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsifi
     assert result.passed and result.worst_ratio < 1
 
 
+@pytest.mark.slow
 def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cli):
     out = mrrsim_cli(
         "stability",
@@ -352,6 +355,7 @@ def test_rise_and_settling_times_against_the_linearised_solution():
     assert response.settling == pytest.approx(brentq(lambda t: x1(t) - 0.00002, 1, 6), abs=2e-3)
 
 
+@pytest.mark.slow
 def test_case_b_reproduces_table_3_2_qualitatively():
     """The linear controller loses the pendulum beyond 0.7854 rad; T1, nonlinear and IT2 hold it
     at every angle; the IT2 controller rises faster than T1 everywhere (the thesis's claim)."""
@@ -407,6 +411,7 @@ def test_case_c_reproduces_3_142_to_3_144():
         assert run.settling is not None and np.abs(run.u).max() <= np.pi / 3 + 1e-12
 
 
+@pytest.mark.slow
 def test_case_d_p_3_150_and_both_controllers_stop_the_oscillation():
     case = _ts_case("case_d")
     report = chua_case.analyse(case)
@@ -565,6 +570,7 @@ def test_algorithm1_recovers_a_plant_up_to_the_scale_of_m_and_n():
         regressors(fl, fu[:, :1], x)
 
 
+@pytest.mark.slow
 def test_bad_stability_configs_name_what_is_wrong(mrrsim_cli):
     folder = configs_dir() / "stability"
     for name, setting, message in (

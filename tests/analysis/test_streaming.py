@@ -145,6 +145,7 @@ def _peak(perpendicular, duration: float, keep_every) -> int:
         tracemalloc.stop()
 
 
+@pytest.mark.slow
 def test_a_decimated_or_unkept_run_takes_memory_that_does_not_grow_with_its_length(perpendicular):
     """Peak traced memory of the same runs over 5 s and 30 s: flat when nothing is kept, and
     when the kept trace is decimated to the same length (60 s every 12th tick, 10 s every 2nd);

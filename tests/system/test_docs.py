@@ -5,7 +5,7 @@ from pathlib import Path
 from mrrsim.analysis.errata import errata_markdown
 from mrrsim.config.reference import reference_markdown
 
-DOCS = Path(__file__).resolve().parent.parent / "docs"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
 def test_config_reference_is_current():

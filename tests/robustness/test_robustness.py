@@ -232,6 +232,7 @@ def test_design_procedure_on_example_1_part_a_data():
         fit_type1(np.ones((3, 1)), np.ones(4), 2)
 
 
+@pytest.mark.slow
 def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tmp_path):
     from mrrsim.resources import configs_dir
 
@@ -309,6 +310,7 @@ def test_one_input_r_is_the_inverse_of_the_steepest_slope_as_the_thesis_prints()
     np.testing.assert_allclose(r[0], 1 / slopes.max(), rtol=1e-3)  # at the sampled points
 
 
+@pytest.mark.slow
 def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrsim_cli, tmp_path):
     """Example 4 Part B: the true response is the plant's; an accurate fit's error at δ is the
     plant's own response to f(u(1 + δ)) − f(u) (the true function deviated, an oracle); the

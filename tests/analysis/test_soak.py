@@ -55,6 +55,7 @@ def _soak(*overrides: str) -> dict:
     return {(c.controller, c.joint): c for c in checks}
 
 
+@pytest.mark.slow
 def test_a_noisy_run_drifts_with_the_plain_law_and_holds_with_the_paper_default():
     """Four minutes at 0.1°, joint 2 (the payload's): with the plain gradient law both varying
     controllers' Θ keep growing (≥ 25 % per minute) and their RMS torque is twice PD's; with

@@ -30,7 +30,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 
 PAPER = configs_dir() / "paper.yaml"
-TESTS = Path(__file__).parent
+TESTS = Path(__file__).resolve().parents[1]
 TRACE_FIELDS = ("t", "q", "qd", "q_meas", "q_d", "qd_d", "tau", "tau_cmd", "tau_d")
 #: The law's parts each paper controller reports: PD only its own, fixed fuzzy no Θ, varying all.
 _FIXED = ("u_pd", "u_fuzzy", "f_lower", "f_upper", "e_n", "e_dot_n")
@@ -540,6 +540,7 @@ def test_sigint_mid_run_leaves_finished_recordings_and_incomplete_results(tmp_pa
     assert len(set(ticks.values())) == 1 and next(iter(ticks.values())) < 60000
 
 
+@pytest.mark.slow
 def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_recordings_alone(tmp_path, mrrsim_cli):
     common = ("run", str(PAPER), "--quiet", "--set", "sim.duration=1")
     bare = mrrsim_cli(*common, "--logs", str(tmp_path / "bare"), "--no-record")
@@ -660,6 +661,7 @@ def test_the_default_blueprint_frames_the_whole_swing_and_views_theta_and_the_fi
             assert angles.max() < 25.0, (result.robot, angles.max())  # a 50° cone: within Rerun's field of view
 
 
+@pytest.mark.slow
 def test_extra_figure_formats_write_every_figure_also_as_svg_and_pdf(tmp_path, mrrsim_cli):
     """``record.extra_figure_formats``: beside each PNG, an SVG that an XML parser reads as SVG of
     the PNG's proportions with the curves in it as paths, and a PDF with its header and trailer."""

@@ -71,6 +71,7 @@ def _same_runs(seconds: float) -> dict[str, object]:
     return {r.controller: r for r in run_suite(config, progress=False)}
 
 
+@pytest.mark.slow
 def test_a_killed_run_reads_plots_and_recovers_up_to_its_last_block(tmp_path):
     """SIGKILL 3 s (simulated) into a 600 s suite: results.json holds the metrics to the last checkpoint, each
     MCAP reads (streaming) up to its last flushed block, equal tick by tick to the same runs made
@@ -166,6 +167,7 @@ def test_an_unwritable_logs_directory_is_refused_before_anything_runs(tmpfs):
         run_sweep(configs_dir() / "sweeps" / "mn_grid.yaml", out=read_only / "sweep", progress=False)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("leave_kib", [0, 4096], ids=["full", "nearly-full"])
 def test_a_disk_that_fills_mid_run_stops_the_recordings_once_and_the_run_finishes(tmpfs, leave_kib):
     """Another process fills the disk once recording has begun, to the last byte or to 4 MiB: the

@@ -182,6 +182,7 @@ def test_budgets_are_equal_and_a_resumed_study_equals_an_uninterrupted_one(tmp_p
     assert [s.evaluations for s in more.summaries] == [11, 11]  # a larger budget continues both equally
 
 
+@pytest.mark.slow
 def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_study(tmp_path):
     """A real SIGKILL of ``mrrsim tune`` once some evaluations are stored (the journal may end in
     a torn line, trials stay RUNNING): run again, its trials equal an uninterrupted study's."""
@@ -278,6 +279,7 @@ def test_a_changed_search_is_refused_on_resume(tmp_path):
         run_tune(_write(tmp_path, tune), out=tmp_path / "out", progress=False)
 
 
+@pytest.mark.slow
 def test_two_drivers_sharing_one_storage_spend_exactly_the_budget(tmp_path):
     """Two `mrrsim tune` processes on one SQLite URL, at the same time: each study ends with
     exactly its budget of evaluations between them, and the output says the study was shared."""

@@ -131,6 +131,7 @@ def test_same_seed_gives_identical_results():
     assert not np.array_equal(a[0].trace.q_meas, c[0].trace.q_meas)
 
 
+@pytest.mark.slow
 def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     """`mrrsim run` prints the tables and writes config.yaml, results.json and table.md; a second
     run never reuses the first one's directory."""
@@ -160,6 +161,7 @@ def test_validate_command(mrrsim_cli, tmp_path):
     assert bad.returncode == 2 and "sim.delay_ticks: Input should be greater than or equal to 0" in bad.stderr
 
 
+@pytest.mark.slow
 def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
     """`mrrsim compare A B`: MSE of both runs per joint, B − A, and PIm."""
     for kp in ("150", "300"):

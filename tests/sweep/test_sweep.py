@@ -140,6 +140,7 @@ def test_a_diverging_point_is_recorded_with_its_reason_and_the_sweep_goes_on(tmp
     assert len(csv_lines) == 1 + 6 and csv_lines[0].startswith("point,kp,robot,controller,status,failure")
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_and_a_running_scheduler_give_the_in_process_results(tmp_path, monkeypatch):
     from distributed import LocalCluster
 
@@ -161,6 +162,7 @@ def test_dask_local_cluster_and_a_running_scheduler_give_the_in_process_results(
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_summary_intervals_by_hand_and_the_sweep_command(tmp_path, mrrsim_cli):
     from scipy import stats
 
