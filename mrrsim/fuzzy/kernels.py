@@ -165,7 +165,8 @@ def _exact(ys, centroids, maximise: bool) -> float:
 @_jit
 def _ekm(ys, centroids, maximise: bool) -> float:
     """EKM from k = round(M/1.7) (y_r) or round(M/2.4) (y_l), moving to the better bracket
-    y_k ≤ y ≤ y_{k+1} while the centroid improves (type_reduction._ekm)."""
+    y_k ≤ y ≤ y_{k+1} while the centroid improves, then to a better neighbour after a near-tie
+    (type_reduction._ekm)."""
     m = ys.size
     k_max = centroids.size
     k = int(np.round(m / (1.7 if maximise else 2.4)))
@@ -187,6 +188,15 @@ def _ekm(ys, centroids, maximise: bool) -> float:
         if not better:
             break
         k, y = k_new, y_new
+    for _ in range(m):  # a near-tie: step to a neighbouring switch point while it improves (type_reduction._ekm)
+        moved = False
+        for step in (-1, 1):
+            k_new = min(max(k + step, 1), k_max)
+            y_new = centroids[k_new - 1]
+            if (y_new > y) if maximise else (y_new < y):
+                k, y, moved = k_new, y_new, True
+        if not moved:
+            break
     return y
 
 

@@ -120,7 +120,9 @@ def _ekm(s: _Sorted, maximise: bool) -> tuple[FloatArray, IntArray]:
     In exact arithmetic every KM step improves the centroid until the bracket holds. In
     floating point a centroid can round onto a tied yᵏ, where two brackets hold; both are
     tried and a move is taken only if it improves the centroid, so k cannot cycle or stall
-    on the wrong side of a tie.
+    on the wrong side of a tie. A centroid can also round just past a yᵏ it equals in exact
+    arithmetic (a near-tie), so that the bracket it gives is the current k on the wrong side;
+    since the centroid is unimodal in k, k then steps to a neighbour while that improves it.
     """
     m = s.y.shape[-1]
     k_max = s.centroids.shape[-1]
@@ -136,6 +138,16 @@ def _ekm(s: _Sorted, maximise: bool) -> tuple[FloatArray, IntArray]:
         if not better.any():
             break
         k, y = np.where(better, k_new, k), np.where(better, y_new, y)
+    for _ in range(m):
+        moved = False
+        for step in (-1, 1):
+            k_new = np.clip(k + step, 1, k_max)
+            y_new = np.take_along_axis(s.centroids, k_new - 1, axis=-1)
+            better = y_new > y if maximise else y_new < y
+            if better.any():
+                k, y, moved = np.where(better, k_new, k), np.where(better, y_new, y), True
+        if not moved:
+            break
     return y[..., 0], k[..., 0]
 
 

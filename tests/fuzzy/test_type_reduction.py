@@ -172,6 +172,19 @@ def _compiled(code):
     return reduce
 
 
+def test_ekm_steps_off_a_near_tie_on_both_paths():
+    """A centroid that rounds just past the yᵏ it equals: y_l's first EKM step lands at
+    −1.6249999999999998, which brackets its own k = 2 beside y = −1.625; the true y_l = −2.0
+    (rule 4 alone at its upper firing) is at k = 1, by brute force. Found by hypothesis."""
+    lo = np.array([0.0, 0.0, 0.0, 1.7134795099814562e-91])
+    up = np.array([0.8217238014116868, 0.0, 0.0, 1.401298464324817e-45])
+    y_left, y_right = np.array([-1.625, 0.0, 0.0, -2.0]), np.array([1.625, 0.0, 0.0, 2.0])
+    assert brute_force_interval(lo, up, y_left, y_right) == (-2.0, 2.0)
+    numpy = enhanced_karnik_mendel(lo, up, y_left, y_right)
+    assert (numpy.y_left, numpy.y_right) == (-2.0, 2.0)
+    assert _compiled(kernels.EKM)(lo, up, y_left, y_right).tolist() == [-2.0, 2.0]
+
+
 @pytest.mark.parametrize("code", [kernels.KM, kernels.EKM, kernels.EIASC], ids=["km", "ekm", "eiasc"])
 @given(box=any_box(), data=st.data())
 def test_compiled_kernels_equal_brute_force_over_all_corners(code, box, data):
