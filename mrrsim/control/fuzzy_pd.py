@@ -145,7 +145,8 @@ class FuzzyPD(KernelLaw):
     def reset(self, batch: int, n_joints: int) -> None:
         if self.rows not in (1, batch):
             raise ValueError(f"a law of {self.rows} controller rows cannot run a batch of {batch}")
-        values, flags = self._values(batch, n_joints)
+        atoms, atom_inputs = self.rule_base.kernel_atoms()
+        values, flags = self._values(batch, n_joints, atoms)
         comp = self.compensator
         if comp is not None:
             comp_values, comp_flags = comp.segments(batch, n_joints)
@@ -153,7 +154,6 @@ class FuzzyPD(KernelLaw):
         sizes = (int(flags.get(k, 0)) for k in ("atoms", "rules", "joints", "pairs", "features"))
         values["scratch"] = np.zeros(sum(ck.scratch_sizes(*sizes)))
         self.workspace = space = Workspace(ck.FUZZY, values)
-        atom_inputs = self.rule_base.kernel_atoms()[1]
         rule_atoms = np.stack(self.rule_base.input_atoms).ravel()  # (input, lower/upper, rule)
         header = [int(flags.get(name, 0)) for name in ck.FUZZY_FLAGS]
         layout = np.array([*header, *space.offsets, *atom_inputs, *rule_atoms, *range(batch)], dtype=np.int64)
@@ -168,14 +168,14 @@ class FuzzyPD(KernelLaw):
         keys += ["r", "theta"] if self.adapts.any() else []
         return keys + ["u_fuzzy"] + (["u_e"] if self.compensator is not None else [])
 
-    def _values(self, nb: int, j_n: int) -> tuple[dict, dict]:
+    def _values(self, nb: int, j_n: int, atoms: FloatArray) -> tuple[dict, dict]:
         """The segments of :data:`~mrrsim.control.kernels.FUZZY` (every parameter broadcast to nb
-        rows, Θ = Θ₀, zeroed parts) and the header's flags, without the compensator's."""
+        rows, Θ = Θ₀, zeroed parts; ``atoms`` the rule base's packed atoms) and the header's flags,
+        without the compensator's."""
         code, engine_params = self.engine.kernel
         p, p_prime = engine_params(self.params)
         a = self.rule_base.consequents.coefficients  # (rows, M, 3)
         m_n, two_m = a.shape[-2], self.theta0.shape[1]
-        atoms = self.rule_base.kernel_atoms()[0]
         per_joint = {k: broadcast_rows(v, nb, (j_n,)) for k, v in (
             ("kp", self.kp), ("kd", self.kd), ("gain", self.gain), ("e_scale", self.e_scale),
             ("e_dot_scale", self.e_dot_scale), ("lam", self.lam), ("dead_zone", self.dead_zone),
