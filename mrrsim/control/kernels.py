@@ -230,7 +230,11 @@ def _fire(
     values[layout[E_N] + own], values[layout[E_DOT_N] + own] = x0, x1
     for a in range(n_atoms):
         p = layout[ATOMS] + (b * n_atoms + a) * ATOM_WIDTH
-        mu[a] = fk.membership(x0 if atom_input[a] == 0 else x1, int(values[p]), values[p + 1 : p + ATOM_WIDTH])
+        x, code = x0 if atom_input[a] == 0 else x1, int(values[p])
+        if code == fk.TRAPEZOID:  # the shipped sets: the small function inlines, the general one does not
+            mu[a] = fk.trapezoid(x, values[p + 1], values[p + 2], values[p + 3], values[p + 4], values[p + 5])
+        else:
+            mu[a] = fk.membership(x, code, values, p + 1)
     minimum = layout[MINIMUM_TNORM] != 0
     for i in range(m_n):
         lo, up = mu[rule_atoms[i]], mu[rule_atoms[m_n + i]]

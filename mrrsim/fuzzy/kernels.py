@@ -60,28 +60,29 @@ def trapezoid(x: float, inv_rise: float, rise_offset: float, inv_fall: float, fa
 
 
 @_jit
-def membership(x: float, code: int, p) -> float:
-    """μ(x) of one set from its code and parameters ``p`` (:meth:`~mrrsim.fuzzy.membership.MembershipFunction.kernel_parameters`),
+def membership(x: float, code: int, p, at: int) -> float:
+    """μ(x) of one set from its code and parameters ``p[at:]`` (:meth:`~mrrsim.fuzzy.membership.MembershipFunction.kernel_parameters`),
     each formula as its class evaluates it."""
     if code == TRAPEZOID:
-        return trapezoid(x, p[0], p[1], p[2], p[3], p[4])
+        return trapezoid(x, p[at], p[at + 1], p[at + 2], p[at + 3], p[at + 4])
     if code == GAUSSIAN or code == PLATEAU or code == FARTHEST:
         if code == GAUSSIAN:
-            distance, sigma, height = x - p[0], p[1], p[2]
+            distance, sigma, height = x - p[at], p[at + 1], p[at + 2]
         else:
-            sigma, height = p[2], p[3]
+            left, right, sigma, height = p[at], p[at + 1], p[at + 2], p[at + 3]
             if code == PLATEAU:
-                distance = min(x - p[0], 0.0) + max(x - p[1], 0.0)
+                distance = min(x - left, 0.0) + max(x - right, 0.0)
             else:
-                distance = x - p[1] if x < 0.5 * (p[0] + p[1]) else x - p[0]
+                distance = x - right if x < 0.5 * (left + right) else x - left
         z = distance / sigma
         return height * math.exp(-0.5 * z * z)
     if code == BELL:
-        z = abs((x - p[2]) / p[0])
-        return p[3] / (1.0 + z ** (2.0 * p[1]))
+        z = abs((x - p[at + 2]) / p[at])
+        return p[at + 3] / (1.0 + z ** (2.0 * p[at + 1]))
     if code == V_SHAPE:
-        return p[2] * min(1.0, abs(x - p[0]) / p[1])
-    inner, outer, corner, low, high, shift, complement, height = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+        return p[at + 2] * min(1.0, abs(x - p[at]) / p[at + 1])
+    inner, outer, corner, low, high = p[at], p[at + 1], p[at + 2], p[at + 3], p[at + 4]
+    shift, complement, height = p[at + 5], p[at + 6], p[at + 7]
     r = abs(x)
     g = outer * x + np.sign(x) * (inner - outer) * corner if r >= corner else inner * x
     ratio = inner if r < 1e-12 else g / x
