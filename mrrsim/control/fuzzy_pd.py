@@ -51,6 +51,7 @@ from mrrsim.control.laws import FloatArray
 from mrrsim.control.runner import KernelLaw
 from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 from mrrsim.fuzzy import RuleBase, resolve_engine
+from mrrsim.fuzzy import kernels as fk
 
 ADAPTATION_LAWS = ("none", "gradient", "algebraic")
 
@@ -208,6 +209,7 @@ class FuzzyPD(KernelLaw):
             atoms=atoms.shape[-2], adapts=self.adapts.any(), folded=diagonal and not (algebraic.any() or robust),
             leaks=leaks, projects=projects, diagonal=diagonal, robust=robust, algebraic=algebraic.any(),
             shared=self.shared.any(), compensated=self.compensator is not None,
+            trapezoids=bool(np.all(atoms[..., 0] == fk.TRAPEZOID)),
         )  # fmt: skip
         return values, flags
 

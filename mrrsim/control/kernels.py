@@ -61,13 +61,14 @@ scratch for one tick (:func:`scratch_sizes`), so that a tick allocates nothing."
 FUZZY_FLAGS = (
     "rows", "joints", "rules", "engine", "minimum", "atoms", "adapts", "folded", "leaks", "projects",
     "diagonal", "robust", "algebraic", "shared", "compensated", "features", "centres", "pairs", "c_leaks",
-    "c_projects", "c_dead",
+    "c_projects", "c_dead", "trapezoids",
 )  # fmt: skip
 """The fuzzy law's header in ``layout``, then the offsets of :data:`FUZZY`, then the atoms' inputs
 (atoms), the rules' atoms (inputs × 2 × M: lower, upper) and the batch rows."""
 (
     N_ROWS, N_JOINTS, N_RULES, ENGINE, MINIMUM_TNORM, N_ATOMS, ADAPTS, FOLDED, LEAKS, PROJECTS, DIAGONAL_F, ROBUST,
     ANY_ALGEBRAIC, ANY_SHARED, COMPENSATED, N_FEATURES, N_CENTRES, N_PAIRS, C_LEAKS, C_PROJECTS, C_DEAD_ZONE,
+    TRAPEZOIDS,
 ) = range(len(FUZZY_FLAGS))  # fmt: skip
 FUZZY_HEAD = len(FUZZY_FLAGS)
 (
@@ -228,13 +229,14 @@ def _fire(
     x0 = max(min(e / values[layout[E_SCALE] + own], 1.0), -1.0)
     x1 = max(min(e_dot / values[layout[E_DOT_SCALE] + own], 1.0), -1.0)
     values[layout[E_N] + own], values[layout[E_DOT_N] + own] = x0, x1
+    trapezoids = layout[TRAPEZOIDS] != 0  # the shipped sets: the small function inlines, the general one does not
     for a in range(n_atoms):
         p = layout[ATOMS] + (b * n_atoms + a) * ATOM_WIDTH
-        x, code = x0 if atom_input[a] == 0 else x1, int(values[p])
-        if code == fk.TRAPEZOID:  # the shipped sets: the small function inlines, the general one does not
+        x = x0 if atom_input[a] == 0 else x1
+        if trapezoids:
             mu[a] = fk.trapezoid(x, values[p + 1], values[p + 2], values[p + 3], values[p + 4], values[p + 5])
         else:
-            mu[a] = fk.membership(x, code, values, p + 1)
+            mu[a] = fk.membership(x, int(values[p]), values, p + 1)
     minimum = layout[MINIMUM_TNORM] != 0
     for i in range(m_n):
         lo, up = mu[rule_atoms[i]], mu[rule_atoms[m_n + i]]

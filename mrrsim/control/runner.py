@@ -82,14 +82,22 @@ class Runner:
         whole = len(members) == 1 and members[0].slice == slice(0, batch)
         self.parts: Parts = _Single(members[0]) if whole else StackedParts(batch, members)
 
-    def step(self, t: float, q: FloatArray) -> FloatArray:
-        """τ (a view of :attr:`tau`) for measured angles q (B, J) at time t."""
-        if self._given is not None:
+    def step(self, t: float, q: FloatArray, mode: int = ck.TRACKED) -> FloatArray:
+        """τ (a view of :attr:`tau`) for measured angles q (B, J) at time t (``mode`` GIVEN: the
+        errors and state already in place, as :meth:`call` puts them)."""
+        if self._given is not None and mode == ck.TRACKED:
             self._given[0][:], self._given[1][:] = self.reference(t)
         if not q.flags.c_contiguous:
             q = np.ascontiguousarray(q)
-        self._run(t, q, ck.TRACKED)
-        self.tracking_layout[ck.TRACK_FRESH] = 0  # the rate estimate has had its first sample
+        tracking, layout = self.tracking, self.tracking_layout
+        for m in self.members:
+            if m.kernel is None:
+                self._python(m, t, q, mode)
+                continue
+            status = m.kernel(t, q, mode, tracking, layout, m.values, m.layout)
+            if status:
+                self._uncovered(status)
+        layout[ck.TRACK_FRESH] = 0  # the rate estimate has had its first sample
         return self.tau
 
     def call(
@@ -102,18 +110,7 @@ class Runner:
             for buffer, value in zip(self._state, state):
                 buffer[:] = value
         self.tracking[ck.PERIOD] = dt
-        self._run(0.0, self._state[0], ck.GIVEN)
-        return self.tau, self.parts
-
-    def _run(self, t: float, q: FloatArray, mode: int) -> None:
-        tracking, layout = self.tracking, self.tracking_layout
-        for m in self.members:
-            if m.kernel is None:
-                self._python(m, t, q, mode)
-                continue
-            status = m.kernel(t, q, mode, tracking, layout, m.values, m.layout)
-            if status:
-                self._uncovered(status)
+        return self.step(0.0, self._state[0], ck.GIVEN), self.parts
 
     def _python(self, m: Member, t: float, q: FloatArray, mode: int) -> None:
         """A user's law on its rows: the controller's work for them first (in a kernel), then the law."""
