@@ -96,6 +96,12 @@ class SisoStabilityCase(_Strict):
     history: list[float] = Field(description="initial samples x(1), x(2), … for the response plot")
     steps: int = Field(30, ge=1, le=MAX_CASE_SAMPLES, description="samples simulated after the initial ones")
     seed: int = Field(0, ge=0, description="seeds the falsification's random states and weights")
+    trajectories: int = Field(
+        200,
+        ge=1,
+        description="random trajectories (40 steps each) per falsification of a certificate's P with random "
+        "weights; the loop's own rules get a quarter of them",
+    )
 
     @model_validator(mode="after")
     def _shapes(self) -> SisoStabilityCase:

@@ -197,7 +197,7 @@ class SisoReport:
 def analyse(case: SisoStabilityCase) -> SisoReport:
     loop, sets = loop_and_sets(case)
     plant, box = Weights(case.m, case.n), case.state_box
-    rng = np.random.default_rng(case.seed)
+    rng, runs = np.random.default_rng(case.seed), case.trajectories
     tunings = []
     for point in case.tuning:
         w = plant.controller(point.m_prime, point.n_prime)
@@ -211,10 +211,14 @@ def analyse(case: SisoStabilityCase) -> SisoReport:
                 vertex,
                 None if P_t is None else check(th_lmis, P_t),
                 None if P_t is None else check(vx_lmis, P_t),
-                falsify_weights(loop, thesis.P, w, box, rng, form=thesis_closed_loop) if thesis.feasible else None,
-                falsify_weights(loop, thesis.P, w, box, rng) if thesis.feasible else None,
-                falsify_weights(loop, vertex.P, w, box, rng) if vertex.feasible else None,
-                falsify_rules(loop, sets, vertex.P, w, box, rng, trajectories=50) if vertex.feasible else None,
+                falsify_weights(loop, thesis.P, w, box, rng, form=thesis_closed_loop, trajectories=runs)
+                if thesis.feasible
+                else None,
+                falsify_weights(loop, thesis.P, w, box, rng, trajectories=runs) if thesis.feasible else None,
+                falsify_weights(loop, vertex.P, w, box, rng, trajectories=runs) if vertex.feasible else None,
+                falsify_rules(loop, sets, vertex.P, w, box, rng, trajectories=max(1, runs // 4))
+                if vertex.feasible
+                else None,
             )
         )
     bounds = {}

@@ -45,11 +45,15 @@ def test_soak_checks_by_hand():
 
 
 def _soak(*overrides: str) -> dict:
-    """Four minutes of the paper suite on the perpendicular robot under 0.1° encoder noise, with
-    the paper's tuning, rate filter and robust law unless ``overrides`` say otherwise."""
+    """Four minutes of the paper suite's PD and varying controllers (0: PD, 1: T1 varying, 2: IT2
+    varying) on the perpendicular robot under 0.1° encoder noise, with the paper's tuning, rate
+    filter and robust law unless ``overrides`` say otherwise."""
+    paper = load_experiment(configs_dir() / "paper.yaml")
+    kept = [c.model_dump(mode="json", by_alias=True, exclude_none=True) for c in paper.controllers if c.adapts or c.name == "PD"]
     config = load_experiment(
         configs_dir() / "paper.yaml",
-        ["sim.duration=240", "window.interval=60", "sensor.noise_std_deg=0.1", "robots=[perpendicular]", *overrides],
+        ["sim.duration=240", "window.interval=60", "sensor.noise_std_deg=0.1", "robots=[perpendicular]",
+         f"controllers={kept}", *overrides],
     )
     checks = soak_checks([{"values": {}, "runs": run_entries(config, run_suite(config, progress=False))}], "PD")
     return {(c.controller, c.joint): c for c in checks}
@@ -63,7 +67,7 @@ def test_a_noisy_run_drifts_with_the_plain_law_and_holds_with_the_paper_default(
     three checks, and IT2 varying the torque and MSE checks, its Θ still settling (it does over
     the hour: README's soak table). Joint 1's RMS torque is 2-3× PD's for every fuzzy controller
     at 0.1°, fixed or varying: the fuzzy term's gain on ė, K_u/ė_range, is four times Kd (README)."""
-    plain = _soak("controllers.2.robust={kind: none}", "controllers.4.robust={kind: none}")
+    plain = _soak("controllers.1.robust={kind: none}", "controllers.2.robust={kind: none}")
     default = _soak()
     for name in ("T1 varying", "IT2 varying"):
         assert plain[name, 2].drift_ratio > 1.25 and plain[name, 2].rms_ratio > 1.9

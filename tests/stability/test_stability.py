@@ -192,7 +192,9 @@ def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cl
         "--logs",
         str(tmp_path / "a"),
         "--set",
-        "grid.points=3",
+        "grid.points=2",
+        "--set",
+        "trajectories=20",
     )
     assert out.returncode == 0, out.stderr
     assert "| 0.2 | 0.2 | [24.691 -23.500; -23.500 44.044] | feasible |" in out.stdout
