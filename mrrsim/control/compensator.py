@@ -46,6 +46,7 @@ from mrrsim.control.laws import FloatArray
 from mrrsim.control.robust import (
     EModification,
     RobustConfig,
+    active,
     as_list,
     kinds,
     noise_band,
@@ -183,10 +184,10 @@ class RBFCompensator:
             "c_dead_zone": broadcast_rows(self.dead_zone, batch, (n_joints,)),
             "weights": np.zeros((batch, self.basis.size, n_joints)),
         }
+        leaks, projects, dead = active(self.sigma, self.nu, self.radius, self.dead_zone)
         flags = dict(
             features=self.basis.size, centres=self.basis.n_centres, pairs=self.basis.pairs,
-            c_leaks=bool(np.any(self.sigma > 0) or np.any(self.nu > 0)), c_projects=bool(np.any(np.isfinite(self.radius))),
-            c_dead=bool(np.any(self.dead_zone > 0)),
+            c_leaks=leaks, c_projects=projects, c_dead=dead,
         )  # fmt: skip
         return values, flags
 

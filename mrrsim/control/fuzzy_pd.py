@@ -48,6 +48,7 @@ from numpy.typing import ArrayLike
 from mrrsim.control import kernels as ck
 from mrrsim.control.compensator import RBFCompensator
 from mrrsim.control.laws import FloatArray
+from mrrsim.control.robust import active
 from mrrsim.control.runner import KernelLaw
 from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 from mrrsim.fuzzy import RuleBase, resolve_engine
@@ -127,7 +128,8 @@ class FuzzyPD(KernelLaw):
         self.dead_zone = np.asarray(dead_zone, dtype=float)  # vs r (B, J)
         if np.any(self.sigma < 0) or np.any(self.nu < 0) or np.any(self.radius <= 0) or np.any(self.dead_zone < 0):
             raise ValueError("sigma, nu and dead_zone must be >= 0 and radius > 0")
-        algebraic = np.array([law == "algebraic" for law in self.adaptation])
+        self._gradient = np.array([law == "gradient" for law in self.adaptation])
+        self._algebraic = algebraic = np.array([law == "algebraic" for law in self.adaptation])
         if np.any(((self.sigma > 0) | (self.nu > 0) | np.isfinite(self.radius)) & algebraic):
             raise ValueError("robust modifications apply to the gradient law, not the algebraic one")
         self.compensator = compensator
@@ -181,8 +183,7 @@ class FuzzyPD(KernelLaw):
             ("kp", self.kp), ("kd", self.kd), ("gain", self.gain), ("e_scale", self.e_scale),
             ("e_dot_scale", self.e_dot_scale), ("lam", self.lam), ("dead_zone", self.dead_zone),
         )}  # fmt: skip
-        algebraic = np.array([law == "algebraic" for law in self.adaptation])
-        gradient = np.array([law == "gradient" for law in self.adaptation])
+        algebraic, gradient = self._algebraic, self._gradient
         per_row = {k: broadcast_rows(np.reshape(v, (-1,)), nb, ()) for k, v in (
             ("p", p), ("p_prime", p_prime), ("gradient", gradient), ("algebraic", algebraic),
             ("shared", self.shared), ("sigma", self.sigma), ("nu", self.nu), ("radius", self.radius),
@@ -201,9 +202,8 @@ class FuzzyPD(KernelLaw):
             **{k: np.zeros((nb, *shape)) for k, shape in parts.items()},
         }
         diagonal = self.f_inverse.ndim == 2
-        leaks = bool(np.any(self.sigma > 0) or np.any(self.nu > 0))
-        projects = bool(np.any(np.isfinite(self.radius)))
-        robust = leaks or projects or bool(np.any(self.dead_zone > 0))
+        leaks, projects, dead = active(self.sigma, self.nu, self.radius, self.dead_zone)
+        robust = leaks or projects or dead
         flags = dict(
             rows=nb, joints=j_n, rules=m_n, engine=code, minimum=self.rule_base.tnorm == "minimum",
             atoms=atoms.shape[-2], adapts=self.adapts.any(), folded=diagonal and not (algebraic.any() or robust),

@@ -31,11 +31,9 @@ class RateEstimator:
         self.alpha = 1.0 if cutoff_hz is None else 1.0 - np.exp(-2 * np.pi * cutoff_hz * period)
         self.previous: FloatArray | None = None
         self.rate: FloatArray | None = None
-        self.fresh = True
 
     def reset(self, q: FloatArray, initial_rate: FloatArray | None = None) -> None:
         """Start from measured angles ``q`` (shape (B, J)) and an assumed rate (default 0): the state
         the controller's kernel (:func:`mrrsim.control.kernels.track`) then carries on from."""
         self.previous = np.array(q, dtype=float)
         self.rate = np.zeros_like(self.previous) if initial_rate is None else np.array(initial_rate, dtype=float)
-        self.fresh = True

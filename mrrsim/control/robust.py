@@ -127,6 +127,13 @@ def unsized(robust: Any) -> bool:
     return any(m.kind == "dead_zone" and m.width is None for m in as_list(robust))
 
 
+def active(sigma: Any, nu: Any, radius: Any, dead_zone: Any) -> tuple[bool, bool, bool]:
+    """Whether any row leaks (σ or ν > 0), projects (a finite M) or has a dead zone (δ > 0): the
+    kernel's flags for the modifications it must run."""
+    leaks = bool(np.any(np.asarray(sigma) > 0) or np.any(np.asarray(nu) > 0))
+    return leaks, bool(np.any(np.isfinite(radius))), bool(np.any(np.asarray(dead_zone) > 0))
+
+
 def noise_band(
     noise_std: float,
     resolution: float | None,

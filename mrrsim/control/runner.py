@@ -61,7 +61,7 @@ class Runner:
             values["ref"] = np.concatenate([r.amplitude, r.omega, r.phase, r.rate_amplitude, r.offset[None]])
         fresh = 0
         if rate is not None:
-            values["prev"], values["rate"], fresh = rate.previous, rate.rate, int(rate.fresh)
+            values["prev"], values["rate"], fresh = rate.previous, rate.rate, 1  # fresh from its reset
         space = Workspace(
             ck.TRACK, values, head=(1.0 if rate is None else rate.alpha, 0.0 if rate is None else rate.period)
         )
