@@ -60,4 +60,9 @@
     <motor name="base/joint1/motor" class="base/joint1/" ctrlrange="-0.8 0.8" ctrllimited="true" gear="100" armature="3.7e-05" joint="base/joint1/hinge"/>
     <motor name="base/joint1/link1/joint2/motor" class="base/joint1/link1/joint2/" ctrlrange="-0.8 0.8" ctrllimited="true" gear="100" armature="3.7e-05" joint="base/joint1/link1/joint2/hinge"/>
   </actuator>
+  <custom>
+    <text name="mrrsim_joints" data="base/joint1/hinge|base/joint1/link1/joint2/hinge"/>
+    <text name="mrrsim_payload" data="base/joint1/link1/joint2/link2/payload/payload"/>
+    <numeric name="mrrsim_payload_inertia" data="0.00150416666667 0.00150416666667 0.00150416666667"/>
+  </custom>
 </mujoco>

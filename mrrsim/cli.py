@@ -46,10 +46,13 @@ def _model(args: argparse.Namespace) -> int:
         print(f"mrrsim model: {err}", file=sys.stderr)
         return 2
     rows = parameter_table(description)
-    print(f"robot {description.name}: {len(description.modules)} modules")
-    print(f"{'module':<10} {'kind':<8} {'parameter':<20} {'value':>12}  unit")
+    parts = getattr(description, "modules", None)
+    what = f"{len(parts)} modules" if parts is not None else f"{len(description.joints)} controlled joints of {description.file}"
+    print(f"robot {description.name}: {what}")
+    width = max(10, *(len(r[0]) for r in rows))
+    print(f"{'module':<{width}} {'kind':<8} {'parameter':<20} {'value':>12}  unit")
     for instance, kind, name, value, unit in rows:
-        print(f"{instance:<10} {kind:<8} {name:<20} {value:>12.6g}  {unit}")
+        print(f"{instance:<{width}} {kind:<8} {name:<20} {value:>12.6g}  {unit}")
     print(f"wrote {model_path}\nwrote {scene_path}")
     return 0
 

@@ -8,7 +8,7 @@ from typing import Any, Sequence
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
 from mrrsim.config.overrides import apply_override
-from mrrsim.config.robot import load_robot, standard_robot
+from mrrsim.config.robot import load_robot, read_robot_files, standard_robot
 
 __all__ = [
     "ConfigError",
@@ -17,6 +17,8 @@ __all__ = [
     "load",
     "load_experiment",
     "load_robot",
+    "read_experiment",
+    "read_robot_files",
     "read_with_overrides",
     "read_yaml",
     "standard_robot",
@@ -24,9 +26,15 @@ __all__ = [
 ]
 
 
+def read_experiment(path: str | Path) -> Any:
+    """The experiment document at ``path``, its robot files read in (:func:`read_robot_files`)."""
+    return read_robot_files(read_yaml(path), Path(path).resolve().parent, str(path))
+
+
 def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, str]:
-    """The YAML document at ``path`` with ``--set`` overrides applied, and how to name it in errors."""
-    data = read_yaml(path)
+    """The experiment document at ``path`` (its robot files read in) with ``--set`` overrides
+    applied, and how to name it in errors."""
+    data = read_experiment(path)
     for assignment in overrides:
         data = apply_override(data, assignment)
     return data, str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")

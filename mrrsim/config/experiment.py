@@ -27,7 +27,7 @@ from pydantic import (
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
 from mrrsim.control.schema import Strict as _Strict
-from mrrsim.robot import RobotDescription
+from mrrsim.robot import Robot
 
 
 #: The most physics steps one run may take: 11.6 simulated days at the default 1 ms. The loop's
@@ -247,8 +247,10 @@ class ExperimentConfig(_Strict):
     """An experiment suite: every robot × every controller."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the run directory")
-    robots: list[Union[str, RobotDescription]] = Field(
-        min_length=1, description="standard robot names (configs/robots/) or inline descriptions"
+    robots: list[Union[str, Robot]] = Field(
+        min_length=1,
+        description="standard robot names (configs/robots/), paths (robot YAML, MJCF .xml, URDF .urdf; relative to "
+        "the config, read in at load) or inline descriptions (modules: or file:)",
     )
     sim: SimConfig = Field(SimConfig(), description="loop timing and safety limits")
     sensor: SensorConfig = Field(SensorConfig(), description="encoder and rate estimate")

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, TypeAdapter, ValidationError
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -30,14 +30,19 @@ def read_yaml(path: str | Path) -> Any:
         raise ConfigError(f"{where}: invalid YAML: {getattr(err, 'problem', None) or err}") from None
 
 
+#: Tags of tagged unions (the robot kinds), which pydantic writes into an error's location.
+_TAGS = ("module robot", "file robot")
+
+
 def _key(loc: tuple[Any, ...]) -> str:
-    return ".".join(str(p) for p in loc) or "(top level)"
+    return ".".join(str(p) for p in loc if p not in _TAGS) or "(top level)"
 
 
-def validate(data: Any, schema: type[M], source: str, prefix: tuple[Any, ...] = ()) -> M:
-    """``schema`` validated from ``data``; every error line reads ``source: key.path: message``."""
+def validate(data: Any, schema: type[M] | TypeAdapter, source: str, prefix: tuple[Any, ...] = ()) -> M:
+    """``schema`` (a model, or a TypeAdapter of a union of them) validated from ``data``; every error
+    line reads ``source: key.path: message``."""
     try:
-        return schema.model_validate(data)
+        return schema.validate_python(data) if isinstance(schema, TypeAdapter) else schema.model_validate(data)
     except ValidationError as err:
         lines = []
         for e in err.errors():

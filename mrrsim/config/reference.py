@@ -20,7 +20,7 @@ from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.tune import TuneConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.control import CONTROLLERS
-from mrrsim.robot import RobotDescription
+from mrrsim.robot import FileRobot, RobotDescription
 
 
 def _models(annotation: typing.Any) -> list[type[BaseModel]]:
@@ -85,6 +85,7 @@ def reference_markdown() -> str:
         ExperimentConfig,
         *(k.config for k in CONTROLLERS.values() if k.config.__module__.startswith("mrrsim.")),  # mrrsim's own types
         RobotDescription,
+        FileRobot,
         SisoStabilityCase,
         PendulumCase,
         TsCase,

@@ -1,20 +1,76 @@
-"""Robot configs: a :class:`~mrrsim.robot.RobotDescription` in YAML, or the ``robot:`` key of a
-larger config; the standard robots ship in ``configs/robots/``."""
+"""Robot configs: a robot description in YAML (modules, or an MJCF/URDF file with its drives), or
+the ``robot:`` key of a larger config; the standard robots ship in ``configs/robots/``.
+
+An entry of an experiment's ``robots:`` is a standard name, a path, or an inline description. A
+string with a ``/`` or a ``.yaml``, ``.yml``, ``.xml`` or ``.urdf`` suffix is a path, relative to
+the config that names it; anything else is a standard name. :func:`read_robot_files` reads every
+such file into the config document as it is loaded, so that whatever runs the config later (a Dask
+worker, a resumed sweep, the run's saved ``config.yaml``) sees the same robot.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
-from mrrsim.config.loading import ConfigError, load
+from pydantic import TypeAdapter
+
+from mrrsim.config.loading import ConfigError, read_yaml, validate
 from mrrsim.resources import configs_dir
-from mrrsim.robot import RobotDescription
+from mrrsim.robot import FileRobot, Robot, RobotBuildError, RobotDescription
+from mrrsim.robot.file_robot import checked_document, read_robot_file
 
 STANDARD_ROBOTS = ("parallel", "perpendicular")
+PATH_SUFFIXES = (".yaml", ".yml", ".xml", ".urdf")
 
 
-def load_robot(path: str | Path) -> RobotDescription:
-    """The robot described by the YAML file at ``path`` (top level, or under ``robot:``)."""
-    return load(path, RobotDescription, key="robot")
+def is_path(entry: str) -> bool:
+    """Whether a ``robots:`` string is a path (else it is a standard robot's name)."""
+    return "/" in entry or Path(entry).suffix.lower() in PATH_SUFFIXES
+
+
+def robot_document(entry: Any, directory: Path) -> Any:
+    """A ``robots:`` entry with its files read in: a path becomes the description it holds, and a
+    description with ``file:`` but no ``xml:`` gets the file's text; a file robot is built once, so
+    that a file that does not fit its description fails here, in one line. Anything else is
+    returned as is."""
+    if isinstance(entry, str) and is_path(entry):
+        path = (directory / entry).resolve()
+        if path.suffix.lower() in (".xml", ".urdf"):
+            return checked_document(read_robot_file(path))
+        data = read_yaml(path)
+        if isinstance(data, dict) and isinstance(data.get("robot"), dict):
+            data = data["robot"]
+        return robot_document(data, path.parent)
+    if isinstance(entry, dict) and isinstance(entry.get("file"), str):
+        if "xml" not in entry:
+            read = read_robot_file((directory / entry["file"]).resolve(), entry.get("name"))
+            entry = {**entry, **{k: v for k, v in read.items() if k != "name" or "name" not in entry}}
+        return checked_document(entry)
+    return entry
+
+
+def read_robot_files(data: Any, directory: Path, source: str) -> Any:
+    """``data`` (an experiment document) with each ``robots:`` entry's files read in, in place."""
+    robots = data.get("robots") if isinstance(data, dict) else None
+    if isinstance(robots, list):
+        for i, entry in enumerate(robots):
+            try:
+                robots[i] = robot_document(entry, directory)
+            except (ConfigError, RobotBuildError) as err:
+                raise ConfigError(f"{source}: robots.{i}: {err}") from None
+    return data
+
+
+def load_robot(path: str | Path) -> RobotDescription | FileRobot:
+    """The robot described by the file at ``path``: a robot YAML (top level, or under ``robot:``),
+    an MJCF or a URDF file."""
+    path = Path(path)
+    try:
+        document = robot_document(str(path) if is_path(str(path)) else f"./{path}", Path.cwd())
+    except RobotBuildError as err:
+        raise ConfigError(str(err)) from None
+    return validate(document, TypeAdapter(Robot), str(path))
 
 
 def standard_robot(name: str) -> RobotDescription:

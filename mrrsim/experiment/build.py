@@ -9,6 +9,7 @@ from typing import Hashable, NamedTuple, Sequence
 
 import mujoco
 import numpy as np
+from pydantic import TypeAdapter
 
 from mrrsim.config import standard_robot
 from mrrsim.config.experiment import (
@@ -31,22 +32,25 @@ from mrrsim.control import (
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
-from mrrsim.robot import RobotDescription, build
+from mrrsim.robot import FileRobot, Robot, RobotDescription, build
 from mrrsim.sim import Encoder, Run
 
 log = logging.getLogger(__name__)
 
 
-def robot_description(item: str | RobotDescription) -> RobotDescription:
+_ROBOT = TypeAdapter(Robot)
+
+
+def robot_description(item: str | RobotDescription | FileRobot) -> RobotDescription | FileRobot:
     return standard_robot(item) if isinstance(item, str) else item
 
 
 @functools.lru_cache(maxsize=256)
 def _compiled(description_json: str) -> mujoco.MjModel:
-    return build(RobotDescription.model_validate_json(description_json))[0]
+    return build(_ROBOT.validate_json(description_json))[0]
 
 
-def robot_model(item: str | RobotDescription) -> mujoco.MjModel:
+def robot_model(item: str | RobotDescription | FileRobot) -> mujoco.MjModel:
     """The compiled model of a config's robot entry, cached per description (the suites of a
     process, and the points of a sweep, share few robots). Shared: callers copy it before
     changing it, as ``simulate`` does."""

@@ -10,16 +10,14 @@ fails on MuJoCo 4.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 from dm_control import mjcf
 
 from mrrsim.resources import models_dir
 from mrrsim.robot.description import RobotDescription
+from mrrsim.robot.metadata import entries
 from mrrsim.robot.modules import MODULES, ModuleParams
-from mrrsim.robot.scene import scene_xml
 
 
 class RobotBuildError(ValueError):
@@ -56,7 +54,26 @@ def assemble(description: RobotDescription) -> tuple[mjcf.RootElement, dict[str,
         frame.pos = site_pos + site_rot @ np.asarray(spec.mount.offset)
         frame.quat = _quaternion(site_rot @ spec.mount.matrix())
         parts[spec.name] = part
+    for kind, name, data in entries(_controlled(description, parts), _payload(description, parts)):
+        root.custom.add(kind, name=name, data=data)
     return root, parts
+
+
+def _controlled(description: RobotDescription, parts: dict[str, mjcf.RootElement]) -> list[str]:
+    """The joint modules' hinges, in module order: the controlled joints."""
+    return [
+        parts[s.name].find("joint", "hinge").full_identifier for s in description.modules if s.module == "joint"
+    ]
+
+
+def _payload(description: RobotDescription, parts: dict[str, mjcf.RootElement]) -> tuple[str, np.ndarray] | None:
+    """The first payload module's body and its box's principal inertia per kg (any mass, also 0)."""
+    spec = next((s for s in description.modules if s.module == "payload"), None)
+    if spec is None:
+        return None
+    geom = parts[spec.name].find("geom", "mass")
+    a, b, c = (2 * np.asarray(geom.size, dtype=float)) ** 2
+    return geom.parent.full_identifier, np.array([b + c, a + c, a + b]) / 12.0
 
 
 def to_xml(description: RobotDescription) -> str:
@@ -73,13 +90,13 @@ def compile_xml(xml: str, name: str) -> mujoco.MjModel:
         raise RobotBuildError(f"MuJoCo rejected robot {name!r}: {err}") from None
 
 
-def build(description: RobotDescription) -> tuple[mujoco.MjModel, str]:
+def build_modules(description: RobotDescription) -> tuple[mujoco.MjModel, str]:
     """Assemble, export and compile: the MuJoCo model and its XML."""
     xml = to_xml(description)
     return compile_xml(xml, description.name), xml
 
 
-def parameter_table(description: RobotDescription) -> list[tuple[str, str, str, float, str]]:
+def module_table(description: RobotDescription) -> list[tuple[str, str, str, float, str]]:
     """(instance, module kind, parameter, value, unit) for every module, after overrides."""
     _, parts = assemble(description)
     return [
@@ -87,20 +104,6 @@ def parameter_table(description: RobotDescription) -> list[tuple[str, str, str, 
         for spec in description.modules
         for name, value, unit in MODULES[spec.module].table(parts[spec.name])
     ]
-
-
-def write_model(description: RobotDescription, directory: Path) -> tuple[Path, Path]:
-    """Write ``<name>.xml`` and its viewing scene ``<name>_scene.xml`` into ``directory``.
-
-    The model is compiled first, so nothing is written for a robot MuJoCo rejects.
-    """
-    _, xml = build(description)
-    directory.mkdir(parents=True, exist_ok=True)
-    model_path = directory / f"{description.name}.xml"
-    scene_path = directory / f"{description.name}_scene.xml"
-    model_path.write_text(xml)
-    scene_path.write_text(scene_xml(description.name, model_path.name))
-    return model_path, scene_path
 
 
 def _rotation(quat) -> np.ndarray:

@@ -8,7 +8,7 @@ model is built, and errors name the field (``modules.3.joint.params.gear_ratio``
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Annotated, Any, Literal, Union
 
 import mujoco
 import numpy as np
@@ -95,7 +95,13 @@ ModuleSpec = Annotated[Union[tuple(_spec_model(k) for k in MODULES.values())], F
 
 
 class RobotDescription(BaseModel):
-    """A robot assembled from modules."""
+    """A robot assembled from modules.
+
+    It also takes the plant-parameter keys that every robot shares (:mod:`mrrsim.robot.drive`):
+    ``joints.<joint module>.<key>`` and ``payload.mass``, folded into the modules' ``params`` as
+    the description is read, so that ``robots.*.joints.joint1.friction`` and
+    ``robots.*.modules.joint1.params.friction`` are the same setting (the first wins if both are given).
+    """
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
@@ -103,6 +109,36 @@ class RobotDescription(BaseModel):
     modules: list[ModuleSpec] = Field(min_length=1)
     timestep: float = Field(0.001, gt=0, le=0.1)
     """Default physics step written into the MJCF, s (an experiment can choose its own)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _plant_keys(cls, data: Any) -> Any:
+        if not isinstance(data, dict) or not {"joints", "payload"} & data.keys():
+            return data
+        data = dict(data)
+        modules = [dict(m) if isinstance(m, dict) else m for m in data.get("modules") or []]
+        by_name = {m.get("name"): m for m in modules if isinstance(m, dict)}
+        joints = data.pop("joints", None) or {}
+        if isinstance(joints, list):
+            joints = {j.get("name"): {k: v for k, v in j.items() if k != "name"} for j in joints if isinstance(j, dict)}
+        if not isinstance(joints, dict):
+            raise ValueError("joints: expected a mapping of joint module name to its keys")
+        for name, values in joints.items():
+            module = by_name.get(name)
+            if module is None or module.get("module") != "joint":
+                known = [m.get("name") for m in modules if isinstance(m, dict) and m.get("module") == "joint"]
+                raise ValueError(f"joints.{name}: the robot has no joint module named {name!r} (its joint modules: {known})")
+            if not isinstance(values, dict):
+                raise ValueError(f"joints.{name}: expected a mapping of keys such as friction")
+            module["params"] = {**(module.get("params") or {}), **values}
+        payload = data.pop("payload", None)
+        if payload is not None:
+            found = [m for m in modules if isinstance(m, dict) and m.get("module") == "payload"]
+            if not found or not isinstance(payload, dict):
+                raise ValueError("payload: expected {mass: kg}, on a robot with a payload module")
+            found[0]["params"] = {**(found[0].get("params") or {}), **payload}
+        data["modules"] = modules
+        return data
 
     @model_validator(mode="after")
     def _check_tree(self) -> RobotDescription:

@@ -1,10 +1,9 @@
 """Model readouts that later layers need, looked up once from a compiled robot.
 
-Joint ids and addresses, actuator gear and limits, the frame body of every module instance,
-the payload, and the geoms for drawing all come from here, so that no other layer looks up
-names in the model. Instances are recognised from PyMJCF's namespaced names: the attachment
-frame of instance ``joint2`` is a body named ``…/joint2/``, its hinge ``…/joint2/hinge`` and its
-motor ``…/joint2/motor``.
+Joint ids and addresses, actuator gear and limits, the payload and the geoms for drawing all
+come from here, so that no other layer looks up names in the model. Which joints are
+controlled, in which order, and which body is the payload, the model says itself
+(:mod:`mrrsim.robot.metadata`), whether it was assembled from modules or read from a file.
 """
 
 from __future__ import annotations
@@ -14,10 +13,13 @@ import dataclasses
 import mujoco
 import numpy as np
 
+from mrrsim.robot.metadata import read_metadata
 
-def _instance(name: str) -> str:
-    """``base/joint1/link1/joint2/hinge`` -> ``joint2``."""
-    return name.rstrip("/").split("/")[-2] if not name.endswith("/") else name.rstrip("/").split("/")[-1]
+
+def joint_label(name: str) -> str:
+    """The label a joint goes by in tables and recordings: a module joint's instance
+    (``base/joint1/link1/joint2/hinge`` -> ``joint2``), any other joint its own name."""
+    return name.split("/")[-2] if name.endswith("/hinge") and name.count("/") >= 1 else name
 
 
 @dataclasses.dataclass(frozen=True)
@@ -25,6 +27,7 @@ class JointReadout:
     """One actuated joint module."""
 
     module: str
+    """The joint's label: its module instance, or the file's joint name (:func:`joint_label`)."""
     joint_id: int
     qpos_adr: int
     dof_adr: int
@@ -53,25 +56,30 @@ class GeomTable:
 @dataclasses.dataclass(frozen=True)
 class RobotReadout:
     joints: tuple[JointReadout, ...]
-    frames: dict[str, int]
-    """Module instance -> body id of its attachment frame (its input interface)."""
-    payload_geoms: dict[str, int]
-    """Payload instance -> geom id of its mass."""
+    payload_body: int | None
+    """Body id of the payload, if the robot names one."""
+    payload_inertia_per_kg: np.ndarray | None
+    """The payload's principal inertia per kg of its mass, kg·m²/kg."""
     geoms: GeomTable
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel) -> RobotReadout:
+        """The readout of a model built by :func:`mrrsim.robot.build` (its :mod:`~mrrsim.robot.metadata`)."""
+        names, payload = read_metadata(model)
+        motors = {
+            int(model.actuator_trnid[a, 0]): a
+            for a in range(model.nu)
+            if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
+        }
         joints = []
-        for j in range(model.njnt):
-            name = model.joint(j).name
-            if not name.endswith("/hinge"):
-                continue
-            motor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name[: -len("hinge")] + "motor")
-            if motor < 0:
-                raise ValueError(f"joint {name!r} has no motor")
+        for name in names:
+            j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if j < 0 or j not in motors:
+                raise ValueError(f"controlled joint {name!r} is not in the model, or has no actuator")
+            motor = motors[j]
             joints.append(
                 JointReadout(
-                    module=_instance(name),
+                    module=joint_label(name),
                     joint_id=j,
                     qpos_adr=int(model.jnt_qposadr[j]),
                     dof_adr=int(model.jnt_dofadr[j]),
@@ -81,13 +89,7 @@ class RobotReadout:
                     motor_torque_limit=float(model.actuator_ctrlrange[motor, 1]),
                 )
             )
-        frames = {_instance(model.body(b).name): b for b in range(model.nbody) if model.body(b).name.endswith("/")}
-        payload = {}
-        for g in range(model.ngeom):
-            name = model.geom(g).name
-            body = model.body(model.geom_bodyid[g]).name
-            if name.endswith("/mass") and body.endswith("/payload"):
-                payload[_instance(name)] = g
+        payload_body = None if payload is None else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, payload[0])
         ids = np.arange(model.ngeom)
         geoms = GeomTable(
             ids=ids,
@@ -99,7 +101,7 @@ class RobotReadout:
             quat=model.geom_quat.copy(),
             names=tuple(model.geom(g).name for g in ids),
         )
-        return cls(tuple(joints), frames, payload, geoms)
+        return cls(tuple(joints), payload_body, None if payload is None else payload[1], geoms)
 
     @property
     def n_joints(self) -> int:
@@ -115,13 +117,9 @@ class RobotReadout:
     torque_limit = property(lambda self: self._column("torque_limit"), doc="output torque limit of each joint, N·m")
 
     def set_payload_mass(self, model: mujoco.MjModel, mass: float) -> None:
-        """Give ``model``'s payload module (its first) ``mass`` kg, its box inertia scaled with it."""
-        if not self.payload_geoms:
-            raise ValueError("a payload change was scheduled, but the robot has no payload module")
-        geom = next(iter(self.payload_geoms.values()))
-        body = int(model.geom_bodyid[geom])
-        # The payload module is one box: its inertia per kg about its centre follows from its size.
-        a, b, c = (2 * model.geom_size[geom]) ** 2
-        model.body_mass[body] = mass
-        model.body_inertia[body] = mass * (np.array([b + c, a + c, a + b]) / 12.0)
+        """Give ``model``'s payload body ``mass`` kg, its inertia scaled with it."""
+        if self.payload_body is None:
+            raise ValueError("a payload change was scheduled, but the robot has no payload")
+        model.body_mass[self.payload_body] = mass
+        model.body_inertia[self.payload_body] = mass * self.payload_inertia_per_kg
         mujoco.mj_setConst(model, mujoco.MjData(model))

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from mrrsim.config import ConfigError, ExperimentConfig, read_yaml, standard_robot, validate
+from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, standard_robot, validate
 from mrrsim.config.overrides import set_key
 from mrrsim.config.sweep import Axis, SweepConfig
 
@@ -51,9 +51,9 @@ def config_key(config: ExperimentConfig) -> str:
 
 def resolved_base(path: Path, assignments: dict[str, Any]) -> dict[str, Any]:
     """The base experiment at ``path`` as a plain document with ``assignments`` (dotted keys) set,
-    its standard robots written out inline (named as before), so that later keys can reach their
-    module parameters and the hash covers them."""
-    data = read_yaml(path)
+    its robot files read in and its standard robots written out inline (named as before), so that
+    later keys can reach their plant parameters and the hash covers them."""
+    data = read_experiment(path)
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the base experiment must be a mapping")
     for key, value in assignments.items():

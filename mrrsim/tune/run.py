@@ -24,7 +24,7 @@ import yaml
 from optuna.trial import TrialState
 from tqdm import tqdm
 
-from mrrsim.config import ConfigError, ExperimentConfig, read_with_overrides, read_yaml, validate
+from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, read_with_overrides, validate
 from mrrsim.config.tune import Condition, Conditions, TuneConfig
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
@@ -78,7 +78,7 @@ class Setup:
         self.tune = tune
         base_path = (directory / tune.base).resolve()
         self.base = resolved_base(base_path, tune.set)
-        raw = read_yaml(base_path).get("robots")
+        raw = read_experiment(base_path).get("robots")
         touched = any(k.split(".")[0] == "robots" for k in tune.set)
         # best.yaml's robots: the base's entries (standard names kept), unless ``set`` changed them
         self.robots = self.base["robots"] if touched or not isinstance(raw, list) else raw

@@ -123,8 +123,8 @@ def _config(tmp_path, body: str):
             "modules.1.payload.params.mass: Input should be greater than or equal to 0",
         ),
         (
-            "{name: j, module: joint, params: {rotor_inertia: 0}}",
-            "modules.1.joint.params.rotor_inertia: Input should be greater than 0",
+            "{name: j, module: joint, params: {gear_ratio: 0}}",
+            "modules.1.joint.params.gear_ratio: Input should be greater than 0",
         ),
         ("{name: l, module: link, params: {mass: 0}}", "modules.1.link.params.mass: Input should be greater than 0"),
         (

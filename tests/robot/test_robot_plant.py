@@ -161,5 +161,5 @@ def test_total_mass_and_payload(name):
     model, _, robot = _plant(name)
     expected = BASE_MASS + 2 * (HOUSING_MASS + FLANGE_MASS) + 2 * LINK_MASS + PAYLOAD_MASS
     assert mujoco.mj_getTotalmass(model) == pytest.approx(expected)
-    (geom,) = robot.payload_geoms.values()
-    assert model.body_mass[model.geom_bodyid[geom]] == pytest.approx(PAYLOAD_MASS)
+    assert model.body(robot.payload_body).name.endswith("payload/payload")
+    assert model.body_mass[robot.payload_body] == pytest.approx(PAYLOAD_MASS)

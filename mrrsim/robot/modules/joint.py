@@ -16,17 +16,13 @@ import numpy as np
 
 from pydantic import Field
 
+from mrrsim.robot.drive import DriveParams
 from mrrsim.robot.modules._kind import ModuleKind, ModuleParams, Parameter
 
 
-class JointParams(ModuleParams):
-    gear_ratio: float | None = Field(None, gt=0, description="harmonic-drive reduction N (output turns 1/N)")
-    rotor_inertia: float | None = Field(
-        None, gt=0, description="motor rotor + wave generator inertia, kg·m², motor side"
-    )
-    damping: float | None = Field(None, ge=0, description="viscous friction at the output, N·m·s/rad")
-    friction: float | None = Field(None, ge=0, description="Coulomb friction at the output, N·m")
-    torque_limit: float | None = Field(None, gt=0, description="output torque limit, N·m")
+class JointParams(DriveParams, ModuleParams):
+    """The drive's keys (:class:`~mrrsim.robot.drive.DriveParams`), and the module's range and masses."""
+
     range_deg: float | None = Field(None, gt=0, le=180, description="symmetric joint range ±, degrees")
     housing_mass: float | None = Field(None, gt=0, description="mass of the housing, kg")
     output_mass: float | None = Field(None, gt=0, description="mass of the output flange, kg")
@@ -38,6 +34,8 @@ def _apply(part, p: JointParams) -> None:
         motor.gear = [p.gear_ratio]
     if p.rotor_inertia is not None:
         motor.armature = p.rotor_inertia
+    if p.armature is not None:
+        hinge.armature = p.armature
     if p.damping is not None:
         hinge.damping = p.damping
     if p.friction is not None:
@@ -78,6 +76,7 @@ JOINT = ModuleKind(
         Parameter(
             "reflected_inertia", "kg·m²", lambda part: _scalar(_motor(part).armature) * float(_motor(part).gear[0]) ** 2
         ),
+        Parameter("armature", "kg·m²", lambda part: _scalar(_hinge(part).armature or 0.0)),
         Parameter("damping", "N·m·s/rad", lambda part: _scalar(_hinge(part).damping)),
         Parameter("friction", "N·m", lambda part: _scalar(_hinge(part).frictionloss)),
         Parameter("torque_limit", "N·m", lambda part: float(_hinge(part).actuatorfrcrange[1])),
