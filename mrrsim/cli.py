@@ -438,9 +438,40 @@ def _add_fuzzy_demo(commands) -> None:
     demo.set_defaults(run=_fuzzy_demo)
 
 
+def _identify(args: argparse.Namespace) -> int:
+    """Fit a robot's plant parameters to recordings; print the estimates and where the outputs went."""
+    import mujoco.sysid
+
+    if not hasattr(mujoco.sysid, "optimize"):  # its __init__ exports nothing without the extra's packages
+        print("mrrsim identify: needs MuJoCo's system-identification extra: pip install 'mujoco[sysid]'", file=sys.stderr)
+        return 2
+    from mrrsim.config import ConfigError
+    from mrrsim.config.identify import load_identify
+    from mrrsim.identify.logs import LogError
+    from mrrsim.identify.run import identify, table
+
+    try:
+        config = load_identify(args.config)
+        outcome = identify(config, Path(args.config).resolve().parent, Path(args.logs))
+    except (ConfigError, LogError, ValueError) as err:
+        print(f"mrrsim identify: {err}", file=sys.stderr)
+        return 2
+    print(table(outcome.result))
+    print(f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files))
+    print(f"the identified robot: mrrsim run with robots: [{outcome.robot}]")
+    return 0
+
+
 def _add_model(commands) -> None:
+    identify = commands.add_parser(
+        "identify", help="fit a robot's friction, damping, inertia and payload to recorded joint data (mujoco.sysid)"
+    )
+    identify.add_argument("config", help="identification YAML: robot, parameters with bounds, recordings")
+    identify.add_argument("--logs", default="logs", help="directory that receives the output directory (default logs)")
+    identify.set_defaults(run=_identify)
+
     model = commands.add_parser("model", help="assemble a robot config into MJCF and print its parameters")
-    model.add_argument("config", help="robot YAML (a description, or a config with a robot: key)")
+    model.add_argument("config", help="robot YAML (modules, or file: with its drives), or an MJCF/URDF file")
     model.add_argument("--out", default="logs/models", help="directory for <name>.xml and <name>_scene.xml")
     model.set_defaults(run=_model)
 

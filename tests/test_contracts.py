@@ -163,6 +163,7 @@ RANKS = {
     "experiment": 6,
     "sweep": 7,
     "tune": 8,
+    "identify": 8,
     "cli": 9,
 }
 

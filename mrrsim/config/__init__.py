@@ -8,7 +8,7 @@ from typing import Any, Sequence
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
 from mrrsim.config.overrides import apply_override
-from mrrsim.config.robot import load_robot, read_robot_files, standard_robot
+from mrrsim.config.robot import inline_standard_robots, load_robot, read_robot_files, standard_robot
 
 __all__ = [
     "ConfigError",
@@ -35,6 +35,8 @@ def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tupl
     """The experiment document at ``path`` (its robot files read in) with ``--set`` overrides
     applied, and how to name it in errors."""
     data = read_experiment(path)
+    if any(a.startswith("robots.") for a in overrides):  # a key into a standard robot: write it out
+        inline_standard_robots(data)
     for assignment in overrides:
         data = apply_override(data, assignment)
     return data, str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")

@@ -20,6 +20,7 @@ from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.tune import TuneConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.control import CONTROLLERS
+from mrrsim.config.identify import IdentifyConfig
 from mrrsim.robot import FileRobot, RobotDescription
 
 
@@ -93,6 +94,7 @@ def reference_markdown() -> str:
         PlantExample,
         SweepConfig,
         TuneConfig,
+        IdentifyConfig,
     ]
     while queue:
         cls = queue.pop(0)

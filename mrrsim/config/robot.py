@@ -50,15 +50,31 @@ def robot_document(entry: Any, directory: Path) -> Any:
     return entry
 
 
+def read_robot_entry(entry: Any, directory: Path, where: str) -> Any:
+    """:func:`robot_document`, its errors one :class:`ConfigError` line that starts with ``where``."""
+    try:
+        return robot_document(entry, directory)
+    except (ConfigError, RobotBuildError) as err:
+        raise ConfigError(f"{where}: {err}") from None
+
+
 def read_robot_files(data: Any, directory: Path, source: str) -> Any:
     """``data`` (an experiment document) with each ``robots:`` entry's files read in, in place."""
     robots = data.get("robots") if isinstance(data, dict) else None
     if isinstance(robots, list):
         for i, entry in enumerate(robots):
-            try:
-                robots[i] = robot_document(entry, directory)
-            except (ConfigError, RobotBuildError) as err:
-                raise ConfigError(f"{source}: robots.{i}: {err}") from None
+            robots[i] = read_robot_entry(entry, directory, f"{source}: robots.{i}")
+    return data
+
+
+def inline_standard_robots(data: Any) -> Any:
+    """``data`` with each standard robot name in ``robots:`` written out as its description (named
+    as before), so that keys can reach its plant parameters; in place."""
+    robots = data.get("robots") if isinstance(data, dict) else None
+    if isinstance(robots, list):
+        data["robots"] = [
+            {**standard_robot(r).model_dump(mode="json"), "name": r} if isinstance(r, str) else r for r in robots
+        ]
     return data
 
 

@@ -16,7 +16,7 @@ from mrrsim.robot.file_robot import FileJoint, FileRobot, PayloadBody  # noqa: E
 from mrrsim.robot.kinematics import link_frames  # noqa: E402
 from mrrsim.robot.modules import MODULES  # noqa: E402
 from mrrsim.robot.readout import JointReadout, RobotReadout  # noqa: E402
-from mrrsim.robot.robots import Robot, build, parameter_table, write_model  # noqa: E402
+from mrrsim.robot.robots import Robot, build, parameter_table, robot_spec, write_model  # noqa: E402
 from mrrsim.robot.scene import scene_xml  # noqa: E402
 
 __all__ = [
@@ -37,6 +37,7 @@ __all__ = [
     "compile_xml",
     "link_frames",
     "parameter_table",
+    "robot_spec",
     "scene_xml",
     "to_xml",
     "write_model",

@@ -104,9 +104,12 @@ def _spec(robot: FileRobot) -> mujoco.MjSpec:
     if robot.format == "urdf" and "<mujoco" not in text:
         text = re.sub(r"(<robot\b[^>]*>)", lambda m: m.group(1) + _URDF_COMPILER, text, count=1)
     try:
-        return mujoco.MjSpec.from_string(text)
+        spec = mujoco.MjSpec.from_string(text)
     except ValueError as err:
         raise _fail(robot, f"MuJoCo cannot read it: {' '.join(str(err).split())}") from None
+    if robot.format == "urdf":  # URDF has no <option>: integrate as mrrsim's module robots do
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    return spec
 
 
 def _joint_actuators(spec: mujoco.MjSpec) -> dict[str, list[mujoco.MjsActuator]]:
@@ -165,8 +168,8 @@ def _payload_per_kg(robot: FileRobot, spec: mujoco.MjSpec) -> tuple[str, np.ndar
     return name, per_kg
 
 
-def build_file(robot: FileRobot) -> tuple[mujoco.MjModel, str]:
-    """Compile ``robot``: its controlled joints driven as described, the others held or passive.
+def file_spec(robot: FileRobot) -> mujoco.MjSpec:
+    """The spec of ``robot``: its controlled joints driven as described, the others held or passive.
 
     Raises :class:`~mrrsim.robot.assembly.RobotBuildError`, one line naming the file, for anything
     that does not fit.
@@ -194,6 +197,13 @@ def build_file(robot: FileRobot) -> tuple[mujoco.MjModel, str]:
             raise _fail(robot, f"joint {joint.name!r} has no torque limit in the file; give joints.<i>.torque_limit")
     payload = _payload_per_kg(robot, spec)
     write_metadata(spec, [j.name for j in controlled], payload)
+    return spec
+
+
+def build_file(robot: FileRobot) -> tuple[mujoco.MjModel, str]:
+    """Compile :func:`file_spec`: the model, and its MJCF text (MuJoCo's export, which rounds some
+    values: the model is compiled from the spec, not from the text)."""
+    spec = file_spec(robot)
     try:
         model = spec.compile()
     except ValueError as err:

@@ -8,10 +8,10 @@ from typing import Annotated, Any, Union
 import mujoco
 from pydantic import Discriminator, Tag
 
-from mrrsim.robot.assembly import build_modules, module_table
+from mrrsim.robot.assembly import build_modules, module_table, to_xml
 from mrrsim.robot.description import RobotDescription
 from mrrsim.robot.drive import DRIVE_UNITS, drive_values
-from mrrsim.robot.file_robot import FileRobot, build_file
+from mrrsim.robot.file_robot import FileRobot, build_file, file_spec
 from mrrsim.robot.readout import RobotReadout
 from mrrsim.robot.scene import scene_xml
 
@@ -31,6 +31,11 @@ Robot = Annotated[
     Discriminator(_kind),
 ]
 """A robot description: ``modules:`` (a :class:`RobotDescription`) or ``file:`` (a :class:`FileRobot`)."""
+
+
+def robot_spec(robot: RobotDescription | FileRobot) -> mujoco.MjSpec:
+    """The MjSpec that :func:`build` compiles (to edit and compile again, as identification does)."""
+    return file_spec(robot) if isinstance(robot, FileRobot) else mujoco.MjSpec.from_string(to_xml(robot))
 
 
 def build(robot: RobotDescription | FileRobot) -> tuple[mujoco.MjModel, str]:

@@ -13,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, standard_robot, validate
+from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, validate
+from mrrsim.config.robot import inline_standard_robots
 from mrrsim.config.overrides import set_key
 from mrrsim.config.sweep import Axis, SweepConfig
 
@@ -58,12 +59,7 @@ def resolved_base(path: Path, assignments: dict[str, Any]) -> dict[str, Any]:
         raise ConfigError(f"{path}: the base experiment must be a mapping")
     for key, value in assignments.items():
         set_key(data, key, value, "set: ")
-    robots = data.get("robots")
-    if isinstance(robots, list):
-        data["robots"] = [
-            {**standard_robot(r).model_dump(mode="json"), "name": r} if isinstance(r, str) else r for r in robots
-        ]
-    return data
+    return inline_standard_robots(data)
 
 
 def points(sweep: SweepConfig, directory: Path) -> list[Point]:

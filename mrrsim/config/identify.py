@@ -1,0 +1,61 @@
+"""Identification configs: which robot, which of its plant parameters within which bounds, fitted to
+which recordings (``mrrsim identify CONFIG``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Union
+
+from pydantic import Field, model_validator
+
+from mrrsim.config.experiment import _Strict
+from mrrsim.config.loading import read_yaml, validate
+from mrrsim.config.robot import read_robot_entry
+from mrrsim.robot import Robot
+
+
+class FittedParameter(_Strict):
+    """One plant parameter to fit, by its key relative to the robot, and its box bounds."""
+
+    key: str = Field(
+        min_length=1,
+        description="joints.<joint>.<friction|damping|armature|rotor_inertia|gear_ratio> (<joint> may be *: "
+        "every controlled joint) or payload.mass; the robots.*. keys of sweeps and tuning, without robots.*.",
+    )
+    low: float = Field(ge=0, description="lower bound, in the key's unit")
+    high: float = Field(description="upper bound, in the key's unit")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> FittedParameter:
+        if not self.low < self.high:
+            raise ValueError(f"{self.key}: empty bounds, low {self.low:g} must be < high {self.high:g}")
+        return self
+
+
+class Recording(_Strict):
+    """A log to fit: an mrrsim MCAP or Parquet recording, a CSV, or a ROS 2 bag (MCAP)."""
+
+    path: str = Field(min_length=1, description="the file, relative to this config")
+    topic: str | None = Field(None, description="ROS 2 bags: the JointState topic (default: every JointState message)")
+
+
+class IdentifyConfig(_Strict):
+    """Fit a robot's plant parameters to recorded joint data (mujoco.sysid, open-loop replay)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the output directory")
+    robot: Union[str, Robot] = Field(description="the robot, as an entry of an experiment's robots: (name, path, inline)")
+    parameters: list[FittedParameter] = Field(min_length=1, description="what to fit, within which bounds")
+    recordings: list[Recording] = Field(min_length=1, description="the logs to fit")
+    physics_dt: float = Field(
+        0.001, gt=0, le=0.01, description="physics step of the replay, s (for mrrsim's recordings: their sim.physics_dt)"
+    )
+    alpha: float = Field(0.05, gt=0, lt=1, description="confidence intervals at 1 - alpha")
+    max_iters: int = Field(100, ge=1, description="most iterations of the least-squares solver")
+
+
+def load_identify(path: str | Path) -> IdentifyConfig:
+    """The identification config at ``path``, its robot's files read in (relative to it)."""
+    data = read_yaml(path)
+    if isinstance(data, dict) and "robot" in data:
+        data["robot"] = read_robot_entry(data["robot"], Path(path).resolve().parent, f"{path}: robot")
+    return validate(data, IdentifyConfig, str(path))

@@ -1,0 +1,149 @@
+"""The identification model of a robot, and its plant parameters as ``mujoco.sysid`` parameters.
+
+The identification model is the robot's own model with each controlled joint's actuator taking
+the *joint-side* torque the log holds (gear 1, no command limit: the logged torque was already
+limited), so the rotor's reflected inertia rotor_inertia·gear² sits on that actuator. A
+parameter key is the plant-parameter key scheme of :mod:`mrrsim.robot.drive`, relative to the
+robot: ``joints.<joint>.<key>`` (``*`` for every controlled joint) with ``<key>`` one of
+``friction``, ``damping``, ``armature``, ``rotor_inertia`` and ``gear_ratio``, and ``payload.mass``.
+The gear ratio enters the replay only through gear²·rotor_inertia, so it cannot be told apart from
+the rotor inertia; it is accepted so that the report can say so.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+from mujoco import sysid
+
+from mrrsim.robot import RobotReadout
+from mrrsim.robot.drive import DRIVE_UNITS, drive_values
+
+JOINT_KEYS = ("friction", "damping", "armature", "rotor_inertia", "gear_ratio")
+PAYLOAD_KEY = "payload.mass"
+
+
+@dataclasses.dataclass
+class _Drive:
+    """A controlled joint's inertia terms, shared by its rotor and gear parameters' modifiers."""
+
+    joint: str
+    actuator: str
+    rotor_inertia: float
+    gear_ratio: float
+
+    def reflect(self, spec: mujoco.MjSpec) -> None:
+        spec.actuator(self.actuator).armature = self.rotor_inertia * self.gear_ratio**2
+
+
+@dataclasses.dataclass
+class PlantModel:
+    """The identification spec, the robot's readout, and the nominal value of every key."""
+
+    spec: mujoco.MjSpec
+    readout: RobotReadout
+    joint_names: list[str]
+    """The controlled joints' names in the model, in control order."""
+    nominal: dict[str, float]
+    units: dict[str, str]
+    drives: dict[str, _Drive]
+    payload: str | None
+    """The payload body's name, if the robot has one."""
+
+    @property
+    def labels(self) -> list[str]:
+        return [j.module for j in self.readout.joints]
+
+    def expand(self, key: str) -> list[str]:
+        """``key`` with ``*`` spelled out per controlled joint; an error names what is allowed."""
+        if key == PAYLOAD_KEY:
+            if PAYLOAD_KEY not in self.nominal:
+                raise ValueError(f"{key}: the robot names no payload")
+            return [key]
+        parts = key.split(".")
+        if len(parts) != 3 or parts[0] != "joints" or parts[2] not in JOINT_KEYS:
+            raise ValueError(f"{key}: expected joints.<joint>.<{'|'.join(JOINT_KEYS)}> or {PAYLOAD_KEY}")
+        if parts[1] == "*":
+            return [f"joints.{label}.{parts[2]}" for label in self.labels]
+        if parts[1] not in self.labels:
+            raise ValueError(f"{key}: the robot has no controlled joint {parts[1]!r} (its joints: {self.labels})")
+        return [key]
+
+    def parameter(self, key: str, low: float, high: float) -> sysid.Parameter:
+        """The sysid parameter of ``key``, starting at its nominal value, with its modifier, in units
+        of its bounds' width (``high - low``): the solver's finite-difference steps are relative to
+        max(1, |x|), which for a parameter of 1e-5 kg·m² in SI would be far too large a move, and for
+        one at 0 far too small."""
+        value = self.nominal[key]
+        if not low <= value <= high:
+            raise ValueError(f"{key}: the robot's value {value:g} is outside the bounds [{low:g}, {high:g}]")
+        width = high - low
+        apply = self._modifier(key)
+        return sysid.Parameter(
+            key, value / width, low / width, high / width, modifier=lambda spec, p: apply(spec, float(p.value[0]) * width)
+        )
+
+    def _modifier(self, key: str):
+        if key == PAYLOAD_KEY:
+            per_kg = self.readout.payload_inertia_per_kg
+
+            def payload(spec: mujoco.MjSpec, value: float) -> None:
+                body = spec.body(self.payload)
+                body.mass = value
+                body.inertia = per_kg * value
+
+            return payload
+        _, label, name = key.split(".")
+        drive = self.drives[label]
+
+        def joint(spec: mujoco.MjSpec, value: float) -> None:
+            if name in ("rotor_inertia", "gear_ratio"):
+                setattr(drive, name, value)
+                drive.reflect(spec)
+            elif name == "armature":
+                spec.joint(drive.joint).armature = value
+            elif name == "damping":
+                spec.joint(drive.joint).damping[0] = value
+            else:
+                spec.joint(drive.joint).frictionloss = value
+
+        return joint
+
+
+def plant_model(spec: mujoco.MjSpec, physics_dt: float) -> PlantModel:
+    """The identification model of a robot from its spec (:func:`mrrsim.robot.robot_spec`), edited in
+    place, stepped at ``physics_dt`` (s), as the loop steps it."""
+    spec.option.timestep = physics_dt
+    model = spec.compile()
+    readout = RobotReadout.from_model(model)
+    nominal, units, drives, names, payload = {}, {}, {}, [], None
+    for j in readout.joints:
+        joint_name = model.joint(j.joint_id).name
+        actuator_name = model.actuator(j.actuator_id).name
+        names.append(joint_name)
+        values = drive_values(model, j.joint_id, j.actuator_id)
+        for key in JOINT_KEYS:
+            nominal[f"joints.{j.module}.{key}"] = values[key]
+            units[f"joints.{j.module}.{key}"] = DRIVE_UNITS[key]
+        drives[j.module] = _Drive(joint_name, actuator_name, values["rotor_inertia"], values["gear_ratio"])
+        actuator = spec.actuator(actuator_name)
+        actuator.gear[0] = 1.0
+        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        drives[j.module].reflect(spec)
+    if readout.payload_body is not None:
+        nominal[PAYLOAD_KEY] = float(model.body_mass[readout.payload_body])
+        units[PAYLOAD_KEY] = "kg"
+        payload = model.body(readout.payload_body).name
+        body = spec.body(payload)
+        body.explicitinertial = True
+        body.fullinertia = np.full(6, np.nan)
+        body.ialt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+        body.mass = float(model.body_mass[readout.payload_body])
+        body.inertia = model.body_inertia[readout.payload_body].copy()
+        body.ipos = model.body_ipos[readout.payload_body].copy()
+        body.iquat = model.body_iquat[readout.payload_body].copy()
+        for geom in body.geoms:
+            geom.mass, geom.density = 0.0, 0.0
+    return PlantModel(spec, readout, names, nominal, units, drives, payload)

@@ -1,0 +1,114 @@
+"""``mrrsim identify``: a config's robot fitted to its recordings, written to a directory.
+
+The directory holds ``parameters.md`` (each parameter: the robot's value, the estimate, its
+interval and whether the data identify it; residuals before and after), ``results.json`` (the
+same, and the fitted initial states), ``identified.yaml`` (the identified robot, which ``mrrsim
+run`` takes by path: parameters the data do not identify keep the robot's value), ``fit.png``
+(measured against replayed q per joint, before and after), sysid's ``report.html`` and the
+resolved ``config.yaml``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mrrsim.config.identify import IdentifyConfig
+from mrrsim.experiment.build import robot_description
+from mrrsim.identify.fit import FitResult, fit
+from mrrsim.identify.logs import read_log
+from mrrsim.identify.plant import PAYLOAD_KEY, PlantModel, plant_model
+from mrrsim.record.results import new_run_dir
+from mrrsim.robot import FileRobot, robot_spec
+
+
+@dataclasses.dataclass(frozen=True)
+class IdentifyOutcome:
+    result: FitResult
+    directory: Path
+    files: list[Path]
+    robot: Path
+    """The identified robot's YAML."""
+
+
+def identified_robot(item: Any, plant: PlantModel, result: FitResult) -> dict[str, Any]:
+    """The robot document with every identified parameter set (the others keep their values)."""
+    description = robot_description(item)
+    document = description.model_dump(mode="json", exclude_none=True)
+    document["name"] = f"{description.name}_identified"
+    for estimate in result.estimates:
+        if not estimate.identified:
+            continue
+        if estimate.key == PAYLOAD_KEY:
+            document["payload"] = {**(document.get("payload") or {}), "mass": estimate.value}
+            continue
+        _, label, key = estimate.key.split(".")
+        if isinstance(description, FileRobot):
+            name = plant.joint_names[plant.labels.index(label)]
+            entry = next(j for j in document["joints"] if j["name"] == name)
+            entry[key] = estimate.value
+        else:
+            document.setdefault("joints", {}).setdefault(label, {})[key] = estimate.value
+    return document
+
+
+def table(result: FitResult) -> str:
+    """The estimates and residuals as Markdown."""
+    level = f"{100 * (1 - result.alpha):g} %"
+    lines = [
+        f"| parameter | unit | robot's value | estimate | ± ({level}) | status |",
+        "| --- | --- | ---: | ---: | ---: | --- |",
+    ]
+    for e in result.estimates:
+        lines.append(f"| {e.key} | {e.unit} | {e.nominal:.6g} | {e.value:.6g} | {e.interval:.3g} | {e.status} |")
+    lines += ["", "| recording | joint | RMS q residual before (rad) | after (rad) |", "| --- | --- | ---: | ---: |"]
+    for r, log in enumerate(result.logs):
+        for k, label in enumerate(result.labels):
+            lines.append(f"| {Path(log.source).name} | {label} | {result.rms_before[r, k]:.4g} | {result.rms_after[r, k]:.4g} |")
+    lines += ["", f"Condition number of the column-scaled Jacobian at the optimum: {result.condition:.3g}."]
+    return "\n".join(lines) + "\n"
+
+
+def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:
+    """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``."""
+    plant = plant_model(robot_spec(robot_description(config.robot)), config.physics_dt)
+    bounds: dict[str, tuple[float, float]] = {}
+    for p in config.parameters:
+        for key in plant.expand(p.key):
+            bounds[key] = (p.low, p.high)
+    logs = [read_log(directory / r.path, plant.labels, r.topic) for r in config.recordings]
+    result = fit(plant, logs, bounds, config.alpha, config.max_iters)
+    out = new_run_dir(logs_root, f"identify-{config.name}")
+    files = [out / "config.yaml", out / "parameters.md", out / "results.json", out / "identified.yaml"]
+    files[0].write_text(yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
+    files[1].write_text(table(result))
+    summary = {
+        "alpha": result.alpha,
+        "condition": result.condition,
+        "parameters": [
+            dataclasses.asdict(e) | {"identified": e.identified, "interval": e.interval if e.interval < float("inf") else None}
+            for e in result.estimates
+        ],
+        "rms_before_rad": result.rms_before.tolist(),
+        "rms_after_rad": result.rms_after.tolist(),
+        "initial_states": result.initial,
+        "recordings": [log.source for log in logs],
+    }
+    files[2].write_text(json.dumps(summary, indent=2, default=float))
+    files[3].write_text(yaml.safe_dump(identified_robot(config.robot, plant, result), sort_keys=False))
+    files.append(result.plot(out / "fit.png"))
+    files.append(_report(result, out))
+    return IdentifyOutcome(result, out, files, files[3])
+
+
+def _report(result: FitResult, out: Path) -> Path:
+    from mujoco import sysid
+
+    logging.getLogger("absl").setLevel(logging.ERROR)
+    sysid.default_report(**result.sysid, title="mrrsim identify", save_path=out, generate_videos=False)
+    return out / "report.html"
