@@ -14,10 +14,9 @@ Residual: measured minus replayed angles, rad, at the logged times (the replayed
 after each physics step, at its own time; a ``jointpos`` sensor in a rollout is computed before the
 step, one step late, so the state is used instead). Intervals are sysid's
 (:func:`mujoco.sysid.calculate_intervals`), from the Jacobian at the optimum and the residual's
-variance. A parameter is reported **not separable** where the column-scaled Jacobian has a
-direction of relative singular value below :data:`SEPARABLE` in which it takes part, and **not
-identified** where its interval is wider than its bounds; neither is fitted: the identified robot
-keeps its value.
+variance. A parameter is reported **not separable** from another where their estimates'
+correlation reaches :data:`CORRELATED`, and **not identified** where its interval is wider than
+half its bounds; neither is fitted: the identified robot keeps its value.
 """
 
 from __future__ import annotations
@@ -25,6 +24,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import io
+import logging
 from typing import Callable
 
 import mujoco
@@ -35,10 +35,10 @@ from mujoco.sysid import SignalType, TimeSeries
 from mrrsim.identify.logs import JointLog
 from mrrsim.identify.plant import PlantModel
 
-#: Relative singular value of the column-scaled Jacobian below which its direction is unobservable.
-SEPARABLE = 1e-6
-#: Share of a weak direction's weight from which a parameter counts as taking part in it.
-TAKES_PART = 0.2
+#: Estimates correlated this closely cannot be told apart by the data (the exact confounds, such as
+#: armature and rotor inertia, reach 1; friction and damping under a rate that never reverses
+#: about 0.9995; a multisine that reverses keeps them below 0.96).
+CORRELATED = 0.999
 _STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
@@ -99,7 +99,7 @@ class FitResult:
     rms_after: np.ndarray
     alpha: float
     condition: float
-    """Condition number of the column-scaled Jacobian at the optimum."""
+    """Condition number of the Jacobian at the optimum, its columns in units of the bounds' widths."""
     logs: list[JointLog]
     replay_before: list[np.ndarray]
     replay_after: list[np.ndarray]
@@ -155,10 +155,10 @@ def _recording(plant: PlantModel, log: JointLog, name: str, model: mujoco.MjMode
     return recording, nuisance
 
 
-def _residual_fn(plant: PlantModel, recordings: list[_Recording]) -> Callable:
+def _residual_fn(plant: PlantModel, model: mujoco.MjModel, recordings: list[_Recording]) -> Callable:
     """``fn(x, params, return_pred_all=False)`` as sysid's :func:`~mujoco.sysid.optimize` and its
     report call it: one residual array per recording ((m,) for a vector ``x``, (m, k) for k columns)."""
-    data = [mujoco.MjData(plant.spec.compile()) for _ in range(2)]
+    data = [mujoco.MjData(model) for _ in range(2)]
 
     def fn(x: np.ndarray, params: sysid.ParameterDict, return_pred_all: bool = False):
         columns = x.reshape(-1, 1) if x.ndim == 1 else x
@@ -189,25 +189,33 @@ def _residual_fn(plant: PlantModel, recordings: list[_Recording]) -> Callable:
     return fn
 
 
-def _status(keys: list[str], jac: np.ndarray, widths: np.ndarray, intervals: np.ndarray) -> tuple[list[str], float]:
-    """Each parameter's status from the column-scaled Jacobian's weak directions and its interval
-    (``jac`` and ``intervals`` in the parameters' units, ``widths`` their bounds' widths)."""
-    scaled = jac * widths
-    _, sv, vt = np.linalg.svd(scaled, full_matrices=False)
-    condition = float(sv[0] / sv[-1]) if sv[-1] > 0 else float("inf")
-    status = ["identified"] * len(keys)
-    for sigma, direction in zip(sv, vt):
-        if sigma > SEPARABLE * sv[0]:
-            continue
-        weight = np.abs(direction) / np.abs(direction).max()
-        part = [i for i in range(len(keys)) if weight[i] >= TAKES_PART]
-        for i in part:
-            others = [keys[o] for o in part if o != i]
-            status[i] = "not separable" + (f" from {', '.join(others)}" if others else "")
+def _status(keys: list[str], covariance: np.ndarray, intervals: np.ndarray) -> list[str]:
+    """Each parameter's status (``covariance`` and ``intervals`` in units of the bounds' widths)."""
+    deviation = np.sqrt(np.abs(np.diag(covariance)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        correlation = covariance / np.outer(deviation, deviation)
+    status = []
     for i in range(len(keys)):
-        if status[i] == "identified" and not intervals[i] < widths[i] / 2:
-            status[i] = "not identified"
-    return status, condition
+        tied = [keys[j] for j in range(len(keys)) if j != i and abs(correlation[i, j]) >= CORRELATED]
+        if tied:
+            status.append(f"not separable from {', '.join(tied)}")
+        else:
+            status.append("identified" if intervals[i] < 0.5 else "not identified")
+    return status
+
+
+@contextlib.contextmanager
+def quiet_sysid():
+    """sysid's chatter off: the optimiser's per-iteration lines (its verbosity cannot be passed, as
+    ``optimize`` takes the keyword itself) and absl's warnings about sensors the fit does not use."""
+    absl = logging.getLogger("absl")
+    level = absl.level
+    absl.setLevel(logging.ERROR)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            yield
+    finally:
+        absl.setLevel(level)
 
 
 def _rms(residuals: list[np.ndarray], n_joints: int) -> np.ndarray:
@@ -232,35 +240,36 @@ def fit(
         recordings.append(recording)
         for p in nuisance:
             params.add(p)
-    fn = _residual_fn(plant, recordings)
+    fn = _residual_fn(plant, model, recordings)
     initial_params = params.copy()
-    with contextlib.redirect_stdout(io.StringIO()):  # the optimiser's per-iteration lines
+    with quiet_sysid():
         opt_params, result = sysid.optimize(params, fn, optimizer="mujoco", verbose=False, max_iters=max_iters)
     before, replay_before, _ = fn(initial_params.as_vector(), initial_params.copy(), return_pred_all=True)
     after, replay_after, _ = fn(result.x, opt_params, return_pred_all=True)
-    _, intervals = sysid.calculate_intervals(after, result.jac, alpha=alpha)
+    covariance, intervals = sysid.calculate_intervals(after, result.jac, alpha=alpha)
     keys = list(bounds)
     n = len(keys)
-    width = np.array([high - low for low, high in bounds.values()])  # the plant parameters' unit (plant.parameter)
-    status, condition = _status(keys, np.asarray(result.jac)[:, :n], np.ones(n), intervals[:n])
-    x0, x = initial_params.as_vector(), np.asarray(result.x)
+    status = _status(keys, covariance[:n, :n], intervals[:n])
+    x = np.asarray(result.x)
+    width = [high - low for low, high in bounds.values()]  # the solver's unit of each (PlantModel.parameter)
     estimates = [
-        Estimate(k, plant.units[k], float(x0[i] * width[i]), float(x[i] * width[i]), float(intervals[i] * width[i]), status[i])
+        Estimate(k, plant.unit(k), plant.nominal[k], float(x[i] * width[i]), float(intervals[i] * width[i]), status[i])
         for i, k in enumerate(keys)
     ]
-    models_sequences = [
-        sysid.ModelSequences(
-            "robot", plant.spec, [r.log.source for r in recordings], [r.initial_state for r in recordings],
-            [r.control for r in recordings], [r.measured for r in recordings], allow_missing_sensors=True,
-        )
-    ]
+    with quiet_sysid():
+        models_sequences = [
+            sysid.ModelSequences(
+                "robot", plant.spec, [r.log.source for r in recordings], [r.initial_state for r in recordings],
+                [r.control for r in recordings], [r.measured for r in recordings], allow_missing_sensors=True,
+            )
+        ]
     return FitResult(
         estimates,
         {name: float(v) for name, v in zip(opt_params.keys()[n:], x[n:])},
         _rms(before, len(plant.labels)),
         _rms(after, len(plant.labels)),
         alpha,
-        condition,
+        float(np.linalg.cond(np.asarray(result.jac)[:, :n])),
         logs,
         [p[0].data for p in replay_before],
         [p[0].data for p in replay_after],
