@@ -37,7 +37,7 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
 def _model(args: argparse.Namespace) -> int:
     """Assemble the robot of a config, write its MJCF and scene, print its parameter table."""
     from mrrsim.config import ConfigError, load_robot
-    from mrrsim.robot import RobotBuildError, parameter_table, write_model
+    from mrrsim.robot import RobotBuildError, RobotDescription, parameter_table, write_model
 
     try:
         description = load_robot(args.config)
@@ -46,8 +46,10 @@ def _model(args: argparse.Namespace) -> int:
         print(f"mrrsim model: {err}", file=sys.stderr)
         return 2
     rows = parameter_table(description)
-    parts = getattr(description, "modules", None)
-    what = f"{len(parts)} modules" if parts is not None else f"{len(description.joints)} controlled joints of {description.file}"
+    if isinstance(description, RobotDescription):
+        what = f"{len(description.modules)} modules"
+    else:
+        what = f"{len(description.joints)} controlled joints of {description.file}"
     print(f"robot {description.name}: {what}")
     width = max(10, *(len(r[0]) for r in rows))
     print(f"{'module':<{width}} {'kind':<8} {'parameter':<20} {'value':>12}  unit")

@@ -13,11 +13,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from pydantic import TypeAdapter
-
 from mrrsim.config.loading import ConfigError, read_yaml, validate
 from mrrsim.resources import configs_dir
-from mrrsim.robot import FileRobot, Robot, RobotBuildError, RobotDescription
+from mrrsim.robot import ROBOT, FileRobot, RobotBuildError, RobotDescription
 from mrrsim.robot.file_robot import checked_document, read_robot_file
 
 STANDARD_ROBOTS = ("parallel", "perpendicular")
@@ -81,15 +79,14 @@ def inline_standard_robots(data: Any) -> Any:
 def load_robot(path: str | Path) -> RobotDescription | FileRobot:
     """The robot described by the file at ``path``: a robot YAML (top level, or under ``robot:``),
     an MJCF or a URDF file."""
-    path = Path(path)
     try:
-        document = robot_document(str(path) if is_path(str(path)) else f"./{path}", Path.cwd())
+        document = robot_document(str(Path(path).resolve()), Path.cwd())  # absolute: always read as a path
     except RobotBuildError as err:
         raise ConfigError(str(err)) from None
-    return validate(document, TypeAdapter(Robot), str(path))
+    return validate(document, ROBOT, str(path))
 
 
-def standard_robot(name: str) -> RobotDescription:
+def standard_robot(name: str) -> RobotDescription | FileRobot:
     """A robot shipped in ``configs/robots/<name>.yaml``: ``parallel``, ``perpendicular``, …"""
     path = configs_dir() / "robots" / f"{name}.yaml"
     if not path.is_file():

@@ -9,7 +9,6 @@ from typing import Hashable, NamedTuple, Sequence
 
 import mujoco
 import numpy as np
-from pydantic import TypeAdapter
 
 from mrrsim.config import standard_robot
 from mrrsim.config.experiment import (
@@ -32,13 +31,10 @@ from mrrsim.control import (
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
-from mrrsim.robot import FileRobot, Robot, RobotDescription, build
+from mrrsim.robot import ROBOT, FileRobot, RobotDescription, build
 from mrrsim.sim import Encoder, Run
 
 log = logging.getLogger(__name__)
-
-
-_ROBOT = TypeAdapter(Robot)
 
 
 def robot_description(item: str | RobotDescription | FileRobot) -> RobotDescription | FileRobot:
@@ -47,7 +43,7 @@ def robot_description(item: str | RobotDescription | FileRobot) -> RobotDescript
 
 @functools.lru_cache(maxsize=256)
 def _compiled(description_json: str) -> mujoco.MjModel:
-    return build(_ROBOT.validate_json(description_json))[0]
+    return build(ROBOT.validate_json(description_json))[0]
 
 
 def robot_model(item: str | RobotDescription | FileRobot) -> mujoco.MjModel:

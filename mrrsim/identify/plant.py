@@ -15,11 +15,11 @@ from __future__ import annotations
 import dataclasses
 
 import mujoco
-import numpy as np
 from mujoco import sysid
 
 from mrrsim.robot import RobotReadout
 from mrrsim.robot.drive import DRIVE_UNITS, drive_values
+from mrrsim.robot.file_robot import set_payload
 
 JOINT_KEYS = ("friction", "damping", "armature", "rotor_inertia", "gear_ratio")
 PAYLOAD_KEY = "payload.mass"
@@ -47,7 +47,6 @@ class PlantModel:
     joint_names: list[str]
     """The controlled joints' names in the model, in control order."""
     nominal: dict[str, float]
-    units: dict[str, str]
     drives: dict[str, _Drive]
     payload: str | None
     """The payload body's name, if the robot has one."""
@@ -55,6 +54,10 @@ class PlantModel:
     @property
     def labels(self) -> list[str]:
         return [j.module for j in self.readout.joints]
+
+    @staticmethod
+    def unit(key: str) -> str:
+        return "kg" if key == PAYLOAD_KEY else DRIVE_UNITS[key.rsplit(".", 1)[1]]
 
     def expand(self, key: str) -> list[str]:
         """``key`` with ``*`` spelled out per controlled joint; an error names what is allowed."""
@@ -90,7 +93,7 @@ class PlantModel:
             per_kg = self.readout.payload_inertia_per_kg
 
             def payload(spec: mujoco.MjSpec, value: float) -> None:
-                body = spec.body(self.payload)
+                body = spec.body(self.payload)  # its explicit inertial set by plant_model
                 body.mass = value
                 body.inertia = per_kg * value
 
@@ -118,7 +121,7 @@ def plant_model(spec: mujoco.MjSpec, physics_dt: float) -> PlantModel:
     spec.option.timestep = physics_dt
     model = spec.compile()
     readout = RobotReadout.from_model(model)
-    nominal, units, drives, names, payload = {}, {}, {}, [], None
+    nominal, drives, names, payload = {}, {}, [], None
     for j in readout.joints:
         joint_name = model.joint(j.joint_id).name
         actuator_name = model.actuator(j.actuator_id).name
@@ -126,7 +129,6 @@ def plant_model(spec: mujoco.MjSpec, physics_dt: float) -> PlantModel:
         values = drive_values(model, j.joint_id, j.actuator_id)
         for key in JOINT_KEYS:
             nominal[f"joints.{j.module}.{key}"] = values[key]
-            units[f"joints.{j.module}.{key}"] = DRIVE_UNITS[key]
         drives[j.module] = _Drive(joint_name, actuator_name, values["rotor_inertia"], values["gear_ratio"])
         actuator = spec.actuator(actuator_name)
         actuator.gear[0] = 1.0
@@ -134,16 +136,6 @@ def plant_model(spec: mujoco.MjSpec, physics_dt: float) -> PlantModel:
         drives[j.module].reflect(spec)
     if readout.payload_body is not None:
         nominal[PAYLOAD_KEY] = float(model.body_mass[readout.payload_body])
-        units[PAYLOAD_KEY] = "kg"
         payload = model.body(readout.payload_body).name
-        body = spec.body(payload)
-        body.explicitinertial = True
-        body.fullinertia = np.full(6, np.nan)
-        body.ialt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
-        body.mass = float(model.body_mass[readout.payload_body])
-        body.inertia = model.body_inertia[readout.payload_body].copy()
-        body.ipos = model.body_ipos[readout.payload_body].copy()
-        body.iquat = model.body_iquat[readout.payload_body].copy()
-        for geom in body.geoms:
-            geom.mass, geom.density = 0.0, 0.0
-    return PlantModel(spec, readout, names, nominal, units, drives, payload)
+        set_payload(spec.body(payload), model, nominal[PAYLOAD_KEY], readout.payload_inertia_per_kg)
+    return PlantModel(spec, readout, names, nominal, drives, payload)

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import logging
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +19,7 @@ import yaml
 
 from mrrsim.config.identify import IdentifyConfig
 from mrrsim.experiment.build import robot_description
-from mrrsim.identify.fit import FitResult, fit
+from mrrsim.identify.fit import FitResult, fit, quiet_sysid
 from mrrsim.identify.logs import read_log
 from mrrsim.identify.plant import PAYLOAD_KEY, PlantModel, plant_model
 from mrrsim.record.results import new_run_dir
@@ -109,6 +108,6 @@ def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> Identi
 def _report(result: FitResult, out: Path) -> Path:
     from mujoco import sysid
 
-    logging.getLogger("absl").setLevel(logging.ERROR)
-    sysid.default_report(**result.sysid, title="mrrsim identify", save_path=out, generate_videos=False)
+    with quiet_sysid():
+        sysid.default_report(**result.sysid, title="mrrsim identify", save_path=out, generate_videos=False)
     return out / "report.html"

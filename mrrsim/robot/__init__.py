@@ -16,12 +16,13 @@ from mrrsim.robot.file_robot import FileJoint, FileRobot, PayloadBody  # noqa: E
 from mrrsim.robot.kinematics import link_frames  # noqa: E402
 from mrrsim.robot.modules import MODULES  # noqa: E402
 from mrrsim.robot.readout import JointReadout, RobotReadout  # noqa: E402
-from mrrsim.robot.robots import Robot, build, parameter_table, robot_spec, write_model  # noqa: E402
+from mrrsim.robot.robots import ROBOT, Robot, build, parameter_table, robot_spec, write_model  # noqa: E402
 from mrrsim.robot.scene import scene_xml  # noqa: E402
 
 __all__ = [
     "DRIVE_UNITS",
     "MODULES",
+    "ROBOT",
     "DriveParams",
     "FileJoint",
     "FileRobot",

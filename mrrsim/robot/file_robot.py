@@ -156,16 +156,24 @@ def _payload_per_kg(robot: FileRobot, spec: mujoco.MjSpec) -> tuple[str, np.ndar
     else:
         raise _fail(robot, f"payload.body: body {name!r} has no mass in the file, so its inertia per kg is unknown")
     if robot.payload.mass is not None:
-        body.explicitinertial = True
-        body.fullinertia = np.full(6, np.nan)
-        body.ialt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
-        body.mass = robot.payload.mass
-        body.inertia = per_kg * robot.payload.mass
-        body.ipos = model.body_ipos[b]
-        body.iquat = model.body_iquat[b]
-        for geom in body.geoms:  # the explicit inertial replaces the geoms' masses
-            geom.mass, geom.density = 0.0, 0.0
+        set_payload(body, model, robot.payload.mass, per_kg)
     return name, per_kg
+
+
+def set_payload(body: mujoco.MjsBody, model: mujoco.MjModel, mass: float, per_kg: np.ndarray) -> None:
+    """Give a spec's ``body`` an explicit inertial of ``mass`` kg and principal inertia
+    ``per_kg``·mass, kg·m², in the inertial frame ``model`` (compiled from that spec) gives it; the
+    explicit inertial replaces its geoms' masses."""
+    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body.name)
+    body.explicitinertial = True
+    body.fullinertia = np.full(6, np.nan)
+    body.ialt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    body.mass = mass
+    body.inertia = per_kg * mass
+    body.ipos = model.body_ipos[b].copy()
+    body.iquat = model.body_iquat[b].copy()
+    for geom in body.geoms:
+        geom.mass, geom.density = 0.0, 0.0
 
 
 def file_spec(robot: FileRobot) -> mujoco.MjSpec:

@@ -19,7 +19,7 @@ from mrrsim.robot.metadata import read_metadata
 def joint_label(name: str) -> str:
     """The label a joint goes by in tables and recordings: a module joint's instance
     (``base/joint1/link1/joint2/hinge`` -> ``joint2``), any other joint its own name."""
-    return name.split("/")[-2] if name.endswith("/hinge") and name.count("/") >= 1 else name
+    return name.split("/")[-2] if name.endswith("/hinge") else name
 
 
 @dataclasses.dataclass(frozen=True)

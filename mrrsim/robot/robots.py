@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Annotated, Any, Union
 
 import mujoco
-from pydantic import Discriminator, Tag
+from pydantic import Discriminator, Tag, TypeAdapter
 
 from mrrsim.robot.assembly import build_modules, module_table, to_xml
 from mrrsim.robot.description import RobotDescription
@@ -31,6 +31,8 @@ Robot = Annotated[
     Discriminator(_kind),
 ]
 """A robot description: ``modules:`` (a :class:`RobotDescription`) or ``file:`` (a :class:`FileRobot`)."""
+ROBOT = TypeAdapter(Robot)
+"""Validates a :data:`Robot` (from Python data or JSON)."""
 
 
 def robot_spec(robot: RobotDescription | FileRobot) -> mujoco.MjSpec:
