@@ -1,6 +1,6 @@
-# Fit the example URDF arm's friction, damping, rotor inertia and payload to one recording. Copy a
-# recording here as excite.parquet (mrrsim run examples/identify/excite.yaml writes one in its run
-# directory), or point path: at your own log (CSV, ROS 2 bag, mrrsim MCAP or Parquet).
+# Fit the example URDF arm's friction, damping, rotor inertia and payload to the newest recording of
+# examples/identify/excite.yaml (mrrsim run examples/identify/excite.yaml --logs examples/identify/logs),
+# or point path: at your own log: a CSV, a ROS 2 bag, an mrrsim MCAP or Parquet file.
 name: arm2
 robot: arm2
 parameters:
@@ -9,4 +9,4 @@ parameters:
   - {key: joints.*.rotor_inertia, low: 1.0e-6, high: 2.0e-4}
   - {key: payload.mass, low: 0.1, high: 20}
 recordings:
-  - {path: excite.parquet}
+  - {path: "logs/*-excite/arm2__pd.parquet"}

@@ -33,13 +33,18 @@ def read_experiment(path: str | Path) -> Any:
 
 def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, str]:
     """The experiment document at ``path`` (its robot files read in) with ``--set`` overrides
-    applied, and how to name it in errors."""
+    applied, and how to name it in errors. A robot path that an override gives
+    (``--set 'robots=[my_arm.urdf]'``) is relative to the working directory, where it was typed."""
     data = read_experiment(path)
-    if any(a.startswith("robots.") for a in overrides):  # a key into a standard robot: write it out
+    robots = [a for a in overrides if a.startswith("robots")]
+    if any(a.startswith("robots.") for a in robots):  # a key into a standard robot: write it out
         inline_standard_robots(data)
     for assignment in overrides:
         data = apply_override(data, assignment)
-    return data, str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+    source = str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+    if robots:
+        read_robot_files(data, Path.cwd(), source)
+    return data, source
 
 
 def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:

@@ -35,7 +35,11 @@ class FittedParameter(_Strict):
 class Recording(_Strict):
     """A log to fit: an mrrsim MCAP or Parquet recording, a CSV, or a ROS 2 bag (MCAP)."""
 
-    path: str = Field(min_length=1, description="the file, relative to this config")
+    path: str = Field(
+        min_length=1,
+        description="the file, relative to this config; a glob (logs/*-excite/arm2__pd.parquet) takes its last "
+        "match in sorted order, the newest run",
+    )
     topic: str | None = Field(None, description="ROS 2 bags: the JointState topic (default: every JointState message)")
 
 

@@ -20,7 +20,7 @@ import yaml
 from mrrsim.config.identify import IdentifyConfig
 from mrrsim.experiment.build import robot_description
 from mrrsim.identify.fit import FitResult, fit, quiet_sysid
-from mrrsim.identify.logs import read_log
+from mrrsim.identify.logs import LogError, read_log
 from mrrsim.identify.plant import PAYLOAD_KEY, PlantModel, plant_model
 from mrrsim.record.results import new_run_dir
 from mrrsim.robot import FileRobot, robot_spec
@@ -73,6 +73,17 @@ def table(result: FitResult) -> str:
     return "\n".join(lines) + "\n"
 
 
+def recording_path(directory: Path, path: str) -> Path:
+    """``path`` relative to ``directory``; a glob pattern names its last match in sorted order (the
+    newest of mrrsim's timestamped run directories)."""
+    if not any(c in path for c in "*?["):
+        return directory / path
+    matches = sorted(directory.glob(path)) if not Path(path).is_absolute() else sorted(Path("/").glob(path[1:]))
+    if not matches:
+        raise LogError(f"{directory / path}: no recording matches")
+    return matches[-1]
+
+
 def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:
     """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``."""
     plant = plant_model(robot_spec(robot_description(config.robot)), config.physics_dt)
@@ -80,7 +91,7 @@ def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> Identi
     for p in config.parameters:
         for key in plant.expand(p.key):
             bounds[key] = (p.low, p.high)
-    logs = [read_log(directory / r.path, plant.labels, r.topic) for r in config.recordings]
+    logs = [read_log(recording_path(directory, r.path), plant.labels, r.topic) for r in config.recordings]
     result = fit(plant, logs, bounds, config.alpha, config.max_iters)
     out = new_run_dir(logs_root, f"identify-{config.name}")
     files = [out / "config.yaml", out / "parameters.md", out / "results.json", out / "identified.yaml"]

@@ -135,3 +135,14 @@ def test_shipped_robot_files_are_package_data():
 
     data = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
     assert "*.urdf" in data["mrrsim.models"]
+
+
+def test_a_robot_path_given_with_set_is_relative_to_the_working_directory(tmp_path, monkeypatch):
+    (tmp_path / "here").mkdir()
+    shutil.copy(models_dir() / "mrr_parallel.xml", tmp_path / "here" / "mine.xml")
+    monkeypatch.chdir(tmp_path / "here")
+    config = load_experiment(PAPER, ["robots=[parallel, mine.xml]"])
+    assert [getattr(r, "name", r) for r in config.robots] == ["parallel", "mine"]
+    assert config.robots[1].file == str(tmp_path / "here" / "mine.xml")
+    with pytest.raises(ConfigError, match=r"robots\.1: .*nowhere\.urdf: cannot read robot file"):
+        load_experiment(PAPER, ["robots=[parallel, nowhere.urdf]"])
