@@ -42,8 +42,7 @@ def robot_document(entry: Any, directory: Path) -> Any:
         return robot_document(data, path.parent)
     if isinstance(entry, dict) and isinstance(entry.get("file"), str):
         if "xml" not in entry:
-            read = read_robot_file((directory / entry["file"]).resolve(), entry.get("name"))
-            entry = {**entry, **{k: v for k, v in read.items() if k != "name" or "name" not in entry}}
+            entry = {**entry, **read_robot_file((directory / entry["file"]).resolve(), entry.get("name"))}
         return checked_document(entry)
     return entry
 

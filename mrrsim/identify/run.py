@@ -69,7 +69,7 @@ def table(result: FitResult) -> str:
     for r, log in enumerate(result.logs):
         for k, label in enumerate(result.labels):
             lines.append(f"| {Path(log.source).name} | {label} | {result.rms_before[r, k]:.4g} | {result.rms_after[r, k]:.4g} |")
-    lines += ["", f"Condition number of the column-scaled Jacobian at the optimum: {result.condition:.3g}."]
+    lines += ["", f"Condition number of the Jacobian at the optimum, columns in units of the bounds' widths: {result.condition:.3g}."]
     return "\n".join(lines) + "\n"
 
 

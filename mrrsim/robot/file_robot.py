@@ -81,9 +81,7 @@ def checked_document(document: dict[str, Any]) -> dict[str, Any]:
     :class:`FileRobot` for other reasons is returned for validation to report."""
     if not document.get("joints") and isinstance(document.get("xml"), str):
         probe = FileRobot.model_construct(**{"format": "mjcf", "file": "", **document})
-        spec = _spec(probe)
-        names = {j.name for j in spec.joints}
-        listed = [a.target for a in spec.actuators if a.trntype == mujoco.mjtTrn.mjTRN_JOINT and a.target in names]
+        listed = list(_joint_actuators(_spec(probe)))  # in the order of their actuators
         if not listed:
             raise _fail(probe, "no controllable joint: the file has no joint actuators; name the joints to control under joints:")
         document = {**document, "joints": [{"name": n} for n in listed]}

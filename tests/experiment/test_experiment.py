@@ -135,7 +135,7 @@ def test_same_seed_gives_identical_results():
 def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     """`mrrsim run` prints the tables and writes config.yaml, results.json and table.md; a second
     run never reuses the first one's directory."""
-    args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--logs", str(tmp_path))
+    args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--no-record", "--logs", str(tmp_path))
     first, second = mrrsim_cli(*args), mrrsim_cli(*args, "--no-figures")
     assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
     assert "| IT2 varying |" in first.stdout and "joint 2 PIm (%)" in first.stdout
@@ -176,6 +176,7 @@ def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
             f"tuning.kp={kp}",
             "--quiet",
             "--no-figures",
+            "--no-record",
             "--logs",
             str(tmp_path / kp),
         )

@@ -91,8 +91,8 @@ def test_known_parameters_are_recovered_within_their_intervals_and_predict_a_hel
 def test_what_the_data_cannot_separate_is_reported_not_fitted():
     """Armature and rotor inertia enter only as armature + gear²·rotor_inertia; under a reference
     that never reverses (a 0.02 Hz sine over 2 s: the rate stays near 0.2 rad/s) Coulomb friction and
-    damping act alike. Both pairs are reported not separable and keep the robot's values; the same
-    friction and damping under the reversing multisine are identified."""
+    damping act alike. Both pairs are reported not separable and keep the robot's values (under the
+    reversing multisine the recovery test identifies both)."""
     log = _log(_config(TRUE, 0))
     result = fit(_plant(), [log], {"joints.joint1.armature": (0, 1), "joints.joint1.rotor_inertia": (1e-6, 2e-4)})
     assert [e.status for e in result.estimates] == [
@@ -104,9 +104,6 @@ def test_what_the_data_cannot_separate_is_reported_not_fitted():
     never_reverses = fit(_plant(), [_log(_config(plant, 0, ramp))], {k: BOUNDS[k] for k in keys})
     assert [e.status for e in never_reverses.estimates] == [
         "not separable from joints.joint1.damping", "not separable from joints.joint1.friction"]
-    reverses = fit(_plant(), [_log(_config(plant, 0))], {k: BOUNDS[k] for k in keys})
-    assert all(e.identified for e in reverses.estimates)
-    assert all(abs(e.value - TRUE[e.key]) <= e.interval for e in reverses.estimates)
 
 
 def _ros2_bag(path, log: JointLog, names: list[str]) -> None:

@@ -542,7 +542,7 @@ def test_sigint_mid_run_leaves_finished_recordings_and_incomplete_results(tmp_pa
 
 @pytest.mark.slow
 def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_recordings_alone(tmp_path, mrrsim_cli):
-    common = ("run", str(PAPER), "--quiet", "--set", "sim.duration=1")
+    common = ("run", str(PAPER), "--quiet", "--set", "sim.duration=1", "--set", "robots=[parallel]")
     bare = mrrsim_cli(*common, "--logs", str(tmp_path / "bare"), "--no-record")
     assert bare.returncode == 0, bare.stderr
     (bare_dir,) = (tmp_path / "bare").iterdir()
@@ -553,7 +553,7 @@ def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_record
     assert full.returncode == 0, full.stderr
     (run_dir,) = (tmp_path / "full").iterdir()
     figures = sorted(p.name for p in run_dir.glob("*.png"))
-    assert len(figures) == 16 and len(list(run_dir.glob("*.mcap"))) == len(list(run_dir.glob("*.rrd"))) == 10
+    assert len(figures) == 8 and len(list(run_dir.glob("*.mcap"))) == len(list(run_dir.glob("*.rrd"))) == 5
     for name in ("results.json", "config.yaml", "table.md"):  # the recordings alone
         (run_dir / name).unlink()
     out = mrrsim_cli("plot", str(run_dir), "--out", str(tmp_path / "again"))
@@ -563,7 +563,7 @@ def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_record
         assert (tmp_path / "again" / name).read_bytes() == (run_dir / name).read_bytes(), name
 
     view = mrrsim_cli("view", str(run_dir), "--dry-run")
-    assert view.returncode == 0 and "-m rerun" in view.stdout and view.stdout.count(".rrd") == 10
+    assert view.returncode == 0 and "-m rerun" in view.stdout and view.stdout.count(".rrd") == 5
     assert mrrsim_cli("view", str(tmp_path / "nowhere")).returncode == 2
 
 

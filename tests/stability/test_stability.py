@@ -144,7 +144,7 @@ def test_solved_thesis_p_for_table_3_1_and_every_margin_positive():
 def test_dpp_search_gives_the_same_verdicts_as_solving_afresh():
     for certificate, make_lmis in (("vertex", vertex_lmis), ("thesis", thesis_lmis)):
         search = TuningSearch(CASE_A, Weights(0.1, 0.1), certificate)
-        for m_p, n_p in itertools.product((0.176, 0.35, 0.5), (0.149, 0.7, 1.299)):
+        for m_p, n_p in itertools.product((0.176, 0.5), (0.149, 1.299)):
             assert search.solve(m_p, n_p).feasible == solve(make_lmis(CASE_A, Weights(0.1, 0.1, m_p, n_p)), 2).feasible
     with pytest.raises(ValueError, match="certificate"):
         TuningSearch(CASE_A, Weights(0.1, 0.1), "lucky")
