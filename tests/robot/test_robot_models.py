@@ -192,3 +192,17 @@ def test_models_readme_table_matches_module_files():
         (kind, name): value for _, kind, name, value, _ in parameter_table(defaults) if name != "reflected_inertia"
     }
     assert table == pytest.approx(actual)
+
+
+def test_plant_keys_fold_into_the_modules_and_name_what_is_wrong():
+    """joints.<instance>.<key> and payload.mass set the modules' params (the shared key scheme);
+    an unknown joint or a payload key on a robot without a payload module says which."""
+    base = standard_robot("parallel").model_dump(mode="json")
+    folded = RobotDescription.model_validate({**base, "joints": {"joint2": {"friction": 3.5}}, "payload": {"mass": 4.0}})
+    params = {m.name: m.params for m in folded.modules}
+    assert params["joint2"].friction == 3.5 and params["payload"].mass == 4.0 and params["joint1"].friction is None
+    with pytest.raises(ValueError, match=r"joints\.joint9: the robot has no joint module named 'joint9' \(its joint modules: \['joint1', 'joint2'\]\)"):
+        RobotDescription.model_validate({**base, "joints": {"joint9": {"friction": 1.0}}})
+    bare = {**base, "modules": [m for m in base["modules"] if m["module"] != "payload"]}
+    with pytest.raises(ValueError, match=r"payload: expected \{mass: kg\}, on a robot with a payload module"):
+        RobotDescription.model_validate({**bare, "payload": {"mass": 1.0}})
