@@ -87,6 +87,23 @@ def check(lmis: Sequence[Lmi], P: np.ndarray, tol: float = 0.0) -> Certificate:
     return Certificate("feasible" if min(found.values()) > tol else "infeasible", P, found, "checked")
 
 
+def _linear_map(lmi: Lmi, P: cp.Variable, size: int) -> cp.Expression:
+    """The symmetrised L(P) as one matrix times vec(P), its matrix read off L at the unit matrices
+    with numpy: the same constraint in a handful of cvxpy atoms instead of the expression tree
+    ``build`` makes, which cvxpy would otherwise canonicalise atom by atom. An LMI whose matrices
+    hold cvxpy Parameters (DPP) keeps its expression, so that it is re-solved without a rebuild."""
+    columns = []
+    for k in range(size * size):
+        unit = np.zeros(size * size)
+        unit[k] = 1.0
+        image = lmi.build(unit.reshape((size, size), order="F"))
+        if not isinstance(image, np.ndarray):
+            return _symmetric(lmi.build(P))
+        columns.append(_symmetric(image).ravel(order="F"))
+    rows = int(round(np.sqrt(len(columns[0]))))
+    return _symmetric(cp.reshape(np.column_stack(columns) @ cp.vec(P, order="F"), (rows, rows), order="F"))
+
+
 class LmiProblem:
     """The cvxpy problem for a set of LMIs, built once. LMIs whose matrices hold cvxpy
     Parameters (DPP) are re-solved for new parameter values without being rebuilt; ``check``
@@ -100,7 +117,7 @@ class LmiProblem:
         self.t = cp.Variable()
         constraints = [cp.trace(self.P) == 1, self.P >> self.t * np.eye(size)]
         for lmi in self.lmis:
-            matrix = _symmetric(lmi.build(self.P))
+            matrix = _linear_map(lmi, self.P, size)
             constraints.append(matrix >> self.t * np.eye(matrix.shape[0]))
         self.problem = cp.Problem(cp.Maximize(self.t), constraints)
 

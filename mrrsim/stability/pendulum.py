@@ -17,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -41,22 +41,23 @@ class Pendulum:
     def a(self) -> float:
         return 1.0 / (self.m + self.M)
 
-    def derivative(self, x: np.ndarray, u: float) -> np.ndarray:
+    def derivative(self, x: np.ndarray, u: float | np.ndarray) -> np.ndarray:
+        """ẋ of (3.131) for x = (x₁, x₂) (each a number, or an array of a batch of states)."""
         x1, x2 = x
         a, m, l, g = self.a, self.m, self.l, self.g
-        num = g * math.sin(x1) - a * m * l * x2 * x2 * math.sin(2 * x1) / 2 - a * math.cos(x1) * u
-        return np.array([x2, num / (4 * l / 3 - a * m * l * math.cos(x1) ** 2)])
+        num = g * np.sin(x1) - a * m * l * x2 * x2 * np.sin(2 * x1) / 2 - a * np.cos(x1) * u
+        return np.array([x2, num / (4 * l / 3 - a * m * l * np.cos(x1) ** 2)])
 
-    def nonlinear_control(self, x: np.ndarray, e1: float = -2.0, e2: float = -2.0) -> float:
+    def nonlinear_control(self, x: np.ndarray, e1: float = -2.0, e2: float = -2.0) -> float | np.ndarray:
         """(3.133): linearised at x₁ = 0 it places the closed-loop poles at e1 and e2."""
         x1, x2 = x
         a, m, l, g = self.a, self.m, self.l, self.g
-        sec = 1 / math.cos(x1)
+        sec = 1 / np.cos(x1)
         return (
-            g / a * math.tan(x1)
-            + 4 * l * e1 * e2 / (3 * a) * math.log(sec + math.tan(x1))
-            - e1 * e2 * m * l * math.sin(x1)
-            - (e1 + e2) * x2 / a * (4 * l / 3 * sec - a * m * l * math.cos(x1))
+            g / a * np.tan(x1)
+            + 4 * l * e1 * e2 / (3 * a) * np.log(sec + np.tan(x1))
+            - e1 * e2 * m * l * np.sin(x1)
+            - (e1 + e2) * x2 / a * (4 * l / 3 * sec - a * m * l * np.cos(x1))
         )
 
 
@@ -77,19 +78,20 @@ def angle_sets(spread: float, half_width: float = HALF_PI) -> tuple[IntervalSet,
     return about_zero, about_w
 
 
-def memberships(x1: float, spread: float, half_width: float = HALF_PI) -> tuple[np.ndarray, np.ndarray]:
+def memberships(x1: float | np.ndarray, spread: float, half_width: float = HALF_PI) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper grades of "about 0" and "about ±``half_width``" at the angle ``x1``
-    (:func:`angle_sets`): ([μ̲₀, μ̲₁], [μ̄₀, μ̄₁])."""
+    (:func:`angle_sets`): ([μ̲₀, μ̲₁], [μ̄₀, μ̄₁]), the rules on the last axis (a batch of angles first)."""
     (lower0, upper0), (lower1, upper1) = (s.interval(x1) for s in angle_sets(spread, half_width))
-    return np.array([lower0, lower1], dtype=float), np.array([upper0, upper1], dtype=float)
+    return np.stack([lower0, lower1], axis=-1).astype(float), np.stack([upper0, upper1], axis=-1).astype(float)
 
 
-def ts_control(F: np.ndarray, w: Weights, spread: float) -> Callable[[np.ndarray], float]:
-    """u = m′Σw̲_jF_jx/Σw̲_j + n′Σw̄_jF_jx/Σw̄_j (3.104); with spread 0 and m′ + n′ = 1, T1's (3.102)."""
+def ts_control(F: np.ndarray, w: Weights, spread: float) -> Callable[[np.ndarray], float | np.ndarray]:
+    """u = m′Σw̲_jF_jx/Σw̲_j + n′Σw̄_jF_jx/Σw̄_j (3.104); with spread 0 and m′ + n′ = 1, T1's (3.102).
+    ``x`` is a state (2,) or a batch of states (2, N)."""
 
-    def control(x: np.ndarray) -> float:
+    def control(x: np.ndarray) -> float | np.ndarray:
         lower, upper = memberships(x[0], spread)
-        return float(tsk5(lower, upper, F @ x, w.m_prime, w.n_prime))
+        return tsk5(lower, upper, np.moveaxis(F @ x, 0, -1), w.m_prime, w.n_prime)
 
     return control
 
@@ -106,34 +108,56 @@ class Response:
         return self.settling is not None
 
 
-def respond(
-    plant: Pendulum, control: Callable[[np.ndarray], float], x1_0: float, duration: float = 6.0, dt: float = 0.001
-) -> Response:
-    """x₁(t) from (x₁(0), 0) under ``control``, and its rise and settling times (None: unstable)."""
+def responses(
+    plant: Pendulum,
+    control: Callable[[np.ndarray], float | np.ndarray],
+    x1_0: Sequence[float] | np.ndarray,
+    duration: float = 6.0,
+    dt: float = 0.001,
+) -> list[Response]:
+    """x₁(t) from each (x₁(0), 0) under ``control``, and its rise and settling times (None:
+    unstable), every initial angle integrated at once (``control`` takes a batch of states (2, N)).
+    A pendulum that falls past ±π/2 (where the model's cos x₁ terms break down) is held where it
+    fell, its derivative zero from there, and its response ends there."""
+    x1_0 = np.asarray(x1_0, dtype=float)
+    n = len(x1_0)
+    if n == 0:
+        return []
 
-    def fall(t, x):  # the pendulum has fallen: the model's cos x₁ terms break down past ±π/2
-        return HALF_PI - abs(x[0])
+    def derivative(t, y):
+        x = y.reshape(2, n)
+        with np.errstate(all="ignore"):  # a fallen state's control may be singular; it is not used
+            dx = plant.derivative(x, control(x))
+        return np.where(np.abs(x[0]) >= HALF_PI, 0.0, dx).ravel()
 
-    fall.terminal = True
     solution = solve_ivp(
-        lambda t, x: plant.derivative(x, control(x)),
+        derivative,
         (0.0, duration),
-        [x1_0, 0.0],
+        np.concatenate([x1_0, np.zeros(n)]),
         method="RK45",
         max_step=dt * 10,
         rtol=1e-8,
         atol=1e-10,
         dense_output=True,
-        events=fall,
     )
-    t = np.arange(0.0, solution.t[-1], dt)
-    x1 = solution.sol(t)[0]
-    if solution.status == 1:
-        return Response(t, x1, None, None)
-    size = abs(x1_0)
+    t = np.arange(0.0, duration, dt)
+    return [_response(t, x1, size) for x1, size in zip(solution.sol(t)[:n], np.abs(x1_0))]
+
+
+def _response(t: np.ndarray, x1: np.ndarray, size: float) -> Response:
+    fallen = np.flatnonzero(np.abs(x1) >= HALF_PI)
+    if fallen.size:
+        return Response(t[: fallen[0]], x1[: fallen[0]], None, None)
     below90, below10 = np.flatnonzero(np.abs(x1) <= 0.9 * size), np.flatnonzero(np.abs(x1) <= 0.1 * size)
     rise = float(t[below10[0]] - t[below90[0]]) if below10.size and below90.size else None
     outside = np.flatnonzero(np.abs(x1) > 0.02 * size)
     settled = outside.size == 0 or outside[-1] < len(t) - 1
     settling = float(t[outside[-1] + 1]) if settled and outside.size else (0.0 if settled else None)
     return Response(t, x1, rise, settling)
+
+
+def respond(
+    plant: Pendulum, control: Callable[[np.ndarray], float], x1_0: float, duration: float = 6.0, dt: float = 0.001
+) -> Response:
+    """:func:`responses` from one initial angle (``control`` still takes states (2, N), N = 1)."""
+    return responses(plant, control, [x1_0], duration, dt)[0]

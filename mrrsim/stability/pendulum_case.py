@@ -10,7 +10,7 @@ import numpy as np
 
 from mrrsim.config.stability import PendulumCase
 from mrrsim.stability.mimo import TsLoop
-from mrrsim.stability.pendulum import HALF_PI, Pendulum, Response, memberships, respond, ts_control
+from mrrsim.stability.pendulum import HALF_PI, Pendulum, Response, memberships, responses, ts_control
 from mrrsim.stability.ts_case import TsCertificates, certificate_lines, certify
 from mrrsim.stability.weights import Weights
 
@@ -99,24 +99,17 @@ def analyse(case: PendulumCase) -> PendulumReport:
     certificates = certify(loop, it2, P_t, True, box, np.random.default_rng(case.seed), own_weights)
     plant, F = Pendulum(), np.array(case.F)
     controls = {
-        "linear": lambda x: float(F[0] @ x),
+        "linear": lambda x: F[0] @ x,
         "T1": ts_control(F, Weights(), 0.0),
         "nonlinear": lambda x: plant.nonlinear_control(x, case.e1, case.e2),
         "IT2": ts_control(F, it2, case.spread),
     }
-    responses = {
-        name: [respond(plant, control, x0, case.duration) for x0 in case.initial_angles]
-        for name, control in controls.items()
-    }
+    transients = {name: responses(plant, control, case.initial_angles, case.duration) for name, control in controls.items()}
     sweep = {
-        name: [_settles(respond(plant, control, x0, case.duration)) for x0 in sweep_angles(case)]
+        name: [r.stable for r in responses(plant, control, sweep_angles(case), case.duration)]
         for name, control in controls.items()
     }
-    return PendulumReport(case, certificates, responses, sweep)
-
-
-def _settles(r: Response) -> bool:
-    return r.stable and r.settling is not None
+    return PendulumReport(case, certificates, transients, sweep)
 
 
 def _times(r: Response | None) -> str:

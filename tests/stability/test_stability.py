@@ -319,7 +319,7 @@ from scipy.linalg import expm  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 
 from mrrsim.config.stability import PendulumCase  # noqa: E402
-from mrrsim.stability.pendulum import Pendulum, memberships, respond  # noqa: E402
+from mrrsim.stability.pendulum import Pendulum, memberships, respond, responses, ts_control  # noqa: E402
 from mrrsim.stability.pendulum_case import analyse as analyse_pendulum  # noqa: E402
 from mrrsim.stability.pendulum_case import sweep_angles  # noqa: E402
 
@@ -345,7 +345,7 @@ def test_rise_and_settling_times_against_the_linearised_solution():
     """At 1 mrad the linear controller's loop is linear: x₁(t) and the 90 %/10 % crossings match
     expm of the linearisation, root-found independently."""
     plant, F = Pendulum(), np.array([120.6667, 22.6667])
-    response = respond(plant, lambda x: float(F @ x), 0.001, duration=6.0)
+    response = respond(plant, lambda x: F @ x, 0.001, duration=6.0)
     a, m, l, g = plant.a, plant.m, plant.l, plant.g
     D = 4 * l / 3 - a * m * l
     K = np.array([[0.0, 1.0], [(g - a * F[0]) / D, -a * F[1] / D]])
@@ -377,6 +377,26 @@ def test_case_b_reproduces_table_3_2_qualitatively():
     assert all(all(report.sweep[k]) for k in ("T1", "nonlinear", "IT2"))
     assert report.sweep["linear"][0] and not any(ok for a, ok in zip(angles, report.sweep["linear"]) if a >= 0.873)
     assert "- IT2: 24 of 24" in report.markdown()
+
+
+def test_a_batch_of_angles_responds_as_each_angle_alone():
+    """responses integrates a batch of initial angles at once (with one step size for all); each
+    angle alone is the check: the same verdicts and the same rise and settling times to 1e-3 s. The
+    linear loop settles from the small angles and falls from the large ones (Table 3.2), IT2 holds all."""
+    case = validate(read_yaml(configs_dir() / "stability" / "case_b.yaml"), PendulumCase, "case_b")
+    plant, F = Pendulum(), np.array(case.F)
+    angles = [0.2, 0.7, 0.9, 1.4]
+    linear = lambda x: F[0] @ x  # noqa: E731
+    it2 = ts_control(F, Weights(m_prime=case.m_prime, n_prime=case.n_prime), case.spread)
+    for control, stable in ((linear, [True, True, False, False]), (it2, [True] * 4)):
+        batch = responses(plant, control, angles, case.duration)
+        alone = [respond(plant, control, a, case.duration) for a in angles]
+        assert [r.stable for r in batch] == [r.stable for r in alone] == stable
+        for b, a in zip(batch, alone):
+            if a.stable:
+                assert b.rise == pytest.approx(a.rise, abs=1e-3) and b.settling == pytest.approx(a.settling, abs=1e-3)
+            else:
+                assert abs(abs(b.x1[-1]) - np.pi / 2) < 0.05 and abs(len(b.t) - len(a.t)) <= 2  # ends where it fell
 
 
 # --- Example 2, cases c and d ---------------------------------------------------------------
