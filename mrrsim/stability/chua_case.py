@@ -66,21 +66,21 @@ def sector_slopes(A: np.ndarray) -> tuple[float, float]:
 
 
 @functools.lru_cache(maxsize=8)
-def sector_sets(slopes: tuple[float, float], spread: float) -> tuple[IntervalSet, IntervalSet]:
-    """M1 and M2 as IT2 sets of the fuzzy core: the resistor's sector weights (module docstring),
-    M1 moved by ∓``spread`` for its lower and upper functions, M2 their complements."""
+def sector_sets(slopes: tuple[float, float], spread: float) -> IntervalSet:
+    """M1 and M2 as one bank of two IT2 sets of the fuzzy core: the resistor's sector weights (module
+    docstring), M1 moved by ∓``spread`` for its lower and upper functions, M2 their complements."""
     low, high = slopes
 
-    def weight(shift: float, complement: int) -> SectorWeight:
-        return SectorWeight(GA, GB, E, low, high, shift, complement)
+    def weights(shift: list[float]) -> SectorWeight:
+        return SectorWeight(GA, GB, E, low, high, np.array(shift), np.array([0.0, 1.0]))
 
-    return IntervalSet(weight(-spread, 0), weight(spread, 0)), IntervalSet(weight(spread, 1), weight(-spread, 1))
+    return IntervalSet(weights([-spread, spread]), weights([spread, -spread]))
 
 
 def memberships(x1: float, slopes: tuple[float, float], spread: float) -> tuple[np.ndarray, np.ndarray]:
     """([M̲1, M̲2], [M̄1, M̄2]) at x₁ (:func:`sector_sets`)."""
-    (lower1, upper1), (lower2, upper2) = (s.interval(x1) for s in sector_sets(tuple(slopes), spread))
-    return np.array([lower1, lower2], dtype=float), np.array([upper1, upper2], dtype=float)
+    lower, upper = sector_sets(tuple(slopes), spread).interval(x1)
+    return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
 
 
 @dataclasses.dataclass
