@@ -185,7 +185,7 @@ def test_case_a_loop_from_its_rules_settles_and_its_certificate_survives_falsifi
 
 
 @pytest.mark.slow
-def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cli):
+def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cli, capsys):
     out = mrrsim_cli(
         "stability",
         str(configs_dir() / "stability" / "case_a.yaml"),
@@ -210,10 +210,13 @@ def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cl
     assert len(list((tmp_path / "b").glob("*/*.png"))) == 3
     (directory,) = (tmp_path / "a").iterdir()
     assert {p.name for p in directory.iterdir()} == {"report.md", "case_a_response.png", "case_a_certified.png"}
-    bad = mrrsim_cli("stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]")
-    assert bad.returncode == 2 and "b has 1 gains for 2 plant rules" in bad.stderr and "Traceback" not in bad.stderr
-    unknown = mrrsim_cli("stability", str(configs_dir() / "paper.yaml"))
-    assert unknown.returncode == 2 and "is not a stability case" in unknown.stderr
+    from mrrsim.cli import main  # the same entry point in-process, for the refusals
+
+    assert main(["stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]"]) == 2
+    bad = capsys.readouterr().err
+    assert "b has 1 gains for 2 plant rules" in bad and "Traceback" not in bad
+    assert main(["stability", str(configs_dir() / "paper.yaml")]) == 2
+    assert "is not a stability case" in capsys.readouterr().err
 
 
 # --- Sec. 3.4: T1 TS plant, IT2 TS controller --------------------------------------------
@@ -593,16 +596,21 @@ def test_algorithm1_recovers_a_plant_up_to_the_scale_of_m_and_n():
 
 
 @pytest.mark.slow
-def test_bad_stability_configs_name_what_is_wrong(mrrsim_cli):
+def test_bad_stability_configs_name_what_is_wrong(mrrsim_cli, capsys):
+    """The installed console script for the first; the same entry point in-process for the rest."""
+    from mrrsim.cli import main
+
     folder = configs_dir() / "stability"
+    out = mrrsim_cli("stability", str(folder / "case_d.yaml"), "--set", "A=[[[1,2]],[[1,2]]]")
+    assert out.returncode == 2 and "A must hold square matrices" in out.stderr and "Traceback" not in out.stderr
     for name, setting, message in (
-        ("case_d", "A=[[[1,2]],[[1,2]]]", "A must hold square matrices"),
         ("case_b", "F=[[1,2],[3]]", "F must be a rectangular array"),
         ("case_c", "b=[[[1],[0]]]", "A, b and F need one entry per rule"),
         ("case_a", "plant_sets.0.0.sigma_lower=3", "sigma_lower 3.0 exceeds sigma_upper"),
     ):
-        out = mrrsim_cli("stability", str(folder / f"{name}.yaml"), "--set", setting)
-        assert out.returncode == 2 and message in out.stderr and "Traceback" not in out.stderr, out.stderr
+        assert main(["stability", str(folder / f"{name}.yaml"), "--set", setting]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, err
 
 
 def test_chua_transients_by_hand():
