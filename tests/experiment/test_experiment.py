@@ -226,15 +226,18 @@ def test_references_disturbances_payload_changes_and_window_from_config(referenc
     assert "MSE over t ∈ [0.5, 1.5) s" in all_tables(results, "PD", Window(0.5, 1.5).describe())
 
 
-def test_validate_builds_controllers_so_late_errors_show_before_running(mrrsim_cli):
+def test_validate_builds_controllers_so_late_errors_show_before_running(mrrsim_cli, capsys):
     """An unknown engine is a schema error; a per-joint list of the wrong length or a user
-    controller that does not import is found by building, which validate does too."""
+    controller that does not import is found by building, which validate does too (the console
+    script for the first, the same entry point in-process for the others)."""
+    from mrrsim.cli import main
+
     out = mrrsim_cli("validate", str(PAPER), "--set", "controllers.1.engine=bmm")
     assert out.returncode == 2 and "controllers.1.engine" in out.stderr
-    out = mrrsim_cli("validate", str(PAPER), "--set", "tuning.kp=[1, 2, 3]")
-    assert out.returncode == 2 and "tuning.kp has 3 values for a robot with 2 joints" in out.stderr
-    out = mrrsim_cli("validate", str(PAPER), "--set", "controllers.0={name: PD, type: custom, path: 'nowhere:Law'}")
-    assert out.returncode == 2 and "cannot load 'nowhere:Law'" in out.stderr
+    assert main(["validate", str(PAPER), "--set", "tuning.kp=[1, 2, 3]"]) == 2
+    assert "tuning.kp has 3 values for a robot with 2 joints" in capsys.readouterr().err
+    assert main(["validate", str(PAPER), "--set", "controllers.0={name: PD, type: custom, path: 'nowhere:Law'}"]) == 2
+    assert "cannot load 'nowhere:Law'" in capsys.readouterr().err
 
 
 def test_experiment_run_is_the_entry_point_the_cli_uses(tmp_path):

@@ -233,7 +233,8 @@ def test_design_procedure_on_example_1_part_a_data():
 
 
 @pytest.mark.slow
-def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tmp_path):
+def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tmp_path, capsys):
+    from mrrsim.cli import main
     from mrrsim.resources import configs_dir
 
     config = str(configs_dir() / "robustness" / "example_1a.yaml")
@@ -246,13 +247,14 @@ def test_robustness_command_runs_example_1a_and_rejects_bad_input(mrrsim_cli, tm
     assert "over the domain 1.0000." in out.stdout
     assert "| thesis μ | 0.8375 | 1.4490 | 2.1370 | 2.7950 |" in out.stdout  # Table 5.1, beside our sets
     assert "| ours, IT2 σ_u |" in out.stdout
-    for setting, message in (
+    for setting, message in (  # the same entry point in-process
         ("dy_des=[0.0]", "dy_des must be > 0"),
         ("points=1", "points"),
         ("function=sin", "function"),
     ):
-        bad = mrrsim_cli("robustness", config, "--set", setting)
-        assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+        assert main(["robustness", config, "--set", setting]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, err
 
 
 def test_example_2_data_and_the_thesis_sets_run_through_the_analysis():
@@ -311,7 +313,7 @@ def test_one_input_r_is_the_inverse_of_the_steepest_slope_as_the_thesis_prints()
 
 
 @pytest.mark.slow
-def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrsim_cli, tmp_path):
+def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(tmp_path, capsys):
     """Example 4 Part B: the true response is the plant's; an accurate fit's error at δ is the
     plant's own response to f(u(1 + δ)) − f(u) (the true function deviated, an oracle); the
     config's errors name their keys."""
@@ -342,13 +344,16 @@ def test_identification_example_4b_simulates_the_plant_with_deviated_inputs(mrrs
     from mrrsim.robustness.figures import plant_figure
 
     assert plant_figure(example, found, tmp_path).read_bytes()[:4] == b"\x89PNG"
+    from mrrsim.cli import main  # the same entry point in-process
+
     for setting, message in (
         ("deviations=[1.5]", "deviation must be in (0, 1)"),
         ("plant=y", "plant 'y' is not one of"),
         ("inputs=[]", "inputs"),
     ):
-        bad = mrrsim_cli("robustness", str(config), "--set", setting)
-        assert bad.returncode == 2 and message in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+        assert main(["robustness", str(config), "--set", setting]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, err
 
 
 def test_every_robustness_config_validates_and_its_function_matches_its_inputs():
