@@ -134,10 +134,13 @@ def test_same_seed_gives_identical_results():
 @pytest.mark.slow
 def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
     """`mrrsim run` prints the tables and writes config.yaml, results.json and table.md; a second
-    run never reuses the first one's directory."""
+    run (the same entry point, in-process) never reuses the first one's directory."""
+    from mrrsim.cli import main
+
     args = ("run", str(PAPER), "--set", "sim.duration=1", "--quiet", "--no-record", "--logs", str(tmp_path))
-    first, second = mrrsim_cli(*args), mrrsim_cli(*args, "--no-figures")
-    assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
+    first = mrrsim_cli(*args)
+    assert first.returncode == 0, first.stderr
+    assert main([*args, "--no-figures"]) == 0
     assert "| IT2 varying |" in first.stdout and "joint 2 PIm (%)" in first.stdout
     dirs = sorted(tmp_path.iterdir())
     assert len(dirs) == 2
@@ -162,25 +165,15 @@ def test_validate_command(mrrsim_cli, tmp_path):
 
 
 @pytest.mark.slow
-def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
-    """`mrrsim compare A B`: MSE of both runs per joint, B − A, and PIm."""
+def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli, capsys):
+    """`mrrsim compare A B`: MSE of both runs per joint, B − A, and PIm (the runs made in-process
+    by the same entry point, the comparison by the console script)."""
+    from mrrsim.cli import main
+
     for kp in ("150", "300"):
-        out = mrrsim_cli(
-            "run",
-            str(PAPER),
-            "--set",
-            "sim.duration=1",
-            "--set",
-            "robots=[parallel]",
-            "--set",
-            f"tuning.kp={kp}",
-            "--quiet",
-            "--no-figures",
-            "--no-record",
-            "--logs",
-            str(tmp_path / kp),
-        )
-        assert out.returncode == 0, out.stderr
+        args = ["run", str(PAPER), "--set", "sim.duration=1", "--set", "robots=[parallel]", "--set", f"tuning.kp={kp}"]
+        assert main([*args, "--quiet", "--no-figures", "--no-record", "--logs", str(tmp_path / kp)]) == 0
+    capsys.readouterr()
     a, b = (next((tmp_path / kp).iterdir()) for kp in ("150", "300"))
     out = mrrsim_cli("compare", str(a), str(b))
     assert out.returncode == 0, out.stderr
@@ -188,8 +181,8 @@ def test_compare_command_shows_both_runs_and_the_change(tmp_path, mrrsim_cli):
     cells = [c.strip() for c in row.strip("|").split("|")]
     mse_a, mse_b, delta = float(cells[2]), float(cells[3]), float(cells[4])
     assert delta == pytest.approx(mse_b - mse_a, abs=1e-4) and mse_b < mse_a  # a stiffer PD tracks better
-    missing = mrrsim_cli("compare", str(a), str(tmp_path))
-    assert missing.returncode == 2 and "no results.json" in missing.stderr
+    assert main(["compare", str(a), str(tmp_path)]) == 2
+    assert "no results.json" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

@@ -156,7 +156,7 @@ def test_every_log_format_gives_the_same_fit_and_the_true_state_is_never_read(tm
     assert abs(fits[parquet_file.name][0] - 3.0) < 0.1 and abs(fits[parquet_file.name][1] - 5.5) < 0.05
 
 
-def test_identify_command_writes_the_identified_robot_that_run_takes_by_path(tmp_path, mrrsim_cli):
+def test_identify_command_writes_the_identified_robot_that_run_takes_by_path(tmp_path, mrrsim_cli, capsys):
     plant = {"joints.joint1.friction": 3.0, "payload.mass": 5.5}
     config = _config(plant, 1, duration=1.0).model_copy(
         update={"record": _config(plant, 1).record.model_copy(update={"sinks": ["parquet"]})})
@@ -177,8 +177,11 @@ def test_identify_command_writes_the_identified_robot_that_run_takes_by_path(tmp
     robot = load_experiment(tmp_path / "exp.yaml").robots[0]
     assert robot.name == "mrr_parallel_identified"
     assert abs(robot.modules[-1].params.mass - 5.5) < 0.05 and abs(robot.modules[1].params.friction - 3.0) < 0.1
-    bad = mrrsim_cli("identify", str(tmp_path / "exp.yaml"))
-    assert bad.returncode == 2 and bad.stderr.count("\n") >= 1 and "Traceback" not in bad.stderr
+    from mrrsim.cli import main  # the same entry point in-process, for the refusal
+
+    assert main(["identify", str(tmp_path / "exp.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mrrsim identify: ") and "Traceback" not in err
 
 
 def test_without_the_sysid_extra_identify_names_it():

@@ -542,12 +542,15 @@ def test_sigint_mid_run_leaves_finished_recordings_and_incomplete_results(tmp_pa
 
 @pytest.mark.slow
 def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_recordings_alone(tmp_path, mrrsim_cli):
+    """The console script for the recorded run and its redrawing; the same entry point in-process
+    for the unrecorded run and the refusals."""
+    from mrrsim.cli import main
+
     common = ("run", str(PAPER), "--quiet", "--set", "sim.duration=1", "--set", "robots=[parallel]")
-    bare = mrrsim_cli(*common, "--logs", str(tmp_path / "bare"), "--no-record")
-    assert bare.returncode == 0, bare.stderr
+    assert main([*common, "--logs", str(tmp_path / "bare"), "--no-record"]) == 0
     (bare_dir,) = (tmp_path / "bare").iterdir()
     assert not list(bare_dir.glob("*.mcap")) and not list(bare_dir.glob("*.rrd"))
-    assert mrrsim_cli("plot", str(bare_dir)).returncode == 2
+    assert main(["plot", str(bare_dir)]) == 2
 
     full = mrrsim_cli(*common, "--logs", str(tmp_path / "full"))
     assert full.returncode == 0, full.stderr
@@ -564,7 +567,7 @@ def test_no_record_writes_no_recordings_and_plot_redraws_the_figures_from_record
 
     view = mrrsim_cli("view", str(run_dir), "--dry-run")
     assert view.returncode == 0 and "-m rerun" in view.stdout and view.stdout.count(".rrd") == 5
-    assert mrrsim_cli("view", str(tmp_path / "nowhere")).returncode == 2
+    assert main(["view", str(tmp_path / "nowhere")]) == 2
 
 
 @pytest.mark.parametrize("stop", ["SIGINT", "SIGTERM"])

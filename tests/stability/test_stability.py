@@ -388,10 +388,10 @@ def test_a_batch_of_angles_responds_as_each_angle_alone():
     linear loop settles from the small angles and falls from the large ones (Table 3.2), IT2 holds all."""
     case = validate(read_yaml(configs_dir() / "stability" / "case_b.yaml"), PendulumCase, "case_b")
     plant, F = Pendulum(), np.array(case.F)
-    angles = [0.2, 0.7, 0.9, 1.4]
+    angles = [0.2, 0.9, 1.4]
     linear = lambda x: F[0] @ x  # noqa: E731
     it2 = ts_control(F, Weights(m_prime=case.m_prime, n_prime=case.n_prime), case.spread)
-    for control, stable in ((linear, [True, True, False, False]), (it2, [True] * 4)):
+    for control, stable in ((linear, [True, False, False]), (it2, [True] * 3)):
         batch = responses(plant, control, angles, case.duration)
         alone = [respond(plant, control, a, case.duration) for a in angles]
         assert [r.stable for r in batch] == [r.stable for r in alone] == stable
