@@ -36,10 +36,11 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
 
 def _model(args: argparse.Namespace) -> int:
     """Assemble the robot of a config, write its MJCF and scene, print its parameter table."""
-    from mrrsim.config import ConfigError, load_robot
+    from mrrsim.config import ConfigError, load_robot, read_plugins
     from mrrsim.robot import RobotBuildError, RobotDescription, parameter_table, write_model
 
     try:
+        read_plugins({}, Path.cwd(), "", args.plugin)
         description = load_robot(args.config)
         model_path, scene_path = write_model(description, Path(args.out))
     except (ConfigError, RobotBuildError) as err:
@@ -63,7 +64,7 @@ def _load_experiment(args: argparse.Namespace):
     from mrrsim.config import ConfigError, load_experiment
 
     try:
-        return load_experiment(args.config, args.set)
+        return load_experiment(args.config, args.set, args.plugin)
     except ConfigError as err:
         print(f"mrrsim {args.command}: {err}", file=sys.stderr)
         return None
@@ -148,7 +149,7 @@ def _stability(args: argparse.Namespace) -> int:
             return 2
         return 0
     try:
-        name, result = run_case(*read_with_overrides(args.config, args.set))
+        name, result = run_case(*read_with_overrides(args.config, args.set, args.plugin))
     except (ConfigError, ValueError) as err:
         print(f"mrrsim stability: {err}", file=sys.stderr)
         return 2
@@ -166,7 +167,7 @@ def _robustness(args: argparse.Namespace) -> int:
     from mrrsim.robustness.examples import analyse, analyse_plant
 
     try:
-        data, source = read_with_overrides(args.config, args.set)
+        data, source = read_with_overrides(args.config, args.set, args.plugin)
         schema = example_schema(data)
         run = analyse_plant if schema is PlantExample else analyse
         result = run(validate(data, schema, source))
@@ -206,6 +207,7 @@ def _resumable(args: argparse.Namespace, run, kept: str, **options):
             workers=args.workers,
             scheduler=args.scheduler,
             progress=not args.quiet,
+            plugins=args.plugin,
             **options,
         )
     except (ConfigError, ValueError, OutputError) as err:
@@ -427,6 +429,18 @@ def _overrides(parser: argparse.ArgumentParser, what: str = "config") -> None:
     parser.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help=f"override a {what} key (repeatable)"
     )
+    _plugins(parser)
+
+
+def _plugins(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--plugin",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help="load a plugin first: a module name or a .py file that registers controller types, sinks, engines, "
+        "robot modules or stability cases (repeatable; saved with the config, so a resume needs no flag)",
+    )
 
 
 def _add_fuzzy_demo(commands) -> None:
@@ -453,7 +467,7 @@ def _identify(args: argparse.Namespace) -> int:
     from mrrsim.identify.run import identify, table
 
     try:
-        config = load_identify(args.config)
+        config = load_identify(args.config, args.plugin)
         outcome = identify(config, Path(args.config).resolve().parent, Path(args.logs))
     except (ConfigError, LogError, ValueError) as err:
         print(f"mrrsim identify: {err}", file=sys.stderr)
@@ -470,11 +484,13 @@ def _add_model(commands) -> None:
     )
     identify.add_argument("config", help="identification YAML: robot, parameters with bounds, recordings")
     identify.add_argument("--logs", default="logs", help="directory that receives the output directory (default logs)")
+    _plugins(identify)
     identify.set_defaults(run=_identify)
 
     model = commands.add_parser("model", help="assemble a robot config into MJCF and print its parameters")
     model.add_argument("config", help="robot YAML (modules, or file: with its drives), or an MJCF/URDF file")
     model.add_argument("--out", default="logs/models", help="directory for <name>.xml and <name>_scene.xml")
+    _plugins(model)
     model.set_defaults(run=_model)
 
 
@@ -611,7 +627,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _entry_points() -> None:
+    """Load the installed plugins' entry points; one that fails is a warning line, not an error."""
+    import warnings
+
+    from mrrsim.plugins import PluginWarning, load_entry_points
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PluginWarning)
+        load_entry_points()
+    for w in caught:
+        if issubclass(w.category, PluginWarning):
+            print(f"warning: {w.message}", file=sys.stderr)
+        else:
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    _entry_points()
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

@@ -152,6 +152,7 @@ RANKS = {
     "plots": 0,
     "registry": 0,
     "fuzzy": 1,
+    "plugins": 1,
     "control": 2,
     "robot": 2,
     "config": 3,

@@ -8,11 +8,13 @@ from typing import Any, Sequence
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
 from mrrsim.config.overrides import apply_override
+from mrrsim.config.plugins import Pluggable, read_plugins
 from mrrsim.config.robot import inline_standard_robots, load_robot, read_robot_files, standard_robot
 
 __all__ = [
     "ConfigError",
     "ExperimentConfig",
+    "Pluggable",
     "apply_override",
     "load",
     "load_experiment",
@@ -26,16 +28,20 @@ __all__ = [
 ]
 
 
-def read_experiment(path: str | Path) -> Any:
-    """The experiment document at ``path``, its robot files read in (:func:`read_robot_files`)."""
-    return read_robot_files(read_yaml(path), Path(path).resolve().parent, str(path))
+def read_experiment(path: str | Path, plugins: Sequence[str] = ()) -> Any:
+    """The config document at ``path``, its plugins (and the ``--plugin`` names ``plugins``) loaded
+    (:func:`read_plugins`) and its robot files read in (:func:`read_robot_files`)."""
+    directory = Path(path).resolve().parent
+    return read_robot_files(read_plugins(read_yaml(path), directory, str(path), plugins), directory, str(path))
 
 
-def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tuple[Any, str]:
-    """The experiment document at ``path`` (its robot files read in) with ``--set`` overrides
-    applied, and how to name it in errors. A robot path that an override gives
+def read_with_overrides(
+    path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()
+) -> tuple[Any, str]:
+    """The config document at ``path`` (:func:`read_experiment`) with ``--set`` overrides applied,
+    and how to name it in errors. A robot path that an override gives
     (``--set 'robots=[my_arm.urdf]'``) is relative to the working directory, where it was typed."""
-    data = read_experiment(path)
+    data = read_experiment(path, plugins)
     robots = [a for a in overrides if a.startswith("robots")]
     if any(a.startswith("robots.") for a in robots):  # a key into a standard robot: write it out
         inline_standard_robots(data)
@@ -47,7 +53,10 @@ def read_with_overrides(path: str | Path, overrides: Sequence[str] = ()) -> tupl
     return data, source
 
 
-def load_experiment(path: str | Path, overrides: Sequence[str] = ()) -> ExperimentConfig:
-    """The experiment config at ``path`` with ``--set`` overrides, validated as one document."""
-    data, source = read_with_overrides(path, overrides)
+def load_experiment(
+    path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()
+) -> ExperimentConfig:
+    """The experiment config at ``path`` with ``--set`` overrides and ``--plugin`` names, validated
+    as one document."""
+    data, source = read_with_overrides(path, overrides, plugins)
     return validate(data, ExperimentConfig, source)

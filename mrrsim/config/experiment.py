@@ -24,10 +24,11 @@ from pydantic import (
     model_validator,
 )
 
+from mrrsim.config.plugins import Pluggable
+from mrrsim.config.robot import RobotEntry
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
 from mrrsim.control.schema import Strict as _Strict
-from mrrsim.robot import Robot
 
 
 #: The most physics steps one run may take: 11.6 simulated days at the default 1 ms. The loop's
@@ -243,11 +244,11 @@ class RecordConfig(_Strict):
         return sinks
 
 
-class ExperimentConfig(_Strict):
+class ExperimentConfig(Pluggable):
     """An experiment suite: every robot × every controller."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the run directory")
-    robots: list[Union[str, Robot]] = Field(
+    robots: list[RobotEntry] = Field(
         min_length=1,
         description="standard robot names (configs/robots/), paths (robot YAML, MJCF .xml, URDF .urdf; relative to "
         "the config, read in at load) or inline descriptions (modules: or file:)",

@@ -4,14 +4,14 @@ which recordings (``mrrsim identify CONFIG``)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Union
+from typing import Sequence
 
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
 from mrrsim.config.loading import read_yaml, validate
-from mrrsim.config.robot import read_robot_entry
-from mrrsim.robot import Robot
+from mrrsim.config.plugins import Pluggable, read_plugins
+from mrrsim.config.robot import RobotEntry, read_robot_entry
 
 
 class FittedParameter(_Strict):
@@ -43,11 +43,11 @@ class Recording(_Strict):
     topic: str | None = Field(None, description="ROS 2 bags: the JointState topic (default: every JointState message)")
 
 
-class IdentifyConfig(_Strict):
+class IdentifyConfig(Pluggable):
     """Fit a robot's plant parameters to recorded joint data (mujoco.sysid, open-loop replay)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the output directory")
-    robot: Union[str, Robot] = Field(description="the robot, as an entry of an experiment's robots: (name, path, inline)")
+    robot: RobotEntry = Field(description="the robot, as an entry of an experiment's robots: (name, path, inline)")
     parameters: list[FittedParameter] = Field(min_length=1, description="what to fit, within which bounds")
     recordings: list[Recording] = Field(min_length=1, description="the logs to fit")
     physics_dt: float = Field(
@@ -57,9 +57,11 @@ class IdentifyConfig(_Strict):
     max_iters: int = Field(100, ge=1, description="most iterations of the least-squares solver")
 
 
-def load_identify(path: str | Path) -> IdentifyConfig:
-    """The identification config at ``path``, its robot's files read in (relative to it)."""
-    data = read_yaml(path)
+def load_identify(path: str | Path, plugins: Sequence[str] = ()) -> IdentifyConfig:
+    """The identification config at ``path``, its plugins (and the ``--plugin`` names ``plugins``)
+    loaded and its robot's files read in (relative to it)."""
+    directory = Path(path).resolve().parent
+    data = read_plugins(read_yaml(path), directory, str(path), plugins)
     if isinstance(data, dict) and "robot" in data:
-        data["robot"] = read_robot_entry(data["robot"], Path(path).resolve().parent, f"{path}: robot")
+        data["robot"] = read_robot_entry(data["robot"], directory, f"{path}: robot")
     return validate(data, IdentifyConfig, str(path))

@@ -8,6 +8,8 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, TypeAdapter, ValidationError
 
+from mrrsim.config.messages import message, relevant
+
 M = TypeVar("M", bound=BaseModel)
 
 
@@ -30,28 +32,29 @@ def read_yaml(path: str | Path) -> Any:
         raise ConfigError(f"{where}: invalid YAML: {getattr(err, 'problem', None) or err}") from None
 
 
-#: Tags of tagged unions (the robot kinds), which pydantic writes into an error's location.
-_TAGS = ("module robot", "file robot")
-
-
-def _key(loc: tuple[Any, ...]) -> str:
-    return ".".join(str(p) for p in loc if p not in _TAGS) or "(top level)"
+def _key(path: tuple[Any, ...]) -> str:
+    return ".".join(str(p) for p in path) or "(top level)"
 
 
 def validate(data: Any, schema: type[M] | TypeAdapter, source: str, prefix: tuple[Any, ...] = ()) -> M:
     """``schema`` (a model, or a TypeAdapter of a union of them) validated from ``data``; every error
-    line reads ``source: key.path: message``."""
+    line reads ``source: key.path: message``, the key path as the user wrote it
+    (:mod:`mrrsim.config.messages`)."""
     try:
         return schema.validate_python(data) if isinstance(schema, TypeAdapter) else schema.model_validate(data)
     except ValidationError as err:
         lines = []
-        for e in err.errors():
+        root = schema._type if isinstance(schema, TypeAdapter) else schema
+        for e, path in relevant(err.errors(), data):
             shown = repr(e["input"])
             # A whole section (or document) as input says nothing the message does not: leave it out.
             got = (
                 "" if e["type"] == "missing" or isinstance(e["input"], dict) or len(shown) > 200 else f" (got {shown})"
             )
-            lines.append(f"{source}: {_key(prefix + tuple(e['loc']))}: {e['msg']}{got}")
+            path, text = message(e, root, data, path)
+            line = f"{source}: {_key(prefix + path)}: {text}{got}"
+            if line not in lines:  # two members of a union can say the same
+                lines.append(line)
         raise ConfigError("\n".join(lines)) from None
 
 

@@ -21,7 +21,8 @@ from mrrsim.config.tune import TuneConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.control import CONTROLLERS
 from mrrsim.config.identify import IdentifyConfig
-from mrrsim.robot import FileRobot, RobotDescription
+from mrrsim.robot import MODULES, FileRobot, RobotDescription
+from mrrsim.robot.description import module_spec_model
 
 
 def _models(annotation: typing.Any) -> list[type[BaseModel]]:
@@ -86,6 +87,7 @@ def reference_markdown() -> str:
         ExperimentConfig,
         *(k.config for k in CONTROLLERS.values() if k.config.__module__.startswith("mrrsim.")),  # mrrsim's own types
         RobotDescription,
+        *(module_spec_model(k) for k in MODULES.values() if k.params.__module__.startswith("mrrsim.")),
         FileRobot,
         SisoStabilityCase,
         PendulumCase,

@@ -11,15 +11,42 @@ worker, a resumed sweep, the run's saved ``config.yaml``) sees the same robot.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Union
+
+from pydantic import AfterValidator, Discriminator, Tag
 
 from mrrsim.config.loading import ConfigError, read_yaml, validate
 from mrrsim.resources import configs_dir
-from mrrsim.robot import ROBOT, FileRobot, RobotBuildError, RobotDescription
+from mrrsim.registry import did_you_mean
+from mrrsim.robot import ROBOT, FileRobot, Robot, RobotBuildError, RobotDescription
 from mrrsim.robot.file_robot import checked_document, read_robot_file
 
 STANDARD_ROBOTS = ("parallel", "perpendicular")
 PATH_SUFFIXES = (".yaml", ".yml", ".xml", ".urdf")
+
+
+def standard_names() -> list[str]:
+    """The robots shipped in ``configs/robots/``, by name."""
+    return sorted(p.stem for p in (configs_dir() / "robots").glob("*.yaml"))
+
+
+def _standard_name(name: str) -> str:
+    if name not in standard_names():
+        raise ValueError(
+            f"unknown standard robot {name!r}{did_you_mean(name, standard_names())}; expected one of "
+            f"{standard_names()}, or a path (with a / or a .yaml, .xml or .urdf suffix)"
+        )
+    return name
+
+
+RobotEntry = Annotated[
+    Union[
+        Annotated[str, AfterValidator(_standard_name), Tag("name")],
+        Annotated[Robot, Tag("description")],
+    ],
+    Discriminator(lambda entry: "name" if isinstance(entry, str) else "description"),
+]
+"""An entry of ``robots:`` once its files are read in: a standard robot's name, or a description."""
 
 
 def is_path(entry: str) -> bool:
@@ -87,8 +114,8 @@ def load_robot(path: str | Path) -> RobotDescription | FileRobot:
 
 def standard_robot(name: str) -> RobotDescription | FileRobot:
     """A robot shipped in ``configs/robots/<name>.yaml``: ``parallel``, ``perpendicular``, …"""
-    path = configs_dir() / "robots" / f"{name}.yaml"
-    if not path.is_file():
-        known = sorted(p.stem for p in (configs_dir() / "robots").glob("*.yaml"))
-        raise ConfigError(f"unknown standard robot {name!r}; expected one of {known}")
-    return load_robot(path)
+    try:
+        _standard_name(name)
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    return load_robot(configs_dir() / "robots" / f"{name}.yaml")

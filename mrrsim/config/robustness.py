@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
+from mrrsim.config.plugins import Pluggable
 
 
 class InputSets(_Strict):
@@ -58,7 +59,7 @@ class ThesisResults(_Printed):
     r_it2: list[list[float]] = Field(default_factory=list, description="R per ΔY_des (one row), per input")
 
 
-class FunctionExample(_Strict):
+class FunctionExample(Pluggable):
     """A function approximation example (Examples 1–3 of Sec. 5.5)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -118,7 +119,7 @@ class PlantResults(_Printed):
     e_it2: list[float] = Field(default_factory=list, description="e of IT2 per deviation")
 
 
-class PlantExample(_Strict):
+class PlantExample(Pluggable):
     """An identification example (Examples 4 and 5 of Sec. 5.5): a plant whose static parts are
     identified by the TSK systems of ``functions`` (one per unknown function, in the plant's
     order), then simulated with deviated inputs."""

@@ -13,6 +13,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
+from mrrsim.config.plugins import Pluggable
 
 #: The most samples a stability case's simulated response may take (its horizon, at 1 ms or per step).
 MAX_CASE_SAMPLES = 10**6
@@ -73,7 +74,7 @@ class Grid(_Strict):
     points: int = Field(12, ge=2, le=200, description="points per axis")
 
 
-class SisoStabilityCase(_Strict):
+class SisoStabilityCase(Pluggable):
     """The SISO IT2 TSK A2-C0 loop of Sec. 3.3: rules x^i(k+1) = a^i·[x(k), …] + b^i u(k) and
     u^l = c^l·[x(k), …], with the m/n engine on both sides."""
 
@@ -133,7 +134,7 @@ class TransientRow(_Strict):
     times: list[tuple[float, float] | None] = Field(description="(t_r, t_s) per initial angle, s; null: unstable")
 
 
-class PendulumCase(_Strict):
+class PendulumCase(Pluggable):
     """The inverted pendulum of Example 1 case b: a T1 TS model (3.134)–(3.135) with gains
     (3.136), an IT2 TS controller (3.104), continuous-time LMIs (3.137), and (3.131)–(3.133)."""
 
@@ -168,7 +169,7 @@ class PendulumCase(_Strict):
         return self
 
 
-class TsCase(_Strict):
+class TsCase(Pluggable):
     """A T1 TS plant model under an IT2 TS controller (Sec. 3.4): the car of Example 2 case c
     (discrete, (3.118)) or Chua's circuit of case d (continuous, (3.137))."""
 

@@ -7,6 +7,7 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
+from mrrsim.config.plugins import Pluggable
 
 
 class Linspace(_Strict):
@@ -86,7 +87,7 @@ class PlotSpec(_Strict):
         return self
 
 
-class SweepConfig(_Strict):
+class SweepConfig(Pluggable):
     """A parameter sweep or Monte-Carlo study over an experiment config."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the output directory")

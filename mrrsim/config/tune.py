@@ -9,6 +9,7 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from mrrsim.config.experiment import _Strict
+from mrrsim.config.plugins import Pluggable
 
 #: Keys a condition may not set: a condition is the robot's world (plant, sensing, reference,
 #: loop, seed), never the controllers under comparison.
@@ -124,7 +125,7 @@ class SamplerConfig(_Strict):
         return self
 
 
-class TuneConfig(_Strict):
+class TuneConfig(Pluggable):
     """An equal-budget tuning study of several controllers in closed loop."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the output directory")

@@ -52,6 +52,7 @@ from mrrsim.control.robust import active
 from mrrsim.control.runner import KernelLaw
 from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 from mrrsim.fuzzy import RuleBase, resolve_engine
+from mrrsim.fuzzy.tnorm import resolve_tnorm
 from mrrsim.fuzzy import kernels as fk
 
 ADAPTATION_LAWS = ("none", "gradient", "algebraic")
@@ -205,7 +206,7 @@ class FuzzyPD(KernelLaw):
         leaks, projects, dead = active(self.sigma, self.nu, self.radius, self.dead_zone)
         robust = leaks or projects or dead
         flags = dict(
-            rows=nb, joints=j_n, rules=m_n, engine=code, minimum=self.rule_base.tnorm == "minimum",
+            rows=nb, joints=j_n, rules=m_n, engine=code, minimum=resolve_tnorm(self.rule_base.tnorm) is np.minimum,
             atoms=atoms.shape[-2], adapts=self.adapts.any(), folded=diagonal and not (algebraic.any() or robust),
             leaks=leaks, projects=projects, diagonal=diagonal, robust=robust, algebraic=algebraic.any(),
             shared=self.shared.any(), compensated=self.compensator is not None,

@@ -67,7 +67,20 @@ def _interval(fn: Callable[..., type_reduction.TypeReduced | wu_mendel.Uncertain
     return lambda f_lower, f_upper, y_left, y_right: fn(f_lower, f_upper, y_left, y_right).y
 
 
-ENGINES: Registry[Engine] = Registry("inference engine")
+def _has_kernel(name: str, engine: Engine) -> None:
+    """Refuse an engine the compiled loop cannot run: a controller's tick is its kernel, so an engine
+    must name one of the kernels' codes (a plugin's engine may reuse one, with its own parameter map);
+    a new algorithm needs its branch in :mod:`mrrsim.fuzzy.kernels`, which a plugin cannot add."""
+    kernel = getattr(engine, "kernel", None)
+    if not (isinstance(kernel, tuple) and len(kernel) == 2 and kernel[0] in range(8) and callable(kernel[1])):
+        raise ValueError(
+            f"inference engine {name!r} has no compiled kernel: Engine.kernel must be (one of the codes T1, TSK1, "
+            "TSK4, TSK5, KM, EKM, EIASC, WU_MENDEL of mrrsim.fuzzy.engines, a map of its parameters to (p, p′)); a "
+            "new algorithm needs its branch in mrrsim/fuzzy/kernels.py"
+        )
+
+
+ENGINES: Registry[Engine] = Registry("inference engine", check=_has_kernel)
 for _engine in (
     Engine("km", _interval(type_reduction.karnik_mendel), (), True, "Sec. 2.2, (2.22)", (KM, _none)),
     Engine("ekm", _interval(type_reduction.enhanced_karnik_mendel), (), True, "Wu & Mendel 2009", (EKM, _none)),

@@ -8,11 +8,12 @@ model is built, and errors name the field (``modules.3.joint.params.gear_ratio``
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, Union
+import functools
+from typing import Annotated, Any, Literal
 
 import mujoco
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, SerializeAsAny, create_model, model_validator
 
 from mrrsim.robot.modules import MODULES, ModuleKind
 
@@ -82,7 +83,9 @@ class _ModuleSpec(BaseModel):
         return MODULES[self.module]  # type: ignore[attr-defined]
 
 
-def _spec_model(kind: ModuleKind) -> type[_ModuleSpec]:
+@functools.cache
+def module_spec_model(kind: ModuleKind) -> type[_ModuleSpec]:
+    """The model of a module instance of ``kind``: its ``module`` name and its ``params``."""
     return create_model(
         f"{kind.name.capitalize()}Module",
         __base__=_ModuleSpec,
@@ -91,7 +94,18 @@ def _spec_model(kind: ModuleKind) -> type[_ModuleSpec]:
     )
 
 
-ModuleSpec = Annotated[Union[tuple(_spec_model(k) for k in MODULES.values())], Field(discriminator="module")]  # type: ignore[valid-type]
+def _validate_spec(value: Any) -> _ModuleSpec:
+    """A module entry validated with the model of the kind its ``module`` names, looked up when the
+    entry is validated (so a kind a plugin registers is known)."""
+    if isinstance(value, _ModuleSpec):
+        return value
+    if not isinstance(value, dict) or "module" not in value:
+        raise ValueError(f"a module entry needs a 'module', one of: {MODULES.listing()}")
+    return module_spec_model(MODULES.resolve(value["module"])).model_validate(value)
+
+
+ModuleSpec = Annotated[SerializeAsAny[_ModuleSpec], BeforeValidator(_validate_spec)]
+"""A module instance: the model its ``module`` kind names validates it."""
 
 
 class RobotDescription(BaseModel):

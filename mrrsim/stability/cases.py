@@ -35,6 +35,8 @@ def run_case(data: Any, source: str) -> tuple[str, CaseResult]:
     if kind not in CASES:
         raise ConfigError(f"{source}: kind: {kind!r} is not a stability case; one of: {CASES.listing()}")
     schema, analyse = CASES[kind]
+    if "plugins" not in schema.model_fields:  # a plugin's schema need not know the key; it was read
+        data = {k: v for k, v in data.items() if k != "plugins"}
     case = validate(data, schema, source)
     return case.name, analyse(case)
 

@@ -9,7 +9,7 @@ import hashlib
 import itertools
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -46,15 +46,19 @@ def axis_values(axis: Axis, seed: int, position: int) -> list[Any]:
 
 
 def config_key(config: ExperimentConfig) -> str:
-    text = json.dumps(config.model_dump(mode="json", by_alias=True), sort_keys=True, separators=(",", ":"))
+    """The point's identity: its config's hash, plugins aside (where they lie is not what is run)."""
+    text = json.dumps(
+        config.model_dump(mode="json", by_alias=True, exclude={"plugins"}), sort_keys=True, separators=(",", ":")
+    )
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def resolved_base(path: Path, assignments: dict[str, Any]) -> dict[str, Any]:
+def resolved_base(path: Path, assignments: dict[str, Any], plugins: Sequence[str] = ()) -> dict[str, Any]:
     """The base experiment at ``path`` as a plain document with ``assignments`` (dotted keys) set,
-    its robot files read in and its standard robots written out inline (named as before), so that
+    the job's ``plugins`` joined to its own (so that every point carries them to its worker), its
+    robot files read in and its standard robots written out inline (named as before), so that
     later keys can reach their plant parameters and the hash covers them."""
-    data = read_experiment(path)
+    data = read_experiment(path, plugins)
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the base experiment must be a mapping")
     for key, value in assignments.items():
@@ -65,7 +69,7 @@ def resolved_base(path: Path, assignments: dict[str, Any]) -> dict[str, Any]:
 def points(sweep: SweepConfig, directory: Path) -> list[Point]:
     """Every point of ``sweep`` (whose file lies in ``directory``), validated, in axis order
     (the last axis varying fastest). Two points with the same resolved config are an error."""
-    base = resolved_base((directory / sweep.base).resolve(), sweep.set)
+    base = resolved_base((directory / sweep.base).resolve(), sweep.set, sweep.plugins)
     values = [axis_values(a, sweep.seed, i) for i, a in enumerate(sweep.axes)]
     out, seen = [], {}
     for combination in itertools.product(*values):

@@ -16,12 +16,13 @@ import logging
 import os
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import yaml
 from tqdm import tqdm
 
 from mrrsim.config import read_with_overrides, validate
+from mrrsim.config.plugins import saved_plugins
 from mrrsim.config.sweep import SweepConfig
 from mrrsim.record.files import check_output
 from mrrsim.sweep.execute import InlineExecutor, execute
@@ -87,8 +88,8 @@ def executor_for(
         yield InlineExecutor(), 1, None
 
 
-def load_sweep(path: str | Path, overrides: list[str] = ()) -> SweepConfig:
-    data, source = read_with_overrides(path, overrides)
+def load_sweep(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> SweepConfig:
+    data, source = read_with_overrides(path, overrides, plugins)
     return validate(data, SweepConfig, source)
 
 
@@ -100,13 +101,18 @@ def run_sweep(
     scheduler: str | None = None,
     retry_failed: bool = False,
     progress: bool = True,
+    plugins: Sequence[str] = (),
 ) -> SweepOutcome:
     """Run (or resume) the sweep at ``path``. ``workers`` starts a Dask LocalCluster,
-    ``scheduler`` (or ``DASK_SCHEDULER_ADDRESS``) joins a running one; neither: in-process."""
+    ``scheduler`` (or ``DASK_SCHEDULER_ADDRESS``) joins a running one; neither: in-process.
+    ``plugins`` as ``--plugin`` (a resume loads the saved ``sweep.yaml``'s plugins by itself)."""
     path = Path(path)
-    sweep = load_sweep(path, list(overrides))
-    every = points(sweep, path.parent)
+    sweep = load_sweep(path, overrides, plugins)
     directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name
+    resumed = [n for n in saved_plugins(directory / "sweep.yaml") if n not in sweep.plugins]
+    if resumed:
+        sweep = load_sweep(path, overrides, [*plugins, *resumed])
+    every = points(sweep, path.parent)
     check_output(directory)
     store = PointStore(directory / "points")
     (directory / "sweep.yaml").write_text(yaml.safe_dump(sweep.model_dump(mode="json"), sort_keys=False))

@@ -25,6 +25,7 @@ from optuna.trial import TrialState
 from tqdm import tqdm
 
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, read_with_overrides, validate
+from mrrsim.config.plugins import saved_plugins
 from mrrsim.config.tune import Condition, Conditions, TuneConfig
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
@@ -39,9 +40,9 @@ from mrrsim.tune.score import effort_limits, failed, score
 from mrrsim.tune.space import experiment_document, point, resolve_space
 from mrrsim.tune.study import JOURNAL, Candidate, ControllerStudy, open_study, score_of
 
-#: Fields of the tuning config a resumed study may change: how far it goes and what it is
-#: compared on afterwards, not what it searched.
-RESUMABLE_CHANGES = {"budget", "held_out", "batch_points"}
+#: Fields of the tuning config a resumed study may change: how far it goes, what it is compared on
+#: afterwards and where its plugins lie, not what it searched.
+RESUMABLE_CHANGES = {"budget", "held_out", "batch_points", "plugins"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,8 +55,8 @@ class TuneOutcome:
     files: list[Path]
 
 
-def load_tune(path: str | Path, overrides: Sequence[str] = ()) -> TuneConfig:
-    data, source = read_with_overrides(path, overrides)
+def load_tune(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> TuneConfig:
+    data, source = read_with_overrides(path, overrides, plugins)
     return validate(data, TuneConfig, source)
 
 
@@ -77,7 +78,7 @@ class Setup:
     def __init__(self, tune: TuneConfig, directory: Path) -> None:
         self.tune = tune
         base_path = (directory / tune.base).resolve()
-        self.base = resolved_base(base_path, tune.set)
+        self.base = resolved_base(base_path, tune.set, tune.plugins)
         raw = read_experiment(base_path).get("robots")
         touched = any(k.split(".")[0] == "robots" for k in tune.set)
         # best.yaml's robots: the base's entries (standard names kept), unless ``set`` changed them
@@ -225,14 +226,19 @@ def run_tune(
     workers: int | None = None,
     scheduler: str | None = None,
     progress: bool = True,
+    plugins: Sequence[str] = (),
 ) -> TuneOutcome:
     """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
     ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.journal`` in the output
-    directory, one driver); ``workers`` / ``scheduler`` as for sweeps."""
+    directory, one driver); ``workers`` / ``scheduler`` as for sweeps; ``plugins`` as ``--plugin``
+    (a resume loads the saved ``tune.yaml``'s plugins by itself)."""
     path = Path(path)
-    tune = load_tune(path, list(overrides))
-    setup = Setup(tune, path.parent)
+    tune = load_tune(path, list(overrides), plugins)
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
+    resumed = [n for n in saved_plugins(directory / "tune.yaml") if n not in tune.plugins]
+    if resumed:
+        tune = load_tune(path, list(overrides), [*plugins, *resumed])
+    setup = Setup(tune, path.parent)
     check_output(directory)
     shared = storage is not None
     studies = _open_studies(setup, storage or directory / JOURNAL, shared)

@@ -94,7 +94,7 @@ def test_a_controller_registered_outside_mrrsim_runs_from_yaml(tmp_path):
     np.testing.assert_allclose(toy.tau_cmd, np.clip(75.0 * toy.controller["e"] + 7.5 * toy.controller["e_dot"], -5, 5))
     assert "u_toy" not in results["PD"].trace.controller
     data["controllers"][1]["type"] = "toy_unregistered"
-    with pytest.raises(ConfigError, match=r"controllers\.1: Value error, unknown controller type 'toy_unregistered'"):
+    with pytest.raises(ConfigError, match=r"controllers\.1: unknown controller type 'toy_unregistered'; registered: .*toy_scaled_pd; plugins loaded"):
         _load(tmp_path, data)
 
 
@@ -154,38 +154,38 @@ def test_membership_and_consequents_as_config_keys(tmp_path):
     [
         (
             {"sets": "it2", "membership": "lower_above_upper"},
-            r"controllers\.0\.membership: Value error, e\.1 \(ZE\): .*lower",
+            r"controllers\.0\.membership: e\.1 \(ZE\): .*lower",
         ),
         (
             {"sets": "it2", "membership": "gap"},
-            r"controllers\.0\.membership: Value error, e_dot: no lower set covers e_dot_n = -0\.1",
+            r"controllers\.0\.membership\.e_dot: no lower set covers e_dot_n = -0\.1",
         ),
         (
             {"sets": "t1", "membership": "default"},
-            r"controllers\.0: Value error, membership: the terms must be T1 sets",
+            r"controllers\.0\.membership: the terms must be T1 sets",
         ),
         (
             {"sets": "it2", "consequents": {"a1": [1.0] * 8}},
             r"controllers\.0\.consequents\.a1: List should have at least 9",
         ),
-        ({"sets": "it2", "engine": "bmm"}, r"controllers\.0\.engine: Value error, unknown inference engine 'bmm'"),
-        ({"sets": "it2", "engine": "tsk2"}, r"controllers\.0: Value error, engine_params: engine 'tsk2' takes \['q'\]"),
-        ({"sets": "it2", "engine": "t1"}, r"controllers\.0: Value error, engine: 't1' is the T1 weighted average"),
+        ({"sets": "it2", "engine": "bmm"}, r"controllers\.0\.engine: unknown inference engine 'bmm'; registered: eiasc"),
+        ({"sets": "it2", "engine": "tsk2"}, r"controllers\.0: engine_params: engine 'tsk2' takes \['q'\]"),
+        ({"sets": "it2", "engine": "t1"}, r"controllers\.0\.engine: 't1' is the T1 weighted average"),
         (
             {"sets": "it2", "tuning": {"fou_half_width": 0.7}},
             r"controllers\.0\.tuning\.fou_half_width: Input should be less",
         ),
         (
             {"type": "pd", "tuning": {"m": 0.3}},
-            r"controllers\.0: Value error, tuning\.m: a pd controller does not use it",
+            r"controllers\.0\.tuning\.m: a pd controller does not use it",
         ),
         (
             {"type": "fuzzy_varying", "sets": "it2", "lambda": 1.0, "engine": "km"},
-            r"controllers\.0\.engine: Value error, 'km' is not linear in the consequents, so they cannot adapt",
+            r"controllers\.0\.engine: 'km' is not linear in the consequents, so they cannot adapt",
         ),
         (
             {"type": "fuzzy_varying", "sets": "it2", "lambda": 1.0, "engine": "wu_mendel"},
-            r"controllers\.0\.engine: Value error, 'wu_mendel' is not linear",
+            r"controllers\.0\.engine: 'wu_mendel' is not linear",
         ),
     ],
 )

@@ -65,13 +65,13 @@ def test_metrics_by_hand_and_window():
     [
         (
             {"sim": {"physics_dt": 0.001, "control_period": 0.0105}},
-            "sim: Value error, control_period 0.0105 s is not a whole multiple",
+            "sim: control_period 0.0105 s is not a whole multiple",
         ),
-        ({"sim": {"duratoin": 5}}, "sim.duratoin: Extra inputs are not permitted"),
+        ({"sim": {"duratoin": 5}}, "sim.duratoin: unknown key (did you mean 'duration'?)"),
         ({"sim": {"duration": -1}}, "sim.duration: Input should be greater than 0"),
         ({"baseline": "LQR"}, "baseline 'LQR' is not one of the controllers"),
         ({"controllers": [{"name": "x", "type": "fuzzy_fixed", "sets": "t3"}]}, "controllers.0.sets"),
-        ({"reference": {"kind": "square"}}, "reference: Input tag 'square'"),
+        ({"reference": {"kind": "square"}}, "reference: Input tag 'square' found using 'kind' does not match any of the expected tags"),
         ({"robots": [{"name": "r", "modules": [{"name": "g", "module": "gripper"}]}]}, "robots.0"),
         ({"robots": ["parallel", "parallel"]}, "robot names must be unique"),
         ({"record": {"pose_decimation": 0}}, "record.pose_decimation: Input should be greater than or equal to 1"),

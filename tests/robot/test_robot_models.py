@@ -117,21 +117,21 @@ def _config(tmp_path, body: str):
 @pytest.mark.parametrize(
     "module_line, message",
     [
-        ("{name: g, module: gripper}", "modules.1: Input tag 'gripper'"),
+        ("{name: g, module: gripper}", "modules.1: unknown robot module 'gripper'; registered: base, joint, link, payload; plugins loaded"),
         (
             "{name: p, module: payload, params: {mass: -1}}",
-            "modules.1.payload.params.mass: Input should be greater than or equal to 0",
+            "modules.1.params.mass: Input should be greater than or equal to 0",
         ),
         (
             "{name: j, module: joint, params: {gear_ratio: 0}}",
-            "modules.1.joint.params.gear_ratio: Input should be greater than 0",
+            "modules.1.params.gear_ratio: Input should be greater than 0",
         ),
-        ("{name: l, module: link, params: {mass: 0}}", "modules.1.link.params.mass: Input should be greater than 0"),
+        ("{name: l, module: link, params: {mass: 0}}", "modules.1.params.mass: Input should be greater than 0"),
         (
             "{name: j, module: joint, mount: {rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}}",
-            "modules.1.joint.mount: Value error, rotation must be orthonormal",
+            "modules.1.mount: rotation must be orthonormal",
         ),
-        ("{name: j, module: joint, params: {gear: 3}}", "modules.1.joint.params.gear: Extra inputs are not permitted"),
+        ("{name: j, module: joint, params: {gear: 3}}", "modules.1.params.gear: unknown key (did you mean 'gear_ratio'?)"),
         ("{name: j, module: joint, parent: arm}", "'arm' is not a module listed before"),
         ("{name: base, module: joint}", "'base' is used twice"),
     ],
@@ -175,7 +175,7 @@ def test_mrrsim_model_command(tmp_path, mrrsim_cli):
     assert mujoco.MjModel.from_xml_path(str(tmp_path / "mrr_perpendicular_scene.xml")).nu == 2
     bad = _config(tmp_path, "name: r\nmodules:\n  - {name: g, module: gripper}\n")
     out = mrrsim_cli("model", str(bad))
-    assert out.returncode == 2 and "modules.0: Input tag 'gripper'" in out.stderr
+    assert out.returncode == 2 and "modules.0: unknown robot module 'gripper'" in out.stderr
 
 
 def test_models_readme_table_matches_module_files():

@@ -73,7 +73,7 @@ def test_points_are_the_product_of_the_axes_hashed_by_their_resolved_config(tmp_
     assert [p.key for p in again] == [p.key for p in found]  # deterministic
     with pytest.raises(ConfigError, match="are the same experiment"):
         points(load_sweep(write_sweep(tmp_path, [{"key": "tuning.m", "values": [0.5, 0.5]}])), tmp_path)
-    with pytest.raises(ConfigError, match=r"tuning.mm: Extra inputs are not permitted"):
+    with pytest.raises(ConfigError, match=r"tuning.mm: unknown key \(did you mean 'm'\?\)"):
         points(load_sweep(write_sweep(tmp_path, [{"key": "tuning.mm", "values": [1]}])), tmp_path)
     with pytest.raises(ConfigError, match="exactly one of values, linspace, random"):
         load_sweep(write_sweep(tmp_path, [{"key": "tuning.m"}]))
