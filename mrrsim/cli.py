@@ -63,29 +63,106 @@ def _model(args: argparse.Namespace) -> int:
 def _load_experiment(args: argparse.Namespace):
     from mrrsim.config import ConfigError, load_experiment
 
+    chosen = getattr(args, "controllers", None) or []
     try:
-        return load_experiment(args.config, args.set, args.plugin)
+        config = load_experiment(args.config, args.set, args.plugin, getattr(args, "robots", None) or [], chosen)
     except ConfigError as err:
         print(f"mrrsim {args.command}: {err}", file=sys.stderr)
         return None
+    if chosen and config.baseline not in chosen:
+        print(f"note: {config.baseline} runs too, as the baseline that PIm is measured against", file=sys.stderr)
+    return config
+
+
+def _check_experiment(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.config import load_experiment
+    from mrrsim.experiment.suite import plan
+
+    config = load_experiment(args.config, args.set, args.plugin)
+    plan(config)  # builds the robots and controllers, so that errors pydantic cannot see show too
+    return (
+        f"{len(config.robots)} robot(s) × {len(config.controllers)} controller(s), {config.sim.duration:g} s at "
+        f"{1 / config.sim.control_period:g} Hz control, {config.sim.physics_dt * 1e3:g} ms physics"
+    ), []
+
+
+def _check_sweep(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.sweep import points
+    from mrrsim.sweep.run import load_sweep
+
+    sweep = load_sweep(args.config, args.set, args.plugin)
+    every = points(sweep, Path(args.config).parent)  # every point validated as an experiment
+    return f"{len(every)} points over {len(sweep.axes)} axis(es)", []
+
+
+def _check_tune(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.tune.run import Setup, load_tune
+
+    tune = load_tune(args.config, args.set, args.plugin)
+    setup = Setup(tune, Path(args.config).parent)  # every start validated on every training run
+    return (
+        f"{len(tune.controllers)} controller(s) tuned, budget {tune.budget} each, {len(setup.training)} training and "
+        f"{len(setup.held_out)} held-out run(s) per controller"
+    ), tune.warnings()
+
+
+def _check_stability(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.config import read_with_overrides
+    from mrrsim.stability.cases import validate_case
+
+    case, _ = validate_case(*read_with_overrides(args.config, args.set, args.plugin))
+    return f"stability case {case.name} of kind {case.kind}", []
+
+
+def _check_robustness(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.config import read_with_overrides, validate
+    from mrrsim.config.robustness import example_schema
+
+    data, source = read_with_overrides(args.config, args.set, args.plugin)
+    schema = example_schema(data)
+    return f"{schema.__name__} {validate(data, schema, source).name}", []
+
+
+def _check_identify(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.config.identify import load_identify
+    from mrrsim.identify.run import prepare
+
+    config = load_identify(args.config, args.plugin)
+    _, bounds, paths = prepare(config, Path(args.config).resolve().parent)  # the keys and the recordings are there
+    return f"{len(bounds)} parameter(s) from {len(paths)} recording(s)", []
+
+
+_CHECKS = {
+    "experiment": _check_experiment,
+    "sweep": _check_sweep,
+    "tune": _check_tune,
+    "stability": _check_stability,
+    "robustness": _check_robustness,
+    "identify": _check_identify,
+}
 
 
 def _validate(args: argparse.Namespace) -> int:
-    """Check a config without running it."""
-    from mrrsim.experiment.suite import plan
+    """Check a config of any kind (told by its keys, or --kind) without running it."""
+    from mrrsim.config import ConfigError, read_yaml
+    from mrrsim.config.kinds import config_kind
+    from mrrsim.identify.logs import LogError
 
-    config = _load_experiment(args)
-    if config is None:
-        return 2
     try:
-        plan(config)  # builds the robots and controllers, so that errors pydantic cannot see show too
-    except ValueError as err:
-        print(f"mrrsim validate: {args.config}: {err}", file=sys.stderr)
+        kind = args.kind or config_kind(read_yaml(args.config))
+        if kind is None:
+            raise ConfigError(
+                f"{args.config}: cannot tell which kind of config this is from its keys (an experiment has robots: "
+                f"and controllers:, a sweep axes:, a tuning study budget:, an identification recordings:, a "
+                f"robustness example function: or plant:, a stability case kind:; a robot is checked by mrrsim model); pass --kind"
+            )
+        summary, warnings = _CHECKS[kind](args)
+    except (ConfigError, LogError, ValueError) as err:
+        print(f"mrrsim validate: {err}", file=sys.stderr)
         return 2
-    print(
-        f"{args.config}: valid: {len(config.robots)} robot(s) × {len(config.controllers)} controller(s), "
-        f"{config.sim.duration:g} s at {1 / config.sim.control_period:g} Hz control, {config.sim.physics_dt * 1e3:g} ms physics"
-    )
+    print(f"{args.config}: valid {kind} config: {summary}")
+    for warning in warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     return 0
 
 
@@ -182,6 +259,17 @@ def _robustness(args: argparse.Namespace) -> int:
     return 0
 
 
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected NAME,… (at least one name)")
+    return names
+
+
+def _controllers_option(parser: argparse.ArgumentParser, text: str) -> None:
+    parser.add_argument("--controllers", type=_names, metavar="NAME,…", help=text)
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -240,8 +328,16 @@ def _tune(args: argparse.Namespace) -> int:
     from mrrsim.tune import run_tune
     from mrrsim.tune.report import training_table
 
+    from mrrsim.config import ConfigError
+    from mrrsim.tune.run import load_tune
+
+    try:
+        for warning in load_tune(args.config, args.set, args.plugin, args.controllers or []).warnings():
+            print(f"warning: {warning}", file=sys.stderr)
+    except ConfigError:
+        pass  # the run below says what is wrong
     kept = "every finished evaluation is stored (the study's journal and points/)"
-    outcome = _resumable(args, run_tune, kept, storage=args.storage)
+    outcome = _resumable(args, run_tune, kept, storage=args.storage, controllers=args.controllers or [])
     if isinstance(outcome, int):
         return outcome
     print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
@@ -495,14 +591,20 @@ def _add_model(commands) -> None:
 
 
 def _add_run_and_validate(commands) -> None:
+    from mrrsim.config.kinds import KINDS
+
     for name, fn, text in (
         ("run", _run, "run an experiment config and print Tables 4.3/4.4"),
-        ("validate", _validate, "check an experiment config without running it"),
+        ("validate", _validate, "check a config of any kind (experiment, sweep, tune, ...) without running it"),
     ):
         sub = commands.add_parser(name, help=text)
-        sub.add_argument("config", help="experiment YAML, e.g. configs/paper.yaml")
+        sub.add_argument("config", help="experiment YAML, e.g. configs/paper.yaml" + ("; or any other config" if name == "validate" else ""))
         _overrides(sub)
+        if name == "validate":
+            sub.add_argument("--kind", choices=KINDS, help="the config's kind (default: told by its keys)")
         if name == "run":
+            sub.add_argument("--robots", type=_names, metavar="NAME,…", help="run only these robots (by label)")
+            _controllers_option(sub, "run only these controllers (by name; the baseline runs too)")
             sub.add_argument("--logs", default="logs", help="directory that receives the run directory (default logs)")
             sub.add_argument("--quiet", action="store_true", help="no progress bar")
             sub.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
@@ -568,6 +670,7 @@ def _add_tune(commands) -> None:
     tune.add_argument(
         "--scheduler", help="evaluate on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
     )
+    _controllers_option(tune, "tune only these of the tuning config's controllers (by name or label)")
     tune.add_argument("--quiet", action="store_true", help="no progress bar")
     _overrides(tune, "tuning")
     tune.set_defaults(run=_tune)

@@ -1,5 +1,6 @@
 """The layouts of Tables 4.3 and 4.4: MSE and PIm per joint and controller, with effort,
-beside the thesis's printed values where the robot and controller match its own."""
+beside the thesis's printed values where the run compares with the thesis's (the caller says for
+which robots: :mod:`mrrsim.experiment.thesis_world`) and the controller is one of its own."""
 
 from __future__ import annotations
 
@@ -21,14 +22,14 @@ def _fmt_pim(value: float | None) -> str:
     return "–" if value is None else f"{value:.2f}"
 
 
-def results_table(results: list[_Result], robot: str, baseline: str, window: str) -> str:
+def results_table(results: list[_Result], robot: str, baseline: str, window: str, thesis: bool = False) -> str:
     """A Markdown table for one robot: per joint MSE (deg²) and PIm (%), RMS and peak τ (N·m),
-    and the thesis's MSE (PIm) where it printed one."""
+    and, with ``thesis`` (the run is the thesis's), its MSE (PIm) where it printed one."""
     rows = [r for r in results if r.robot == robot]
     base = next((r for r in rows if r.controller == baseline), None)
     base_mse = base.metrics.mse_deg2 if base is not None and base.metrics is not None else None
     n_joints = next((len(r.metrics.mse_deg2) for r in rows if r.metrics is not None), 0)
-    thesis = TABLES_4_3_4_4.get(robot, {})
+    thesis = TABLES_4_3_4_4.get(robot, {}) if thesis else {}
     head = ["controller"]
     for j in range(1, n_joints + 1):
         head += [f"joint {j} MSE (deg²)", f"joint {j} PIm (%)"]
@@ -61,6 +62,7 @@ def results_table(results: list[_Result], robot: str, baseline: str, window: str
     return "\n".join(lines)
 
 
-def all_tables(results: list[_Result], baseline: str, window: str) -> str:
+def all_tables(results: list[_Result], baseline: str, window: str, thesis: frozenset[str] = frozenset()) -> str:
+    """Every robot's table; the robots in ``thesis`` with the thesis's columns."""
     robots = list(dict.fromkeys(r.robot for r in results))
-    return "\n\n".join(results_table(results, robot, baseline, window) for robot in robots)
+    return "\n\n".join(results_table(results, robot, baseline, window, robot in thesis) for robot in robots)

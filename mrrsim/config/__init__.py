@@ -7,7 +7,7 @@ from typing import Any, Sequence
 
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
-from mrrsim.config.overrides import apply_override
+from mrrsim.config.overrides import apply_override, select
 from mrrsim.config.plugins import Pluggable, read_plugins
 from mrrsim.config.robot import inline_standard_robots, load_robot, read_robot_files, standard_robot
 
@@ -54,9 +54,19 @@ def read_with_overrides(
 
 
 def load_experiment(
-    path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()
+    path: str | Path,
+    overrides: Sequence[str] = (),
+    plugins: Sequence[str] = (),
+    robots: Sequence[str] = (),
+    controllers: Sequence[str] = (),
 ) -> ExperimentConfig:
-    """The experiment config at ``path`` with ``--set`` overrides and ``--plugin`` names, validated
-    as one document."""
+    """The experiment config at ``path`` with ``--set`` overrides and ``--plugin`` names, cut to the
+    ``robots`` and ``controllers`` named (by label; the baseline is always kept, as PIm needs it),
+    validated as one document."""
     data, source = read_with_overrides(path, overrides, plugins)
+    if robots:
+        select(data, "robots", robots, "--robots")
+    if controllers:
+        baseline = data.get("baseline", "PD") if isinstance(data, dict) else "PD"
+        select(data, "controllers", [*controllers, baseline], "--controllers")
     return validate(data, ExperimentConfig, source)

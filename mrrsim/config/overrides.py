@@ -1,13 +1,15 @@
-"""``--set dotted.key=value`` overrides, applied to the raw YAML before validation."""
+"""``--set dotted.key=value`` overrides and ``--robots`` / ``--controllers`` subsets, applied to the
+raw YAML before validation."""
 
 from __future__ import annotations
 
 import copy
-from typing import Any
+from typing import Any, Sequence
 
 import yaml
 
 from mrrsim.config.loading import ConfigError
+from mrrsim.registry import did_you_mean
 
 
 def apply_override(data: Any, assignment: str) -> Any:
@@ -64,4 +66,28 @@ def set_key(data: Any, key: str, value: Any, what: str = "") -> Any:
                 enter(node[place], depth + 1)
 
     enter(data, 0)
+    return data
+
+
+def labels_of(entry: Any) -> tuple[str, ...]:
+    """What an entry of a list is called by: a string itself, a mapping its ``name`` (and ``label``)."""
+    if isinstance(entry, dict):
+        return tuple(str(entry[k]) for k in ("name", "label") if entry.get(k))
+    return (str(entry),)
+
+
+def select(data: Any, key: str, names: Sequence[str], flag: str) -> Any:
+    """``data`` with the list at ``key`` cut to the entries called ``names`` (in the config's order),
+    in place; a name that no entry has is an error that offers the closest and lists them all."""
+    entries = data.get(key) if isinstance(data, dict) else None
+    if not isinstance(entries, list):
+        raise ConfigError(f"{flag}: the config has no list of {key}")
+    known = [label for entry in entries for label in labels_of(entry)]
+    for name in names:
+        if name not in known:
+            raise ConfigError(
+                f"{flag} {name}: no entry of {key} is called {name!r}{did_you_mean(name, known)}; "
+                f"the config's {key}: {', '.join(known)}"
+            )
+    data[key] = [e for e in entries if set(labels_of(e)) & set(names)]
     return data

@@ -151,3 +151,15 @@ class TuneConfig(Pluggable):
         if len(set(labels)) != len(labels) or set(labels) & set(names):
             raise ValueError(f"tuned controllers' labels must be unique and differ from the base's names: {labels}")
         return self
+
+    def warnings(self) -> list[str]:
+        """What is valid but likely not meant: a population larger than what the budget leaves after
+        the hand-tuned start (generation 0), so that the sampler never learns from a whole generation."""
+        left, population = self.budget - 1, self.sampler.population
+        if population <= left:
+            return []
+        return [
+            f"sampler.population = {population} is more than the {left} evaluations that budget = {self.budget} "
+            f"leaves after the hand-tuned start: each controller gets one partial generation, so {self.sampler.kind} "
+            f"never learns from a whole one (raise budget to at least {population + 1}, or lower sampler.population)"
+        ]

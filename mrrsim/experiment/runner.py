@@ -20,6 +20,7 @@ from mrrsim.experiment.checkpoint import Checkpoint
 from mrrsim.experiment.recording import RESERVE, SuiteRecorder
 from mrrsim.experiment.report import write_run_figures
 from mrrsim.experiment.suite import RunResult, SuiteBatch, plan, run_batches
+from mrrsim.experiment.thesis_world import thesis_robots
 from mrrsim.record import new_run_dir, sink_type
 from mrrsim.record.files import MiB, check_output, write_atomic
 from mrrsim.record.interrupts import deferred_interrupt
@@ -134,8 +135,8 @@ def run(
 
 def _write_table(config: ExperimentConfig, directory: Path, results: list[RunResult]) -> tuple[str, str | None]:
     """table.md; the table, and why table.md could not be written (None if it was)."""
-    window = Window(config.window.start, config.window.end).describe()
-    table = all_tables(results, config.baseline, window) if results else "(no run finished)"
+    window = Window(config.window.start, config.window.end or config.sim.duration).describe()
+    table = all_tables(results, config.baseline, window, thesis_robots(config)) if results else "(no run finished)"
     try:
         write_atomic(directory / "table.md", table + "\n")
     except OSError as err:

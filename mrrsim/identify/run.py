@@ -84,14 +84,26 @@ def recording_path(directory: Path, path: str) -> Path:
     return matches[-1]
 
 
-def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:
-    """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``."""
+def prepare(config: IdentifyConfig, directory: Path) -> tuple[PlantModel, dict[str, tuple[float, float]], list[Path]]:
+    """What a fit of ``config`` (whose file lies in ``directory``) needs before it reads a log: the
+    identification model, every key's bounds (``*`` spelled out) and the recordings' paths; an error
+    for a key the robot lacks or a recording that is not there."""
     plant = plant_model(robot_spec(robot_description(config.robot)), config.physics_dt)
     bounds: dict[str, tuple[float, float]] = {}
     for p in config.parameters:
         for key in plant.expand(p.key):
             bounds[key] = (p.low, p.high)
-    logs = [read_log(recording_path(directory, r.path), plant.labels, r.topic) for r in config.recordings]
+    paths = [recording_path(directory, r.path) for r in config.recordings]
+    for path in paths:
+        if not path.is_file():
+            raise LogError(f"{path}: no such recording")
+    return plant, bounds, paths
+
+
+def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:
+    """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``."""
+    plant, bounds, paths = prepare(config, directory)
+    logs = [read_log(path, plant.labels, r.topic) for path, r in zip(paths, config.recordings)]
     result = fit(plant, logs, bounds, config.alpha, config.max_iters)
     out = new_run_dir(logs_root, f"identify-{config.name}")
     files = [out / "config.yaml", out / "parameters.md", out / "results.json", out / "identified.yaml"]

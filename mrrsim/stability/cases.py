@@ -9,7 +9,7 @@ from pydantic import BaseModel
 
 from mrrsim.config import ConfigError, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
-from mrrsim.registry import Registry
+from mrrsim.registry import Registry, did_you_mean, plugins_loaded
 from mrrsim.stability import car_case, chua_case, pendulum_case, siso_case
 
 
@@ -29,15 +29,23 @@ CASES.register("car", (TsCase, car_case.analyse))
 CASES.register("chua", (TsCase, chua_case.analyse))
 
 
-def run_case(data: Any, source: str) -> tuple[str, CaseResult]:
-    """Validate and analyse one case: its name and its result."""
+def validate_case(data: Any, source: str) -> tuple[Any, Callable[[Any], CaseResult]]:
+    """The case a stability config describes, validated with its kind's schema, and its ``analyse``."""
     kind = data.get("kind") if isinstance(data, dict) else None
     if kind not in CASES:
-        raise ConfigError(f"{source}: kind: {kind!r} is not a stability case; one of: {CASES.listing()}")
+        raise ConfigError(
+            f"{source}: kind: {kind!r} is not a stability case{did_you_mean(str(kind), CASES)}; one of: "
+            f"{CASES.listing()}; {plugins_loaded()}"
+        )
     schema, analyse = CASES[kind]
     if "plugins" not in schema.model_fields:  # a plugin's schema need not know the key; it was read
         data = {k: v for k, v in data.items() if k != "plugins"}
-    case = validate(data, schema, source)
+    return validate(data, schema, source), analyse
+
+
+def run_case(data: Any, source: str) -> tuple[str, CaseResult]:
+    """Validate and analyse one case: its name and its result."""
+    case, analyse = validate_case(data, source)
     return case.name, analyse(case)
 
 

@@ -25,8 +25,9 @@ from optuna.trial import TrialState
 from tqdm import tqdm
 
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, read_with_overrides, validate
+from mrrsim.config.overrides import select
 from mrrsim.config.plugins import saved_plugins
-from mrrsim.config.tune import Condition, Conditions, TuneConfig
+from mrrsim.config.tune import Condition, Conditions, TuneConfig, TunedController
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
 from mrrsim.sweep.execute import execute, robot_model
@@ -55,8 +56,14 @@ class TuneOutcome:
     files: list[Path]
 
 
-def load_tune(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> TuneConfig:
+def load_tune(
+    path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = (), controllers: Sequence[str] = ()
+) -> TuneConfig:
+    """The tuning config at ``path`` with ``--set`` overrides and ``--plugin`` names, its tuned
+    ``controllers`` cut to those named (by name or label)."""
     data, source = read_with_overrides(path, overrides, plugins)
+    if controllers:
+        select(data, "controllers", controllers, "--controllers")
     return validate(data, TuneConfig, source)
 
 
@@ -101,10 +108,14 @@ class Setup:
         for space in self.spaces:
             for c, s in self.training:
                 self.training_point(space.candidate(space.start), c, s, -1)
-        text = json.dumps(
-            [tune.model_dump(mode="json", exclude=RESUMABLE_CHANGES), self.base], sort_keys=True, separators=(",", ":")
-        )
-        self.fingerprint = hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def fingerprint(self, tuned: TunedController) -> str:
+        """What one controller's study searched: the tuning config (less what a resume may change and
+        the other tuned controllers, so that a study run alone with --controllers resumes with them),
+        its own entry and the base."""
+        kept = self.tune.model_dump(mode="json", exclude=RESUMABLE_CHANGES | {"controllers"})
+        text = json.dumps([kept, tuned.model_dump(mode="json"), self.base], sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def training_point(
         self, entry: dict[str, Any], condition: Condition, seed: int, trial: int, phase: str = "training"
@@ -227,17 +238,18 @@ def run_tune(
     scheduler: str | None = None,
     progress: bool = True,
     plugins: Sequence[str] = (),
+    controllers: Sequence[str] = (),
 ) -> TuneOutcome:
     """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
     ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.journal`` in the output
     directory, one driver); ``workers`` / ``scheduler`` as for sweeps; ``plugins`` as ``--plugin``
-    (a resume loads the saved ``tune.yaml``'s plugins by itself)."""
+    (a resume loads the saved ``tune.yaml``'s plugins by itself); ``controllers`` tunes only those named."""
     path = Path(path)
-    tune = load_tune(path, list(overrides), plugins)
+    tune = load_tune(path, overrides, plugins, controllers)
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
     resumed = [n for n in saved_plugins(directory / "tune.yaml") if n not in tune.plugins]
     if resumed:
-        tune = load_tune(path, list(overrides), [*plugins, *resumed])
+        tune = load_tune(path, overrides, [*plugins, *resumed], controllers)
     setup = Setup(tune, path.parent)
     check_output(directory)
     shared = storage is not None
@@ -290,10 +302,10 @@ def _open_studies(setup: Setup, location: str | Path, shared: bool) -> list[Cont
     studies = []
     for space in setup.spaces:
         study = open_study(location, f"{setup.tune.name}:{space.tuned.tuned_name}")
-        stored = study.user_attrs.get("fingerprint")
+        stored, fingerprint = study.user_attrs.get("fingerprint"), setup.fingerprint(space.tuned)
         if stored is None:
-            study.set_user_attr("fingerprint", setup.fingerprint)
-        elif stored != setup.fingerprint:
+            study.set_user_attr("fingerprint", fingerprint)
+        elif stored != fingerprint:
             raise ConfigError(
                 f"{location}: study {study.study_name} was run with another tuning config or base (only "
                 f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
