@@ -159,7 +159,7 @@ def test_run_command_writes_a_new_directory_each_time(tmp_path, mrrsim_cli):
 
 def test_validate_command(mrrsim_cli, tmp_path):
     ok = mrrsim_cli("validate", str(PAPER))
-    assert ok.returncode == 0 and "valid: 2 robot(s) × 5 controller(s)" in ok.stdout
+    assert ok.returncode == 0 and "valid experiment config: 2 robot(s) × 5 controller(s)" in ok.stdout
     bad = mrrsim_cli("validate", str(PAPER), "--set", "sim.delay_ticks=-1")
     assert bad.returncode == 2 and "sim.delay_ticks: Input should be greater than or equal to 0" in bad.stderr
 
