@@ -49,14 +49,16 @@ def is_file(name: str) -> bool:
 
 
 def _import_file(path: Path) -> ModuleType:
+    if not path.is_file():
+        raise PluginError("no such file")
     name = path.stem
     loaded = sys.modules.get(name)
     if loaded is not None:
         if getattr(loaded, "__file__", None) and Path(loaded.__file__).resolve() == path.resolve():
             return loaded
-        raise PluginError(f"a module named {name!r} is imported already (from {getattr(loaded, '__file__', '?')}); rename the file")
-    if not path.is_file():
-        raise PluginError("no such file")
+        raise PluginError(
+            f"a module named {name!r} is imported already (from {getattr(loaded, '__file__', '?')}); rename the file"
+        )
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module

@@ -33,9 +33,10 @@ def thesis_robots(config: ExperimentConfig) -> frozenset[str]:
         update={"threads": 0}
     ) != paper.sim.model_copy(update={"threads": 0}):
         return frozenset()
-    own = dict(zip(robot_labels(paper), map(robot_description, paper.robots)))
+    def plant(item) -> dict:  # a description less its name (a standard robot written out inline keeps its label)
+        return robot_description(item).model_dump(mode="json", exclude={"name"})
+
+    own = dict(zip(robot_labels(paper), map(plant, paper.robots)))
     return frozenset(
-        label
-        for label, item in zip(robot_labels(config), config.robots)
-        if label in own and robot_description(item) == own[label]
+        label for label, item in zip(robot_labels(config), config.robots) if label in own and plant(item) == own[label]
     )

@@ -35,6 +35,7 @@ class TimesFile:
     """One line per tick: its time, s."""
 
     def __init__(self, path, header):
+        self.path = path
         self.file = open(path, "w")
 
     def write(self, block):
