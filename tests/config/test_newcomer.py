@@ -40,7 +40,7 @@ def test_errors_give_the_users_key_path_and_a_did_you_mean(tmp_path, capsys):
         controllers=[
             {"name": "PD", "type": "pd"},
             {"name": "IT2", "type": "fuzzy_fixed", "sets": "it3", "engin": "km"},
-            {"name": "X", "type": "pid"},
+            {"name": "X", "type": "pdd"},
         ],
     )
     path = _write(tmp_path, document)
@@ -49,7 +49,8 @@ def test_errors_give_the_users_key_path_and_a_did_you_mean(tmp_path, capsys):
     assert f"{path}: reference.frequncy_hz: unknown key (did you mean 'frequency_hz'?) (got 0.2)" in lines
     assert f"{path}: controllers.1.sets: Input should be 'it2' or 't1' (did you mean 'it2'?) (got 'it3')" in lines
     assert f"{path}: controllers.1.engin: unknown key (did you mean 'engine'?) (got 'km')" in lines
-    assert any(line.startswith(f"{path}: controllers.2: unknown controller type 'pid' (did you mean 'pd'?)") for line in lines)
+    wrong_type = f"{path}: controllers.2: unknown controller type 'pdd' (did you mean 'pd'?)"
+    assert any(line.startswith(wrong_type) for line in lines)
     assert not any("sine." in line or "Value error" in line for line in lines)  # no union tag, no pydantic prefix
 
 
