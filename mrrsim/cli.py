@@ -36,11 +36,12 @@ def _fuzzy_demo(args: argparse.Namespace) -> int:
 
 def _model(args: argparse.Namespace) -> int:
     """Assemble the robot of a config, write its MJCF and scene, print its parameter table."""
-    from mrrsim.config import ConfigError, load_robot, read_plugins
+    from mrrsim.config import ConfigError, load_robot
+    from mrrsim.config.plugins import load_flags
     from mrrsim.robot import RobotBuildError, RobotDescription, parameter_table, write_model
 
     try:
-        read_plugins({}, Path.cwd(), "", args.plugin)
+        load_flags(args.plugin)
         description = load_robot(args.config)
         model_path, scene_path = write_model(description, Path(args.out))
     except (ConfigError, RobotBuildError) as err:
@@ -162,7 +163,7 @@ def _validate(args: argparse.Namespace) -> int:
         return 2
     print(f"{args.config}: valid {kind} config: {summary}")
     for warning in warnings:
-        print(f"warning: {warning}", file=sys.stderr)
+        _warn(warning)
     return 0
 
 
@@ -259,6 +260,10 @@ def _robustness(args: argparse.Namespace) -> int:
     return 0
 
 
+def _warn(text: str) -> None:
+    print(f"warning: {text}", file=sys.stderr)
+
+
 def _names(text: str) -> list[str]:
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
@@ -328,16 +333,10 @@ def _tune(args: argparse.Namespace) -> int:
     from mrrsim.tune import run_tune
     from mrrsim.tune.report import training_table
 
-    from mrrsim.config import ConfigError
-    from mrrsim.tune.run import load_tune
-
-    try:
-        for warning in load_tune(args.config, args.set, args.plugin, args.controllers or []).warnings():
-            print(f"warning: {warning}", file=sys.stderr)
-    except ConfigError:
-        pass  # the run below says what is wrong
     kept = "every finished evaluation is stored (the study's journal and points/)"
-    outcome = _resumable(args, run_tune, kept, storage=args.storage, controllers=args.controllers or [])
+    outcome = _resumable(
+        args, run_tune, kept, storage=args.storage, controllers=args.controllers or [], on_warning=_warn
+    )
     if isinstance(outcome, int):
         return outcome
     print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
@@ -741,7 +740,7 @@ def _entry_points() -> None:
         load_entry_points()
     for w in caught:
         if issubclass(w.category, PluginWarning):
-            print(f"warning: {w.message}", file=sys.stderr)
+            _warn(str(w.message))
         else:
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 

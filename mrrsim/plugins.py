@@ -84,21 +84,23 @@ def load_plugin(name: str) -> ModuleType:
     except PluginError as err:
         raise PluginError(f"plugin {name!r} cannot be imported: {err}") from None
     except Exception as err:  # the plugin's own code failed: say what, in one line
-        detail = " ".join(str(err).split())
-        raise PluginError(f"plugin {name!r} cannot be imported: {type(err).__name__}: {detail}") from err
+        raise PluginError(f"plugin {name!r} cannot be imported: {_one_line(err)}") from err
     if name not in PLUGINS:
         PLUGINS.append(name)
     return module
 
 
-def load_entry_points() -> list[str]:
-    """Load every installed ``mrrsim.plugins`` entry point, once per process; the names of those
-    loaded now. One that fails warns and is skipped."""
+def _one_line(err: Exception) -> str:
+    return f"{type(err).__name__}: {' '.join(str(err).split())}"
+
+
+def load_entry_points() -> None:
+    """Load every installed ``mrrsim.plugins`` entry point, once per process; one that fails warns
+    and is skipped."""
     global _entry_points_loaded
     if _entry_points_loaded:
-        return []
+        return
     _entry_points_loaded = True
-    loaded = []
     for point in importlib.metadata.entry_points(group=GROUP):
         label = f"{point.name} ({point.value})"
         try:
@@ -106,13 +108,10 @@ def load_entry_points() -> list[str]:
             if callable(target) and not isinstance(target, ModuleType):
                 target()
         except Exception as err:
-            detail = " ".join(str(err).split())
             warnings.warn(
-                f"mrrsim: plugin entry point {label} failed to load and is skipped: {type(err).__name__}: {detail}",
+                f"mrrsim: plugin entry point {label} failed to load and is skipped: {_one_line(err)}",
                 PluginWarning,
                 stacklevel=2,
             )
             continue
         PLUGINS.append(label)
-        loaded.append(label)
-    return loaded

@@ -23,30 +23,24 @@ from _timing import machine
 
 from mrrsim.config import load_experiment
 from mrrsim.control import TrackingController
-from mrrsim.experiment.build import control_law, reference
+from mrrsim.control.registry import controller_type
+from mrrsim.experiment.build import controller_row, reference
 
 CONFIG = Path(__file__).resolve().parent.parent / "examples" / "plugins" / "pid.yaml"
 LAWS = ("PD", "PID", "IT2 fixed")
 
 
 def _controller(config, name: str, rows: int) -> tuple[TrackingController, np.ndarray]:
+    """The entry ``name`` built for ``rows`` runs (one law over all of them, as a tracking group stacks
+    them), reset at rest; a single run takes a (2,) angle vector, as on a robot."""
     entry = next(c for c in config.controllers if c.name == name)
+    law = controller_type(entry.type).build([controller_row(config, entry, 2)] * rows, 2)
     controller = TrackingController(
-        control_law(entry, config, 2) if rows == 1 else _rows(entry, config, rows),
-        reference(config.reference, 2),
-        config.sim.control_period,
-        config.sensor.rate_filter_hz,
+        law, reference(config.reference, 2), config.sim.control_period, config.sensor.rate_filter_hz
     )
     q = np.zeros(2) if rows == 1 else np.zeros((rows, 2))
     controller.reset(q)
     return controller, q
-
-
-def _rows(entry, config, rows: int):
-    from mrrsim.control.registry import controller_type
-    from mrrsim.experiment.build import controller_row
-
-    return controller_type(entry.type).build([controller_row(config, entry, 2)] * rows, 2)
 
 
 def _per_tick(controller: TrackingController, q: np.ndarray, ticks: int, period: float) -> float:

@@ -38,8 +38,10 @@ class PID(ControlLaw):
         self.integral = np.zeros_like(kp)
 
     def reset(self, batch: int, n_joints: int) -> None:
-        """Called once per built law, before its first tick, with (its rows, J): the integral starts at 0."""
-        if (batch, n_joints) != self.kp.shape:
+        """Called once per built law, before its first tick, with (its rows, J): the integral starts at 0.
+        A law of one row runs any batch (its gains broadcast), as mrrsim's own laws do."""
+        rows, joints = self.kp.shape
+        if joints != n_joints or rows not in (1, batch):
             raise ValueError(f"a PID law of {self.kp.shape} gains cannot run {batch} rows of {n_joints} joints")
         self.integral = np.zeros((batch, n_joints))
 

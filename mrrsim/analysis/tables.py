@@ -22,14 +22,16 @@ def _fmt_pim(value: float | None) -> str:
     return "–" if value is None else f"{value:.2f}"
 
 
-def results_table(results: list[_Result], robot: str, baseline: str, window: str, thesis: bool = False) -> str:
+def results_table(
+    results: list[_Result], robot: str, baseline: str, window: str, with_thesis: bool = False
+) -> str:
     """A Markdown table for one robot: per joint MSE (deg²) and PIm (%), RMS and peak τ (N·m),
-    and, with ``thesis`` (the run is the thesis's), its MSE (PIm) where it printed one."""
+    and, ``with_thesis`` (the run is the thesis's), its MSE (PIm) where it printed one."""
     rows = [r for r in results if r.robot == robot]
     base = next((r for r in rows if r.controller == baseline), None)
     base_mse = base.metrics.mse_deg2 if base is not None and base.metrics is not None else None
     n_joints = next((len(r.metrics.mse_deg2) for r in rows if r.metrics is not None), 0)
-    thesis = TABLES_4_3_4_4.get(robot, {}) if thesis else {}
+    thesis = TABLES_4_3_4_4.get(robot, {}) if with_thesis else {}
     head = ["controller"]
     for j in range(1, n_joints + 1):
         head += [f"joint {j} MSE (deg²)", f"joint {j} PIm (%)"]

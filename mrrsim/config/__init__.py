@@ -67,6 +67,6 @@ def load_experiment(
     if robots:
         select(data, "robots", robots, "--robots")
     if controllers:
-        baseline = data.get("baseline", "PD") if isinstance(data, dict) else "PD"
+        baseline = data.get("baseline", ExperimentConfig.model_fields["baseline"].default)
         select(data, "controllers", [*controllers, baseline], "--controllers")
     return validate(data, ExperimentConfig, source)

@@ -14,15 +14,11 @@ from pydantic import BaseModel
 from mrrsim.registry import did_you_mean
 
 
-def key_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> tuple[Any, ...]:
-    """The parts of ``loc`` that are keys or indices of ``data``, in order: what pydantic inserts for
-    a union (a member's tag or type, ``str``, ``tagged-union[…]``) is left out. The last part is kept
-    where the error is a ``missing`` key."""
-    return _walk(data, loc, missing)[0]
-
-
 def _walk(data: Any, loc: tuple[Any, ...], missing: bool) -> tuple[tuple[Any, ...], bool]:
-    """:func:`key_path`, and whether a union's part was left out."""
+    """The parts of ``loc`` that are keys or indices of ``data``, in order (the key path the user
+    wrote: what pydantic inserts for a union, a member's tag or type, ``str``, ``tagged-union[…]``, is
+    left out; the last part is kept where the error is a ``missing`` key), and whether a part was
+    left out."""
     path: list[Any] = []
     skipped = False
     node = data

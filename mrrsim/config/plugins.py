@@ -9,7 +9,7 @@ made absolute when the config is read, so that the saved config (a run's ``confi
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Sequence, TypeVar
 
 from pydantic import Field, model_validator
 
@@ -47,18 +47,10 @@ def _absolute(name: str, directory: Path) -> str:
     return str((directory / name).resolve()) if is_file(name) else name
 
 
-def read_plugins(data: Any, directory: Path, source: str, extra: Sequence[str] = ()) -> Any:
-    """``data`` (a config document) with its ``plugins`` files made absolute (relative to
-    ``directory``) and the ``--plugin`` names ``extra`` added (relative to the working directory),
-    each loaded; in place. A plugin that fails to import is one :class:`ConfigError` line."""
+def _load_each(entries: Sequence[tuple[str, str]]) -> list[str]:
+    """Load each ``(where, name)`` once; the names in order. A plugin that fails to import is one
+    :class:`ConfigError` line that starts with its ``where``."""
     load_entry_points()
-    if not isinstance(data, dict):
-        return data
-    named = data.get("plugins", [])
-    if not isinstance(named, list) or not all(isinstance(n, str) for n in named):
-        raise ConfigError(f"{source}: plugins: expected a list of module names or .py files (got {named!r})")
-    entries = [(f"{source}: plugins.{i}", _absolute(n, directory)) for i, n in enumerate(named)]
-    entries += [("--plugin", _absolute(n, Path.cwd())) for n in extra]
     names: list[str] = []
     for where, name in entries:
         if name in names:
@@ -68,16 +60,40 @@ def read_plugins(data: Any, directory: Path, source: str, extra: Sequence[str] =
         except PluginError as err:
             raise ConfigError(f"{where}: {err}") from None
         names.append(name)
+    return names
+
+
+def read_plugins(data: Any, directory: Path, source: str, extra: Sequence[str] = ()) -> Any:
+    """``data`` (a config document) with its ``plugins`` files made absolute (relative to
+    ``directory``) and the ``--plugin`` names ``extra`` added (relative to the working directory),
+    each loaded; in place. A plugin that fails to import is one :class:`ConfigError` line."""
+    if not isinstance(data, dict):
+        return data
+    named = data.get("plugins", [])
+    if not isinstance(named, list) or not all(isinstance(n, str) for n in named):
+        raise ConfigError(f"{source}: plugins: expected a list of module names or .py files (got {named!r})")
+    entries = [(f"{source}: plugins.{i}", _absolute(n, directory)) for i, n in enumerate(named)]
+    names = _load_each(entries + [("--plugin", _absolute(n, Path.cwd())) for n in extra])
     if names or "plugins" in data:
         data["plugins"] = names
     return data
 
 
-def saved_plugins(path: Path) -> list[str]:
-    """The ``plugins`` of a job's saved config at ``path`` (none if there is none): what a resume
-    loads without being told again."""
-    if not path.is_file():
-        return []
-    data = read_yaml(path)
+def load_flags(names: Sequence[str]) -> list[str]:
+    """Load the ``--plugin`` names of a command that reads no config of its own kind (``mrrsim model``)."""
+    return _load_each([("--plugin", _absolute(n, Path.cwd())) for n in names])
+
+
+P = TypeVar("P", bound=Pluggable)
+
+
+def resumed(config: P, saved: Path) -> P:
+    """``config`` with the plugins that its job's saved config at ``saved`` names loaded and added,
+    so that a resume needs no ``--plugin`` (none saved: ``config`` itself)."""
+    data = read_yaml(saved) if saved.is_file() else None
     named = data.get("plugins") if isinstance(data, dict) else None
-    return [n for n in named if isinstance(n, str)] if isinstance(named, list) else []
+    new = [n for n in named if isinstance(n, str) and n not in config.plugins] if isinstance(named, list) else []
+    if not new:
+        return config
+    _load_each([(f"{saved}: plugins", n) for n in new])
+    return config.model_copy(update={"plugins": [*config.plugins, *new]})

@@ -10,6 +10,7 @@ worker, a resumed sweep, the run's saved ``config.yaml``) sees the same robot.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 from typing import Annotated, Any, Union
 
@@ -25,8 +26,9 @@ STANDARD_ROBOTS = ("parallel", "perpendicular")
 PATH_SUFFIXES = (".yaml", ".yml", ".xml", ".urdf")
 
 
+@functools.cache
 def standard_names() -> list[str]:
-    """The robots shipped in ``configs/robots/``, by name."""
+    """The robots shipped in ``configs/robots/``, by name (read once: every robot entry validated asks)."""
     return sorted(p.stem for p in (configs_dir() / "robots").glob("*.yaml"))
 
 

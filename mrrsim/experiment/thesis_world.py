@@ -17,8 +17,8 @@ from mrrsim.experiment.build import robot_description
 from mrrsim.experiment.suite import robot_labels
 from mrrsim.resources import configs_dir
 
-WORLD = ("reference", "sensor", "window", "disturbances", "payload_changes")
-"""The sections that must equal the paper's, besides ``sim`` (less its ``threads``)."""
+WORLD = {"reference", "sim", "sensor", "window", "disturbances", "payload_changes"}
+"""The sections that must equal the paper's (``sim`` less its ``threads``, which change no number)."""
 
 
 @functools.cache
@@ -26,17 +26,21 @@ def _paper() -> ExperimentConfig:
     return load_experiment(configs_dir() / "paper.yaml")
 
 
+def _world(config: ExperimentConfig) -> dict:
+    return config.model_dump(mode="json", include=WORLD, exclude={"sim": {"threads"}})
+
+
+def _plant(item) -> dict:
+    """A robot's description less its name (a standard robot written out inline keeps its label)."""
+    return robot_description(item).model_dump(mode="json", exclude={"name"})
+
+
 def thesis_robots(config: ExperimentConfig) -> frozenset[str]:
     """The labels of the robots whose tables may carry the thesis's printed values."""
     paper = _paper()
-    if any(getattr(config, k) != getattr(paper, k) for k in WORLD) or config.sim.model_copy(
-        update={"threads": 0}
-    ) != paper.sim.model_copy(update={"threads": 0}):
+    if _world(config) != _world(paper):
         return frozenset()
-    def plant(item) -> dict:  # a description less its name (a standard robot written out inline keeps its label)
-        return robot_description(item).model_dump(mode="json", exclude={"name"})
-
-    own = dict(zip(robot_labels(paper), map(plant, paper.robots)))
+    own = dict(zip(robot_labels(paper), map(_plant, paper.robots)))
     return frozenset(
-        label for label, item in zip(robot_labels(config), config.robots) if label in own and plant(item) == own[label]
+        label for label, item in zip(robot_labels(config), config.robots) if label in own and _plant(item) == own[label]
     )

@@ -22,7 +22,7 @@ import yaml
 from tqdm import tqdm
 
 from mrrsim.config import read_with_overrides, validate
-from mrrsim.config.plugins import saved_plugins
+from mrrsim.config.plugins import resumed
 from mrrsim.config.sweep import SweepConfig
 from mrrsim.record.files import check_output
 from mrrsim.sweep.execute import InlineExecutor, execute
@@ -109,9 +109,7 @@ def run_sweep(
     path = Path(path)
     sweep = load_sweep(path, overrides, plugins)
     directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name
-    resumed = [n for n in saved_plugins(directory / "sweep.yaml") if n not in sweep.plugins]
-    if resumed:
-        sweep = load_sweep(path, overrides, [*plugins, *resumed])
+    sweep = resumed(sweep, directory / "sweep.yaml")
     every = points(sweep, path.parent)
     check_output(directory)
     store = PointStore(directory / "points")

@@ -18,7 +18,7 @@ import dataclasses
 import hashlib
 import json
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import yaml
 from optuna.trial import TrialState
@@ -26,7 +26,7 @@ from tqdm import tqdm
 
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, read_with_overrides, validate
 from mrrsim.config.overrides import select
-from mrrsim.config.plugins import saved_plugins
+from mrrsim.config.plugins import resumed
 from mrrsim.config.tune import Condition, Conditions, TuneConfig, TunedController
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
@@ -114,7 +114,8 @@ class Setup:
         the other tuned controllers, so that a study run alone with --controllers resumes with them),
         its own entry and the base."""
         kept = self.tune.model_dump(mode="json", exclude=RESUMABLE_CHANGES | {"controllers"})
-        text = json.dumps([kept, tuned.model_dump(mode="json"), self.base], sort_keys=True, separators=(",", ":"))
+        base = {k: v for k, v in self.base.items() if k != "plugins"}  # where they lie is not what is searched
+        text = json.dumps([kept, tuned.model_dump(mode="json"), base], sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def training_point(
@@ -239,17 +240,20 @@ def run_tune(
     progress: bool = True,
     plugins: Sequence[str] = (),
     controllers: Sequence[str] = (),
+    on_warning: Callable[[str], None] = lambda text: None,
 ) -> TuneOutcome:
     """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
     ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.journal`` in the output
     directory, one driver); ``workers`` / ``scheduler`` as for sweeps; ``plugins`` as ``--plugin``
-    (a resume loads the saved ``tune.yaml``'s plugins by itself); ``controllers`` tunes only those named."""
+    (a resume loads the saved ``tune.yaml``'s plugins by itself); ``controllers`` tunes only those
+    named; ``on_warning`` hears what is valid but likely not meant (:meth:`TuneConfig.warnings`)
+    before anything runs."""
     path = Path(path)
     tune = load_tune(path, overrides, plugins, controllers)
+    for warning in tune.warnings():
+        on_warning(warning)
     directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
-    resumed = [n for n in saved_plugins(directory / "tune.yaml") if n not in tune.plugins]
-    if resumed:
-        tune = load_tune(path, overrides, [*plugins, *resumed], controllers)
+    tune = resumed(tune, directory / "tune.yaml")
     setup = Setup(tune, path.parent)
     check_output(directory)
     shared = storage is not None

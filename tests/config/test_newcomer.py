@@ -69,8 +69,9 @@ def test_a_robot_entrys_errors_are_its_own_not_the_unions(tmp_path, capsys):
     (line,) = _errors(capsys, ["validate", str(path)])
     assert line.startswith(
         f"mrrsim validate: {path}: robots.0.modules.1: unknown robot module 'jiont' (did you mean 'joint'?); "
-        "registered: base, joint, link, payload; plugins loaded:"
+        "registered: "
     )
+    assert "base, joint, link, payload; plugins loaded:" in line  # mrrsim's own (and any plugin's, before them)
     key = ["validate", str(PAPER), "--set", "robots.0.joints.joint9.friction=0.1"]
     (line,) = _errors(capsys, key)
     assert line.endswith(

@@ -1,12 +1,15 @@
 """The controller registry, per-controller settings and stacking, from config to closed loop.
 
 Contract tests run over every registered controller type, in the manner of dm_control's
-domains_test.py; toy_controller.py registers one from outside mrrsim.
+domains_test.py; toy_controller.py registers one from outside mrrsim, and the PID plugin of
+examples/plugins is loaded here, so that the shipped example is held to the same contract (and the
+registry is the same in every test worker, whichever tests it ran first).
 """
 
 from __future__ import annotations
 
 import logging
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,9 +31,11 @@ from mrrsim.control.schema import TuningConfig
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import runs
 from mrrsim.fuzzy.macvicar_whelan import FOU_HALF_WIDTH
+from mrrsim.plugins import load_plugin
 from mrrsim.resources import configs_dir
 
 PAPER = configs_dir() / "paper.yaml"
+load_plugin(str(Path(__file__).resolve().parents[2] / "examples" / "plugins" / "pid_controller.py"))
 TUNING = TuningConfig(kp=150.0, kd=15.0, fuzzy_gain=10.0, e_range_deg=2.0, e_dot_range_deg_s=10.0, m=0.45, n=0.55)
 
 

@@ -1,6 +1,8 @@
-"""A plugin for the reset-timing tests: the example PID, its every build, reset and first call
-written to the file $MRRSIM_RESET_LOG (one line each, from any process: a Dask worker's too)."""
+"""A plugin for the reset-timing tests: the example PID, its every build (and the process it is
+built in), reset and first call written to the file $MRRSIM_RESET_LOG (one line each, from any
+process: a Dask worker's too)."""
 
+import multiprocessing
 import os
 from pathlib import Path
 from typing import Literal
@@ -21,6 +23,7 @@ class CountingPID(pid.PID):
         super().__init__(*gains)
         self.key, self.called = f"{os.getpid()}:{id(self)}", False
         _log("built", self.key, *self.kp.shape)
+        _log("in", self.key, multiprocessing.current_process().name.replace(" ", "_"))
 
     def reset(self, batch, n_joints):
         _log("reset", self.key, batch, n_joints)

@@ -2,6 +2,7 @@
 inference engine (TSK5's kernel at m = n = 0.5), a recording sink (the ticks' times as text), a
 robot module (a ballast: the payload's MJCF under another name) and a stability case."""
 
+import dataclasses
 from pathlib import Path
 from typing import Literal
 
@@ -13,7 +14,7 @@ from mrrsim.fuzzy.engines import ENGINES, TSK5, Engine
 from mrrsim.record.sinks import register_sink
 from mrrsim.resources import models_dir
 from mrrsim.robot import MODULES
-from mrrsim.robot.modules.payload import PAYLOAD
+from mrrsim.robot.modules.payload import PAYLOAD, PayloadParams
 from mrrsim.stability.cases import CASES
 
 half = {"m": 0.5, "n": 0.5}
@@ -49,9 +50,15 @@ class TimesFile:
 
 register_sink("times", ".times.txt", TimesFile, lambda path: np.loadtxt(path, ndmin=1), 20.0)
 
+class BallastParams(PayloadParams):
+    """The payload's parameters, as this plugin's own model."""
+
+
 MODULES.register(
     "ballast",
-    PAYLOAD.__class__(**{**PAYLOAD.__dict__, "name": "ballast", "xml": str(models_dir() / "modules" / "payload.xml")}),
+    dataclasses.replace(
+        PAYLOAD, name="ballast", xml=str(models_dir() / "modules" / "payload.xml"), params=BallastParams
+    ),
 )
 
 

@@ -117,7 +117,7 @@ def _config(tmp_path, body: str):
 @pytest.mark.parametrize(
     "module_line, message",
     [
-        ("{name: g, module: gripper}", "modules.1: unknown robot module 'gripper'; registered: base, joint, link, payload; plugins loaded"),
+        ("{name: g, module: gripper}", "modules.1: unknown robot module 'gripper'; registered: "),
         (
             "{name: p, module: payload, params: {mass: -1}}",
             "modules.1.params.mass: Input should be greater than or equal to 0",

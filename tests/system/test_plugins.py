@@ -75,6 +75,8 @@ def _reset_log(path: Path) -> dict[str, dict]:
             law["resets"].append(tuple(map(int, shape)))
         elif event == "call":
             law["called_after_reset"] = bool(law["resets"])
+        elif event == "in":
+            law["process"] = shape[0]
     return laws
 
 
@@ -156,8 +158,8 @@ def test_a_plugin_reaches_dask_workers_and_a_resumed_sweep_without_the_flag(tmp_
     first = mrrsim_cli("sweep", str(sweep), "--out", str(out), "--workers", "1", "--plugin", plugin, "--quiet")
     assert first.returncode == 0, first.stderr
     assert "2 points: 2 run, 0 already stored, 0 failed" in first.stdout
-    workers = {key.split(":")[0] for key in _reset_log(log)}
-    assert len(workers) == 1 and str(os.getpid()) not in workers  # built in the worker's process
+    (built,) = _reset_log(log).values()  # both points in one lock-step batch: one law of 4 rows
+    assert built["shape"] == (4, 2) and built["process"].startswith("Dask_Worker"), built  # on the worker
     next(iter((out / "points").glob("*.json"))).unlink()
     resumed = mrrsim_cli("sweep", str(sweep), "--out", str(out), "--quiet")
     assert resumed.returncode == 0, resumed.stderr
