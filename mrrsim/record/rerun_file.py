@@ -192,11 +192,14 @@ class RerunSink:
     def _disconnect(self) -> None:
         """Close the file: Rerun writes its footer. On a full disk Rerun's disconnect can wait for
         its stopped file writer forever, so it runs on a thread of its own, waited for at most
-        :data:`FLUSH_TIMEOUT`; OSError if it did not finish (the file then lacks its footer)."""
+        :data:`FLUSH_TIMEOUT`; OSError if it did not finish (the file then lacks its footer). Rerun's
+        own shutdown at the process's exit would wait for that writer too, and hold the process for
+        ever after the run has finished: it is unregistered then, as Rerun offers."""
         closing = threading.Thread(target=self.rec.disconnect, name=f"close {self.path.name}", daemon=True)
         closing.start()
         closing.join(FLUSH_TIMEOUT)
         if closing.is_alive():
+            rr.unregister_shutdown()
             raise OSError(errno.EIO, "Rerun's file writer did not finish the file (is the disk full?)", str(self.path))
 
 
