@@ -133,10 +133,25 @@ def _check_identify(args: argparse.Namespace) -> tuple[str, list[str]]:
     return f"{len(bounds)} parameter(s) from {len(paths)} recording(s)", []
 
 
+def _check_calibrate(args: argparse.Namespace) -> tuple[str, list[str]]:
+    from mrrsim.tune.calibrate import load_calibrate
+    from mrrsim.tune.run import Setup
+
+    config = load_calibrate(args.config, args.set, args.plugin)
+    Setup(config, Path(args.config).parent)  # every variant's start validated
+    protocol = config.protocol
+    return (
+        f"{len(config.controllers)} variant(s), budget {config.budget} each, then up to {config.sample.rounds} "
+        f"round(s) of {config.sample.points} box samples; protocol: "
+        + (f"{protocol.plants} plants × {protocol.budget} evaluations" if protocol else "none")
+    ), []
+
+
 _CHECKS = {
     "experiment": _check_experiment,
     "sweep": _check_sweep,
     "tune": _check_tune,
+    "calibrate": _check_calibrate,
     "stability": _check_stability,
     "robustness": _check_robustness,
     "identify": _check_identify,
@@ -340,6 +355,27 @@ def _tune(args: argparse.Namespace) -> int:
     if isinstance(outcome, int):
         return outcome
     print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
+    print(
+        f"{outcome.evaluated} experiments simulated now; wrote {outcome.directory}: "
+        + ", ".join(str(p.relative_to(outcome.directory)) for p in outcome.files)
+    )
+    return 0
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    """Run or resume a calibration; print where the set and the protocol's tables went."""
+    from mrrsim.tune.calibrate import run_calibrate
+
+    kept = "every finished evaluation is stored (the journal and points/)"
+    outcome = _resumable(args, run_calibrate, kept)
+    if isinstance(outcome, int):
+        return outcome
+    for m in outcome.maps:
+        mine = [p for p in outcome.plants if p.variant == m.variant]
+        print(
+            f"{m.variant}: {sum(p.accepted for p in mine)} accepted of {len(mine)} plants evaluated, "
+            f"{m.regions} region(s)" + (f"; touches the space's bounds: {', '.join(m.touches_bound)}" if m.touches_bound else "")
+        )
     print(
         f"{outcome.evaluated} experiments simulated now; wrote {outcome.directory}: "
         + ", ".join(str(p.relative_to(outcome.directory)) for p in outcome.files)
@@ -675,6 +711,23 @@ def _add_tune(commands) -> None:
     tune.set_defaults(run=_tune)
 
 
+def _add_calibrate(commands) -> None:
+    calibrate = commands.add_parser(
+        "calibrate",
+        help="find every plant whose runs reach printed targets (a set, mapped by quasi-random samples), then run "
+        "a protocol on a spread of them",
+    )
+    calibrate.add_argument("config", help="calibration YAML, e.g. configs/calibrate/thesis_plant.yaml")
+    calibrate.add_argument("--out", help="output directory (default logs/calibrate/<name>; re-running resumes)")
+    calibrate.add_argument("--workers", type=_positive_int, help="evaluate on a Dask LocalCluster of N worker processes")
+    calibrate.add_argument(
+        "--scheduler", help="evaluate on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
+    )
+    calibrate.add_argument("--quiet", action="store_true", help="no progress bar")
+    _overrides(calibrate, "calibration")
+    calibrate.set_defaults(run=_calibrate)
+
+
 def _add_run_readers(commands) -> None:
     view = commands.add_parser("view", help="open the Rerun viewer on a run's recordings")
     view.add_argument("run_dir", help="a run directory written by mrrsim run")
@@ -723,6 +776,7 @@ def build_parser() -> argparse.ArgumentParser:
         _add_robustness,
         _add_sweep,
         _add_tune,
+        _add_calibrate,
         _add_run_readers,
     ):
         add(commands)

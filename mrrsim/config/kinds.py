@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from typing import Any
 
-KINDS = ("experiment", "sweep", "tune", "stability", "robustness", "identify")
-"""Every kind of config a command reads: ``run``, ``sweep``, ``tune``, ``stability``, ``robustness``, ``identify``."""
+KINDS = ("experiment", "sweep", "tune", "calibrate", "stability", "robustness", "identify")
+"""Every kind of config a command reads: ``run``, ``sweep``, ``tune``, ``calibrate``, ``stability``,
+``robustness``, ``identify``."""
 
 #: A key that only the kind has, in the order they are tried (a sweep and a study both name a
 #: ``base``; an experiment's controllers and a study's differ by ``budget``).
 _MARKS = (
     ("axes", "sweep"),
+    ("tolerance", "calibrate"),
     ("budget", "tune"),
     ("held_out", "tune"),
     ("recordings", "identify"),

@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -27,7 +28,7 @@ from tqdm import tqdm
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, read_with_overrides, validate
 from mrrsim.config.overrides import select
 from mrrsim.config.plugins import resumed
-from mrrsim.config.tune import Condition, Conditions, TuneConfig, TunedController
+from mrrsim.config.tune import Condition, Conditions, Objective, SamplerConfig, TuneConfig, TunedController
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
 from mrrsim.sweep.execute import execute, robot_model
@@ -38,12 +39,12 @@ from mrrsim.sweep.store import PointStore
 from mrrsim.sweep.table import rows, write_tables
 from mrrsim.tune.report import StudySummary, held_out_table, training_table, write_best, write_figures
 from mrrsim.tune.score import effort_limits, failed, score
-from mrrsim.tune.space import experiment_document, point, resolve_space
+from mrrsim.tune.space import Space, experiment_document, point, resolve_space
 from mrrsim.tune.study import JOURNAL, Candidate, ControllerStudy, open_study, score_of
 
 #: Fields of the tuning config a resumed study may change: how far it goes, what it is compared on
 #: afterwards and where its plugins lie, not what it searched.
-RESUMABLE_CHANGES = {"budget", "held_out", "batch_points", "plugins"}
+RESUMABLE_CHANGES = {"budget", "held_out", "batch_points", "plugins", "sample", "protocol", "tolerance"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,19 +96,25 @@ class Setup:
         if len(joints) != 1:
             raise ConfigError(f"{base_path}: the tuned robots must have one number of joints, got {sorted(joints)}")
         self.joints = joints.pop()
-        self.spaces = [resolve_space(t, self.config, self.joints) for t in tune.controllers]
+        self.spaces = [resolve_space(t, self.config, self.joints, self.base) for t in tune.controllers]
+        if tune.held_out is not None and any(space.world(space.start) for space in self.spaces):
+            raise ConfigError(
+                "held_out: a space with experiment keys (scope: experiment) gives each controller its own world, so "
+                "they cannot be compared in one experiment; drop held_out"
+            )
         self.entries = {
             c.name: c.model_dump(mode="json", by_alias=True, exclude_none=True) for c in self.config.controllers
         }
         self.baseline = self.config.baseline
-        self.training, self.held_out = _runs(tune.training), _runs(tune.held_out)
+        self.training = _runs(tune.training)
+        self.held_out = [] if tune.held_out is None else _runs(tune.held_out)
         trained = {_world(self.base, c, s) for c, s in self.training}
         for c, s in self.held_out:
             if _world(self.base, c, s) in trained:
                 raise ConfigError(f"held_out: condition {c.name} with seed {s} is a training condition")
         for space in self.spaces:
             for c, s in self.training:
-                self.training_point(space.candidate(space.start), c, s, -1)
+                self.training_point(space.candidate(space.start), c, s, -1, world=space.world(space.start))
 
     def fingerprint(self, tuned: TunedController) -> str:
         """What one controller's study searched: the tuning config (less what a resume may change and
@@ -119,10 +126,17 @@ class Setup:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def training_point(
-        self, entry: dict[str, Any], condition: Condition, seed: int, trial: int, phase: str = "training"
+        self,
+        entry: dict[str, Any],
+        condition: Condition,
+        seed: int,
+        trial: int,
+        phase: str = "training",
+        world: dict[str, Any] | None = None,
     ) -> Point:
-        """``entry`` alone on one training run (``phase`` "baseline": the hand-tuned baseline's)."""
-        document = experiment_document(self.base, condition, seed, [entry], entry["name"])
+        """``entry`` alone on one training run with the experiment keys ``world`` (``phase``
+        "baseline": the hand-tuned baseline's)."""
+        document = experiment_document(self.base, condition, seed, [entry], entry["name"], world)
         values = {
             "phase": phase,
             "controller": entry["name"],
@@ -133,14 +147,27 @@ class Setup:
         return point(document, values, f"{entry['name']} (trial {trial}), condition {condition.name}, seed {seed}")
 
     def baseline_points(self) -> list[Point]:
+        """The hand-tuned baseline's training runs, which set the effort limits (none without a constraint)."""
+        if self.tune.effort is None:
+            return []
         entry = self.entries[self.baseline]
         return [self.training_point(entry, c, s, -1, "baseline") for c, s in self.training]
 
-    def best_document(self, best: dict[str, dict[str, Any]]) -> dict[str, Any]:
-        """The base with the hand-tuned baseline and every tuned controller's best entry."""
-        document = dict(self.base, name=f"{self.tune.name}-best", robots=self.robots)
-        document.update(controllers=[self.entries[self.baseline], *best.values()], baseline=self.baseline)
-        return document
+    def best_documents(self, best: dict[str, dict[str, Any]], worlds: dict[str, dict[str, Any]]) -> dict[str, Any]:
+        """By file name: ``best.yaml``, the base with the hand-tuned baseline and every tuned
+        controller's best entry; or, where the spaces set experiment keys, ``best-<label>.yaml`` per
+        tuned controller, its world with it alone."""
+        if not any(worlds.values()):
+            document = dict(self.base, name=f"{self.tune.name}-best", robots=self.robots)
+            document.update(controllers=[self.entries[self.baseline], *best.values()], baseline=self.baseline)
+            return {"best.yaml": document}
+        out = {}
+        for label, entry in best.items():
+            slug = re.sub(r"[^A-Za-z0-9_.-]+", "-", label).strip("-")
+            seed = self.base.get("seed", 0)
+            document = experiment_document(self.base, Condition(name="best"), seed, [entry], label, worlds[label])
+            out[f"best-{slug}.yaml"] = dict(document, name=f"{self.tune.name}-{slug}")
+        return out
 
     def held_out_points(self, best: dict[str, dict[str, Any]]) -> list[Point]:
         """Per held-out condition and seed, one experiment of the hand-tuned baseline and the tuned
@@ -213,21 +240,30 @@ def _summary(study: ControllerStudy) -> StudySummary:
 
 def fairness(tune: TuneConfig, shared: bool) -> str:
     effort = tune.effort
-    rule = (
-        f"each joint's RMS torque ≤ {effort.ratio:g} × the hand-tuned baseline's in the same training run"
-        if effort.ratio is not None
-        else f"each joint's RMS torque ≤ {effort.absolute_nm:g} N·m in every training run"
-    )
+    if effort is None:
+        rule = "any effort"
+    elif effort.ratio is not None:
+        rule = f"each joint's RMS torque ≤ {effort.ratio:g} × the hand-tuned baseline's in the same training run"
+    else:
+        rule = f"each joint's RMS torque ≤ {effort.absolute_nm:g} N·m in every training run"
     text = (
         f"Fairness: every controller had the same budget of {tune.budget} evaluations (its hand-tuned start "
         f"included), the same sampler ({tune.sampler.kind}, seed {tune.sampler.seed}, {tune.sampler.population} "
         f"candidates per generation) and the same training runs ({len(_runs(tune.training))}); feasible: {rule}, "
-        f"and no run failed. Objective: the mean over the training runs of the {tune.objective.reduce} of "
-        f"{tune.objective.metric} over robots and joints."
+        f"and no run failed. Objective: {objective_text(tune.objective)}."
     )
     if shared:
         text += " Several drivers may have shared this study (a storage URL was given): not bit-reproducible."
     return text
+
+
+def objective_text(objective: Objective) -> str:
+    if objective.targets is None:
+        what = f"the {objective.reduce} of {objective.metric} over robots and joints"
+    else:
+        targets = ", ".join(f"{t.label} {t.value:g}" for t in objective.targets)
+        what = f"the {objective.reduce} over the targets ({targets}) of |log({objective.metric} / target)|"
+    return f"the mean over the training runs of {what}"
 
 
 def run_tune(
@@ -261,80 +297,88 @@ def run_tune(
     (directory / "tune.yaml").write_text(yaml.safe_dump(tune.model_dump(mode="json"), sort_keys=False))
     with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
         evaluations = _Evaluations(directory, tune.batch_points, executor, slots, threads)
-        _tune(setup, studies, evaluations, progress)
+        tune_groups([(setup, studies)], evaluations, progress, f"tune {tune.name}")
         summaries = [_summary(s) for s in studies]
-        best = {
-            summary.label: study.space.candidate(summary.best_params)
-            for study, summary in zip(studies, summaries)
-            if summary.best_params is not None
-        }
-        held = setup.held_out_points(best)
-        with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress) as held_bar:
+        found = [(study, summary) for study, summary in zip(studies, summaries) if summary.best_params is not None]
+        best = {summary.label: study.space.candidate(summary.best_params) for study, summary in found}
+        worlds = {summary.label: study.space.world(summary.best_params) for study, summary in found}
+        held = setup.held_out_points(best) if tune.held_out is not None else []
+        with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress or not held) as held_bar:
             records = evaluations.run(held, on_point=held_bar.update)
 
     text = fairness(tune, shared)
     files = [] if shared else [directory / JOURNAL]
-    files.append(
-        write_best(
-            setup.best_document(best),
-            directory / "best.yaml",
-            f"mrrsim tune {path}: the hand-tuned baseline and every tuned controller at its best training "
-            f"parameters.\n{text}",
-        )
-    )
-    (directory / "held_out").mkdir(exist_ok=True)
-    files += write_tables(rows(records, ["condition", "seed"]), directory / "held_out")
-    summary_text = "\n\n".join(
-        [
-            f"# tune {tune.name}",
-            text,
-            "## Training (the objective, lower is better)",
-            training_table(summaries),
-            "## Held-out conditions",
-            held_out_table(records, [c.name for c in tune.held_out.conditions], setup.joints),
-        ]
-    )
-    (directory / "summary.md").write_text(summary_text + "\n")
+    header = f"mrrsim tune {path}: the hand-tuned baseline and every tuned controller at its best training parameters."
+    for name, document in setup.best_documents(best, worlds).items():
+        files.append(write_best(document, directory / name, f"{header}\n{text}"))
+    sections = [f"# tune {tune.name}", text, "## Training (the objective, lower is better)", training_table(summaries)]
+    if tune.held_out is not None:
+        (directory / "held_out").mkdir(exist_ok=True)
+        files += write_tables(rows(records, ["condition", "seed"]), directory / "held_out")
+        conditions = [c.name for c in tune.held_out.conditions]
+        sections += ["## Held-out conditions", held_out_table(records, conditions, setup.joints)]
+    (directory / "summary.md").write_text("\n\n".join(sections) + "\n")
     files.append(directory / "summary.md")
     files += write_figures(summaries, {s.label: s.space.parameters for s in studies}, directory)
     return TuneOutcome(directory, summaries, text, evaluations.simulated, files)
 
 
 def _open_studies(setup: Setup, location: str | Path, shared: bool) -> list[ControllerStudy]:
-    """Each tuned controller's study at ``location``, created or resumed; a study made with
-    another search (its stored fingerprint differs) is refused."""
-    studies = []
-    for space in setup.spaces:
-        study = open_study(location, f"{setup.tune.name}:{space.tuned.tuned_name}")
-        stored, fingerprint = study.user_attrs.get("fingerprint"), setup.fingerprint(space.tuned)
-        if stored is None:
-            study.set_user_attr("fingerprint", fingerprint)
-        elif stored != fingerprint:
-            raise ConfigError(
-                f"{location}: study {study.study_name} was run with another tuning config or base (only "
-                f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
-            )
-        studies.append(ControllerStudy(study, space, setup.tune.sampler, setup.tune.budget, shared))
-    return studies
+    """Each tuned controller's study at ``location``, created or resumed."""
+    return [
+        open_controller_study(
+            location, f"{setup.tune.name}:{space.tuned.tuned_name}", setup.fingerprint(space.tuned), space,
+            setup.tune.sampler, setup.tune.budget, shared,
+        )
+        for space in setup.spaces
+    ]
 
 
-def _tune(setup: Setup, studies: list[ControllerStudy], evaluations: _Evaluations, progress: bool) -> None:
+def open_controller_study(
+    location: str | Path,
+    name: str,
+    fingerprint: str,
+    space: Space,
+    sampler: SamplerConfig,
+    budget: int,
+    shared: bool = False,
+    from_start: bool = True,
+) -> ControllerStudy:
+    """The study ``name`` at ``location``, created or resumed; one made with another search (its
+    stored ``fingerprint`` differs) is refused."""
+    study = open_study(location, name)
+    stored = study.user_attrs.get("fingerprint")
+    if stored is None:
+        study.set_user_attr("fingerprint", fingerprint)
+    elif stored != fingerprint:
+        raise ConfigError(
+            f"{location}: study {study.study_name} was run with another tuning config or base (only "
+            f"{', '.join(sorted(RESUMABLE_CHANGES))} may change on resume); give --out for a new study"
+        )
+    return ControllerStudy(study, space, sampler, budget, shared, from_start)
+
+
+def tune_groups(
+    groups: list[tuple[Setup, list[ControllerStudy]]], evaluations: _Evaluations, progress: bool, desc: str
+) -> None:
     """Generation after generation until every budget is spent: the trials this driver left open
-    first, then each study's next generation, all evaluated together and told."""
-    told = sum(len(s.trials(TrialState.COMPLETE)) for s in studies)
-    total = len(studies) * setup.tune.budget
-    with tqdm(total=total, initial=told, unit="eval", desc=f"tune {setup.tune.name}", disable=not progress) as bar:
-        pending = {id(s): s.open() for s in studies}
-        limits = None
+    first, then each study's next generation, all the groups' evaluated together (one set of
+    lock-step batches) and told. A group is a setup (its base, training runs and effort limits)
+    and its studies."""
+    everything = [s for _, studies in groups for s in studies]
+    told = sum(len(s.trials(TrialState.COMPLETE)) for s in everything)
+    total = sum(s.budget for s in everything)
+    with tqdm(total=total, initial=told, unit="eval", desc=desc, disable=not progress) as bar:
+        pending = {id(s): s.open() for s in everything}
+        limits: list[list | None] = [None] * len(groups)
         while True:
-            batch: list[tuple[ControllerStudy, Candidate]] = []
-            for s in studies:
-                batch += [(s, c) for c in (pending.pop(id(s), None) or s.ask())]
-            if not batch:
+            batches = [[(s, c) for s in studies for c in (pending.pop(id(s), None) or s.ask())] for _, studies in groups]
+            if not any(batches):
                 return
-            limits = _evaluate_generation(setup, evaluations, batch, limits)
-            bar.update(len(batch))
-            bar.set_postfix({s.label: _short(s.best()) for s in studies}, refresh=False)
+            limits = _evaluate_generation([setup for setup, _ in groups], evaluations, batches, limits)
+            bar.update(sum(map(len, batches)))
+            if len(everything) <= 6:
+                bar.set_postfix({s.label: _short(s.best()) for s in everything}, refresh=False)
 
 
 def _short(best) -> str:
@@ -342,27 +386,38 @@ def _short(best) -> str:
 
 
 def _evaluate_generation(
-    setup: Setup, evaluations: _Evaluations, batch: list[tuple[ControllerStudy, Candidate]], limits: list | None
-) -> list:
-    """Every candidate of ``batch`` on every training run, in one set of lock-step batches, then
-    told. ``limits`` None: the baseline's training runs join the batch (so that the first
-    generation is no smaller a batch than the others), and they set the effort limits, returned."""
-    points: list[Point] = [] if limits is not None else setup.baseline_points()
-    first = len(points)
-    owned: list[tuple[ControllerStudy, Candidate, slice | str]] = []
-    for study, candidate in batch:
-        entry = study.space.candidate(candidate.params)
-        try:
-            mine = [setup.training_point(entry, c, s, candidate.number) for c, s in setup.training]
-        except ConfigError as err:
-            owned.append((study, candidate, f"invalid candidate: {err}"))
-            continue
-        owned.append((study, candidate, slice(len(points), len(points) + len(mine))))
-        points += mine
+    setups: list[Setup],
+    evaluations: _Evaluations,
+    batches: list[list[tuple[ControllerStudy, Candidate]]],
+    limits: list[list | None],
+) -> list[list | None]:
+    """Every candidate of every setup's batch on its training runs, in one set of lock-step
+    batches, then told. A setup whose ``limits`` are None has its baseline's training runs join
+    (so that its first generation is no smaller a batch than the others), and they set its effort
+    limits, returned."""
+    points: list[Point] = []
+    owned: list[tuple[ControllerStudy, Candidate, slice | str, int]] = []
+    firsts: dict[int, slice] = {}
+    for g, (setup, batch) in enumerate(zip(setups, batches)):
+        if limits[g] is None and batch:
+            baseline = setup.baseline_points()
+            firsts[g] = slice(len(points), len(points) + len(baseline))
+            points += baseline
+        for study, candidate in batch:
+            entry, world = study.space.candidate(candidate.params), study.space.world(candidate.params)
+            try:
+                mine = [setup.training_point(entry, c, s, candidate.number, world=world) for c, s in setup.training]
+            except ConfigError as err:
+                owned.append((study, candidate, f"invalid candidate: {err}", g))
+                continue
+            owned.append((study, candidate, slice(len(points), len(points) + len(mine)), g))
+            points += mine
     records = evaluations.run(points)
-    if limits is None:
-        limits = [effort_limits(setup.tune.effort, record) for record in records[:first]]
-    for study, candidate, where in owned:
-        result = failed(where) if isinstance(where, str) else score(records[where], limits, setup.tune.objective)
+    limits = list(limits)
+    for g, where in firsts.items():
+        effort, training = setups[g].tune.effort, setups[g].training
+        limits[g] = [effort_limits(effort, r) for r in records[where]] if effort else [{}] * len(training)
+    for study, candidate, where, g in owned:
+        result = failed(where) if isinstance(where, str) else score(records[where], limits[g], setups[g].tune.objective)
         study.tell(candidate.number, result)
     return limits

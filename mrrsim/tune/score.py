@@ -57,8 +57,11 @@ def _failure(record: dict[str, Any] | None) -> str | None:
     return None
 
 
-def effort_limits(effort: EffortConstraint, baseline: dict[str, Any] | None) -> Limits:
-    """One training run's limits from the baseline's record of the same run (ratio), or the cap."""
+def effort_limits(effort: EffortConstraint | None, baseline: dict[str, Any] | None) -> Limits:
+    """One training run's limits from the baseline's record of the same run (ratio), or the cap;
+    none (empty) without an effort constraint."""
+    if effort is None:
+        return {}
     problem = _failure(baseline)
     if problem is not None:
         raise ValueError(f"the baseline's training run failed, so it cannot set the effort limit: {problem}")
@@ -68,9 +71,27 @@ def effort_limits(effort: EffortConstraint, baseline: dict[str, Any] | None) -> 
     return {robot: np.full_like(rms, effort.absolute_nm) for robot, rms in runs.items()}
 
 
+def target_distances(record: dict[str, Any], objective: Objective, signed: bool = False) -> np.ndarray:
+    """Per target, |log(metric / target)| of the record's robot and joint (``signed``: the log
+    itself; a metric of 0 is 1e-300)."""
+    runs = {r["robot"]: r for r in record["runs"]}
+    out = []
+    for target in objective.targets:
+        if target.robot not in runs:
+            raise ValueError(f"objective target {target.label}: no run of robot {target.robot!r} (robots: {sorted(runs)})")
+        values = runs[target.robot][objective.metric]
+        if target.joint > len(values):
+            raise ValueError(f"objective target {target.label}: robot {target.robot!r} has {len(values)} joints")
+        out.append(np.log(max(float(values[target.joint - 1]), 1e-300) / target.value))
+    return np.asarray(out) if signed else np.abs(out)
+
+
 def run_value(record: dict[str, Any], objective: Objective) -> float:
-    """One run's metric over its robots × joints, reduced."""
-    values = np.concatenate([np.asarray(r[objective.metric], dtype=float) for r in record["runs"]])
+    """One run's metric over its robots × joints, reduced; with targets, their distances reduced."""
+    if objective.targets is not None:
+        values = target_distances(record, objective)
+    else:
+        values = np.concatenate([np.asarray(r[objective.metric], dtype=float) for r in record["runs"]])
     return float(values.sum() if objective.reduce == "sum" else values.max())
 
 
@@ -82,7 +103,7 @@ def score(records: list[dict[str, Any] | None], limits: list[Limits], objective:
             return failed(problem)
     violation = 0.0
     for record, limit in zip(records, limits):
-        for run in record["runs"]:
+        for run in record["runs"] if limit else []:
             excess = np.asarray(run["rms_torque_nm"], dtype=float) / limit[run["robot"]] - 1.0
             violation += float(np.clip(excess, 0.0, None).sum())
     return Score(float(np.mean([run_value(r, objective) for r in records])), violation)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import time
 import uuid
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -26,21 +27,29 @@ import numpy as np
 import optuna
 import sqlalchemy.event
 import sqlalchemy.exc
-from optuna.distributions import FloatDistribution
+from optuna.distributions import BaseDistribution, CategoricalDistribution, FloatDistribution, IntDistribution
 from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
 
-from mrrsim.config.tune import SamplerConfig
+from mrrsim.config.tune import Parameter, SamplerConfig
 from mrrsim.tune.score import Score
 from mrrsim.tune.space import Space
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
+warnings.filterwarnings("ignore", "QMCSampler is experimental", optuna.exceptions.ExperimentalWarning)
 
 
 def sampler(config: SamplerConfig, generation: int, salt: int = 0) -> optuna.samplers.BaseSampler:
     """Generation ``generation``'s sampler, seeded by (seed, generation, salt). CMA-ES starts its
     mean at the centre of the (log-)bounds, Optuna's default (its ``x0`` is deprecated); TPE uses
-    the constant liar for the candidates asked together."""
+    the constant liar for the candidates asked together; QMC is one scrambled Sobol sequence over
+    the whole box (seeded by seed and salt only, so that later generations continue it), a list of
+    values drawn at random beside it."""
+    if config.kind == "qmc":  # its place in the sequence is kept in the study; the scramble is the seed's
+        seed = int(np.random.SeedSequence([config.seed, salt]).generate_state(1)[0] >> 1)
+        return optuna.samplers.QMCSampler(
+            qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False, warn_asynchronous_seeding=False
+        )
     seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
     if config.kind == "cmaes":
         return optuna.samplers.CmaEsSampler(
@@ -57,16 +66,33 @@ class Candidate:
     params: dict[str, float]
 
 
+def distribution(parameter: Parameter) -> BaseDistribution:
+    """The parameter's Optuna distribution: float, whole numbers, or a list of values."""
+    if parameter.values is not None:
+        return CategoricalDistribution(parameter.values)
+    if parameter.integer:
+        return IntDistribution(int(parameter.low), int(parameter.high))
+    return FloatDistribution(parameter.low, parameter.high, log=parameter.scale == "log")
+
+
 class ControllerStudy:
-    """The study of one tuned controller: ``budget`` evaluations, asked and told in generations."""
+    """The study of one tuned controller: ``budget`` evaluations, asked and told in generations;
+    generation 0 is the start alone (``from_start``), else a whole generation."""
 
     def __init__(
-        self, study: optuna.Study, space: Space, config: SamplerConfig, budget: int, shared: bool = False
+        self,
+        study: optuna.Study,
+        space: Space,
+        config: SamplerConfig,
+        budget: int,
+        shared: bool = False,
+        from_start: bool = True,
     ) -> None:
         self.study, self.space, self.config, self.budget = study, space, config, budget
+        self.from_start = from_start
         self.salt = uuid.uuid4().int % 2**32 if shared else 0
         self.driver = uuid.uuid4().hex if shared else "private"
-        self.distributions = {p.key: FloatDistribution(p.low, p.high, log=p.scale == "log") for p in space.parameters}
+        self.distributions = {p.key: distribution(p) for p in space.parameters}
 
     @property
     def label(self) -> str:
@@ -96,10 +122,11 @@ class ControllerStudy:
         """The next generation's candidates (none once the budget is spent)."""
         generations = [t.user_attrs.get("generation", -1) for t in self.trials()]
         generation = max(generations, default=-1) + 1
-        count = min(1 if generation == 0 else self.config.population, self.budget - self.used())
+        first = generation == 0 and self.from_start
+        count = min(1 if first else self.config.population, self.budget - self.used())
         if count <= 0:
             return []
-        if generation == 0:
+        if first:
             self.study.enqueue_trial(self.space.start)
         self.study.sampler = sampler(self.config, generation, self.salt)
         out = []

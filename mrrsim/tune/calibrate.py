@@ -1,0 +1,409 @@
+"""``mrrsim calibrate``: the set of plants (and gain mappings) whose runs reach printed targets,
+and a protocol run on a spread of them.
+
+Three phases, each through the tuning machinery (Optuna studies in one journal, every experiment
+a sweep point in one point store, lock-step batches in-process or on Dask), so a second call
+resumes where the first stopped:
+
+1. **localise**: every variant (a tuned entry of the baseline with its own space) is a CMA-ES
+   study of the target distance, max over the targets of |log(ours / target)|;
+2. **map**: per variant with localising trials near the targets, a box around them, sampled by
+   scrambled Sobol points (Optuna's QMC sampler); while accepted plants touch a side of the box
+   that is not a bound of the space, that side is widened and sampled again. A plant is accepted
+   if every target is met within the tolerance, relative (``|ours / target − 1| ≤ tolerance``);
+   the accepted set's disjoint regions are the single-linkage clusters of the plants in the box's
+   unit coordinates at twice the sample's spacing, n^(−1/d);
+3. **protocol** (:mod:`mrrsim.tune.protocol`): on ``protocol.plants`` accepted plants chosen by
+   farthest-point sampling from the one nearest the centre, the protocol's tuning and comparison.
+
+Outputs (``logs/calibrate/<name>/``): ``study.journal``, ``points/``, ``evaluations.jsonl``,
+``calibrate.yaml``, ``plants.csv`` (every plant evaluated, its ratios and whether accepted),
+``calibration.md``, ``set_<variant>.png`` (the accepted set, parameter pairs), ``centre.yaml`` (the
+accepted plant nearest the centre as an experiment), and the protocol's outputs.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+import yaml
+from optuna.trial import TrialState
+from scipy.cluster.hierarchy import fcluster, linkage
+
+from mrrsim.config import read_with_overrides, validate
+from mrrsim.config.calibrate import CalibrateConfig
+from mrrsim.config.plugins import resumed
+from mrrsim.config.tune import Condition, Parameter, TunedController
+from mrrsim.record.files import check_output
+from mrrsim.sweep.run import executor_for
+from mrrsim.tune.run import Setup, _Evaluations, _open_studies, open_controller_study, tune_groups
+from mrrsim.tune.score import target_distances
+from mrrsim.tune.study import JOURNAL, ControllerStudy
+from mrrsim.tune.space import Space, experiment_document
+
+#: A side of the sampled box is touched if an accepted plant lies within this share of its width.
+TOUCH = 0.02
+
+
+@dataclasses.dataclass(frozen=True)
+class Plant:
+    """One evaluated candidate: its variant, parameters, experiment keys and gains, and its ratios."""
+
+    variant: str
+    phase: str
+    number: int
+    params: dict[str, float]
+    world: dict[str, Any]
+    gains: dict[str, Any]
+    """The baseline's own tuning keys the candidate sets (its Kp, Kd), as the entry holds them."""
+    ratios: dict[str, float] | None
+    """Per target label, ours / target (mean metric over the training runs); None if a run failed."""
+    accepted: bool
+
+
+@dataclasses.dataclass
+class VariantMap:
+    """What the map phase found for one variant."""
+
+    variant: str
+    boxes: list[list[Parameter]]
+    touches_bound: list[str]
+    """Sides of the space's own bounds that accepted plants touch (widen them and rerun)."""
+    still_touching: list[str]
+    """Sides of the last box that accepted plants still touch after the last round."""
+    regions: int
+
+
+def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> CalibrateConfig:
+    data, source = read_with_overrides(path, overrides, plugins)
+    return validate(data, CalibrateConfig, source)
+
+
+def accepted(ratios: dict[str, float] | None, tolerance: float) -> bool:
+    """Every target met within ± ``tolerance``, relative."""
+    return ratios is not None and all(abs(r - 1.0) <= tolerance for r in ratios.values())
+
+
+def ratios_of(records: list[dict[str, Any] | None], config: CalibrateConfig) -> dict[str, float] | None:
+    """Per target, the mean over the training runs of ours / target; None if any run failed."""
+    if any(r is None or r["status"] != "done" or not r["runs"] or any(x.get("failed") for x in r["runs"]) for r in records):
+        return None
+    logs = np.mean([target_distances(r, config.objective, signed=True) for r in records], axis=0)
+    return {t.label: float(v) for t, v in zip(config.objective.targets, np.exp(logs))}
+
+
+def _plants(setup: Setup, studies: list[ControllerStudy], evaluations: _Evaluations, phase: str, variant_of) -> list[Plant]:
+    """Every complete trial of ``studies`` as a plant (its runs read back from the point store)."""
+    out = []
+    for study in studies:
+        trials = study.trials(TrialState.COMPLETE)
+        points, spans = [], []
+        for trial in trials:
+            entry, world = study.space.candidate(trial.params), study.space.world(trial.params)
+            mine = [setup.training_point(entry, c, s, trial.number, world=world) for c, s in setup.training]
+            spans.append((trial, entry, world, slice(len(points), len(points) + len(mine))))
+            points += mine
+        records = evaluations.run(points)
+        for trial, entry, world, where in spans:
+            ratios = ratios_of(records[where], setup.tune)
+            out.append(
+                Plant(
+                    variant_of(study),
+                    phase,
+                    trial.number,
+                    dict(trial.params),
+                    world,
+                    dict(entry.get("tuning", {})),
+                    ratios,
+                    accepted(ratios, setup.tune.tolerance),
+                )
+            )
+    return out
+
+
+def _u(parameter: Parameter, value: float) -> float:
+    return math.log(value) if parameter.scale == "log" else float(value)
+
+
+def _from_u(parameter: Parameter, u: float) -> float:
+    return math.exp(u) if parameter.scale == "log" else u
+
+
+def _continuous(parameter: Parameter) -> bool:
+    return parameter.values is None and not parameter.integer
+
+
+def localised_box(space: list[Parameter], near: list[dict[str, float]], margin: float) -> list[Parameter]:
+    """The box around ``near`` (parameter values by key): each continuous parameter's range over
+    them, at least 5 % of its own range wide, widened by ``margin`` × its width each side and cut to
+    its bounds (on its own scale); whole-number and listed parameters keep their whole space."""
+    box = []
+    for p in space:
+        if not _continuous(p):
+            box.append(p)
+            continue
+        low, high = _u(p, p.low), _u(p, p.high)
+        us = [_u(p, n[p.key]) for n in near]
+        a, b = min(us), max(us)
+        width = max(b - a, 0.05 * (high - low))
+        middle = (a + b) / 2
+        a, b = min(a, middle - width / 2), max(b, middle + width / 2)
+        box.append(_narrowed(p, max(low, a - margin * width), min(high, b + margin * width)))
+    return box
+
+
+def _narrowed(p: Parameter, u_low: float, u_high: float) -> Parameter:
+    low, high = _from_u(p, u_low), _from_u(p, u_high)
+    low, high = max(low, p.low), min(high, p.high)  # exp(log(x)) may miss x by an ulp
+    start = _from_u(p, (u_low + u_high) / 2)
+    return p.model_copy(update={"low": low, "high": high, "start": min(max(start, low), high)})
+
+
+def touching(box: list[Parameter], space: list[Parameter], plants: list[Plant]) -> tuple[list[str], list[str]]:
+    """(sides of the box that are not the space's bounds, sides that are) touched by ``plants``,
+    each as 'key low' or 'key high'."""
+    inner, outer = [], []
+    own = {p.key: p for p in space}
+    for p in box:
+        if not _continuous(p) or not plants:
+            continue
+        low, high = _u(p, p.low), _u(p, p.high)
+        us = [_u(p, plant.params[p.key]) for plant in plants]
+        for side, touched, at_bound in (
+            ("low", min(us) - low <= TOUCH * (high - low), math.isclose(p.low, own[p.key].low)),
+            ("high", high - max(us) <= TOUCH * (high - low), math.isclose(p.high, own[p.key].high)),
+        ):
+            if touched:
+                (outer if at_bound else inner).append(f"{p.key} {side}")
+    return inner, outer
+
+
+def widened(box: list[Parameter], space: list[Parameter], sides: list[str], margin: float) -> list[Parameter]:
+    """``box`` with each of ``sides`` moved out by max(margin, 0.25) × the box's width, within the space."""
+    own = {p.key: p for p in space}
+    out = []
+    for p in box:
+        if not _continuous(p):
+            out.append(p)
+            continue
+        low, high = _u(p, p.low), _u(p, p.high)
+        step = max(margin, 0.25) * (high - low)
+        if f"{p.key} low" in sides:
+            low = max(_u(p, own[p.key].low), low - step)
+        if f"{p.key} high" in sides:
+            high = min(_u(p, own[p.key].high), high + step)
+        out.append(_narrowed(p, low, high))
+    return out
+
+
+def regions(plants: list[Plant], box: list[Parameter], sampled: int) -> np.ndarray:
+    """Region labels (from 1) of ``plants``: single-linkage clusters in the box's unit coordinates at
+    twice the spacing of ``sampled`` points in the box's continuous dimensions, n^(−1/d)."""
+    if not plants:
+        return np.zeros(0, dtype=int)
+    if len(plants) == 1:
+        return np.ones(1, dtype=int)
+    x = unit_coordinates([p.params for p in plants], box)
+    threshold = 2.0 * max(sampled, 1) ** (-1.0 / max(x.shape[1], 1))
+    return fcluster(linkage(x, "single"), threshold, criterion="distance")
+
+
+def unit_coordinates(params: list[dict[str, float]], box: list[Parameter]) -> np.ndarray:
+    """Each continuous parameter on [0, 1] over ``box`` (log where log); the others 0 → 1 over their values."""
+    columns = []
+    for p in box:
+        if p.values is not None:
+            order = sorted(p.values)
+            columns.append([order.index(v[p.key]) / (len(order) - 1) for v in params])
+            continue
+        low, high = _u(p, p.low), _u(p, p.high)
+        columns.append([(_u(p, v[p.key]) - low) / (high - low) for v in params])
+    return np.asarray(columns, dtype=float).T
+
+
+def features(plant: Plant, keys: list[str]) -> list[float]:
+    """A plant's coordinates shared by every variant: its experiment keys and gains, in log (all positive
+    but a delay), by ``keys``."""
+    values = {**plant.world, **{f"tuning.{k}": v for k, v in plant.gains.items()}}
+    out = []
+    for key in keys:
+        value = values[key]
+        value = float(np.mean(value)) if isinstance(value, list) else float(value)
+        out.append(math.log(value) if value > 0 and "delay" not in key else value)
+    return out
+
+
+def spread(plants: list[Plant], count: int) -> tuple[Plant | None, list[Plant]]:
+    """(the plant nearest the centre of ``plants``, ``count`` of them chosen by farthest-point sampling
+    from it) in the plants' shared coordinates, each scaled to [0, 1] over the set."""
+    if not plants:
+        return None, []
+    keys = sorted(set.intersection(*(set(plant.world) | {f"tuning.{k}" for k in plant.gains} for plant in plants)))
+    x = np.asarray([features(p, keys) for p in plants], dtype=float)
+    span = np.ptp(x, axis=0)
+    x = (x - x.min(axis=0)) / np.where(span > 0, span, 1.0)
+    centre = int(np.argmin(((x - x.mean(axis=0)) ** 2).sum(axis=1)))
+    chosen = [centre]
+    distance = ((x - x[centre]) ** 2).sum(axis=1)
+    while len(chosen) < min(count, len(plants)):
+        nxt = int(np.argmax(distance))
+        chosen.append(nxt)
+        distance = np.minimum(distance, ((x - x[nxt]) ** 2).sum(axis=1))
+    return plants[centre], [plants[i] for i in chosen]
+
+
+def _study(setup: Setup, label: str, space: list[Parameter], budget: int, location: Path) -> ControllerStudy:
+    """A quasi-random study of ``label`` over ``space`` (a box) on the setup's tuned controller."""
+    tuned = TunedController(name=setup.tune.controllers[0].name, label=label, space=space)
+    resolved = Space(tuned, setup.spaces[0].entry, {p.key: p.start for p in space}, setup.spaces[0].per)
+    sampler = setup.tune.sampler.model_copy(update={"kind": "qmc", "seed": setup.tune.sample.seed})
+    name = f"{setup.tune.name}:{label}"
+    return open_controller_study(location, name, setup.fingerprint(tuned), resolved, sampler, budget, from_start=False)
+
+
+@dataclasses.dataclass(frozen=True)
+class CalibrationOutcome:
+    directory: Path
+    plants: list[Plant]
+    maps: list[VariantMap]
+    centre: Plant | None
+    chosen: list[Plant]
+    protocol: Any
+    evaluated: int
+    files: list[Path]
+
+
+def run_calibrate(
+    path: str | Path,
+    overrides: Sequence[str] = (),
+    out: Path | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+    plugins: Sequence[str] = (),
+) -> CalibrationOutcome:
+    """Run or resume the calibration at ``path``: localise, map the accepted set, run the protocol."""
+    from mrrsim.tune.calibration_report import calibration_report, write_set_figures
+    from mrrsim.tune.protocol import run_protocol
+
+    path = Path(path)
+    config = load_calibrate(path, overrides, plugins)
+    directory = Path(out) if out is not None else Path("logs") / "calibrate" / config.name
+    config = resumed(config, directory / "calibrate.yaml")
+    setup = Setup(config, path.parent)
+    check_output(directory)
+    (directory / "calibrate.yaml").write_text(yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
+    journal = directory / JOURNAL
+    with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
+        evaluations = _Evaluations(directory, config.batch_points, executor, slots, threads)
+        studies = _open_studies(setup, journal, False)
+        tune_groups([(setup, studies)], evaluations, progress, f"localise {config.name}")
+        variant = {id(s): s.label for s in studies}
+        plants = _plants(setup, studies, evaluations, "localise", lambda s: variant[id(s)])
+        maps, sampled = _map(config, setup, studies, plants, evaluations, journal, progress)
+        plants += sampled
+        good = [p for p in plants if p.accepted]
+        centre, chosen = spread(good, config.protocol.plants if config.protocol else 1)
+        protocol = None
+        if config.protocol is not None and chosen:
+            protocol = run_protocol(config, path.parent, directory, chosen, evaluations, progress)
+    files = _write_plants(plants, directory / "plants.csv")
+    files += write_set_figures(config, plants, maps, directory)
+    if centre is not None:
+        files.append(_write_centre(setup, centre, directory / "centre.yaml"))
+    (directory / "calibration.md").write_text(calibration_report(config, plants, maps, centre, chosen, protocol))
+    files.append(directory / "calibration.md")
+    if protocol is not None:
+        files += protocol.files
+    return CalibrationOutcome(directory, plants, maps, centre, chosen, protocol, evaluations.simulated, files)
+
+
+def _map(
+    config: CalibrateConfig,
+    setup: Setup,
+    studies: list[ControllerStudy],
+    localising: list[Plant],
+    evaluations: _Evaluations,
+    journal: Path,
+    progress: bool,
+) -> tuple[list[VariantMap], list[Plant]]:
+    """Round after round, every variant's box sampled together; the sampled plants and each variant's map."""
+    limit = config.sample.near * math.log1p(config.tolerance)
+    spaces = {s.label: s.space.parameters for s in studies}
+    boxes: dict[str, list[list[Parameter]]] = {}
+    for label, space in spaces.items():
+        near = [p.params for p in localising if p.variant == label and p.ratios and _distance(p) <= limit]
+        if near:
+            boxes[label] = [localised_box(space, near, config.sample.margin)]
+    sampled: list[Plant] = []
+    state = {label: ([], []) for label in boxes}
+    for round_ in range(config.sample.rounds):
+        open_ = [label for label in boxes if round_ == 0 or state[label][0]]
+        if not open_:
+            break
+        made = {
+            label: _study(setup, f"{label} box {round_ + 1}", boxes[label][-1], config.sample.points, journal)
+            for label in open_
+        }
+        tune_groups([(setup, list(made.values()))], evaluations, progress, f"map {config.name} round {round_ + 1}")
+        for label, study in made.items():
+            new = _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
+            sampled += new
+            mine = [p for p in localising + sampled if p.variant == label and p.accepted]
+            state[label] = touching(boxes[label][-1], spaces[label], mine)
+            if state[label][0] and round_ + 1 < config.sample.rounds:
+                boxes[label].append(widened(boxes[label][-1], spaces[label], state[label][0], config.sample.margin))
+    maps = []
+    for label in spaces:
+        mine = [p for p in localising + sampled if p.variant == label and p.accepted]
+        if label not in boxes:
+            maps.append(VariantMap(label, [], [], [], 0))
+            continue
+        inner, outer = state[label]
+        count = sum(1 for p in sampled if p.variant == label)
+        labels = regions(mine, boxes[label][-1], count)
+        maps.append(VariantMap(label, boxes[label], outer, inner, int(labels.max()) if len(labels) else 0))
+    return maps, sampled
+
+
+def _distance(plant: Plant) -> float:
+    return max(abs(math.log(r)) for r in plant.ratios.values())
+
+
+def _write_plants(plants: list[Plant], path: Path) -> list[Path]:
+    keys = sorted({k for p in plants for k in p.world})
+    gains = sorted({k for p in plants for k in p.gains})
+    targets = sorted({k for p in plants for k in (p.ratios or {})})
+    with path.open("w", newline="") as f:
+        writer = csv.writer(f)
+        head = [*keys, *[f"tuning.{k}" for k in gains], *[f"ratio {t}" for t in targets]]
+        writer.writerow(["variant", "phase", "trial", *head, "accepted"])
+        for p in plants:
+            ratios = p.ratios or {}
+            values = [p.world.get(k, "") for k in keys] + [p.gains.get(k, "") for k in gains]
+            writer.writerow([p.variant, p.phase, p.number, *values, *[ratios.get(t, "") for t in targets], p.accepted])
+    return [path]
+
+
+def plant_document(plant: Plant, base: dict[str, Any]) -> dict[str, Any]:
+    """The experiment ``base`` with the plant's experiment keys and its gains in the shared tuning
+    block (Sec. 4.4.1: every controller runs with the same Kp, Kd)."""
+    seed, baseline = base.get("seed", 0), base.get("baseline", "PD")
+    document = experiment_document(base, Condition(name="plant"), seed, base["controllers"], baseline, plant.world)
+    document["tuning"] = {**document.get("tuning", {}), **plant.gains}
+    return document
+
+
+def _write_centre(setup: Setup, plant: Plant, path: Path) -> Path:
+    document = dict(plant_document(plant, setup.base), name=f"{setup.tune.name}-centre")
+    header = (
+        f"# The accepted plant nearest the centre of the set (variant {plant.variant}, {plant.phase} trial "
+        f"{plant.number}); ours / target: " + ", ".join(f"{k} {v:.3f}" for k, v in (plant.ratios or {}).items()) + "\n"
+    )
+    path.write_text(header + yaml.safe_dump(document, sort_keys=False, allow_unicode=True))
+    return path
