@@ -62,7 +62,7 @@ class Plant:
     gains: dict[str, Any]
     """The baseline's own tuning keys the candidate sets (its Kp, Kd), as the entry holds them."""
     ratios: dict[str, float] | None
-    """Per target label, ours / target (mean metric over the training runs); None if a run failed."""
+    """Per target label, ours / target (its geometric mean over the training runs); None if a run failed."""
     accepted: bool
 
 
@@ -86,11 +86,11 @@ def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Seq
 
 def accepted(ratios: dict[str, float] | None, tolerance: float) -> bool:
     """Every target met within ± ``tolerance``, relative."""
-    return ratios is not None and all(abs(r - 1.0) <= tolerance for r in ratios.values())
+    return ratios is not None and all(1.0 - tolerance <= r <= 1.0 + tolerance for r in ratios.values())
 
 
 def ratios_of(records: list[dict[str, Any] | None], config: CalibrateConfig) -> dict[str, float] | None:
-    """Per target, the mean over the training runs of ours / target; None if any run failed."""
+    """Per target, the geometric mean over the training runs of ours / target; None if any run failed."""
     if any(r is None or r["status"] != "done" or not r["runs"] or any(x.get("failed") for x in r["runs"]) for r in records):
         return None
     logs = np.mean([target_distances(r, config.objective, signed=True) for r in records], axis=0)
@@ -158,6 +158,7 @@ def localised_box(space: list[Parameter], near: list[dict[str, float]], margin: 
 
 
 def _narrowed(p: Parameter, u_low: float, u_high: float) -> Parameter:
+    """The space's parameter ``p`` on [u_low, u_high] of its own scale, starting in the middle."""
     low, high = _from_u(p, u_low), _from_u(p, u_high)
     low, high = max(low, p.low), min(high, p.high)  # exp(log(x)) may miss x by an ulp
     start = _from_u(p, (u_low + u_high) / 2)
@@ -197,7 +198,7 @@ def widened(box: list[Parameter], space: list[Parameter], sides: list[str], marg
             low = max(_u(p, own[p.key].low), low - step)
         if f"{p.key} high" in sides:
             high = min(_u(p, own[p.key].high), high + step)
-        out.append(_narrowed(p, low, high))
+        out.append(_narrowed(own[p.key], low, high))
     return out
 
 

@@ -36,7 +36,6 @@ from mrrsim.tune.score import Score
 from mrrsim.tune.space import Space
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
-warnings.filterwarnings("ignore", "QMCSampler is experimental", optuna.exceptions.ExperimentalWarning)
 
 
 def sampler(config: SamplerConfig, generation: int, salt: int = 0) -> optuna.samplers.BaseSampler:
@@ -47,9 +46,11 @@ def sampler(config: SamplerConfig, generation: int, salt: int = 0) -> optuna.sam
     values drawn at random beside it."""
     if config.kind == "qmc":  # its place in the sequence is kept in the study; the scramble is the seed's
         seed = int(np.random.SeedSequence([config.seed, salt]).generate_state(1)[0] >> 1)
-        return optuna.samplers.QMCSampler(
-            qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False, warn_asynchronous_seeding=False
-        )
+        with warnings.catch_warnings():  # "experimental" since Optuna 3.0
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.samplers.QMCSampler(
+                qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False, warn_asynchronous_seeding=False
+            )
     seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
     if config.kind == "cmaes":
         return optuna.samplers.CmaEsSampler(
