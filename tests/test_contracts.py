@@ -26,6 +26,7 @@ from mrrsim.robot import MODULES, RobotDescription, RobotReadout, build, paramet
 from mrrsim.stability.cases import CASES
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import load_sweep
+from mrrsim.tune.calibrate import load_calibrate
 from mrrsim.tune.run import Setup, load_tune
 
 CONFIGS = sorted(p.relative_to(configs_dir()).as_posix() for p in configs_dir().rglob("*.yaml"))
@@ -104,7 +105,12 @@ def test_every_shipped_config_validates_and_an_experiment_runs_one_second(path):
     elif folder == "tune":  # every space resolves on its base and every start validates on every training run
         setup = Setup(load_tune(full), full.parent)
         assert setup.spaces and setup.training and setup.held_out
-    else:
+    elif folder == "calibrate" and "tolerance" in data:  # every variant's start validates; the protocol's experiment exists
+        config = load_calibrate(full)
+        assert Setup(config, full.parent).spaces
+        if config.protocol is not None:
+            assert _is_experiment(read_yaml(full.parent / config.protocol.experiment))
+    else:  # an experiment, at the top or beside the calibration that runs it
         assert _is_experiment(data), f"{path}: not an experiment config, and in no folder of another kind"
         config = load_experiment(full, ["sim.duration=1"])
         results = run_suite(config, progress=False)

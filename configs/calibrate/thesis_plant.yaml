@@ -58,18 +58,18 @@ controllers:
       - *delay
       - {key: tuning.kp, low: 30, high: 30000, scale: log}
       - {key: tuning.kd, low: 0.3, high: 3000, scale: log}
-objective:
+objective:  # the rms over the four cells of |log(ours / thesis)|: smooth, so CMA-ES follows it
   metric: mse_deg2
-  reduce: max
+  reduce: rms
   targets:
     - {robot: parallel, joint: 1, value: 1.2478}
     - {robot: parallel, joint: 2, value: 0.3323}
     - {robot: perpendicular, joint: 1, value: 1.1849}
     - {robot: perpendicular, joint: 2, value: 0.5709}
 tolerance: 0.05
-budget: 200
+budget: 400
 sampler: {kind: cmaes, seed: 0, population: 10}
-sample: {points: 384, rounds: 2, near: 3.0, margin: 0.25, seed: 0}
+sample: {points: 384, rounds: 2, near: 4.0, margin: 0.25, seed: 0}
 protocol:
   plants: 24
   experiment: thesis_protocol.yaml

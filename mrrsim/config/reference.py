@@ -18,6 +18,7 @@ from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.config.robustness import FunctionExample, PlantExample
 from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.tune import TuneConfig
+from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.control import CONTROLLERS
 from mrrsim.config.identify import IdentifyConfig
@@ -96,6 +97,7 @@ def reference_markdown() -> str:
         PlantExample,
         SweepConfig,
         TuneConfig,
+        CalibrateConfig,
         IdentifyConfig,
     ]
     while queue:

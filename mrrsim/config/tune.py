@@ -176,8 +176,9 @@ class Objective(_Strict):
     |log(ours / target)|); then the mean over the training runs (conditions × seeds). In the base's window."""
 
     metric: Literal["mse_deg2", "max_abs_error_deg"] = "mse_deg2"
-    reduce: Literal["sum", "max"] = Field(
-        "sum", description="over robots × joints of one run, or over the targets' |log ratio|"
+    reduce: Literal["sum", "max", "rms"] = Field(
+        "sum", description="over robots × joints of one run, or over the targets' |log ratio| (rms: a smooth "
+        "distance, which CMA-ES follows better than the max)"
     )
     targets: list[Target] | None = Field(
         None, min_length=1, description="printed values to reach: the objective is then a distance to them"

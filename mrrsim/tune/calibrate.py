@@ -18,8 +18,9 @@ resumes where the first stopped:
 
 Outputs (``logs/calibrate/<name>/``): ``study.journal``, ``points/``, ``evaluations.jsonl``,
 ``calibrate.yaml``, ``plants.csv`` (every plant evaluated, its ratios and whether accepted),
-``calibration.md``, ``set_<variant>.png`` (the accepted set, parameter pairs), ``centre.yaml`` (the
-accepted plant nearest the centre as an experiment), and the protocol's outputs.
+``calibration.md``, ``set_<variant>.png`` (the accepted set, parameter pairs), ``centre/`` (the
+accepted plant nearest the centre as robot files and an experiment, to ship), and the protocol's
+outputs (``protocol/``).
 """
 
 from __future__ import annotations
@@ -35,7 +36,10 @@ import yaml
 from optuna.trial import TrialState
 from scipy.cluster.hierarchy import fcluster, linkage
 
-from mrrsim.config import read_with_overrides, validate
+from mrrsim.config import ConfigError, read_with_overrides, read_yaml, validate
+from mrrsim.config.overrides import set_key
+from mrrsim.config.robot import is_path
+from mrrsim.resources import configs_dir
 from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.plugins import resumed
 from mrrsim.config.tune import Condition, Parameter, TunedController
@@ -215,12 +219,11 @@ def regions(plants: list[Plant], box: list[Parameter], sampled: int) -> np.ndarr
 
 
 def unit_coordinates(params: list[dict[str, float]], box: list[Parameter]) -> np.ndarray:
-    """Each continuous parameter on [0, 1] over ``box`` (log where log); the others 0 → 1 over their values."""
+    """Each parameter (as sampled: a listed one by its index) on [0, 1] over ``box`` (log where log)."""
     columns = []
     for p in box:
         if p.values is not None:
-            order = sorted(p.values)
-            columns.append([order.index(v[p.key]) / (len(order) - 1) for v in params])
+            columns.append([v[p.key] / (len(p.values) - 1) for v in params])
             continue
         low, high = _u(p, p.low), _u(p, p.high)
         columns.append([(_u(p, v[p.key]) - low) / (high - low) for v in params])
@@ -316,7 +319,8 @@ def run_calibrate(
     files = _write_plants(plants, directory / "plants.csv")
     files += write_set_figures(config, plants, maps, directory)
     if centre is not None:
-        files.append(_write_centre(setup, centre, directory / "centre.yaml"))
+        tuned = protocol.results[0].tuned if protocol is not None else None  # chosen[0] is the centre
+        files += write_centre(config, path.parent, setup, centre, tuned, directory / "centre")
     (directory / "calibration.md").write_text(calibration_report(config, plants, maps, centre, chosen, protocol))
     files.append(directory / "calibration.md")
     if protocol is not None:
@@ -400,11 +404,42 @@ def plant_document(plant: Plant, base: dict[str, Any]) -> dict[str, Any]:
     return document
 
 
-def _write_centre(setup: Setup, plant: Plant, path: Path) -> Path:
-    document = dict(plant_document(plant, setup.base), name=f"{setup.tune.name}-centre")
-    header = (
-        f"# The accepted plant nearest the centre of the set (variant {plant.variant}, {plant.phase} trial "
-        f"{plant.number}); ours / target: " + ", ".join(f"{k} {v:.3f}" for k, v in (plant.ratios or {}).items()) + "\n"
-    )
+def write_centre(
+    config: CalibrateConfig, config_dir: Path, setup: Setup, plant: Plant, tuned: dict[str, float] | None, directory: Path
+) -> list[Path]:
+    """The plant nearest the centre as files to ship: ``robots/<name>_<robot>.yaml`` per robot of
+    the experiment (its file with the plant's joint keys), and ``paper_<name>.yaml``, the protocol's
+    experiment (else the calibration's base) on those robots with the plant's loop keys, its gains
+    and the protocol's ``tuned`` values."""
+    source = (config_dir / (config.protocol.experiment if config.protocol else config.base)).resolve()
+    document = read_yaml(source)
+    (directory / "robots").mkdir(parents=True, exist_ok=True)
+    joints: dict[str, dict[str, Any]] = {}
+    for key, value in plant.world.items():
+        parts = key.split(".")
+        if parts[:3] == ["robots", "*", "joints"] and len(parts) == 5:
+            joints.setdefault(parts[3], {})[parts[4]] = value
+    ratios = ", ".join(f"{k} {v:.3f}" for k, v in (plant.ratios or {}).items())
+    where = f"{config.name}: the accepted plant nearest the centre of the set (variant {plant.variant}, {plant.phase} trial {plant.number}); PD MSE / target: {ratios}"
+    files, names = [], []
+    for robot in document.get("robots", []):
+        if not isinstance(robot, str) or is_path(robot):
+            raise ConfigError(f"{source}: robots: the centre's robot files are written for standard robots, got {robot!r}")
+        name = f"{config.name}_{robot}"
+        text = (configs_dir() / "robots" / f"{robot}.yaml").read_text()
+        body = yaml.safe_dump({"joints": joints}, sort_keys=False) if joints else ""
+        path = directory / "robots" / f"{name}.yaml"
+        path.write_text(f"# The {robot} robot with the plant of {where}.\n" + text + body)
+        files.append(path)
+        names.append(f"robots/{name}.yaml")  # relative to the experiment, here and once shipped in configs/
+    for key, value in plant.world.items():
+        if key.split(".")[0] != "robots":
+            set_key(document, key, value)
+    document["tuning"] = {**document.get("tuning", {}), **plant.gains}
+    for key, value in (tuned or {}).items():
+        set_key(document, key, float(value))
+    document.update(name=f"paper_{config.name}", robots=names)
+    path = directory / f"paper_{config.name}.yaml"
+    header = f"# {source.name} on {where}" + (f"; {', '.join(sorted(tuned))} tuned by the protocol" if tuned else "") + "\n"
     path.write_text(header + yaml.safe_dump(document, sort_keys=False, allow_unicode=True))
-    return path
+    return [path, *files]

@@ -92,6 +92,8 @@ def run_value(record: dict[str, Any], objective: Objective) -> float:
         values = target_distances(record, objective)
     else:
         values = np.concatenate([np.asarray(r[objective.metric], dtype=float) for r in record["runs"]])
+    if objective.reduce == "rms":
+        return float(np.sqrt(np.mean(values**2)))
     return float(values.sum() if objective.reduce == "sum" else values.max())
 
 

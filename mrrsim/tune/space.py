@@ -57,6 +57,9 @@ class Space:
 
 
 def _number(value: float, parameter: Parameter) -> float | int:
+    """A sampled value as the key takes it: a whole number, a listed value (sampled as its index), or a float."""
+    if parameter.values is not None:
+        return parameter.values[int(value)]
     return int(round(value)) if parameter.integer else float(value)
 
 
@@ -145,7 +148,7 @@ def resolve_space(
             value = parameter.middle if value is None else value
             if not parameter.contains(value):
                 raise ConfigError(f"{where}: the start {value:g} is not one of the values it may take {parameter.bounds}")
-            start[parameter.key] = value
+            start[parameter.key] = _sampled(value, parameter)
             continue
         value = _entry_value(entry, runs_with, parameter.key, n_joints, where)
         value = value if parameter.start is None else parameter.start
@@ -155,13 +158,18 @@ def resolve_space(
                 f"{where}: the hand-tuned value {value:g}, where the study starts, is outside [{low:g}, {high:g}]"
                 + (f" or not one of {parameter.values}" if parameter.values is not None else "")
             )
-        start[parameter.key] = value
+        start[parameter.key] = _sampled(value, parameter)
     for parameter in tuned.space:  # a coupled controller key must be a number of the entry too
         for coupled in parameter.coupled:
             if coupled.scope == "controller":
                 where = f"controllers[{tuned.name}].space {parameter.key}: coupled"
                 _entry_value(entry, runs_with, coupled.key, n_joints, where)
     return Space(tuned, entry, start, per)
+
+
+def _sampled(value: float, parameter: Parameter) -> float:
+    """A value as the study samples it: a listed value as its index."""
+    return float(parameter.values.index(value)) if parameter.values is not None else value
 
 
 def _entry_value(entry: dict[str, Any], runs_with: dict[str, Any], key: str, n_joints: int, where: str) -> float:

@@ -27,7 +27,7 @@ import numpy as np
 import optuna
 import sqlalchemy.event
 import sqlalchemy.exc
-from optuna.distributions import BaseDistribution, CategoricalDistribution, FloatDistribution, IntDistribution
+from optuna.distributions import BaseDistribution, FloatDistribution, IntDistribution
 from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
 
@@ -38,24 +38,25 @@ from mrrsim.tune.space import Space
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 
 
-def sampler(config: SamplerConfig, generation: int, salt: int = 0) -> optuna.samplers.BaseSampler:
+def sampler(config: SamplerConfig, generation: int, salt: int = 0, discrete: bool = False) -> optuna.samplers.BaseSampler:
     """Generation ``generation``'s sampler, seeded by (seed, generation, salt). CMA-ES starts its
-    mean at the centre of the (log-)bounds, Optuna's default (its ``x0`` is deprecated); TPE uses
-    the constant liar for the candidates asked together; QMC is one scrambled Sobol sequence over
-    the whole box (seeded by seed and salt only, so that later generations continue it), a list of
-    values drawn at random beside it."""
-    if config.kind == "qmc":  # its place in the sequence is kept in the study; the scramble is the seed's
-        seed = int(np.random.SeedSequence([config.seed, salt]).generate_state(1)[0] >> 1)
-        with warnings.catch_warnings():  # "experimental" since Optuna 3.0
-            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+    mean at the centre of the (log-)bounds, Optuna's default (its ``x0`` is deprecated), with a margin
+    (CMA-ES with margin) on ``discrete`` spaces (whole numbers, listed values' indices); TPE uses the
+    constant liar for the candidates asked together; QMC is one scrambled Sobol sequence over the
+    whole box (seeded by seed and salt only, so that later generations continue it)."""
+    with warnings.catch_warnings():  # QMC and CMA-ES's margin are "experimental" in Optuna
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        if config.kind == "qmc":  # its place in the sequence is kept in the study; the scramble is the seed's
+            seed = int(np.random.SeedSequence([config.seed, salt]).generate_state(1)[0] >> 1)
             return optuna.samplers.QMCSampler(
                 qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False, warn_asynchronous_seeding=False
             )
-    seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
-    if config.kind == "cmaes":
-        return optuna.samplers.CmaEsSampler(
-            popsize=config.population, seed=seed, n_startup_trials=1, warn_independent_sampling=False
-        )
+        seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
+        if config.kind == "cmaes":  # with a margin where a parameter is whole numbers, so that it keeps moving
+            return optuna.samplers.CmaEsSampler(
+                popsize=config.population, seed=seed, n_startup_trials=1, warn_independent_sampling=False,
+                with_margin=discrete,
+            )
     if config.kind == "tpe":
         return optuna.samplers.TPESampler(seed=seed, constant_liar=True)
     return optuna.samplers.RandomSampler(seed=seed)
@@ -68,9 +69,11 @@ class Candidate:
 
 
 def distribution(parameter: Parameter) -> BaseDistribution:
-    """The parameter's Optuna distribution: float, whole numbers, or a list of values."""
+    """The parameter's Optuna distribution: float, or whole numbers; a list of values is searched as
+    the index into it (whole numbers 0 … len − 1), so that CMA-ES and QMC move along it instead of
+    drawing it at random beside their search, as they do with a categorical distribution."""
     if parameter.values is not None:
-        return CategoricalDistribution(parameter.values)
+        return IntDistribution(0, len(parameter.values) - 1)
     if parameter.integer:
         return IntDistribution(int(parameter.low), int(parameter.high))
     return FloatDistribution(parameter.low, parameter.high, log=parameter.scale == "log")
@@ -129,7 +132,8 @@ class ControllerStudy:
             return []
         if first:
             self.study.enqueue_trial(self.space.start)
-        self.study.sampler = sampler(self.config, generation, self.salt)
+        discrete = any(isinstance(d, IntDistribution) for d in self.distributions.values())
+        self.study.sampler = sampler(self.config, generation, self.salt, discrete)
         out = []
         for _ in range(count):
             trial = self.study.ask(self.distributions)

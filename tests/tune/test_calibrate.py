@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from mrrsim.cli import main
-from mrrsim.config import ConfigError, ExperimentConfig, validate
+from mrrsim.config import ConfigError, ExperimentConfig, load_experiment, validate
 from mrrsim.config.tune import Objective, Parameter
 from mrrsim.experiment import run_suite
 from mrrsim.tune.calibrate import (
@@ -61,6 +61,8 @@ def test_the_target_objective_is_the_largest_or_summed_log_ratio_on_hand_numbers
     assert run_value(record, worst) == pytest.approx(math.log(4.0), rel=1e-12)
     total = Objective(metric="mse_deg2", reduce="sum", targets=targets)
     assert run_value(record, total) == pytest.approx(2 * math.log(2.0) + math.log(4.0), rel=1e-12)
+    smooth = Objective(metric="mse_deg2", reduce="rms", targets=targets)  # √((ln²2 + 0 + ln²2 + 4 ln²2) / 4)
+    assert run_value(record, smooth) == pytest.approx(math.log(2.0) * math.sqrt(1.5), rel=1e-12)
     # no effort rule: the told value is the objective itself, and the candidate is feasible
     result = score([record], [effort_limits(None, None)], worst)
     assert result.feasible and result.value == pytest.approx(math.log(4.0))
@@ -109,9 +111,10 @@ def test_experiment_keys_whole_numbers_lists_and_coupled_keys_reach_the_experime
     path = _tune_file(tmp_path, space)
     setup = Setup(load_tune(path), tmp_path)
     (resolved,) = setup.spaces
-    assert resolved.start["sim.control_period"] == 0.01 and resolved.start["sim.delay_ticks"] == 0  # the base's
+    # the base's period (searched as its index in the list) and delay; the middle of the friction's log bounds
+    assert resolved.start["sim.control_period"] == 0 and resolved.start["sim.delay_ticks"] == 0
     assert resolved.start["robots.*.joints.joint1.friction"] == pytest.approx(math.sqrt(50.0))
-    params = {"robots.*.joints.joint1.friction": 7.5, "sim.delay_ticks": 2, "sim.control_period": 0.005, "tuning.kp": 1000.0}
+    params = {"robots.*.joints.joint1.friction": 7.5, "sim.delay_ticks": 2, "sim.control_period": 1, "tuning.kp": 1000.0}
     entry, world = resolved.candidate(params), resolved.world(params)
     assert entry["tuning"]["kp"] == 1000.0 and entry["tuning"]["kd"] == pytest.approx(13.0, rel=1e-12)
     config = setup.training_point(entry, *setup.training[0], 0, world=world).config
@@ -121,7 +124,7 @@ def test_experiment_keys_whole_numbers_lists_and_coupled_keys_reach_the_experime
     del params["sim.control_period"]
     space[2] = {"key": "sim.physics_dt", "scope": "experiment", "values": [0.001, 0.0005]}
     (resolved,) = Setup(load_tune(_tune_file(tmp_path, space)), tmp_path).spaces
-    assert resolved.candidate({**params, "sim.physics_dt": 0.001})["tuning"]["kd"] == pytest.approx(26.0, rel=1e-12)
+    assert resolved.candidate({**params, "sim.physics_dt": 0})["tuning"]["kd"] == pytest.approx(26.0, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -154,7 +157,7 @@ def test_the_box_the_touched_sides_the_widening_and_the_regions_on_hand_numbers(
     assert box[0].low == pytest.approx(4 / math.sqrt(2)) and box[0].high == pytest.approx(16 * math.sqrt(2))
     assert (box[1].low, box[1].high) == pytest.approx((1.5, 4.5)) and box[2] == space[2]
     assert box[0].start == pytest.approx(8.0)  # the geometric middle, where a study of the box starts
-    plant = lambda a, b: Plant("v", "box 1", 0, {"a": a, "b": b, "c": 0.01}, {}, {}, {}, True)  # noqa: E731
+    plant = lambda a, b: Plant("v", "box 1", 0, {"a": a, "b": b, "c": 0}, {}, {}, {}, True)  # noqa: E731
     inner, outer = touching(box, space, [plant(4 / math.sqrt(2) * 1.01, 3.0), plant(10.0, 3.0)])
     assert inner == ["a low"] and outer == []
     wider = widened(box, space, inner, margin=0.25)  # out by 0.25 × the box's width ln 8, cut at the bound 1
@@ -247,10 +250,10 @@ def test_a_calibration_recovers_a_planted_plant_and_excludes_one_with_twice_its_
     assert m.regions == 1 and not m.touches_bound
     text = (outcome.directory / "calibration.md").read_text()
     assert "| frictions |" in text and (outcome.directory / "set_frictions.png").stat().st_size > 10_000
-    centre = yaml.safe_load((outcome.directory / "centre.yaml").read_text())
-    assert validate(centre, ExperimentConfig, "centre").robots[0].modules[1].params.friction == pytest.approx(
-        outcome.centre.world["robots.*.joints.joint1.friction"]
-    )
+    # the centre, shipped as a robot file and an experiment on it, carries its frictions to the model
+    centre = load_experiment(outcome.directory / "centre" / "paper_planted.yaml")
+    joint1 = next(m for m in centre.robots[0].modules if m.name == "joint1")
+    assert joint1.params.friction == outcome.centre.world["robots.*.joints.joint1.friction"]
     # resumed: nothing is simulated again
     assert run_calibrate(path, out=tmp_path / "out", progress=False).evaluated == 0
 
