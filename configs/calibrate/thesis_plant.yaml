@@ -69,7 +69,7 @@ objective:  # the rms over the four cells of |log(ours / thesis)|: smooth, so CM
 tolerance: 0.05
 budget: 400
 sampler: {kind: cmaes, seed: 0, population: 10}
-sample: {points: 384, rounds: 2, near: 4.0, margin: 0.25, seed: 0}
+sample: {points: 256, rounds: 4, enough: 60, near: 4.0, margin: 0.25, seed: 0}
 protocol:
   plants: 24
   experiment: thesis_protocol.yaml

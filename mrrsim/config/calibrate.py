@@ -13,11 +13,13 @@ from mrrsim.config.tune import EffortConstraint, Objective, Parameter, SamplerCo
 class BoxSample(_Strict):
     """How the accepted set is mapped once the optimiser has localised it: per variant, a box around
     the localising trials near the targets, widened by ``margin``, sampled by ``points`` scrambled
-    Sobol points; while accepted plants touch a side of the box that is not a bound of the space,
-    that side is widened and sampled again (``rounds`` in all)."""
+    Sobol points; then the box around the plants accepted so far, widened by ``margin``, sampled
+    again, while they are fewer than ``enough`` or touch a side of the last box that is not a bound
+    of the space (``rounds`` in all)."""
 
     points: int = Field(256, ge=2, description="quasi-random points per round and variant")
     rounds: int = Field(3, ge=1, description="rounds of sampling, the first included")
+    enough: int = Field(60, ge=1, description="accepted plants per variant after which no round is added for their number")
     near: float = Field(3.0, ge=1, description="a localising trial is near if its distance ≤ near × the tolerance's")
     margin: float = Field(0.25, ge=0, description="each side widened by this × the box's width (log where log)")
     seed: int = Field(0, ge=0)

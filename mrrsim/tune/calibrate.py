@@ -8,11 +8,13 @@ resumes where the first stopped:
 1. **localise**: every variant (a tuned entry of the baseline with its own space) is a CMA-ES
    study of the target distance, max over the targets of |log(ours / target)|;
 2. **map**: per variant with localising trials near the targets, a box around them, sampled by
-   scrambled Sobol points (Optuna's QMC sampler); while accepted plants touch a side of the box
-   that is not a bound of the space, that side is widened and sampled again. A plant is accepted
-   if every target is met within the tolerance, relative (``|ours / target − 1| ≤ tolerance``);
-   the accepted set's disjoint regions are the single-linkage clusters of the plants in the box's
-   unit coordinates at twice the sample's spacing, n^(−1/d);
+   scrambled Sobol points (Optuna's QMC sampler); then, round after round, the box around the
+   plants accepted so far (their hull, each side out by ``margin`` × its width), sampled again,
+   while they are fewer than ``sample.enough`` or touch a side of the last box that is not a
+   bound of the space. A plant is accepted if every target is met within the tolerance, relative
+   (``1 − tolerance ≤ ours / target ≤ 1 + tolerance``); the accepted set's disjoint regions are
+   the single-linkage clusters of the plants in the last box's unit coordinates at twice the
+   spacing of the samples in it, n^(−1/d);
 3. **protocol** (:mod:`mrrsim.tune.protocol`): on ``protocol.plants`` accepted plants chosen by
    farthest-point sampling from the one nearest the centre, the protocol's tuning and comparison.
 
@@ -188,24 +190,6 @@ def touching(box: list[Parameter], space: list[Parameter], plants: list[Plant]) 
     return inner, outer
 
 
-def widened(box: list[Parameter], space: list[Parameter], sides: list[str], margin: float) -> list[Parameter]:
-    """``box`` with each of ``sides`` moved out by max(margin, 0.25) × the box's width, within the space."""
-    own = {p.key: p for p in space}
-    out = []
-    for p in box:
-        if not _continuous(p):
-            out.append(p)
-            continue
-        low, high = _u(p, p.low), _u(p, p.high)
-        step = max(margin, 0.25) * (high - low)
-        if f"{p.key} low" in sides:
-            low = max(_u(p, own[p.key].low), low - step)
-        if f"{p.key} high" in sides:
-            high = min(_u(p, own[p.key].high), high + step)
-        out.append(_narrowed(own[p.key], low, high))
-    return out
-
-
 def regions(plants: list[Plant], box: list[Parameter], sampled: int) -> np.ndarray:
     """Region labels (from 1) of ``plants``: single-linkage clusters in the box's unit coordinates at
     twice the spacing of ``sampled`` points in the box's continuous dimensions, n^(−1/d)."""
@@ -347,22 +331,23 @@ def _map(
             boxes[label] = [localised_box(space, near, config.sample.margin)]
     sampled: list[Plant] = []
     state = {label: ([], []) for label in boxes}
+    going = set(boxes)
     for round_ in range(config.sample.rounds):
-        open_ = [label for label in boxes if round_ == 0 or state[label][0]]
-        if not open_:
+        if not going:
             break
         made = {
             label: _study(setup, f"{label} box {round_ + 1}", boxes[label][-1], config.sample.points, journal)
-            for label in open_
+            for label in sorted(going)
         }
         tune_groups([(setup, list(made.values()))], evaluations, progress, f"map {config.name} round {round_ + 1}")
         for label, study in made.items():
-            new = _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
-            sampled += new
+            sampled += _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
             mine = [p for p in localising + sampled if p.variant == label and p.accepted]
             state[label] = touching(boxes[label][-1], spaces[label], mine)
-            if state[label][0] and round_ + 1 < config.sample.rounds:
-                boxes[label].append(widened(boxes[label][-1], spaces[label], state[label][0], config.sample.margin))
+            if mine and (state[label][0] or len(mine) < config.sample.enough) and round_ + 1 < config.sample.rounds:
+                boxes[label].append(localised_box(spaces[label], [p.params for p in mine], config.sample.margin))
+            else:
+                going.discard(label)
     maps = []
     for label in spaces:
         mine = [p for p in localising + sampled if p.variant == label and p.accepted]
@@ -370,10 +355,15 @@ def _map(
             maps.append(VariantMap(label, [], [], [], 0))
             continue
         inner, outer = state[label]
-        count = sum(1 for p in sampled if p.variant == label)
+        count = sum(1 for p in sampled if p.variant == label and inside(p.params, boxes[label][-1]))
         labels = regions(mine, boxes[label][-1], count)
         maps.append(VariantMap(label, boxes[label], outer, inner, int(labels.max()) if len(labels) else 0))
     return maps, sampled
+
+
+def inside(params: dict[str, float], box: list[Parameter]) -> bool:
+    """Whether ``params`` (as sampled) lie in ``box``."""
+    return all(not _continuous(p) or p.low <= params[p.key] <= p.high for p in box)
 
 
 def _distance(plant: Plant) -> float:

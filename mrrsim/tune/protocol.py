@@ -11,6 +11,7 @@ m and n, as the thesis defines them).
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 from typing import Any
 
@@ -67,8 +68,8 @@ def run_protocol(
     folder = directory / "protocol"
     folder.mkdir(parents=True, exist_ok=True)
     groups, names = [], []
-    for i, plant in enumerate(chosen):
-        name = f"plant-{i:02d}"
+    for plant in chosen:  # named by the plant, so that a resume with more plants keeps each one's study
+        name = re.sub(r"[^A-Za-z0-9_.-]+", "-", f"{plant.variant}-{plant.phase}-{plant.number}")
         document = dict(plant_document(plant, base), name=f"{config.name}-{name}")
         path = folder / f"{name}.yaml"
         path.write_text(yaml.safe_dump(document, sort_keys=False, allow_unicode=True))

@@ -43,7 +43,8 @@ from mrrsim.tune.space import Space, experiment_document, point, resolve_space
 from mrrsim.tune.study import JOURNAL, Candidate, ControllerStudy, open_study, score_of
 
 #: Fields of the tuning config a resumed study may change: how far it goes, what it is compared on
-#: afterwards and where its plugins lie, not what it searched.
+#: afterwards and where its plugins lie, not what it searched (a calibration's box sampling, protocol
+#: and tolerance come after its localising studies, which they do not change).
 RESUMABLE_CHANGES = {"budget", "held_out", "batch_points", "plugins", "sample", "protocol", "tolerance"}
 
 

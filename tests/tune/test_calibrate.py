@@ -20,13 +20,13 @@ from mrrsim.experiment import run_suite
 from mrrsim.tune.calibrate import (
     Plant,
     accepted,
+    inside,
     localised_box,
     ratios_of,
     regions,
     run_calibrate,
     spread,
     touching,
-    widened,
 )
 from mrrsim.tune.calibration_report import ORDERINGS, ordering_shares
 from mrrsim.tune.protocol import PlantResult
@@ -160,8 +160,10 @@ def test_the_box_the_touched_sides_the_widening_and_the_regions_on_hand_numbers(
     plant = lambda a, b: Plant("v", "box 1", 0, {"a": a, "b": b, "c": 0}, {}, {}, {}, True)  # noqa: E731
     inner, outer = touching(box, space, [plant(4 / math.sqrt(2) * 1.01, 3.0), plant(10.0, 3.0)])
     assert inner == ["a low"] and outer == []
-    wider = widened(box, space, inner, margin=0.25)  # out by 0.25 × the box's width ln 8, cut at the bound 1
-    assert wider[0].low == pytest.approx(max(1.0, 4 / math.sqrt(2) / 8**0.25)) and wider[0].high == box[0].high
+    # the next round's box: the accepted plants' hull, out by a quarter of its width, cut at the bound 1
+    nxt = localised_box(space, [{"a": 2.0, "b": 3.0}, {"a": 32.0, "b": 5.0}], margin=0.25)
+    assert (nxt[0].low, nxt[0].high) == pytest.approx((1.0, 64.0)) and (nxt[1].low, nxt[1].high) == pytest.approx((2.5, 5.5))
+    assert inside({"a": 3.0, "b": 3.0, "c": 0}, nxt) and not inside({"a": 70.0, "b": 3.0, "c": 0}, nxt)
     at_bound = [Parameter(key="a", low=1.0, high=100.0, scale="log")]
     assert touching(at_bound, at_bound, [plant(1.0, 3.0)]) == ([], ["a low"])
     # two clusters far apart in the box's unit square: two regions; 64 samples in 2-D: link below 2/8
