@@ -66,7 +66,10 @@ objective:  # the rms over the four cells of |log(ours / thesis)|: smooth, so CM
     - {robot: parallel, joint: 2, value: 0.3323}
     - {robot: perpendicular, joint: 1, value: 1.1849}
     - {robot: perpendicular, joint: 2, value: 0.5709}
-tolerance: 0.05
+# Accepted: every PD cell within ±10 % of the thesis's. At ±5 % the set is so thin (friction over Kp is
+# what the PD column sees, so it lies along a curve in the friction-gain space) that about 1 in 300
+# quasi-random plants of a box around it falls inside; README, "Tables 4.3/4.4 on every plant".
+tolerance: 0.10
 budget: 400
 sampler: {kind: cmaes, seed: 0, population: 10}
 sample: {points: 256, rounds: 4, enough: 60, near: 4.0, margin: 0.25, seed: 0}

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import json
 import math
 from pathlib import Path
 from typing import Any, Sequence
@@ -245,11 +246,14 @@ def spread(plants: list[Plant], count: int) -> tuple[Plant | None, list[Plant]]:
     return plants[centre], [plants[i] for i in chosen]
 
 
-def _study(setup: Setup, label: str, space: list[Parameter], budget: int, location: Path) -> ControllerStudy:
-    """A quasi-random study of ``label`` over ``space`` (a box) on the setup's tuned controller."""
+def _study(
+    setup: Setup, label: str, space: list[Parameter], budget: int, location: Path, round_: int
+) -> ControllerStudy:
+    """A quasi-random study of ``label`` over ``space`` (a box) on the setup's tuned controller, its
+    scramble seeded by the round (two rounds' boxes may nearly coincide; one seed would repeat its points)."""
     tuned = TunedController(name=setup.tune.controllers[0].name, label=label, space=space)
     resolved = Space(tuned, setup.spaces[0].entry, {p.key: p.start for p in space}, setup.spaces[0].per)
-    sampler = setup.tune.sampler.model_copy(update={"kind": "qmc", "seed": setup.tune.sample.seed})
+    sampler = setup.tune.sampler.model_copy(update={"kind": "qmc", "seed": setup.tune.sample.seed + round_})
     name = f"{setup.tune.name}:{label}"
     return open_controller_study(location, name, setup.fingerprint(tuned), resolved, sampler, budget, from_start=False)
 
@@ -294,7 +298,7 @@ def run_calibrate(
         variant = {id(s): s.label for s in studies}
         plants = _plants(setup, studies, evaluations, "localise", lambda s: variant[id(s)])
         maps, sampled = _map(config, setup, studies, plants, evaluations, journal, progress)
-        plants += sampled
+        plants = distinct(plants + sampled)
         good = [p for p in plants if p.accepted]
         centre, chosen = spread(good, config.protocol.plants if config.protocol else 1)
         protocol = None
@@ -336,13 +340,13 @@ def _map(
         if not going:
             break
         made = {
-            label: _study(setup, f"{label} box {round_ + 1}", boxes[label][-1], config.sample.points, journal)
+            label: _study(setup, f"{label} box {round_ + 1}", boxes[label][-1], config.sample.points, journal, round_)
             for label in sorted(going)
         }
         tune_groups([(setup, list(made.values()))], evaluations, progress, f"map {config.name} round {round_ + 1}")
         for label, study in made.items():
             sampled += _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
-            mine = [p for p in localising + sampled if p.variant == label and p.accepted]
+            mine = [p for p in distinct(localising + sampled) if p.variant == label and p.accepted]
             state[label] = touching(boxes[label][-1], spaces[label], mine)
             if mine and (state[label][0] or len(mine) < config.sample.enough) and round_ + 1 < config.sample.rounds:
                 boxes[label].append(localised_box(spaces[label], [p.params for p in mine], config.sample.margin))
@@ -350,7 +354,7 @@ def _map(
                 going.discard(label)
     maps = []
     for label in spaces:
-        mine = [p for p in localising + sampled if p.variant == label and p.accepted]
+        mine = [p for p in distinct(localising + sampled) if p.variant == label and p.accepted]
         if label not in boxes:
             maps.append(VariantMap(label, [], [], [], 0))
             continue
@@ -364,6 +368,18 @@ def _map(
 def inside(params: dict[str, float], box: list[Parameter]) -> bool:
     """Whether ``params`` (as sampled) lie in ``box``."""
     return all(not _continuous(p) or p.low <= params[p.key] <= p.high for p in box)
+
+
+def distinct(plants: list[Plant]) -> list[Plant]:
+    """``plants`` without repeats: a plant (its variant, experiment keys and gains) met again in a
+    later phase (a sampler may propose a point twice) counts once, where it was first met."""
+    seen, out = set(), []
+    for plant in plants:
+        key = (plant.variant, json.dumps({**plant.world, **plant.gains}, sort_keys=True))
+        if key not in seen:
+            seen.add(key)
+            out.append(plant)
+    return out
 
 
 def _distance(plant: Plant) -> float:
