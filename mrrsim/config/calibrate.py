@@ -13,9 +13,10 @@ from mrrsim.config.tune import EffortConstraint, Objective, Parameter, SamplerCo
 class BoxSample(_Strict):
     """How the accepted set is mapped once the optimiser has localised it: per variant, a box around
     the localising trials near the targets, widened by ``margin``, sampled by ``points`` scrambled
-    Sobol points; then the box around the plants accepted so far, widened by ``margin``, sampled
-    again, while they are fewer than ``enough`` or touch a side of the last box that is not a bound
-    of the space (``rounds`` in all)."""
+    Sobol points; then the box around the plants accepted so far (while none is, around the plants
+    within half the first box's distance), widened by ``margin``, sampled again, while they are
+    fewer than ``enough`` or touch a side of the last box that is not a bound of the space
+    (``rounds`` in all)."""
 
     points: int = Field(256, ge=2, description="quasi-random points per round and variant")
     rounds: int = Field(3, ge=1, description="rounds of sampling, the first included")

@@ -9,9 +9,9 @@ resumes where the first stopped:
    study of the target distance, max over the targets of |log(ours / target)|;
 2. **map**: per variant with localising trials near the targets, a box around them, sampled by
    scrambled Sobol points (Optuna's QMC sampler); then, round after round, the box around the
-   plants accepted so far (their hull, each side out by ``margin`` × its width), sampled again,
-   while they are fewer than ``sample.enough`` or touch a side of the last box that is not a
-   bound of the space. A plant is accepted if every target is met within the tolerance, relative
+   plants accepted so far (their hull, each side out by ``margin`` × its width; while none is,
+   around the plants within half the first box's distance), sampled again, while they are fewer
+   than ``sample.enough`` or touch a side of the last box that is not a bound of the space. A plant is accepted if every target is met within the tolerance, relative
    (``1 − tolerance ≤ ours / target ≤ 1 + tolerance``); the accepted set's disjoint regions are
    the single-linkage clusters of the plants in the last box's unit coordinates at twice the
    spacing of the samples in it, n^(−1/d);
@@ -346,10 +346,14 @@ def _map(
         tune_groups([(setup, list(made.values()))], evaluations, progress, f"map {config.name} round {round_ + 1}")
         for label, study in made.items():
             sampled += _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
-            mine = [p for p in distinct(localising + sampled) if p.variant == label and p.accepted]
+            seen = [p for p in distinct(localising + sampled) if p.variant == label]
+            mine = [p for p in seen if p.accepted]
             state[label] = touching(boxes[label][-1], spaces[label], mine)
-            if mine and (state[label][0] or len(mine) < config.sample.enough) and round_ + 1 < config.sample.rounds:
-                boxes[label].append(localised_box(spaces[label], [p.params for p in mine], config.sample.margin))
+            # none accepted yet: the next box is around the plants within half the first box's distance
+            around = mine or [p for p in seen if p.ratios and _distance(p) <= limit / 2]
+            more = not mine or state[label][0] or len(mine) < config.sample.enough
+            if around and more and round_ + 1 < config.sample.rounds:
+                boxes[label].append(localised_box(spaces[label], [p.params for p in around], config.sample.margin))
             else:
                 going.discard(label)
     maps = []
