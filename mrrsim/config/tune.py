@@ -87,6 +87,11 @@ class Parameter(_Strict):
                 )
 
     @property
+    def continuous(self) -> bool:
+        """Searched over a range of floats (not whole numbers, not a list)."""
+        return self.values is None and not self.integer
+
+    @property
     def bounds(self) -> tuple[float, float]:
         """The smallest and largest value it takes."""
         if self.values is not None:

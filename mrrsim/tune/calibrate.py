@@ -31,6 +31,7 @@ import csv
 import dataclasses
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -40,18 +41,18 @@ from optuna.trial import TrialState
 from scipy.cluster.hierarchy import fcluster, linkage
 
 from mrrsim.config import ConfigError, read_with_overrides, read_yaml, validate
-from mrrsim.config.overrides import set_key
-from mrrsim.config.robot import is_path
-from mrrsim.resources import configs_dir
 from mrrsim.config.calibrate import CalibrateConfig
+from mrrsim.config.overrides import set_key
 from mrrsim.config.plugins import resumed
+from mrrsim.config.robot import is_path
 from mrrsim.config.tune import Condition, Parameter, TunedController
 from mrrsim.record.files import check_output
+from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
 from mrrsim.tune.run import Setup, _Evaluations, _open_studies, open_controller_study, tune_groups
 from mrrsim.tune.score import target_distances
-from mrrsim.tune.study import JOURNAL, ControllerStudy
 from mrrsim.tune.space import Space, experiment_document
+from mrrsim.tune.study import JOURNAL, ControllerStudy
 
 #: A side of the sampled box is touched if an accepted plant lies within this share of its width.
 TOUCH = 0.02
@@ -141,17 +142,13 @@ def _from_u(parameter: Parameter, u: float) -> float:
     return math.exp(u) if parameter.scale == "log" else u
 
 
-def _continuous(parameter: Parameter) -> bool:
-    return parameter.values is None and not parameter.integer
-
-
 def localised_box(space: list[Parameter], near: list[dict[str, float]], margin: float) -> list[Parameter]:
     """The box around ``near`` (parameter values by key): each continuous parameter's range over
     them, at least 5 % of its own range wide, widened by ``margin`` × its width each side and cut to
     its bounds (on its own scale); whole-number and listed parameters keep their whole space."""
     box = []
     for p in space:
-        if not _continuous(p):
+        if not p.continuous:
             box.append(p)
             continue
         low, high = _u(p, p.low), _u(p, p.high)
@@ -178,7 +175,7 @@ def touching(box: list[Parameter], space: list[Parameter], plants: list[Plant]) 
     inner, outer = [], []
     own = {p.key: p for p in space}
     for p in box:
-        if not _continuous(p) or not plants:
+        if not p.continuous or not plants:
             continue
         low, high = _u(p, p.low), _u(p, p.high)
         us = [_u(p, plant.params[p.key]) for plant in plants]
@@ -371,7 +368,7 @@ def _map(
 
 def inside(params: dict[str, float], box: list[Parameter]) -> bool:
     """Whether ``params`` (as sampled) lie in ``box``."""
-    return all(not _continuous(p) or p.low <= params[p.key] <= p.high for p in box)
+    return all(not p.continuous or p.low <= params[p.key] <= p.high for p in box)
 
 
 def distinct(plants: list[Plant]) -> list[Plant]:
@@ -436,7 +433,7 @@ def write_centre(
         if not isinstance(robot, str) or is_path(robot):
             raise ConfigError(f"{source}: robots: the centre's robot files are written for standard robots, got {robot!r}")
         name = f"{config.name}_{robot}"
-        text = (configs_dir() / "robots" / f"{robot}.yaml").read_text()
+        text = re.sub(r"^name: .*$", f"name: {name}", (configs_dir() / "robots" / f"{robot}.yaml").read_text(), 1, re.M)
         body = yaml.safe_dump({"joints": joints}, sort_keys=False) if joints else ""
         path = directory / "robots" / f"{name}.yaml"
         path.write_text(f"# The {robot} robot with the plant of {where}.\n" + text + body)

@@ -11,7 +11,7 @@ import numpy as np
 
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
 from mrrsim.config.calibrate import CalibrateConfig
-from mrrsim.tune.calibrate import Plant, VariantMap, _continuous
+from mrrsim.tune.calibrate import Plant, VariantMap
 from mrrsim.tune.protocol import PlantResult, ProtocolOutcome
 
 
@@ -28,7 +28,7 @@ def write_set_figures(config: CalibrateConfig, plants: list[Plant], maps: list[V
         good = [p for p in plants if p.variant == m.variant and p.accepted]
         if not good or not m.boxes:
             continue
-        params = [p for p in m.boxes[-1] if _continuous(p)]
+        params = [p for p in m.boxes[-1] if p.continuous]
         rest = [p for p in plants if p.variant == m.variant and not p.accepted and p.phase.startswith("box")]
         n = len(params) - 1
         if n < 1:
