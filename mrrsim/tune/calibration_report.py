@@ -50,6 +50,7 @@ def write_set_figures(config: CalibrateConfig, plants: list[Plant], maps: list[V
                 if j == 0:
                     ax.set_ylabel(_short(py.key), fontsize=7)
                 ax.tick_params(labelsize=6)
+                ax.minorticks_off()
         fig.suptitle(
             f"{config.name}, {m.variant}: {len(good)} accepted plants (blue) of {len(rest) + len(good)} "
             f"(grey: box samples outside ±{config.tolerance:.0%})",
