@@ -58,7 +58,8 @@ def test_run_names_the_file_and_key_of_an_unknown_robot(tmp_path, capsys):
     path = _write(tmp_path, _paper(robots=["parallel", "paralel"]))
     assert _errors(capsys, ["run", str(path)]) == [
         f"mrrsim run: {path}: robots.1: unknown standard robot 'paralel' (did you mean 'parallel'?); expected one of "
-        "['arm2', 'parallel', 'perpendicular', 'three_joint'], or a path (with a / or a .yaml, .xml or .urdf "
+        "['arm2', 'parallel', 'perpendicular', 'thesis_plant_parallel', 'thesis_plant_perpendicular', 'three_joint'], "
+        "or a path (with a / or a .yaml, .xml or .urdf "
         "suffix) (got 'paralel')"
     ]
 
