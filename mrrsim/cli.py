@@ -676,16 +676,21 @@ def _add_robustness(commands) -> None:
     robustness.set_defaults(run=_robustness)
 
 
+def _job_options(parser, default_out: str, verb: str) -> None:
+    """--out, --workers, --scheduler and --quiet of a resumable job on the sweep executor."""
+    parser.add_argument("--out", help=f"output directory (default {default_out}; re-running resumes)")
+    parser.add_argument("--workers", type=_positive_int, help=f"{verb} on a Dask LocalCluster of N worker processes")
+    parser.add_argument(
+        "--scheduler", help=f"{verb} on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def _add_sweep(commands) -> None:
     sweep = commands.add_parser("sweep", help="run or resume a parameter sweep or Monte-Carlo study")
     sweep.add_argument("config", help="sweep YAML, e.g. configs/sweeps/mn_grid.yaml")
-    sweep.add_argument("--out", help="output directory (default logs/sweeps/<name>; re-running resumes)")
-    sweep.add_argument("--workers", type=_positive_int, help="run on a Dask LocalCluster of N worker processes")
-    sweep.add_argument(
-        "--scheduler", help="run on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
-    )
+    _job_options(sweep, "logs/sweeps/<name>", "run")
     sweep.add_argument("--retry-failed", action="store_true", help="run the stored failed points again")
-    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
     _overrides(sweep, "sweep")
     sweep.set_defaults(run=_sweep)
 
@@ -695,18 +700,13 @@ def _add_tune(commands) -> None:
         "tune", help="tune controllers with equal budgets, then compare them on held-out conditions"
     )
     tune.add_argument("config", help="tuning YAML, e.g. configs/tune/paper.yaml")
-    tune.add_argument("--out", help="output directory (default logs/tune/<name>; re-running resumes)")
+    _job_options(tune, "logs/tune/<name>", "evaluate")
     tune.add_argument(
         "--storage",
         help="an Optuna RDB URL (e.g. postgresql://…, sqlite:///shared.db) that several drivers share; results "
         "are then not bit-reproducible (default: OUT/study.journal, Optuna's journal file, one driver)",
     )
-    tune.add_argument("--workers", type=_positive_int, help="evaluate on a Dask LocalCluster of N worker processes")
-    tune.add_argument(
-        "--scheduler", help="evaluate on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
-    )
     _controllers_option(tune, "tune only these of the tuning config's controllers (by name or label)")
-    tune.add_argument("--quiet", action="store_true", help="no progress bar")
     _overrides(tune, "tuning")
     tune.set_defaults(run=_tune)
 
@@ -718,12 +718,7 @@ def _add_calibrate(commands) -> None:
         "a protocol on a spread of them",
     )
     calibrate.add_argument("config", help="calibration YAML, e.g. configs/calibrate/thesis_plant.yaml")
-    calibrate.add_argument("--out", help="output directory (default logs/calibrate/<name>; re-running resumes)")
-    calibrate.add_argument("--workers", type=_positive_int, help="evaluate on a Dask LocalCluster of N worker processes")
-    calibrate.add_argument(
-        "--scheduler", help="evaluate on the Dask cluster at tcp://HOST:PORT (default: $DASK_SCHEDULER_ADDRESS if set)"
-    )
-    calibrate.add_argument("--quiet", action="store_true", help="no progress bar")
+    _job_options(calibrate, "logs/calibrate/<name>", "evaluate")
     _overrides(calibrate, "calibration")
     calibrate.set_defaults(run=_calibrate)
 

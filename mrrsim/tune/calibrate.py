@@ -49,6 +49,7 @@ from mrrsim.config.tune import Condition, Parameter, TunedController
 from mrrsim.record.files import check_output
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
+from mrrsim.sweep.store import PointStore
 from mrrsim.tune.run import Setup, _Evaluations, _open_studies, open_controller_study, tune_groups
 from mrrsim.tune.score import target_distances
 from mrrsim.tune.space import Space, experiment_document
@@ -105,32 +106,18 @@ def ratios_of(records: list[dict[str, Any] | None], config: CalibrateConfig) -> 
     return {t.label: float(v) for t, v in zip(config.objective.targets, np.exp(logs))}
 
 
-def _plants(setup: Setup, studies: list[ControllerStudy], evaluations: _Evaluations, phase: str, variant_of) -> list[Plant]:
-    """Every complete trial of ``studies`` as a plant (its runs read back from the point store)."""
+def _plants(setup: Setup, study: ControllerStudy, store: PointStore, phase: str, variant: str) -> list[Plant]:
+    """Every complete trial of ``study`` as a plant of ``variant``, its runs read from the point
+    store (a told trial's runs are all there)."""
     out = []
-    for study in studies:
-        trials = study.trials(TrialState.COMPLETE)
-        points, spans = [], []
-        for trial in trials:
-            entry, world = study.space.candidate(trial.params), study.space.world(trial.params)
-            mine = [setup.training_point(entry, c, s, trial.number, world=world) for c, s in setup.training]
-            spans.append((trial, entry, world, slice(len(points), len(points) + len(mine))))
-            points += mine
-        records = evaluations.run(points)
-        for trial, entry, world, where in spans:
-            ratios = ratios_of(records[where], setup.tune)
-            out.append(
-                Plant(
-                    variant_of(study),
-                    phase,
-                    trial.number,
-                    dict(trial.params),
-                    world,
-                    dict(entry.get("tuning", {})),
-                    ratios,
-                    accepted(ratios, setup.tune.tolerance),
-                )
-            )
+    for trial in study.trials(TrialState.COMPLETE):
+        entry, world = study.space.candidate(trial.params), study.space.world(trial.params)
+        points = [setup.training_point(entry, c, s, trial.number, world=world) for c, s in setup.training]
+        ratios = ratios_of([store.load(p.key) for p in points], setup.tune)
+        gains = dict(entry.get("tuning", {}))
+        out.append(
+            Plant(variant, phase, trial.number, dict(trial.params), world, gains, ratios, accepted(ratios, setup.tune.tolerance))
+        )
     return out
 
 
@@ -292,8 +279,7 @@ def run_calibrate(
         evaluations = _Evaluations(directory, config.batch_points, executor, slots, threads)
         studies = _open_studies(setup, journal, False)
         tune_groups([(setup, studies)], evaluations, progress, f"localise {config.name}")
-        variant = {id(s): s.label for s in studies}
-        plants = _plants(setup, studies, evaluations, "localise", lambda s: variant[id(s)])
+        plants = [p for s in studies for p in _plants(setup, s, evaluations.store, "localise", s.label)]
         maps, sampled = _map(config, setup, studies, plants, evaluations, journal, progress)
         plants = distinct(plants + sampled)
         good = [p for p in plants if p.accepted]
@@ -342,7 +328,7 @@ def _map(
         }
         tune_groups([(setup, list(made.values()))], evaluations, progress, f"map {config.name} round {round_ + 1}")
         for label, study in made.items():
-            sampled += _plants(setup, [study], evaluations, f"box {round_ + 1}", lambda s, label=label: label)
+            sampled += _plants(setup, study, evaluations.store, f"box {round_ + 1}", label)
             seen = [p for p in distinct(localising + sampled) if p.variant == label]
             mine = [p for p in seen if p.accepted]
             state[label] = touching(boxes[label][-1], spaces[label], mine)
