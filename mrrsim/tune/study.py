@@ -94,6 +94,7 @@ class ControllerStudy:
     ) -> None:
         self.study, self.space, self.config, self.budget = study, space, config, budget
         self.from_start = from_start
+        self.shared = shared
         self.salt = uuid.uuid4().int % 2**32 if shared else 0
         self.driver = uuid.uuid4().hex if shared else "private"
         self.distributions = {p.key: distribution(p) for p in space.parameters}
@@ -114,7 +115,8 @@ class ControllerStudy:
         asked = self.study.user_attrs.get(f"asked:{self.driver}", -1)
         out = []
         for trial in self.trials(TrialState.RUNNING):
-            if trial.user_attrs.get("driver") != self.driver:
+            # a trial killed before its attributes were set has no driver: in a private study it is ours
+            if trial.user_attrs.get("driver", None if self.shared else self.driver) != self.driver:
                 continue
             if trial.user_attrs.get("generation", asked + 1) > asked:
                 self.study.tell(trial.number, state=TrialState.FAIL)

@@ -206,7 +206,13 @@ def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_study(tmp_path):
     assert process.returncode == -signal.SIGKILL
     resumed = run_tune(config, out=killed, progress=False)
     assert resumed.evaluated < whole.evaluated  # what was stored is not run again
-    assert _trials(killed) == _trials(tmp_path / "whole")
+    # a kill inside an ask leaves a partial generation, failed on resume and asked again (study.py): the
+    # told trials, in order, equal the uninterrupted study's, parameter for parameter and value for value
+    assert _told(killed) == _told(tmp_path / "whole")
+
+
+def _told(directory: Path) -> dict[str, list[tuple]]:
+    return {name: [(p, v) for _, state, p, v in trials if state == TrialState.COMPLETE] for name, trials in _trials(directory).items()}
 
 
 def test_held_out_conditions_are_never_evaluated_during_training(tmp_path):
@@ -305,3 +311,16 @@ def test_two_drivers_sharing_one_storage_spend_exactly_the_budget(tmp_path):
         assert len(study.get_trials(states=(TrialState.COMPLETE,))) == 9, summary.study_name
         assert not study.get_trials(states=(TrialState.RUNNING,))
     assert all("not bit-reproducible" in out for out, _ in outputs)
+
+
+def test_a_trial_killed_before_its_attributes_were_set_is_failed_on_resume_and_not_counted(tmp_path):
+    """Optuna's ask creates a RUNNING trial before mrrsim sets its generation and driver: a kill in
+    between left a trial no driver claimed, RUNNING for ever and spending one evaluation of the budget."""
+    config = _write(tmp_path, _kp_study(budget=4))
+    setup = tune_run.Setup(tune_run.load_tune(config), tmp_path)
+    journal = tmp_path / JOURNAL
+    (study,) = tune_run._open_studies(setup, journal, False)
+    study.study.ask()  # the bare trial a kill leaves
+    (study,) = tune_run._open_studies(setup, journal, False)
+    assert study.used() == 1 and study.open() == []
+    assert [t.state for t in study.trials()] == [TrialState.FAIL] and study.used() == 0
