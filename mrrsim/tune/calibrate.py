@@ -51,7 +51,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
 from mrrsim.tune.run import Setup, _Evaluations, _open_studies, open_controller_study, tune_groups
-from mrrsim.tune.score import target_distances
+from mrrsim.tune.score import record_failure, target_distances
 from mrrsim.tune.space import Space, experiment_document
 from mrrsim.tune.study import JOURNAL, ControllerStudy
 
@@ -100,7 +100,7 @@ def accepted(ratios: dict[str, float] | None, tolerance: float) -> bool:
 
 def ratios_of(records: list[dict[str, Any] | None], config: CalibrateConfig) -> dict[str, float] | None:
     """Per target, the geometric mean over the training runs of ours / target; None if any run failed."""
-    if any(r is None or r["status"] != "done" or not r["runs"] or any(x.get("failed") for x in r["runs"]) for r in records):
+    if any(record_failure(r) is not None for r in records):
         return None
     logs = np.mean([target_distances(r, config.objective, signed=True) for r in records], axis=0)
     return {t.label: float(v) for t, v in zip(config.objective.targets, np.exp(logs))}
@@ -291,7 +291,7 @@ def run_calibrate(
     files += write_set_figures(config, plants, maps, directory)
     if centre is not None:
         tuned = protocol.results[0].tuned if protocol is not None else None  # chosen[0] is the centre
-        files += write_centre(config, path.parent, setup, centre, tuned, directory / "centre")
+        files += write_centre(config, path.parent, centre, tuned, directory / "centre")
     (directory / "calibration.md").write_text(calibration_report(config, plants, maps, centre, chosen, protocol))
     files.append(directory / "calibration.md")
     if protocol is not None:
@@ -398,7 +398,7 @@ def plant_document(plant: Plant, base: dict[str, Any]) -> dict[str, Any]:
 
 
 def write_centre(
-    config: CalibrateConfig, config_dir: Path, setup: Setup, plant: Plant, tuned: dict[str, float] | None, directory: Path
+    config: CalibrateConfig, config_dir: Path, plant: Plant, tuned: dict[str, float] | None, directory: Path
 ) -> list[Path]:
     """The plant nearest the centre as files to ship: ``robots/<name>_<robot>.yaml`` per robot of
     the experiment (its file with the plant's joint keys), and ``paper_<name>.yaml``, the protocol's

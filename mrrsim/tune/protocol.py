@@ -15,15 +15,16 @@ import re
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
+from mrrsim.analysis.metrics import pim
 from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.overrides import set_key
 from mrrsim.config.tune import TuneConfig, TunedController
 from mrrsim.sweep.points import resolved_base
 from mrrsim.tune.calibrate import Plant, plant_document
 from mrrsim.tune.run import Setup, _Evaluations, _open_studies, tune_groups
+from mrrsim.tune.score import record_failure
 from mrrsim.tune.space import point
 from mrrsim.tune.study import JOURNAL
 
@@ -41,8 +42,7 @@ class PlantResult:
 
     def pim(self, robot: str, controller: str, baseline: str) -> list[float]:
         """(MSE_baseline − MSE_c) / MSE_baseline × 100 per joint, as Tables 4.3/4.4 compute it."""
-        base, mine = np.asarray(self.mse[robot][baseline]), np.asarray(self.mse[robot][controller])
-        return list((base - mine) / base * 100.0)
+        return list(pim(self.mse[robot][baseline], self.mse[robot][controller]))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -111,7 +111,7 @@ def run_protocol(
 
 
 def _mse(record: dict[str, Any] | None) -> dict[str, dict[str, list[float]]] | None:
-    if record is None or record["status"] != "done" or any(r.get("failed") for r in record["runs"]):
+    if record_failure(record) is not None:
         return None
     out: dict[str, dict[str, list[float]]] = {}
     for run in record["runs"]:

@@ -49,7 +49,9 @@ def failed(reason: str) -> Score:
     return Score(None, 0.0, reason)
 
 
-def _failure(record: dict[str, Any] | None) -> str | None:
+def record_failure(record: dict[str, Any] | None) -> str | None:
+    """Why a point's record has no usable runs (the point store marks a record failed if any run
+    failed), or None."""
     if record is None:
         return "not evaluated"
     if record["status"] != "done" or not record["runs"]:
@@ -62,7 +64,7 @@ def effort_limits(effort: EffortConstraint | None, baseline: dict[str, Any] | No
     none (empty) without an effort constraint."""
     if effort is None:
         return {}
-    problem = _failure(baseline)
+    problem = record_failure(baseline)
     if problem is not None:
         raise ValueError(f"the baseline's training run failed, so it cannot set the effort limit: {problem}")
     runs = {r["robot"]: np.asarray(r["rms_torque_nm"], dtype=float) for r in baseline["runs"]}
@@ -100,7 +102,7 @@ def run_value(record: dict[str, Any], objective: Objective) -> float:
 def score(records: list[dict[str, Any] | None], limits: list[Limits], objective: Objective) -> Score:
     """A candidate's score from its training runs' records, in the order of ``limits``."""
     for record in records:
-        problem = _failure(record)
+        problem = record_failure(record)
         if problem is not None:
             return failed(problem)
     violation = 0.0

@@ -129,22 +129,24 @@ def resolve_space(
     entry = controller.model_dump(mode="json", by_alias=True, exclude_none=True)
     runs_with = controller.tuned(config.tuning).model_dump(mode="json")
     dumped = config.model_dump(mode="json", by_alias=True)
+
+    def experiment_value(key: str) -> float | None:  # as written, else as validated (its defaults)
+        written = _experiment_value(base, key) if base is not None else None
+        return _experiment_value(dumped, key) if written is None else written
+
     start, per = {}, {}
     for parameter in tuned.space:
         where = f"controllers[{tuned.name}].space {parameter.key}"
         for coupled in parameter.coupled:
             if coupled.per is not None:
-                value = _experiment_value(base, coupled.per) if base is not None else None
-                value = _experiment_value(dumped, coupled.per) if value is None else value
+                value = experiment_value(coupled.per)
                 if value is None:
                     raise ConfigError(f"{where}: coupled {coupled.key}: per {coupled.per} is not a number of the experiment")
                 per[coupled.per] = value
         if parameter.scope == "experiment":
             if parameter.key.split(".")[0] in CONTROLLER_KEYS:
                 raise ConfigError(f"{where}: scope: experiment sets the world, not the controllers (a controller key)")
-            value = parameter.start
-            value = _experiment_value(base, parameter.key) if value is None and base is not None else value
-            value = _experiment_value(dumped, parameter.key) if value is None else value
+            value = parameter.start if parameter.start is not None else experiment_value(parameter.key)
             value = parameter.middle if value is None else value
             if not parameter.contains(value):
                 raise ConfigError(f"{where}: the start {value:g} is not one of the values it may take {parameter.bounds}")
