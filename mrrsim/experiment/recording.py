@@ -29,12 +29,17 @@ from mrrsim.sim import Trace
 def layout_json(models: list[mujoco.MjModel], torque_parts: tuple[str, ...] = TORQUE_PARTS) -> str:
     """The Foxglove layout (:mod:`mrrsim.record.foxglove_layout`) for runs on these robots, as
     JSON: a column per joint of the robot with the most, the camera on that robot's first joint,
-    ``torque_parts`` plotted beside τ."""
+    ``torque_parts`` plotted beside τ, every robot's link frames' axes hidden."""
     models = list({id(m): m for m in models}.values())  # the runs on one robot share its model
     frames = [link_frames(m) for m in models]
     k = max(range(len(models)), key=lambda i: len(frames[i].names))
+    frame_ids = tuple(dict.fromkeys(name for f in frames for name in f.names))
     view = layout(
-        len(frames[k].names), frames[k].rest_position(models[k], 0), float(models[k].stat.extent), torque_parts
+        len(frames[k].names),
+        frames[k].rest_position(models[k], 0),
+        float(models[k].stat.extent),
+        torque_parts,
+        frame_ids,
     )
     return json.dumps(view, indent=1) + "\n"
 

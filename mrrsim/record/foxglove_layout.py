@@ -1,8 +1,9 @@
 """A Foxglove layout for a run directory's MCAP files: the 3D robot beside per-joint plots.
 
-Import it in Foxglove (Layouts → Import from file) after opening a run's ``.mcap``. The 3D panel
-follows ``world`` and shows ``/scene`` (the MJCF's geoms) on the ``/tf`` chain; per joint a column
-of three Plot panels: q against q_d, e, and τ with its parts u_PD and u_Fuzzy (SI units, as recorded;
+Import it in Foxglove (Layouts → Import from file) after opening a run's ``.mcap``, or give it to
+Lichtblick as ``layoutUrl`` (README, "Lichtblick"). The 3D panel follows ``world`` and shows
+``/scene`` (the MJCF's geoms) on the ``/tf`` chain, with the frames' axes and labels hidden (they
+would cover the arm and carry its colours); per joint a column of three Plot panels: q against q_d, e, and τ with its parts u_PD and u_Fuzzy (SI units, as recorded;
 a series the run lacks, such as u_Fuzzy under PD, stays empty). Paths follow Foxglove's message-path
 grammar; joints are indexed from 0 there (``/joint_state.q[0]`` is joint 1).
 """
@@ -19,10 +20,13 @@ from mrrsim.record.rerun_file import EYE_OFFSET
 #: The layout's file name in a run directory.
 LAYOUT = "foxglove_layout.json"
 
-#: The 3D panel's camera, where the Rerun view's is (``rerun_file.EYE_OFFSET``): this far in units of
-#: the robot's extent, this many degrees from the vertical; and this azimuth (Foxglove's thetaOffset).
-DISTANCE = float(np.linalg.norm(EYE_OFFSET))
-PHI = float(np.degrees(np.arccos(EYE_OFFSET[2] / DISTANCE)))
+#: The 3D panel's camera looks from the Rerun view's direction (``rerun_file.EYE_OFFSET``), FRAMING
+#: times as far (Foxglove's view is narrower; chosen so that the arm spans 20–80 % of the panel's
+#: width over its swing, which the Lichtblick browser test checks): DISTANCE in units of the robot's
+#: extent, PHI degrees from the vertical; and THETA degrees of azimuth (Foxglove's thetaOffset).
+FRAMING = 0.8
+DISTANCE = FRAMING * float(np.linalg.norm(EYE_OFFSET))
+PHI = float(np.degrees(np.arccos(EYE_OFFSET[2] / np.linalg.norm(EYE_OFFSET))))
 THETA = 45.0
 
 #: The parts of τ plotted beside it by default, and their names in the panel's title.
@@ -69,11 +73,15 @@ def _plot(title: str, series: list[tuple[str, str]], joint: int) -> dict[str, An
 
 
 def layout(
-    n_joints: int, look_target: np.ndarray, extent: float, torque_parts: tuple[str, ...] = TORQUE_PARTS
+    n_joints: int,
+    look_target: np.ndarray,
+    extent: float,
+    torque_parts: tuple[str, ...] = TORQUE_PARTS,
+    frame_ids: tuple[str, ...] = (),
 ) -> dict[str, Any]:
     """The layout for robots of up to ``n_joints`` joints, its camera aimed at ``look_target`` (m,
     world frame) from ``DISTANCE`` × ``extent`` (m), the parts ``torque_parts`` of /control drawn
-    beside τ."""
+    beside τ, the axes of ``world`` and of the link frames ``frame_ids`` hidden."""
     if n_joints < 1:
         raise ValueError(f"a layout needs at least one joint, got {n_joints}")
     panels: dict[str, dict[str, Any]] = {
@@ -92,8 +100,9 @@ def layout(
                 "near": 0.01,
                 "far": 1000,
             },
+            "scene": {"transforms": {"showLabel": False}},
             "topics": {SCENE_TOPIC: {"visible": True}, TF_TOPIC: {"visible": True}},
-            "transforms": {f"frame:{WORLD}": {"visible": True}},
+            "transforms": {f"frame:{frame}": {"visible": False} for frame in (WORLD, *frame_ids)},
         }
     }
     columns = []

@@ -1,13 +1,16 @@
 """One run's MCAP file, written as the run goes, readable in Foxglove and by Rerun.
 
-Channels (log time = simulated time, ns):
+Channels (log time = simulated time from zero, ns; see the README's "Time" for why):
 
 - ``/joint_state``, ``/control``, ``/controller``: JSON messages with a JSON Schema, one per
   control tick per group (:mod:`mrrsim.record.channels`), so that Foxglove's Plot panel plots
   paths such as ``/joint_state.q[0]``;
-- ``/tf``: ``foxglove.FrameTransform`` (Protobuf, Foxglove's well-known schema), the pose of each
-  link frame in the frame it hangs from (:mod:`mrrsim.record.poses`; a chain from ``world``)
-  every ``pose_decimation`` ticks, which Foxglove's 3D panel and Rerun's MCAP import both decode;
+- ``/tf``: ``foxglove.FrameTransforms`` (Protobuf, Foxglove's well-known schema), one message per
+  pose time carrying the pose of every link frame in the frame it hangs from (a chain from
+  ``world``), every ``pose_decimation`` ticks, which Foxglove's 3D panel and Rerun's MCAP import
+  both decode. One message for the whole arm, because a viewer that seeks (Foxglove, Lichtblick)
+  fills in each topic's latest message only: with one message per link, only the last link's
+  transform would arrive and the arm would be missing until playback ran;
 - ``/scene``: one ``foxglove.SceneUpdate`` at time 0, the MJCF's geoms as primitives locked to
   their link frames, so that Foxglove's 3D panel draws the arm.
 
@@ -34,13 +37,14 @@ import foxglove
 import numpy as np
 import orjson
 import mujoco
-from foxglove.channels import FrameTransformChannel, SceneUpdateChannel
+from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
 from foxglove.mcap import MCAPWriteOptions
 from foxglove.messages import (
     Color,
     CubePrimitive,
     CylinderPrimitive,
     FrameTransform,
+    FrameTransforms,
     Pose,
     Quaternion,
     SceneEntity,
@@ -220,7 +224,7 @@ class McapSink:
         for name, record in header.metadata.items():
             self.writer.write_metadata(name, record)
         self.channels: dict[str, foxglove.Channel] = {}
-        self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
+        self.tf = FrameTransformsChannel(TF_TOPIC, context=self.context)
         SceneUpdateChannel(SCENE_TOPIC, context=self.context).log(scene(self.frames), log_time=0)
         self.closed = False
 
@@ -253,12 +257,10 @@ class McapSink:
                 for log, per_tick in zip(logs, messages):
                     log(per_tick[k], stamp, None)
                 while p < len(pose_stamps) and pose_stamps[p] <= stamp:
-                    for transform in transforms[p]:
-                        tf(transform, log_time=pose_stamps[p])
+                    tf(transforms[p], log_time=pose_stamps[p])
                     p += 1
             for q in range(p, len(pose_stamps)):  # poses after the block's last tick (none in practice)
-                for transform in transforms[q]:
-                    tf(transform, log_time=pose_stamps[q])
+                tf(transforms[q], log_time=pose_stamps[q])
             try:
                 self.writer.flush()
             except RuntimeError as err:
@@ -281,26 +283,26 @@ class McapSink:
         self.writer = self.context = self.tf = None
         self.channels.clear()
 
-    def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[list[FrameTransform]]:
-        """Per pose time, each link frame's FrameTransform in its parent frame: a chain that
-        follows the arm (``joint2`` hangs from ``joint1``, ``joint1`` from ``world``)."""
+    def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[FrameTransforms]:
+        """Per pose time, one FrameTransforms holding each link frame's FrameTransform in its
+        parent frame: a chain that follows the arm (``joint2`` hangs from ``joint1``, ``joint1``
+        from ``world``)."""
         pos, quat = self.frames.relative(poses.pos, poses.quat)
         parents = [WORLD if p < 0 else self.frames.names[p] for p in self.frames.parents]
         out = []
         for stamp, p_links, q_links in zip(stamps, pos.tolist(), quat.tolist()):
             sec, nsec = divmod(stamp, 1_000_000_000)
-            out.append(
-                [
-                    FrameTransform(
-                        timestamp=Timestamp(sec=sec, nsec=nsec),
-                        parent_frame_id=parent,
-                        child_frame_id=name,
-                        translation=Vector3(x=x, y=y, z=z),
-                        rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
-                    )
-                    for name, parent, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, parents, p_links, q_links)
-                ]
-            )
+            transforms = [
+                FrameTransform(
+                    timestamp=Timestamp(sec=sec, nsec=nsec),
+                    parent_frame_id=parent,
+                    child_frame_id=name,
+                    translation=Vector3(x=x, y=y, z=z),
+                    rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
+                )
+                for name, parent, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, parents, p_links, q_links)
+            ]
+            out.append(FrameTransforms(transforms=transforms))
         return out
 
     def close(self, end: RunEnd) -> None:

@@ -95,11 +95,11 @@ def test_every_mcap_has_its_channels_counts_and_the_traces_values(recorded):
                 "/joint_state": n,
                 "/control": n,
                 "/controller": n,
-                "/tf": 2 * math.ceil(n / 2),
+                "/tf": math.ceil(n / 2),
                 "/scene": 1,
             }
             schemas = {c.topic: summary.schemas[c.schema_id] for c in summary.channels.values()}
-            assert schemas["/tf"].name == "foxglove.FrameTransform" and schemas["/tf"].encoding == "protobuf"
+            assert schemas["/tf"].name == "foxglove.FrameTransforms" and schemas["/tf"].encoding == "protobuf"
             for topic in ("/joint_state", "/control", "/controller"):
                 assert schemas[topic].encoding == "jsonschema"
                 schema = json.loads(schemas[topic].data)
@@ -143,13 +143,12 @@ def test_frame_transforms_decode_in_protobuf_and_in_rerun_and_match_mujoco(recor
         with path.open("rb") as stream:
             reader = make_reader(stream, decoder_factories=[DecoderFactory()])
             decoded = [(m.log_time, d) for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"])]
-        assert len(decoded) == 2 * len(q)
+        assert len(decoded) == len(q)  # one message per pose time, with every link's transform
         local = []
-        for k in range(len(q)):
+        for k, (stamp, message) in enumerate(decoded):
             world = {"world": (np.zeros(3), Rotation.identity())}
-            for link in range(2):  # a chain: joint1 hangs from the world, joint2 from joint1
-                stamp, tf = decoded[2 * k + link]
-                assert stamp == round(result.trace.t[2 * k] * 1e9)
+            assert stamp == round(result.trace.t[2 * k] * 1e9) and len(message.transforms) == 2
+            for link, tf in enumerate(message.transforms):  # a chain: joint1 hangs from the world, joint2 from joint1
                 assert (tf.parent_frame_id, tf.child_frame_id) == (["world", "joint1"][link], f"joint{link + 1}")
                 assert tf.timestamp.seconds * 10**9 + tf.timestamp.nanos == stamp
                 offset = np.array([tf.translation.x, tf.translation.y, tf.translation.z])
@@ -183,7 +182,7 @@ def test_the_scene_update_holds_every_geom_where_mujoco_puts_it(recorded):
         with path.open("rb") as stream:
             reader = make_reader(stream, decoder_factories=[DecoderFactory()])
             (scene,) = [d for _, _, _, d in reader.iter_decoded_messages(topics=["/scene"])]
-            first = [d for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"]) if m.log_time == 0]
+            (first,) = [d.transforms for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"]) if m.log_time == 0]
         kinds = mujoco.mjtGeom
         types = list(model.geom_type)
         count = types.count
@@ -261,7 +260,8 @@ def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_t
     """The run directory's foxglove_layout.json (also shipped as docs/foxglove_layout.json): each
     panel in its tree once; every Plot path valid Foxglove syntax naming a number in the IT2 varying
     run's messages; per joint, q against q_d, e and τ; the 3D panel on recorded topics, following
-    the frame the /tf chain starts from, looking at the first joint."""
+    the frame the /tf chain starts from, looking at the first joint, the frames' labels and axes
+    hidden."""
     from foxglove_rules import PATH, resolve
 
     _, _, directory = recorded
@@ -277,7 +277,11 @@ def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_t
     with path.open("rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         topics = {c.topic for c in reader.get_summary().channels.values()}
-        parents = {decoded.parent_frame_id for _, _, _, decoded in reader.iter_decoded_messages(topics=["/tf"])}
+        parents = {
+            tf.parent_frame_id
+            for _, _, _, decoded in reader.iter_decoded_messages(topics=["/tf"])
+            for tf in decoded.transforms
+        }
         first = {}
         for _, channel, message in reader.iter_messages(topics=["/joint_state", "/control", "/controller"]):
             first.setdefault(channel.topic, json.loads(message.data))
@@ -293,6 +297,9 @@ def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_t
     (three_d,) = [v for k, v in layout["configById"].items() if k.startswith("3D!")]
     assert set(three_d["topics"]) == {"/scene", "/tf"} <= topics
     assert parents == {"world", "joint1"} and three_d["followTf"] == "world"
+    # Neither the frames' labels nor their axes cover the arm (the browser test sees it).
+    assert three_d["scene"]["transforms"]["showLabel"] is False
+    assert three_d["transforms"] == {f"frame:{f}": {"visible": False} for f in ("world", "joint1", "joint2")}
     model = _models(*recorded[:2])[0]
     np.testing.assert_allclose(three_d["cameraState"]["target"], link_frames(model).rest_position(model, 0))
 
@@ -474,7 +481,7 @@ def _check_partial(directory: Path, reason: str) -> dict[str, int]:
         np.testing.assert_allclose(run.trace.t, np.arange(n) * 0.01, atol=1e-12)
         with path.open("rb") as stream:
             summary = make_reader(stream).get_summary()  # the summary section was written
-        assert summary.statistics.message_count == 3 * n + 2 * n + 1  # 3 channels, 2 link frames, the scene
+        assert summary.statistics.message_count == 3 * n + n + 1  # 3 channels, the link frames, the scene
         _, chunks = _rrd(path.with_suffix(".rrd"))
         stamps, position = _series(chunks["/joint1/position"], "Scalars:scalars")
         np.testing.assert_array_equal(position[:, 0], run.trace.q[:, 0])

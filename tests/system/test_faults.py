@@ -133,7 +133,7 @@ def test_a_killed_run_reads_plots_and_recovers_up_to_its_last_block(tmp_path):
         path = Path(f"{recording_stem(directory, 'parallel', controller)}.mcap")
         with path.open("rb") as stream:
             summary = make_reader(stream).get_summary()
-        assert summary.statistics.message_count == 3 * n + 2 * n + 1  # 3 channels, 2 link frames, the scene
+        assert summary.statistics.message_count == 3 * n + n + 1  # 3 channels, the link frames, the scene
         back = read_run(path)
         assert back.torn is None and len(back.trace) == n
         verified = _rrd_verify(path.with_suffix(".rrd"))
