@@ -3,10 +3,10 @@
 Import it in Foxglove (Layouts → Import from file) after opening a run's ``.mcap``, or give it to
 Lichtblick as ``layoutUrl`` (README, "Lichtblick"). The 3D panel follows ``world`` and shows
 ``/scene`` (the MJCF's geoms) on the ``/tf`` chain, with the frames' axes and labels hidden (they
-would cover the arm and carry its colours); per joint a column of three Plot panels: q against q_d, e, and τ with its parts u_PD and u_Fuzzy (SI units, as recorded;
-a series the run lacks, such as u_Fuzzy under PD, stays empty). Paths follow Foxglove's message-path
-grammar; joints are indexed from 0 there (``/joint_state.q[0]`` is joint 1).
-"""
+would cover the arm and carry its colours); per joint a column of three Plot panels: q against
+q_d, e, and τ with its parts u_PD and u_Fuzzy (SI units, as recorded; a series the run lacks, such
+as u_Fuzzy under PD, stays empty). Paths follow Foxglove's message-path grammar; joints are
+indexed from 0 there (``/joint_state.q[0]`` is joint 1)."""
 
 from __future__ import annotations
 
