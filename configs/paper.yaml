@@ -29,7 +29,7 @@ sim:
 sensor:
   encoder_counts_per_rev: 409600
   noise_std_deg: 0.0
-  rate_filter_hz: 10.0
+  rate: {kind: lowpass, cutoff_hz: 10.0}
 reference: {kind: sine, amplitude_deg: 90.0, frequency_hz: 0.05}
 tuning:
   kp: 150.0

@@ -11,7 +11,7 @@ sim:
 sensor:
   encoder_counts_per_rev: 409600
   noise_std_deg: 0.0
-  rate_filter_hz: null
+  rate: {kind: difference}
 reference:
   kind: sine
   amplitude_deg: 90.0

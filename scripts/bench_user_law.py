@@ -24,7 +24,7 @@ from _timing import machine
 from mrrsim.config import load_experiment
 from mrrsim.control import TrackingController
 from mrrsim.control.registry import controller_type
-from mrrsim.experiment.build import controller_row, reference
+from mrrsim.experiment.build import controller_row, reference, sensing
 
 CONFIG = Path(__file__).resolve().parent.parent / "examples" / "plugins" / "pid.yaml"
 LAWS = ("PD", "PID", "IT2 fixed")
@@ -36,7 +36,7 @@ def _controller(config, name: str, rows: int) -> tuple[TrackingController, np.nd
     entry = next(c for c in config.controllers if c.name == name)
     law = controller_type(entry.type).build([controller_row(config, entry, 2)] * rows, 2)
     controller = TrackingController(
-        law, reference(config.reference, 2), config.sim.control_period, config.sensor.rate_filter_hz
+        law, reference(config.reference, 2), config.sim.control_period, sensing(config).rate
     )
     q = np.zeros(2) if rows == 1 else np.zeros((rows, 2))
     controller.reset(q)

@@ -18,6 +18,8 @@ import yaml
 
 from mrrsim.config import load_experiment, load_robot, read_yaml, standard_robot, validate
 from mrrsim.config.robustness import example_schema
+from mrrsim.control import PD, RATE_ESTIMATORS, TrackingController, rate_filter, sine
+from mrrsim.control.rate import validate_rate
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder, recording_stem
 from mrrsim.record import SINKS
@@ -246,7 +248,29 @@ CONTRACTS = {
     "robot module": "test_every_robot_module_compiles_and_each_parameter_override_reaches_the_model",
     "recording sink": "test_every_recording_sink_writes_every_tick_that_its_formats_reader_reads_back",
     "stability case": "test_every_stability_case_has_a_shipped_config_and_the_case_interface",
+    "rate estimator": "test_every_rate_estimator_is_stable_and_recovers_a_constant_rate",
 }
+
+
+@pytest.mark.parametrize("name", list(RATE_ESTIMATORS))
+def test_every_rate_estimator_is_stable_and_recovers_a_constant_rate(name):
+    """Each estimator's example, validated by its model and built at T = 10 ms for 0.01° of angle
+    noise, runs in the controller's kernel: its first tick returns the assumed rate, its state
+    matrix is stable, a still joint reads 0 and a joint turning at 0.3 rad/s reads 0.3 rad/s once
+    the start has died out (the angles' own slope, not the estimator's arithmetic)."""
+    entry = RATE_ESTIMATORS[name]
+    config = validate_rate(entry.example)
+    rate = rate_filter(config, 0.01, np.radians(0.01))
+    assert max(abs(np.linalg.eigvals(rate.a))) < 1
+    for slope in (0.0, 0.3):
+        controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, 1), 0.01, rate)
+        controller.reset(np.array([0.2]))
+        estimates = []
+        for k in range(600):
+            controller.step(0.01 * k, np.array([0.2 + slope * 0.01 * k]))
+            estimates.append(controller.last["qd_est"][0, 0])
+        assert estimates[0] == 0.0  # the reference's rate at reset (amplitude 0)
+        assert estimates[-1] == pytest.approx(slope, abs=1e-9)
 
 
 def test_every_registry_is_one_registry_type_with_its_contract_test():

@@ -18,7 +18,7 @@ name: thesis_plant
 base: ../paper.yaml
 set:
   controllers: [{name: PD, type: pd}]
-  sensor.rate_filter_hz: null
+  sensor.rate: {kind: difference}
   sensor.noise_std_deg: 0.0
 controllers:
   - name: PD

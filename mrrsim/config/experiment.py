@@ -26,8 +26,10 @@ from pydantic import (
 
 from mrrsim.config.plugins import Pluggable
 from mrrsim.config.robot import RobotEntry
+from mrrsim.control.rate import DifferenceRate, validate_rate
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
+from mrrsim.control.schema import Strict
 from mrrsim.control.schema import Strict as _Strict
 
 
@@ -120,12 +122,26 @@ class SensorConfig(_Strict):
         409600, gt=0, description="counts per output revolution (1024 lines × 4 × 100:1); null: no quantization"
     )
     noise_std_deg: float = Field(0.0, ge=0, description="Gaussian noise on the measured angle, deg")
-    rate_filter_hz: float | None = Field(
-        None,
-        gt=0,
-        description="low-pass cutoff of the rate estimate, Hz, below the loop's Nyquist frequency; null: plain "
-        "difference (configs/paper.yaml sets 10 Hz for its 100 Hz loop)",
+    rate: Annotated[SerializeAsAny[Strict], BeforeValidator(validate_rate)] = Field(
+        default_factory=DifferenceRate,
+        description="the rate estimator, by kind (mrrsim.control.RATE_ESTIMATORS): difference; lowpass with "
+        "cutoff_hz; kalman with model and process_std (configs/paper.yaml: lowpass at 10 Hz)",
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _replaced_keys(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "rate_filter_hz" in data:
+            cutoff = data["rate_filter_hz"]
+            new = "{kind: difference}" if cutoff is None else f"{{kind: lowpass, cutoff_hz: {cutoff}}}"
+            raise ValueError(f"rate_filter_hz is replaced by sensor.rate: write rate: {new}")
+        return data
+
+    def measurement_std(self) -> float:
+        """The std of the measured angle's error, rad: the noise and the quantisation step Δ/√12."""
+        counts = self.encoder_counts_per_rev
+        step = 0.0 if counts is None else 2 * math.pi / counts
+        return math.sqrt(math.radians(self.noise_std_deg) ** 2 + step**2 / 12)
 
 
 class SineReference(_Strict):
@@ -283,9 +299,10 @@ class ExperimentConfig(Pluggable):
         if self.window.end is not None and self.window.end <= self.window.start:
             raise ValueError("window.end must be after window.start")
         nyquist = 0.5 / self.sim.control_period
-        if self.sensor.rate_filter_hz is not None and self.sensor.rate_filter_hz >= nyquist:
+        cutoff = getattr(self.sensor.rate, "cutoff_hz", None)
+        if cutoff is not None and cutoff >= nyquist:
             raise ValueError(
-                f"sensor.rate_filter_hz = {self.sensor.rate_filter_hz:g} Hz is not below the control loop's Nyquist "
+                f"sensor.rate.cutoff_hz = {cutoff:g} Hz is not below the control loop's Nyquist "
                 f"frequency, {nyquist:g} Hz at sim.control_period = {self.sim.control_period:g} s"
             )
         return self

@@ -20,7 +20,7 @@ from mrrsim.config.sweep import SweepConfig
 from mrrsim.config.tune import TuneConfig
 from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
-from mrrsim.control import CONTROLLERS
+from mrrsim.control import CONTROLLERS, RATE_ESTIMATORS
 from mrrsim.config.identify import IdentifyConfig
 from mrrsim.robot import MODULES, FileRobot, RobotDescription
 from mrrsim.robot.description import module_spec_model
@@ -87,6 +87,7 @@ def reference_markdown() -> str:
     queue = [
         ExperimentConfig,
         *(k.config for k in CONTROLLERS.values() if k.config.__module__.startswith("mrrsim.")),  # mrrsim's own types
+        *(k.config for k in RATE_ESTIMATORS.values() if k.config.__module__.startswith("mrrsim.")),
         RobotDescription,
         *(module_spec_model(k) for k in MODULES.values() if k.params.__module__.startswith("mrrsim.")),
         FileRobot,

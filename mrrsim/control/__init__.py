@@ -26,7 +26,7 @@ from mrrsim.control.registry import (
 )
 from mrrsim.control.schema import ControllerConfig, TuningConfig
 from mrrsim.control.stack import Stack
-from mrrsim.control.rate import RateEstimator
+from mrrsim.control.rate import RATE_ESTIMATORS, RateFilter, rate_filter
 from mrrsim.control.reference import MultiSine, PointToPoint, Reference, sine
 from mrrsim.control.tracking import TrackingController
 
@@ -49,7 +49,9 @@ __all__ = [
     "PointToPoint",
     "RBFBasis",
     "RBFCompensator",
-    "RateEstimator",
+    "RATE_ESTIMATORS",
+    "RateFilter",
+    "rate_filter",
     "Reference",
     "Stack",
     "TrackingController",

@@ -37,12 +37,17 @@ TRACKED, GIVEN = 0, 1
 ATOM_WIDTH = 1 + KERNEL_WIDTH
 """Floats per atom in the fuzzy law's ``atoms``: its membership function's code, then its parameters."""
 
-TRACK = ("ref", "prev", "rate", "q_d", "qd_d", "e", "e_dot", "qd_est", "tau", "q", "qd_d_rows")
-"""The controller's float segments, after α and T; ``tracking_layout`` holds B, J, K (reference
-components; 0: given), fresh, then the offsets. ``ref`` is the MultiSine's A, ω, φ, A·ω (each (K, J)) and offset (J)."""
+TRACK = ("ref", "state", "rate", "q_d", "qd_d", "e", "e_dot", "qd_est", "tau", "q", "qd_d_rows")
+"""The controller's float segments, after the rate filter's :data:`RATE_COEFFICIENTS`;
+``tracking_layout`` holds B, J, K (reference components; 0: given), fresh, then the offsets.
+``ref`` is the MultiSine's A, ω, φ, A·ω (each (K, J)) and offset (J); ``state`` the rate filter's
+(B, J, 3), ``rate`` its estimate (B, J)."""
 TRACK_ROWS, TRACK_JOINTS, TRACK_COMPONENTS, TRACK_FRESH, TRACK_HEAD = 0, 1, 2, 3, 4
-(REF, PREVIOUS_Q, RATE, Q_D, QD_D, E, E_DOT, QD_EST, TAU, Q, QD_D_ROWS) = range(TRACK_HEAD, TRACK_HEAD + len(TRACK))
-ALPHA, PERIOD = 0, 1  # tracking's first two floats, before the segments
+(REF, RATE_STATE, RATE, Q_D, QD_D, E, E_DOT, QD_EST, TAU, Q, QD_D_ROWS) = range(TRACK_HEAD, TRACK_HEAD + len(TRACK))
+TRACK_FLOATS = 23
+"""tracking's first floats, before the segments: the control period T, then the rate filter's A
+(3 × 3), B, C, D, s_q, s_v (:meth:`mrrsim.control.rate.RateFilter.coefficients`)."""
+PERIOD, RATE_A, RATE_B, RATE_C, RATE_D, RATE_SQ, RATE_SV = 0, 1, 10, 13, 16, 17, 20
 
 PD = ("kp", "kd", "u_pd")
 """The PD law's float segments, each (rows, J)."""
@@ -152,9 +157,8 @@ def track(t: float, q, mode: int, tracking, tracking_layout, rows) -> None:
             tracking[qd_at + j] = tracking[ref_at + 4 * size + j] + s
             tracking[qdd_at + j] = c
     fresh = tracking_layout[TRACK_FRESH] != 0
-    alpha, period = tracking[ALPHA], tracking[PERIOD]
-    prev_at, rate_at, e_at, ed_at, est_at = (
-        tracking_layout[PREVIOUS_Q],
+    state_at, rate_at, e_at, ed_at, est_at = (
+        tracking_layout[RATE_STATE],
         tracking_layout[RATE],
         tracking_layout[E],
         tracking_layout[E_DOT],
@@ -165,10 +169,24 @@ def track(t: float, q, mode: int, tracking, tracking_layout, rows) -> None:
         for j in range(j_n):
             at = g * j_n + j
             qm = q[g, j]
-            if not fresh:
-                difference = (qm - tracking[prev_at + at]) / period
-                tracking[rate_at + at] = tracking[rate_at + at] + alpha * (difference - tracking[rate_at + at])
-            tracking[prev_at + at] = qm
+            s0 = state_at + 3 * at
+            if fresh:  # the assumed rate stands; the state starts from it and the angle
+                for i in range(3):
+                    tracking[s0 + i] = tracking[RATE_SQ + i] * qm + tracking[RATE_SV + i] * tracking[rate_at + at]
+            else:  # q̇̂ = C·x + D·q, then x = A·x + B·q (mrrsim.control.rate)
+                x0, x1, x2 = tracking[s0], tracking[s0 + 1], tracking[s0 + 2]
+                tracking[rate_at + at] = (
+                    tracking[RATE_C] * x0
+                    + tracking[RATE_C + 1] * x1
+                    + tracking[RATE_C + 2] * x2
+                    + tracking[RATE_D] * qm
+                )
+                for i in range(3):
+                    tracking[s0 + i] = (
+                        tracking[RATE_A + 3 * i] * x0
+                        + tracking[RATE_A + 3 * i + 1] * x1
+                        + tracking[RATE_A + 3 * i + 2] * x2
+                    ) + tracking[RATE_B + i] * qm
             tracking[est_at + at] = tracking[rate_at + at]
             tracking[e_at + at] = tracking[qd_at + j] - qm
             tracking[ed_at + at] = tracking[qdd_at + j] - tracking[rate_at + at]

@@ -32,6 +32,7 @@ from typing import Annotated, Any, Literal, Sequence, Union
 import numpy as np
 from pydantic import Field
 
+from mrrsim.control.rate import RateFilter
 from mrrsim.control.schema import Strict, per_joint
 
 
@@ -137,8 +138,7 @@ def active(sigma: Any, nu: Any, radius: Any, dead_zone: Any) -> tuple[bool, bool
 def noise_band(
     noise_std: float,
     resolution: float | None,
-    period: float,
-    rate_cutoff_hz: float | None,
+    rate: RateFilter,
     e_scale: float,
     e_dot_scale: float,
     lam: float,
@@ -146,18 +146,17 @@ def noise_band(
     """The standard deviation of r = ė_n + Λe_n that the angle sensor alone causes, per joint.
 
     The angle error is the noise (std ``noise_std``, rad) plus the quantization of
-    ``resolution`` (uniform, std res/√12), taken as white with variance σ². The rate is the
-    backward difference through the low-pass of :class:`~mrrsim.control.rate.RateEstimator`
-    (α = 1 − exp(−2π·cutoff·T); α = 1 unfiltered): its response to a noise sample nₖ is α/T at
-    once and −α²(1 − α)^(i−1)/T i ticks later. With e_n = e/e_scale and ė_n = ė/e_dot_scale,
-    r's coefficient on nₖ is c₀ = α/(T·e_dot_scale) + Λ/e_scale, so that
+    ``resolution`` (uniform, std res/√12), taken as white with variance σ². The rate estimate
+    (:class:`~mrrsim.control.rate.RateFilter`) answers a noise sample nₖ with h₀ = D at once and
+    h_i later (:meth:`~mrrsim.control.rate.RateFilter.impulse`). With e_n = e/e_scale and
+    ė_n = ė/e_dot_scale, r's coefficient on nₖ is c₀ = h₀/e_dot_scale + Λ/e_scale, so that
 
-        Var r = σ²·[c₀² + α³ / ((2 − α)·(T·e_dot_scale)²)],
+        Var r = σ²·[c₀² + Σ_{i≥1} h_i² / e_dot_scale²],
 
-    which for α = 1 and Λ = 0 is the familiar 2σ²/(T·e_dot_scale)². Clipping of e_n, ė_n to
-    [−1, 1] is ignored (it only lowers the variance).
+    which for the low-pass (h₀ = α/T, h_i = −α²(1 − α)^(i−1)/T) is σ²·[c₀² + α³/((2 − α)·(T·e_dot_scale)²)]
+    and for the plain difference with Λ = 0 the familiar 2σ²/(T·e_dot_scale)². Clipping of e_n,
+    ė_n to [−1, 1] is ignored (it only lowers the variance).
     """
     variance = noise_std**2 + (0.0 if resolution is None else resolution**2 / 12.0)
-    alpha = 1.0 if rate_cutoff_hz is None else 1.0 - math.exp(-2.0 * math.pi * rate_cutoff_hz * period)
-    c0 = alpha / (period * e_dot_scale) + lam / e_scale
-    return math.sqrt(variance * (c0**2 + alpha**3 / ((2.0 - alpha) * (period * e_dot_scale) ** 2)))
+    c0 = rate.d / e_dot_scale + lam / e_scale
+    return math.sqrt(variance * (c0**2 + rate.tail_gain() / e_dot_scale**2))

@@ -20,7 +20,7 @@ import numpy as np
 
 from mrrsim.control import kernels as ck
 from mrrsim.control.laws import ControlLaw, FloatArray, JointState, Parts
-from mrrsim.control.rate import RateEstimator
+from mrrsim.control.rate import STATES, RateFilter
 from mrrsim.control.reference import MultiSine, Reference
 from mrrsim.control.workspace import Member, Workspace
 from mrrsim.fuzzy.coverage import require_coverage
@@ -35,8 +35,8 @@ def members_of(law: ControlLaw, batch: int) -> list[Member]:
 class Runner:
     """A law's members over a batch of (B, J), with the controller's floats (:data:`~mrrsim.control.kernels.TRACK`).
 
-    ``reference`` and ``rate`` (reset) make :meth:`step` track; without them only :meth:`call`
-    runs. The series it reports, :attr:`own`, :attr:`tau` and the kernels' parts, are views of
+    ``reference`` and ``rate`` (with ``initial_rate``, the rate (B, J) assumed at the first tick)
+    make :meth:`step` track; without them only :meth:`call` runs. The series it reports, :attr:`own`, :attr:`tau` and the kernels' parts, are views of
     buffers that the next tick overwrites: copy what you keep.
     """
 
@@ -46,7 +46,8 @@ class Runner:
         batch: int,
         n_joints: int,
         reference: Reference | None = None,
-        rate: RateEstimator | None = None,
+        rate: RateFilter | None = None,
+        initial_rate: FloatArray | None = None,
     ) -> None:
         for m in members:
             if m.rows.size and (m.rows.min() < 0 or m.rows.max() >= batch):
@@ -60,11 +61,10 @@ class Runner:
             r = reference
             values["ref"] = np.concatenate([r.amplitude, r.omega, r.phase, r.rate_amplitude, r.offset[None]])
         fresh = 0
-        if rate is not None:
-            values["prev"], values["rate"], fresh = rate.previous, rate.rate, 1  # fresh from its reset
-        space = Workspace(
-            ck.TRACK, values, head=(1.0 if rate is None else rate.alpha, 0.0 if rate is None else rate.period)
-        )
+        if rate is not None:  # fresh from its reset: the first tick starts the filter's state
+            values["state"], values["rate"], fresh = np.zeros((*rows, STATES)), initial_rate, 1
+        head = np.zeros(ck.TRACK_FLOATS) if rate is None else np.concatenate([[rate.period], rate.coefficients()])
+        space = Workspace(ck.TRACK, values, head=head)
         self.tracking = space.data
         components = reference.amplitude.shape[0] if sine else 0
         head = {ck.TRACK_ROWS: batch, ck.TRACK_JOINTS: n_joints, ck.TRACK_COMPONENTS: components, ck.TRACK_FRESH: fresh}

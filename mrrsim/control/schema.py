@@ -79,12 +79,12 @@ TuningOverride = create_model(
 
 class Sensing(NamedTuple):
     """What a run's measurements are made of: angle noise std and encoder resolution (rad; None:
-    no quantization), the control period (s) and the rate filter's cutoff (Hz; None: none)."""
+    no quantization), and the rate estimator at the control period
+    (:class:`~mrrsim.control.rate.RateFilter`)."""
 
     noise_std: float
     resolution: float | None
-    period: float
-    rate_cutoff_hz: float | None
+    rate: Any
 
 
 class ControllerConfig(Strict):

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from mrrsim.control.laws import ControlLaw, Parts
-from mrrsim.control.rate import RateEstimator
+from mrrsim.control.rate import RateFilter, difference
 from mrrsim.control.reference import Reference
 from mrrsim.control.runner import Runner, members_of
 
@@ -28,7 +28,8 @@ class TrackingController:
     """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė) (with q_meas, q̇_est and
     q̇_d as its ``state`` for a law that ``reads_state``).
 
-    ``rate_cutoff_hz`` filters the backward-difference rate estimate (None: unfiltered). Each tick
+    ``rate`` estimates q̇ from the measured angles (:mod:`mrrsim.control.rate`; None: the backward
+    difference at ``period``). Each tick
     is one kernel call per member of the law (:mod:`mrrsim.control.runner`), the reference, rate
     estimate and errors fused into it; a user's law without a kernel is called on its rows' errors.
     After each :meth:`step`, :attr:`last` holds what the controller saw and computed
@@ -36,12 +37,14 @@ class TrackingController:
     next step overwrites.
     """
 
-    def __init__(self, law: ControlLaw, reference: Reference, period: float, rate_cutoff_hz: float | None = None):
+    def __init__(self, law: ControlLaw, reference: Reference, period: float, rate: RateFilter | None = None):
         self.law = law
         self.runner: Runner | None = None
         self.reference = reference
         self.period = float(period)
-        self.rate = RateEstimator(period, rate_cutoff_hz)
+        if not period > 0:
+            raise ValueError(f"control period must be > 0, got {period}")
+        self.rate = difference(self.period) if rate is None else rate
         self.own: Parts = {}
         self.parts: Parts = {}
         self._single = False
@@ -52,9 +55,9 @@ class TrackingController:
         self._single = q.ndim == 1
         q = np.atleast_2d(q)
         _, qd_ref = self.reference(t)
-        self.rate.reset(q, np.broadcast_to(qd_ref, q.shape))
         self.law.reset(*q.shape)
-        self.runner = Runner(members_of(self.law, q.shape[0]), *q.shape, self.reference, self.rate)
+        initial = np.array(np.broadcast_to(qd_ref, q.shape), dtype=float)
+        self.runner = Runner(members_of(self.law, q.shape[0]), *q.shape, self.reference, self.rate, initial)
         self.own, self.parts = self.runner.own, self.runner.parts
 
     def step(self, t: float, q_measured: ArrayLike) -> FloatArray:

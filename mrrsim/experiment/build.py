@@ -31,6 +31,7 @@ from mrrsim.control import (
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
+from mrrsim.control.rate import rate_filter
 from mrrsim.robot import ROBOT, FileRobot, RobotDescription, build
 from mrrsim.sim import Encoder, Run
 
@@ -79,20 +80,20 @@ def control_law(cfg: Controller, config: ExperimentConfig, n_joints: int) -> Con
     return controller_type(cfg.type).build([controller_row(config, cfg, n_joints)], n_joints)
 
 
-def _tracking_key(config: ExperimentConfig) -> tuple[str, float, float | None]:
+def _tracking_key(config: ExperimentConfig) -> tuple[str, float, bytes]:
     """What the runs of one :class:`TrackingController` share: the reference, the control period
     and the rate filter. Runs of configs with equal keys (the points of a sweep, say) share one."""
-    return config.reference.model_dump_json(), config.sim.control_period, config.sensor.rate_filter_hz
+    return config.reference.model_dump_json(), config.sim.control_period, sensing(config).rate.coefficients().tobytes()
 
 
 def sensing(config: ExperimentConfig) -> Sensing:
     """What the runs of ``config`` measure with: its encoder, noise, control period and rate filter."""
     counts = config.sensor.encoder_counts_per_rev
+    period = config.sim.control_period
     return Sensing(
         math.radians(config.sensor.noise_std_deg),
         None if counts is None else 2 * math.pi / counts,
-        config.sim.control_period,
-        config.sensor.rate_filter_hz,
+        rate_filter(config.sensor.rate, period, config.sensor.measurement_std()),
     )
 
 
@@ -164,7 +165,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
             law,
             reference(config.reference, n_joints),
             config.sim.control_period,
-            config.sensor.rate_filter_hz,
+            sensing(config).rate,
         )
         for p, config, r, c in (planned[i] for i in order):
             sensor_seed, disturbance_seed = np.random.SeedSequence([config.seed, r, c]).spawn(2)

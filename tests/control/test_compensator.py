@@ -16,6 +16,7 @@ from pydantic import ValidationError
 from mrrsim.config import load_experiment, standard_robot
 from mrrsim.control import FuzzyPD, JointState, TrackingController, VaryingFuzzyController
 from mrrsim.control.compensator import CompensatorConfig, RBFBasis, RBFCompensator
+from mrrsim.control.rate import lowpass
 from mrrsim.control.schema import Sensing, TuningConfig
 from mrrsim.experiment import run
 from mrrsim.experiment.build import control_law, reference
@@ -193,7 +194,7 @@ def test_compensator_config_errors_and_defaults():
         }
     )
     noise, counts, period, cutoff = math.radians(0.01), 409600, 0.01, 10.0
-    sized = entry.sensed(Sensing(noise, 2 * math.pi / counts, period, cutoff), tuning, 2).compensator.robust
+    sized = entry.sensed(Sensing(noise, 2 * math.pi / counts, lowpass(period, cutoff)), tuning, 2).compensator.robust
     # r = ė + Λe in SI through the filtered difference, by hand (robust.noise_band's formula, scales 1):
     variance = noise**2 + (2 * math.pi / counts) ** 2 / 12
     alpha = 1 - math.exp(-2 * math.pi * cutoff * period)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mrrsim.control import PD, FuzzyPD, MultiSine, PointToPoint, RateEstimator, Stack, TrackingController, sine
+from mrrsim.control import PD, FuzzyPD, MultiSine, PointToPoint, Stack, TrackingController, sine
+from mrrsim.control.rate import lowpass
 from mrrsim.fuzzy import FuzzySystem, macvicar_whelan_rule_base
 from mrrsim.fuzzy.macvicar_whelan import A1, A2
 
@@ -62,7 +63,8 @@ def test_references_rates_equal_finite_differences():
 def _estimates(cutoff_hz, angles):
     """The controller's rate estimates (its kernel's) for angles (ticks, J) measured from t = 0 on a
     reference at rest."""
-    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, angles.shape[1]), 0.01, cutoff_hz)
+    rate = None if cutoff_hz is None else lowpass(0.01, cutoff_hz)
+    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, angles.shape[1]), 0.01, rate)
     controller.reset(angles[0])
     out = []
     for k, q in enumerate(angles):
@@ -79,7 +81,6 @@ def test_rate_estimator_difference_and_filter():
     assert rates[-1] == pytest.approx([2.0, -1.0])
     first = _estimates(5.0, np.array([[0.0], [0.01]]))[1, 0]
     assert first == pytest.approx(1.0 - np.exp(-2 * np.pi * 5.0 * 0.01))
-    assert RateEstimator(0.01, 5.0).alpha == pytest.approx(1.0 - np.exp(-2 * np.pi * 5.0 * 0.01))
 
 
 def test_pd():

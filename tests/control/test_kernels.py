@@ -15,6 +15,7 @@ import pytest
 from custom_laws import Scaled
 from mrrsim.config import load_experiment
 from mrrsim.control import CONTROLLERS, FuzzyPD, JointState, MultiSine, PointToPoint, Stack, TrackingController, sine
+from mrrsim.control.rate import lowpass
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import controller_row, stacked_law
 from mrrsim.fuzzy import (
@@ -259,12 +260,12 @@ def test_the_controllers_own_work_agrees_with_the_oracle(reference):
     loop on noisy angles; q_d, q̇_d, e, ė, q̇_est, u_e, Θ and τ within 1e-12 of the oracle's, which
     evaluates the reference in NumPy and the rate by its own backward difference."""
     law = _law([{"type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9, 1.5], "compensator": {}}] * 2, 3)
-    controller = TrackingController(law, reference, PERIOD, rate_cutoff_hz=8.0)
+    controller = TrackingController(law, reference, PERIOD, lowpass(PERIOD, 8.0))
     rng = np.random.default_rng(4)
     q0 = reference(0.0)[0] + rng.normal(0, 0.01, (2, 3))
     controller.reset(q0)
     expected = oracle(law, 2, 3)
-    rate = RateOracle(controller.rate.alpha, PERIOD, q0, np.broadcast_to(reference(0.0)[1], q0.shape))
+    rate = RateOracle(1.0 - np.exp(-2 * np.pi * 8.0 * PERIOD), PERIOD, q0, np.broadcast_to(reference(0.0)[1], q0.shape))
     for k in range(1, 80):
         q = reference(k * PERIOD)[0] + 0.02 * np.sin(0.3 * k + np.arange(3)) + rng.normal(0, 1e-4, (2, 3))
         q_d, qd_d = reference(k * PERIOD)

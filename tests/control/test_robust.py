@@ -9,6 +9,7 @@ import pytest
 from mrrsim.config import ConfigError, load_experiment
 from mrrsim.control import PD, TrackingController, sine
 from mrrsim.control.fuzzy_pd import FuzzyPD
+from mrrsim.control.rate import difference, kalman, lowpass
 from mrrsim.control.robust import noise_band
 from mrrsim.experiment.build import control_law, runs
 from mrrsim.fuzzy import macvicar_whelan_rule_base
@@ -121,21 +122,35 @@ def test_robust_modifications_are_refused_for_the_algebraic_law():
         )
 
 
-@pytest.mark.parametrize("cutoff", [None, 10.0])
-def test_noise_band_matches_a_monte_carlo_run_of_the_rate_estimator(cutoff):
-    noise, resolution, period, e_scale, e_dot_scale, lam = 1e-3, 2e-3, 0.01, 0.05, 0.2, 0.7
+PERIOD_MC, NOISE_MC, RESOLUTION_MC = 0.01, 1e-3, 2e-3
+ESTIMATORS = {
+    "difference": difference(PERIOD_MC),
+    "lowpass 10 Hz": lowpass(PERIOD_MC, 10.0),
+    "kalman cv": kalman(PERIOD_MC, math.hypot(NOISE_MC, RESOLUTION_MC / math.sqrt(12)), 1.0, 2),
+    "kalman ca": kalman(PERIOD_MC, math.hypot(NOISE_MC, RESOLUTION_MC / math.sqrt(12)), 10.0, 3),
+}
+
+
+@pytest.mark.parametrize("name", list(ESTIMATORS))
+def test_noise_band_matches_a_monte_carlo_run_of_the_rate_estimator(name):
+    """Each estimator's steady-state noise (its closed form, ``noise_band`` and ``noise_gain``)
+    against 200 000 ticks of white angle error through the controller's kernel, within 1 %."""
+    rate = ESTIMATORS[name]
+    e_scale, e_dot_scale, lam = 0.05, 0.2, 0.7
     rng = np.random.default_rng(1)
     n = 200_000
-    q = noise * rng.standard_normal(n) + rng.uniform(-resolution / 2, resolution / 2, n)  # the angle error
-    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, 1), period, cutoff)  # its kernel's estimate
+    q = NOISE_MC * rng.standard_normal(n) + rng.uniform(-RESOLUTION_MC / 2, RESOLUTION_MC / 2, n)  # the angle error
+    controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, 1), PERIOD_MC, rate)  # its kernel's estimate
     controller.reset(q[:1, None])
     q_dot = np.empty(n)
     for k in range(n):
-        controller.step(k * period, q[k : k + 1, None])
+        controller.step(k * PERIOD_MC, q[k : k + 1, None])
         q_dot[k] = controller.last["qd_est"][0, 0]
     r = (-q_dot / e_dot_scale - lam * q / e_scale)[1000:]  # e = −q, past the filter's start
-    expected = noise_band(noise, resolution, period, cutoff, e_scale, e_dot_scale, lam)
+    expected = noise_band(NOISE_MC, RESOLUTION_MC, rate, e_scale, e_dot_scale, lam)
     assert np.std(r) == pytest.approx(expected, rel=0.01)
+    variance = NOISE_MC**2 + RESOLUTION_MC**2 / 12
+    assert np.std(q_dot[1000:]) == pytest.approx(math.sqrt(variance * rate.noise_gain()), rel=0.01)
 
 
 def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
@@ -143,7 +158,7 @@ def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
         configs_dir() / "paper.yaml",
         [
             "sensor.noise_std_deg=0.01",
-            "sensor.rate_filter_hz=20",
+            "sensor.rate.cutoff_hz=20",
             "baseline=V",
             "controllers=[{name: V, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9], robust: {kind: dead_zone}}]",
         ],
@@ -155,8 +170,7 @@ def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
         * noise_band(
             math.radians(0.01),
             2 * math.pi / 409600,
-            0.01,
-            20.0,
+            lowpass(0.01, 20.0),
             math.radians(t.e_range_deg),
             math.radians(t.e_dot_range_deg_s),
             lam,

@@ -46,7 +46,7 @@ def _config(plant: dict, seed: int, reference=EXCITE, duration=2.0, noise=0.01) 
     data = yaml.safe_load((configs_dir() / "paper.yaml").read_text())
     data.update(robots=["parallel"], seed=seed, reference=reference, controllers=[{"name": "PD", "type": "pd"}])
     data["sim"]["duration"] = duration
-    data["sensor"].update(noise_std_deg=noise, rate_filter_hz=None)  # 409600 counts/rev: quantised too
+    data["sensor"].update(noise_std_deg=noise, rate={"kind": "difference"})  # 409600 counts/rev: quantised too
     inline_standard_robots(data)
     robot = data["robots"][0]
     for key, value in plant.items():

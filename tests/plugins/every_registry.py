@@ -1,6 +1,7 @@
 """A plugin that adds one entry to every other registry, each through the registry's own call: an
 inference engine (TSK5's kernel at m = n = 0.5), a recording sink (the ticks' times as text), a
-robot module (a ballast: the payload's MJCF under another name) and a stability case."""
+robot module (a ballast: the payload's MJCF under another name), a stability case and a rate
+estimator (the two-tick difference (q_k − q_{k−2})/2T)."""
 
 import dataclasses
 from pathlib import Path
@@ -9,6 +10,8 @@ from typing import Literal
 import numpy as np
 
 from mrrsim.config import Pluggable
+from mrrsim.control.rate import RateFilter, register_rate_estimator
+from mrrsim.control.schema import Strict
 from mrrsim.fuzzy import closed_form
 from mrrsim.fuzzy.engines import ENGINES, TSK5, Engine
 from mrrsim.record.sinks import register_sink
@@ -50,6 +53,7 @@ class TimesFile:
 
 register_sink("times", ".times.txt", TimesFile, lambda path: np.loadtxt(path, ndmin=1), 20.0)
 
+
 class BallastParams(PayloadParams):
     """The payload's parameters, as this plugin's own model."""
 
@@ -86,3 +90,19 @@ def analyse(case: ToyCase) -> ToyResult:
 
 
 CASES.register("toy", (ToyCase, analyse))
+
+
+class TwoTickRate(Strict):
+    """(q_k − q_{k−2})/2T."""
+
+    kind: Literal["two_tick"] = "two_tick"
+
+
+def two_tick(config, period, measurement_std):
+    """x = (q_{k−1}, q_{k−2}); a reset at angle q and rate v starts it at (q, q − v·T)."""
+    a = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    b, c = np.array([1.0, 0.0, 0.0]), np.array([0.0, -0.5 / period, 0.0])
+    return RateFilter(period, a, b, c, 0.5 / period, np.array([1.0, 1.0, 0.0]), np.array([0.0, -period, 0.0]))
+
+
+register_rate_estimator("two_tick", TwoTickRate, two_tick, {"kind": "two_tick"})

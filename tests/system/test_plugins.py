@@ -233,13 +233,15 @@ def test_an_unknown_type_names_the_plugins_loaded_and_how_to_add_one(tmp_path, c
 
 def test_every_other_registry_takes_a_plugin_through_its_own_call(tmp_path, capsys):
     """An engine (TSK5's kernel at m = n = 0.5: the same run as tsk5 with m = n = 0.5), a sink (its
-    file holds every tick), a robot module and a stability case, all from one plugins: entry."""
+    file holds every tick), a robot module, a stability case and the rate estimator the runs use,
+    all from one plugins: entry."""
     plugin = str(PLUGINS / "every_registry.py")
     config = yaml.safe_load(EXAMPLE.read_text())
     config.update(
         plugins=[plugin],
         sim={"duration": 0.5},
         record={"sinks": ["times"]},
+        sensor={**config.get("sensor", {}), "rate": {"kind": "two_tick"}},
         tuning={**config["tuning"], "m": 0.5, "n": 0.5},
         controllers=[
             {"name": "PD", "type": "pd"},

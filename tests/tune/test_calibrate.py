@@ -37,7 +37,7 @@ BASE = {
     "name": "planted",
     "robots": ["parallel"],
     "sim": {"duration": 4.0},
-    "sensor": {"rate_filter_hz": None},
+    "sensor": {"rate": {"kind": "difference"}},
     "reference": {"kind": "sine", "amplitude_deg": 30.0, "frequency_hz": 0.25},
     "tuning": {"kp": 150.0, "kd": 15.0, "fuzzy_gain": 10.0, "e_range_deg": 2.0, "e_dot_range_deg_s": 10.0},
     "controllers": [{"name": "PD", "type": "pd"}],

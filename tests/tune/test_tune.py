@@ -26,7 +26,7 @@ BASE = {
     "name": "tiny",
     "robots": ["parallel"],
     "sim": {"duration": 1.5, "delay_ticks": 1},
-    "sensor": {"rate_filter_hz": 10.0},
+    "sensor": {"rate": {"kind": "lowpass", "cutoff_hz": 10.0}},
     "reference": {"kind": "sine", "amplitude_deg": 30.0, "frequency_hz": 0.5},
     "tuning": {
         "kp": 150.0,
