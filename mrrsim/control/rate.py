@@ -69,8 +69,15 @@ class RateFilter:
         return out
 
     def noise_gain(self) -> float:
-        """Var(q̇̂)/σ² for white angle noise of variance σ², 1/s²: D² + C·P·Cᵀ with P = A·P·Aᵀ + B·Bᵀ."""
-        p = scipy.linalg.solve_discrete_lyapunov(self.a, np.outer(self.b, self.b))
+        """Var(q̇̂)/σ² for white angle noise of variance σ², 1/s²: D² + C·P·Cᵀ with P = A·P·Aᵀ + B·Bᵀ,
+        summed by doubling (P₂ₙ = Pₙ + Aⁿ·Pₙ·Aⁿᵀ: 2⁶⁰ terms at most), which, unlike a Lyapunov
+        solver, stays exact when A's entries span many orders of magnitude (a Kalman filter's)."""
+        p, power = np.outer(self.b, self.b), self.a.copy()
+        for _ in range(60):
+            p = p + power @ p @ power.T
+            power = power @ power
+            if not np.any(np.abs(power) > 1e-300):
+                break
         return float(self.d**2 + self.c @ p @ self.c)
 
     def tail_gain(self) -> float:
@@ -128,20 +135,21 @@ def kalman(period: float, measurement_std: float, process_std: float, order: int
     ``measurement_std`` (rad). x is the updated estimate; q̇̂ its rate.
 
     F = exp of the integrator chain over T, Q = σ_w²·g·gᵀ with g = (Tⁿ/n!, …, T), R = σ_v²;
-    K from the discrete Riccati equation; then x_{k+1} = (I − KH)F·x_k + K·q_k."""
+    K from the discrete Riccati equation; then x_{k+1} = (I − KH)F·x_k + K·q_k. The Riccati
+    equation is solved in units of T (x̃_i = x_i·Tⁱ, so that F has no T in it), where it stays
+    well conditioned for a 100 Hz loop on a 409600-count encoder."""
     if not (measurement_std > 0 and process_std > 0):
         raise ValueError(f"a Kalman rate filter needs noise stds > 0, got {measurement_std}, {process_std}")
-    t = period
-    f = np.array(
-        [[t ** (j - i) / math.factorial(j - i) if j >= i else 0.0 for j in range(order)] for i in range(order)]
-    )
-    g = np.array([t ** (order - i) / math.factorial(order - i) for i in range(order)])
+    f = np.array([[1.0 / math.factorial(j - i) if j >= i else 0.0 for j in range(order)] for i in range(order)])
+    g = np.array([1.0 / math.factorial(order - i) for i in range(order)])
     h = np.zeros((1, order))
     h[0, 0] = 1.0
-    q = process_std**2 * np.outer(g, g)
+    q = (process_std * period**order) ** 2 * np.outer(g, g)
     predicted = scipy.linalg.solve_discrete_are(f.T, h.T, q, np.array([[measurement_std**2]]))
-    gain = predicted @ h.T / (h @ predicted @ h.T + measurement_std**2)
-    a = (np.eye(order) - gain @ h) @ f
+    scaled_gain = predicted @ h.T / (h @ predicted @ h.T + measurement_std**2)
+    scale = period ** np.arange(order)  # x_i = x̃_i / Tⁱ
+    gain = scaled_gain / scale[:, None]
+    a = (np.eye(order) - scaled_gain @ h) @ f * scale[None, :] / scale[:, None]
     start_q, start_rate = np.eye(order)[0], np.eye(order)[1]
     return _filter(period, a, gain[:, 0], a[1], gain[1, 0], start_q, start_rate)
 
