@@ -8,6 +8,7 @@ at the torn tail, saying where and why; mrrsim's reader and ``mrrsim recover`` b
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 from typing import Iterator
 
@@ -37,7 +38,7 @@ class McapStream:
                     record = next(reader)
                 except StopIteration:
                     break
-                except (McapError, ValueError, EOFError) as err:
+                except (McapError, ValueError, EOFError, struct.error) as err:  # struct: cut inside a record
                     detail = str(err) or type(err).__name__
                     if not started:
                         raise ValueError(f"{self.path}: not an MCAP file ({detail})") from None

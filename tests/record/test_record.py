@@ -256,6 +256,34 @@ def test_every_json_channel_passes_foxglove_rules_and_the_readme_paths_name_numb
         assert isinstance(resolve(path, first), float), path
 
 
+def test_a_recording_cut_at_any_byte_of_a_chunk_and_its_indexes_reads_to_the_cut(recorded, tmp_path):
+    """Cut at every byte from just before the first chunk's end through its message indexes (where
+    a disk that fills mid-write leaves a file): the stream reader yields the whole records before
+    the cut and says where it was torn, never an error; ``mrrsim recover`` rewrites a few of them."""
+    from mrrsim.record.mcap_stream import McapStream
+    from mrrsim.record.recover import recover_mcap
+
+    _, results, directory = recorded
+    path = Path(f"{recording_stem(directory, results[0].robot, results[0].controller)}.mcap")
+    data = path.read_bytes()
+    with path.open("rb") as stream:
+        first = min(make_reader(stream).get_summary().chunk_indexes, key=lambda c: c.chunk_start_offset)
+    end = first.chunk_start_offset + first.chunk_length
+    cuts = range(end - 16, end + first.message_index_length + 16)
+    for cut in cuts:
+        torn = tmp_path / "torn.mcap"
+        torn.write_bytes(data[:cut])
+        reader = McapStream(torn)
+        records = list(reader)
+        assert records and reader.torn and not reader.intact, cut
+    for cut in cuts[:: max(1, len(cuts) // 4)]:
+        torn = tmp_path / f"recover{cut}.mcap"
+        torn.write_bytes(data[:cut])
+        recover_mcap(torn)
+        with torn.open("rb") as stream:
+            assert make_reader(stream).get_summary() is not None
+
+
 def test_the_foxglove_layout_plots_recorded_numbers_per_joint_and_the_3d_panel_the_robot(recorded):
     """The run directory's foxglove_layout.json (also shipped as docs/foxglove_layout.json): each
     panel in its tree once; every Plot path valid Foxglove syntax naming a number in the IT2 varying
