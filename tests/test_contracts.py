@@ -255,13 +255,24 @@ CONTRACTS = {
 @pytest.mark.parametrize("name", list(RATE_ESTIMATORS))
 def test_every_rate_estimator_is_stable_and_recovers_a_constant_rate(name):
     """Each estimator's example, validated by its model and built at T = 10 ms for 0.01° of angle
-    noise, runs in the controller's kernel: its first tick returns the assumed rate, its state
-    matrix is stable, a still joint reads 0 and a joint turning at 0.3 rad/s reads 0.3 rad/s once
-    the start has died out (the angles' own slope, not the estimator's arithmetic)."""
+    noise: its state matrix is stable; in the controller's kernel its first tick returns the
+    assumed rate, a still joint reads 0 and a joint turning at 0.3 rad/s reads 0.3 rad/s once the
+    start has died out (the angles' own slope). A model-based one (its estimate made in the loop)
+    instead runs 2 s of the paper suite on the parallel robot, within 0.02 rad/s RMS of the
+    simulator's true rate after the first second."""
     entry = RATE_ESTIMATORS[name]
     config = validate_rate(entry.example)
     rate = rate_filter(config, 0.01, np.radians(0.01))
     assert max(abs(np.linalg.eigvals(rate.a))) < 1
+    if entry.model_based:
+        experiment = load_experiment(
+            configs_dir() / "paper.yaml", ["sim.duration=2", "robots=[parallel]", f"sensor.rate={entry.example}"]
+        )
+        for result in run_suite(experiment, progress=False):
+            after = result.trace.t >= 1.0
+            error = result.trace.controller["qd_est"][after] - result.trace.qd[after]
+            assert np.sqrt(np.mean(error**2)) < 0.02, result.controller
+        return
     for slope in (0.0, 0.3):
         controller = TrackingController(PD(0.0, 0.0), sine(0.0, 0.05, 1), 0.01, rate)
         controller.reset(np.array([0.2]))

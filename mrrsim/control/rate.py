@@ -187,7 +187,32 @@ class KalmanRate(Strict):
     )
 
 
-RateConfig = DifferenceRate | LowpassRate | KalmanRate
+class ObserverRate(Strict):
+    """The model-based observer (:mod:`mrrsim.sim.observer`): the robot's dynamics predict each
+    tick from the applied torque, the encoder corrects with the α–β gains of ``process_std``."""
+
+    kind: Literal["observer"] = Field("observer", description="the estimator (mrrsim.control.RATE_ESTIMATORS)")
+    process_std: float = Field(
+        gt=0, description="std of the model's error as a piecewise-constant acceleration, rad/s² (sets the gains)"
+    )
+    measurement_std_deg: float | None = Field(
+        None, gt=0, description="the angle's noise std, deg; null: the encoder's (noise_std_deg and Δ/√12)"
+    )
+
+    def gains(self, period: float, measurement_std: float) -> tuple[float, float]:
+        """(L_q, L_v): the steady-state α–β Kalman gains (1, 1/s) the observer corrects with."""
+        std = measurement_std if self.measurement_std_deg is None else math.radians(self.measurement_std_deg)
+        gain = kalman(period, std, self.process_std, 2).b
+        return float(gain[0]), float(gain[1])
+
+
+def passthrough(period: float) -> RateFilter:
+    """q̇̂ = x₀, the estimate handed in before each tick (by the loop's observer); a reset starts x₀
+    at the assumed rate."""
+    return _filter(period, [[0.0]], [0.0], [1.0], 0.0, [0.0], [1.0])
+
+
+RateConfig = DifferenceRate | LowpassRate | KalmanRate | ObserverRate
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,18 +224,24 @@ class RateEstimatorType:
     config: type[Strict]
     build: Callable[[Any, float, float], RateFilter]
     example: dict[str, Any]
+    model_based: bool = False
+    """The estimate comes from the loop's observer (``config.gains``), which the filter passes on."""
 
 
 RATE_ESTIMATORS: Registry[RateEstimatorType] = Registry("rate estimator")
 
 
 def register_rate_estimator(
-    name: str, config: type[Strict], build: Callable[[Any, float, float], RateFilter], example: dict[str, Any]
+    name: str,
+    config: type[Strict],
+    build: Callable[[Any, float, float], RateFilter],
+    example: dict[str, Any],
+    model_based: bool = False,
 ) -> RateEstimatorType:
     """Register estimator ``name``; ``config.kind`` must be ``Literal[name]``."""
     if typing.get_args(config.model_fields["kind"].annotation) != (name,):
         raise ValueError(f"rate estimator {name!r}: {config.__name__}.kind must be Literal[{name!r}]")
-    return RATE_ESTIMATORS.register(name, RateEstimatorType(name, config, build, example))
+    return RATE_ESTIMATORS.register(name, RateEstimatorType(name, config, build, example, model_based))
 
 
 def validate_rate(value: Any) -> Strict:
@@ -244,4 +275,11 @@ register_rate_estimator(
 )
 register_rate_estimator(
     "kalman", KalmanRate, _kalman, {"kind": "kalman", "model": "constant_acceleration", "process_std": 10.0}
+)
+register_rate_estimator(
+    "observer",
+    ObserverRate,
+    lambda config, period, std: passthrough(period),
+    {"kind": "observer", "process_std": 10.0},
+    model_based=True,
 )

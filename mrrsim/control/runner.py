@@ -79,12 +79,17 @@ class Runner:
             **{k: space.view(k) for k in ("e", "e_dot", "qd_est", "tau")},
         }
         self._state = tuple(space.view(k) for k in ("q", "qd_est", "qd_d_rows"))
+        self._rate_input = space.view("state")[..., 0] if rate is not None else None
         whole = len(members) == 1 and members[0].slice == slice(0, batch)
         self.parts: Parts = _Single(members[0]) if whole else StackedParts(batch, members)
 
-    def step(self, t: float, q: FloatArray, mode: int = ck.TRACKED) -> FloatArray:
+    def step(self, t: float, q: FloatArray, mode: int = ck.TRACKED, rate: FloatArray | None = None) -> FloatArray:
         """τ (a view of :attr:`tau`) for measured angles q (B, J) at time t (``mode`` GIVEN: the
-        errors and state already in place, as :meth:`call` puts them)."""
+        errors and state already in place, as :meth:`call` puts them); ``rate`` (B, J), an
+        estimate made outside (the loop's observer), becomes the rate filter's first state, which
+        the ``observer`` estimator passes through."""
+        if rate is not None:
+            self._rate_input[:] = rate
         if self._given is not None and mode == ck.TRACKED:
             self._given[0][:], self._given[1][:] = self.reference(t)
         if not q.flags.c_contiguous:

@@ -60,15 +60,16 @@ class TrackingController:
         self.runner = Runner(members_of(self.law, q.shape[0]), *q.shape, self.reference, self.rate, initial)
         self.own, self.parts = self.runner.own, self.runner.parts
 
-    def step(self, t: float, q_measured: ArrayLike) -> FloatArray:
-        """Joint-side torque for angles measured at time ``t``."""
+    def step(self, t: float, q_measured: ArrayLike, rate: FloatArray | None = None) -> FloatArray:
+        """Joint-side torque for angles measured at time ``t``; ``rate``, the rates (B, J) an
+        observer outside estimated, for the ``observer`` estimator to pass on."""
         if isinstance(q_measured, np.ndarray) and q_measured.dtype == np.float64 and 1 <= q_measured.ndim <= 2:
             q = q_measured if q_measured.ndim == 2 else q_measured[None]
         else:
             q = np.atleast_2d(np.asarray(q_measured, dtype=float))
         if self.runner is None:
             raise RuntimeError("call reset() before the first step")
-        tau = self.runner.step(t, q)
+        tau = self.runner.step(t, q, rate=rate)
         return tau[0].copy() if self._single else tau.copy()
 
     @property

@@ -31,7 +31,7 @@ from mrrsim.control import (
 )
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
-from mrrsim.control.rate import rate_filter
+from mrrsim.control.rate import RATE_ESTIMATORS, rate_filter
 from mrrsim.robot import ROBOT, FileRobot, RobotDescription, build
 from mrrsim.sim import Encoder, Run
 
@@ -95,6 +95,14 @@ def sensing(config: ExperimentConfig) -> Sensing:
         None if counts is None else 2 * math.pi / counts,
         rate_filter(config.sensor.rate, period, config.sensor.measurement_std()),
     )
+
+
+def observer_gains(config: ExperimentConfig) -> tuple[float, float] | None:
+    """The gains of the run's model-based rate observer (``sensor.rate`` of a model-based kind), or None."""
+    rate = config.sensor.rate
+    if not RATE_ESTIMATORS.resolve(rate.kind).model_based:
+        return None
+    return rate.gains(config.sim.control_period, config.sensor.measurement_std())
 
 
 def controller_row(config: ExperimentConfig, cfg: Controller, n_joints: int) -> ControllerRow:
@@ -172,6 +180,7 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
             noise = sensing(config).noise_std
             encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))
             events = tuple(config.disturbances), tuple(config.payload_changes)
-            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events)
+            gains = observer_gains(config)
+            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events, observer_gains=gains)
             out.append(PlannedRun(run, p, r, c))
     return out

@@ -34,17 +34,23 @@ class ControllerGroups:
             q0, qd0 = controller.reference(0.0)
             qpos[rows, qadr], qvel[rows, dadr] = q0, qd0
 
-    def reset(self, q: np.ndarray) -> None:
-        """Reset each controller on the angles its encoders measure at t = 0."""
+    def reset(self, q: np.ndarray, observer=None) -> None:
+        """Reset each controller on the angles its encoders measure at t = 0, and the
+        ``observer`` (:class:`~mrrsim.sim.observer.RateObserver`, if any) of its runs there."""
         for controller, rows, sense in zip(self.controllers, self.members, self.sensors):
-            controller.reset(sense(q[rows]))
+            q_meas = sense(q[rows])
+            controller.reset(q_meas)
+            if observer is not None and observer.observes(rows):
+                observer.start(rows, np.broadcast_to(controller.reference(0.0)[1], q_meas.shape))
 
-    def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record) -> None:
-        """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``;
-        ``record(g, k, rows, q_meas, controller)`` receives what each group measured and computed."""
+    def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record, observer=None) -> None:
+        """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``, a group
+        of observed runs given the ``observer``'s rates; ``record(g, k, rows, q_meas, controller)``
+        receives what each group measured and computed."""
         for g, (controller, rows, sense) in enumerate(zip(self.controllers, self.members, self.sensors)):
             q_meas = sense(q[rows])
-            commands[rows] = controller.step(t, q_meas)
+            rate = observer.correct(rows, q_meas) if observer is not None and observer.observes(rows) else None
+            commands[rows] = controller.step(t, q_meas, rate)
             record(g, k, rows, q_meas, controller)
 
     def row_parts(self, run: int) -> frozenset[str] | None:

@@ -39,6 +39,7 @@ from mrrsim.sim.buffers import BlockStream, KeptTraces, TraceBuffers
 from mrrsim.sim.events import PlantEvents
 from mrrsim.sim.groups import ControllerGroups
 from mrrsim.sim.health import HealthCheck
+from mrrsim.sim.observer import RateObserver
 from mrrsim.sim.sensors import Encoder
 from mrrsim.sim.trace import Trace
 
@@ -57,6 +58,9 @@ class Run:
     rng: np.random.Generator
     disturbances: tuple[DisturbanceConfig, ...] = ()
     payload_changes: tuple[PayloadChangeConfig, ...] = ()
+    observer_gains: tuple[float, float] | None = None
+    """(L_q, L_v): the run's rate comes from a model-based observer (:mod:`mrrsim.sim.observer`)
+    on a copy of its model, corrected with these gains; None: the controller estimates it."""
 
 
 def simulate(
@@ -148,7 +152,14 @@ class _Loop:
         self.groups = ControllerGroups(runs)
         self.groups.start(self.qpos, self.qvel, self.qadr, self.dadr)
         self.batch.forward()
-        self.groups.reset(self.qpos[:, self.qadr])
+        observed = np.array([i for i, run in enumerate(runs) if run.observer_gains is not None], dtype=np.intp)
+        self.observer = None
+        if observed.size:  # copies of the models as they start, before any payload change
+            gains = np.array([runs[i].observer_gains for i in observed])
+            self.observer = RateObserver(
+                observed, len(runs), [models[i] for i in observed], gains, settings.substeps, self.qadr, self.dadr
+            )
+        self.groups.reset(self.qpos[:, self.qadr], self.observer)
         self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)
         self.events = PlantEvents(runs, self.batch, models, robot, qfrc, self.dadr)
         self.health = HealthCheck(settings, robot)
@@ -164,7 +175,7 @@ class _Loop:
             if not self.ids.size:
                 return False
         commands = self.actuator.slot(k)
-        self.groups.step(k, k * self.period, q, commands, buffers.group_tick)
+        self.groups.step(k, k * self.period, q, commands, buffers.group_tick, self.observer)
         self.events.advance(k * self.period, self.ids)
         bad = self.health.bad_commands(commands, buffers.active)
         if bad is not None and bad.any():
@@ -173,6 +184,8 @@ class _Loop:
             if not self.ids.size:
                 return False
         tau = self.actuator.apply(k)
+        if self.observer is not None:
+            self.observer.predict(self.actuator.ctrl[self.observer.rows])
         buffers.plant_tick(k, q, qd, commands, tau, self.events.apply())
         return True
 
