@@ -3,7 +3,7 @@
     python scripts/soak.py [--set KEY=VALUE ...] [--out DIR] [--workers N]
 
 Writes, beside the sweep's own files in DIR (default logs/sweeps/soak): ``soak.md`` (every run's
-three checks, mrrsim.analysis.soak), ``soak_intervals.csv`` (MSE, RMS torque and max |Θ − Θ₀|
+four checks, mrrsim.analysis.soak), ``soak_intervals.csv`` (MSE, RMS torque and max |Θ − Θ₀|
 per interval, run and joint) and ``drift_<point>_<robot>.png`` (the drift curves). Prints the
 checks and exits 1 if any run fails one.
 """

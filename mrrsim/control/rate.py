@@ -16,7 +16,11 @@ registry (:data:`RATE_ESTIMATORS`), chosen by ``sensor.rate`` in a config:
 - ``kalman``: the steady-state Kalman filter of a constant-velocity (α–β) or constant-acceleration
   (α–β–γ) model of each joint, its process noise piecewise constant over a tick (Bar-Shalom, Li &
   Kirubarajan, *Estimation with Applications to Tracking and Navigation*, 2001, §6.3.2–6.3.3), its
-  measurement noise the encoder's (noise std and quantisation step Δ, variance σ² + Δ²/12).
+  measurement noise the encoder's (noise std and quantisation step Δ, variance σ² + Δ²/12);
+- ``observer``: the robot's own model predicts each tick, the encoder corrects it with a Kalman
+  filter's gains, optionally with a held unmodelled acceleration as a third state (the loop's
+  :mod:`mrrsim.sim.observer`; the kernel passes its estimate through, and its answer to noise
+  is its correction filter's: :attr:`RateFilter.noise`). ``configs/paper.yaml``'s choice.
 
 :meth:`RateFilter.noise_gain`, :meth:`RateFilter.delay` and :meth:`RateFilter.ramp_lag` give
 each estimator's noise and lag in closed form.
@@ -54,6 +58,9 @@ class RateFilter:
     d: float
     start_q: FloatArray
     start_rate: FloatArray
+    noise: RateFilter | None = None
+    """The linear filter whose answer to angle noise the estimate shares, where this one, which
+    the kernel runs, does not show it (the observer's correction); None: this filter."""
 
     def coefficients(self) -> FloatArray:
         """A, B, C, D, s_q, s_v flattened (22 floats), as the kernel reads them."""
@@ -189,27 +196,41 @@ class KalmanRate(Strict):
 
 class ObserverRate(Strict):
     """The model-based observer (:mod:`mrrsim.sim.observer`): the robot's dynamics predict each
-    tick from the applied torque, the encoder corrects with the α–β gains of ``process_std``."""
+    tick from the applied torque, the encoder corrects with the steady-state Kalman gains of
+    ``process_std``; with ``disturbance: acceleration`` it also estimates a held acceleration the
+    model lacks (an unmodelled payload or friction), as the α–β–γ filter's third state."""
 
     kind: Literal["observer"] = Field("observer", description="the estimator (mrrsim.control.RATE_ESTIMATORS)")
+    disturbance: Literal["none", "acceleration"] = Field(
+        "none",
+        description="none: the model's error is white (α–β gains); acceleration: a held unmodelled "
+        "acceleration per joint, estimated as a third state (α–β–γ gains)",
+    )
     process_std: float = Field(
-        gt=0, description="std of the model's error as a piecewise-constant acceleration, rad/s² (sets the gains)"
+        gt=0,
+        description="std of the model's error: a piecewise-constant acceleration (disturbance none, "
+        "rad/s²) or the piecewise-constant rate of change of the held acceleration (acceleration, rad/s³)",
     )
     measurement_std_deg: float | None = Field(
         None, gt=0, description="the angle's noise std, deg; null: the encoder's (noise_std_deg and Δ/√12)"
     )
 
-    def gains(self, period: float, measurement_std: float) -> tuple[float, float]:
-        """(L_q, L_v): the steady-state α–β Kalman gains (1, 1/s) the observer corrects with."""
+    def correction(self, period: float, measurement_std: float) -> RateFilter:
+        """The Kalman filter (:func:`kalman`, order 2, or 3 with the disturbance) whose gains the
+        observer corrects with; its answer to angle noise is the observer's, about the model."""
         std = measurement_std if self.measurement_std_deg is None else math.radians(self.measurement_std_deg)
-        gain = kalman(period, std, self.process_std, 2).b
-        return float(gain[0]), float(gain[1])
+        return kalman(period, std, self.process_std, 3 if self.disturbance == "acceleration" else 2)
+
+    def gains(self, period: float, measurement_std: float) -> tuple[float, float, float]:
+        """(L_q, L_v, L_a): the correction's gains (1, 1/s, 1/s²; L_a = 0 without the disturbance)."""
+        gain = self.correction(period, measurement_std).b
+        return float(gain[0]), float(gain[1]), float(gain[2])
 
 
-def passthrough(period: float) -> RateFilter:
-    """q̇̂ = x₀, the estimate handed in before each tick (by the loop's observer); a reset starts x₀
-    at the assumed rate."""
-    return _filter(period, [[0.0]], [0.0], [1.0], 0.0, [0.0], [1.0])
+def passthrough(period: float, noise: RateFilter | None = None) -> RateFilter:
+    """q̇̂ = x₀, the estimate handed in before each tick (by the loop's observer), which answers
+    angle noise as ``noise`` does; a reset starts x₀ at the assumed rate."""
+    return dataclasses.replace(_filter(period, [[0.0]], [0.0], [1.0], 0.0, [0.0], [1.0]), noise=noise)
 
 
 RateConfig = DifferenceRate | LowpassRate | KalmanRate | ObserverRate
@@ -279,7 +300,7 @@ register_rate_estimator(
 register_rate_estimator(
     "observer",
     ObserverRate,
-    lambda config, period, std: passthrough(period),
-    {"kind": "observer", "process_std": 10.0},
+    lambda config, period, std: passthrough(period, config.correction(period, std)),
+    {"kind": "observer", "disturbance": "acceleration", "process_std": 3.0},
     model_based=True,
 )

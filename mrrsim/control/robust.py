@@ -147,8 +147,9 @@ def noise_band(
 
     The angle error is the noise (std ``noise_std``, rad) plus the quantization of
     ``resolution`` (uniform, std res/√12), taken as white with variance σ². The rate estimate
-    (:class:`~mrrsim.control.rate.RateFilter`) answers a noise sample nₖ with h₀ = D at once and
-    h_i later (:meth:`~mrrsim.control.rate.RateFilter.impulse`). With e_n = e/e_scale and
+    (:class:`~mrrsim.control.rate.RateFilter`, or its ``noise`` filter: the observer's correction)
+    answers a noise sample nₖ with h₀ = D at once and h_i later
+    (:meth:`~mrrsim.control.rate.RateFilter.impulse`). With e_n = e/e_scale and
     ė_n = ė/e_dot_scale, r's coefficient on nₖ is c₀ = h₀/e_dot_scale + Λ/e_scale, so that
 
         Var r = σ²·[c₀² + Σ_{i≥1} h_i² / e_dot_scale²],
@@ -158,5 +159,6 @@ def noise_band(
     ė_n to [−1, 1] is ignored (it only lowers the variance).
     """
     variance = noise_std**2 + (0.0 if resolution is None else resolution**2 / 12.0)
-    c0 = rate.d / e_dot_scale + lam / e_scale
-    return math.sqrt(variance * (c0**2 + rate.tail_gain() / e_dot_scale**2))
+    noise = rate.noise or rate
+    c0 = noise.d / e_dot_scale + lam / e_scale
+    return math.sqrt(variance * (c0**2 + noise.tail_gain() / e_dot_scale**2))

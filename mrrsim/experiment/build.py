@@ -97,7 +97,7 @@ def sensing(config: ExperimentConfig) -> Sensing:
     )
 
 
-def observer_gains(config: ExperimentConfig) -> tuple[float, float] | None:
+def observer_gains(config: ExperimentConfig) -> tuple[float, float, float] | None:
     """The gains of the run's model-based rate observer (``sensor.rate`` of a model-based kind), or None."""
     rate = config.sensor.rate
     if not RATE_ESTIMATORS.resolve(rate.kind).model_based:

@@ -58,8 +58,8 @@ class Run:
     rng: np.random.Generator
     disturbances: tuple[DisturbanceConfig, ...] = ()
     payload_changes: tuple[PayloadChangeConfig, ...] = ()
-    observer_gains: tuple[float, float] | None = None
-    """(L_q, L_v): the run's rate comes from a model-based observer (:mod:`mrrsim.sim.observer`)
+    observer_gains: tuple[float, float, float] | None = None
+    """(L_q, L_v, L_a): the run's rate comes from a model-based observer (:mod:`mrrsim.sim.observer`)
     on a copy of its model, corrected with these gains; None: the controller estimates it."""
 
 

@@ -153,12 +153,23 @@ def test_noise_band_matches_a_monte_carlo_run_of_the_rate_estimator(name):
     assert np.std(q_dot[1000:]) == pytest.approx(math.sqrt(variance * rate.noise_gain()), rel=0.01)
 
 
-def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
+SIGMA_MC = math.hypot(math.radians(0.01), 2 * math.pi / 409600 / math.sqrt(12))
+
+
+@pytest.mark.parametrize(
+    "rate, noise_filter",
+    [
+        ("{kind: lowpass, cutoff_hz: 20}", lowpass(0.01, 20.0)),
+        # the observer's estimate answers angle noise as its correction's α–β–γ filter does
+        ("{kind: observer, disturbance: acceleration, process_std: 3.0}", kalman(0.01, SIGMA_MC, 3.0, 3)),
+    ],
+)
+def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor(rate, noise_filter):
     config = load_experiment(
         configs_dir() / "paper.yaml",
         [
             "sensor.noise_std_deg=0.01",
-            "sensor.rate.cutoff_hz=20",
+            f"sensor.rate={rate}",
             "baseline=V",
             "controllers=[{name: V, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9], robust: {kind: dead_zone}}]",
         ],
@@ -170,14 +181,14 @@ def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor():
         * noise_band(
             math.radians(0.01),
             2 * math.pi / 409600,
-            lowpass(0.01, 20.0),
+            noise_filter,
             math.radians(t.e_range_deg),
             math.radians(t.e_dot_range_deg_s),
             lam,
         )
         for lam in (1.0, 1.9)
     ]
-    np.testing.assert_allclose(law.dead_zone[0], expected, rtol=1e-12)
+    np.testing.assert_allclose(law.dead_zone[0], expected, rtol=1e-9)  # the Riccati solution's rounding
 
 
 def test_sigma_modification_with_a_dead_zone_step_by_hand():

@@ -4,8 +4,9 @@ A replay feeds a fresh observer only what a controller has, the measured angles 
 torques of a run, on a model built afresh: that it reproduces the loop's estimates exactly shows
 the loop's observer reads nothing of the plant's state (neither its qvel nor anything derived from
 it). On a run with the encoder's quantisation and no noise, its RMS error against the simulator's
-true q̇ is at most half the backward difference's; under model mismatch it stays bounded, and the
-errors are printed beside the filters'.
+true q̇ is at most half the backward difference's; its noise is its correction's, which sizes the
+dead zone; under model mismatch it stays bounded, its disturbance state keeps its error below
+the filters', and the errors are printed beside theirs.
 """
 
 from __future__ import annotations
@@ -17,14 +18,15 @@ import numpy as np
 import pytest
 
 from mrrsim.config import load_experiment
-from mrrsim.control.rate import ObserverRate
+from mrrsim.control.rate import validate_rate
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.suite import plan
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.observer import RateObserver
 
-OBSERVER = {"kind": "observer", "process_std": 0.03}
+OBSERVER = {"kind": "observer", "disturbance": "acceleration", "process_std": 3.0}  # configs/paper.yaml's
+WITHOUT_DISTURBANCE = {"kind": "observer", "process_std": 0.03}
 
 
 def _suite(rate: dict, *extra: str, duration: float = 6.0):
@@ -47,10 +49,11 @@ def _rms_rate_error(trace) -> float:
     return float(np.sqrt(np.mean((trace.controller["qd_est"][after] - trace.qd[after]) ** 2)))
 
 
-def _replay(model: mujoco.MjModel, config, trace) -> np.ndarray:
-    """A fresh observer on ``model`` fed the run's measured angles and applied torques alone."""
+def _replay(model: mujoco.MjModel, config, trace, rate: dict | None = None) -> np.ndarray:
+    """A fresh observer on ``model`` (with the gains of ``rate``, else the run's) fed the run's
+    measured angles and applied torques alone."""
     robot = RobotReadout.from_model(model)
-    rate = config.sensor.rate
+    rate = config.sensor.rate if rate is None else validate_rate(rate)
     gains = np.array([rate.gains(config.sim.control_period, config.sensor.measurement_std())])
     model.opt.timestep = config.sim.physics_dt
     observer = RateObserver(np.array([0]), 1, [model], gains, config.sim.substeps, robot.qpos_adr, robot.dof_adr)
@@ -83,33 +86,53 @@ def test_on_a_quantised_run_the_observer_errs_at_most_half_as_much_as_the_differ
         assert error <= 0.5 * differenced[controller], (controller, error, differenced[controller])
 
 
+def test_the_observers_rate_noise_is_its_corrections_which_sizes_the_dead_zone():
+    """With the plant's own model, at 0.1° of encoder noise, the PD runs' rate error per joint is
+    the noise through the correction's α–β–γ filter (its closed-form noise gain, which
+    ``noise_band`` sizes the dead zone with) within 10 %."""
+    config, results = _suite(OBSERVER, "sensor.noise_std_deg=0.1", duration=20.0)
+    correction = config.sensor.rate.correction(config.sim.control_period, config.sensor.measurement_std())
+    expected = config.sensor.measurement_std() * np.sqrt(correction.noise_gain())
+    (pd,) = [r for r in results if r.controller == "PD"]
+    after = pd.trace.t >= 1.0
+    error = np.std(pd.trace.controller["qd_est"][after] - pd.trace.qd[after], axis=0)
+    np.testing.assert_allclose(error, expected, rtol=0.1)
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("friction", [0.7, 1.3])
-def test_under_model_mismatch_the_observer_stays_bounded(friction, capsys):
+def test_under_model_mismatch_the_observer_stays_bounded_and_errs_less_than_the_filters(friction, capsys):
     """The plant carries 10 kg from t = 0 where the observer's model has the payload's 6.8 kg, and
     the model's joint friction and damping are ×0.7 or ×1.3 the plant's: a replay of the run on
-    that model. The observer's estimate stays finite, its RMS error under 0.1 rad/s and not growing
-    (the last second's within 1.5× the run's); it is printed beside the difference's and the 10 Hz
-    low-pass's on the same run (theirs is the sensor's error, not a model's)."""
+    that model, at 0.01° of noise, over one period of the reference (20 s). The observer's
+    estimate stays finite, its RMS error not growing (over the period's second half, the mirror
+    image of the first, within 1.5× the first half's after its first second) and below the difference's and the 10 Hz low-pass's
+    on the same run (theirs is the sensor's error, not a model's); without its disturbance state
+    the unmodelled force shows as a rate bias, and its error is larger. All are printed."""
     change = "payload_changes=[{time: 0.0, mass: 10.0}]"
-    config, results = _suite(OBSERVER, change, "sensor.noise_std_deg=0.01")
+    noise = "sensor.noise_std_deg=0.01"
+    config, results = _suite(OBSERVER, change, noise, duration=20.0)
     model = _model(config)
     model.dof_frictionloss[:] *= friction
     model.dof_damping[:] *= friction
     filters = {
-        name: {r.controller: _rms_rate_error(r.trace) for r in _suite(rate, change, "sensor.noise_std_deg=0.01")[1]}
+        name: {r.controller: _rms_rate_error(r.trace) for r in _suite(rate, change, noise, duration=20.0)[1]}
         for name, rate in (("difference", {"kind": "difference"}), ("lowpass", {"kind": "lowpass", "cutoff_hz": 10.0}))
     }
     for result in results:
         trace = result.trace
-        replayed = _replay(model, config, trace)
-        after = trace.t >= 1.0
-        error = float(np.sqrt(np.mean((replayed[after] - trace.qd[after]) ** 2)))
-        last = trace.t >= trace.t[-1] - 1.0
-        late = float(np.sqrt(np.mean((replayed[last] - trace.qd[last]) ** 2)))
-        assert np.isfinite(replayed).all() and error < 0.1 and late <= 1.5 * error, (error, late)
+        after, first, second = trace.t >= 1.0, (trace.t >= 1.0) & (trace.t < 10.0), trace.t >= 10.0
+        errors = {}
+        for name, rate in (("observer", None), ("without disturbance", WITHOUT_DISTURBANCE)):
+            replayed = _replay(model, config, trace, rate)
+            assert np.isfinite(replayed).all()
+            errors[name] = float(np.sqrt(np.mean((replayed[after] - trace.qd[after]) ** 2)))
+            early, late = (float(np.sqrt(np.mean((replayed[h] - trace.qd[h]) ** 2))) for h in (first, second))
+            assert late <= 1.5 * early, (name, early, late)
+        errors |= {name: errors_of[result.controller] for name, errors_of in filters.items()}
         with capsys.disabled():
             print(
-                f"\n10 kg plant, 6.8 kg model, friction ×{friction}: {result.controller}: RMS rate error "
-                f"observer {np.degrees(error):.3f}, lowpass {np.degrees(filters['lowpass'][result.controller]):.3f}, "
-                f"difference {np.degrees(filters['difference'][result.controller]):.3f} deg/s"
+                f"\n10 kg plant, 6.8 kg model, friction ×{friction}: {result.controller}: RMS rate error (deg/s) "
+                + ", ".join(f"{name} {np.degrees(error):.3f}" for name, error in errors.items())
             )
+        assert errors["observer"] < min(errors["difference"], errors["lowpass"], errors["without disturbance"]), errors
