@@ -13,9 +13,15 @@
 # comparison rules of Sec. 4.4.1 cannot be bent per controller.
 #
 # Beyond the thesis, for runs longer and noisier than its 60 s (README, "Long noisy runs"):
-#   - the rate estimate is low-passed at 10 Hz, a tenth of the 100 Hz loop rate and four times the
-#     PD loop's bandwidth (about 2.3 Hz): at 0.01 deg of encoder noise it brings the fuzzy
-#     controllers' RMS torque from 3.1 to 2.5 N*m (PD: 2.4) and moves the noise-free MSEs by < 0.5 %;
+#   - the rate estimate comes from a model-based observer with a disturbance state (sensor.rate,
+#     README "Rate estimators"): the robot's own model predicts each tick from the applied torque,
+#     the encoder corrects it, and a held acceleration per joint takes up what the model lacks.
+#     sigma_j = 3 rad/s^3 of 1, 3, 10 and 30: the smallest worst rate error over the plant's model
+#     and a 10 kg payload the model lacks at 0, 0.01 and 0.1 deg, among those that on a quantised
+#     run err at most half the difference's. At 0.1 deg it brings every fuzzy controller's RMS
+#     torque within 1.1x PD's (the thesis's difference, and the 10 Hz low-pass this config had
+#     before: 2.6x and 2.9x). {kind: lowpass, cutoff_hz: 10.0} is the former choice;
+#     {kind: difference} the thesis's;
 #   - the varying controllers' gradient law has sigma-modification, sigma = 0.03 (Theta - Theta_0
 #     leaks at sigma/f = 0.003 /s), and a dead zone on r of three standard deviations of the
 #     noise the sensor puts on r (sized per run): without them Theta drifts without bound under
@@ -29,7 +35,7 @@ sim:
 sensor:
   encoder_counts_per_rev: 409600
   noise_std_deg: 0.0
-  rate: {kind: lowpass, cutoff_hz: 10.0}
+  rate: {kind: observer, disturbance: acceleration, process_std: 3.0}
 reference: {kind: sine, amplitude_deg: 90.0, frequency_hz: 0.05}
 tuning:
   kp: 150.0

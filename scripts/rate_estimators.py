@@ -3,17 +3,17 @@
     python scripts/rate_estimators.py [--duration 60] [--noise 0 0.01 0.1] [--out docs/rate-estimators.md]
 
 For each estimator (``ESTIMATORS``, the same parameters at every noise level; a Kalman filter's
-and the observer's measurement noise is the encoder's, σ² + Δ²/12; the observer's model is the
-plant's, so these rows are its best case: ``tests/sim/test_observer.py`` prints it under mismatch)
-and each level of encoder noise, the paper suite
-(``configs/paper.yaml``, both robots, the five controllers) runs once. Printed, and written as
-Markdown to ``--out``:
+and the observer's measurement noise is the encoder's, σ² + Δ²/12) and each level of encoder
+noise, the paper suite (``configs/paper.yaml``, both robots, the five controllers) runs once,
+with the plant's own model in the observer, and once more with a 10 kg payload from t = 0 that
+the observer's model lacks (6.8 kg; ``tests/sim/test_observer.py`` adds friction ±30 %). Printed,
+and written as Markdown to ``--out``:
 
 - the lag of the estimate of a sine's rate at 0.05 Hz (the reference) and 0.5 Hz, ms, from the
   estimator's frequency response (:meth:`mrrsim.control.rate.RateFilter.delay`, held to
   simulation in ``tests/control/test_rate.py``);
 - the RMS error of q̇̂ against the simulator's true q̇ after the first second, deg/s, on the PD
-  runs (max over robots and joints);
+  runs (max over robots and joints), without and with the unmodelled payload;
 - per controller, robot and joint: MSE (deg², (4.52)) and RMS applied torque (N·m);
 - the worst fuzzy/PD ratios of RMS torque and MSE over robots and joints (the soak criterion asks
   for torque ≤ 1.5× PD's with MSE ≤ PD's).
@@ -35,35 +35,61 @@ from mrrsim.resources import configs_dir
 
 ESTIMATORS = {
     "difference": {"kind": "difference"},
-    "lowpass 10 Hz (paper.yaml)": {"kind": "lowpass", "cutoff_hz": 10.0},
+    "lowpass 10 Hz": {"kind": "lowpass", "cutoff_hz": 10.0},
     "Kalman α–β, σ_a = 10 rad/s²": {"kind": "kalman", "model": "constant_velocity", "process_std": 10.0},
     "Kalman α–β–γ, σ_j = 1000 rad/s³": {"kind": "kalman", "model": "constant_acceleration", "process_std": 1000.0},
     "observer, σ_a = 0.03 rad/s²": {"kind": "observer", "process_std": 0.03},
+    **{
+        f"observer + disturbance, σ_j = {sigma:g} rad/s³{' (paper.yaml)' if sigma == 3 else ''}": {
+            "kind": "observer",
+            "disturbance": "acceleration",
+            "process_std": sigma,
+        }
+        for sigma in (1.0, 3.0, 10.0)
+    },
 }
+PAYLOAD = "payload_changes=[{time: 0.0, mass: 10.0}]"
 LAG_HZ = (0.05, 0.5)
 
 
-def measure(rate: dict, noise: float, duration: float) -> dict:
-    """One paper suite with estimator ``rate`` at ``noise`` deg: its lags, PD's rate error and
-    every run's MSE and RMS torque per joint (None for a run that failed)."""
-    config = load_experiment(
+def _config(rate: dict, noise: float, duration: float, *extra: str):
+    return load_experiment(
         configs_dir() / "paper.yaml",
-        [f"sim.duration={duration}", f"sensor.noise_std_deg={noise}", f"sensor.rate={json.dumps(rate)}"],
+        [f"sim.duration={duration}", f"sensor.noise_std_deg={noise}", f"sensor.rate={json.dumps(rate)}", *extra],
     )
-    estimator = rate_filter(config.sensor.rate, config.sim.control_period, config.sensor.measurement_std())
-    model_based = RATE_ESTIMATORS.resolve(config.sensor.rate.kind).model_based  # its lag is the model's, not a filter's
-    runs, rate_error = {}, []
-    for result in run_suite(config, progress=False):
-        if result.metrics is None:
-            runs[result.robot, result.controller] = None
-            continue
-        runs[result.robot, result.controller] = (result.metrics.mse_deg2, result.metrics.rms_torque)
+
+
+def _pd_rate_error(results) -> float:
+    """max over the PD runs and joints of the RMS of q̇̂ − q̇ after the first second, deg/s."""
+    errors = []
+    for result in results:
         if result.controller == "PD":
             trace, after = result.trace, result.trace.t >= 1.0
             error = trace.controller["qd_est"][after] - trace.qd[after]
-            rate_error.append(np.degrees(np.sqrt(np.mean(error**2, axis=0))).max())
+            errors.append(np.degrees(np.sqrt(np.mean(error**2, axis=0))).max())
+    return max(errors)
+
+
+def measure(rate: dict, noise: float, duration: float) -> dict:
+    """One paper suite with estimator ``rate`` at ``noise`` deg: its lags, PD's rate error (also
+    with the unmodelled payload) and every run's MSE and RMS torque per joint (None for a run
+    that failed)."""
+    config = _config(rate, noise, duration)
+    estimator = rate_filter(config.sensor.rate, config.sim.control_period, config.sensor.measurement_std())
+    model_based = RATE_ESTIMATORS.resolve(config.sensor.rate.kind).model_based  # its lag is the model's, not a filter's
+    results = run_suite(config, progress=False)
+    runs = {
+        (r.robot, r.controller): None if r.metrics is None else (r.metrics.mse_deg2, r.metrics.rms_torque)
+        for r in results
+    }
+    payload = run_suite(_config(rate, noise, duration, PAYLOAD), progress=False)
     lags = [float("nan") if model_based else 1e3 * estimator.delay(f) for f in LAG_HZ]
-    return {"lags": lags, "rate_error": max(rate_error), "runs": runs}
+    return {
+        "lags": lags,
+        "rate_error": _pd_rate_error(results),
+        "payload_rate_error": _pd_rate_error(payload),
+        "runs": runs,
+    }
 
 
 def worst_ratios(runs: dict) -> tuple[float, float]:
@@ -84,17 +110,24 @@ def markdown(results: dict, duration: float) -> str:
         "# Rate estimators on the paper suite",
         "",
         f"Generated by `python scripts/rate_estimators.py --duration {duration:g}` (Python {platform.python_version()}).",
-        "Lags from each estimator's frequency response (—: the observer, whose lag is its model's); rate error: RMS of",
-        "q̇̂ − q̇ after 1 s on the PD runs (max over",
-        "robots and joints); ratios: the worst fuzzy controller's RMS torque and MSE over PD's, same robot and joint.",
+        "Lags from each estimator's frequency response (—: the observer, whose estimate lags only by its",
+        "model's error); rate error: RMS of q̇̂ − q̇ after 1 s on the PD runs (max over robots and joints), with the",
+        "plant's model and with a 10 kg payload (from t = 0) that the observer's model lacks (6.8 kg);",
+        "ratios: the worst fuzzy controller's RMS torque and MSE over PD's, same robot and joint.",
         "",
-        "| estimator | noise (°) | lag 0.05 Hz (ms) | lag 0.5 Hz (ms) | rate error (°/s) | worst τ_rms / PD | worst MSE / PD |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        (
+            "| estimator | noise (°) | lag 0.05 Hz (ms) | lag 0.5 Hz (ms) | rate error (°/s) | rate error, 10 kg (°/s) "
+            "| worst τ_rms / PD | worst MSE / PD |"
+        ),
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for (name, noise), r in results.items():
         torque, mse = worst_ratios(r["runs"])
         lag_lo, lag_hi = ("—" if np.isnan(lag) else f"{lag:.1f}" for lag in r["lags"])
-        lines.append(f"| {name} | {noise:g} | {lag_lo} | {lag_hi} | {r['rate_error']:.2f} | {torque:.2f} | {mse:.2f} |")
+        lines.append(
+            f"| {name} | {noise:g} | {lag_lo} | {lag_hi} | {r['rate_error']:.2f} | {r['payload_rate_error']:.2f} "
+            f"| {torque:.2f} | {mse:.2f} |"
+        )
     lines += ["", "Per run: MSE (deg²) and RMS applied torque (N·m), joint 1 / joint 2.", ""]
     controllers = sorted(
         {c for r in results.values() for _, c in r["runs"]},
@@ -126,7 +159,8 @@ def main() -> None:
             results[name, noise] = measure(rate, noise, args.duration)
             torque, mse = worst_ratios(results[name, noise]["runs"])
             print(
-                f"{name:34s} {noise:5g}°  rate error {results[name, noise]['rate_error']:6.2f} °/s  "
+                f"{name:34s} {noise:5g}°  rate error {results[name, noise]['rate_error']:6.2f} °/s "
+                f"(10 kg: {results[name, noise]['payload_rate_error']:6.2f})  "
                 f"worst τ/PD {torque:5.2f}  worst MSE/PD {mse:5.2f}",
                 flush=True,
             )

@@ -1,5 +1,5 @@
-"""The CI regression on MSE: configs/paper.yaml over one period of its reference, against a
-committed golden file (tests/experiment/golden/paper_short.json), refreshed on purpose by
+"""The CI regression on MSE: configs/paper.yaml over one period of its reference, against
+committed golden files (tests/experiment/golden/, :data:`GOLDENS`), refreshed on purpose by
 scripts/update_golden.py."""
 
 from __future__ import annotations
@@ -31,6 +31,15 @@ ROUNDING_PROBES = [
 
 Cells = dict[str, dict[str, list[float]]]
 
+#: The golden files (in tests/experiment/golden/) and the overrides of configs/paper.yaml each
+#: holds: ``paper_short.json`` what the config runs; ``paper_short_lowpass.json`` the rate
+#: estimator it ran before the observer (the backward difference through the 10 Hz low-pass),
+#: its file unchanged since then.
+GOLDENS: dict[str, list[str]] = {
+    "paper_short.json": [],
+    "paper_short_lowpass.json": ["sensor.rate={kind: lowpass, cutoff_hz: 10.0}"],
+}
+
 
 def current_mse(overrides: Sequence[str] = ()) -> Cells:
     """robot -> controller -> MSE per joint (deg²) of the short paper suite, with ``overrides``."""
@@ -43,10 +52,10 @@ def current_mse(overrides: Sequence[str] = ()) -> Cells:
     return out
 
 
-def tolerances(mse: Cells) -> Cells:
+def tolerances(mse: Cells, overrides: Sequence[str] = ()) -> Cells:
     """Each cell's relative tolerance: max(FLOOR, SAFETY × its largest relative move under
-    :data:`ROUNDING_PROBES`), from one short suite per probe."""
-    moved = [current_mse([probe]) for probe in ROUNDING_PROBES]
+    :data:`ROUNDING_PROBES`), from one short suite with ``overrides`` per probe."""
+    moved = [current_mse([*overrides, probe]) for probe in ROUNDING_PROBES]
     return {
         robot: {
             name: [
@@ -98,11 +107,11 @@ def read_golden(path: Path) -> tuple[Cells, Cells]:
     return doc["mse_deg2"], doc["rtol"]
 
 
-def write_golden(path: Path, mse: Cells, rtol: Cells) -> None:
+def write_golden(path: Path, mse: Cells, rtol: Cells, overrides: Sequence[str] = ()) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
         "about": "MSE (deg²) of configs/paper.yaml with "
-        + ", ".join(OVERRIDES)
+        + ", ".join([*OVERRIDES, *overrides])
         + "; refresh with scripts/update_golden.py",
         "tolerance": f"per cell, relative: max({FLOOR:g}, {SAFETY:g} x the largest relative move of that MSE over "
         f"the short suite run with {', '.join(ROUNDING_PROBES)} (Kp and Kd one ulp up and down))",

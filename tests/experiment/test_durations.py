@@ -55,4 +55,4 @@ def test_reference_peaks_in_chunks_equal_sampling_every_tick(ref, chunk):
 
 def test_a_rate_filter_at_or_above_nyquist_is_refused():
     with pytest.raises(ConfigError, match=r"sensor.rate.cutoff_hz = 50 Hz is not below .* Nyquist"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate.cutoff_hz=50"])
+        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: 50}"])

@@ -7,11 +7,12 @@ from pathlib import Path
 import pytest
 
 from mrrsim.config import load_experiment
-from mrrsim.experiment.regression import FLOOR, current_mse, diff_table, differences, read_golden
+from mrrsim.experiment.regression import FLOOR, GOLDENS, current_mse, diff_table, differences, read_golden
 
 from mrrsim.resources import configs_dir
 
-GOLDEN = Path(__file__).parent / "golden" / "paper_short.json"
+DIRECTORY = Path(__file__).parent / "golden"
+GOLDEN = DIRECTORY / "paper_short.json"
 TUNING_KEYS = ["kp", "kd", "m", "n", "fuzzy_gain", "e_range_deg", "e_dot_range_deg_s", "adaptation_gain"]
 
 
@@ -20,11 +21,14 @@ def _moved(overrides: list[str]) -> list:
     return [r for r in differences(current_mse(overrides), golden, rtol) if not r[-1]]
 
 
-def test_paper_suite_mse_matches_golden():
-    """All ten runs of configs/paper.yaml over one period: each MSE (4.52) within its cell's measured
-    tolerance (the golden file says how it was measured)."""
-    golden, rtol = read_golden(GOLDEN)
-    rows = differences(current_mse(), golden, rtol)
+@pytest.mark.parametrize("name", list(GOLDENS))
+def test_paper_suite_mse_matches_golden(name):
+    """All ten runs of configs/paper.yaml over one period, with what configs/paper.yaml runs and
+    with the former 10 Hz low-pass rate estimate (whose file is unchanged since it was the
+    config's): each MSE (4.52) within its cell's measured tolerance (the golden file says how it
+    was measured)."""
+    golden, rtol = read_golden(DIRECTORY / name)
+    rows = differences(current_mse(GOLDENS[name]), golden, rtol)
     if any(not r[-1] for r in rows):
         pytest.fail("MSE moved beyond its cell's tolerance (refresh on purpose with scripts/update_golden.py):\n"
                     + diff_table(rows))  # fmt: skip
