@@ -177,6 +177,17 @@ class LowpassRate(Strict):
     cutoff_hz: float = Field(gt=0, description="the low-pass cutoff, Hz, below the control loop's Nyquist frequency")
 
 
+MEASUREMENT_STD_DEG = Field(
+    None, gt=0, description="the angle's noise std, deg; null: the encoder's (noise_std_deg and Δ/√12)"
+)
+
+
+def _measurement_std(config: Any, encoder_std: float) -> float:
+    """The angle noise std (rad) a Kalman estimator's gains are made for: its
+    ``measurement_std_deg``, else the encoder's ``encoder_std``."""
+    return encoder_std if config.measurement_std_deg is None else math.radians(config.measurement_std_deg)
+
+
 class KalmanRate(Strict):
     """The steady-state Kalman filter of each joint (α–β or α–β–γ)."""
 
@@ -189,9 +200,7 @@ class KalmanRate(Strict):
         description="std of the piecewise-constant acceleration (constant_velocity, rad/s²) or jerk "
         "(constant_acceleration, rad/s³) driving the model",
     )
-    measurement_std_deg: float | None = Field(
-        None, gt=0, description="the angle's noise std, deg; null: the encoder's (noise_std_deg and Δ/√12)"
-    )
+    measurement_std_deg: float | None = MEASUREMENT_STD_DEG
 
 
 class ObserverRate(Strict):
@@ -211,15 +220,13 @@ class ObserverRate(Strict):
         description="std of the model's error: a piecewise-constant acceleration (disturbance none, "
         "rad/s²) or the piecewise-constant rate of change of the held acceleration (acceleration, rad/s³)",
     )
-    measurement_std_deg: float | None = Field(
-        None, gt=0, description="the angle's noise std, deg; null: the encoder's (noise_std_deg and Δ/√12)"
-    )
+    measurement_std_deg: float | None = MEASUREMENT_STD_DEG
 
     def correction(self, period: float, measurement_std: float) -> RateFilter:
         """The Kalman filter (:func:`kalman`, order 2, or 3 with the disturbance) whose gains the
         observer corrects with; its answer to angle noise is the observer's, about the model."""
-        std = measurement_std if self.measurement_std_deg is None else math.radians(self.measurement_std_deg)
-        return kalman(period, std, self.process_std, 3 if self.disturbance == "acceleration" else 2)
+        order = 3 if self.disturbance == "acceleration" else 2
+        return kalman(period, _measurement_std(self, measurement_std), self.process_std, order)
 
     def gains(self, period: float, measurement_std: float) -> tuple[float, float, float]:
         """(L_q, L_v, L_a): the correction's gains (1, 1/s, 1/s²; L_a = 0 without the disturbance)."""
@@ -281,8 +288,8 @@ def rate_filter(config: Any, period: float, measurement_std: float) -> RateFilte
 
 
 def _kalman(config: KalmanRate, period: float, measurement_std: float) -> RateFilter:
-    std = measurement_std if config.measurement_std_deg is None else math.radians(config.measurement_std_deg)
-    return kalman(period, std, config.process_std, 2 if config.model == "constant_velocity" else 3)
+    order = 2 if config.model == "constant_velocity" else 3
+    return kalman(period, _measurement_std(config, measurement_std), config.process_std, order)
 
 
 register_rate_estimator(
