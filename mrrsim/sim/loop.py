@@ -139,9 +139,8 @@ class _Loop:
 
     def __init__(self, models: list[mujoco.MjModel], runs: list[Run], settings: SimConfig, threads, capacity: int):
         robot = RobotReadout.from_model(models[0])
-        self.batch = Batch(
-            models[0], len(runs), nthread=settings.threads if threads is None else threads, persistent=True
-        )
+        nthread = settings.threads if threads is None else threads
+        self.batch = Batch(models[0], len(runs), nthread=nthread, persistent=True)
         try:
             self.batch.set_models(models)
         except ValueError as err:
@@ -157,7 +156,14 @@ class _Loop:
         if observed.size:  # copies of the models as they start, before any payload change
             gains = np.array([runs[i].observer_gains for i in observed])
             self.observer = RateObserver(
-                observed, len(runs), [models[i] for i in observed], gains, settings.substeps, self.qadr, self.dadr
+                observed,
+                len(runs),
+                [models[i] for i in observed],
+                gains,
+                settings.substeps,
+                self.qadr,
+                self.dadr,
+                nthread,
             )
         self.groups.reset(self.qpos[:, self.qadr], self.observer)
         self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)

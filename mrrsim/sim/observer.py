@@ -41,8 +41,9 @@ FloatArray = NDArray[np.float64]
 class RateObserver:
     """The observer of ``rows`` of the loop's ``n_runs`` runs, on ``models`` (one per observed run, copied,
     at the plant's timestep), with gains ``gains`` (runs, 3): L_q (1), L_v (1/s) and L_a (1/s²), stepping
-    ``substeps`` physics steps a control period. ``qadr`` and ``dadr`` place the controlled
-    joints' angles and rates in the model's arrays."""
+    ``substeps`` physics steps a control period on ``nthread`` threads (0: every CPU; each run's
+    copy is stepped alone, so the count changes no result). ``qadr`` and ``dadr`` place the
+    controlled joints' angles and rates in the model's arrays."""
 
     def __init__(
         self,
@@ -53,12 +54,13 @@ class RateObserver:
         substeps: int,
         qadr,
         dadr,
+        nthread: int = 1,
     ) -> None:
         self.rows, self.substeps, self.qadr, self.dadr = np.asarray(rows), substeps, qadr, dadr
         models = [copy.copy(m) for m in models]
         for m in models:
             m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
-        self.batch = Batch(models[0], len(models), nthread=1, persistent=True)
+        self.batch = Batch(models[0], len(models), nthread=nthread, persistent=True)
         self.batch.set_models(models)
         self.qpos, self.qvel, self.ctrl = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl"))
         self.period = models[0].opt.timestep * substeps
