@@ -29,7 +29,6 @@ from mrrsim.config.robot import RobotEntry
 from mrrsim.control.rate import DifferenceRate, validate_rate
 from mrrsim.control.registry import validate_controller
 from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig
-from mrrsim.control.schema import Strict
 from mrrsim.control.schema import Strict as _Strict
 
 
@@ -122,10 +121,11 @@ class SensorConfig(_Strict):
         409600, gt=0, description="counts per output revolution (1024 lines × 4 × 100:1); null: no quantization"
     )
     noise_std_deg: float = Field(0.0, ge=0, description="Gaussian noise on the measured angle, deg")
-    rate: Annotated[SerializeAsAny[Strict], BeforeValidator(validate_rate)] = Field(
+    rate: Annotated[SerializeAsAny[_Strict], BeforeValidator(validate_rate)] = Field(
         default_factory=DifferenceRate,
         description="the rate estimator, by kind (mrrsim.control.RATE_ESTIMATORS): difference; lowpass with "
-        "cutoff_hz; kalman with model and process_std (configs/paper.yaml: lowpass at 10 Hz)",
+        "cutoff_hz; kalman with model and process_std; observer with disturbance and process_std "
+        "(configs/paper.yaml: the observer with its disturbance state)",
     )
 
     @model_validator(mode="before")
@@ -137,10 +137,14 @@ class SensorConfig(_Strict):
             raise ValueError(f"rate_filter_hz is replaced by sensor.rate: write rate: {new}")
         return data
 
+    def resolution(self) -> float | None:
+        """The encoder's count Δ, rad; None: no quantization."""
+        counts = self.encoder_counts_per_rev
+        return None if counts is None else 2 * math.pi / counts
+
     def measurement_std(self) -> float:
         """The std of the measured angle's error, rad: the noise and the quantisation step Δ/√12."""
-        counts = self.encoder_counts_per_rev
-        step = 0.0 if counts is None else 2 * math.pi / counts
+        step = self.resolution() or 0.0
         return math.sqrt(math.radians(self.noise_std_deg) ** 2 + step**2 / 12)
 
 

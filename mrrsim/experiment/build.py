@@ -88,12 +88,11 @@ def _tracking_key(config: ExperimentConfig) -> tuple[str, float, bytes]:
 
 def sensing(config: ExperimentConfig) -> Sensing:
     """What the runs of ``config`` measure with: its encoder, noise, control period and rate filter."""
-    counts = config.sensor.encoder_counts_per_rev
-    period = config.sim.control_period
+    sensor = config.sensor
     return Sensing(
-        math.radians(config.sensor.noise_std_deg),
-        None if counts is None else 2 * math.pi / counts,
-        rate_filter(config.sensor.rate, period, config.sensor.measurement_std()),
+        math.radians(sensor.noise_std_deg),
+        sensor.resolution(),
+        rate_filter(sensor.rate, config.sim.control_period, sensor.measurement_std()),
     )
 
 

@@ -36,20 +36,25 @@ class ControllerGroups:
 
     def reset(self, q: np.ndarray, observer=None) -> None:
         """Reset each controller on the angles its encoders measure at t = 0, and the
-        ``observer`` (:class:`~mrrsim.sim.observer.RateObserver`, if any) of its runs there."""
-        for controller, rows, sense in zip(self.controllers, self.members, self.sensors):
+        ``observer`` (:class:`~mrrsim.sim.observer.RateObserver`, if any) of its runs there: a
+        group's runs share one rate estimator, so they are all observed or none."""
+        self.observers = [
+            observer if observer is not None and observer.observes(rows) else None for rows in self.members
+        ]
+        for controller, rows, sense, own in zip(self.controllers, self.members, self.sensors, self.observers):
             q_meas = sense(q[rows])
             controller.reset(q_meas)
-            if observer is not None and observer.observes(rows):
-                observer.start(rows, np.broadcast_to(controller.reference(0.0)[1], q_meas.shape))
+            if own is not None:
+                own.start(rows, np.broadcast_to(controller.reference(0.0)[1], q_meas.shape))
 
-    def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record, observer=None) -> None:
+    def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record) -> None:
         """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``, a group
-        of observed runs given the ``observer``'s rates; ``record(g, k, rows, q_meas, controller)``
+        of observed runs given its observer's rates; ``record(g, k, rows, q_meas, controller)``
         receives what each group measured and computed."""
-        for g, (controller, rows, sense) in enumerate(zip(self.controllers, self.members, self.sensors)):
+        groups = zip(self.controllers, self.members, self.sensors, self.observers)
+        for g, (controller, rows, sense, own) in enumerate(groups):
             q_meas = sense(q[rows])
-            rate = observer.correct(rows, q_meas) if observer is not None and observer.observes(rows) else None
+            rate = None if own is None else own.correct(rows, q_meas)
             commands[rows] = controller.step(t, q_meas, rate)
             record(g, k, rows, q_meas, controller)
 

@@ -181,7 +181,7 @@ class _Loop:
             if not self.ids.size:
                 return False
         commands = self.actuator.slot(k)
-        self.groups.step(k, k * self.period, q, commands, buffers.group_tick, self.observer)
+        self.groups.step(k, k * self.period, q, commands, buffers.group_tick)
         self.events.advance(k * self.period, self.ids)
         bad = self.health.bad_commands(commands, buffers.active)
         if bad is not None and bad.any():
