@@ -29,6 +29,7 @@ each estimator's noise and lag in closed form.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import typing
 from typing import Any, Callable, Literal
@@ -115,9 +116,12 @@ def _filter(period: float, a, b, c, d: float, start_q, start_rate) -> RateFilter
     a = np.atleast_2d(np.asarray(a, dtype=float))
     padded[: a.shape[0], : a.shape[1]] = a
 
+    padded.flags.writeable = False  # a filter may be shared (kalman's are cached)
+
     def vector(v) -> FloatArray:
         out = np.zeros(STATES)
         out[: len(v)] = v
+        out.flags.writeable = False
         return out
 
     return RateFilter(period, padded, vector(b), vector(c), float(d), vector(start_q), vector(start_rate))
@@ -135,6 +139,7 @@ def lowpass(period: float, cutoff_hz: float) -> RateFilter:
     return _filter(period, [[0.0, 0.0], [-g, 1.0 - alpha]], [1.0, g], [-g, 1.0 - alpha], g, [1.0, 0.0], [0.0, 1.0])
 
 
+@functools.lru_cache(maxsize=256)
 def kalman(period: float, measurement_std: float, process_std: float, order: int = 2) -> RateFilter:
     """The steady-state Kalman filter of a joint as ``order`` integrators (2: position and rate,
     the α–β filter; 3: with acceleration, the α–β–γ filter) driven by a piecewise-constant highest
@@ -144,7 +149,8 @@ def kalman(period: float, measurement_std: float, process_std: float, order: int
     F = exp of the integrator chain over T, Q = σ_w²·g·gᵀ with g = (Tⁿ/n!, …, T), R = σ_v²;
     K from the discrete Riccati equation; then x_{k+1} = (I − KH)F·x_k + K·q_k. The Riccati
     equation is solved in units of T (x̃_i = x_i·Tⁱ, so that F has no T in it), where it stays
-    well conditioned for a 100 Hz loop on a 409600-count encoder."""
+    well conditioned for a 100 Hz loop on a 409600-count encoder. Solved once per arguments (a
+    suite's runs share their filter; the filter is frozen)."""
     if not (measurement_std > 0 and process_std > 0):
         raise ValueError(f"a Kalman rate filter needs noise stds > 0, got {measurement_std}, {process_std}")
     f = np.array([[1.0 / math.factorial(j - i) if j >= i else 0.0 for j in range(order)] for i in range(order)])
