@@ -101,12 +101,20 @@ class TraceBuffers:
         ]
         return "gather", plan, gather
 
-    def plant_tick(self, k: int, q, qd, commands, tau, tau_d) -> None:
-        """Tick k's true state, commanded and applied torques and disturbance."""
+    def plant_slots(self, k: int) -> tuple[np.ndarray, ...]:
+        """Tick k's rows (runs, J) of the true state q, q̇ and the commanded and applied torques, to be written."""
         r, slot = self.record, k % self.capacity
-        r["q"][slot], r["qd"][slot], r["tau_cmd"][slot], r["tau"][slot] = q, qd, commands, tau
+        return r["q"][slot], r["qd"][slot], r["tau_cmd"][slot], r["tau"][slot]
+
+    def plant_tick(self, k: int, q, qd, commands, tau) -> None:
+        """Tick k's true state, commanded and applied torques."""
+        for row, value in zip(self.plant_slots(k), (q, qd, commands, tau)):
+            row[:] = value
+
+    def disturbance_tick(self, k: int, tau_d) -> None:
+        """Tick k's disturbance τ_d (runs, J), or None: none."""
         if tau_d is not None:
-            r["tau_d"][slot] = tau_d
+            self.record["tau_d"][k % self.capacity] = tau_d
 
     def traces(self, start: int, stop: int) -> list[Trace]:
         """Every run's ticks [start, stop), cut at the tick where the run stopped: views of the

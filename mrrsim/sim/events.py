@@ -21,10 +21,20 @@ def disturbance_torque(
 
 
 class PlantEvents:
-    """τ_d per run each tick, and payload masses changed at their times (the run's own model)."""
+    """τ_d per run each tick, and payload masses changed at their times (the run's own model;
+    ``others``, the models of the batch's simulations after the runs', stay as they are)."""
 
-    def __init__(self, runs, batch: Batch, models: list[mujoco.MjModel], robot: RobotReadout, qfrc, dadr) -> None:
-        self.runs, self.batch, self.models, self.robot = runs, batch, models, robot
+    def __init__(
+        self,
+        runs,
+        batch: Batch,
+        models: list[mujoco.MjModel],
+        others: list[mujoco.MjModel],
+        robot: RobotReadout,
+        qfrc,
+        dadr,
+    ) -> None:
+        self.runs, self.batch, self.models, self.others, self.robot = runs, batch, models, others, robot
         self.qfrc, self.dadr = qfrc, dadr
         self.pending = [sorted(run.payload_changes, key=lambda c: c.time) for run in runs]
         self.disturbed = any(run.disturbances for run in runs)
@@ -44,7 +54,7 @@ class PlantEvents:
                 self.robot.set_payload_mass(self.models[i], self.pending[i].pop(0).mass)
                 changed = True
         if changed:
-            self.batch.set_models(self.models)
+            self.batch.set_models(self.models + self.others)
         self.scheduled = any(self.pending)
 
     def apply(self) -> np.ndarray | None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from mrrsim.control.workspace import as_slice
-from mrrsim.sim.sensors import Encoder
+from mrrsim.sim.sensors import RowEncoders
 
 
 class ControllerGroups:
@@ -18,7 +18,7 @@ class ControllerGroups:
             groups.setdefault(id(run.controller), []).append(i)
         self.members = [as_slice(np.array(g)) for g in groups.values()]
         self.controllers = [runs[g[0]].controller for g in groups.values()]
-        self.sensors = [Encoder.for_rows([runs[i].encoder for i in g]) for g in groups.values()]
+        self.sensors = [RowEncoders([runs[i].encoder for i in g]) for g in groups.values()]
         self.sizes = [len(g) for g in groups.values()]
         self.row_of = np.empty(len(runs), dtype=np.intp)
         self.group_of = np.empty(len(runs), dtype=np.intp)
@@ -38,23 +38,22 @@ class ControllerGroups:
         """Reset each controller on the angles its encoders measure at t = 0, and the
         ``observer`` (:class:`~mrrsim.sim.observer.RateObserver`, if any) of its runs there: a
         group's runs share one rate estimator, so they are all observed or none."""
-        self.observers = [
-            observer if observer is not None and observer.observes(rows) else None for rows in self.members
-        ]
-        for controller, rows, sense, own in zip(self.controllers, self.members, self.sensors, self.observers):
+        self.observer = observer
+        self.observed = [None if observer is None else observer.own(rows) for rows in self.members]
+        for controller, rows, sense, own in zip(self.controllers, self.members, self.sensors, self.observed):
             q_meas = sense(q[rows])
             controller.reset(q_meas)
             if own is not None:
-                own.start(rows, np.broadcast_to(controller.reference(0.0)[1], q_meas.shape))
+                observer.start(own, np.broadcast_to(controller.reference(0.0)[1], q_meas.shape))
 
     def step(self, k: int, t: float, q: np.ndarray, commands: np.ndarray, record) -> None:
         """Tick k: each group's torque for the angles ``q`` (runs, J) into ``commands``, a group
         of observed runs given its observer's rates; ``record(g, k, rows, q_meas, controller)``
         receives what each group measured and computed."""
-        groups = zip(self.controllers, self.members, self.sensors, self.observers)
+        groups = zip(self.controllers, self.members, self.sensors, self.observed)
         for g, (controller, rows, sense, own) in enumerate(groups):
             q_meas = sense(q[rows])
-            rate = None if own is None else own.correct(rows, q_meas)
+            rate = None if own is None else self.observer.correct(own, q_meas)
             commands[rows] = controller.step(t, q_meas, rate)
             record(g, k, rows, q_meas, controller)
 

@@ -15,9 +15,14 @@ The parts, each with one job: :class:`~mrrsim.sim.groups.ControllerGroups` (the 
 :class:`~mrrsim.sim.actuator.Actuator` (delay and saturation), :class:`~mrrsim.sim.events.PlantEvents`
 (disturbances and payload changes), :class:`~mrrsim.sim.health.HealthCheck` (when a run must
 stop) and :class:`~mrrsim.sim.buffers.TraceBuffers` with its :class:`~mrrsim.sim.buffers.BlockStream`
-(the record, and the blocks streamed to a recorder). The health checks' fast path, the encoder's
-rounding, the actuator and the record's gather of the controllers' series are compiled
-(:mod:`mrrsim.sim.kernels`), as the controllers are (:mod:`mrrsim.control.kernels`).
+(the record, and the blocks streamed to a recorder). The health checks' fast path, the encoders'
+readings (counts and noise, the noise drawn ahead in blocks), the observer's correction and
+loading, the actuator with the record's writes of the tick, and the record's gather of the
+controllers' series are compiled (:mod:`mrrsim.sim.kernels`), as the controllers are
+(:mod:`mrrsim.control.kernels`). A model-based rate observer's model copies are simulations of
+the same Batch, after the runs': a tick is the controllers' calls, a few compiled calls, and one
+``Batch.step`` (``tests/oracles/loop.py`` writes the same loop out run by run, and the loop is
+held to it bit for bit).
 """
 
 from __future__ import annotations
@@ -98,6 +103,7 @@ def simulate(
     full = keep_every == 1
     if block_ticks < 1:
         raise ValueError(f"block_ticks must be >= 1, got {block_ticks}")
+    _check_generators(runs)
     capacity = settings.n_ticks if full else min(block_ticks, settings.n_ticks)
     loop = _Loop(_copies(model, runs, settings), runs, settings, threads, capacity)
     kept = None if full or keep_every is None else KeptTraces(keep_every)
@@ -120,6 +126,17 @@ def simulate(
     return kept.traces()
 
 
+def _check_generators(runs: list[Run]) -> None:
+    """Every noisy encoder's generator is its own: the loop draws its noise ahead of the readings
+    (:class:`~mrrsim.sim.sensors.RowEncoders`), which a generator shared would reorder."""
+    noisy = [id(run.encoder.rng) for run in runs if run.encoder.noise_std > 0]
+    others = {id(run.rng) for run in runs}
+    for i, run in enumerate(runs):
+        mine = id(run.encoder.rng)
+        if run.encoder.noise_std > 0 and (noisy.count(mine) > 1 or mine in others):
+            raise ValueError(f"run {i}: its noisy encoder shares its random generator; give each encoder its own")
+
+
 def _copies(model, runs: list[Run], settings: SimConfig) -> list[mujoco.MjModel]:
     """One copy of the model per run, at the loop's timestep, that never resets itself."""
     sources = [model] * len(runs) if isinstance(model, mujoco.MjModel) else list(model)
@@ -140,41 +157,41 @@ class _Loop:
     def __init__(self, models: list[mujoco.MjModel], runs: list[Run], settings: SimConfig, threads, capacity: int):
         robot = RobotReadout.from_model(models[0])
         nthread = settings.threads if threads is None else threads
-        self.batch = Batch(models[0], len(runs), nthread=nthread, persistent=True)
+        n = self.n_runs = len(runs)
+        observed = np.array([i for i, run in enumerate(runs) if run.observer_gains is not None], dtype=np.intp)
+        # The observer's model copies, as the runs start (before any payload change), are
+        # simulations of the same Batch after the plant's: one step call a tick advances both.
+        predictors = [copy.copy(models[i]) for i in observed]
+        self.batch = Batch(models[0], n + len(predictors), nthread=nthread, persistent=True)
         try:
-            self.batch.set_models(models)
+            self.batch.set_models(models + predictors)
         except ValueError as err:
             raise ValueError(f"the runs' models do not share one structure: {err}") from None
-        self.qpos, self.qvel, ctrl, qfrc = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
+        qpos, qvel, ctrl, qfrc = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
+        self.qpos, self.qvel = qpos[:n], qvel[:n]
         self.qadr, self.dadr, act = (as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
-        self.period, self.substeps, self.n_runs = settings.control_period, settings.substeps, len(runs)
+        self.q, self.qd = self.qpos[:, self.qadr], self.qvel[:, self.dadr]  # live views of the joints' state
+        self.period, self.substeps = settings.control_period, settings.substeps
         self.groups = ControllerGroups(runs)
         self.groups.start(self.qpos, self.qvel, self.qadr, self.dadr)
-        self.batch.forward()
-        observed = np.array([i for i, run in enumerate(runs) if run.observer_gains is not None], dtype=np.intp)
+        self.batch.forward(ids=np.arange(n))
         self.observer = None
-        if observed.size:  # copies of the models as they start, before any payload change
+        if observed.size:
             gains = np.array([runs[i].observer_gains for i in observed])
             self.observer = RateObserver(
-                observed,
-                len(runs),
-                [models[i] for i in observed],
-                gains,
-                settings.substeps,
-                self.qadr,
-                self.dadr,
-                nthread,
+                observed, n, gains, self.period, qpos[n:], qvel[n:], ctrl[n:], self.qadr, self.dadr
             )
-        self.groups.reset(self.qpos[:, self.qadr], self.observer)
-        self.actuator = Actuator(settings.delay_ticks, len(runs), robot, ctrl, act)
-        self.events = PlantEvents(runs, self.batch, models, robot, qfrc, self.dadr)
+        self.predictors = np.arange(n, n + len(predictors))
+        self.groups.reset(self.q, self.observer)
+        self.actuator = Actuator(settings.delay_ticks, n, robot, ctrl[:n], act)
+        self.events = PlantEvents(runs, self.batch, models, predictors, robot, qfrc[:n], self.dadr)
         self.health = HealthCheck(settings, robot)
-        self.buffers = TraceBuffers(settings.n_ticks, capacity, len(runs), robot.n_joints, self.period, self.groups)
-        self.ids = np.arange(len(runs))  # the active runs
+        self.buffers = TraceBuffers(settings.n_ticks, capacity, n, robot.n_joints, self.period, self.groups)
+        self.ids = np.arange(n)  # the active runs
 
     def control(self, k: int) -> bool:
         """Control tick k: check, measure, command, actuate, record; False once every run has stopped."""
-        q, qd, buffers = self.qpos[:, self.qadr], self.qvel[:, self.dadr], self.buffers
+        q, qd, buffers = self.q, self.qd, self.buffers
         sick = self.health.unhealthy(q, qd, buffers.active)
         if sick is not None and sick.any():
             self.ids = buffers.stop(sick, k, lambda i: self.health.state_reason(q[i], qd[i]))
@@ -183,18 +200,21 @@ class _Loop:
         commands = self.actuator.slot(k)
         self.groups.step(k, k * self.period, q, commands, buffers.group_tick)
         self.events.advance(k * self.period, self.ids)
-        bad = self.health.bad_commands(commands, buffers.active)
-        if bad is not None and bad.any():
-            self.ids = buffers.stop(bad, k, lambda i: self.health.command_reason(commands[i]))
-            commands[bad] = 0.0
-            if not self.ids.size:
-                return False
-        tau = self.actuator.apply(k)
+        if not self.actuator.apply_recorded(k, q, qd, buffers.plant_slots(k)):  # a command is not finite
+            bad = self.health.bad_commands(commands, buffers.active)
+            if bad is not None and bad.any():
+                self.ids = buffers.stop(bad, k, lambda i: self.health.command_reason(commands[i]))
+                commands[bad] = 0.0
+                if not self.ids.size:
+                    return False
+            buffers.plant_tick(k, q, qd, commands, self.actuator.apply(k))
+        buffers.disturbance_tick(k, self.events.apply())
         if self.observer is not None:
-            self.observer.predict(self.actuator.ctrl[self.observer.rows])
-        buffers.plant_tick(k, q, qd, commands, tau, self.events.apply())
+            self.observer.predict(self.actuator.ctrl)
         return True
 
     def advance(self) -> None:
-        """The physics of one control period for the active runs, with the commands held."""
-        self.batch.step(ids=None if self.ids.size == self.n_runs else self.ids, nstep=self.substeps)
+        """The physics of one control period for the active runs and every prediction of the
+        observer, with the commands held."""
+        ids = None if self.ids.size == self.n_runs else np.concatenate([self.ids, self.predictors])
+        self.batch.step(ids=ids, nstep=self.substeps)

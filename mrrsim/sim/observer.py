@@ -1,7 +1,7 @@
 """A model-based rate observer: the robot's own dynamics predict each tick, the encoder corrects.
 
-Each observed run has a copy of its model in a second ``mujoco.batch.Batch``, with state of its
-own. Every control period the copy is integrated from the observer's estimate (q̂, q̂̇) with the
+Each observed run has a copy of its model, a simulation with state of its own. Every control
+period the copy is integrated from the observer's estimate (q̂, q̂̇) with the
 motor command the actuator applied (zero-order hold, as the plant), at the plant's timestep:
 MuJoCo's mass matrix M(q̂), bias forces c(q̂, q̂̇) + g(q̂), joint damping, friction loss and
 armature, all at the estimate, never at the plant's state. That gives the prediction (q⁻, q̇⁻);
@@ -21,86 +21,81 @@ bias (a disturbance observer; Radke & Gao, "A survey of state and disturbance ob
 practitioners", ACC 2006). Otherwise the disturbance is unknown to it, as to the controller.
 
 Numba cannot call MuJoCo and the control layer does not import the robot, so the observer lives
-in the loop's layer: the loop corrects it after each measurement and hands q̂̇ to the controller
+in the loop's layer. Its model copies are simulations of the loop's own ``mujoco.batch.Batch``
+(rows after the plant's), so that one step call per tick advances the plant and the predictions
+together on the physics threads: the loop corrects the observer after each measurement
+(compiled: :func:`mrrsim.sim.kernels.observed`) and hands q̂̇ to the controller
 (:meth:`mrrsim.control.TrackingController.step`'s ``rate``), whose kernel then passes it through
-(the ``observer`` rate estimator), and predicts it with the physics step.
+(the ``observer`` rate estimator); :meth:`RateObserver.predict` loads the prediction's start
+for that step.
 """
 
 from __future__ import annotations
 
-import copy
-
-import mujoco
 import numpy as np
-from mujoco.batch import Batch
 from numpy.typing import NDArray
+
+from mrrsim.sim.kernels import loaded, observed
 
 FloatArray = NDArray[np.float64]
 
 
 class RateObserver:
-    """The observer of ``rows`` of the loop's ``n_runs`` runs, on ``models`` (one per observed run, copied,
-    at the plant's timestep), with gains ``gains`` (runs, 3): L_q (1), L_v (1/s) and L_a (1/s²), stepping
-    ``substeps`` physics steps a control period on ``nthread`` threads (0: every CPU; each run's
-    copy is stepped alone, so the count changes no result). ``qadr`` and ``dadr`` place the
-    controlled joints' angles and rates in the model's arrays."""
+    """The observer of ``rows`` of the loop's ``n_runs`` runs, with gains ``gains`` (runs, 3): L_q (1),
+    L_v (1/s) and L_a (1/s²), over control periods of ``period`` s. ``qpos``, ``qvel`` and ``ctrl``
+    are the bound state of its model copies (one simulation per observed run, in order, on the
+    plant's timestep, stepped by the caller one control period after each :meth:`predict`);
+    ``qadr`` and ``dadr`` place the controlled joints' angles and rates in them."""
 
     def __init__(
         self,
         rows: NDArray[np.intp],
         n_runs: int,
-        models: list[mujoco.MjModel],
         gains: FloatArray,
-        substeps: int,
+        period: float,
+        qpos: FloatArray,
+        qvel: FloatArray,
+        ctrl: FloatArray,
         qadr,
         dadr,
-        nthread: int = 1,
     ) -> None:
-        self.rows, self.substeps, self.qadr, self.dadr = np.asarray(rows), substeps, qadr, dadr
-        models = [copy.copy(m) for m in models]
-        for m in models:
-            m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
-        self.batch = Batch(models[0], len(models), nthread=nthread, persistent=True)
-        self.batch.set_models(models)
-        self.qpos, self.qvel, self.ctrl = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl"))
-        self.period = models[0].opt.timestep * substeps
-        self.gain_q, self.gain_v, self.gain_a = (np.asarray(gains, dtype=float)[:, i : i + 1] for i in range(3))
-        self.q_hat = np.array(self.qpos[:, qadr])
+        self.rows = np.asarray(rows, dtype=np.intp)
+        self.qpos, self.qvel, self.ctrl = qpos, qvel, ctrl
+        self.qadr, self.dadr = np.arange(qpos.shape[1])[qadr], np.arange(qvel.shape[1])[dadr]
+        self.gains = np.ascontiguousarray(gains, dtype=float)
+        self.hold = np.array([period**2 / 2, period])
+        self.q_hat = np.array(qpos[:, qadr])
         self.qd_hat = np.zeros_like(self.q_hat)
         self.a_hat = np.zeros_like(self.q_hat)
         self.own_of = np.full(n_runs, -1, dtype=np.intp)
         self.own_of[self.rows] = np.arange(len(self.rows))
         self.predicted = False
 
-    def observes(self, rows) -> bool:
-        """Whether the loop's runs ``rows`` (an index or a slice of them) are all observed here."""
-        own = self.own_of[rows]
-        return bool(own.size) and bool(np.all(own >= 0))
+    def own(self, rows) -> NDArray[np.intp] | None:
+        """The observer's indices of the loop's runs ``rows`` (an index or a slice of them), or
+        None unless all of them are observed here."""
+        own = np.atleast_1d(self.own_of[rows])
+        return own if own.size and bool(np.all(own >= 0)) else None
 
-    def start(self, rows, qd0: FloatArray) -> None:
-        """Start the loop's runs ``rows`` at an assumed rate (the reference's), (runs, J); the
-        first measurement will set the angle, and the disturbance starts at zero."""
-        self.qd_hat[self.own_of[rows]] = qd0
-        self.a_hat[self.own_of[rows]] = 0.0
+    def start(self, own: NDArray[np.intp], qd0: FloatArray) -> None:
+        """Start the observed runs ``own`` (:meth:`own`) at an assumed rate (the reference's),
+        (runs, J); the first measurement will set the angle, and the disturbance starts at zero."""
+        self.qd_hat[own] = qd0
+        self.a_hat[own] = 0.0
 
-    def correct(self, rows, q_meas: FloatArray) -> FloatArray:
-        """q̂̇ of the loop's runs ``rows`` after their measurement ``q_meas`` (runs, J); before the
-        first prediction, the measurement is taken as the angle and the assumed rate returned."""
-        own = self.own_of[rows]
-        if self.predicted:
-            innovation = q_meas - self.q_hat[own]
-            self.q_hat[own] += self.gain_q[own] * innovation
-            self.qd_hat[own] += self.gain_v[own] * innovation
-            self.a_hat[own] += self.gain_a[own] * innovation
-        else:
-            self.q_hat[own] = q_meas
-        return self.qd_hat[own]
+    def correct(self, own: NDArray[np.intp], q_meas: FloatArray) -> FloatArray:
+        """q̂̇ of the observed runs ``own`` after their measurement ``q_meas`` (runs, J) corrects the
+        prediction of the last step; before the first, the measurement is taken as the angle and
+        the assumed rate returned."""
+        rate = np.empty(q_meas.shape)
+        hat = self.q_hat, self.qd_hat, self.a_hat
+        model = self.qpos, self.qvel, self.qadr, self.dadr  # the state after the step: (q⁻, q̇⁻) less â's part
+        observed(q_meas, own, *model, *hat, self.gains, self.hold, self.predicted, rate)
+        return rate
 
     def predict(self, ctrl: FloatArray) -> None:
-        """Integrate the models over one control period with motor commands ``ctrl`` (runs, nu),
-        from the estimate, plus the held disturbance â; the result is the next tick's prediction."""
-        self.qpos[:, self.qadr], self.qvel[:, self.dadr], self.ctrl[:] = self.q_hat, self.qd_hat, ctrl
-        self.batch.step(nstep=self.substeps)
-        self.q_hat[:] = self.qpos[:, self.qadr] + self.a_hat * (self.period**2 / 2)
-        self.qd_hat[:] = self.qvel[:, self.dadr] + self.a_hat * self.period
+        """Load the models' state for the next step: the estimate, with the loop's motor commands
+        ``ctrl`` (its runs, nu) of the observed runs held over the period; the next :meth:`correct`
+        completes the prediction."""
+        loaded(self.q_hat, self.qd_hat, self.rows, ctrl, self.qpos, self.qvel, self.qadr, self.dadr, self.ctrl)
         self.predicted = True

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
 from numpy.typing import NDArray
 
-from mrrsim.sim.kernels import quantised
+from mrrsim.sim.kernels import measured
 
 FloatArray = NDArray[np.float64]
 
@@ -18,6 +16,8 @@ class Encoder:
     ``counts_per_rev`` None means no quantization; ``noise_std`` (rad) 0 means no noise. The
     default resolution used by experiment configs, 409 600 counts per output revolution, is a
     1024-line motor encoder read in quadrature (4096 counts) behind a 100:1 harmonic drive.
+    ``rng`` is the encoder's own: the loop draws its noise ahead of the readings
+    (:class:`RowEncoders`), so a generator shared with anything else would change the stream.
     """
 
     def __init__(self, counts_per_rev: float | None, noise_std: float, rng: np.random.Generator) -> None:
@@ -29,20 +29,39 @@ class Encoder:
         self.noise_std = float(noise_std)
         self.rng = rng
 
-    @staticmethod
-    def for_rows(encoders: list[Encoder]) -> Callable[[FloatArray], FloatArray]:
-        """A function measuring row b of q (shape (B, J)) with ``encoders[b]``: one rounding when no
-        encoder adds noise and all share a resolution (or there is one), compiled
-        (:func:`mrrsim.sim.kernels.quantised`) where nothing adds noise."""
-        first = encoders[0]
-        if len(encoders) == 1 or all(e.noise_std == 0 and e.resolution == first.resolution for e in encoders):
-            if first.noise_std == 0 and first.resolution is not None:
-                return lambda q: quantised(q, first.resolution)
-            return first
-        return lambda q: np.stack([e(row) for e, row in zip(encoders, q)])
+
+#: Readings whose noise :class:`RowEncoders` draws at once, per noisy encoder.
+NOISE_BLOCK = 1000
+
+
+class RowEncoders:
+    """Encoders read together, row b of q (B, J) by ``encoders[b]``: one compiled call a reading
+    (:func:`mrrsim.sim.kernels.measured`), the noise of each noisy encoder drawn from its own
+    generator for :data:`NOISE_BLOCK` readings at once, which gives the same numbers in the same
+    order as a draw of J per reading."""
+
+    def __init__(self, encoders: list[Encoder]) -> None:
+        self.encoders = encoders
+        self.resolution = np.array([0.0 if e.resolution is None else e.resolution for e in encoders])
+        self.noisy = np.array([e.noise_std > 0 for e in encoders])
+        self.any_noisy = bool(self.noisy.any())
+        self.noise: FloatArray | None = None
+        self.next = 0
 
     def __call__(self, q: FloatArray) -> FloatArray:
-        out = q if self.resolution is None else self.resolution * np.round(q / self.resolution)
-        if self.noise_std > 0:
-            out = out + self.rng.normal(0.0, self.noise_std, size=np.shape(q))
-        return out
+        if self.noise is None or self.next == len(self.noise):
+            self.noise, self.next = self._draw(q.shape), 0
+        reading = measured(q, self.resolution, self.noisy, self.noise[self.next])
+        self.next += self.any_noisy
+        return reading
+
+    def _draw(self, shape: tuple[int, int]) -> FloatArray:
+        """The next NOISE_BLOCK readings' noise, (readings, B, J); zeros for an encoder without (one
+        reading's worth, drawn nothing, when no encoder has noise)."""
+        if not self.any_noisy:
+            return np.zeros((1, *shape))
+        noise = np.zeros((NOISE_BLOCK, *shape))
+        for b in np.flatnonzero(self.noisy):
+            encoder = self.encoders[b]
+            noise[:, b] = encoder.rng.normal(0.0, encoder.noise_std, size=(NOISE_BLOCK, shape[1]))
+        return noise

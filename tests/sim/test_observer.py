@@ -16,6 +16,7 @@ import json
 import mujoco
 import numpy as np
 import pytest
+from mujoco.batch import Batch
 
 from mrrsim.config import load_experiment
 from mrrsim.control.rate import validate_rate
@@ -50,20 +51,25 @@ def _rms_rate_error(trace) -> float:
 
 
 def _replay(model: mujoco.MjModel, config, trace, rate: dict | None = None) -> np.ndarray:
-    """A fresh observer on ``model`` (with the gains of ``rate``, else the run's) fed the run's
-    measured angles and applied torques alone."""
+    """A fresh observer on ``model`` (with the gains of ``rate``, else the run's), in a Batch of its
+    own, fed the run's measured angles and applied torques alone."""
     robot = RobotReadout.from_model(model)
     rate = config.sensor.rate if rate is None else validate_rate(rate)
     gains = np.array([rate.gains(config.sim.control_period, config.sensor.measurement_std())])
     model.opt.timestep = config.sim.physics_dt
-    observer = RateObserver(np.array([0]), 1, [model], gains, config.sim.substeps, robot.qpos_adr, robot.dof_adr)
-    observer.start([0], trace.qd_d[:1])
-    ctrl = np.zeros((1, model.nu))
+    batch = Batch(model, 1)
+    qpos, qvel, ctrl = (batch.bind(f) for f in ("qpos", "qvel", "ctrl"))
+    period = config.sim.control_period
+    observer = RateObserver(np.array([0]), 1, gains, period, qpos, qvel, ctrl, robot.qpos_adr, robot.dof_adr)
+    own = observer.own([0])
+    observer.start(own, trace.qd_d[:1])
+    command = np.zeros((1, model.nu))
     out = []
     for k in range(len(trace)):
-        out.append(observer.correct([0], trace.q_meas[k : k + 1])[0].copy())
-        ctrl[0, robot.actuator_ids] = trace.tau[k] / np.asarray(robot.gear)
-        observer.predict(ctrl)
+        out.append(observer.correct(own, trace.q_meas[k : k + 1])[0].copy())
+        command[0, robot.actuator_ids] = trace.tau[k] / np.asarray(robot.gear)
+        observer.predict(command)
+        batch.step(nstep=config.sim.substeps)
     return np.array(out)
 
 

@@ -197,3 +197,12 @@ def test_an_exception_mid_run_first_hands_on_every_completed_tick(perpendicular)
         simulate(perpendicular, [_run(Breaks())], _settings(duration=1.0), on_block=blocks.append, block_ticks=10)
     np.testing.assert_allclose(_joined(blocks, 0, "t"), np.arange(23) * 0.01)
     assert [len(b[0]) for b in blocks] == [10, 10, 3]
+
+
+def test_a_noisy_encoder_sharing_its_generator_is_refused(perpendicular):
+    """The loop draws an encoder's noise ahead of its readings, so its generator must be its own."""
+    shared = np.random.default_rng(0)
+    law = PD([300, 300], [30, 30])
+    run = Run(TrackingController(law, sine(np.pi / 2, 0.05, 2), 0.01), Encoder(None, 1e-3, shared), shared)
+    with pytest.raises(ValueError, match="run 0: its noisy encoder shares its random generator"):
+        simulate(perpendicular, [run], _settings(duration=0.1))
