@@ -37,13 +37,12 @@ import foxglove
 import numpy as np
 import orjson
 import mujoco
-from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
+from foxglove.channels import SceneUpdateChannel
 from foxglove.mcap import MCAPWriteOptions
 from foxglove.messages import (
     Color,
     CubePrimitive,
     CylinderPrimitive,
-    FrameTransform,
     FrameTransforms,
     Pose,
     Quaternion,
@@ -55,6 +54,7 @@ from foxglove.messages import (
 )
 from mcap.reader import make_reader
 
+from mrrsim.record import frame_transforms
 from mrrsim.record.channels import VECTOR, json_schema
 from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
 from mrrsim.frames import BASE, LinkFrames, LinkPoses, rotate
@@ -224,7 +224,13 @@ class McapSink:
         for name, record in header.metadata.items():
             self.writer.write_metadata(name, record)
         self.channels: dict[str, foxglove.Channel] = {}
-        self.tf = FrameTransformsChannel(TF_TOPIC, context=self.context)
+        # Raw bytes on a channel declared as the SDK's FrameTransformsChannel declares its own
+        # (the same schema and encoding), encoded a block at once (mrrsim.record.frame_transforms).
+        self.tf = foxglove.Channel(
+            TF_TOPIC, schema=FrameTransforms.get_schema(), message_encoding="protobuf", context=self.context
+        )
+        parents = [WORLD if p < 0 else self.frames.names[p] for p in self.frames.parents]
+        self.frame_fields = frame_transforms.frame_fields(list(self.frames.names), parents)
         SceneUpdateChannel(SCENE_TOPIC, context=self.context).log(scene(self.frames), log_time=0)
         self.closed = False
 
@@ -249,18 +255,18 @@ class McapSink:
         # microsecond a message, a tenth of the recording's budget.
         logs = [self._channel(group, fields).base.log for group, fields in groups.items() if fields]
         messages = [_json_messages(fields) for fields in groups.values() if fields]
-        pose_stamps = np.rint(poses.t * 1e9).astype(np.int64).tolist()
-        transforms = self._transforms(pose_stamps, poses)
-        tf, p = self.tf.log, 0
+        pose_times = np.rint(poses.t * 1e9).astype(np.int64)
+        transforms, pose_stamps = self._transforms(pose_times, poses), pose_times.tolist()
+        tf, p = self.tf.base.log, 0
         with _write_errors() as errors:
             for k, stamp in enumerate(stamps):
                 for log, per_tick in zip(logs, messages):
                     log(per_tick[k], stamp, None)
                 while p < len(pose_stamps) and pose_stamps[p] <= stamp:
-                    tf(transforms[p], log_time=pose_stamps[p])
+                    tf(transforms[p], pose_stamps[p], None)
                     p += 1
             for q in range(p, len(pose_stamps)):  # poses after the block's last tick (none in practice)
-                tf(transforms[q], log_time=pose_stamps[q])
+                tf(transforms[q], pose_stamps[q], None)
             try:
                 self.writer.flush()
             except RuntimeError as err:
@@ -283,27 +289,12 @@ class McapSink:
         self.writer = self.context = self.tf = None
         self.channels.clear()
 
-    def _transforms(self, stamps: list[int], poses: LinkPoses) -> list[FrameTransforms]:
-        """Per pose time, one FrameTransforms holding each link frame's FrameTransform in its
-        parent frame: a chain that follows the arm (``joint2`` hangs from ``joint1``, ``joint1``
-        from ``world``)."""
-        pos, quat = self.frames.relative(poses.pos, poses.quat)
-        parents = [WORLD if p < 0 else self.frames.names[p] for p in self.frames.parents]
-        out = []
-        for stamp, p_links, q_links in zip(stamps, pos.tolist(), quat.tolist()):
-            sec, nsec = divmod(stamp, 1_000_000_000)
-            transforms = [
-                FrameTransform(
-                    timestamp=Timestamp(sec=sec, nsec=nsec),
-                    parent_frame_id=parent,
-                    child_frame_id=name,
-                    translation=Vector3(x=x, y=y, z=z),
-                    rotation=Quaternion(x=qx, y=qy, z=qz, w=w),
-                )
-                for name, parent, (x, y, z), (w, qx, qy, qz) in zip(self.frames.names, parents, p_links, q_links)
-            ]
-            out.append(FrameTransforms(transforms=transforms))
-        return out
+    def _transforms(self, stamps: np.ndarray, poses: LinkPoses) -> list[bytes]:
+        """Per pose time (``stamps``, ns), one encoded FrameTransforms holding each link frame's
+        FrameTransform in its parent frame: a chain that follows the arm (``joint2`` hangs from
+        ``joint1``, ``joint1`` from ``world``)."""
+        pos, wxyz = self.frames.relative(poses.pos, poses.quat)
+        return frame_transforms.encode(stamps, pos, wxyz[..., [1, 2, 3, 0]], self.frame_fields)
 
     def close(self, end: RunEnd) -> None:
         """Write the ``end`` metadata and finish the file (summary, statistics); idempotent."""
