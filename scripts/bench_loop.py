@@ -1,19 +1,22 @@
 """Benchmark the closed loop: the paper suite against the physics, per-tick controller latency for
 two joints, and the kernels' first-call compile time.
 
-    python scripts/bench_loop.py [--repeats 3] [--duration 60]
+    python scripts/bench_loop.py [--repeats 7] [--duration 60]
 
 1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
    100 Hz control), recording off, against
    - the suite recording every channel at the control rate, as ``mrrsim run`` does
      by default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
      directory;
-   - the physics floor: the same models stepped the same number of steps with no controller,
+   - the physics floor: the same simulations stepped the same number of steps with no controller,
      the way the suite steps them (both configurations, which share one structure, in one
-     mujoco.batch.Batch with a model per run, same threads, 10 substeps per tick);
+     mujoco.batch.Batch with a model per simulation, same threads, 10 substeps per tick; with
+     the paper's model-based rate observer, a second simulation per run for its model copy);
    - the same Batch replaying the suite's applied torques open loop: the physics of the moving
      robots alone, which costs more than the floor's, where nothing moves under control;
-   - serial single-threaded mj_step of the same runs.
+   - serial single-threaded mj_step of the runs' plants;
+   - Batch.step's own wall inside the suite, recording off and on: whether the recording takes
+     the physics threads' time.
 2. One controller tick for two joints (TrackingController.step on a (2,) angle vector): each
    controller of the suite, the IT2 fixed controller with every type-reducing engine; the IT2
    controllers without and with the compensator u_e for two and three joints, interleaved; then
@@ -32,21 +35,23 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
+from typing import Callable
 
 import mujoco
-import numpy as np
 from mujoco.batch import Batch
 
+from _replay import open_loop
 from _timing import machine, median_time
 
 from mrrsim.config import load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder
-from mrrsim.experiment.build import control_law, reference, robot_model
+from mrrsim.experiment.build import control_law, observer_gains, reference, robot_model
 from mrrsim.control import CompensatorConfig, TrackingController
 from mrrsim.resources import configs_dir
-from mrrsim.robot import RobotReadout
+from mrrsim.sim import loop
 
 ENGINES = ("km", "ekm", "eiasc", "wu_mendel")
 
@@ -91,6 +96,25 @@ def controller_ticks(law, ref, settings, n: int):
     return ticks
 
 
+def physics_inside(fn: Callable[[], None]) -> tuple[float, float]:
+    """(wall of ``fn``, the time it spent in ``Batch.step``), s: the loop's Batch timed per call."""
+    spent = [0.0]
+
+    class TimedBatch(Batch):
+        def step(self, *args, **kwargs):
+            start = time.perf_counter()
+            super().step(*args, **kwargs)
+            spent[0] += time.perf_counter() - start
+
+    original, loop.Batch = loop.Batch, TimedBatch
+    try:
+        start = time.perf_counter()
+        fn()
+        return time.perf_counter() - start, spent[0]
+    finally:
+        loop.Batch = original
+
+
 def first_calls() -> list[tuple[str, float, float]]:
     """(what, cold s, cached s): FIRST_CALLS in a fresh process with an empty numba cache, then again."""
     with tempfile.TemporaryDirectory() as cache:
@@ -105,7 +129,7 @@ def first_calls() -> list[tuple[str, float, float]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
     args = parser.parse_args()
@@ -115,6 +139,11 @@ def main() -> None:
     models = [robot_model(r) for r in config.robots]
     n_runs = len(config.controllers)
     steps = settings.n_ticks * settings.substeps
+    # The loop's Batch: a simulation per run and, with a model-based rate observer, one more per
+    # run for the observer's model copy (mrrsim.sim.observer), stepped with it every tick.
+    observed = observer_gains(config) is not None
+    plants = [m for m in models for _ in range(n_runs)]
+    simulations = plants + (plants if observed else [])
 
     def suite() -> None:
         run_suite(config, progress=False)
@@ -126,28 +155,14 @@ def main() -> None:
             recorder.close(complete=True)
 
     def floor():
-        # As the suite steps them: robots of one structure in one Batch, one model per run.
-        batch = Batch(models[0], len(models) * n_runs, nthread=config.sim.threads, persistent=True)
-        batch.set_models([m for m in models for _ in range(n_runs)])
+        # As the suite steps them: robots of one structure in one Batch, one model per simulation.
+        batch = Batch(models[0], len(simulations), nthread=settings.threads, persistent=True)
+        batch.set_models(simulations)
         for _ in range(settings.n_ticks):
             batch.step(nstep=settings.substeps)
 
     traces = [r.trace for r in run_suite(config, progress=False)]
-    robot = RobotReadout.from_model(models[0])
-
-    def replay():
-        # The same steps with the suite's applied torques played back open loop: the physics of
-        # the moving robots, without any controller or loop bookkeeping.
-        batch = Batch(models[0], len(traces), nthread=config.sim.threads, persistent=True)
-        batch.set_models([m for m in models for _ in range(n_runs)])
-        qpos, qvel, ctrl = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl")
-        qpos[:, robot.qpos_adr] = np.stack([tr.q[0] for tr in traces])
-        qvel[:, robot.dof_adr] = np.stack([tr.qd[0] for tr in traces])
-        batch.forward()
-        commands = np.stack([tr.tau / robot.gear for tr in traces], axis=1)
-        for k in range(settings.n_ticks):
-            ctrl[:, robot.actuator_ids] = commands[k]
-            batch.step(nstep=settings.substeps)
+    replay = open_loop(plants, traces, range(len(traces)) if observed else [], settings, settings.threads)
 
     def serial():
         for model in models:
@@ -159,7 +174,10 @@ def main() -> None:
     print(machine())
     print(
         f"paper suite: {len(models)} configurations × {n_runs} controllers × {args.duration:g} s, "
-        f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control; medians of {args.repeats}\n"
+        f"{settings.physics_dt * 1e3:g} ms physics, {1 / settings.control_period:g} Hz control, "
+        f"{len(simulations)} simulations a step ({'with' if observed else 'no'} observer copies), "
+        f"{settings.threads or os.cpu_count()} physics threads; medians of {args.repeats} interleaved repeats, "
+        "spread min-max\n"
     )
     # Interleaved, so that each repeat's ratios compare runs made moments apart on a shared machine.
     timed = {"suite": suite, "recorded": recorded, "floor": floor, "replay": replay}
@@ -170,19 +188,32 @@ def main() -> None:
     t_serial = median_time(serial, max(1, args.repeats // 2))
     med = {k: statistics.median(v) for k, v in walls.items()}
 
-    def over(a: str, b: str) -> float:
-        return statistics.median(x / y for x, y in zip(walls[a], walls[b]))
+    def over(a: str, b: str) -> tuple[float, float, float]:
+        ratios = [x / y for x, y in zip(walls[a], walls[b])]
+        return statistics.median(ratios), min(ratios), max(ratios)
 
-    print(f"{'what':<48} {'wall (s)':>9} {'÷ replay':>9} {'÷ floor':>8}")
+    def cell(ratio: tuple[float, float, float]) -> str:
+        return f"{ratio[0]:.2f} ({ratio[1]:.2f}-{ratio[2]:.2f})"
+
+    print(f"{'what':<44} {'wall (s)':>17} {'÷ replay':>17} {'÷ floor':>17}")
     rows = [
-        ("paper suite, recording off", "suite", "target ÷ replay <= 1.15"),
-        ("paper suite, recording on", "recorded", f"recorded / off = {over('recorded', 'suite'):.2f}"),
+        ("paper suite, recording off", "suite", "target ÷ replay <= 1.05"),
+        ("paper suite, recording on", "recorded", f"recorded / off = {cell(over('recorded', 'suite'))}, target <= 1.3"),
         ("physics replay (suite torques, open loop)", "replay", ""),
         ("physics floor (same Batch, no controller)", "floor", ""),
     ]
     for label, key, note in rows:
-        print(f"{label:<48} {med[key]:9.2f} {over(key, 'replay'):9.2f} {over(key, 'floor'):8.2f}   {note}")
-    print(f"{'serial single-threaded mj_step':<48} {t_serial:9.2f}")
+        wall = f"{med[key]:.2f} ({min(walls[key]):.2f}-{max(walls[key]):.2f})"
+        print(f"{label:<44} {wall:>17} {cell(over(key, 'replay')):>17} {cell(over(key, 'floor')):>17}   {note}")
+    print(f"{'serial single-threaded mj_step':<44} {t_serial:17.2f}")
+
+    # Whether the recording takes the physics threads' time: Batch.step's own wall inside the loop.
+    print(f"\nthe physics inside the loop: Batch.step's wall, s (median of {args.repeats})")
+    print(f"{'what':<28} {'loop wall':>10} {'Batch.step':>11} {'the rest':>9}")
+    for label, fn in (("recording off", suite), ("recording on", recorded)):
+        walls_in = [physics_inside(fn) for _ in range(args.repeats)]
+        total, physics = (statistics.median(w[i] for w in walls_in) for i in (0, 1))
+        print(f"{label:<28} {total:10.2f} {physics:11.2f} {total - physics:9.2f}")
 
     print(f"\nper-tick controller latency, two joints (median of {args.repeats} × {args.ticks} ticks)")
     print(f"{'controller':<28} {'tick (µs)':>10}  target")
