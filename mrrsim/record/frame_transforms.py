@@ -15,8 +15,8 @@ Foxglove's schemas (``foxglove/FrameTransforms.proto``, ``FrameTransform.proto``
 
 As the SDK (prost) writes proto3: fields in number order, a scalar equal to zero (0.0 and −0.0
 alike) or an empty string left out, every sub-message written even when empty, lengths and
-integers as varints, doubles as 8 little-endian bytes. ``tests/record/test_frame_transforms.py`` holds the bytes to
-the SDK's own ``FrameTransforms.encode``.
+integers as varints, doubles as 8 little-endian bytes. ``tests/record/test_frame_transforms.py``
+holds the bytes to the SDK's own ``FrameTransforms.encode``.
 """
 
 from __future__ import annotations

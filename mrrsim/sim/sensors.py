@@ -49,6 +49,7 @@ class RowEncoders:
         self.next = 0
 
     def __call__(self, q: FloatArray) -> FloatArray:
+        """The readings (B, J), rad, of the true angles ``q`` (B, J)."""
         if self.noise is None or self.next == len(self.noise):
             self.noise, self.next = self._draw(q.shape), 0
         reading = measured(q, self.resolution, self.noisy, self.noise[self.next])
