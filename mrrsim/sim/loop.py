@@ -27,6 +27,7 @@ held to it bit for bit).
 
 from __future__ import annotations
 
+import collections
 import copy
 import dataclasses
 from typing import Callable, Sequence
@@ -129,11 +130,11 @@ def simulate(
 def _check_generators(runs: list[Run]) -> None:
     """Every noisy encoder's generator is its own: the loop draws its noise ahead of the readings
     (:class:`~mrrsim.sim.sensors.RowEncoders`), which a generator shared would reorder."""
-    noisy = [id(run.encoder.rng) for run in runs if run.encoder.noise_std > 0]
+    noisy = collections.Counter(id(run.encoder.rng) for run in runs if run.encoder.noise_std > 0)
     others = {id(run.rng) for run in runs}
     for i, run in enumerate(runs):
         mine = id(run.encoder.rng)
-        if run.encoder.noise_std > 0 and (noisy.count(mine) > 1 or mine in others):
+        if run.encoder.noise_std > 0 and (noisy[mine] > 1 or mine in others):
             raise ValueError(f"run {i}: its noisy encoder shares its random generator; give each encoder its own")
 
 
