@@ -71,3 +71,26 @@ def test_the_loop_equals_the_loop_written_out_run_by_run(rate, delay):
     assert not np.array_equal(
         expected[0]["q_meas"], np.round(expected[0]["q_meas"] / (2 * np.pi / 409600)) * (2 * np.pi / 409600)
     )
+
+
+def test_an_observed_run_that_diverges_stops_alone_and_leaves_the_others_bit_for_bit():
+    """A run stopped by the health checks leaves the Batch's other simulations (the other runs
+    and every observer copy, which go on stepping) exactly as they are without it."""
+    base = ["sim.duration=3.0", "robots=[parallel]", "sensor.noise_std_deg=0.05"]
+    kept = CONTROLLERS[:2]
+    unstable = {"name": "unstable", "type": "custom", "path": "custom_laws:Unstable"}
+    with_it, without = (
+        load_experiment(configs_dir() / "paper.yaml", [*base, f"controllers={json.dumps(c)}", "baseline=PD"])
+        for c in (kept + [unstable], kept)
+    )
+    (batch,) = plan(with_it)[1]
+    assert all(run.observer_gains is not None for run in batch.runs)
+    traces = simulate(batch.models, batch.runs, with_it.sim)
+    (alone,) = plan(without)[1]
+    expected = simulate(alone.models, alone.runs, without.sim)
+    assert traces[2].failure is not None and "exceeds" in traces[2].failure and len(traces[2]) < 300
+    for trace, reference in zip(traces[:2], expected):
+        assert trace.failure is None and len(trace) == 300
+        for key in ("q", "qd", "q_meas", "tau"):
+            np.testing.assert_array_equal(getattr(trace, key), getattr(reference, key), err_msg=key)
+        np.testing.assert_array_equal(trace.controller["qd_est"], reference.controller["qd_est"])
