@@ -49,10 +49,10 @@ def measured(q, resolution, noisy, noise):
 def observed(q_meas, own, qpos, qvel, qadr, dadr, q_hat, qd_hat, a_hat, gains, hold, predicted, rate) -> None:
     """The rate observer's correction (:mod:`~mrrsim.sim.observer`) of its runs ``own`` from their
     measurements ``q_meas`` (rows, J), q̂̇ into ``rate``: the prediction (q⁻, q̇⁻) is the model's
-    state after its period (joints ``qadr``/``dadr`` of row o of ``qpos``/``qvel``, per observed run o)
-    plus the held â (hold: T²/2, T), then
-    q̂ = q⁻ + L_q·r, q̂̇ = q̇⁻ + L_v·r, â = â + L_a·r with r = q_meas − q⁻; before the first
-    prediction the measurement is taken as q̂ and the assumed q̂̇ returned."""
+    state after its period (joints ``qadr``/``dadr`` of row o of ``qpos``/``qvel`` for observed
+    run o) plus the held â (``hold``: T²/2, T); then q̂ = q⁻ + L_q·r, q̂̇ = q̇⁻ + L_v·r and
+    â = â + L_a·r with r = q_meas − q⁻. Before the first prediction the measurement is taken as q̂
+    and the assumed q̂̇ returned."""
     for b in range(own.size):
         o = own[b]
         for j in range(q_meas.shape[1]):
