@@ -162,19 +162,18 @@ class _Loop:
         observed = np.array([i for i, run in enumerate(runs) if run.observer_gains is not None], dtype=np.intp)
         # The observer's model copies, as the runs start (before any payload change), are
         # simulations of the same Batch after the plant's: one step call a tick advances both.
-        predictors = [copy.copy(models[i]) for i in observed]
-        self.batch = Batch(models[0], n + len(predictors), nthread=nthread, persistent=True)
+        copies = [copy.copy(models[i]) for i in observed]
+        self.batch = Batch(models[0], n + len(copies), nthread=nthread, persistent=True)
         try:
-            self.batch.set_models(models + predictors)
+            self.batch.set_models(models + copies)
         except ValueError as err:
             raise ValueError(f"the runs' models do not share one structure: {err}") from None
         qpos, qvel, ctrl, qfrc = (self.batch.bind(f) for f in ("qpos", "qvel", "ctrl", "qfrc_applied"))
-        self.qpos, self.qvel = qpos[:n], qvel[:n]
         self.qadr, self.dadr, act = (as_slice(a) for a in (robot.qpos_adr, robot.dof_adr, robot.actuator_ids))
-        self.q, self.qd = self.qpos[:, self.qadr], self.qvel[:, self.dadr]  # live views of the joints' state
+        self.q, self.qd = qpos[:n, self.qadr], qvel[:n, self.dadr]  # live views of the runs' joints' state
         self.period, self.substeps = settings.control_period, settings.substeps
         self.groups = ControllerGroups(runs)
-        self.groups.start(self.qpos, self.qvel, self.qadr, self.dadr)
+        self.groups.start(qpos[:n], qvel[:n], self.qadr, self.dadr)
         self.batch.forward(ids=np.arange(n))
         self.observer = None
         if observed.size:
@@ -182,20 +181,26 @@ class _Loop:
             self.observer = RateObserver(
                 observed, n, gains, self.period, qpos[n:], qvel[n:], ctrl[n:], self.qadr, self.dadr
             )
-        self.predictors = np.arange(n, n + len(predictors))
         self.groups.reset(self.q, self.observer)
         self.actuator = Actuator(settings.delay_ticks, n, robot, ctrl[:n], act)
-        self.events = PlantEvents(runs, self.batch, models, predictors, robot, qfrc[:n], self.dadr)
+        self.events = PlantEvents(runs, self.batch, models, copies, robot, qfrc[:n], self.dadr)
         self.health = HealthCheck(settings, robot)
         self.buffers = TraceBuffers(settings.n_ticks, capacity, n, robot.n_joints, self.period, self.groups)
-        self.ids = np.arange(n)  # the active runs
+        self.predictors = np.arange(n, n + len(copies))  # the copies' simulations, always stepped
+        self._active(np.arange(n))
+
+    def _active(self, ids: np.ndarray) -> None:
+        """The runs still going, ``ids``, and the simulations each step advances: theirs and every
+        observer copy's (None: all)."""
+        self.ids = ids
+        self.stepped = None if ids.size == self.n_runs else np.concatenate([ids, self.predictors])
 
     def control(self, k: int) -> bool:
         """Control tick k: check, measure, command, actuate, record; False once every run has stopped."""
         q, qd, buffers = self.q, self.qd, self.buffers
         sick = self.health.unhealthy(q, qd, buffers.active)
         if sick is not None and sick.any():
-            self.ids = buffers.stop(sick, k, lambda i: self.health.state_reason(q[i], qd[i]))
+            self._active(buffers.stop(sick, k, lambda i: self.health.state_reason(q[i], qd[i])))
             if not self.ids.size:
                 return False
         commands = self.actuator.slot(k)
@@ -204,7 +209,7 @@ class _Loop:
         if not self.actuator.apply_recorded(k, q, qd, buffers.plant_slots(k)):  # a command is not finite
             bad = self.health.bad_commands(commands, buffers.active)
             if bad is not None and bad.any():
-                self.ids = buffers.stop(bad, k, lambda i: self.health.command_reason(commands[i]))
+                self._active(buffers.stop(bad, k, lambda i: self.health.command_reason(commands[i])))
                 commands[bad] = 0.0
                 if not self.ids.size:
                     return False
@@ -217,5 +222,4 @@ class _Loop:
     def advance(self) -> None:
         """The physics of one control period for the active runs and every prediction of the
         observer, with the commands held."""
-        ids = None if self.ids.size == self.n_runs else np.concatenate([self.ids, self.predictors])
-        self.batch.step(ids=ids, nstep=self.substeps)
+        self.batch.step(ids=self.stepped, nstep=self.substeps)

@@ -1,8 +1,8 @@
 """A model-based rate observer: the robot's own dynamics predict each tick, the encoder corrects.
 
 Each observed run has a copy of its model, a simulation with state of its own. Every control
-period the copy is integrated from the observer's estimate (q̂, q̂̇) with the
-motor command the actuator applied (zero-order hold, as the plant), at the plant's timestep:
+period the copy is integrated from the observer's estimate (q̂, q̂̇) with the motor command the
+actuator applied (zero-order hold, as the plant), at the plant's timestep:
 MuJoCo's mass matrix M(q̂), bias forces c(q̂, q̂̇) + g(q̂), joint damping, friction loss and
 armature, all at the estimate, never at the plant's state. That gives the prediction (q⁻, q̇⁻);
 the measured angle corrects it with constant gains::
