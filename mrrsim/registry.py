@@ -89,3 +89,6 @@ class Registry(Mapping[str, T], Generic[T]):
 
     def __repr__(self) -> str:
         return f"Registry({self.what!r}: {self.listing()})"
+
+
+__all__ = ["REGISTRIES", "Registry"]

@@ -51,7 +51,7 @@ class Engine:
     """(kernel code, the engine's parameters → (p, p′)): m, n for the m/n engines."""
     type1_only: bool = False
     weights: Callable[..., FloatArray] | None = None
-    """φ(f, **params) with y = Σφⁱyⁱ (f stacked (..., 2, M)), for engines linear in the rule outputs; else None."""
+    """``φ(f, **params)`` with y = Σφⁱyⁱ (f stacked (..., 2, M)), for engines linear in the rule outputs; else None."""
 
     @property
     def linear(self) -> bool:

@@ -86,8 +86,8 @@ def test_a_noisy_run_drifts_with_the_plain_law_and_holds_with_the_paper_default(
     torque is twice PD's; with the paper's σ-modification and dead zone T1 varying (the issue's
     worst case) passes all four checks, and IT2 varying the torque and MSE checks, its Θ still settling (it does over
     the hour). Joint 1's RMS torque is 2-3× PD's there for every fuzzy controller, fixed or
-    varying: the fuzzy term's gain on ė, K_u/ė_range, is four times Kd (README, "Rate
-    estimators"), which is why the paper config now takes the observer's rate."""
+    varying: the fuzzy term's gain on ė, K_u/ė_range, is four times Kd (docs/guide/sensing.md,
+    "Long noisy runs"), which is why the paper config now takes the observer's rate."""
     plain = _soak("controllers.1.robust={kind: none}", "controllers.2.robust={kind: none}")
     default = _soak()
     for name in ("T1 varying", "IT2 varying"):

@@ -26,7 +26,7 @@ def cc() -> str:
     return tool("cc", "gcc", "the C export's host build")
 
 
-RULES_FILE = Path(__file__).parents[1] / "data" / "fuzzy" / "controller_it2.fis"
+RULES_FILE = Path(__file__).parents[2] / "examples" / "fuzzy" / "controller_it2.fis"
 #: The paper config, 2 s, 0.05° encoder noise, a low-pass rate filter (the observer is the simulator's).
 OVERRIDES = ["sim.duration=2", "sensor.noise_std_deg=0.05", "sensor.rate={kind: lowpass, cutoff_hz: 10.0}"]
 

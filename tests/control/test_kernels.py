@@ -39,7 +39,7 @@ from law_entries import ROBUST, VARYING, fixed_entries
 from oracles.laws import RateOracle, oracle
 
 PAPER = configs_dir() / "paper.yaml"
-RULES_FILE = Path(__file__).parents[1] / "data" / "fuzzy" / "controller_it2.fis"
+RULES_FILE = Path(__file__).parents[2] / "examples" / "fuzzy" / "controller_it2.fis"
 PERIOD = 0.01
 
 

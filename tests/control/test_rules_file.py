@@ -18,7 +18,7 @@ from mrrsim.experiment import run_suite
 from mrrsim.fuzzy import FuzzySystem, macvicar_whelan_rule_base
 from mrrsim.fuzzy.io import SugenoSystem, parse_fis, read_fis, write_fis, write_fml
 
-DATA = Path(__file__).parents[1] / "data" / "fuzzy"
+RULES_FILE = Path(__file__).parents[2] / "examples" / "fuzzy" / "controller_it2.fis"
 BASE = {
     "name": "from-file",
     "robots": ["parallel"],
@@ -55,7 +55,7 @@ def test_a_fis_rule_base_runs_in_the_loop_as_the_file_evaluates_it(tmp_path):
     """A 6-rule IT2 base (trapezoids with lags, a Gaussian, a bell; KM, the file's own reduction)
     as a fixed and a varying controller: u_fuzzy = K_u · y(e_n, ė_n) with y the file's system, the
     inputs swapped by rules_inputs; Θ of 2 × 6 entries per joint."""
-    (tmp_path / "rules.fis").write_text((DATA / "controller_it2.fis").read_text())
+    (tmp_path / "rules.fis").write_text(RULES_FILE.read_text())
     fixed = {"name": "file", "type": "fuzzy_fixed", "sets": "it2", "rules_file": "rules.fis"}
     swapped = {**fixed, "name": "swapped", "rules_inputs": ["de_n", "e_n"]}
     varying = {"name": "adapted", "type": "fuzzy_varying", "sets": "it2", "lambda": 1.0, "engine": "tsk5",
@@ -64,7 +64,7 @@ def test_a_fis_rule_base_runs_in_the_loop_as_the_file_evaluates_it(tmp_path):
     entry = next(c for c in config.controllers if c.name == "file")
     assert entry.engine == "km" and Path(entry.rules_file).is_absolute() and "[Rules]" in entry.rules_text
     runs = {r.controller: r for r in run_suite(config, progress=False)}
-    system = read_fis(DATA / "controller_it2.fis").fuzzy_system()
+    system = read_fis(RULES_FILE).fuzzy_system()
     _u_fuzzy_is_the_files(runs["file"], system, config.tuning.fuzzy_gain)
     _u_fuzzy_is_the_files(runs["swapped"], system, config.tuning.fuzzy_gain, (1, 0))
     theta = runs["adapted"].trace.controller["theta"]
@@ -89,7 +89,7 @@ def test_tables_4_1_4_2_written_to_a_file_run_as_the_built_in_base(tmp_path):
 def test_an_fml_rule_base_runs_too(tmp_path):
     """The file's base made T1 (no lower MFs, a Gaussian for the bell, which FML lacks), written as
     IEEE 1855 FML: the loop's u_fuzzy is that system's."""
-    text = (DATA / "controller_it2.fis").read_text().replace("TypeReductionMethod='karnikmendel'\n", "")
+    text = RULES_FILE.read_text().replace("TypeReductionMethod='karnikmendel'\n", "")
     text = re.sub(r"\],\[[^\]]*\]", "]", text).replace("'gbellmf',[0.8 2 1]", "'gaussmf',[0.6 1]")
     system = parse_fis(text, "t1.fis")
     write_fml(system, tmp_path / "rules.xml")
@@ -112,7 +112,7 @@ def test_an_fml_rule_base_runs_too(tmp_path):
     ],
 )  # fmt: skip
 def test_what_the_law_cannot_take_is_refused_at_load(tmp_path, edit, entry, message):
-    text = (DATA / "controller_it2.fis").read_text()
+    text = RULES_FILE.read_text()
     (tmp_path / "rules.fis").write_text(text.replace(*edit, 1) if edit else text)
     controller = {"name": "file", "type": "fuzzy_fixed", "sets": "it2", "rules_file": "rules.fis", **entry}
     with pytest.raises(ConfigError, match=r"controllers\.1.*" + message):
@@ -131,7 +131,7 @@ def test_the_three_commands_a_matlab_user_needs(tmp_path, capsys):
     as a rule base (above); mrrsim export-fis writes a controller back, or refuses an m/n engine by name."""
     from mrrsim.cli import main
 
-    path = DATA / "controller_it2.fis"
+    path = RULES_FILE
     assert main(["fis", str(path), "--at", "0.1,-0.2"]) == 0
     expected = read_fis(path).evaluate([0.1, -0.2])
     assert f"y(0.1, -0.2) = {expected:.12g}" in capsys.readouterr().out
@@ -155,7 +155,7 @@ def test_varying_controllers_of_different_rule_counts_run_side_by_side(tmp_path,
         import mrrsim.sim.buffers as buffers
 
         monkeypatch.setattr(buffers, "_position", lambda value, workspaces: None)
-    (tmp_path / "rules.fis").write_text((DATA / "controller_it2.fis").read_text())
+    (tmp_path / "rules.fis").write_text(RULES_FILE.read_text())
     file = {
         "name": "file",
         "type": "fuzzy_varying",
@@ -169,6 +169,6 @@ def test_varying_controllers_of_different_rule_counts_run_side_by_side(tmp_path,
     narrow, wide = runs["file"].trace.controller["theta"], runs["table"].trace.controller["theta"]
     assert narrow.shape[-1] == wide.shape[-1] == 18
     assert np.all(np.isnan(narrow[..., 12:])) and np.all(np.isfinite(narrow[..., :12])) and np.all(np.isfinite(wide))
-    theta0 = read_fis(DATA / "controller_it2.fis").rule_base().consequents.coefficients[:, 1:].T.ravel()
+    theta0 = read_fis(RULES_FILE).rule_base().consequents.coefficients[:, 1:].T.ravel()
     drift = runs["file"].intervals.theta_drift  # max |Θ − Θ₀| per interval, on the run's own 12 entries
     assert np.all(np.isfinite(drift)) and drift.max() == np.abs(narrow[..., :12] - theta0).max()

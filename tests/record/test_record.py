@@ -227,10 +227,10 @@ def test_every_mcap_read_in_file_order_is_in_log_time_order_and_its_chunks_do_no
         assert all(a.message_end_time <= b.message_start_time for a, b in zip(chunks, chunks[1:]))
 
 
-def test_every_json_channel_passes_foxglove_rules_and_the_readme_paths_name_numbers(recorded):
+def test_every_json_channel_passes_foxglove_rules_and_the_docs_paths_name_numbers(recorded):
     """Each channel's JSON Schema is of the subset Foxglove parses (the rules refuse the nested
-    arrays mrrsim wrote before), and each Plot path the README shows is valid Foxglove syntax and
-    names a number in a recorded message of the IT2 varying run."""
+    arrays mrrsim wrote before), and each Plot path the docs show (the recording guide, getting
+    started) is valid Foxglove syntax and names a number in a recorded message of the IT2 varying run."""
     import re
 
     from foxglove_rules import PATH, resolve, schema_errors
@@ -245,8 +245,9 @@ def test_every_json_channel_passes_foxglove_rules_and_the_readme_paths_name_numb
             schemas = make_reader(f).get_summary().schemas.values()
         json_schemas = [json.loads(s.data) for s in schemas if s.encoding == "jsonschema"]
         assert len(json_schemas) == 3 and all(schema_errors(s) == [] for s in json_schemas), path.name
-    readme = (TESTS.parent / "README.md").read_text()
-    paths = re.findall(r"`(/(?:joint_state|control|controller)\.[^`]+)`", readme)
+    docs = TESTS.parent / "docs"
+    text = (docs / "guide" / "recording.md").read_text() + (docs / "getting-started.md").read_text()
+    paths = re.findall(r"`(/(?:joint_state|control|controller)\.[^`]+)`", text)
     assert "/controller.theta[0].values[4]" in paths and not PATH.match("/controller.theta[0][4]")
     with next(directory.glob("parallel__it2_varying.mcap")).open("rb") as f:
         first = {}
