@@ -41,7 +41,15 @@ def plugins_loaded() -> str:
 
 class Registry(Mapping[str, T], Generic[T]):
     """Entries by name, in the order they were registered. ``what`` names an entry in errors
-    ("inference engine")."""
+    ("inference engine").
+
+    Parameters
+    ----------
+    what
+        What an entry is, in errors (``"inference engine"``).
+    check
+        Called as ``check(name, entry)`` before an entry is added; raises to refuse it.
+    """
 
     def __init__(self, what: str, check: Callable[[str, T], None] | None = None) -> None:
         if what in REGISTRIES:
@@ -54,7 +62,15 @@ class Registry(Mapping[str, T], Generic[T]):
 
     def register(self, name: str, entry: T) -> T:
         """Add ``entry`` as ``name``; a name registered already is an error, unless with an equal
-        entry (a module imported twice), and so is an entry that ``check`` refuses."""
+        entry (a module imported twice), and so is an entry that ``check`` refuses.
+
+        Parameters
+        ----------
+        name
+            The entry's name.
+        entry
+            The entry.
+        """
         known = self._entries.get(name)
         if known is not None and known != entry:
             raise ValueError(f"{self.what} {name!r} is registered already")
@@ -65,7 +81,13 @@ class Registry(Mapping[str, T], Generic[T]):
 
     def resolve(self, name: str) -> T:
         """The entry ``name``, or a ValueError that suggests the closest name, lists the registered
-        ones and the plugins loaded, and says how to add one."""
+        ones and the plugins loaded, and says how to add one.
+
+        Parameters
+        ----------
+        name
+            A name.
+        """
         try:
             return self._entries[name]
         except KeyError:

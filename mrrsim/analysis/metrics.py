@@ -14,21 +14,51 @@ FloatArray = NDArray[np.float64]
 
 @dataclasses.dataclass(frozen=True)
 class Window:
-    """The evaluation window [start, end) in seconds of simulated time; ``end`` None: to the end."""
+    """The evaluation window [start, end) in seconds of simulated time; ``end`` None: to the end.
+
+    Parameters
+    ----------
+    start
+        The window's start, s.
+    end
+        Its end, s; None: the end of the run.
+    """
 
     start: float = 0.0
     end: float | None = None
 
     def mask(self, t: FloatArray) -> NDArray[np.bool_]:
+        """Which of the times ``t`` (s) lie in the window.
+
+        Parameters
+        ----------
+        t
+            Tick times, s.
+        """
         return (t >= self.start - 1e-12) & (True if self.end is None else t < self.end - 1e-12)
 
     def describe(self) -> str:
+        """The window as text, ``t ∈ [0, end) s``."""
         return f"t ∈ [{self.start:g}, {'end' if self.end is None else f'{self.end:g}'}) s"
 
 
 @dataclasses.dataclass(frozen=True)
 class Metrics:
-    """Per joint: MSE of e in deg² (4.52), max |e| in deg, RMS and peak applied τ in N·m."""
+    """Per joint: MSE of e in deg² (4.52), max |e| in deg, RMS and peak applied τ in N·m.
+
+    Parameters
+    ----------
+    mse_deg2
+        MSE of e per joint, deg² (4.52).
+    max_abs_error_deg
+        max |e| per joint, deg.
+    rms_torque
+        RMS applied torque per joint, N·m.
+    peak_torque
+        Peak |applied torque| per joint, N·m.
+    samples
+        The ticks in the window.
+    """
 
     mse_deg2: FloatArray
     max_abs_error_deg: FloatArray
@@ -37,6 +67,8 @@ class Metrics:
     samples: int
 
     def as_dict(self) -> dict[str, list[float] | int]:
+        """The metrics as JSON-ready lists, as ``results.json`` holds them (``rms_torque_nm``,
+        ``peak_torque_nm``)."""
         return {
             "mse_deg2": self.mse_deg2.tolist(),
             "max_abs_error_deg": self.max_abs_error_deg.tolist(),
@@ -51,6 +83,13 @@ def metrics(trace: Trace, window: Window) -> Metrics:
 
     MSE = Σeᵢ²/n over the n sampled ticks (4.52), with e in degrees: the thesis states no unit,
     but with A = 90° only degrees fit its numbers.
+
+    Parameters
+    ----------
+    trace
+        A run's trace.
+    window
+        The evaluation window.
     """
     keep = window.mask(trace.t)
     if not keep.any():
@@ -71,5 +110,12 @@ def pim(mse_baseline: FloatArray, mse: FloatArray) -> FloatArray:
 
     This is the sign Tables 4.3–4.4 use (a better controller has a positive PIm); (4.53) prints
     the numerator the other way round.
+
+    Parameters
+    ----------
+    mse_baseline
+        The baseline's MSE per joint (PD's), deg².
+    mse
+        The controller's MSE per joint, deg².
     """
     return (np.asarray(mse_baseline) - np.asarray(mse)) / np.asarray(mse_baseline) * 100.0

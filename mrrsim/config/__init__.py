@@ -32,7 +32,15 @@ __all__ = [
 def read_experiment(path: str | Path, plugins: Sequence[str] = ()) -> Any:
     """The config document at ``path``, its plugins (and the ``--plugin`` names ``plugins``) loaded
     (:func:`read_plugins`), its robot files and controllers' rule files read in
-    (:func:`read_robot_files`, :func:`read_rules_files`)."""
+    (:func:`read_robot_files`, :func:`read_rules_files`).
+
+    Parameters
+    ----------
+    path
+        A config file (YAML).
+    plugins
+        ``--plugin`` names loaded besides the config's own.
+    """
     directory = Path(path).resolve().parent
     data = read_robot_files(read_plugins(read_yaml(path), directory, str(path), plugins), directory, str(path))
     return read_rules_files(data, directory, str(path))
@@ -43,7 +51,17 @@ def read_with_overrides(
 ) -> tuple[Any, str]:
     """The config document at ``path`` (:func:`read_experiment`) with ``--set`` overrides applied,
     and how to name it in errors. A robot path that an override gives
-    (``--set 'robots=[my_arm.urdf]'``) is relative to the working directory, where it was typed."""
+    (``--set 'robots=[my_arm.urdf]'``) is relative to the working directory, where it was typed.
+
+    Parameters
+    ----------
+    path
+        A config file (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    plugins
+        ``--plugin`` names loaded first.
+    """
     data = read_experiment(path, plugins)
     robots = [a for a in overrides if a.startswith("robots")]
     if any(a.startswith("robots.") for a in robots):  # a key into a standard robot: write it out
@@ -67,7 +85,21 @@ def load_experiment(
 ) -> ExperimentConfig:
     """The experiment config at ``path`` with ``--set`` overrides and ``--plugin`` names, cut to the
     ``robots`` and ``controllers`` named (by label; the baseline is always kept, as PIm needs it),
-    validated as one document."""
+    validated as one document.
+
+    Parameters
+    ----------
+    path
+        An experiment config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``, applied in turn.
+    plugins
+        ``--plugin`` names: modules or ``.py`` files loaded first.
+    robots
+        Robot labels to keep; empty: all.
+    controllers
+        Controller names or labels to keep; empty: all.
+    """
     data, source = read_with_overrides(path, overrides, plugins)
     if robots:
         select(data, "robots", robots, "--robots")

@@ -18,7 +18,13 @@ class ConfigError(ValueError):
 
 
 def read_yaml(path: str | Path) -> Any:
-    """The parsed YAML document at ``path``."""
+    """The parsed YAML document at ``path``.
+
+    Parameters
+    ----------
+    path
+        A YAML file.
+    """
     path = Path(path)
     try:
         text = path.read_text()
@@ -39,7 +45,19 @@ def _key(path: tuple[Any, ...]) -> str:
 def validate(data: Any, schema: type[M] | TypeAdapter, source: str, prefix: tuple[Any, ...] = ()) -> M:
     """``schema`` (a model, or a TypeAdapter of a union of them) validated from ``data``; every error
     line reads ``source: key.path: message``, the key path as the user wrote it
-    (:mod:`mrrsim.config.messages`)."""
+    (:mod:`mrrsim.config.messages`).
+
+    Parameters
+    ----------
+    data
+        The document (parsed YAML).
+    schema
+        A pydantic model, or a TypeAdapter of a union of them.
+    source
+        The document's name in error lines (its file).
+    prefix
+        The key path of ``data`` inside its file, for error lines.
+    """
     try:
         return schema.validate_python(data) if isinstance(schema, TypeAdapter) else schema.model_validate(data)
     except ValidationError as err:
@@ -60,7 +78,17 @@ def validate(data: Any, schema: type[M] | TypeAdapter, source: str, prefix: tupl
 
 def load(path: str | Path, schema: type[M], key: str | None = None) -> M:
     """Read ``path`` and validate it as ``schema``; with ``key``, validate that sub-document,
-    or the whole document when it has no such key."""
+    or the whole document when it has no such key.
+
+    Parameters
+    ----------
+    path
+        A YAML file.
+    schema
+        The pydantic model to validate it as.
+    key
+        A top-level key whose sub-document is validated; None: the whole document.
+    """
     data = read_yaml(path)
     if key is not None and isinstance(data, dict) and key in data:
         return validate(data[key], schema, str(path), (key,))

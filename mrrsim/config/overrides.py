@@ -17,6 +17,13 @@ def apply_override(data: Any, assignment: str) -> Any:
 
     The value is read as YAML (``20`` is a number, ``[1, 2]`` a list, ``null`` None); the key
     as :func:`set_key` reads it.
+
+    Parameters
+    ----------
+    data
+        A config document (parsed YAML).
+    assignment
+        ``key=value``, as ``--set`` takes it.
     """
     key, sep, text = assignment.partition("=")
     if not sep or not key:

@@ -85,7 +85,17 @@ def read_robot_entry(entry: Any, directory: Path, where: str) -> Any:
 
 
 def read_robot_files(data: Any, directory: Path, source: str) -> Any:
-    """``data`` (an experiment document) with each ``robots:`` entry's files read in, in place."""
+    """``data`` (an experiment document) with each ``robots:`` entry's files read in, in place.
+
+    Parameters
+    ----------
+    data
+        The experiment document.
+    directory
+        The directory that relative paths in it start from.
+    source
+        The document's name in errors.
+    """
     robots = data.get("robots") if isinstance(data, dict) else None
     if isinstance(robots, list):
         for i, entry in enumerate(robots):
@@ -106,7 +116,13 @@ def inline_standard_robots(data: Any) -> Any:
 
 def load_robot(path: str | Path) -> RobotDescription | FileRobot:
     """The robot described by the file at ``path``: a robot YAML (top level, or under ``robot:``),
-    an MJCF or a URDF file."""
+    an MJCF or a URDF file.
+
+    Parameters
+    ----------
+    path
+        A robot YAML, ``.xml`` (MJCF) or ``.urdf`` file.
+    """
     try:
         document = robot_document(str(Path(path).resolve()), Path.cwd())  # absolute: always read as a path
     except RobotBuildError as err:
@@ -115,7 +131,13 @@ def load_robot(path: str | Path) -> RobotDescription | FileRobot:
 
 
 def standard_robot(name: str) -> RobotDescription | FileRobot:
-    """A robot shipped in ``configs/robots/<name>.yaml``: ``parallel``, ``perpendicular``, …"""
+    """A robot shipped in ``configs/robots/<name>.yaml``: ``parallel``, ``perpendicular``, …
+
+    Parameters
+    ----------
+    name
+        The shipped robot's name.
+    """
     try:
         _standard_name(name)
     except ValueError as err:

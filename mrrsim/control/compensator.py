@@ -67,8 +67,15 @@ NU = 0.1
 class RBFBasis:
     """ψ(q, q̇, w): circular Gaussians over the configuration joints times the products sᵢⱼ(q̇, w).
 
-    ``n_joints``: J; ``centres``: per configuration joint (joints 2 … J, 0-based 1 … J−1), evenly
-    around the turn from 0. A one-joint robot has no configuration joint: one constant φ = 1.
+    A one-joint robot has no configuration joint: one constant φ = 1.
+
+    Parameters
+    ----------
+    n_joints
+        J, the robot's joints.
+    centres
+        Gaussians per configuration joint (joints 2 … J, 0-based 1 … J−1), evenly around the turn
+        from 0.
     """
 
     def __init__(self, n_joints: int, centres: int = 8) -> None:
@@ -89,6 +96,7 @@ class RBFBasis:
 
     @property
     def n_centres(self) -> int:
+        """C, the Gaussians of the basis (the product over the configuration joints)."""
         return self.centres.shape[0]
 
     @property
@@ -97,16 +105,44 @@ class RBFBasis:
         return self.n_centres * self.pairs
 
     def gaussians(self, q: FloatArray, width: ArrayLike) -> FloatArray:
-        """φ_c(q) of shape (..., C) for angles q (..., J) in rad and σ (rad) broadcasting against (..., 1)."""
+        """φ_c(q) of shape (..., C) for angles q (..., J) in rad and σ (rad) broadcasting against (..., 1).
+
+        Parameters
+        ----------
+        q
+            Joint angles (..., J), rad.
+        width
+            σ, rad.
+        """
         distance = 1.0 - np.cos(q[..., None, 1:] - self.centres)  # (..., C, J−1)
         return np.exp(-distance.sum(axis=-1) / np.square(width))
 
     def products(self, qd: FloatArray, w: FloatArray) -> FloatArray:
-        """s(q̇, w) of shape (..., J(J+1)/2): q̇ᵢwⱼ + q̇ⱼwᵢ for i < j, q̇ᵢwᵢ for i = j (upper triangle, row-major)."""
+        """s(q̇, w) of shape (..., J(J+1)/2): q̇ᵢwⱼ + q̇ⱼwᵢ for i < j, q̇ᵢwᵢ for i = j (upper triangle, row-major).
+
+        Parameters
+        ----------
+        qd
+            Joint rates q̇ (..., J), rad/s.
+        w
+            w = q̇_d + Λ_SI·e (..., J), rad/s.
+        """
         return qd[..., self._i] * w[..., self._j] + self._cross * qd[..., self._j] * w[..., self._i]
 
     def features(self, q: FloatArray, qd: FloatArray, w: FloatArray, width: ArrayLike) -> FloatArray:
-        """ψ of shape (..., size): φ(q) ⊗ s(q̇, w), centre-major."""
+        """ψ of shape (..., size): φ(q) ⊗ s(q̇, w), centre-major.
+
+        Parameters
+        ----------
+        q
+            Joint angles (..., J), rad.
+        qd
+            Joint rates (..., J), rad/s.
+        w
+            w = q̇_d + Λ_SI·e (..., J), rad/s.
+        width
+            σ, rad.
+        """
         phi, s = self.gaussians(q, width), self.products(qd, w)
         return (phi[..., :, None] * s[..., None, :]).reshape(phi.shape[:-1] + (self.size,))
 
@@ -114,7 +150,17 @@ class RBFBasis:
         self, q: FloatArray, qd: FloatArray, w: FloatArray, target: FloatArray, width: float | None = None
     ) -> tuple[FloatArray, FloatArray]:
         """Ŵ (size, J) by least squares of ψ(q, q̇, w)Ŵ ≈ target over N samples (each (N, J)), and the
-        residual norms ‖target − ψŴ‖ per sample (N,): max of which is ε_N of (4.34) on those samples."""
+        residual norms ‖target − ψŴ‖ per sample (N,): max of which is ε_N of (4.34) on those samples.
+
+        Parameters
+        ----------
+        q, qd, w
+            Angles, rates and w of N samples, each (N, J).
+        target
+            The torques to fit, (N, J), N·m.
+        width
+            σ, rad; None: the basis's spacing.
+        """
         psi = self.features(q, qd, w, self.spacing if width is None else width)
         scale = np.linalg.norm(psi, axis=0)
         scale[scale == 0] = 1.0  # features that never fire (centres the samples do not reach)
@@ -127,9 +173,21 @@ class RBFCompensator:
     runs inside its fuzzy-PD law's kernel (:func:`mrrsim.control.kernels._compensate`), with its
     parameters and Ŵ in that law's workspace.
 
-    ``gain`` (γ of Γ = γI), ``width`` (σ, rad) and the robust ``sigma``, ``nu``, ``radius`` are one
-    value per row or one for all; ``lam`` (Λ_SI, 1/s) and ``dead_zone`` (δ on r, rad/s) broadcast
-    to (rows, J).
+    Parameters
+    ----------
+    basis
+        The basis ψ (:class:`RBFBasis`).
+    gain
+        γ of the adaptation gain Γ = γI, one value per row or one for all.
+    lam
+        Λ_SI of r = ė + Λ_SI·e, 1/s, broadcast to (rows, J).
+    width
+        σ of the Gaussians, rad, one value per row or one for all; None: the basis's spacing.
+    sigma, nu, radius
+        The tuning law's robust modifications (σ-modification, e-modification ν, and the projection
+        radius on ‖Ŵ‖), one value per row or one for all; 0 (an infinite radius) turns each off.
+    dead_zone
+        δ, the dead zone on r, rad/s, broadcast to (rows, J).
     """
 
     def __init__(
@@ -168,7 +226,15 @@ class RBFCompensator:
 
     def segments(self, batch: int, n_joints: int) -> tuple[dict[str, FloatArray], dict[str, int]]:
         """The compensator's segments of the fuzzy-PD workspace (:data:`~mrrsim.control.kernels.FUZZY`,
-        Ŵ = 0) and its flags, for ``batch`` rows."""
+        Ŵ = 0) and its flags, for ``batch`` rows.
+
+        Parameters
+        ----------
+        batch
+            The batch's rows (runs) the law will compute.
+        n_joints
+            J, the joints per row.
+        """
         if self.rows not in (1, batch):
             raise ValueError(f"a compensator of {self.rows} rows cannot run a batch of {batch}")
         if n_joints != self.basis.n_joints:

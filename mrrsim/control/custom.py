@@ -15,7 +15,7 @@ from mrrsim.control.schema import ControllerConfig
 class CustomController(ControllerConfig):
     """A :class:`~mrrsim.control.ControlLaw` of the user's, made as ``Class(**params)``, one per run."""
 
-    type: Literal["custom"]
+    type: Literal["custom"] = Field(description="the registered controller type")
     path: str = Field(pattern=r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$", description="'package.module:Class' of a ControlLaw")
     params: dict[str, Any] = Field(default_factory=dict, description="keyword arguments of the class")
 

@@ -285,7 +285,7 @@ class FuzzyController(ControllerConfig):
 class FixedFuzzyController(FuzzyController):
     """PD + T1/IT2 TSK with fixed consequents (Sec. 4.2); with T1 sets the output is scaled by k = m + n."""
 
-    type: Literal["fuzzy_fixed"]
+    type: Literal["fuzzy_fixed"] = Field(description="the registered controller type")
 
     example: ClassVar[dict[str, Any]] = {"name": "IT2 fixed", "type": "fuzzy_fixed", "sets": "it2"}
 
@@ -293,7 +293,7 @@ class FixedFuzzyController(FuzzyController):
 class VaryingFuzzyController(FuzzyController):
     """PD + T1/IT2 TSK whose consequents Θ adapt online (Sec. 4.3, (4.50))."""
 
-    type: Literal["fuzzy_varying"]
+    type: Literal["fuzzy_varying"] = Field(description="the registered controller type")
 
     example: ClassVar[dict[str, Any]] = {"name": "IT2 varying", "type": "fuzzy_varying", "sets": "it2", "lambda": 1.0}
     lambda_: PerJoint = Field(alias="lambda", description="Λ of r = ė_n + Λe_n (diagonal)")

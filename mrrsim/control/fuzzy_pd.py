@@ -61,18 +61,44 @@ ADAPTATION_LAWS = ("none", "gradient", "algebraic")
 class FuzzyPD(KernelLaw):
     """Rows of τ = u_PD + K_u·y(e_n, ė_n); see the module docstring for y, X, Θ and the laws.
 
-    ``rule_bases``: one 9-rule base over (e_n, ė_n) per row, with first-order consequents
-    without offsets (4.1), of any membership functions and t-norm of :mod:`mrrsim.fuzzy`.
-    ``kp``, ``kd``, ``gain`` (K_u, N·m per unit), ``e_scale`` (rad), ``e_dot_scale`` (rad/s) and
-    ``lam`` (Λ) broadcast to (rows, J); ``params`` are the engine's, each a number or one per row;
-    ``adaptation`` and ``shared`` are one value or one per row; ``f`` is F (a scalar f for F = f·I,
-    an array of 2M diagonal entries or a 2M×2M positive definite matrix) for every row, or a list
-    with each row's F.
-
-    With a single row, the law runs any batch (every run with that row's parameters). Its tick is
+    Gains and scales broadcast to (rows, J); every other parameter is one value for all rows or
+    one per row. With a single row, the law runs any batch (every run with that row's parameters). Its tick is
     :func:`mrrsim.control.kernels.fuzzy_linear_tick` (engines linear in the rule outputs) or
     :func:`~mrrsim.control.kernels.fuzzy_reduced_tick` (type reducers); after :meth:`reset`,
     :attr:`workspace` holds every parameter per batch row, Θ (:attr:`theta`), Ŵ and the parts.
+
+    Parameters
+    ----------
+    rule_bases
+        One 9-rule base over (e_n, ė_n) per row, with first-order consequents without offsets (4.1),
+        of any membership functions and t-norm of :mod:`mrrsim.fuzzy`.
+    engine
+        The inference engine, a name of :data:`~mrrsim.fuzzy.ENGINES`.
+    kp, kd
+        The PD gains Kp (N·m/rad) and Kd (N·m·s/rad) of u_PD = Kp·e + Kd·ė (4.23).
+    gain
+        K_u, the fuzzy term's gain, N·m per unit of y.
+    e_scale, e_dot_scale
+        The normalisation ranges of e (rad) and ė (rad/s): e_n = e/e_scale and ė_n = ė/e_dot_scale,
+        clipped to [−1, 1].
+    params
+        The engine's parameters (``m`` and ``n``, or ``q``), each a number or one per row.
+    lam
+        Λ of the filtered error r = ė_n + Λe_n (4.24), in the normalised units.
+    adaptation
+        ``"none"`` (fixed consequents), ``"gradient"`` (Θ̇ = F⁻¹Xᵀr) or ``"algebraic"``
+        (Θ = F⁻¹Xᵀr), the two readings of (4.50).
+    shared
+        Whether the joints share one Θ ((4.25)'s single Θ) instead of one per joint.
+    f
+        F of (4.50): a scalar f for F = f·I, an array of 2M diagonal entries or a 2M × 2M positive
+        definite matrix, for every row, or a list with each row's F.
+    sigma, nu, radius, dead_zone
+        The gradient law's robust modifications (:mod:`mrrsim.control.robust`): σ-modification,
+        e-modification, the projection's radius ‖Θ − Θ₀‖ ≤ M, and a dead zone on r; 0 (and an
+        infinite radius) turn each off.
+    compensator
+        The RBF compensator u_e (4.22) added to τ, or None (the thesis's experiments).
     """
 
     def __init__(
@@ -139,6 +165,7 @@ class FuzzyPD(KernelLaw):
 
     @property
     def rows(self) -> int:
+        """The law's rows: its own parameter sets."""
         return self.theta0.shape[0]
 
     @property
@@ -215,7 +242,13 @@ class FuzzyPD(KernelLaw):
         return values, flags
 
     def row_parts(self, row: int) -> frozenset[str] | None:
-        """Θ and r only for the rows that adapt."""
+        """Θ and r only for the rows that adapt.
+
+        Parameters
+        ----------
+        row
+            A batch row.
+        """
         if self.adapts.any() and not self.adapts[row if self.rows > 1 else 0]:
             fixed = frozenset({"u_pd", "u_fuzzy", "e_n", "e_dot_n", "f_lower", "f_upper"})
             return fixed if self.compensator is None else fixed | {"u_e"}

@@ -30,7 +30,13 @@ class JointState(NamedTuple):
     qd_d: FloatArray
 
     def rows(self, rows: slice | np.ndarray) -> JointState:
-        """The state of batch rows ``rows``."""
+        """The state of batch rows ``rows``.
+
+        Parameters
+        ----------
+        rows
+            The rows, a slice or an index array.
+        """
         return JointState(self.q[rows], self.qd[rows], self.qd_d[rows])
 
 
@@ -41,11 +47,25 @@ class ControlLaw:
     """Whether the law is called with ``state=JointState(...)`` besides the errors."""
 
     def reset(self, batch: int, n_joints: int) -> None:
-        """Prepare for ``batch`` runs of ``n_joints`` joints, restoring any initial state."""
+        """Prepare for ``batch`` runs of ``n_joints`` joints, restoring any initial state.
+
+        Parameters
+        ----------
+        batch
+            The batch's rows (runs) the law will compute.
+        n_joints
+            J, the joints per row.
+        """
 
     def __call__(self, e: FloatArray, e_dot: FloatArray, dt: float) -> tuple[FloatArray, Parts]:
         raise NotImplementedError
 
     def row_parts(self, row: int) -> frozenset[str] | None:
-        """The parts that mean something for ``row``; None: every part the law returns."""
+        """The parts that mean something for ``row``; None: every part the law returns.
+
+        Parameters
+        ----------
+        row
+            A batch row.
+        """
         return None

@@ -6,6 +6,7 @@ from typing import Any, ClassVar, Literal, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
+from pydantic import Field
 
 from mrrsim.control import kernels as ck
 from mrrsim.control.registry import ControllerRow, register_controller
@@ -17,7 +18,15 @@ from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 class PD(KernelLaw):
     """u_PD = Kp·e + Kd·ė per joint (4.23); Kp in N·m/rad, Kd in N·m·s/rad, each of shape (), (J,)
     or (rows, J). Its tick is :func:`mrrsim.control.kernels.pd_tick`; after :meth:`reset`,
-    :attr:`workspace` holds Kp, Kd and u_PD per batch row."""
+    :attr:`workspace` holds Kp, Kd and u_PD per batch row.
+
+    Parameters
+    ----------
+    kp
+        Kp, N·m/rad: shape (), (J,) or (rows, J).
+    kd
+        Kd, N·m·s/rad, likewise.
+    """
 
     def __init__(self, kp: ArrayLike, kd: ArrayLike) -> None:
         self.kp = np.asarray(kp, dtype=float)
@@ -36,7 +45,7 @@ class PD(KernelLaw):
 class PDController(ControllerConfig):
     """PD alone, with the tuning block's Kp and Kd."""
 
-    type: Literal["pd"]
+    type: Literal["pd"] = Field(description="the registered controller type")
 
     tuning_keys: ClassVar[frozenset[str]] = frozenset({"kp", "kd"})
     example: ClassVar[dict[str, Any]] = {"name": "PD", "type": "pd"}

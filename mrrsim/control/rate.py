@@ -50,7 +50,21 @@ STATES = 3
 @dataclasses.dataclass(frozen=True, eq=False)
 class RateFilter:
     """A rate estimator's state-space form at control period ``period`` (s): ``a`` (3, 3), ``b``,
-    ``c``, ``start_q``, ``start_rate`` (3,), ``d`` (1/s), unused states zero."""
+    ``c``, ``start_q``, ``start_rate`` (3,), ``d`` (1/s), unused states zero.
+
+    Parameters
+    ----------
+    period
+        The control period, s.
+    a
+        A, (3, 3).
+    b, c
+        B and C, (3,).
+    d
+        D, 1/s.
+    start_q, start_rate
+        How the state starts from the first angle and rate, (3,).
+    """
 
     period: float
     a: FloatArray
@@ -68,7 +82,13 @@ class RateFilter:
         return np.concatenate([self.a.ravel(), self.b, self.c, [self.d], self.start_q, self.start_rate])
 
     def impulse(self, n: int) -> FloatArray:
-        """The response h_0…h_{n−1} (1/s) of q̇̂ to a unit step of q at one tick: h_0 = D, h_i = C·A^(i−1)·B."""
+        """The response h_0…h_{n−1} (1/s) of q̇̂ to a unit step of q at one tick: h_0 = D, h_i = C·A^(i−1)·B.
+
+        Parameters
+        ----------
+        n
+            How many ticks.
+        """
         out, x = np.empty(n), self.b.copy()
         out[0] = self.d
         for i in range(1, n):
@@ -93,12 +113,24 @@ class RateFilter:
         return self.noise_gain() - self.d**2
 
     def response(self, frequency_hz: float) -> complex:
-        """H(e^{jωT}) = D + C·(zI − A)⁻¹·B, the estimate per unit of q at ``frequency_hz``."""
+        """H(e^{jωT}) = D + C·(zI − A)⁻¹·B, the estimate per unit of q at ``frequency_hz``.
+
+        Parameters
+        ----------
+        frequency_hz
+            The frequency, Hz.
+        """
         z = np.exp(1j * 2 * np.pi * frequency_hz * self.period)
         return complex(self.d + self.c @ np.linalg.solve(z * np.eye(STATES) - self.a, self.b))
 
     def delay(self, frequency_hz: float) -> float:
-        """The lag (s) of the estimate of a sine's rate: −arg(H/(jω))/ω."""
+        """The lag (s) of the estimate of a sine's rate: −arg(H/(jω))/ω.
+
+        Parameters
+        ----------
+        frequency_hz
+            The sine's frequency, Hz.
+        """
         omega = 2 * np.pi * frequency_hz
         return -float(np.angle(self.response(frequency_hz) / (1j * omega))) / omega
 
@@ -289,7 +321,17 @@ def validate_rate(value: Any) -> Strict:
 
 def rate_filter(config: Any, period: float, measurement_std: float) -> RateFilter:
     """The filter a ``sensor.rate`` entry gives at control period ``period`` (s), for angle noise
-    of std ``measurement_std`` (rad: the encoder's noise and quantisation)."""
+    of std ``measurement_std`` (rad: the encoder's noise and quantisation).
+
+    Parameters
+    ----------
+    config
+        The ``sensor.rate`` entry (its model).
+    period
+        The control period, s.
+    measurement_std
+        σ of the measured angle's error, rad.
+    """
     return RATE_ESTIMATORS.resolve(config.kind).build(config, period, measurement_std)
 
 

@@ -29,6 +29,17 @@ class MultiSine(Reference):
 
     ``amplitude``, ``frequency`` and ``phase`` have shape (K, J): K components for J joints.
     One component with A = π/2 and f = 0.05 Hz is the thesis's q_d = A sin(2πft), (4.51).
+
+    Parameters
+    ----------
+    amplitude
+        Aₖ per component and joint, rad, (K, J).
+    frequency
+        fₖ, Hz, (K, J).
+    phase
+        φₖ, rad, (K, J).
+    offset
+        The offset per joint, rad, (J,).
     """
 
     amplitude: FloatArray
@@ -55,7 +66,17 @@ class MultiSine(Reference):
 
 
 def sine(amplitude: ArrayLike, frequency: ArrayLike, n_joints: int) -> MultiSine:
-    """The thesis's reference (4.51): q_d = A sin(2πft) on every joint (A in rad, f in Hz)."""
+    """The thesis's reference (4.51): q_d = A sin(2πft) on every joint (A in rad, f in Hz).
+
+    Parameters
+    ----------
+    amplitude
+        A, rad.
+    frequency
+        f, Hz.
+    n_joints
+        J.
+    """
     return MultiSine(np.full((1, n_joints), amplitude), np.full((1, n_joints), frequency), np.zeros((1, n_joints)), 0.0)
 
 
@@ -63,7 +84,19 @@ def sine(amplitude: ArrayLike, frequency: ArrayLike, n_joints: int) -> MultiSine
 class PointToPoint(Reference):
     """A minimum-jerk move from ``start`` to ``goal`` (rad, per joint) over ``duration`` s,
     beginning at ``t0``: q_d = start + (goal − start)·(10s³ − 15s⁴ + 6s⁵), s = (t − t0)/duration
-    clipped to [0, 1]. Position, rate and acceleration are continuous."""
+    clipped to [0, 1]. Position, rate and acceleration are continuous.
+
+    Parameters
+    ----------
+    start
+        The start angle per joint, rad.
+    goal
+        The goal angle per joint, rad.
+    duration
+        The move's duration, s.
+    t0
+        When the move begins, s.
+    """
 
     start: FloatArray
     goal: FloatArray

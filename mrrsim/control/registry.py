@@ -37,6 +37,21 @@ Builder = Callable[[Sequence[ControllerRow], int], ControlLaw]
 
 @dataclasses.dataclass(frozen=True)
 class ControllerType:
+    """A registered controller type: its config model, the builder of its laws, and which rows stack into one
+    law.
+
+    Parameters
+    ----------
+    name
+        The type's name, the value of ``type:`` in a config.
+    config
+        Its config model, a :class:`ControllerConfig` subclass.
+    build
+        ``build(rows, n_joints)``: one law for the rows that stack.
+    stack_key
+        Rows with equal keys are built into one law; None: each row its own.
+    """
+
     name: str
     config: type[ControllerConfig]
     build: Builder
@@ -53,7 +68,19 @@ def register_controller(
     build: Builder,
     stack_key: Callable[[ControllerRow], Hashable] | None = None,
 ) -> ControllerType:
-    """Register controller type ``name``; ``config.type`` must be ``Literal[name]``."""
+    """Register controller type ``name``; ``config.type`` must be ``Literal[name]``.
+
+    Parameters
+    ----------
+    name
+        The type's name, for ``type:`` in configs.
+    config
+        Its config model, subclassing :class:`ControllerConfig`.
+    build
+        ``build(rows, n_joints)``: one law for the rows that stack.
+    stack_key
+        Rows with equal keys are built into one law (vectorised); None: each row its own.
+    """
     if not (isinstance(config, type) and issubclass(config, ControllerConfig)):
         raise TypeError(f"controller type {name!r}: its config must subclass ControllerConfig, got {config!r}")
     if typing.get_args(config.model_fields["type"].annotation) != (name,):
@@ -62,12 +89,24 @@ def register_controller(
 
 
 def controller_type(name: str) -> ControllerType:
-    """The registered type ``name``, with an error that lists the known ones."""
+    """The registered type ``name``, with an error that lists the known ones.
+
+    Parameters
+    ----------
+    name
+        The type's name.
+    """
     return CONTROLLERS.resolve(name)
 
 
 def validate_controller(value: Any) -> ControllerConfig:
-    """A controller entry validated with the model its ``type`` names (the config layer's dispatch)."""
+    """A controller entry validated with the model its ``type`` names (the config layer's dispatch).
+
+    Parameters
+    ----------
+    value
+        A controller entry of a config.
+    """
     if isinstance(value, ControllerConfig):
         return value
     if not isinstance(value, dict) or "type" not in value:

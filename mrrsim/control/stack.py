@@ -20,7 +20,13 @@ from mrrsim.control.workspace import Member
 class Stack(KernelLaw):
     """``members[k] = (law, rows)``: law k computes rows ``rows`` of the batch. Its kernels are its
     laws', each bound to its rows (a user's law without a kernel is called on its rows' errors);
-    :meth:`row_parts` says which parts each row has."""
+    :meth:`row_parts` says which parts each row has.
+
+    Parameters
+    ----------
+    members
+        ``(law, rows)`` pairs: law k computes rows ``rows``; every row of the batch once.
+    """
 
     def __init__(self, members: Sequence[tuple[ControlLaw, Sequence[int]]]) -> None:
         if not members:
@@ -37,6 +43,7 @@ class Stack(KernelLaw):
 
     @property
     def rows(self) -> int:
+        """The batch rows the members compute together."""
         return self._owner.size
 
     def reset(self, batch: int, n_joints: int) -> None:

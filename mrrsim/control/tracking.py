@@ -28,13 +28,23 @@ class TrackingController:
     """e = q_d(t) − q_meas, ė = q̇_d(t) − q̇_est (4.9), τ = law(e, ė) (with q_meas, q̇_est and
     q̇_d as its ``state`` for a law that ``reads_state``).
 
-    ``rate`` estimates q̇ from the measured angles (:mod:`mrrsim.control.rate`; None: the backward
-    difference at ``period``). Each tick
-    is one kernel call per member of the law (:mod:`mrrsim.control.runner`), the reference, rate
+    Each tick is one kernel call per member of the law (:mod:`mrrsim.control.runner`), the reference, rate
     estimate and errors fused into it; a user's law without a kernel is called on its rows' errors.
     After each :meth:`step`, :attr:`last` holds what the controller saw and computed
     (:attr:`blocks`: the same by rows, without merging a stack's parts), views of buffers that the
     next step overwrites.
+
+    Parameters
+    ----------
+    law
+        The control law τ = law(e, ė).
+    reference
+        The reference q_d(t) and its rate.
+    period
+        The control period T, s.
+    rate
+        Estimates q̇ from the measured angles (:mod:`mrrsim.control.rate`); None: the backward
+        difference at ``period``.
     """
 
     def __init__(self, law: ControlLaw, reference: Reference, period: float, rate: RateFilter | None = None):
@@ -50,7 +60,15 @@ class TrackingController:
         self._single = False
 
     def reset(self, q_measured: ArrayLike, t: float = 0.0) -> None:
-        """Start at time ``t`` from angles of shape (J,) or (B, J), assuming the robot is on the reference's rate."""
+        """Start at time ``t`` from angles of shape (J,) or (B, J), assuming the robot is on the reference's rate.
+
+        Parameters
+        ----------
+        q_measured
+            The measured angles, (J,) or (B, J), rad.
+        t
+            The start time, s.
+        """
         q = np.asarray(q_measured, dtype=float)
         self._single = q.ndim == 1
         q = np.atleast_2d(q)
@@ -62,7 +80,17 @@ class TrackingController:
 
     def step(self, t: float, q_measured: ArrayLike, rate: FloatArray | None = None) -> FloatArray:
         """Joint-side torque for angles measured at time ``t``; ``rate``, the rates (B, J) an
-        observer outside estimated, for the ``observer`` estimator to pass on."""
+        observer outside estimated, for the ``observer`` estimator to pass on.
+
+        Parameters
+        ----------
+        t
+            The tick's time, s.
+        q_measured
+            The measured angles, (J,) or (B, J), rad.
+        rate
+            The rates (B, J) an observer gave, rad/s; None: the controller's own estimate.
+        """
         if isinstance(q_measured, np.ndarray) and q_measured.dtype == np.float64 and 1 <= q_measured.ndim <= 2:
             q = q_measured if q_measured.ndim == 2 else q_measured[None]
         else:
@@ -85,6 +113,12 @@ class TrackingController:
         return [(slice(None), self.own), *law]
 
     def row_parts(self, row: int) -> frozenset[str] | None:
-        """The keys of :attr:`last` that mean something for batch row ``row``; None: all of them."""
+        """The keys of :attr:`last` that mean something for batch row ``row``; None: all of them.
+
+        Parameters
+        ----------
+        row
+            A batch row.
+        """
         own = getattr(self.law, "row_parts", lambda row: None)(row)
         return None if own is None else own | _OWN_PARTS

@@ -18,7 +18,17 @@ from mrrsim.control.laws import ControlLaw, FloatArray, Parts
 
 
 class Workspace:
-    """Named float64 segments packed into one flat array, with a view of each."""
+    """Named float64 segments packed into one flat array, with a view of each.
+
+    Parameters
+    ----------
+    segments
+        The segments' names, in order.
+    values
+        Each segment's initial array (missing: empty).
+    head
+        Floats placed before the segments.
+    """
 
     def __init__(self, segments: Sequence[str], values: dict[str, np.ndarray], head: Sequence[float] = ()) -> None:
         arrays = [np.ascontiguousarray(values.get(name, np.empty(0)), dtype=float) for name in segments]
@@ -28,7 +38,13 @@ class Workspace:
         self._shapes = {name: (int(o), a.shape) for name, o, a in zip(segments, self.offsets, arrays)}
 
     def view(self, name: str) -> np.ndarray:
-        """Segment ``name`` in its own shape, a view of :attr:`data`."""
+        """Segment ``name`` in its own shape, a view of :attr:`data`.
+
+        Parameters
+        ----------
+        name
+            A segment's name.
+        """
         offset, shape = self._shapes[name]
         return self.data[offset : offset + int(np.prod(shape))].reshape(shape)
 

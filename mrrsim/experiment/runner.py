@@ -32,7 +32,25 @@ FIGURES_PER_ROBOT = 2 * MiB
 
 @dataclasses.dataclass
 class Outcome:
-    """What :func:`run` did: where it wrote, every finished run's result, the tables, and how it ended."""
+    """What :func:`run` did: where it wrote, every finished run's result, the tables, and how it ended.
+
+    Parameters
+    ----------
+    directory
+        The run directory.
+    results
+        Every finished run's result, in config order.
+    table
+        Tables 4.3/4.4's layout, as printed.
+    stopped
+        None, or why the suite stopped early (interrupted).
+    figures
+        The figures written.
+    recordings
+        The recordings written.
+    lost
+        What could not be written (a full disk).
+    """
 
     directory: Path
     results: list[RunResult]
@@ -84,6 +102,19 @@ def run(
     ``stopped`` says so; any other error does the same and then propagates. A write that fails
     mid-run (a full disk) stops the recordings and is listed in ``lost``; the simulation goes on
     to its end and its metrics are kept. Figures are drawn only for a suite that finished.
+
+    Parameters
+    ----------
+    config
+        The experiment.
+    logs
+        The directory the run directory is made in.
+    record
+        Write the recordings (``record.sinks``).
+    figures
+        Draw the figures.
+    progress
+        Show a progress bar.
     """
     sinks = list(config.record.sinks) if record else []
     try:

@@ -24,6 +24,21 @@ class RunResult:
     """One robot × controller run: its metrics, or why it failed (then ``metrics`` is None).
 
     ``robot`` is the config's label: the standard robot's name, or an inline robot's name.
+
+    Parameters
+    ----------
+    robot
+        The robot's label: the standard robot's name, or an inline robot's name.
+    controller
+        The controller's name.
+    trace
+        The run's trace.
+    metrics
+        Its metrics over the window, or None if it failed.
+    failure
+        None, or why the run failed.
+    intervals
+        Metrics per interval (``analysis.intervals_s``), or None.
     """
 
     robot: str
@@ -183,6 +198,17 @@ def run_suite(
 
     Robots that share a model structure (the parallel and perpendicular robots do) run in one
     lock-step batch, with their PD and TSK controllers in one vectorised controller group.
+
+    Parameters
+    ----------
+    config
+        The experiment.
+    progress
+        Show a progress bar.
+    on_block
+        Receives each block of ticks of every run (for a recorder); None: nothing.
+    block_ticks
+        Ticks per block.
     """
     order = {
         (label, c.name): i for i, (label, c) in enumerate(itertools.product(robot_labels(config), config.controllers))

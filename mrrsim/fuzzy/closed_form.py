@@ -34,18 +34,46 @@ def _lower_upper_sums(
 
 
 def tsk1(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
-    """(3.25): (L + U) / (S̲ + S̄)."""
+    """(3.25): (L + U) / (S̲ + S̄).
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    """
     lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
     return (lo + up) / (s_lo + s_up)
 
 
 def nie_tan(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> FloatArray:
-    """Nie–Tan: Σ(f̲ⁱ + f̄ⁱ)yⁱ / Σ(f̲ⁱ + f̄ⁱ); for crisp consequents it is exactly TSK1 (3.25)."""
+    """Nie–Tan: Σ(f̲ⁱ + f̄ⁱ)yⁱ / Σ(f̲ⁱ + f̄ⁱ); for crisp consequents it is exactly TSK1 (3.25).
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    """
     return tsk1(f_lower, f_upper, y)
 
 
 def tsk4(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: ArrayLike, n: ArrayLike) -> FloatArray:
-    """(3.28): (m·L + n·U) / (m·S̲ + n·S̄)."""
+    """(3.28): (m·L + n·U) / (m·S̲ + n·S̄).
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    m
+        m, the weight of the lower-firing term, broadcast against the leading axes.
+    n
+        n, the weight of the upper-firing term, likewise.
+    """
     lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
     return (m * lo + n * up) / (m * s_lo + n * s_up)
 
@@ -55,18 +83,49 @@ def tsk5(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, m: ArrayLike, n: 
 
     ``m`` weights the lower-firing term and ``n`` the upper one (Proposition 1). With
     f̲ = f̄ and m + n = 1 it is the T1 output (2.3).
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    m
+        m, the weight of the lower-firing term, broadcast against the leading axes.
+    n
+        n, the weight of the upper-firing term, likewise.
     """
     lo, up, s_lo, s_up = _lower_upper_sums(f_lower, f_upper, y)
     return m * lo / s_lo + n * up / s_up
 
 
 def tsk2(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: ArrayLike) -> FloatArray:
-    """(3.26): q·L/S̲ + (1 − q)·U/S̄, which is TSK5 with m = q, n = 1 − q."""
+    """(3.26): q·L/S̲ + (1 − q)·U/S̄, which is TSK5 with m = q, n = 1 − q.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    q
+        q in [0, 1], broadcast against the leading axes.
+    """
     return tsk5(f_lower, f_upper, y, q, 1.0 - np.asarray(q, dtype=float))
 
 
 def tsk3(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike, q: ArrayLike) -> FloatArray:
-    """(3.27): (q·L + (1 − q)·U) / (q·S̲ + (1 − q)·S̄), which is TSK4 with m = q, n = 1 − q."""
+    """(3.27): (q·L + (1 − q)·U) / (q·S̲ + (1 − q)·S̄), which is TSK4 with m = q, n = 1 − q.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    q
+        q in [0, 1], broadcast against the leading axes.
+    """
     return tsk4(f_lower, f_upper, y, q, 1.0 - np.asarray(q, dtype=float))
 
 
@@ -110,7 +169,15 @@ def tsk3_weights(f: ArrayLike, q: ArrayLike) -> FloatArray:
 
 def normalised_firing(f: ArrayLike, bound: str = "lower") -> FloatArray:
     """w = fⁱ/Σf over the last axis, the normalised firing strengths of (3.109) and (5.2)–(5.3);
-    raises :class:`~mrrsim.fuzzy.CoverageError` naming ``bound`` where Σf is not positive."""
+    raises :class:`~mrrsim.fuzzy.CoverageError` naming ``bound`` where Σf is not positive.
+
+    Parameters
+    ----------
+    f
+        Firing strengths, (..., M).
+    bound
+        Which they are, ``"lower"`` or ``"upper"``, for the error.
+    """
     f = np.asarray(f, dtype=float)
     s = f.sum(axis=-1, keepdims=True)
     require_coverage(s[..., 0], bound)
@@ -123,7 +190,15 @@ def weighted_average_weights(f: ArrayLike) -> FloatArray:
 
 
 def weighted_average(f: ArrayLike, y: ArrayLike) -> FloatArray:
-    """T1 TSK output (2.3): Σfⁱyⁱ / Σfⁱ; needs Σfⁱ > 0."""
+    """T1 TSK output (2.3): Σfⁱyⁱ / Σfⁱ; needs Σfⁱ > 0.
+
+    Parameters
+    ----------
+    f
+        Type-1 firing strengths, (..., M).
+    y
+        The rules' outputs, broadcastable to (..., M).
+    """
     f, y = np.asarray(f, dtype=float), np.asarray(y, dtype=float)
     s = f.sum(axis=-1)
     require_coverage(s, "lower")

@@ -17,8 +17,14 @@ _SMALLEST_NORMAL = np.finfo(float).tiny
 class CoverageError(ValueError):
     """Every lower (or upper) firing strength is zero, so an engine's denominator vanishes.
 
-    ``indices`` holds the batch indices (one tuple per offending input) and ``bound`` says
-    which firing strengths vanished, ``"lower"`` or ``"upper"``.
+    Parameters
+    ----------
+    message
+        What happened, naming the inputs.
+    indices
+        The batch indices, one tuple per offending input.
+    bound
+        Which firing strengths vanished, ``"lower"`` or ``"upper"``.
     """
 
     def __init__(self, message: str, indices: list[tuple[int, ...]], bound: str) -> None:

@@ -42,14 +42,23 @@ def _none(params: Mapping[str, FloatArray]) -> tuple[float, float]:
 
 @dataclasses.dataclass(frozen=True)
 class Engine:
+    """An inference engine: its output function, its parameters, what consequents it takes, and the compiled
+    kernel that runs it in a controller's tick."""
+
     name: str
+    """The engine's registered name."""
     output: Callable[..., FloatArray]
+    """``output(f_lower, f_upper, y_left, y_right, **params) -> y``, the crisp output (...)."""
     params: tuple[str, ...]
+    """The names of its design parameters (``m``, ``n``; ``q``)."""
     interval_consequents: bool
+    """Whether it takes interval consequents (A2-C1)."""
     reference: str
+    """Where it is defined: the thesis's equation or the paper."""
     kernel: tuple[int, Callable[[Mapping[str, FloatArray]], tuple]]
     """(kernel code, the engine's parameters → (p, p′)): m, n for the m/n engines."""
     type1_only: bool = False
+    """Whether it runs only type-1 rule bases (the weighted average)."""
     weights: Callable[..., FloatArray] | None = None
     """``φ(f, **params)`` with y = Σφⁱyⁱ (f stacked (..., 2, M)), for engines linear in the rule outputs; else None."""
 
@@ -119,5 +128,11 @@ for _engine in (
 
 
 def resolve_engine(name: str) -> Engine:
-    """The engine called ``name``, with an error that lists the known ones."""
+    """The engine called ``name``, with an error that lists the known ones.
+
+    Parameters
+    ----------
+    name
+        The engine's name.
+    """
     return ENGINES.resolve(name)

@@ -35,6 +35,13 @@ class IntervalSet:
     times their span beyond them. For piecewise-linear pairs (triangles, trapezoids) that is
     exact, since their difference is linear between breakpoints; for smooth pairs it is a
     fine sampling.
+
+    Parameters
+    ----------
+    lower
+        μ̲, the lower membership function.
+    upper
+        μ̄, the upper one.
     """
 
     lower: MembershipFunction
@@ -63,11 +70,23 @@ class IntervalSet:
             )
 
     def interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(μ̲(x), μ̄(x))."""
+        """(μ̲(x), μ̄(x)).
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         return self.lower(x), self.upper(x)
 
     def interval_derivative(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(∂μ̲/∂x, ∂μ̄/∂x), as (5.19)–(5.20) need."""
+        """(∂μ̲/∂x, ∂μ̄/∂x), as (5.19)–(5.20) need.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         return self.lower.derivative(x), self.upper.derivative(x)
 
 
@@ -75,6 +94,13 @@ def gaussian_uncertain_std(mean: ArrayLike, sigma_lower: ArrayLike, sigma_upper:
     """Gaussian with fixed mean and standard deviation in [σ_l, σ_u] (Fig. 5.1, Sec. 5.5).
 
     The lower MF is the Gaussian with σ_l and the upper the one with σ_u, so σ_l ≤ σ_u.
+
+    Parameters
+    ----------
+    mean
+        The mean.
+    sigma_lower, sigma_upper
+        σ_l ≤ σ_u.
     """
     if np.any(np.asarray(sigma_lower, dtype=float) > np.asarray(sigma_upper, dtype=float)):
         raise ValueError(f"need sigma_lower <= sigma_upper, got {sigma_lower} > {sigma_upper}")
@@ -82,7 +108,15 @@ def gaussian_uncertain_std(mean: ArrayLike, sigma_lower: ArrayLike, sigma_upper:
 
 
 def gaussian_uncertain_mean(left_mean: ArrayLike, right_mean: ArrayLike, sigma: ArrayLike) -> IntervalSet:
-    """Gaussian with fixed σ and mean uncertain in [left_mean, right_mean] (Mendel, 2001)."""
+    """Gaussian with fixed σ and mean uncertain in [left_mean, right_mean] (Mendel, 2001).
+
+    Parameters
+    ----------
+    left_mean, right_mean
+        The interval of the mean.
+    sigma
+        σ > 0.
+    """
     return IntervalSet(
         GaussianFarthestMean(left_mean, right_mean, sigma), GaussianPlateau(left_mean, right_mean, sigma)
     )

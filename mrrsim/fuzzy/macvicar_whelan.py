@@ -66,7 +66,21 @@ def macvicar_whelan_rule_base(
 ) -> RuleBase:
     """The 9-rule base over x = [e_n, ė_n] with first-order consequents uⁱ = aⁱ₁e_n + aⁱ₂ė_n (4.1),
     Table 4.2's by default. ``terms`` gives each input's NB, ZE, PB sets; by default the
-    partition above, of ``kind`` with footprint half-width ``fou`` (ignored for T1)."""
+    partition above, of ``kind`` with footprint half-width ``fou`` (ignored for T1).
+
+    Parameters
+    ----------
+    kind
+        ``"it2"`` or ``"t1"`` sets.
+    tnorm
+        ``"product"`` or ``"minimum"``.
+    fou
+        The footprint's half-width of the IT2 sets (ignored for T1).
+    a1, a2
+        The consequents' coefficients of e_n and ė_n per rule (Table 4.2).
+    terms
+        Each input's NB, ZE, PB sets; None: the partition of Fig. 4.1 as chosen here.
+    """
     if kind not in ("it2", "t1"):
         raise ValueError(f"kind must be 'it2' or 't1', got {kind!r}")
     if terms is None:

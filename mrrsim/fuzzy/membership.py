@@ -61,11 +61,23 @@ class MembershipFunction:
         raise NotImplementedError
 
     def derivative(self, x: ArrayLike) -> FloatArray:
-        """∂μ/∂x, same shape as ``μ(x)``."""
+        """∂μ/∂x, same shape as ``μ(x)``.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         raise NotImplementedError
 
     def second_derivative(self, x: ArrayLike) -> FloatArray:
-        """∂²μ/∂x² (where it exists; 0 at kinks), for the second-order sensitivity of Appendix C.2."""
+        """∂²μ/∂x² (where it exists; 0 at kinks), for the second-order sensitivity of Appendix C.2.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         raise NotImplementedError
 
     def breakpoints(self) -> FloatArray:
@@ -73,7 +85,13 @@ class MembershipFunction:
         raise NotImplementedError
 
     def interval(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """A type-1 set seen as an IT2 set with no footprint: lower = upper = μ(x)."""
+        """A type-1 set seen as an IT2 set with no footprint: lower = upper = μ(x).
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         mu = self(x)
         return mu, mu
 
@@ -84,7 +102,13 @@ class MembershipFunction:
 
     @classmethod
     def stack(cls, banks: Sequence[Self]) -> Self:
-        """One bank holding the sets of ``banks`` (all of this class), flattened in order."""
+        """One bank holding the sets of ``banks`` (all of this class), flattened in order.
+
+        Parameters
+        ----------
+        banks
+            Banks of this class, in order.
+        """
         if not banks or any(type(b) is not cls for b in banks):
             raise TypeError(f"{cls.__name__}.stack needs a non-empty list of {cls.__name__}")
         return cls(**{f: np.concatenate([np.ravel(getattr(b, f)) for b in banks]) for f in cls._fields})
@@ -120,7 +144,17 @@ class _GaussianProfile(MembershipFunction):
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Gaussian(_GaussianProfile):
-    """μ(x) = h·exp(−(x − c)² / (2σ²)), the Gaussian of Chapter 5 (σ in the input's units)."""
+    """μ(x) = h·exp(−(x − c)² / (2σ²)), the Gaussian of Chapter 5 (σ in the input's units).
+
+    Parameters
+    ----------
+    mean
+        c, the centre.
+    sigma
+        σ > 0, the width, in the input's units.
+    height
+        h, the peak height (1: normal).
+    """
 
     mean: ArrayLike
     sigma: ArrayLike
@@ -147,6 +181,15 @@ class Trapezoidal(MembershipFunction):
     ``a = b = -inf`` gives a left shoulder (h for every x ≤ c) and ``c = d = +inf`` a right
     shoulder. Otherwise ``a < b ≤ c < d``. At a corner the derivative is that of the edge
     that ``min(rise, fall)`` selects there (one of the one-sided derivatives).
+
+    Parameters
+    ----------
+    a, d
+        The feet (±inf for a shoulder).
+    b, c
+        The shoulders, a < b ≤ c < d.
+    height
+        h, the peak height (1: normal).
     """
 
     a: ArrayLike
@@ -219,7 +262,13 @@ class Trapezoidal(MembershipFunction):
         return self.height * np.where((t > 0) & (t < 1), slope, 0.0)
 
     def second_derivative(self, x: ArrayLike) -> FloatArray:
-        """0: piecewise linear."""
+        """0: piecewise linear.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         return np.zeros(np.broadcast_shapes(np.shape(np.asarray(x, dtype=float)), np.shape(self.height)))
 
     def breakpoints(self) -> FloatArray:
@@ -228,7 +277,17 @@ class Trapezoidal(MembershipFunction):
 
 
 def triangular(a: ArrayLike, b: ArrayLike, c: ArrayLike, height: ArrayLike = 1.0) -> Trapezoidal:
-    """Triangle with feet ``a``, ``c`` and peak ``b`` (a trapezoid whose shoulders meet)."""
+    """Triangle with feet ``a``, ``c`` and peak ``b`` (a trapezoid whose shoulders meet).
+
+    Parameters
+    ----------
+    a, c
+        The feet.
+    b
+        The peak, a < b < c.
+    height
+        h, the peak height (1: normal).
+    """
     return Trapezoidal(a, b, b, c, height)
 
 
@@ -244,6 +303,23 @@ class SectorWeight(MembershipFunction):
     Outside the corner φ = outer + (inner − outer)·corner/|x|, so m′ = B·sign(x)/x² and
     m″ = −2B/|x|³ with B = (inner − outer)·corner/(G₂ − G₁); inside, and where a clip binds,
     both are 0. ``height`` scales the whole function, as for every set.
+
+    Parameters
+    ----------
+    inner
+        g's slope on |x| ≤ corner.
+    outer
+        g's slope beyond the corner.
+    corner
+        Where the slope changes, > 0.
+    low, high
+        The sector slopes G₁ < G₂.
+    shift
+        Added to m(x) before clipping.
+    complement
+        1: the other sector's weight, 1 − μ; 0: this one's.
+    height
+        h, the peak height (1: normal).
     """
 
     inner: ArrayLike
@@ -320,7 +396,17 @@ class SectorWeight(MembershipFunction):
 class VShape(MembershipFunction):
     """μ(x) = h·min(1, |x − c|/w): "about ±w" around ``center`` c, the complement 1 − μ of the
     triangle ``triangular(c − w, c, c + w)`` (h = 1), as the pendulum and car cases of Sec. 3.5
-    pair them. At x = c the derivative is taken as 0 (the two one-sided ones are ±h/w)."""
+    pair them. At x = c the derivative is taken as 0 (the two one-sided ones are ±h/w).
+
+    Parameters
+    ----------
+    center
+        c, where μ = 0.
+    half_width
+        w > 0: μ reaches h at |x − c| = w.
+    height
+        h, the peak height (1: normal).
+    """
 
     center: ArrayLike
     half_width: ArrayLike
@@ -343,7 +429,13 @@ class VShape(MembershipFunction):
         return self.height * np.where(inside, np.sign(offset) / self.half_width, 0.0)
 
     def second_derivative(self, x: ArrayLike) -> FloatArray:
-        """0: piecewise linear."""
+        """0: piecewise linear.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         return np.zeros(np.broadcast_shapes(np.shape(np.asarray(x, dtype=float)), np.shape(self.center)))
 
     def breakpoints(self) -> FloatArray:
@@ -356,6 +448,17 @@ class GeneralizedBell(MembershipFunction):
     """μ(x) = h / (1 + |(x − c)/a|^(2b)), with width ``a`` > 0 and slope ``b`` > 0.
 
     For b < 1/2 the function has a cusp at x = c; the derivative returned there is 0.
+
+    Parameters
+    ----------
+    a
+        The width a > 0.
+    b
+        The slope b > 0.
+    c
+        The centre c.
+    height
+        h, the peak height (1: normal).
     """
 
     a: ArrayLike
@@ -387,7 +490,13 @@ class GeneralizedBell(MembershipFunction):
         return -self.height * dp / (self.a * (1.0 + p) ** 2)
 
     def second_derivative(self, x: ArrayLike) -> FloatArray:
-        """μ = h/(1 + p), p = |u|^{2b}: μ″ = h(2p′²/(1 + p)³ − p″/(1 + p)²), p′ and p″ in x."""
+        """μ = h/(1 + p), p = |u|^{2b}: μ″ = h(2p′²/(1 + p)³ − p″/(1 + p)²), p′ and p″ in x.
+
+        Parameters
+        ----------
+        x
+            Inputs, any shape.
+        """
         u = (np.asarray(x, dtype=float) - self.c) / self.a
         z = np.abs(u)
         p = z ** (2.0 * self.b)
@@ -435,6 +544,15 @@ class GaussianPlateau(_UncertainMeanBound):
 
     The upper membership function of a Gaussian whose mean is uncertain in that interval
     (1 on the interval, a Gaussian flank on either side).
+
+    Parameters
+    ----------
+    left_mean, right_mean
+        The plateau, the interval of the uncertain mean.
+    sigma
+        σ > 0 of the flanks.
+    height
+        h, the peak height (1: normal).
     """
 
     kernel_code: ClassVar[int] = 2
@@ -452,6 +570,15 @@ class GaussianFarthestMean(_UncertainMeanBound):
 
     The lower membership function of a Gaussian whose mean is uncertain in
     [left_mean, right_mean]: the minimum of the two extreme Gaussians.
+
+    Parameters
+    ----------
+    left_mean, right_mean
+        The interval of the uncertain mean.
+    sigma
+        σ > 0.
+    height
+        h, the peak height (1: normal).
     """
 
     kernel_code: ClassVar[int] = 3

@@ -30,12 +30,16 @@ FuzzySet = MembershipFunction | IntervalSet
 class LinearConsequents:
     """First-order TSK consequents yⁱ = aⁱ₀ + Σⱼ aⁱⱼxⱼ, (2.1) and (3.42).
 
-    ``coefficients`` has shape (M, n + 1): column 0 holds aⁱ₀, columns 1..n the aⁱⱼ. A
-    zero-order base has shape (M, 1). A leading row axis, (B, M, n + 1), gives row b of inputs
-    of shape (B, J, n) its own consequents (a row-stacked rule base, :meth:`RuleBase.stack_rows`).
-    ``spreads``, of the same shape and ≥ 0, make the coefficients intervals [a − s, a + s] (an
-    A2-C1 system), so that rule i's output is the interval yⁱ ∓ (sⁱ₀ + Σⱼ sⁱⱼ|xⱼ|); only the KM
-    family and the Wu–Mendel bounds accept those.
+    Parameters
+    ----------
+    coefficients
+        Shape (M, n + 1): column 0 holds aⁱ₀, columns 1..n the aⁱⱼ; a zero-order base has shape
+        (M, 1). A leading row axis, (B, M, n + 1), gives row b of inputs of shape (B, J, n) its own
+        consequents (a row-stacked rule base, :meth:`RuleBase.stack_rows`).
+    spreads
+        Of the same shape and ≥ 0, they make the coefficients intervals [a − s, a + s] (an A2-C1
+        system), so that rule i's output is the interval yⁱ ∓ (sⁱ₀ + Σⱼ sⁱⱼ|xⱼ|); only the KM family
+        and the Wu–Mendel bounds accept those. None: crisp consequents.
     """
 
     coefficients: ArrayLike
@@ -59,11 +63,20 @@ class LinearConsequents:
 
     @classmethod
     def zero_order(cls, values: ArrayLike, spreads: ArrayLike | None = None) -> LinearConsequents:
-        """Constant rule outputs yⁱ = ``values[i]``."""
+        """Constant rule outputs yⁱ = ``values[i]``.
+
+        Parameters
+        ----------
+        values
+            yⁱ per rule, (M,) (or (B, M) for row-stacked bases).
+        spreads
+            Their half-widths ≥ 0 for interval outputs; None: crisp.
+        """
         return cls(np.asarray(values, dtype=float)[:, None], None if spreads is None else np.asarray(spreads)[:, None])
 
     @property
     def n_rules(self) -> int:
+        """M, the rules."""
         return int(self.coefficients.shape[-2])
 
     @property
@@ -73,14 +86,22 @@ class LinearConsequents:
 
     @property
     def order(self) -> int:
+        """0 for constant outputs, 1 for first-order ones."""
         return 0 if self.coefficients.shape[-1] == 1 else 1
 
     @property
     def is_interval(self) -> bool:
+        """Whether the coefficients are intervals (``spreads`` given)."""
         return self.spreads is not None
 
     def outputs(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Rule outputs (y_left, y_right), each of shape (..., M); the same array if crisp."""
+        """Rule outputs (y_left, y_right), each of shape (..., M); the same array if crisp.
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         y = self._offsets if self._slopes_t is None else self._offsets + x @ self._slopes_t
         if self.spreads is None:
             return y, y
@@ -199,6 +220,11 @@ class RuleBase:
         with lower = upper, so T1 and IT2 versions of one base stack. The result evaluates inputs
         of shape (B, J, n_inputs), B = len(bases), in one vectorised call (several controllers of
         one kind in a closed loop).
+
+        Parameters
+        ----------
+        bases
+            One rule base per row, all with the same structure (rules, terms, t-norm).
         """
         if not bases:
             raise ValueError("stack_rows needs at least one rule base")
@@ -243,10 +269,12 @@ class RuleBase:
 
     @property
     def n_inputs(self) -> int:
+        """The inputs."""
         return len(self.terms)
 
     @property
     def n_rules(self) -> int:
+        """M, the rules."""
         return int(self.antecedents.shape[0])
 
     def kernel_atoms(self) -> tuple[FloatArray, np.ndarray]:
@@ -261,7 +289,13 @@ class RuleBase:
         return np.concatenate(packed, axis=-2), np.concatenate([inputs for _, inputs in self.banks])
 
     def memberships(self, x: ArrayLike) -> FloatArray:
-        """Every lower and upper membership of every term, shape (..., n_atoms)."""
+        """Every lower and upper membership of every term, shape (..., n_atoms).
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         x = np.asarray(x, dtype=float)
         parts = [bank(x[..., inputs]) for bank, inputs in self.banks]
         return parts[0] if len(parts) == 1 else np.concatenate(parts, axis=-1)
@@ -270,12 +304,23 @@ class RuleBase:
         """(f̲, f̄) of every rule, each of shape (..., M), for x of shape (..., n_inputs); (2.18)–(2.19).
 
         A row-stacked base (:meth:`stack_rows`) takes x of shape (B, J, n_inputs).
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
         """
         f = self.firing(x)
         return f[..., 0, :], f[..., 1, :]
 
     def firing(self, x: ArrayLike) -> FloatArray:
-        """f̲ and f̄ stacked, shape (..., 2, M): [..., 0, :] lower, [..., 1, :] upper."""
+        """f̲ and f̄ stacked, shape (..., 2, M): [..., 0, :] lower, [..., 1, :] upper.
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         mu = self.memberships(x)
         f = mu[..., self.input_atoms[0]]
         for atoms in self.input_atoms[1:]:  # T(T(μ₁, μ₂), μ₃) …: one ufunc call per input
@@ -283,5 +328,11 @@ class RuleBase:
         return f
 
     def rule_outputs(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(y_left, y_right) of every rule, shape (..., M); the same array for crisp consequents."""
+        """(y_left, y_right) of every rule, shape (..., M); the same array for crisp consequents.
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         return self.consequents.outputs(np.asarray(x, dtype=float))

@@ -24,17 +24,22 @@ class Inference(NamedTuple):
 
 
 class FuzzySystem:
-    """``rule_base`` evaluated with ``engine`` (a name from :data:`~mrrsim.fuzzy.engines.ENGINES`).
+    """A rule base evaluated with an inference engine.
 
-    ``params`` are the engine's design parameters (``m`` and ``n`` for ``"tsk4"``/``"tsk5"``,
-    ``q`` for ``"tsk2"``/``"tsk3"``).
-
-    ``uncovered`` says what happens where every lower firing strength is zero:
-
-    - ``"raise"`` (default): :class:`~mrrsim.fuzzy.coverage.CoverageError`, naming the input;
-    - ``"upper"``: there the upper firing strengths stand in for the lower ones, so the system
-      acts as the T1 system of its upper MFs at those inputs. Inputs that no upper MF covers
-      still raise.
+    Parameters
+    ----------
+    rule_base
+        The rules, their membership functions and consequents.
+    engine
+        A name from :data:`~mrrsim.fuzzy.engines.ENGINES`.
+    uncovered
+        What happens where every lower firing strength is zero: ``"raise"`` (default) raises
+        :class:`~mrrsim.fuzzy.coverage.CoverageError`, naming the input; with ``"upper"`` the upper
+        firing strengths stand in for the lower ones there, so the system acts as the T1 system of
+        its upper MFs at those inputs (inputs that no upper MF covers still raise).
+    **params
+        The engine's design parameters: ``m`` and ``n`` for ``"tsk4"``/``"tsk5"``, ``q`` for
+        ``"tsk2"``/``"tsk3"``.
     """
 
     def __init__(
@@ -55,11 +60,23 @@ class FuzzySystem:
         self.uncovered = uncovered
 
     def evaluate(self, x: ArrayLike) -> FloatArray:
-        """Crisp output of shape (...) for inputs x of shape (..., n_inputs)."""
+        """Crisp output of shape (...) for inputs x of shape (..., n_inputs).
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         return self._infer(x)[0]
 
     def infer(self, x: ArrayLike) -> Inference:
-        """The output and the firing interval (f̲, f̄) of shape (..., M) behind it."""
+        """The output and the firing interval (f̲, f̄) of shape (..., M) behind it.
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         return Inference(*self._infer(x))
 
     def _infer(self, x: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:

@@ -173,6 +173,15 @@ def karnik_mendel(
 
     ``y_left``/``y_right`` are the rules' consequent end points (pass only ``y_left`` for crisp
     consequents). Among switch points whose centroids tie to rounding, the smallest is reported.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y_left
+        The rules' outputs, or their left end points for interval consequents, (..., M).
+    y_right
+        Their right end points; None: crisp consequents (``y_left``).
     """
     return _reduce(f_lower, f_upper, y_left, y_right, _exact)
 
@@ -180,10 +189,30 @@ def karnik_mendel(
 def enhanced_karnik_mendel(
     f_lower: ArrayLike, f_upper: ArrayLike, y_left: ArrayLike, y_right: ArrayLike | None = None
 ) -> TypeReduced:
-    """EKM type reduction (Wu & Mendel, 2009); same result as :func:`karnik_mendel`."""
+    """EKM type reduction (Wu & Mendel, 2009); same result as :func:`karnik_mendel`.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y_left
+        The rules' outputs, or their left end points for interval consequents, (..., M).
+    y_right
+        Their right end points; None: crisp consequents (``y_left``).
+    """
     return _reduce(f_lower, f_upper, y_left, y_right, _ekm)
 
 
 def eiasc(f_lower: ArrayLike, f_upper: ArrayLike, y_left: ArrayLike, y_right: ArrayLike | None = None) -> TypeReduced:
-    """EIASC type reduction (Wu & Nie, 2011); same result as :func:`karnik_mendel`."""
+    """EIASC type reduction (Wu & Nie, 2011); same result as :func:`karnik_mendel`.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y_left
+        The rules' outputs, or their left end points for interval consequents, (..., M).
+    y_right
+        Their right end points; None: crisp consequents (``y_left``).
+    """
     return _reduce(f_lower, f_upper, y_left, y_right, _eiasc)

@@ -43,7 +43,17 @@ def _correction(p: FloatArray, q: FloatArray) -> FloatArray:
 def wu_mendel(
     f_lower: ArrayLike, f_upper: ArrayLike, y_left: ArrayLike, y_right: ArrayLike | None = None
 ) -> UncertaintyBounds:
-    """Wu–Mendel bounds (3.5)–(3.8); pass only ``y_left`` for crisp (A2-C0) consequents."""
+    """Wu–Mendel bounds (3.5)–(3.8); pass only ``y_left`` for crisp (A2-C0) consequents.
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y_left
+        The rules' outputs, or their left end points for interval consequents, (..., M).
+    y_right
+        Their right end points; None: crisp consequents (``y_left``).
+    """
     fl, fu, yl = (np.asarray(v, dtype=float) for v in (f_lower, f_upper, y_left))
     yr = yl if y_right is None else np.asarray(y_right, dtype=float)
     s_lo = fl.sum(axis=-1)
@@ -66,7 +76,15 @@ def wu_mendel_weights(f_lower: ArrayLike, f_upper: ArrayLike, y: ArrayLike) -> t
 
     With Y̲ = Σf̲y/Σf̲ and Ȳ = Σf̄y/Σf̄, Y_WM = (½ + g₁)Y̲ + (½ + g₂)Ȳ (3.35), where
     g₁Y̲ = −¼·D·ab/(a + b) and g₂Ȳ = ¼·D·cd/(c + d) are the corrections of (3.7)–(3.8). Returns
-    m = ½ + g₁ and n = ½ + g₂ (NaN where Y̲ or Ȳ is 0, where they are undefined)."""
+    m = ½ + g₁ and n = ½ + g₂ (NaN where Y̲ or Ȳ is 0, where they are undefined).
+
+    Parameters
+    ----------
+    f_lower, f_upper
+        Lower and upper firing strengths, (..., M).
+    y
+        The rules' crisp outputs, broadcastable to (..., M).
+    """
     fl, fu, yv = (np.asarray(v, dtype=float) for v in (f_lower, f_upper, y))
     s_lo, s_up = fl.sum(axis=-1), fu.sum(axis=-1)
     require_coverage(s_lo, "lower")

@@ -47,9 +47,13 @@ class Estimate:
     """One fitted parameter: its nominal (the robot's) value, the estimate and its interval."""
 
     key: str
+    """The parameter's key (``joints.joint1.friction``, ``payload.mass``)."""
     unit: str
+    """Its unit."""
     nominal: float
+    """The robot's value, before the fit."""
     value: float
+    """The estimate."""
     interval: float
     """Half-width of the (1 − α) confidence interval; inf where the data say nothing."""
     status: str
@@ -57,6 +61,7 @@ class Estimate:
 
     @property
     def identified(self) -> bool:
+        """Whether the data identify it (``status`` is ``identified``)."""
         return self.status == "identified"
 
     @property
@@ -92,24 +97,37 @@ class FitResult:
     """The fit: estimates, residuals before and after, and the replays for the figure."""
 
     estimates: list[Estimate]
+    """One per fitted parameter, in the bounds' order."""
     initial: dict[str, float]
     """The fitted initial angles and rates of each recording (nuisance parameters)."""
     rms_before: np.ndarray
     """RMS of the angle residual per recording and joint with the robot's values, rad."""
     rms_after: np.ndarray
+    """The same with the fitted values, rad."""
     alpha: float
+    """α of the (1 − α) confidence intervals."""
     condition: float
     """Condition number of the Jacobian at the optimum, its columns in units of the bounds' widths."""
     logs: list[JointLog]
+    """The recordings fitted."""
     replay_before: list[np.ndarray]
+    """Each recording replayed with the robot's values, q (T, J)."""
     replay_after: list[np.ndarray]
+    """The same with the fitted values."""
     labels: list[str]
+    """The controlled joints' labels, in order."""
     sysid: dict = dataclasses.field(repr=False, default_factory=dict)
     """What sysid's report needs: ``models_sequences``, ``initial_params``, ``opt_params``,
     ``residual_fn``, ``opt_result``."""
 
     def plot(self, path):
-        """Measured against replayed q per joint, before and after the fit; saved to ``path``."""
+        """Measured against replayed q per joint, before and after the fit; saved to ``path``.
+
+        Parameters
+        ----------
+        path
+            The PNG to write.
+        """
         from mrrsim.identify.figure import fit_figure
 
         return fit_figure(self, path)
@@ -229,7 +247,21 @@ def fit(
     alpha: float = 0.05,
     max_iters: int = 100,
 ) -> FitResult:
-    """Fit the parameters ``bounds`` names (keys of ``plant``, expanded) to ``logs``."""
+    """Fit the parameters ``bounds`` names (keys of ``plant``, expanded) to ``logs``.
+
+    Parameters
+    ----------
+    plant
+        The identification model.
+    logs
+        The recordings to fit.
+    bounds
+        (low, high) per parameter key, in its unit (``*`` expanded).
+    alpha
+        α of the (1 − α) confidence intervals.
+    max_iters
+        The optimiser's iterations at most.
+    """
     model = plant.spec.compile()
     params = sysid.ParameterDict()
     for key, (low, high) in bounds.items():

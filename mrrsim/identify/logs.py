@@ -37,10 +37,15 @@ class JointLog:
     joint-side torques, N·m, each held until the next sample; ``qd`` (T, J) rad/s or None."""
 
     source: str
+    """Where the log came from (its file, and topic)."""
     t: np.ndarray
+    """Sample times (T,), s."""
     q: np.ndarray
+    """Measured angles (T, J), rad."""
     tau: np.ndarray
+    """Applied joint-side torques (T, J), N·m, each held until the next sample."""
     qd: np.ndarray | None = None
+    """Measured rates (T, J), rad/s, or None."""
 
     def __post_init__(self) -> None:
         if len(self.t) < 3 or not np.all(np.diff(self.t) > 0):
@@ -52,7 +57,17 @@ class JointLog:
 
 
 def read_log(path: Path, joints: list[str], topic: str | None = None) -> JointLog:
-    """The log at ``path`` for a robot whose joints are labelled ``joints`` (in control order)."""
+    """The log at ``path`` for a robot whose joints are labelled ``joints`` (in control order).
+
+    Parameters
+    ----------
+    path
+        A CSV, Parquet, mrrsim MCAP file or ROS 2 bag.
+    joints
+        The controlled joints' labels, in control order.
+    topic
+        A ROS 2 bag's ``JointState`` topic; None: the only one.
+    """
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such recording")

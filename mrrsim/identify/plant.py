@@ -43,24 +43,42 @@ class PlantModel:
     """The identification spec, the robot's readout, and the nominal value of every key."""
 
     spec: mujoco.MjSpec
+    """The robot's MjSpec, with its parameters exposed to ``mujoco.sysid``."""
     readout: RobotReadout
+    """Where each controlled joint lives in the model."""
     joint_names: list[str]
     """The controlled joints' names in the model, in control order."""
     nominal: dict[str, float]
+    """The nominal value of every key."""
     drives: dict[str, _Drive]
+    """Each controlled joint's drive, by label."""
     payload: str | None
     """The payload body's name, if the robot has one."""
 
     @property
     def labels(self) -> list[str]:
+        """The controlled joints' labels, in control order."""
         return [j.module for j in self.readout.joints]
 
     @staticmethod
     def unit(key: str) -> str:
+        """The unit of a parameter key.
+
+        Parameters
+        ----------
+        key
+            A parameter key.
+        """
         return "kg" if key == PAYLOAD_KEY else DRIVE_UNITS[key.rsplit(".", 1)[1]]
 
     def expand(self, key: str) -> list[str]:
-        """``key`` with ``*`` spelled out per controlled joint; an error names what is allowed."""
+        """``key`` with ``*`` spelled out per controlled joint; an error names what is allowed.
+
+        Parameters
+        ----------
+        key
+            A parameter key, ``*`` for every joint allowed.
+        """
         if key == PAYLOAD_KEY:
             if PAYLOAD_KEY not in self.nominal:
                 raise ValueError(f"{key}: the robot names no payload")
@@ -78,7 +96,15 @@ class PlantModel:
         """The sysid parameter of ``key``, starting at its nominal value, with its modifier, in units
         of its bounds' width (``high - low``): the solver's finite-difference steps are relative to
         max(1, |x|), which for a parameter of 1e-5 kg·m² in SI would be far too large a move, and for
-        one at 0 far too small."""
+        one at 0 far too small.
+
+        Parameters
+        ----------
+        key
+            A parameter key.
+        low, high
+            Its bounds, in the key's unit.
+        """
         value = self.nominal[key]
         if not low <= value <= high:
             raise ValueError(f"{key}: the robot's value {value:g} is outside the bounds [{low:g}, {high:g}]")
@@ -117,7 +143,15 @@ class PlantModel:
 
 def plant_model(spec: mujoco.MjSpec, physics_dt: float) -> PlantModel:
     """The identification model of a robot from its spec (:func:`mrrsim.robot.robot_spec`), edited in
-    place, stepped at ``physics_dt`` (s), as the loop steps it."""
+    place, stepped at ``physics_dt`` (s), as the loop steps it.
+
+    Parameters
+    ----------
+    spec
+        The robot's MjSpec.
+    physics_dt
+        The physics timestep, s.
+    """
     spec.option.timestep = physics_dt
     model = spec.compile()
     readout = RobotReadout.from_model(model)

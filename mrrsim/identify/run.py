@@ -28,9 +28,14 @@ from mrrsim.robot import FileRobot, robot_spec
 
 @dataclasses.dataclass(frozen=True)
 class IdentifyOutcome:
+    """What :func:`identify` did: the fit, where it wrote, and the identified robot's file."""
+
     result: FitResult
+    """The fit."""
     directory: Path
+    """The identification's directory."""
     files: list[Path]
+    """The files written."""
     robot: Path
     """The identified robot's YAML."""
 
@@ -101,7 +106,17 @@ def prepare(config: IdentifyConfig, directory: Path) -> tuple[PlantModel, dict[s
 
 
 def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:
-    """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``."""
+    """Fit ``config`` (whose file lies in ``directory``) and write the outputs under ``logs_root``.
+
+    Parameters
+    ----------
+    config
+        The identification config.
+    directory
+        The directory its file lies in (relative paths start there).
+    logs_root
+        Where its run directory is made.
+    """
     plant, bounds, paths = prepare(config, directory)
     logs = [read_log(path, plant.labels, r.topic) for path, r in zip(paths, config.recordings)]
     result = fit(plant, logs, bounds, config.alpha, config.max_iters)

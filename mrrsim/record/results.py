@@ -16,12 +16,26 @@ import mrrsim
 
 
 def slug(text: str) -> str:
-    """A file-name-safe lower-case form of a label: ``"IT2 fixed"`` -> ``"it2_fixed"``."""
+    """A file-name-safe lower-case form of a label: ``"IT2 fixed"`` -> ``"it2_fixed"``.
+
+    Parameters
+    ----------
+    text
+        A label.
+    """
     return re.sub(r"[^A-Za-z0-9]+", "_", text).strip("_").lower()
 
 
 def new_run_dir(root: Path, name: str) -> Path:
-    """``root/<UTC timestamp>-<name>``, created empty; a clash gets ``-2``, ``-3``, … (never reused)."""
+    """``root/<UTC timestamp>-<name>``, created empty; a clash gets ``-2``, ``-3``, … (never reused).
+
+    Parameters
+    ----------
+    root
+        The directory it is made in (``logs``).
+    name
+        The experiment's name.
+    """
     stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
     root.mkdir(parents=True, exist_ok=True)
     for suffix in ["", *(f"-{i}" for i in range(2, 1000))]:
@@ -51,6 +65,14 @@ def git_commit() -> str:
 
 
 def provenance(seed: int) -> dict[str, Any]:
+    """The versions behind a run (mrrsim, mujoco, numpy, Python, the git commit where there is one) and its
+    seed, as ``results.json`` and the recordings' metadata hold them.
+
+    Parameters
+    ----------
+    seed
+        The experiment's seed.
+    """
     return {
         "mrrsim": mrrsim.__version__,
         "mujoco": mujoco.__version__,

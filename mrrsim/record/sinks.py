@@ -46,8 +46,11 @@ class Block:
     link poses at every ``pose_decimation``-th tick of the run among them."""
 
     t: np.ndarray
+    """The ticks' times (T,), s."""
     groups: Groups
+    """The channel groups (:mod:`mrrsim.record.channels`): per series, its values at each tick."""
     poses: LinkPoses
+    """The link poses at the block's pose ticks."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,8 +58,11 @@ class RunEnd:
     """How a run ended: whether it reached its duration, ticks recorded, why it stopped early."""
 
     complete: bool
+    """Whether the run reached its duration."""
     ticks: int
+    """The ticks recorded."""
     failure: str | None
+    """None, or why the run stopped early."""
 
 
 class Sink(Protocol):
@@ -65,10 +71,22 @@ class Sink(Protocol):
     path: Path
 
     def write(self, block: Block) -> None:
-        """Append a block of ticks, in time order, after the ones written before."""
+        """Append a block of ticks, in time order, after the ones written before.
+
+        Parameters
+        ----------
+        block
+            The next ticks.
+        """
 
     def close(self, end: RunEnd) -> None:
-        """Record how the run ended and finish the file; idempotent."""
+        """Record how the run ended and finish the file; idempotent.
+
+        Parameters
+        ----------
+        end
+            How the run ended.
+        """
 
 
 Opener = Callable[[Path, RunHeader], Sink]
@@ -95,7 +113,21 @@ def register_sink(
     name: str, suffix: str, open: Opener, read_times: Callable[[Path], np.ndarray], bytes_per_tick: float
 ) -> SinkType:
     """Make ``name`` usable in ``record.sinks``; a run's file is ``<robot>__<controller><suffix>``,
-    of about ``bytes_per_tick`` bytes per control tick and joint."""
+    of about ``bytes_per_tick`` bytes per control tick and joint.
+
+    Parameters
+    ----------
+    name
+        The sink's name in ``record.sinks``.
+    suffix
+        Its files' suffix (``.mcap``).
+    open
+        ``open(path, header) -> Sink``: a run's file, opened.
+    read_times
+        The tick times (s) a finished file holds, for checks.
+    bytes_per_tick
+        About how many bytes a file takes per control tick and joint (for the free-space check).
+    """
     if name in SINKS:
         raise ValueError(f"recording sink {name!r} is registered already")
     if not suffix.startswith(".") or any(s.suffix == suffix for s in SINKS.values()):
@@ -106,5 +138,11 @@ def register_sink(
 
 
 def sink_type(name: str) -> SinkType:
-    """The registered sink ``name``, or an error that lists the registered ones."""
+    """The registered sink ``name``, or an error that lists the registered ones.
+
+    Parameters
+    ----------
+    name
+        The sink's name.
+    """
     return SINKS.resolve(name)

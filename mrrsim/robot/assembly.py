@@ -34,7 +34,13 @@ def load_part(kind_name: str, instance: str, params: ModuleParams | None = None)
 
 
 def assemble(description: RobotDescription) -> tuple[mjcf.RootElement, dict[str, mjcf.RootElement]]:
-    """The robot's root MJCF element, and each instance's part (for reading parameters back)."""
+    """The robot's root MJCF element, and each instance's part (for reading parameters back).
+
+    Parameters
+    ----------
+    description
+        The robot's modules and mounts.
+    """
     root = mjcf.RootElement(model=description.name)
     root.compiler.angle = "radian"
     root.option.timestep = description.timestep
@@ -77,13 +83,27 @@ def _payload(description: RobotDescription, parts: dict[str, mjcf.RootElement]) 
 
 
 def to_xml(description: RobotDescription) -> str:
-    """The assembled robot as one MJCF document."""
+    """The assembled robot as one MJCF document.
+
+    Parameters
+    ----------
+    description
+        The robot's modules and mounts.
+    """
     root, _ = assemble(description)
     return root.to_xml_string(precision=12)
 
 
 def compile_xml(xml: str, name: str) -> mujoco.MjModel:
-    """Compile MJCF text, turning MuJoCo's error into a :class:`RobotBuildError`."""
+    """Compile MJCF text, turning MuJoCo's error into a :class:`RobotBuildError`.
+
+    Parameters
+    ----------
+    xml
+        The MJCF text.
+    name
+        The robot's name, for the error.
+    """
     try:
         return mujoco.MjModel.from_xml_string(xml)
     except ValueError as err:

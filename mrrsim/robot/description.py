@@ -120,7 +120,9 @@ class RobotDescription(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True)
 
     name: str = Field(pattern=_NAME)
+    """Names the robot in tables, recordings and its MJCF model."""
     modules: list[ModuleSpec] = Field(min_length=1)
+    """The modules from the base outwards; each attaches to the one before unless its ``parent`` names another."""
     timestep: float = Field(0.001, gt=0, le=0.1)
     """Default physics step written into the MJCF, s (an experiment can choose its own)."""
 

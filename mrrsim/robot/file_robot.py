@@ -53,7 +53,7 @@ class FileRobot(BaseModel):
 
     name: str = Field(pattern=_NAME, description="names the robot in tables and recordings")
     file: str = Field(description="the file it was read from (provenance; ``xml`` is what is built)")
-    format: Literal["mjcf", "urdf"]
+    format: Literal["mjcf", "urdf"] = Field(description="the file's format, from its suffix")
     xml: str = Field(repr=False, description="the file's text, read at load")
     joints: list[FileJoint] = Field(
         min_length=1, description="controlled joints in order (omitted: every joint the file actuates, in its order)"

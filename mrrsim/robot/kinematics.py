@@ -13,7 +13,13 @@ from mrrsim.robot.readout import RobotReadout
 def link_frames(model: mujoco.MjModel) -> LinkFrames:
     """The link frames of a compiled robot model: a frame per joint (the body it turns, named after
     its joint module), every geom in its frame's coordinates (the world's, ``base``, for geoms on
-    bodies fixed to the world), and each frame's parent."""
+    bodies fixed to the world), and each frame's parent.
+
+    Parameters
+    ----------
+    model
+        A model :func:`build` compiled.
+    """
     robot = RobotReadout.from_model(model)
     bodies = np.array([model.jnt_bodyid[j.joint_id] for j in robot.joints], dtype=np.intp)
     names = tuple(j.module for j in robot.joints)

@@ -29,10 +29,15 @@ class JointReadout:
     module: str
     """The joint's label: its module instance, or the file's joint name (:func:`joint_label`)."""
     joint_id: int
+    """The joint's id in the model."""
     qpos_adr: int
+    """Its address in ``qpos``."""
     dof_adr: int
+    """Its address in ``qvel``."""
     actuator_id: int
+    """Its motor's actuator id."""
     gear: float
+    """The gear ratio N (100 for a 100:1 drive): joint torque = N × motor torque."""
     torque_limit: float
     """Output (joint-side) torque limit, N·m."""
     motor_torque_limit: float
@@ -55,16 +60,27 @@ class GeomTable:
 
 @dataclasses.dataclass(frozen=True)
 class RobotReadout:
+    """Where a compiled robot keeps what the loop reads and writes: each controlled joint, the payload, the
+    geoms."""
+
     joints: tuple[JointReadout, ...]
+    """The controlled joints, in control order."""
     payload_body: int | None
     """Body id of the payload, if the robot names one."""
     payload_inertia_per_kg: np.ndarray | None
     """The payload's principal inertia per kg of its mass, kg·m²/kg."""
     geoms: GeomTable
+    """Every geom's body, type, size and colour, for the recordings' scene."""
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel) -> RobotReadout:
-        """The readout of a model built by :func:`mrrsim.robot.build` (its :mod:`~mrrsim.robot.metadata`)."""
+        """The readout of a model built by :func:`mrrsim.robot.build` (its :mod:`~mrrsim.robot.metadata`).
+
+        Parameters
+        ----------
+        model
+            A model :func:`mrrsim.robot.build` compiled.
+        """
         names, payload = read_metadata(model)
         motors = {
             int(model.actuator_trnid[a, 0]): a
@@ -105,6 +121,7 @@ class RobotReadout:
 
     @property
     def n_joints(self) -> int:
+        """J, the controlled joints."""
         return len(self.joints)
 
     def _column(self, field: str) -> np.ndarray:
@@ -117,7 +134,15 @@ class RobotReadout:
     torque_limit = property(lambda self: self._column("torque_limit"), doc="output torque limit of each joint, N·m")
 
     def set_payload_mass(self, model: mujoco.MjModel, mass: float) -> None:
-        """Give ``model``'s payload body ``mass`` kg, its inertia scaled with it."""
+        """Give ``model``'s payload body ``mass`` kg, its inertia scaled with it.
+
+        Parameters
+        ----------
+        model
+            The model to change.
+        mass
+            The payload's new mass, kg.
+        """
         if self.payload_body is None:
             raise ValueError("a payload change was scheduled, but the robot has no payload")
         model.body_mass[self.payload_body] = mass

@@ -36,12 +36,24 @@ ROBOT = TypeAdapter(Robot)
 
 
 def robot_spec(robot: RobotDescription | FileRobot) -> mujoco.MjSpec:
-    """The MjSpec that :func:`build` compiles (to edit and compile again, as identification does)."""
+    """The MjSpec that :func:`build` compiles (to edit and compile again, as identification does).
+
+    Parameters
+    ----------
+    robot
+        A robot from modules, or from a file.
+    """
     return file_spec(robot) if isinstance(robot, FileRobot) else mujoco.MjSpec.from_string(to_xml(robot))
 
 
 def build(robot: RobotDescription | FileRobot) -> tuple[mujoco.MjModel, str]:
-    """Compile a robot of either kind: the MuJoCo model and its MJCF text."""
+    """Compile a robot of either kind: the MuJoCo model and its MJCF text.
+
+    Parameters
+    ----------
+    robot
+        A robot from modules, or from a file.
+    """
     if isinstance(robot, FileRobot):
         return build_file(robot)
     return build_modules(robot)
@@ -49,7 +61,13 @@ def build(robot: RobotDescription | FileRobot) -> tuple[mujoco.MjModel, str]:
 
 def parameter_table(robot: RobotDescription | FileRobot) -> list[tuple[str, str, str, float, str]]:
     """(instance or joint, module kind or ``joint``, parameter, value, unit) of every parameter in force:
-    each module's after overrides; for a file robot, each controlled joint's drive and the payload."""
+    each module's after overrides; for a file robot, each controlled joint's drive and the payload.
+
+    Parameters
+    ----------
+    robot
+        A robot from modules, or from a file.
+    """
     if isinstance(robot, RobotDescription):
         return module_table(robot)
     model, _ = build_file(robot)
@@ -68,6 +86,13 @@ def write_model(robot: RobotDescription | FileRobot, directory: Path) -> tuple[P
     """Write ``<name>.xml`` and its viewing scene ``<name>_scene.xml`` into ``directory``.
 
     The model is compiled first, so nothing is written for a robot MuJoCo rejects.
+
+    Parameters
+    ----------
+    robot
+        A robot from modules, or from a file.
+    directory
+        Where to write (created if missing).
     """
     _, xml = build(robot)
     directory.mkdir(parents=True, exist_ok=True)

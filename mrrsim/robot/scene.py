@@ -24,5 +24,13 @@ SCENE = """<mujoco model="{name} scene">
 
 
 def scene_xml(name: str, model_file: str) -> str:
-    """MJCF text of a scene that includes ``model_file`` (a path relative to the scene)."""
+    """MJCF text of a scene that includes ``model_file`` (a path relative to the scene).
+
+    Parameters
+    ----------
+    name
+        The scene's name.
+    model_file
+        The robot's MJCF, relative to the scene.
+    """
     return SCENE.format(name=name, model_file=model_file)

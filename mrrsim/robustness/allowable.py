@@ -49,7 +49,17 @@ def _caps(g: np.ndarray, alpha: ArrayLike, beta: ArrayLike) -> np.ndarray:
 
 
 def point_allowance(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: ArrayLike) -> FloatArray:
-    """The allowances dⱼ at one point by the two linear programs (the module's scalarisation), (n,)."""
+    """The allowances dⱼ at one point by the two linear programs (the module's scalarisation), (n,).
+
+    Parameters
+    ----------
+    g
+        The output's gradient ∂Y/∂x at the point, (n,).
+    dy_des
+        ΔY_des.
+    alpha, beta
+        The bounds α, β per input.
+    """
     g = np.abs(np.asarray(g, dtype=float))
     dy_des = _positive(dy_des, "dy_des")
     cap = _caps(g, alpha, beta)
@@ -97,6 +107,8 @@ def greedy_allowances(g: ArrayLike, dy_des: float, alpha: ArrayLike, beta: Array
 
 @dataclasses.dataclass(frozen=True)
 class Allowances:
+    """The allowable input deviations of a system at its sampling points, (5.24)–(5.26)."""
+
     per_point: FloatArray
     """(P, n): the allowance of each input at each point."""
 
@@ -117,7 +129,23 @@ def allowable_deviations(
     method: str = "lp",
 ) -> Allowances:
     """The allowances at every sampling point ``x`` (P, n) for |ΔY| ≤ ``dy_des``, (5.24)–(5.26);
-    ``method`` "lp" (HiGHS, per point) or "closed" (:func:`greedy_allowances`, all at once)."""
+    ``method`` "lp" (HiGHS, per point) or "closed" (:func:`greedy_allowances`, all at once).
+
+    Parameters
+    ----------
+    base
+        The rule base.
+    m, n
+        The m/n engine's weights (3.29); a T1 base: m + n = 1.
+    x
+        The sampling points (P, n).
+    dy_des
+        ΔY_des, the output deviation allowed.
+    alpha, beta
+        The bounds α, β of (5.24)–(5.25) per input.
+    method
+        ``"lp"`` (HiGHS, per point) or ``"closed"`` (the closed form, all points at once).
+    """
     dy_des = _positive(dy_des, "dy_des")
     if method not in ("lp", "closed"):
         raise ValueError(f"method must be 'lp' or 'closed', got {method!r}")
@@ -129,13 +157,33 @@ def allowable_deviations(
 
 
 def robustness_index(allowances: Allowances, dy_des: float) -> FloatArray:
-    """R_i = max|Δxᵢ| / ΔY_des (5.27), per input, from the aggregated allowances (5.26)."""
+    """R_i = max|Δxᵢ| / ΔY_des (5.27), per input, from the aggregated allowances (5.26).
+
+    Parameters
+    ----------
+    allowances
+        The allowances at the sampling points.
+    dy_des
+        ΔY_des they were computed for.
+    """
     return allowances.overall / _positive(dy_des, "dy_des")
 
 
 def deviation_bound(m: float, n: float, y_now: ArrayLike, y_deviated: ArrayLike, type1: bool = False) -> FloatArray:
     """The bound on |ΔY| of (5.39)–(5.42): (|m| + |n|)(y¹_max + y²_max) for IT2, y¹_max + y²_max
-    for T1, with y¹_max = maxᵢ|yᵢ(x*)| and y²_max = maxᵢ|yᵢ(x* + Δx*)| (rule outputs (…, M))."""
+    for T1, with y¹_max = maxᵢ|yᵢ(x*)| and y²_max = maxᵢ|yᵢ(x* + Δx*)| (rule outputs (…, M)).
+
+    Parameters
+    ----------
+    m, n
+        The m/n engine's weights.
+    y_now
+        The rule outputs at x*, (…, M).
+    y_deviated
+        The rule outputs at x* + Δx*, (…, M).
+    type1
+        The T1 bound (no |m| + |n| factor).
+    """
     total = np.abs(np.asarray(y_now, dtype=float)).max(axis=-1) + np.abs(np.asarray(y_deviated, dtype=float)).max(
         axis=-1
     )
@@ -143,14 +191,30 @@ def deviation_bound(m: float, n: float, y_now: ArrayLike, y_deviated: ArrayLike,
 
 
 def epi(error_t1: float, error_it2: float) -> float:
-    """Error performance index (5.47): (|e_T1| − |e_IT2|)/|e_T1| × 100, %."""
+    """Error performance index (5.47): (|e_T1| − |e_IT2|)/|e_T1| × 100, %.
+
+    Parameters
+    ----------
+    error_t1
+        e_T1, the T1 system's error.
+    error_it2
+        e_IT2, the IT2 system's error.
+    """
     if error_t1 == 0:
         raise ValueError("error_t1 is 0: EPI (5.47) is undefined")
     return (abs(error_t1) - abs(error_it2)) / abs(error_t1) * 100.0
 
 
 def rpi(allowance_t1: float, allowance_it2: float) -> float:
-    """Robustness performance index (5.48): (max|Δx|_IT2 − max|Δx|_T1)/max|Δx|_T1 × 100, %."""
+    """Robustness performance index (5.48): (max|Δx|_IT2 − max|Δx|_T1)/max|Δx|_T1 × 100, %.
+
+    Parameters
+    ----------
+    allowance_t1
+        max|Δx| of the T1 system.
+    allowance_it2
+        max|Δx| of the IT2 system.
+    """
     if allowance_t1 == 0:
         raise ValueError("allowance_t1 is 0: RPI (5.48) is undefined")
     return (allowance_it2 - allowance_t1) / allowance_t1 * 100.0

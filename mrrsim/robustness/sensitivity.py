@@ -69,7 +69,17 @@ def _check(base: RuleBase, x: ArrayLike) -> FloatArray:
 
 
 def sensitivities(base: RuleBase, m: float, n: float, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """Xˡ (5.19) and Xᵘ (5.20) at every point, each (P, n): ∂Y/∂x = Xˡ + Xᵘ."""
+    """Xˡ (5.19) and Xᵘ (5.20) at every point, each (P, n): ∂Y/∂x = Xˡ + Xᵘ.
+
+    Parameters
+    ----------
+    base
+        The rule base.
+    m, n
+        The m/n engine's weights.
+    x
+        The points (P, n).
+    """
     x = _check(base, x)
     mu_l, mu_u, dmu_l, dmu_u = _memberships(base, x)
     w_l, dw_l = _weights_and_gradient(mu_l, dmu_l)
@@ -85,7 +95,19 @@ def sensitivities(base: RuleBase, m: float, n: float, x: ArrayLike) -> tuple[Flo
 
 
 def deviation(base: RuleBase, m: float, n: float, x: ArrayLike, dx: ArrayLike) -> FloatArray:
-    """ΔY ≈ Σⱼ(Xˡⱼ + Xᵘⱼ)Δxⱼ (5.21) at every point, shape (P,)."""
+    """ΔY ≈ Σⱼ(Xˡⱼ + Xᵘⱼ)Δxⱼ (5.21) at every point, shape (P,).
+
+    Parameters
+    ----------
+    base
+        The rule base.
+    m, n
+        The m/n engine's weights.
+    x
+        The points (P, n).
+    dx
+        The input deviations Δx, (P, n) or (n,).
+    """
     X_l, X_u = sensitivities(base, m, n, x)
     return ((X_l + X_u) * np.asarray(dx, dtype=float)).sum(axis=-1)
 
@@ -115,7 +137,17 @@ def _weights_hessian(mu: FloatArray, dmu: FloatArray, ddmu: FloatArray) -> tuple
 
 
 def hessian(base: RuleBase, m: float, n: float, x: ArrayLike) -> FloatArray:
-    """H = ∂²Y/∂x² at every point, (P, n, n) (Appendix C.2, derived in the module docstring)."""
+    """H = ∂²Y/∂x² at every point, (P, n, n) (Appendix C.2, derived in the module docstring).
+
+    Parameters
+    ----------
+    base
+        The rule base.
+    m, n
+        The m/n engine's weights.
+    x
+        The points (P, n).
+    """
     x = _check(base, x)
     mu_l, mu_u, dmu_l, dmu_u, ddmu_l, ddmu_u = _memberships(base, x, second=True)
     y = base.rule_outputs(x)[0]
@@ -130,6 +162,18 @@ def hessian(base: RuleBase, m: float, n: float, x: ArrayLike) -> FloatArray:
 
 
 def second_order_deviation(base: RuleBase, m: float, n: float, x: ArrayLike, dx: ArrayLike) -> FloatArray:
-    """ΔY ≈ gᵀΔx + ½ΔxᵀHΔx at every point, (P,)."""
+    """ΔY ≈ gᵀΔx + ½ΔxᵀHΔx at every point, (P,).
+
+    Parameters
+    ----------
+    base
+        The rule base.
+    m, n
+        The m/n engine's weights.
+    x
+        The points (P, n).
+    dx
+        The input deviations Δx, (P, n) or (n,).
+    """
     dx = np.broadcast_to(np.asarray(dx, dtype=float), np.shape(np.atleast_2d(x)))
     return deviation(base, m, n, x, dx) + 0.5 * np.einsum("pj,pjk,pk->p", dx, hessian(base, m, n, x), dx)

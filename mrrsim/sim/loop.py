@@ -60,10 +60,15 @@ class Run:
     """
 
     controller: TrackingController
+    """The run's controller; runs that share one object are one group."""
     encoder: Encoder
+    """Its encoder."""
     rng: np.random.Generator
+    """Its generator for noisy disturbances."""
     disturbances: tuple[DisturbanceConfig, ...] = ()
+    """Its disturbance torques τ_d (4.8)."""
     payload_changes: tuple[PayloadChangeConfig, ...] = ()
+    """Its payload's scheduled masses."""
     observer_gains: tuple[float, float, float] | None = None
     """(L_q, L_v, L_a): the run's rate comes from a model-based observer (:mod:`mrrsim.sim.observer`)
     on a copy of its model, corrected with these gains; None: the controller estimates it."""
@@ -81,25 +86,38 @@ def simulate(
 ) -> list[Trace]:
     """Run every ``run`` for ``settings.duration`` and return their traces, in order.
 
-    ``model`` is one model for every run, or one per run; models of different runs must share
-    their structure (as the parallel and perpendicular robots do: the same modules mounted
-    differently), since they step in one ``mujoco.batch.Batch``. The models are copied, one
-    per run, with the timestep set to ``physics_dt``; the caller's are not changed.
-    ``threads`` (None: ``settings.threads``; 0: every CPU) are MuJoCo's. ``on_tick`` is called
-    after every control tick (for a progress bar).
+    The models are copied, one per run, with the timestep set to ``physics_dt``; the caller's are
+    not changed. An exception or a ``KeyboardInterrupt`` mid-run first hands every completed tick
+    to ``on_block`` and then propagates: that is what lets a recorder stream a run to disk and
+    leave it readable when the run is interrupted.
 
-    ``on_block`` receives the new ticks of every run (one :class:`Trace` per run, in order, each
-    holding ticks ``[start, stop)`` of the run, empty once it has stopped) every ``block_ticks``
-    ticks, and once more when the loop ends, however it ends: an exception or a
-    ``KeyboardInterrupt`` mid-run first hands every completed tick to ``on_block`` and then
-    propagates. That is what lets a recorder stream a run to disk and leave it readable when the
-    run is interrupted. The arrays handed on are never written again, so they may be kept.
-
-    ``keep_every`` says which ticks the returned traces hold: 1, all of them (the loop's record
-    then holds the whole run); k > 1, ticks 0, k, 2k, … (a decimated trace, for figures); None,
-    none (each trace empty but for its ``failure``). With anything but 1 the record holds one
-    block, reused, so that memory does not grow with the run's length: what must see every
-    tick (streaming metrics, a recorder) takes it from ``on_block``.
+    Parameters
+    ----------
+    model
+        One model for every run, or one per run; models of different runs must share their
+        structure (as the parallel and perpendicular robots do: the same modules mounted
+        differently), since they step in one ``mujoco.batch.Batch``.
+    runs
+        The runs, each with its controller, encoder and plant changes.
+    settings
+        The loop's timing and safety limits (``sim:`` of a config).
+    threads
+        MuJoCo's physics threads; None: ``settings.threads``; 0: every CPU.
+    on_tick
+        Called after every control tick (for a progress bar).
+    on_block
+        Receives the new ticks of every run (one :class:`Trace` per run, in order, each holding
+        ticks ``[start, stop)`` of the run, empty once it has stopped) every ``block_ticks`` ticks,
+        and once more when the loop ends, however it ends. The arrays handed on are never written
+        again, so they may be kept.
+    block_ticks
+        Ticks per block handed to ``on_block``.
+    keep_every
+        Which ticks the returned traces hold: 1, all of them; k > 1, ticks 0, k, 2k, … (a
+        decimated trace, for figures); None, none (each trace empty but for its ``failure``). With
+        anything but 1 the loop's record holds one block, reused, so that memory does not grow with
+        the run's length: what must see every tick (streaming metrics, a recorder) takes it from
+        ``on_block``.
     """
     full = keep_every == 1
     if block_ticks < 1:

@@ -13,11 +13,18 @@ FloatArray = NDArray[np.float64]
 class Encoder:
     """q_meas = res·round(q/res) + N(0, σ²), res = 2π / counts_per_rev (output side, rad).
 
-    ``counts_per_rev`` None means no quantization; ``noise_std`` (rad) 0 means no noise. The
-    default resolution used by experiment configs, 409 600 counts per output revolution, is a
+    The default resolution of experiment configs, 409 600 counts per output revolution, is a
     1024-line motor encoder read in quadrature (4096 counts) behind a 100:1 harmonic drive.
-    ``rng`` is the encoder's own: the loop draws its noise ahead of the readings
-    (:class:`RowEncoders`), so a generator shared with anything else would change the stream.
+
+    Parameters
+    ----------
+    counts_per_rev
+        Counts per output revolution; None: no quantization.
+    noise_std
+        σ of the angle noise, rad; 0: none.
+    rng
+        The encoder's own generator: the loop draws its noise ahead of the readings
+        (:class:`RowEncoders`), so a generator shared with anything else would change the stream.
     """
 
     def __init__(self, counts_per_rev: float | None, noise_std: float, rng: np.random.Generator) -> None:

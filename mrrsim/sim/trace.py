@@ -14,13 +14,30 @@ FloatArray = NDArray[np.float64]
 class Trace:
     """Everything sampled at the control ticks t_k = k·T, in SI units (rad, rad/s, N·m).
 
-    ``q``, ``qd`` are the true joint state; ``q_meas`` what the encoder gave; ``q_d``, ``qd_d``
-    the reference; ``e = q_d − q`` and ``e_dot = q̇_d − q̇`` the true errors; ``tau_cmd`` the
-    controller's output, ``tau`` the torque applied after delay and saturation, ``tau_d`` the
-    disturbance. ``controller`` holds the controller's components and internals
-    (``u_pd``, ``u_fuzzy``, ``e``, ``e_dot``, ``qd_est`` as it measured them, ``f_lower``,
-    ``theta``, …), each with the tick as first axis.
-    ``failure`` is None, or why and when the run stopped early.
+    Per-joint series have shape (T, J); :attr:`e` = q_d − q and :attr:`e_dot` = q̇_d − q̇ are the
+    true errors.
+
+    Parameters
+    ----------
+    t
+        The tick times, s, (T,).
+    q, qd
+        The true joint angles (rad) and rates (rad/s).
+    q_meas
+        What the encoder gave, rad.
+    q_d, qd_d
+        The reference and its rate.
+    tau_cmd
+        The controller's output, N·m.
+    tau
+        The torque applied after delay and saturation, N·m.
+    tau_d
+        The disturbance torque, N·m.
+    controller
+        The controller's components and internals (``u_pd``, ``u_fuzzy``, ``e``, ``e_dot``,
+        ``qd_est`` as it measured them, ``f_lower``, ``theta``, …), each with the tick as first axis.
+    failure
+        None, or why and when the run stopped early.
     """
 
     t: FloatArray
@@ -37,10 +54,12 @@ class Trace:
 
     @property
     def e(self) -> FloatArray:
+        """The true error e = q_d − q, rad."""
         return self.q_d - self.q
 
     @property
     def e_dot(self) -> FloatArray:
+        """The true rate error ė = q̇_d − q̇, rad/s."""
         return self.qd_d - self.qd
 
     def __len__(self) -> int:

@@ -25,8 +25,11 @@ class Lmi:
     cvxpy expressions alike."""
 
     name: str
+    """The condition's name in reports (``G211``)."""
     build: Callable[..., Matrix]
+    """``build(P, *S)``, the matrix that must be positive definite."""
     slacks: tuple[str, ...] = ()
+    """The slack matrices it takes, by name."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,15 +40,20 @@ class Certificate:
     common P exists) or ``"solver failure: …"`` (no answer either way)."""
 
     status: str
+    """``"feasible"``, ``"infeasible"`` (the solver found the best margin ≤ 0: no common P exists) or
+    ``"solver failure: …"`` (no answer either way)."""
     P: np.ndarray | None
+    """The common P (trace 1), or None."""
     margins: dict[str, float]
     """LMI name -> smallest eigenvalue of its symmetrised matrix at P (and ``"P"`` for P itself)."""
     solver_status: str = ""
+    """What the solver said."""
     slacks: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     """Slack name -> its value, made positive semidefinite (negative eigenvalues set to 0)."""
 
     @property
     def feasible(self) -> bool:
+        """Whether every LMI holds at P."""
         return self.status == "feasible"
 
     @property
@@ -93,7 +101,17 @@ def positive_semidefinite(matrix: np.ndarray) -> np.ndarray:
 
 
 def check(lmis: Sequence[Lmi], P: np.ndarray, tol: float = 0.0) -> Certificate:
-    """Whether a given P (for example the thesis's) satisfies every LMI, without solving."""
+    """Whether a given P (for example the thesis's) satisfies every LMI, without solving.
+
+    Parameters
+    ----------
+    lmis
+        The conditions.
+    P
+        The matrix to check.
+    tol
+        The margin each LMI needs, > tol.
+    """
     P = np.asarray(P, dtype=float)
     if P.ndim != 2 or P.shape[0] != P.shape[1]:
         raise ValueError(f"P must be a square matrix, got shape {P.shape}")
@@ -126,7 +144,19 @@ def _linear_map(lmi: Lmi, variables: list[cp.Variable], stacked: cp.Expression) 
 class LmiProblem:
     """The cvxpy problem for a set of LMIs, built once. LMIs whose matrices hold cvxpy
     Parameters (DPP) are re-solved for new parameter values without being rebuilt; ``check``
-    gives the same LMIs with plain numbers, against which each answer's margins are computed."""
+    gives the same LMIs with plain numbers, against which each answer's margins are computed.
+
+    Parameters
+    ----------
+    lmis
+        The conditions.
+    size
+        n of the n × n P.
+    solver
+        cvxpy's solver.
+    slacks
+        The size of each slack matrix, by name; None: none.
+    """
 
     def __init__(
         self, lmis: Sequence[Lmi], size: int, solver: str = "CLARABEL", slacks: dict[str, int] | None = None
@@ -155,7 +185,15 @@ class LmiProblem:
     def solve(self, check: Sequence[Lmi] | None = None, tol: float = 1e-9) -> Certificate:
         """The common P of largest margin (trace P = 1), or why there is none. The verdict comes
         from the margins recomputed with numpy at the solver's P, so a solver's inaccuracy cannot
-        turn an infeasible set into a certificate."""
+        turn an infeasible set into a certificate.
+
+        Parameters
+        ----------
+        check
+            The same LMIs with plain numbers, to recompute the margins at the answer; None: these.
+        tol
+            The margin a feasible answer needs, > tol.
+        """
         try:
             self.problem.solve(solver=self.solver)
         except cp.error.SolverError as err:
@@ -175,5 +213,19 @@ class LmiProblem:
 def solve(
     lmis: Sequence[Lmi], size: int, solver: str = "CLARABEL", tol: float = 1e-9, slacks: dict[str, int] | None = None
 ) -> Certificate:
-    """The common P of largest margin (trace P = 1) for LMIs with plain numbers, or why there is none."""
+    """The common P of largest margin (trace P = 1) for LMIs with plain numbers, or why there is none.
+
+    Parameters
+    ----------
+    lmis
+        The conditions.
+    size
+        n of the n × n P.
+    solver
+        cvxpy's solver.
+    tol
+        The margin a feasible answer needs, > tol.
+    slacks
+        The size of each slack matrix, by name; None: none.
+    """
     return LmiProblem(lmis, size, solver, slacks).solve(tol=tol)

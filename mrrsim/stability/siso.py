@@ -46,8 +46,11 @@ class SisoLoop:
     """Plant rules (a: (M, n), b: (M,)) and controller rules (c: (Q, n)) of an A2-C0 loop."""
 
     a: np.ndarray
+    """The plant rules' coefficients, (M, n)."""
     b: np.ndarray
+    """Their input gains, (M,)."""
     c: np.ndarray
+    """The controller rules' gains, (Q, n)."""
 
     def __post_init__(self) -> None:
         a, b, c = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (self.a, self.b, self.c))
@@ -65,6 +68,7 @@ class SisoLoop:
 
     @property
     def order(self) -> int:
+        """n, the plant's order."""
         return self.a.shape[1]
 
     @property
@@ -101,7 +105,17 @@ def coefficient_sets(w: Weights) -> tuple[list[float], list[float], list[float]]
 def thesis_lmis(loop: SisoLoop, w: Weights, coefficients: tuple[list, list, list] | None = None) -> list[Lmi]:
     """(3.85)–(3.87) for all i, j ≤ M and l, q ≤ Q, with (3.87)'s second term as Bⱼ,qᵀPBᵢ,ₗ (the
     symmetric part of (3.81); the thesis prints Bⱼ,ₗᵀPBᵢ,q). ``coefficients`` replaces the sets
-    a, b, c (for cvxpy Parameters, see :class:`TuningSearch`)."""
+    a, b, c (for cvxpy Parameters, see :class:`TuningSearch`).
+
+    Parameters
+    ----------
+    loop
+        The loop's rules.
+    w
+        The plant's m, n and the controller's m′, n′.
+    coefficients
+        cvxpy Parameters standing in for the sets a, b, c; None: the loop's numbers.
+    """
     A, B = loop.A, loop.B
     a_set, b_set, c_set = coefficient_sets(w) if coefficients is None else coefficients
     M, Q = B.shape[:2]
@@ -167,7 +181,15 @@ def _schur(P: Matrix, C: Matrix) -> Matrix:
 
 def vertex_lmis(loop: SisoLoop, w: Weights) -> list[Lmi]:
     """The sound certificate: C_vᵀPC_v − P ≺ 0 at all M²Q² vertices (Schur form). ``w.m_prime``
-    and ``w.n_prime`` may be cvxpy Parameters: C_v is affine in them, so the LMIs stay DPP."""
+    and ``w.n_prime`` may be cvxpy Parameters: C_v is affine in them, so the LMIs stay DPP.
+
+    Parameters
+    ----------
+    loop
+        The loop's rules.
+    w
+        The plant's m, n and the controller's m′, n′.
+    """
     m_p, n_p = w.m_prime, w.n_prime
     return [
         Lmi(f"vertex i={i + 1} j={j + 1} l={l + 1} q={q + 1}", lambda P, C=C0 + m_p * E1 + n_p * E2: _schur(P, C))
@@ -178,7 +200,19 @@ def vertex_lmis(loop: SisoLoop, w: Weights) -> list[Lmi]:
 class TuningSearch:
     """Feasibility of one certificate over many (m′, n′): the cvxpy problem is built once with
     Parameters (DPP) and re-solved at each point. ``certificate`` is ``"vertex"`` (the loop's,
-    sound) or ``"thesis"`` ((3.85)–(3.87))."""
+    sound) or ``"thesis"`` ((3.85)–(3.87)).
+
+    Parameters
+    ----------
+    loop
+        The loop's rules.
+    plant
+        The plant's m, n (the controller's m′, n′ are searched).
+    certificate
+        ``"vertex"`` or ``"thesis"``.
+    solver
+        cvxpy's solver.
+    """
 
     def __init__(self, loop: SisoLoop, plant: Weights, certificate: str = "vertex", solver: str = "CLARABEL") -> None:
         """``plant``: its m and n hold; its m′, n′ are what :meth:`solve` varies."""
@@ -195,11 +229,24 @@ class TuningSearch:
         self.problem = LmiProblem(lmis, loop.order, solver)
 
     def lmis(self, m_prime: float, n_prime: float) -> list[Lmi]:
-        """The same LMIs with plain numbers at (m′, n′)."""
+        """The same LMIs with plain numbers at (m′, n′).
+
+        Parameters
+        ----------
+        m_prime, n_prime
+            The controller's m′, n′.
+        """
         build = vertex_lmis if self.certificate == "vertex" else thesis_lmis
         return build(self.loop, self.plant.controller(m_prime, n_prime))
 
     def solve(self, m_prime: float, n_prime: float) -> Certificate:
+        """The certificate at (m′, n′), re-solving the built problem.
+
+        Parameters
+        ----------
+        m_prime, n_prime
+            The controller's m′, n′.
+        """
         self.parameters.m_prime.value, self.parameters.n_prime.value = m_prime, n_prime
         if self.certificate == "thesis":
             values = coefficient_sets(self.plant.controller(m_prime, n_prime))
@@ -216,7 +263,19 @@ def _normalised(*firing) -> tuple[np.ndarray, ...]:
 
 
 def closed_loop(loop: SisoLoop, w: Weights, f_lower, f_upper, v_lower, v_upper) -> np.ndarray:
-    """C(x) of the loop itself at given firing strengths: (3.55) substituted into (3.62)."""
+    """C(x) of the loop itself at given firing strengths: (3.55) substituted into (3.62).
+
+    Parameters
+    ----------
+    loop
+        The loop's rules.
+    w
+        The plant's m, n and the controller's m′, n′.
+    f_lower, f_upper
+        The plant rules' lower and upper firing strengths, (M,).
+    v_lower, v_upper
+        The controller rules' lower and upper firing strengths, (Q,).
+    """
     wl, wu, vl, vu = _normalised(f_lower, f_upper, v_lower, v_upper)
     m, n = w.m, w.n
     gain = m * wl @ loop.b + n * wu @ loop.b
@@ -225,7 +284,19 @@ def closed_loop(loop: SisoLoop, w: Weights, f_lower, f_upper, v_lower, v_upper) 
 
 
 def thesis_closed_loop(loop: SisoLoop, w: Weights, f_lower, f_upper, v_lower, v_upper) -> np.ndarray:
-    """C of (3.69) at given firing strengths: the weighted sum of A_i and B_{i,l} as printed."""
+    """C of (3.69) at given firing strengths: the weighted sum of A_i and B_{i,l} as printed.
+
+    Parameters
+    ----------
+    loop
+        The loop's rules.
+    w
+        The plant's m, n and the controller's m′, n′.
+    f_lower, f_upper
+        The plant rules' lower and upper firing strengths, (M,).
+    v_lower, v_upper
+        The controller rules' lower and upper firing strengths, (Q,).
+    """
     wl, wu, vl, vu = _normalised(f_lower, f_upper, v_lower, v_upper)
     A, B = loop.A, loop.B
     m, n, m_p, n_p = w.m, w.n, w.m_prime, w.n_prime

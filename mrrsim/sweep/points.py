@@ -24,7 +24,9 @@ class Point:
     """One experiment of a sweep: its axis values (by axis name), config and identity."""
 
     values: dict[str, Any]
+    """Its axis values, by axis name."""
     config: ExperimentConfig
+    """Its validated experiment config."""
     key: str
     """The first 16 hex digits of the SHA-256 of the resolved config's canonical JSON."""
 
@@ -68,7 +70,15 @@ def resolved_base(path: Path, assignments: dict[str, Any], plugins: Sequence[str
 
 def points(sweep: SweepConfig, directory: Path) -> list[Point]:
     """Every point of ``sweep`` (whose file lies in ``directory``), validated, in axis order
-    (the last axis varying fastest). Two points with the same resolved config are an error."""
+    (the last axis varying fastest). Two points with the same resolved config are an error.
+
+    Parameters
+    ----------
+    sweep
+        The sweep.
+    directory
+        The directory its file lies in.
+    """
     base = resolved_base((directory / sweep.base).resolve(), sweep.set, sweep.plugins)
     values = [axis_values(a, sweep.seed, i) for i, a in enumerate(sweep.axes)]
     out, seen = [], {}

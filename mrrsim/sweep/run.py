@@ -34,13 +34,20 @@ from mrrsim.sweep.table import rows, summary, write_tables
 
 @dataclasses.dataclass(frozen=True)
 class SweepOutcome:
+    """What :func:`run_sweep` did: where it wrote, how many points ran, were found stored or failed."""
+
     directory: Path
+    """The sweep's directory."""
     points: int
+    """The sweep's points."""
     ran: int
+    """Points simulated by this call."""
     skipped: int
+    """Points found stored."""
     failed: int
     """Failed points among all the sweep's points (stored ones included)."""
     files: list[Path]
+    """The tables, summary and figures written."""
 
 
 @contextlib.contextmanager
@@ -105,7 +112,27 @@ def run_sweep(
 ) -> SweepOutcome:
     """Run (or resume) the sweep at ``path``. ``workers`` starts a Dask LocalCluster,
     ``scheduler`` (or ``DASK_SCHEDULER_ADDRESS``) joins a running one; neither: in-process.
-    ``plugins`` as ``--plugin`` (a resume loads the saved ``sweep.yaml``'s plugins by itself)."""
+    ``plugins`` as ``--plugin`` (a resume loads the saved ``sweep.yaml``'s plugins by itself).
+
+    Parameters
+    ----------
+    path
+        The sweep config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    out
+        The output directory; None: ``logs/sweeps/<name>``. Running again resumes there.
+    workers
+        Run on a Dask LocalCluster of this many worker processes.
+    scheduler
+        Run on the running Dask cluster at this address.
+    retry_failed
+        Run the stored failed points again.
+    progress
+        Show a progress bar.
+    plugins
+        As ``--plugin``: modules or ``.py`` files loaded first.
+    """
     path = Path(path)
     sweep = load_sweep(path, overrides, plugins)
     directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name

@@ -89,6 +89,17 @@ class VariantMap:
 
 
 def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> CalibrateConfig:
+    """The calibration config at ``path`` with ``--set`` overrides and ``--plugin`` names, validated.
+
+    Parameters
+    ----------
+    path
+        The calibration config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    plugins
+        ``--plugin`` names loaded first.
+    """
     data, source = read_with_overrides(path, overrides, plugins)
     return validate(data, CalibrateConfig, source)
 
@@ -244,14 +255,25 @@ def _study(
 
 @dataclasses.dataclass(frozen=True)
 class CalibrationOutcome:
+    """What :func:`run_calibrate` did: every plant evaluated, the set it mapped, the plants chosen for the
+    protocol, and its results."""
+
     directory: Path
+    """The calibration's directory."""
     plants: list[Plant]
+    """Every distinct plant evaluated, accepted or not."""
     maps: list[VariantMap]
+    """What the map phase found, per variant."""
     centre: Plant | None
+    """The accepted plant nearest the set's centre, or None."""
     chosen: list[Plant]
+    """The accepted plants the protocol ran on, the centre first."""
     protocol: Any
+    """The protocol's results, or None."""
     evaluated: int
+    """Experiments simulated by this call."""
     files: list[Path]
+    """The files written."""
 
 
 def run_calibrate(
@@ -263,7 +285,25 @@ def run_calibrate(
     progress: bool = True,
     plugins: Sequence[str] = (),
 ) -> CalibrationOutcome:
-    """Run or resume the calibration at ``path``: localise, map the accepted set, run the protocol."""
+    """Run or resume the calibration at ``path``: localise, map the accepted set, run the protocol.
+
+    Parameters
+    ----------
+    path
+        The calibration config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    out
+        The output directory; None: ``logs/calibrate/<name>``. Running again resumes there.
+    workers
+        Run on a Dask LocalCluster of this many worker processes.
+    scheduler
+        Run on the running Dask cluster at this address.
+    progress
+        Show a progress bar.
+    plugins
+        As ``--plugin``.
+    """
     from mrrsim.tune.calibration_report import calibration_report, write_set_figures
     from mrrsim.tune.protocol import run_protocol
 

@@ -57,19 +57,38 @@ RESUMABLE_CHANGES = {"budget", "held_out", "batch_points", "plugins", "sample", 
 
 @dataclasses.dataclass(frozen=True)
 class TuneOutcome:
+    """What :func:`run_tune` did: where it wrote, each study's summary, the fairness rule as stated, and how
+    many runs it simulated."""
+
     directory: Path
+    """The study's directory."""
     summaries: list[StudySummary]
+    """Each tuned controller's study."""
     fairness: str
+    """The fairness rule, as ``summary.md`` states it."""
     evaluated: int
     """Experiments simulated by this call (the others were found stored)."""
     files: list[Path]
+    """The files written."""
 
 
 def load_tune(
     path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = (), controllers: Sequence[str] = ()
 ) -> TuneConfig:
     """The tuning config at ``path`` with ``--set`` overrides and ``--plugin`` names, its tuned
-    ``controllers`` cut to those named (by name or label)."""
+    ``controllers`` cut to those named (by name or label).
+
+    Parameters
+    ----------
+    path
+        The tuning config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    plugins
+        ``--plugin`` names loaded first.
+    controllers
+        Keep only these tuned controllers; empty: all.
+    """
     data, source = read_with_overrides(path, overrides, plugins)
     if controllers:
         select(data, "controllers", controllers, "--controllers")
@@ -285,12 +304,33 @@ def run_tune(
     controllers: Sequence[str] = (),
     on_warning: Callable[[str], None] = lambda text: None,
 ) -> TuneOutcome:
-    """Run or resume the tuning study at ``path``, then evaluate on the held-out conditions.
-    ``storage`` an Optuna RDB URL shared by several drivers (default: ``study.journal`` in the output
-    directory, one driver); ``workers`` / ``scheduler`` as for sweeps; ``plugins`` as ``--plugin``
-    (a resume loads the saved ``tune.yaml``'s plugins by itself); ``controllers`` tunes only those
-    named; ``on_warning`` hears what is valid but likely not meant (:meth:`TuneConfig.warnings`)
-    before anything runs."""
+    """Run or resume the tuning study at ``path`` (``mrrsim tune``), then evaluate on the held-out
+    conditions.
+
+    Parameters
+    ----------
+    path
+        The tuning config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    out
+        The output directory; None: ``logs/tune/<name>``. Running again resumes there.
+    storage
+        An Optuna RDB URL shared by several drivers; None: ``study.journal`` in ``out``, one driver.
+    workers
+        Evaluate on a Dask LocalCluster of this many worker processes.
+    scheduler
+        Evaluate on the running Dask cluster at this address (``tcp://HOST:PORT``).
+    progress
+        Show a progress bar.
+    plugins
+        As ``--plugin``: modules or ``.py`` files loaded first (a resume loads the saved
+        ``tune.yaml``'s plugins by itself).
+    controllers
+        Tune only these of the config's controllers (by name or label); empty: all.
+    on_warning
+        Hears what is valid but likely not meant (:meth:`TuneConfig.warnings`) before anything runs.
+    """
     path = Path(path)
     tune = load_tune(path, overrides, plugins, controllers)
     for warning in tune.warnings():

@@ -17,7 +17,15 @@ WRITERS = {".fis": write_fis, ".xml": write_fml, ".fml": write_fml}
 
 
 def parse_system(text: str, source: str) -> SugenoSystem:
-    """The system in ``text``, read as ``source``'s suffix says (.fis, or .xml/.fml for FML)."""
+    """The system in ``text``, read as ``source``'s suffix says (.fis, or .xml/.fml for FML).
+
+    Parameters
+    ----------
+    text
+        The file's text.
+    source
+        Its file name, whose suffix says the format.
+    """
     return PARSERS[_format(source)](text, source)
 
 
@@ -29,12 +37,28 @@ def _format(path: str | Path) -> str:
 
 
 def read_system(path: str | Path) -> SugenoSystem:
-    """The system in the file at ``path`` (.fis, or .xml/.fml for FML)."""
+    """The system in the file at ``path`` (.fis, or .xml/.fml for FML).
+
+    Parameters
+    ----------
+    path
+        A ``.fis``, ``.xml`` or ``.fml`` file.
+    """
     return parse_system(Path(path).read_text(), str(path))
 
 
 def write_system(system: SugenoSystem, path: str | Path, comment: str = "") -> Path:
-    """Write ``system`` to ``path`` in the format its suffix names (.fis, or .xml/.fml for FML)."""
+    """Write ``system`` to ``path`` in the format its suffix names (.fis, or .xml/.fml for FML).
+
+    Parameters
+    ----------
+    system
+        The system.
+    path
+        The file to write: ``.fis``, ``.xml`` or ``.fml``.
+    comment
+        Text written first, as the format's comment.
+    """
     return WRITERS[_format(path)](system, path, comment)
 
 

@@ -233,7 +233,15 @@ def _system_section(reader: _Reader) -> tuple[int, dict[str, tuple[str, int]], d
 
 
 def parse_fis(text: str, source: str = "<fis>") -> SugenoSystem:
-    """The Sugeno system of a ``.fis`` text; ``source`` names it in errors."""
+    """The Sugeno system of a ``.fis`` text; ``source`` names it in errors.
+
+    Parameters
+    ----------
+    text
+        The ``.fis`` text.
+    source
+        Its name in errors (its file).
+    """
     reader = _Reader(text, source)
     line, keys, methods = _system_section(reader)
     n_inputs = reader.integer(keys, "NumInputs", line)
@@ -259,7 +267,13 @@ def parse_fis(text: str, source: str = "<fis>") -> SugenoSystem:
 
 
 def read_fis(path: str | Path) -> SugenoSystem:
-    """The Sugeno system in the ``.fis`` file at ``path``."""
+    """The Sugeno system in the ``.fis`` file at ``path``.
+
+    Parameters
+    ----------
+    path
+        A ``.fis`` file.
+    """
     path = Path(path)
     return parse_fis(path.read_text(), str(path))
 
@@ -282,7 +296,15 @@ def _bracket(values: Sequence[float]) -> str:
 
 def format_fis(fis: SugenoSystem, comment: str = "") -> str:
     """The ``.fis`` text of ``fis`` (every number written to read back exactly), ``comment``'s
-    lines first as ``%`` comments."""
+    lines first as ``%`` comments.
+
+    Parameters
+    ----------
+    fis
+        The system.
+    comment
+        Text written first, each line a ``%`` comment.
+    """
     lines = [f"% {line}".rstrip() for line in comment.splitlines()] + [
         "[System]",
         f"Name='{fis.name}'",
@@ -317,7 +339,17 @@ def format_fis(fis: SugenoSystem, comment: str = "") -> str:
 
 
 def write_fis(fis: SugenoSystem, path: str | Path, comment: str = "") -> Path:
-    """Write ``fis`` to ``path`` as a ``.fis`` file; returns the path."""
+    """Write ``fis`` to ``path`` as a ``.fis`` file; returns the path.
+
+    Parameters
+    ----------
+    fis
+        The system.
+    path
+        The file to write.
+    comment
+        Text written first, each line a ``%`` comment.
+    """
     path = Path(path)
     path.write_text(format_fis(fis, comment))
     return path

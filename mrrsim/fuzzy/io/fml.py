@@ -155,7 +155,15 @@ def _rule(element: ET.Element, inputs: list[Variable], output: Variable, where: 
 
 
 def parse_fml(text: str, source: str = "<fml>") -> SugenoSystem:
-    """The type-1 TSK system of an FML document; ``source`` names it in errors."""
+    """The type-1 TSK system of an FML document; ``source`` names it in errors.
+
+    Parameters
+    ----------
+    text
+        The FML document.
+    source
+        Its name in errors (its file).
+    """
     try:
         root = ET.fromstring(text)
     except ET.ParseError as err:
@@ -193,6 +201,13 @@ def parse_fml(text: str, source: str = "<fml>") -> SugenoSystem:
 
 
 def read_fml(path: str | Path) -> SugenoSystem:
+    """The type-1 TSK system in the FML file at ``path``.
+
+    Parameters
+    ----------
+    path
+        An FML file (``.xml`` or ``.fml``).
+    """
     path = Path(path)
     return parse_fml(path.read_text(), str(path))
 
@@ -217,7 +232,15 @@ def _shape(mf: Membership, system: str) -> ET.Element:
 
 def format_fml(system: SugenoSystem, comment: str = "") -> str:
     """The FML document of a type-1 ``system`` (every number written to read back exactly), with
-    ``comment`` as an XML comment first."""
+    ``comment`` as an XML comment first.
+
+    Parameters
+    ----------
+    system
+        A type-1 system.
+    comment
+        Text written first, as an XML comment.
+    """
     if system.type_reduction is not None:
         raise FuzzyFileError(f"{system.name}: IEEE 1855 FML has no type-2 systems")
     root = ET.Element("fuzzySystem", {"xmlns": NAMESPACE, "name": system.name})
@@ -268,6 +291,17 @@ def format_fml(system: SugenoSystem, comment: str = "") -> str:
 
 
 def write_fml(system: SugenoSystem, path: str | Path, comment: str = "") -> Path:
+    """Write a type-1 ``system`` to ``path`` as FML; returns the path.
+
+    Parameters
+    ----------
+    system
+        A type-1 system.
+    path
+        The file to write.
+    comment
+        Text written first, as an XML comment.
+    """
     path = Path(path)
     path.write_text(format_fml(system, comment))
     return path

@@ -61,7 +61,19 @@ INPUT_MFS = {"trimf": 3, "trapmf": 4, "gaussmf": 2, "gbellmf": 3, "gauss2mf": 4}
 @dataclasses.dataclass(frozen=True)
 class Membership:
     """One ``MF<k>=`` line: its name, MATLAB type, parameters, and for an IT2 input set the lower
-    MF as (scale, lag) or (scale, lag_left, lag_right)."""
+    MF as (scale, lag) or (scale, lag_left, lag_right).
+
+    Parameters
+    ----------
+    name
+        The MF's name.
+    kind
+        MATLAB's type (``trimf``, ``gaussmf``, ``linear``, …).
+    params
+        Its parameters as the file writes them.
+    lower
+        For an IT2 input set, the lower MF as (scale, lag) or (scale, lag_left, lag_right); None: type 1.
+    """
 
     name: str
     kind: str
@@ -71,7 +83,17 @@ class Membership:
 
 @dataclasses.dataclass(frozen=True)
 class Variable:
-    """An ``[Input<k>]`` or ``[Output1]`` section."""
+    """An ``[Input<k>]`` or ``[Output1]`` section.
+
+    Parameters
+    ----------
+    name
+        The variable's name.
+    range
+        Its range (low, high).
+    mfs
+        Its membership functions.
+    """
 
     name: str
     range: tuple[float, float]
@@ -80,7 +102,15 @@ class Variable:
 
 @dataclasses.dataclass(frozen=True)
 class Rule:
-    """One rule: the (1-based) MF of each input, and of the output."""
+    """One rule: the (1-based) MF of each input, and of the output.
+
+    Parameters
+    ----------
+    antecedent
+        The 1-based MF of each input (0: the input is not used).
+    consequent
+        The 1-based output MF.
+    """
 
     antecedent: tuple[int, ...]
     consequent: int
@@ -90,7 +120,23 @@ class Rule:
 class SugenoSystem:
     """A Sugeno system as plain data (equal when every field is): :meth:`fuzzy_system`
     builds mrrsim's :class:`FuzzySystem` of it. ``type_reduction`` is MATLAB's name, or None for a
-    type-1 system."""
+    type-1 system.
+
+    Parameters
+    ----------
+    name
+        The system's name.
+    inputs
+        Its input variables, in order.
+    output
+        Its output variable (constant or linear MFs).
+    rules
+        Its rules.
+    and_method, or_method, imp_method, agg_method, defuzz_method
+        MATLAB's methods, as the file names them.
+    type_reduction
+        MATLAB's type reduction (``karnikmendel``, ``ekm``, ``iasc``, ``eiasc``); None: a type-1 system.
+    """
 
     name: str
     inputs: tuple[Variable, ...]
@@ -128,7 +174,13 @@ class SugenoSystem:
 
     def with_inputs(self, names: Sequence[str]) -> SugenoSystem:
         """The same system with its inputs in the order ``names`` gives (every input's name once):
-        the antecedents and the linear outputs' coefficients follow."""
+        the antecedents and the linear outputs' coefficients follow.
+
+        Parameters
+        ----------
+        names
+            Every input's name, once, in the new order.
+        """
         have = [v.name for v in self.inputs]
         if sorted(names) != sorted(have) or len(set(names)) != len(names):
             raise FuzzyFileError(f"{self.name}: the inputs are {have}, not {list(names)}")
@@ -169,7 +221,13 @@ class SugenoSystem:
         return "\n".join(lines)
 
     def evaluate(self, x: ArrayLike) -> FloatArray:
-        """The crisp output at inputs x of shape (..., n_inputs)."""
+        """The crisp output at inputs x of shape (..., n_inputs).
+
+        Parameters
+        ----------
+        x
+            Inputs of shape (..., n_inputs).
+        """
         return self.fuzzy_system().evaluate(x)
 
     @classmethod
@@ -184,7 +242,21 @@ class SugenoSystem:
         """The ``.fis`` system of an mrrsim rule base evaluated with ``engine`` (``t1``, or ``km``,
         ``ekm``, ``eiasc`` for an IT2 base): each rule gets its own output MF. ``inputs`` and
         ``output`` are (name, range) pairs. An engine or set that MATLAB's format cannot express is
-        refused with a :class:`FuzzyFileError` naming it."""
+        refused with a :class:`FuzzyFileError` naming it.
+
+        Parameters
+        ----------
+        rule_base
+            The rule base.
+        engine
+            ``t1``, or ``km``, ``ekm``, ``eiasc`` for an IT2 base.
+        name
+            The system's name.
+        inputs
+            Each input's (name, range).
+        output
+            The output's (name, range).
+        """
         if rule_base.rows is not None or rule_base.consequents.is_interval:
             raise FuzzyFileError(f"{name}: a row-stacked base or interval consequents have no .fis form")
         reductions = {"km": "karnikmendel", "ekm": "ekm", "eiasc": "eiasc"}
