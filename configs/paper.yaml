@@ -12,9 +12,9 @@
 # Kp, Kd, m, n, F and the ranges are shared by all five controllers (the tuning block), so the
 # comparison rules of Sec. 4.4.1 cannot be bent per controller.
 #
-# Beyond the thesis, for runs longer and noisier than its 60 s (README, "Long noisy runs"):
+# Beyond the thesis, for runs longer and noisier than its 60 s (docs/guide/sensing.md, "Long noisy runs"):
 #   - the rate estimate comes from a model-based observer with a disturbance state (sensor.rate,
-#     README "Rate estimators"): the robot's own model predicts each tick from the applied torque,
+#     docs/rate-estimators.md): the robot's own model predicts each tick from the applied torque,
 #     the encoder corrects it, and a held acceleration per joint takes up what the model lacks.
 #     sigma_j = 3 rad/s^3 of 1, 3, 10 and 30: the smallest worst rate error over the plant's model
 #     and a 10 kg payload the model lacks at 0, 0.01 and 0.1 deg, among those that on a quantised
@@ -25,7 +25,7 @@
 #   - the varying controllers' gradient law has sigma-modification, sigma = 0.03 (Theta - Theta_0
 #     leaks at sigma/f = 0.003 /s), and a dead zone on r of three standard deviations of the
 #     noise the sensor puts on r (sized per run): without them Theta drifts without bound under
-#     noise. Chosen by the soak runs (README); they move the 60 s MSEs by at most 2 %.
+#     noise. Chosen by the soak runs (docs/guide/sensing.md); they move the 60 s MSEs by at most 2 %.
 name: paper
 robots: [parallel, perpendicular]
 sim:

@@ -33,7 +33,12 @@ napoleon_numpy_docstring = True
 autodoc_typehints = "description"
 autodoc_typehints_description_target = "documented"
 autodoc_member_order = "bysource"
-autodoc_default_options = {"members": True, "imported-members": True, "show-inheritance": False}
+autodoc_default_options = {
+    "members": True,
+    "imported-members": True,
+    "show-inheritance": False,
+    "exclude-members": "model_config",  # pydantic's, on every config model
+}
 autodoc_type_aliases = {"ArrayLike": "numpy.typing.ArrayLike", "FloatArray": "mrrsim.fuzzy.membership.FloatArray"}
 
 myst_heading_anchors = 3

@@ -68,7 +68,7 @@ objective:  # the rms over the four cells of |log(ours / thesis)|: smooth, so CM
     - {robot: perpendicular, joint: 2, value: 0.5709}
 # Accepted: every PD cell within ±10 % of the thesis's. At ±5 % the set is so thin (friction over Kp is
 # what the PD column sees, so it lies along a curve in the friction-gain space) that about 1 in 300
-# quasi-random plants of a box around it falls inside; README, "Tables 4.3/4.4 on every plant".
+# quasi-random plants of a box around it falls inside; docs/thesis.md, "Tables 4.3/4.4 on every plant".
 tolerance: 0.10
 budget: 400
 sampler: {kind: cmaes, seed: 0, population: 10}

@@ -14,7 +14,7 @@
 # seeds; a 5-minute run; a 10 kg payload (tuned at 6.8 kg); a sine twice as fast.
 #
 # Budget: 300 evaluations each. At 120 the 10- and 12-parameter studies were still falling and
-# ranked the fuzzy controllers differently (README, "Tuning"); on the 2-core machine with
+# ranked the fuzzy controllers differently (docs/guide/tuning.md); on the 2-core machine with
 # --workers 2, 120 took 10 min and going on to 300 took 15 min more.
 name: paper
 base: ../paper.yaml

@@ -1,6 +1,6 @@
 # Excitation run for identification: 2 s of PD tracking a two-tone multisine on the example URDF arm,
 # with encoder noise, recorded as MCAP and Parquet. It stands in for a log of the real arm: give it a
-# plant that differs from the robot file (README: --set robots.0.joints.shoulder.friction=3 ...).
+# plant that differs from the robot file (docs/guide/robots.md: --set robots.0.joints.shoulder.friction=3 ...).
 name: excite
 robots: [arm2]
 sim: {physics_dt: 0.001, control_period: 0.01, duration: 2.0}

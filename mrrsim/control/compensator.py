@@ -59,7 +59,7 @@ from mrrsim.control.workspace import broadcast_rows
 
 
 GAIN = 0.1
-"""γ by default (see the README's compensator section for how it was chosen)."""
+"""γ by default (docs/guide/compensator.md says how it was chosen)."""
 NU = 0.1
 """ν of the default e-modification."""
 

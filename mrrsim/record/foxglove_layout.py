@@ -1,7 +1,7 @@
 """A Foxglove layout for a run directory's MCAP files: the 3D robot beside per-joint plots.
 
 Import it in Foxglove (Layouts → Import from file) after opening a run's ``.mcap``, or give it to
-Lichtblick as ``layoutUrl`` (README, "Lichtblick"). The 3D panel follows ``world`` and shows
+Lichtblick as ``layoutUrl`` (docs/guide/recording.md, "Lichtblick"). The 3D panel follows ``world`` and shows
 ``/scene`` (the MJCF's geoms) on the ``/tf`` chain, with the frames' axes and labels hidden (they
 would cover the arm and carry its colours); per joint a column of three Plot panels: q against
 q_d, e, and τ with its parts u_PD and u_Fuzzy (SI units, as recorded; a series the run lacks, such

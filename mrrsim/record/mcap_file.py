@@ -1,6 +1,6 @@
 """One run's MCAP file, written as the run goes, readable in Foxglove and by Rerun.
 
-Channels (log time = simulated time from zero, ns; see the README's "Time" for why):
+Channels (log time = simulated time from zero, ns; see docs/guide/recording.md, "Time", for why):
 
 - ``/joint_state``, ``/control``, ``/controller``: JSON messages with a JSON Schema, one per
   control tick per group (:mod:`mrrsim.record.channels`), so that Foxglove's Plot panel plots
