@@ -7,7 +7,6 @@ through napoleon; parameter types come from the type hints), and the gallery's e
 
 from __future__ import annotations
 
-import os
 import re
 
 import mrrsim
@@ -56,9 +55,6 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "matplotlib_animations": False,
 }
-
-# The gallery's examples draw with Agg and print no progress bars.
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 
 def _pydantic_fields(app, what, name, obj, options, lines):

@@ -4,9 +4,10 @@ A robot built from modules
 
 mrrsim assembles a robot from module MJCF files (base, joint with motor and harmonic drive, link,
 payload) with ``dm_control.mjcf``, from a description that lists the modules and how each is
-mounted. Here: a three-joint arm whose last joint is turned horizontal, so that gravity loads it,
-with a longer first link, a stiffer gear on joint 1 and a 2 kg payload (the same robot as
-``configs/robots/three_joint.yaml``). It runs the paper's reference under PD and IT2 fixed.
+mounted. Here: a three-joint arm whose second joint is turned horizontal, so that gravity loads it
+and the last joint, with a long first link, a stiffer gear on joint 2 and a 3 kg payload. It runs
+the paper's reference under PD and IT2 fixed. The shipped robots are the same kind of description
+in YAML (``configs/robots/``).
 """
 
 import matplotlib.pyplot as plt
@@ -22,20 +23,20 @@ description = {
     "name": "my_arm",
     "modules": [
         {"name": "base", "module": "base"},
-        {"name": "joint1", "module": "joint", "params": {"gear_ratio": 160}},
-        {"name": "link1", "module": "link", "params": {"length": 0.45, "mass": 1.3}},
-        {"name": "joint2", "module": "joint"},
-        {"name": "link2", "module": "link"},
-        {"name": "joint3", "module": "joint", "mount": {"euler_deg": [-90, 0, 0]}},
-        {"name": "link3", "module": "link", "params": {"length": 0.2, "mass": 0.6}},
-        {"name": "payload", "module": "payload", "params": {"mass": 2.0}},
+        {"name": "joint1", "module": "joint"},
+        {"name": "link1", "module": "link", "params": {"length": 0.5, "mass": 1.4}},
+        {"name": "joint2", "module": "joint", "mount": {"euler_deg": [-90, 0, 0]}, "params": {"gear_ratio": 160}},
+        {"name": "link2", "module": "link", "params": {"length": 0.3}},
+        {"name": "joint3", "module": "joint"},
+        {"name": "link3", "module": "link", "params": {"length": 0.15, "mass": 0.5}},
+        {"name": "payload", "module": "payload", "params": {"mass": 3.0}},
     ],
 }
 robot = RobotDescription.model_validate(description)
 model, xml = build(robot)
 print(f"{model.njnt} joints, {model.nbody - 1} bodies, {len(xml) / 1024:.1f} KiB of MJCF")
 for instance, kind, parameter, value, unit in parameter_table(robot):
-    if instance in ("joint1", "joint3", "payload"):
+    if instance in ("joint2", "payload"):
         print(f"  {instance:>8} {parameter:>14} = {value:g} {unit}")
 
 # %%

@@ -10,19 +10,17 @@ pytest-xdist workers through a lock file.
 from __future__ import annotations
 
 import fcntl
-import functools
-import http.server
 import os
 import re
 import shlex
 import shutil
 import subprocess
 import sys
-import threading
 from pathlib import Path
 
 import pytest
 from browser_tools import SHOTS, VIEWPORT, chromium
+from range_server import RangeServer
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
@@ -91,8 +89,13 @@ def shown() -> list[tuple[str, str, str, str | None]]:
     ]
 
 
-def _to_run() -> list[tuple[str, str, str]]:
-    return [(where, language, text) for where, language, text, marker in shown() if marker is None]
+def environment() -> dict[str, str]:
+    """The tests' environment with this interpreter's scripts (mrrsim, sphinx-build) first on PATH."""
+    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "MPLBACKEND": "Agg"}
+
+
+#: The unmarked blocks, which :func:`test_a_shown_command_runs` runs: (page:line, language, text).
+TO_RUN = [(where, language, text) for where, language, text, marker in shown() if marker is None]
 
 
 @pytest.fixture(scope="session")
@@ -108,8 +111,7 @@ def site(tmp_path_factory, worker_id) -> Path:
             ignore = shutil.ignore_patterns("_build", "auto_examples", "sg_execution_times.rst", "__pycache__", "logs")
             shutil.copytree(DOCS, source / "docs", ignore=ignore)
             shutil.copytree(ROOT / "examples", source / "examples", ignore=ignore)
-            env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "MPLBACKEND": "Agg"}
-            done = subprocess.run(shlex.split(BUILD), cwd=source, env=env, capture_output=True, text=True)
+            done = subprocess.run(shlex.split(BUILD), cwd=source, env=environment(), capture_output=True, text=True)
             (source / "build.log").write_text(done.stdout + done.stderr)
             if done.returncode != 0:
                 failed.write_text(done.stderr[-8000:])
@@ -128,6 +130,8 @@ def test_the_site_builds_with_warnings_as_errors_and_every_page_is_in_it(site):
         text = (site / "api" / f"{layer}.html").read_text()
         assert f'id="mrrsim.{layer}.' in text, f"api/{layer}.html documents nothing of mrrsim.{layer}"
     assert "Parameters" in (site / "api" / "fuzzy.html").read_text()
+    # a pydantic model's fields, rendered as its Parameters from their descriptions (docs/conf.py)
+    assert "the registered controller type" in (site / "api" / "control.html").read_text()
 
 
 def test_every_gallery_example_ran_and_its_figure_is_on_its_page(site):
@@ -151,16 +155,9 @@ def test_the_home_page_and_a_gallery_page_render_in_chromium(site):
     path = chromium()
     from playwright.sync_api import sync_playwright
 
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, *args) -> None:
-            pass
-
-    handler = functools.partial(Quiet, directory=str(site))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    url = f"http://127.0.0.1:{server.server_address[1]}"
     SHOTS.mkdir(parents=True, exist_ok=True)
-    try:
+    with RangeServer({"/": site}) as server:
+        url = server.origin
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=path)
             page = browser.new_page(viewport=VIEWPORT)
@@ -182,8 +179,6 @@ def test_the_home_page_and_a_gallery_page_render_in_chromium(site):
             page.screenshot(path=SHOTS / "docs_gallery.png", full_page=False)
             assert not errors, errors
             browser.close()
-    finally:
-        server.shutdown()
 
 
 def test_every_shown_command_is_run_or_marked_with_a_reason():
@@ -217,13 +212,12 @@ def workdir(tmp_path_factory) -> Path:
     return path
 
 
-@pytest.mark.parametrize(("where", "language", "text"), _to_run(), ids=[where for where, *_ in _to_run()])
+@pytest.mark.parametrize(("where", "language", "text"), TO_RUN, ids=[where for where, *_ in TO_RUN])
 def test_a_shown_command_runs(where, language, text, workdir):
     """Every unmarked block, as shown: a console block's commands through the shell, in turn, and
     a python block as a script, each in a directory holding configs/ and examples/."""
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "MPLBACKEND": "Agg"}
     steps = [["bash", "-c", command] for command in commands(text)] if language == "console" else [[sys.executable, "-c", text]]
     assert steps, f"{where}: a console block without a $ command"
     for step in steps:
-        done = subprocess.run(step, cwd=workdir, env=env, capture_output=True, text=True, timeout=300)
+        done = subprocess.run(step, cwd=workdir, env=environment(), capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, f"{where}: {step[-1][:200]}\n{done.stderr[-3000:]}"
