@@ -2,9 +2,9 @@
 
 Generation 0 is one trial, the hand-tuned start; every later generation asks ``population``
 candidates together (fewer at the end of the budget), which are evaluated in one lock-step
-batch and told together. Optuna stores no sampler state, so each generation gets a fresh
-sampler seeded by (seed, generation); whatever a sampler learns it reads back from the stored
-trials. A generation is asked in memory, on a copy of the stored trials, and each asked trial is
+batch and told together. Each generation gets a fresh sampler seeded by (seed, generation);
+what a sampler learns it reads back from the stored trials, and what it keeps in the study's
+system attributes (QMC's place in its sequence) is stored with the generation. A generation is asked in memory, on a copy of the stored trials, and each asked trial is
 stored whole (parameters and attributes in one storage write), then the generation is marked
 asked. A driver that stops mid-generation leaves its trials RUNNING with their parameters; the
 next driver evaluates them and tells them. A driver stopped while storing a generation (a few
