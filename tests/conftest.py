@@ -16,6 +16,7 @@ import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import pytest  # noqa: E402
+from required_tools import in_ci  # noqa: E402
 
 
 @pytest.fixture
@@ -34,7 +35,7 @@ def mrrsim_cli():
 def tmpfs(tmp_path):
     """Mount a real tmpfs: ``tmpfs("6m")``, or ``tmpfs("1m", "ro")`` read-only. Where mounting is
     not permitted (not root, a container without the capability) the test is skipped with the
-    reason, except in CI (``CI`` set), which runs as root and fails instead."""
+    reason, except in CI (``CI`` true), which runs as root and fails instead."""
     mounted: list[Path] = []
 
     def mount(size: str, *options: str) -> Path:
@@ -47,7 +48,7 @@ def tmpfs(tmp_path):
         except OSError as err:
             reason = str(err)
         if reason is not None:
-            if os.environ.get("CI"):
+            if in_ci():
                 pytest.fail(f"CI runs as root and must be able to mount a tmpfs: {reason}")
             pytest.skip(f"mounting a tmpfs is not permitted here: {reason}")
         mounted.append(where)

@@ -39,6 +39,7 @@ def agrees_with_fuzzylite(fis: SugenoSystem, x: np.ndarray, tmp: Path, path: Pat
     fuzzylite compares with a tolerance of 1e-6 (``fuzzylite::macheps``) and so skips a rule that
     fires at most that much; those inputs (a few in a hundred, for Gaussian sets) are left out, and
     there the outputs still agree to the skipped rules' share."""
+    fuzzylite()  # before anything is written for it
     expected = fuzzylite_outputs(write_fis(fis, tmp / "oracle.fis") if path is None else path, x, tmp)
     f, _ = fis.fuzzy_system().rule_base.firing_interval(x)
     skipped = (f > 0) & (f < 1.000001e-6)

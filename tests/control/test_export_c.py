@@ -52,13 +52,38 @@ def _entries() -> list[dict]:
     return [{"name": f"c{i}", **entry} for i, entry in enumerate(entries)]
 
 
-@pytest.fixture(scope="module")
-def recorded():
-    """The config, and the closed-loop runs of every entry on both robots (the baseline PD first)."""
+def make() -> str:
+    return tool("make", "make", "the export's Makefile")
+
+
+def named(**content) -> list[str]:
+    """The names of the entries whose keys hold exactly ``content`` (the others at their defaults:
+    no law, engine, robust modification, tuning, compensator or rules file), never none: selected by
+    what they are, not by their position, which a plugin's engine would shift."""
+    optional = ("law", "engine", "engine_params", "robust", "tuning", "compensator", "rules_file", "shared_theta")
+    names = [
+        entry["name"]
+        for entry in _entries()
+        if all(entry.get(k) == v for k, v in content.items())
+        and not any(entry.get(k) not in (None, {}) for k in optional if k not in content)
+    ]
+    assert names, f"no controller entry is {content}"
+    return names
+
+
+def _config():
     entries = _entries()
-    config = load_experiment(
+    return load_experiment(
         configs_dir() / "paper.yaml", OVERRIDES + [f"controllers={[{'name': 'PD', 'type': 'pd'}] + entries}"]
     )
+
+
+@pytest.fixture(scope="module")
+def recorded():
+    """The config, and the closed-loop runs of every entry on both robots (the baseline PD first),
+    once the C compiler they are compiled with is known to be there."""
+    cc()
+    config = _config()
     return config, run_suite(config, progress=False)
 
 
@@ -131,9 +156,8 @@ def test_every_controller_s_c_export_computes_the_recorded_commands_tick_by_tick
             assert wrong.size == 0, f"{result.controller} on {result.robot}: {part} first differs at tick {wrong[0]}"
 
 
-def test_a_law_without_a_c_export_is_refused_by_name(recorded):
+def test_a_law_without_a_c_export_is_refused_by_name():
     """A user's NumPy law has no kernel, so no C; the simulator's model-based observer neither."""
-    config, _ = recorded
     custom = load_experiment(
         configs_dir() / "paper.yaml",
         OVERRIDES
@@ -153,6 +177,7 @@ def test_the_c_controller_in_the_loop_gives_the_run_s_mses(name, tmp_path):
     closed loop through ctypes (mrrsim.control.c_law.ExportedC, a custom law) in place of the
     compiled one: every joint's MSE equals mrrsim run's to the golden regression's floor (1e-4
     relative), on 5 s of the paper suite with its encoder noise."""
+    compiler = cc()
     overrides = OVERRIDES[1:] + ["sim.duration=5"]
     for robot in ("parallel", "perpendicular"):
         config = load_experiment(configs_dir() / "paper.yaml", overrides + [f"robots=[{robot}]", "baseline=PD"])
@@ -162,7 +187,7 @@ def test_the_c_controller_in_the_loop_gives_the_run_s_mses(name, tmp_path):
         entry["name"] = "under test"
         directory = tmp_path / robot
         export_c(config, "paper.yaml", name, robot, directory)
-        library_build = [cc(), "-std=c99", "-O2", "-fPIC", "-shared", "-o", "libcontroller.so", "controller.c", "-lm"]
+        library_build = [compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-o", "libcontroller.so", "controller.c", "-lm"]
         subprocess.run(library_build, cwd=directory, check=True, capture_output=True)  # the Makefile's rule
         library = {"name": "under test", "type": "custom", "path": "mrrsim.control.c_law:ExportedC",
                    "params": {"library": str(directory / "libcontroller.so")}}  # fmt: skip
@@ -179,11 +204,14 @@ def test_the_c_controller_in_the_loop_gives_the_run_s_mses(name, tmp_path):
 
 def test_the_float_build_follows_the_double_one(recorded, tmp_path):
     """precision='float': the same controller in single precision, on the recorded inputs of every
-    run of the IT2 and T1 varying controllers (c11, c12) and the IT2 fixed one on TSK5 (c8): its commands stay within 1e-3 of each
-    run's torque scale of the double build's (scripts/bench_export_c.py reports the error on the
-    paper suite)."""
+    run of the IT2 and T1 varying controllers and the IT2 fixed one on TSK5: its commands stay within
+    1e-3 of each run's torque scale of the double build's (scripts/bench_export_c.py reports the
+    error on the paper suite)."""
     config, results = recorded
-    for result in (r for r in results if r.controller in ("c8", "c11", "c12")):
+    chosen = named(**VARYING) + named(**{**VARYING, "sets": "t1"}) + named(type="fuzzy_fixed", sets="it2", engine="tsk5")
+    runs = [r for r in results if r.controller in chosen]
+    assert len(runs) == 2 * len(chosen) == 6
+    for result in runs:
         controller, limits = exported_controller(config, result.controller, result.robot)
         commands = {}
         for precision in ("double", "float"):
@@ -197,12 +225,12 @@ def test_the_float_build_follows_the_double_one(recorded, tmp_path):
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_the_export_cross_compiles_for_a_cortex_m4(recorded, tmp_path, precision):
+def test_the_export_cross_compiles_for_a_cortex_m4(tmp_path, precision):
     """Debian's gcc-arm-none-eabi, -mcpu=cortex-m4 -mfloat-abi=hard -ffreestanding -std=c99 -Wall
-    -Wextra -Werror, for the IT2 varying controller with the compensator (c20, the largest law)."""
+    -Wextra -Werror, for the IT2 varying controller with the robust compensator (the largest law)."""
     arm = tool("arm-none-eabi-gcc", "gcc-arm-none-eabi", "the Cortex-M4 cross-compile")
-    config, _ = recorded
-    files = c_sources(*exported_controller(config, "c20", "parallel"), "cortex-m4", precision)
+    (largest,) = named(**VARYING, compensator={"robust": [ROBUST[1], ROBUST[2]]})
+    files = c_sources(*exported_controller(_config(), largest, "parallel"), "cortex-m4", precision)
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     flags = ["-mcpu=cortex-m4", "-mfloat-abi=hard", "-ffreestanding", "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2"]
@@ -220,6 +248,7 @@ def test_export_c_from_the_command_line_with_a_run_s_recording(tmp_path, mrrsim_
     """mrrsim run records a run (Parquet); mrrsim export-c --inputs turns its encoder angles into the
     harness's inputs.csv; the Makefile's harness, fed them, gives the recorded applied torques (no
     delay: the command saturated at the torque limits)."""
+    compiler, make_path = cc(), make()
     overrides = ["--set", "sim.duration=1", "--set", "sensor.rate={kind: lowpass, cutoff_hz: 10.0}"]
     overrides += ["--set", "robots=[parallel]", "--set", "record.sinks=[parquet]", "--controllers", "IT2 varying"]
     run = mrrsim_cli(
@@ -239,7 +268,7 @@ def test_export_c_from_the_command_line_with_a_run_s_recording(tmp_path, mrrsim_
         "--out", str(out), "--inputs", str(recording), *overrides[:4],
     )  # fmt: skip
     assert export.returncode == 0, export.stderr
-    subprocess.run(["make", "-s", "-C", str(out), "harness", f"CC={cc()}"], check=True, capture_output=True)
+    subprocess.run([make_path, "-s", "-C", str(out), "harness", f"CC={compiler}"], check=True, capture_output=True)
     result = subprocess.run([str(out / "harness")], stdin=(out / "inputs.csv").open(), capture_output=True, text=True)
     tau = np.loadtxt(result.stdout.splitlines(), delimiter=",", ndmin=2)[:, 1:3]
     import pyarrow.parquet as pq
@@ -252,6 +281,7 @@ def test_export_c_from_the_command_line_with_a_run_s_recording(tmp_path, mrrsim_
 def test_a_point_to_point_reference_runs_in_the_c_controller(tmp_path):
     """The minimum-jerk reference, which the Runner computes in NumPy and the C computes itself: the
     commands of a noisy closed-loop move equal the recorded ones within 1e-12 of their scale."""
+    cc()
     move = "reference={kind: point_to_point, start_deg: 0, goal_deg: [30, -20], move_duration: 1.0, start_time: 0.3}"
     config = load_experiment(configs_dir() / "paper.yaml", OVERRIDES + [move])
     for k, result in enumerate(r for r in run_suite(config, progress=False) if r.robot == "parallel"):

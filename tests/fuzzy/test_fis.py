@@ -15,9 +15,9 @@ from mrrsim.fuzzy import IntervalSet, LinearConsequents, RuleBase, Trapezoidal, 
 from mrrsim.fuzzy.io import FuzzyFileError, SugenoSystem, format_fis, parse_fis, read_fis, write_fis
 from fuzzylite_oracle import agrees_with_fuzzylite, fuzzylite, random_inputs
 from oracles import brute_force_interval
+from required_tools import fuzzylite_examples, module
 
 DATA = Path(__file__).parents[1] / "data" / "fuzzy"
-EXAMPLES = Path("/usr/share/doc/fuzzylite/examples/takagi-sugeno/octave")
 
 
 def _fuzzylite_wrote(tmp: Path, conjunction: str) -> Path:
@@ -48,7 +48,7 @@ def test_files_fuzzylite_wrote_evaluate_as_fuzzylite_evaluates_them(tmp_path, co
 @pytest.mark.parametrize("name", ["linear_tip_calculator", "heart_disease_risk", "cubic_approximator"])
 def test_fuzzylite_s_shipped_sugeno_examples_evaluate_as_fuzzylite_evaluates_them(tmp_path, name):
     """fuzzylite's own examples (written by fuzzylite 6.0, in Debian's package)."""
-    path = EXAMPLES / f"{name}.fis"
+    path = fuzzylite_examples("takagi-sugeno/octave") / f"{name}.fis"
     fis = read_fis(path)
     agrees_with_fuzzylite(fis, random_inputs(fis, 10_000, 2), tmp_path, path)
 
@@ -78,7 +78,7 @@ def test_the_hand_written_sample_reads_as_its_text_says():
 def _pyit2fls_system(fis: SugenoSystem, algorithm: str):
     """pyit2fls's IT2 TSK system with the sets the type-2 sample's text describes (upper MF, and the
     lower MF as the text's scale and lag give it, written out here by hand)."""
-    import pyit2fls as p
+    p = module("pyit2fls")
 
     def it2(mf):
         scale, lag_left, lag_right = (mf.lower + mf.lower[1:])[:3]
@@ -113,7 +113,7 @@ def _pyit2fls_system(fis: SugenoSystem, algorithm: str):
 def test_the_type_2_sample_evaluates_as_pyit2fls_with_the_same_sets(method, algorithm):
     """pyit2fls's IT2 TSK system (its own MFs, t-norm and type reduction) with the sets the file
     carries: equal outputs at 2000 random inputs to 1e-9."""
-    pytest.importorskip("pyit2fls")
+    module("pyit2fls")
     text = (DATA / "hand_type2.fis").read_text().replace("'karnikmendel'", f"'{method}'")
     fis = parse_fis(text, "hand_type2.fis")
     system = _pyit2fls_system(fis, algorithm)

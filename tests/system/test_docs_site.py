@@ -149,10 +149,16 @@ def test_every_gallery_example_ran_and_its_figure_is_on_its_page(site):
         assert example.name in times
 
 
-def test_the_home_page_and_a_gallery_page_render_in_chromium(site):
+@pytest.fixture(scope="session")
+def chromium_path() -> str:
+    """chromium's path, looked for before the site is built (requested before ``site``)."""
+    return chromium()
+
+
+def test_the_home_page_and_a_gallery_page_render_in_chromium(chromium_path, site):
     """A local server, a real browser: the home page's title and navigation, and a gallery page
     whose figure has loaded (a decoded image, not a broken one)."""
-    path = chromium()
+    path = chromium_path
     from playwright.sync_api import sync_playwright
 
     SHOTS.mkdir(parents=True, exist_ok=True)
