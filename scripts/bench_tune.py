@@ -29,7 +29,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.sweep.execute import InlineExecutor, execute
 from mrrsim.sweep.store import PointStore
 from mrrsim.tune import load_tune, run_tune
-from mrrsim.tune.run import Setup
+from mrrsim.tune.engine import Setup
 from mrrsim.tune.study import JOURNAL, storage
 
 

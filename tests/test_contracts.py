@@ -29,7 +29,9 @@ from mrrsim.stability.cases import CASES
 from mrrsim.sweep.points import points
 from mrrsim.sweep.run import load_sweep
 from mrrsim.tune.calibrate import load_calibrate
-from mrrsim.tune.run import Setup, load_tune
+from mrrsim.tune.engine import Setup
+from mrrsim.tune.run import load_tune
+from import_graph import circles, imports, modules, private_imports
 
 CONFIGS = sorted(p.relative_to(configs_dir()).as_posix() for p in configs_dir().rglob("*.yaml"))
 STANDARD = ("parallel", "perpendicular", "three_joint")
@@ -195,16 +197,24 @@ FORBIDDEN = [
 ]
 
 
+PACKAGE = Path(__file__).resolve().parent.parent / "mrrsim"
+
+
 def _imports() -> list[tuple[Path, str, str]]:
-    """(file, its layer, an absolute module it imports) for every import in mrrsim, at module level or inside a function."""
-    package = Path(__file__).resolve().parent.parent / "mrrsim"
+    """(file, its layer, a module it imports) for every import in mrrsim, at module level or inside
+    a function: other packages' by their absolute names, mrrsim's own resolved by
+    tests/import_graph.py (relative imports and ``from mrrsim import x`` included)."""
+    files = modules(PACKAGE)
     out = []
-    for path in package.rglob("*.py"):
-        layer = path.relative_to(package).parts[0].removesuffix(".py")
+    for source, path in files.items():
+        layer = source.split(".")[1] if "." in source else "__init__"
         for node in ast.walk(ast.parse(path.read_text())):
             names = [node.module] if isinstance(node, ast.ImportFrom) and node.module and not node.level else []
             names += [a.name for a in node.names] if isinstance(node, ast.Import) else []
-            out += [(path.relative_to(package), layer, name) for name in names]
+            out += [(path.relative_to(PACKAGE), layer, n) for n in names if n.split(".")[0] != "mrrsim"]
+    for edge in imports(PACKAGE):
+        layer = edge.source.split(".")[1] if "." in edge.source else "__init__"
+        out.append((files[edge.source].relative_to(PACKAGE), layer, edge.target))
     return out
 
 
@@ -240,6 +250,69 @@ def test_no_layer_makes_a_forbidden_import():
         assert f"| `{layer}` | `{prefix}` |" in text, (layer, prefix)
 
 
+def test_no_import_circle_and_no_private_name_taken_from_another_module():
+    """No modules of the house import one another round (inside a layer or across), counting
+    imports inside functions, which hide a circle from Python but not from a reader; and no module
+    takes another's ``_private`` name."""
+    edges = imports(PACKAGE)
+    assert len(edges) > 500  # the graph holds the house's imports
+    assert circles(edges) == []
+    assert private_imports(edges) == []
+
+
+def test_a_planted_circle_and_a_planted_private_import_are_found(tmp_path):
+    """The checks above on a package written here: ``a`` imports ``b`` relatively at module level,
+    ``b`` imports ``a`` through the package's face inside a function, ``c`` takes ``a._hidden``."""
+    package = tmp_path / "mrrsim"
+    (package / "layer").mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "layer" / "__init__.py").write_text("")
+    (package / "layer" / "a.py").write_text("from . import b\n_hidden = 1\n")
+    (package / "layer" / "b.py").write_text("def f():\n    from mrrsim.layer import a\n")
+    (package / "layer" / "c.py").write_text("from .a import _hidden\n")
+    edges = imports(package)
+    assert circles(edges) == [["mrrsim.layer.a", "mrrsim.layer.b"]]
+    assert private_imports(edges) == ["mrrsim.layer.c:1 imports mrrsim.layer.a._hidden"]
+    (package / "layer" / "b.py").write_text("def f():\n    import mrrsim.layer\n")  # its own package: no circle
+    assert circles(imports(package)) == []
+
+
+#: docs/architecture.md's rule: a function's body, after its docstring, is at most this many lines
+#: (from its first statement to the end of its last, blank lines and comments included).
+FUNCTION_LINES = 60
+#: Functions allowed past it, by "file:function", with the reason (none today).
+LONG_FUNCTIONS: dict[str, str] = {}
+
+
+def _body_lines(node: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
+    body = node.body
+    first = body[0]
+    if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+        body = body[1:]
+    return body[-1].end_lineno - body[0].lineno + 1 if body else 0
+
+
+def test_no_function_is_over_60_lines_and_no_command_unit_over_150():
+    """The 60-line rule over every function of the house (nested ones included), with its
+    exceptions named; each command unit of mrrsim.cli (its class, from ``class`` to its end) is at
+    most 150 lines."""
+    long = []
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and _body_lines(node) > FUNCTION_LINES:
+                where = f"{path.relative_to(PACKAGE)}:{node.name}"
+                if where not in LONG_FUNCTIONS:
+                    long.append(f"{where} ({_body_lines(node)} lines)")
+    assert not long, long
+    from mrrsim.cli import COMMANDS
+
+    for command in COMMANDS:
+        lines, _ = inspect.getsourcelines(command)
+        assert len(lines) <= 150, f"{command.name}: {len(lines)} lines"
+    planted = ast.parse('def f():\n    """doc"""\n' + "    x = 1\n" * 61).body[0]
+    assert _body_lines(planted) == 61
+
+
 #: Each registry's contract test: a test (by its name, in tests/) that runs every entry.
 CONTRACTS = {
     "inference engine": "test_every_engine_evaluates_any_batch_shape",
@@ -250,6 +323,7 @@ CONTRACTS = {
     "stability case": "test_every_stability_case_has_a_shipped_config_and_the_case_interface",
     "rate estimator": "test_every_rate_estimator_is_stable_and_recovers_a_constant_rate",
     "certificate family": "test_every_certificate_family_is_sound_on_every_case",
+    "sampler": "test_every_sampler_proposes_reproducible_candidates_inside_the_space",
 }
 
 

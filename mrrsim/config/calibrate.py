@@ -4,9 +4,11 @@ by quasi-random samples, then a protocol (a second tuning and a comparison) run 
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from pydantic import Field, model_validator
 
-from mrrsim.config.experiment import _Strict
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.tune import EffortConstraint, Objective, Parameter, SamplerConfig, TuneConfig
 
 
@@ -51,6 +53,10 @@ class Protocol(_Strict):
 class CalibrateConfig(TuneConfig):
     """A calibration: the plants (and gain mappings, one per tuned variant of the baseline) whose
     runs reach the objective's targets within ``tolerance``, and the protocol on them."""
+
+    RESUMABLE: ClassVar[frozenset[str]] = TuneConfig.RESUMABLE | {"sample", "protocol", "tolerance"}
+    """A calibration's box sampling, protocol and tolerance come after its localising studies,
+    which they do not change: a resume may change them too."""
 
     effort: EffortConstraint | None = Field(None, description="none: the targets are the constraint")
     tolerance: float = Field(0.05, gt=0, lt=1, description="a plant is accepted if every target is met within ± this, relative")

@@ -8,7 +8,7 @@ from typing import Sequence
 
 from pydantic import Field, model_validator
 
-from mrrsim.config.experiment import _Strict
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.loading import read_yaml, validate
 from mrrsim.config.plugins import Pluggable, read_plugins
 from mrrsim.config.robot import RobotEntry, read_robot_entry

@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from mrrsim.config.experiment import _Strict
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.plugins import Pluggable
 
 #: The most samples a stability case's simulated response may take (its horizon, at 1 ms or per step).

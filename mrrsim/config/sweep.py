@@ -6,7 +6,7 @@ from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from mrrsim.config.experiment import _Strict
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.plugins import Pluggable
 
 

@@ -5,11 +5,11 @@ held-out conditions."""
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
-from mrrsim.config.experiment import _Strict
+from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.plugins import Pluggable
 
 #: Keys a condition may not set: a condition is the robot's world (plant, sensing, reference,
@@ -216,21 +216,21 @@ class SamplerConfig(_Strict):
     """Optuna's sampler, the same for every controller; a fresh one per generation, seeded by
     (seed, generation), so that a resumed study equals an uninterrupted one."""
 
-    kind: Literal["cmaes", "tpe", "random", "qmc"] = Field(
-        "cmaes", description="qmc: a scrambled Sobol sequence over the whole box (to map a set, not to optimise)"
+    kind: str = Field(
+        "cmaes",
+        description="a registered sampler (mrrsim.tune.samplers.SAMPLERS): cmaes, tpe, random, qmc (a scrambled "
+        "Sobol sequence over the whole box, to map a set, not to optimise), or a plugin's",
     )
     seed: int = Field(0, ge=0)
     population: int = Field(8, ge=2, description="candidates asked together, evaluated in one lock-step batch")
 
-    @model_validator(mode="after")
-    def _cma_population(self) -> SamplerConfig:
-        if self.kind == "cmaes" and self.population < 4:  # fewer: its rank-μ update divides by zero
-            raise ValueError(f"CMA-ES needs a population of at least 4, got {self.population}")
-        return self
-
 
 class TuneConfig(Pluggable):
     """An equal-budget tuning study of several controllers in closed loop."""
+
+    RESUMABLE: ClassVar[frozenset[str]] = frozenset({"budget", "held_out", "batch_points", "plugins"})
+    """Fields a resumed study may change: how far it goes, what it is compared on afterwards and
+    where its plugins lie, not what it searched."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="names the output directory")
     base: str = Field(description="the experiment config, a path relative to this file")

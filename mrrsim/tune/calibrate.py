@@ -45,47 +45,20 @@ from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.overrides import set_key
 from mrrsim.config.plugins import resumed
 from mrrsim.config.robot import is_path
-from mrrsim.config.tune import Condition, Parameter, TunedController
+from mrrsim.config.tune import Parameter, TunedController
 from mrrsim.record.files import check_output
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
-from mrrsim.tune.run import Setup, _Evaluations, _open_studies, open_controller_study, tune_groups
-from mrrsim.tune.score import record_failure, target_distances
-from mrrsim.tune.space import Space, experiment_document
+from mrrsim.tune.calibration_report import calibration_report, write_set_figures
+from mrrsim.tune.engine import Evaluations, Setup, open_controller_study, open_studies, tune_groups
+from mrrsim.tune.plants import Plant, VariantMap, accepted, ratios_of
+from mrrsim.tune.protocol import run_protocol
+from mrrsim.tune.space import Space
 from mrrsim.tune.study import JOURNAL, ControllerStudy
 
 #: A side of the sampled box is touched if an accepted plant lies within this share of its width.
 TOUCH = 0.02
-
-
-@dataclasses.dataclass(frozen=True)
-class Plant:
-    """One evaluated candidate: its variant, parameters, experiment keys and gains, and its ratios."""
-
-    variant: str
-    phase: str
-    number: int
-    params: dict[str, float]
-    world: dict[str, Any]
-    gains: dict[str, Any]
-    """The baseline's own tuning keys the candidate sets (its Kp, Kd), as the entry holds them."""
-    ratios: dict[str, float] | None
-    """Per target label, ours / target (its geometric mean over the training runs); None if a run failed."""
-    accepted: bool
-
-
-@dataclasses.dataclass
-class VariantMap:
-    """What the map phase found for one variant."""
-
-    variant: str
-    boxes: list[list[Parameter]]
-    touches_bound: list[str]
-    """Sides of the space's own bounds that accepted plants touch (widen them and rerun)."""
-    still_touching: list[str]
-    """Sides of the last box that accepted plants still touch after the last round."""
-    regions: int
 
 
 def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> CalibrateConfig:
@@ -102,19 +75,6 @@ def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Seq
     """
     data, source = read_with_overrides(path, overrides, plugins)
     return validate(data, CalibrateConfig, source)
-
-
-def accepted(ratios: dict[str, float] | None, tolerance: float) -> bool:
-    """Every target met within ± ``tolerance``, relative."""
-    return ratios is not None and all(1.0 - tolerance <= r <= 1.0 + tolerance for r in ratios.values())
-
-
-def ratios_of(records: list[dict[str, Any] | None], config: CalibrateConfig) -> dict[str, float] | None:
-    """Per target, the geometric mean over the training runs of ours / target; None if any run failed."""
-    if any(record_failure(r) is not None for r in records):
-        return None
-    logs = np.mean([target_distances(r, config.objective, signed=True) for r in records], axis=0)
-    return {t.label: float(v) for t, v in zip(config.objective.targets, np.exp(logs))}
 
 
 def _plants(setup: Setup, study: ControllerStudy, store: PointStore, phase: str, variant: str) -> list[Plant]:
@@ -250,7 +210,10 @@ def _study(
     resolved = Space(tuned, setup.spaces[0].entry, {p.key: p.start for p in space}, setup.spaces[0].per)
     sampler = setup.tune.sampler.model_copy(update={"kind": "qmc", "seed": setup.tune.sample.seed + round_})
     name = f"{setup.tune.name}:{label}"
-    return open_controller_study(location, name, setup.fingerprint(tuned), resolved, sampler, budget, from_start=False)
+    fingerprint = setup.fingerprint(tuned)
+    return open_controller_study(
+        location, name, fingerprint, resolved, sampler, budget, from_start=False, resumable=setup.tune.RESUMABLE
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -304,8 +267,6 @@ def run_calibrate(
     plugins
         As ``--plugin``.
     """
-    from mrrsim.tune.calibration_report import calibration_report, write_set_figures
-    from mrrsim.tune.protocol import run_protocol
 
     path = Path(path)
     config = load_calibrate(path, overrides, plugins)
@@ -316,8 +277,8 @@ def run_calibrate(
     (directory / "calibrate.yaml").write_text(yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
     journal = directory / JOURNAL
     with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
-        evaluations = _Evaluations(directory, config.batch_points, executor, slots, threads)
-        studies = _open_studies(setup, journal, False)
+        evaluations = Evaluations(directory, config.batch_points, executor, slots, threads)
+        studies = open_studies(setup, journal, False)
         tune_groups([(setup, studies)], evaluations, progress, f"localise {config.name}")
         plants = [p for s in studies for p in _plants(setup, s, evaluations.store, "localise", s.label)]
         maps, sampled = _map(config, setup, studies, plants, evaluations, journal, progress)
@@ -344,7 +305,7 @@ def _map(
     setup: Setup,
     studies: list[ControllerStudy],
     localising: list[Plant],
-    evaluations: _Evaluations,
+    evaluations: Evaluations,
     journal: Path,
     progress: bool,
 ) -> tuple[list[VariantMap], list[Plant]]:
@@ -426,15 +387,6 @@ def _write_plants(plants: list[Plant], path: Path) -> list[Path]:
             values = [p.world.get(k, "") for k in keys] + [p.gains.get(k, "") for k in gains]
             writer.writerow([p.variant, p.phase, p.number, *values, *[ratios.get(t, "") for t in targets], p.accepted])
     return [path]
-
-
-def plant_document(plant: Plant, base: dict[str, Any]) -> dict[str, Any]:
-    """The experiment ``base`` with the plant's experiment keys and its gains in the shared tuning
-    block (Sec. 4.4.1: every controller runs with the same Kp, Kd)."""
-    seed, baseline = base.get("seed", 0), base.get("baseline", "PD")
-    document = experiment_document(base, Condition(name="plant"), seed, base["controllers"], baseline, plant.world)
-    document["tuning"] = {**document.get("tuning", {}), **plant.gains}
-    return document
 
 
 def write_centre(

@@ -11,7 +11,7 @@ import numpy as np
 
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
 from mrrsim.config.calibrate import CalibrateConfig
-from mrrsim.tune.calibrate import Plant, VariantMap
+from mrrsim.tune.plants import Plant, VariantMap
 from mrrsim.tune.protocol import PlantResult, ProtocolOutcome
 
 

@@ -22,8 +22,8 @@ from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.overrides import set_key
 from mrrsim.config.tune import TuneConfig, TunedController
 from mrrsim.sweep.points import resolved_base
-from mrrsim.tune.calibrate import Plant, plant_document
-from mrrsim.tune.run import Setup, _Evaluations, _open_studies, tune_groups
+from mrrsim.tune.engine import Evaluations, Setup, open_studies, tune_groups
+from mrrsim.tune.plants import Plant, plant_document
 from mrrsim.tune.score import record_failure
 from mrrsim.tune.space import point
 from mrrsim.tune.study import JOURNAL
@@ -59,7 +59,7 @@ def run_protocol(
     config_dir: Path,
     directory: Path,
     chosen: list[Plant],
-    evaluations: _Evaluations,
+    evaluations: Evaluations,
     progress: bool,
 ) -> ProtocolOutcome:
     """Tune the protocol's controller on every plant of ``chosen``, then compare every controller."""
@@ -84,7 +84,7 @@ def run_protocol(
             batch_points=config.batch_points,
         )
         setup = Setup(tune, folder)
-        groups.append((setup, _open_studies(setup, directory / JOURNAL, False)))
+        groups.append((setup, open_studies(setup, directory / JOURNAL, False)))
         names.append(name)
     tune_groups(groups, evaluations, progress, f"protocol {config.name}")
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 import dataclasses
 import time
 import uuid
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +34,7 @@ from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
 
 from mrrsim.config.tune import Parameter, SamplerConfig
+from mrrsim.tune.samplers import SAMPLERS
 from mrrsim.tune.score import Score
 from mrrsim.tune.space import Space
 
@@ -42,27 +42,13 @@ optuna.logging.set_verbosity(optuna.logging.WARNING)
 
 
 def sampler(config: SamplerConfig, generation: int, salt: int = 0, discrete: bool = False) -> optuna.samplers.BaseSampler:
-    """Generation ``generation``'s sampler, seeded by (seed, generation, salt). CMA-ES starts its
-    mean at the centre of the (log-)bounds, Optuna's default (its ``x0`` is deprecated), with a margin
-    (CMA-ES with margin) on ``discrete`` spaces (whole numbers, listed values' indices); TPE uses the
-    constant liar for the candidates asked together; QMC is one scrambled Sobol sequence over the
-    whole box (seeded by seed and salt only, so that later generations continue it)."""
-    with warnings.catch_warnings():  # QMC and CMA-ES's margin are "experimental" in Optuna
-        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        if config.kind == "qmc":  # its place in the sequence is kept in the study; the scramble is the seed's
-            seed = int(np.random.SeedSequence([config.seed, salt]).generate_state(1)[0] >> 1)
-            return optuna.samplers.QMCSampler(
-                qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False, warn_asynchronous_seeding=False
-            )
-        seed = int(np.random.SeedSequence([config.seed, generation, salt]).generate_state(1)[0] >> 1)
-        if config.kind == "cmaes":  # with a margin where a parameter is whole numbers, so that it keeps moving
-            return optuna.samplers.CmaEsSampler(
-                popsize=config.population, seed=seed, n_startup_trials=1, warn_independent_sampling=False,
-                with_margin=discrete,
-            )
-    if config.kind == "tpe":
-        return optuna.samplers.TPESampler(seed=seed, constant_liar=True)
-    return optuna.samplers.RandomSampler(seed=seed)
+    """Generation ``generation``'s sampler of the registered kind :data:`~mrrsim.tune.samplers.SAMPLERS`
+    names, seeded by (seed, generation, salt), or by (seed, salt) for one that continues a sequence
+    over the whole study (QMC). TPE uses the constant liar for the candidates asked together."""
+    kind = SAMPLERS.resolve(config.kind)
+    stream = [config.seed, generation, salt] if kind.per_generation else [config.seed, salt]
+    seed = int(np.random.SeedSequence(stream).generate_state(1)[0] >> 1)
+    return kind.build(seed, config.population, discrete)
 
 
 @dataclasses.dataclass(frozen=True)

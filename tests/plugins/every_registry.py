@@ -1,7 +1,8 @@
 """A plugin that adds one entry to every other registry, each through the registry's own call: an
 inference engine (TSK5's kernel at m = n = 0.5), a recording sink (the ticks' times as text), a
-robot module (a ballast: the payload's MJCF under another name), a stability case and a rate
-estimator (the two-tick difference (q_k − q_{k−2})/2T)."""
+robot module (a ballast: the payload's MJCF under another name), a stability case, a rate
+estimator (the two-tick difference (q_k − q_{k−2})/2T) and a tuning sampler (Optuna's random
+sampler under another name)."""
 
 import dataclasses
 from pathlib import Path
@@ -19,6 +20,7 @@ from mrrsim.resources import models_dir
 from mrrsim.robot import MODULES
 from mrrsim.robot.modules.payload import PAYLOAD, PayloadParams
 from mrrsim.stability.cases import CASES
+from mrrsim.tune.samplers import SamplerKind, register_sampler
 
 half = {"m": 0.5, "n": 0.5}
 ENGINES.register(
@@ -106,3 +108,12 @@ def two_tick(config, period, measurement_std):
 
 
 register_rate_estimator("two_tick", TwoTickRate, two_tick, {"kind": "two_tick"})
+
+
+def _shuffled(seed: int, population: int, discrete: bool):
+    import optuna
+
+    return optuna.samplers.RandomSampler(seed=seed + 1)
+
+
+register_sampler("shuffled", SamplerKind(_shuffled, "shuffled random sampling"))

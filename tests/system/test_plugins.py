@@ -233,8 +233,8 @@ def test_an_unknown_type_names_the_plugins_loaded_and_how_to_add_one(tmp_path, c
 
 def test_every_other_registry_takes_a_plugin_through_its_own_call(tmp_path, capsys):
     """An engine (TSK5's kernel at m = n = 0.5: the same run as tsk5 with m = n = 0.5), a sink (its
-    file holds every tick), a robot module, a stability case and the rate estimator the runs use,
-    all from one plugins: entry."""
+    file holds every tick), a robot module, a stability case, the rate estimator the runs use and
+    the sampler a tuning config names, all from one plugins: entry."""
     plugin = str(PLUGINS / "every_registry.py")
     config = yaml.safe_load(EXAMPLE.read_text())
     config.update(
@@ -275,6 +275,11 @@ def test_every_other_registry_takes_a_plugin_through_its_own_call(tmp_path, caps
     capsys.readouterr()
     assert main(["stability", str(case), "--logs", str(tmp_path / "logs")]) == 0
     assert "x' = -2 x is stable" in capsys.readouterr().out
+    study = {"plugins": [plugin], "name": "p", "base": str(path), "budget": 4, "sampler": {"kind": "shuffled"},
+             "controllers": [{"name": "PD", "space": [{"key": "tuning.kp", "low": 100, "high": 1000}]}]}  # fmt: skip
+    (tmp_path / "tune.yaml").write_text(yaml.safe_dump(study))
+    assert main(["validate", str(tmp_path / "tune.yaml")]) == 0, capsys.readouterr().err
+    assert "valid tune config" in capsys.readouterr().out
 
 
 def test_an_engine_or_tnorm_without_a_compiled_kernel_is_refused():

@@ -17,20 +17,12 @@ from mrrsim.cli import main
 from mrrsim.config import ConfigError, ExperimentConfig, load_experiment, validate
 from mrrsim.config.tune import Objective, Parameter
 from mrrsim.experiment import run_suite
-from mrrsim.tune.calibrate import (
-    Plant,
-    accepted,
-    inside,
-    localised_box,
-    ratios_of,
-    regions,
-    run_calibrate,
-    spread,
-    touching,
-)
+from mrrsim.tune.calibrate import inside, localised_box, regions, run_calibrate, spread, touching
+from mrrsim.tune.plants import Plant, accepted, ratios_of
 from mrrsim.tune.calibration_report import ORDERINGS, ordering_shares
 from mrrsim.tune.protocol import PlantResult
-from mrrsim.tune.run import Setup, load_tune
+from mrrsim.tune.engine import Setup
+from mrrsim.tune.run import load_tune
 from mrrsim.tune.score import effort_limits, run_value, score
 
 BASE = {

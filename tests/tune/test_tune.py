@@ -17,11 +17,13 @@ import scipy.stats.qmc
 import yaml
 from optuna.trial import TrialState
 
-import mrrsim.tune.run as tune_run
+import mrrsim.tune.engine as tune_engine
 from mrrsim.config import ConfigError, ExperimentConfig, load_experiment, validate
 from mrrsim.experiment import run_suite
 from mrrsim.tune import run_tune
-from mrrsim.tune.study import JOURNAL, storage
+from mrrsim.config.tune import SamplerConfig
+from mrrsim.tune.samplers import SAMPLERS
+from mrrsim.tune.study import JOURNAL, sampler, storage
 
 BASE = {
     "name": "tiny",
@@ -157,7 +159,7 @@ def test_budgets_are_equal_and_a_resumed_study_equals_an_uninterrupted_one(tmp_p
     assert [s.evaluations for s in whole.summaries] == [8, 8]
     assert "same budget of 8 evaluations" in whole.fairness and "cmaes, seed 0" in whole.fairness
 
-    calls, real = [], tune_run.execute
+    calls, real = [], tune_engine.execute
 
     def interrupted(todo, store, *args, **kwargs):  # runs half the batch, then Ctrl-C
         calls.append(len(todo))
@@ -166,10 +168,10 @@ def test_budgets_are_equal_and_a_resumed_study_equals_an_uninterrupted_one(tmp_p
             raise KeyboardInterrupt
         return real(todo, store, *args, **kwargs)
 
-    monkeypatch.setattr(tune_run, "execute", interrupted)
+    monkeypatch.setattr(tune_engine, "execute", interrupted)
     with pytest.raises(KeyboardInterrupt):
         run_tune(config, out=tmp_path / "resumed", progress=False)
-    monkeypatch.setattr(tune_run, "execute", real)
+    monkeypatch.setattr(tune_engine, "execute", real)
     left = _trials(tmp_path / "resumed")
     assert all(any(state == TrialState.RUNNING for _, state, _, _ in trials) for trials in left.values())
     resumed = run_tune(config, out=tmp_path / "resumed", progress=False)
@@ -389,3 +391,41 @@ def test_the_best_fuzzy_controllers_are_written_as_fis_or_refused_by_name(tmp_pa
     x = np.random.default_rng(0).uniform(-1, 1, (500, 2))
     expected = FuzzySystem(cfg.rule_base(cfg.tuned(config.tuning)), "t1").evaluate(x)
     np.testing.assert_allclose(system.evaluate(x), expected, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("name", list(SAMPLERS))
+def test_every_sampler_proposes_reproducible_candidates_inside_the_space(name):
+    """Each registered sampler, built as a generation's is (mrrsim.tune.study.sampler), drives a
+    real Optuna study over a log-scaled float and a whole number for three generations of its
+    smallest population: every candidate lies inside the bounds, the same seed gives the same
+    candidates, another seed other ones."""
+    kind = SAMPLERS[name]
+    population = max(kind.min_population, 4)
+    space = {"kp": optuna.distributions.FloatDistribution(1.0, 100.0, log=True),
+             "n": optuna.distributions.IntDistribution(1, 5)}  # fmt: skip
+
+    def candidates(seed: int) -> list[dict]:
+        config = SamplerConfig(kind=name, seed=seed, population=population)
+        study = optuna.create_study(sampler=sampler(config, 0, discrete=True))
+        asked = []
+        for generation in range(3):
+            study.sampler = sampler(config, generation, discrete=True)
+            trials = [study.ask(space) for _ in range(population)]
+            for trial in trials:
+                study.tell(trial, (np.log(trial.params["kp"]) - 2.0) ** 2 + trial.params["n"])
+            asked += [t.params for t in trials]
+        return asked
+
+    first = candidates(0)
+    assert len(first) == 3 * population
+    assert all(1.0 <= c["kp"] <= 100.0 and c["n"] in range(1, 6) for c in first)
+    assert candidates(0) == first
+    assert candidates(1) != first
+
+
+def test_an_unknown_sampler_or_too_small_a_population_is_refused_before_anything_runs(tmp_path):
+    tune = copy.deepcopy(_two_controllers(budget=4))
+    tune["sampler"]["kind"] = "cmaes2"
+    with pytest.raises(ConfigError, match=r"sampler.kind: unknown sampler 'cmaes2' \(did you mean 'cmaes'\?\)"):
+        run_tune(_write(tmp_path, tune), out=tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()
