@@ -34,7 +34,9 @@ from _timing import machine, median_time
 from mrrsim.config import read_yaml, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.resources import configs_dir
-from mrrsim.stability import car_case, chua_case, pendulum_case
+from mrrsim.stability.cases import car as car_case
+from mrrsim.stability.cases import chua as chua_case
+from mrrsim.stability.cases import pendulum as pendulum_case
 from mrrsim.stability.benchmarks import gridded_common_P, tanaka_wang
 from mrrsim.stability.cells import whole_simplex
 from mrrsim.stability.families import CERTIFICATES, TIME_CAP_S, run_family
@@ -42,8 +44,8 @@ from mrrsim.stability.lmi import solve
 from mrrsim.stability.mimo import TsLoop, continuous_lmis, discrete_lmis, reduced_set, vertex_set
 from mrrsim.stability.polya import polya_lmis
 from mrrsim.stability.siso import thesis_lmis, vertex_lmis
-from mrrsim.stability.siso_case import algorithm2, loop_and_sets, siso_loop
-from mrrsim.stability.ts_case import check_box, t1_case
+from mrrsim.stability.cases.siso import algorithm2, loop_and_sets, siso_loop
+from mrrsim.stability.cases.ts import check_box, t1_case
 from mrrsim.stability.weights import Weights
 
 DEGREES = (0, 1, 2, 3, 4, 6, 8)

@@ -324,6 +324,7 @@ CONTRACTS = {
     "rate estimator": "test_every_rate_estimator_is_stable_and_recovers_a_constant_rate",
     "certificate family": "test_every_certificate_family_is_sound_on_every_case",
     "sampler": "test_every_sampler_proposes_reproducible_candidates_inside_the_space",
+    "config kind": "test_every_config_kind_is_told_by_its_marks_loads_and_names_its_check_and_driver",
 }
 
 

@@ -33,15 +33,16 @@ class Stability(Command):
 
     def run(self, args):
         from mrrsim.config import read_with_overrides
+        from mrrsim.config.kinds import CONFIG_KINDS, resolve
         from mrrsim.record import new_run_dir
-        from mrrsim.stability.cases import run_case, write_case
+        from mrrsim.stability.cases import write_case
 
         if args.uub:
             from mrrsim.experiment.uub import experiment_uub, uub_text
 
             print(uub_text(experiment_uub(load_experiment(args), args.epsilon)))
             return 0
-        name, result = run_case(*read_with_overrides(args.config, args.set, args.plugin))
+        name, result = resolve(CONFIG_KINDS[self.name].driver)(*read_with_overrides(args.config, args.set, args.plugin))
         directory = new_run_dir(Path(args.logs), f"stability-{name}")
         plots = write_case(result, directory)
         print(result.markdown())
@@ -63,13 +64,10 @@ class Robustness(Command):
         )
 
     def run(self, args):
-        from mrrsim.config import read_with_overrides, validate
-        from mrrsim.config.robustness import PlantExample, example_schema
-        from mrrsim.robustness.examples import analyse, analyse_plant
+        from mrrsim.config.kinds import CONFIG_KINDS, load_config, resolve
 
-        data, source = read_with_overrides(args.config, args.set, args.plugin)
-        schema = example_schema(data)
-        result = (analyse_plant if schema is PlantExample else analyse)(validate(data, schema, source))
+        example = load_config(self.name, args.config, args.set, args.plugin)
+        result = resolve(CONFIG_KINDS[self.name].driver)(example)
         if args.figures is not None:
             figures = Path(args.figures)
             figures.mkdir(parents=True, exist_ok=True)

@@ -31,8 +31,9 @@ class Run(Command):
         parser.add_argument("--no-record", action="store_true", help="skip every recording (record.sinks)")
 
     def run(self, args):
-        from mrrsim.experiment import run
+        from mrrsim.config.kinds import CONFIG_KINDS, resolve
 
+        run = resolve(CONFIG_KINDS["experiment"].driver)
         config = load_experiment(args)
         outcome = run(config, Path(args.logs), not args.no_record, not args.no_figures, not args.quiet)
         if outcome.stopped is not None:

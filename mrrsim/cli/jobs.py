@@ -45,23 +45,24 @@ class Job(Command):
             The command's subparser.
         """
 
-    def start(self, args, driver, **options):
-        """Run ``driver`` (``run_sweep``, ``run_tune``, …) on the arguments' config and executor: its
+    def start(self, args, **options):
+        """Run the driver of the config kind named as this command (``run_sweep``, ``run_tune``, …;
+        :data:`mrrsim.config.kinds.CONFIG_KINDS`) on the arguments' config and executor: its
         outcome, or 2 for --workers with --scheduler.
 
         Parameters
         ----------
         args
             The parsed arguments.
-        driver
-            The job's driver.
         **options
             The driver's own keywords.
         """
+        from mrrsim.config.kinds import CONFIG_KINDS, resolve
+
         if args.workers is not None and args.scheduler is not None:
             error(self.name, "give --workers or --scheduler, not both")
             return 2
-        return driver(
+        return resolve(CONFIG_KINDS[self.name].driver)(
             args.config,
             args.set,
             Path(args.out) if args.out else None,
@@ -91,9 +92,7 @@ class Sweep(Job):
         parser.add_argument("--retry-failed", action="store_true", help="run the stored failed points again")
 
     def run(self, args):
-        from mrrsim.sweep import run_sweep
-
-        outcome = self.start(args, run_sweep, retry_failed=args.retry_failed)
+        outcome = self.start(args, retry_failed=args.retry_failed)
         if isinstance(outcome, int):
             return outcome
         print(
@@ -120,11 +119,10 @@ class Tune(Job):
         controllers_option(parser, "tune only these of the tuning config's controllers (by name or label)")
 
     def run(self, args):
-        from mrrsim.tune import run_tune
         from mrrsim.tune.report import training_table
 
         options = {"storage": args.storage, "controllers": args.controllers or [], "on_warning": warn}
-        outcome = self.start(args, run_tune, **options)
+        outcome = self.start(args, **options)
         if isinstance(outcome, int):
             return outcome
         print(f"{outcome.fairness}\n\n{training_table(outcome.summaries)}\n")
@@ -145,9 +143,7 @@ class Calibrate(Job):
     default_out, verb, what = "logs/calibrate/<name>", "evaluate", "calibration"
 
     def run(self, args):
-        from mrrsim.tune.calibrate import run_calibrate
-
-        outcome = self.start(args, run_calibrate)
+        outcome = self.start(args)
         if isinstance(outcome, int):
             return outcome
         for m in outcome.maps:

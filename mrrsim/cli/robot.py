@@ -26,11 +26,11 @@ class Identify(Command):
         if not hasattr(mujoco.sysid, "optimize"):  # its __init__ exports nothing without the extra's packages
             error(self.name, "needs MuJoCo's system-identification extra: pip install 'mujoco[sysid]'")
             return 2
-        from mrrsim.config.identify import load_identify
-        from mrrsim.identify.run import identify, table
+        from mrrsim.config.kinds import CONFIG_KINDS, load_config, resolve
+        from mrrsim.identify.run import table
 
-        config = load_identify(args.config, args.plugin)
-        outcome = identify(config, Path(args.config).resolve().parent, Path(args.logs))
+        config = load_config(self.name, args.config, (), args.plugin)
+        outcome = resolve(CONFIG_KINDS[self.name].driver)(config, Path(args.config).resolve().parent, Path(args.logs))
         print(table(outcome.result))
         print(f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files))
         print(f"the identified robot: mrrsim run with robots: [{outcome.robot}]")

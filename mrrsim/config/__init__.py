@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from mrrsim.config.experiment import ExperimentConfig
+from mrrsim.config.kinds import load_config
 from mrrsim.config.loading import ConfigError, load, read_yaml, validate
 from mrrsim.config.overrides import apply_override, select
 from mrrsim.config.plugins import Pluggable, read_plugins
@@ -100,10 +101,27 @@ def load_experiment(
     controllers
         Controller names or labels to keep; empty: all.
     """
-    data, source = read_with_overrides(path, overrides, plugins)
+    return load_config("experiment", path, overrides, plugins, robots=robots, controllers=controllers)
+
+
+def subsets(data: Any, schema: type, robots: Sequence[str] = (), controllers: Sequence[str] = ()) -> Any:
+    """An experiment document cut to the ``robots`` and ``controllers`` named (the baseline kept):
+    the experiment kind's ``prepare``.
+
+    Parameters
+    ----------
+    data
+        The document.
+    schema
+        Its schema (:class:`ExperimentConfig`), whose baseline default a document without one keeps.
+    robots
+        Robot labels to keep; empty: all.
+    controllers
+        Controller names or labels to keep; empty: all.
+    """
     if robots:
         select(data, "robots", robots, "--robots")
     if controllers:
-        baseline = data.get("baseline", ExperimentConfig.model_fields["baseline"].default)
+        baseline = data.get("baseline", schema.model_fields["baseline"].default)
         select(data, "controllers", [*controllers, baseline], "--controllers")
-    return validate(data, ExperimentConfig, source)
+    return data

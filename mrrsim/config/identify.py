@@ -4,12 +4,14 @@ which recordings (``mrrsim identify CONFIG``)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 from pydantic import Field, model_validator
 
 from mrrsim.control.schema import Strict as _Strict
-from mrrsim.config.loading import read_yaml, validate
+from mrrsim.config.kinds import load_config
+from mrrsim.config.loading import read_yaml
+from mrrsim.config.overrides import apply_override
 from mrrsim.config.plugins import Pluggable, read_plugins
 from mrrsim.config.robot import RobotEntry, read_robot_entry
 
@@ -57,11 +59,40 @@ class IdentifyConfig(Pluggable):
     max_iters: int = Field(100, ge=1, description="most iterations of the least-squares solver")
 
 
-def load_identify(path: str | Path, plugins: Sequence[str] = ()) -> IdentifyConfig:
-    """The identification config at ``path``, its plugins (and the ``--plugin`` names ``plugins``)
-    loaded and its robot's files read in (relative to it)."""
+def read_identify(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[Any, str]:
+    """The identification document at ``path``, its plugins (and the ``--plugin`` names ``plugins``)
+    loaded, its robot's files read in (relative to it), with ``--set`` overrides: the identify
+    kind's ``read``.
+
+    Parameters
+    ----------
+    path
+        The identification config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    plugins
+        ``--plugin`` names loaded first.
+    """
     directory = Path(path).resolve().parent
     data = read_plugins(read_yaml(path), directory, str(path), plugins)
+    for assignment in overrides:
+        data = apply_override(data, assignment)
     if isinstance(data, dict) and "robot" in data:
         data["robot"] = read_robot_entry(data["robot"], directory, f"{path}: robot")
-    return validate(data, IdentifyConfig, str(path))
+    return data, str(path) + (" (with --set " + ", ".join(overrides) + ")" if overrides else "")
+
+
+def load_identify(path: str | Path, plugins: Sequence[str] = (), overrides: Sequence[str] = ()) -> IdentifyConfig:
+    """The identification config at ``path``, its plugins (and the ``--plugin`` names ``plugins``)
+    loaded, its robot's files read in (relative to it), with ``--set`` ``overrides``, validated.
+
+    Parameters
+    ----------
+    path
+        The identification config (YAML).
+    plugins
+        ``--plugin`` names loaded first.
+    overrides
+        ``--set`` assignments, ``key=value``.
+    """
+    return load_config("identify", path, overrides, plugins)

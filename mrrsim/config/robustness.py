@@ -148,6 +148,14 @@ class PlantExample(Pluggable):
         return self
 
 
-def example_schema(data: object) -> type[FunctionExample] | type[PlantExample]:
-    """The schema of a robustness config: an identification example if it names a plant."""
+def example_schema(data: object, source: str = "") -> type[FunctionExample] | type[PlantExample]:
+    """The schema of a robustness config: an identification example if it names a plant.
+
+    Parameters
+    ----------
+    data
+        The config document.
+    source
+        Its name in errors (unused: every document has a schema).
+    """
     return PlantExample if isinstance(data, dict) and "plant" in data else FunctionExample

@@ -5,11 +5,13 @@ held-out conditions."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
 from mrrsim.control.schema import Strict as _Strict
+from mrrsim.config.overrides import select
 from mrrsim.config.plugins import Pluggable
 
 #: Keys a condition may not set: a condition is the robot's world (plant, sensing, reference,
@@ -270,3 +272,21 @@ class TuneConfig(Pluggable):
             f"leaves after the hand-tuned start: each controller gets one partial generation, so {self.sampler.kind} "
             f"never learns from a whole one (raise budget to at least {population + 1}, or lower sampler.population)"
         ]
+
+
+def tuned_subset(data: Any, schema: type, controllers: Sequence[str] = ()) -> Any:
+    """A tuning document's tuned ``controllers`` cut to those named (by name or label): the tune
+    kind's ``prepare``.
+
+    Parameters
+    ----------
+    data
+        The document.
+    schema
+        Its schema.
+    controllers
+        Keep only these tuned controllers; empty: all.
+    """
+    if controllers:
+        select(data, "controllers", controllers, "--controllers")
+    return data

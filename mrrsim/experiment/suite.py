@@ -7,12 +7,14 @@ import dataclasses
 import functools
 import itertools
 import math
-from typing import Callable, Iterator
+from pathlib import Path
+from typing import Callable, Iterator, Sequence
 
 from tqdm import tqdm
 
 from mrrsim.analysis import Metrics, Window
 from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
+from mrrsim.config import load_experiment
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.build import robot_description, robot_model, runs
 from mrrsim.robot import RobotReadout
@@ -82,6 +84,17 @@ BlockObserver = Callable[[SuiteBatch, list[Trace], list[StreamingMetrics]], None
 def robot_labels(config: ExperimentConfig) -> list[str]:
     """Each robot's label: the standard robot's name, or an inline robot's name."""
     return [item if isinstance(item, str) else item.name for item in config.robots]
+
+
+def check_experiment(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check of an experiment: its robots and controllers built (:func:`plan`),
+    so that errors pydantic cannot see show too; a summary line."""
+    config = load_experiment(path, overrides, plugins)
+    plan(config)
+    return (
+        f"{len(config.robots)} robot(s) × {len(config.controllers)} controller(s), {config.sim.duration:g} s at "
+        f"{1 / config.sim.control_period:g} Hz control, {config.sim.physics_dt * 1e3:g} ms physics"
+    ), []
 
 
 def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:

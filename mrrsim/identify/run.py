@@ -13,11 +13,11 @@ from __future__ import annotations
 import dataclasses
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import yaml
 
-from mrrsim.config.identify import IdentifyConfig
+from mrrsim.config.identify import IdentifyConfig, load_identify
 from mrrsim.experiment.build import robot_description
 from mrrsim.identify.fit import FitResult, fit, quiet_sysid
 from mrrsim.identify.logs import LogError, read_log
@@ -103,6 +103,14 @@ def prepare(config: IdentifyConfig, directory: Path) -> tuple[PlantModel, dict[s
         if not path.is_file():
             raise LogError(f"{path}: no such recording")
     return plant, bounds, paths
+
+
+def check_identify(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check of an identification: its keys on the robot and its recordings
+    there; a summary line."""
+    config = load_identify(path, plugins, overrides)
+    _, bounds, paths = prepare(config, Path(path).resolve().parent)
+    return f"{len(bounds)} parameter(s) from {len(paths)} recording(s)", []
 
 
 def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:

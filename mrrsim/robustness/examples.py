@@ -14,10 +14,12 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
+from mrrsim.config.kinds import load_config
 from mrrsim.config.robustness import FunctionExample, PlantExample
 from mrrsim.fuzzy import FuzzySystem, Gaussian, LinearConsequents, RuleBase, gaussian_uncertain_std
 from mrrsim.fuzzy.identification import least_squares, regressors
@@ -403,3 +405,21 @@ def _plant_markdown(example: PlantExample, found: Identification) -> str:
         quoted = ", ".join(f"{v} %" for v in table(t.table).epi)
         lines.append(f"The thesis prints EPI: {quoted} (recomputed from its printed e: {recomputed}).")
     return "\n\n".join(parts + ["\n".join(lines)])
+
+
+def analyse_example(example: FunctionExample | PlantExample) -> FunctionResult | PlantResult:
+    """Either example's analysis: :func:`analyse_plant` for an identification example, else
+    :func:`analyse`: the robustness kind's driver.
+
+    Parameters
+    ----------
+    example
+        The validated example.
+    """
+    return analyse_plant(example) if isinstance(example, PlantExample) else analyse(example)
+
+
+def check_example(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check of a robustness config: a summary line."""
+    example = load_config("robustness", path, overrides, plugins)
+    return f"{type(example).__name__} {example.name}", []

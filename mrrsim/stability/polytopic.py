@@ -5,7 +5,7 @@ the object every certificate family of :mod:`mrrsim.stability.families` works on
 - The TS loop of Sec. 3.4: factors q, w̲, w̄ (3.109), vertices G_ijl (3.110), C of (3.108)
   (:func:`ts_loop`).
 - The SISO A2-C0 loop of Sec. 3.3: factors f̲, f̄, v̲, v̄, vertices C_ijlq
-  (:func:`mrrsim.stability.siso.vertex_matrices`, :func:`mrrsim.stability.siso_case.siso_loop`).
+  (:func:`mrrsim.stability.siso.vertex_matrices`, :func:`mrrsim.stability.cases.siso.siso_loop`).
 
 Each factor is a normalised weight vector (≥ 0, summing to 1) that depends on the state only
 through its premise coordinates. Factors that are the same function of the state (a T1

@@ -18,13 +18,11 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Sequence
 
-import yaml
 from tqdm import tqdm
 
-from mrrsim.config import read_with_overrides, validate
-from mrrsim.config.plugins import resumed
+from mrrsim.config.kinds import load_config
+from mrrsim.sweep.job import start_job
 from mrrsim.config.sweep import SweepConfig
-from mrrsim.record.files import check_output
 from mrrsim.sweep.execute import InlineExecutor, execute
 from mrrsim.sweep.plots import plot
 from mrrsim.sweep.points import points
@@ -96,8 +94,25 @@ def executor_for(
 
 
 def load_sweep(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> SweepConfig:
-    data, source = read_with_overrides(path, overrides, plugins)
-    return validate(data, SweepConfig, source)
+    """The sweep config at ``path`` with ``--set`` overrides and ``--plugin`` names, validated.
+
+    Parameters
+    ----------
+    path
+        The sweep config (YAML).
+    overrides
+        ``--set`` assignments, ``key=value``.
+    plugins
+        ``--plugin`` names loaded first.
+    """
+    return load_config("sweep", path, overrides, plugins)
+
+
+def check_sweep(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check: every point validated as an experiment; a summary line."""
+    sweep = load_sweep(path, overrides, plugins)
+    every = points(sweep, Path(path).parent)
+    return f"{len(every)} points over {len(sweep.axes)} axis(es)", []
 
 
 def run_sweep(
@@ -134,13 +149,9 @@ def run_sweep(
         As ``--plugin``: modules or ``.py`` files loaded first.
     """
     path = Path(path)
-    sweep = load_sweep(path, overrides, plugins)
-    directory = Path(out) if out is not None else Path("logs") / "sweeps" / sweep.name
-    sweep = resumed(sweep, directory / "sweep.yaml")
-    every = points(sweep, path.parent)
-    check_output(directory)
+    job = start_job("sweep", path, overrides, plugins, out, lambda sweep: points(sweep, path.parent))
+    sweep, directory, every = job.config, job.directory, job.prepared
     store = PointStore(directory / "points")
-    (directory / "sweep.yaml").write_text(yaml.safe_dump(sweep.model_dump(mode="json"), sort_keys=False))
 
     stored = {p.key: store.load(p.key) for p in every}
     todo = [p for p in every if stored[p.key] is None or (retry_failed and stored[p.key]["status"] == "failed")]

@@ -40,13 +40,13 @@ import yaml
 from optuna.trial import TrialState
 from scipy.cluster.hierarchy import fcluster, linkage
 
-from mrrsim.config import ConfigError, read_with_overrides, read_yaml, validate
+from mrrsim.config.kinds import load_config
+from mrrsim.sweep.job import start_job
+from mrrsim.config import ConfigError, read_yaml
 from mrrsim.config.calibrate import CalibrateConfig
 from mrrsim.config.overrides import set_key
-from mrrsim.config.plugins import resumed
 from mrrsim.config.robot import is_path
 from mrrsim.config.tune import Parameter, TunedController
-from mrrsim.record.files import check_output
 from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
@@ -73,8 +73,19 @@ def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Seq
     plugins
         ``--plugin`` names loaded first.
     """
-    data, source = read_with_overrides(path, overrides, plugins)
-    return validate(data, CalibrateConfig, source)
+    return load_config("calibrate", path, overrides, plugins)
+
+
+def check_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check: every variant's start validated; a summary line."""
+    config = load_calibrate(path, overrides, plugins)
+    Setup(config, Path(path).parent)
+    protocol = config.protocol
+    return (
+        f"{len(config.controllers)} variant(s), budget {config.budget} each, then up to {config.sample.rounds} "
+        f"round(s) of {config.sample.points} box samples; protocol: "
+        + (f"{protocol.plants} plants × {protocol.budget} evaluations" if protocol else "none")
+    ), []
 
 
 def _plants(setup: Setup, study: ControllerStudy, store: PointStore, phase: str, variant: str) -> list[Plant]:
@@ -269,12 +280,8 @@ def run_calibrate(
     """
 
     path = Path(path)
-    config = load_calibrate(path, overrides, plugins)
-    directory = Path(out) if out is not None else Path("logs") / "calibrate" / config.name
-    config = resumed(config, directory / "calibrate.yaml")
-    setup = Setup(config, path.parent)
-    check_output(directory)
-    (directory / "calibrate.yaml").write_text(yaml.safe_dump(config.model_dump(mode="json"), sort_keys=False))
+    job = start_job("calibrate", path, overrides, plugins, out, lambda config: Setup(config, path.parent))
+    config, directory, setup = job.config, job.directory, job.prepared
     journal = directory / JOURNAL
     with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
         evaluations = Evaluations(directory, config.batch_points, executor, slots, threads)

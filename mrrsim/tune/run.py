@@ -18,15 +18,12 @@ import dataclasses
 from pathlib import Path
 from typing import Callable, Sequence
 
-import yaml
 from optuna.trial import TrialState
 from tqdm import tqdm
 
-from mrrsim.config import read_with_overrides, validate
-from mrrsim.config.overrides import select
-from mrrsim.config.plugins import resumed
+from mrrsim.config.kinds import load_config
+from mrrsim.sweep.job import start_job
 from mrrsim.config.tune import Objective, TuneConfig
-from mrrsim.record.files import check_output
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.table import rows, write_tables
 from mrrsim.tune.report import (
@@ -74,10 +71,18 @@ def load_tune(
     controllers
         Keep only these tuned controllers; empty: all.
     """
-    data, source = read_with_overrides(path, overrides, plugins)
-    if controllers:
-        select(data, "controllers", controllers, "--controllers")
-    return validate(data, TuneConfig, source)
+    return load_config("tune", path, overrides, plugins, controllers=controllers)
+
+
+def check_tune(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
+    """``mrrsim validate``'s check: every start validated on every training run; a summary line and
+    what is valid but likely not meant."""
+    tune = load_tune(path, overrides, plugins)
+    setup = Setup(tune, Path(path).parent)
+    return (
+        f"{len(tune.controllers)} controller(s) tuned, budget {tune.budget} each, {len(setup.training)} training and "
+        f"{len(setup.held_out)} held-out run(s) per controller"
+    ), tune.warnings()
 
 
 def _summary(study: ControllerStudy) -> StudySummary:
@@ -166,16 +171,18 @@ def run_tune(
         Hears what is valid but likely not meant (:meth:`TuneConfig.warnings`) before anything runs.
     """
     path = Path(path)
-    tune = load_tune(path, overrides, plugins, controllers)
-    for warning in tune.warnings():
-        on_warning(warning)
-    directory = Path(out) if out is not None else Path("logs") / "tune" / tune.name
-    tune = resumed(tune, directory / "tune.yaml")
-    setup = Setup(tune, path.parent)
-    check_output(directory)
     shared = storage is not None
-    studies = open_studies(setup, storage or directory / JOURNAL, shared)
-    (directory / "tune.yaml").write_text(yaml.safe_dump(tune.model_dump(mode="json"), sort_keys=False))
+
+    def prepare(tune: TuneConfig) -> Setup:
+        for warning in tune.warnings():
+            on_warning(warning)
+        return Setup(tune, path.parent)
+
+    def studies_of(tune: TuneConfig, directory: Path, setup: Setup) -> list[ControllerStudy]:
+        return open_studies(setup, storage or directory / JOURNAL, shared)
+
+    job = start_job("tune", path, overrides, plugins, out, prepare, studies_of, controllers=controllers)
+    tune, directory, setup, studies = job.config, job.directory, job.prepared, job.opened
     with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):
         evaluations = Evaluations(directory, tune.batch_points, executor, slots, threads)
         tune_groups([(setup, studies)], evaluations, progress, f"tune {tune.name}")

@@ -14,7 +14,10 @@ from scipy.integrate import solve_ivp
 from mrrsim.config import read_yaml, validate
 from mrrsim.config.stability import PendulumCase, SisoStabilityCase, TsCase
 from mrrsim.resources import configs_dir
-from mrrsim.stability import car_case, chua_case, pendulum_case, siso
+from mrrsim.stability import siso
+from mrrsim.stability.cases import car as car_case
+from mrrsim.stability.cases import chua as chua_case
+from mrrsim.stability.cases import pendulum as pendulum_case
 from mrrsim.stability.benchmarks import gridded_common_P, tanaka_wang
 from mrrsim.stability.cells import weight_cells, whole_simplex
 from mrrsim.stability.families import CERTIFICATES, certify_loop, run_family
@@ -23,8 +26,8 @@ from mrrsim.stability.mimo import TsLoop, closed_loop
 from mrrsim.stability.pendulum import memberships
 from mrrsim.stability.polya import polya_lmis, polya_weights
 from mrrsim.stability.polytopic import Factor, PolytopicLoop, combine
-from mrrsim.stability.siso_case import loop_and_sets, siso_loop
-from mrrsim.stability.ts_case import check_box, t1_case
+from mrrsim.stability.cases.siso import loop_and_sets, siso_loop
+from mrrsim.stability.cases.ts import check_box, t1_case
 from mrrsim.stability.weights import Weights
 
 # --- the benchmark: Tanaka & Wang's two-rule example (mrrsim.stability.benchmarks) -------------

@@ -25,7 +25,7 @@ from mrrsim.stability import (
 )
 from mrrsim.stability.lmi import Lmi
 from mrrsim.stability.siso import vertex_matrices
-from mrrsim.stability.siso_case import loop_and_sets
+from mrrsim.stability.cases.siso import loop_and_sets
 from mrrsim.stability.siso_sim import falsify_rules, falsify_weights, simulate
 from mrrsim.stability.weights import Weights
 
@@ -323,8 +323,8 @@ from scipy.optimize import brentq  # noqa: E402
 
 from mrrsim.config.stability import PendulumCase  # noqa: E402
 from mrrsim.stability.pendulum import Pendulum, memberships, respond, responses, ts_control  # noqa: E402
-from mrrsim.stability.pendulum_case import analyse as analyse_pendulum  # noqa: E402
-from mrrsim.stability.pendulum_case import sweep_angles  # noqa: E402
+from mrrsim.stability.cases.pendulum import analyse as analyse_pendulum  # noqa: E402
+from mrrsim.stability.cases.pendulum import sweep_angles  # noqa: E402
 
 
 def test_nonlinear_controller_places_the_linearised_poles_at_e1_e2():
@@ -405,7 +405,8 @@ def test_a_batch_of_angles_responds_as_each_angle_alone():
 # --- Example 2, cases c and d ---------------------------------------------------------------
 
 from mrrsim.config.stability import TsCase  # noqa: E402
-from mrrsim.stability import car_case, chua_case  # noqa: E402
+from mrrsim.stability.cases import car as car_case  # noqa: E402
+from mrrsim.stability.cases import chua as chua_case  # noqa: E402
 
 CHECK_3_144 = {  # HᵀPH − P as the thesis prints them, by the H they belong to
     "G111": [[-85.369, -3.659], [-3.659, -1.125]],
@@ -468,7 +469,7 @@ from hypothesis import strategies as st  # noqa: E402
 
 from mrrsim.fuzzy import wu_mendel, wu_mendel_weights  # noqa: E402
 from mrrsim.stability.bounds import tuning_bounds  # noqa: E402
-from mrrsim.stability.siso_case import algorithm2, ise  # noqa: E402
+from mrrsim.stability.cases.siso import algorithm2, ise  # noqa: E402
 
 
 @given(st.integers(2, 8), st.integers(0, 2**31))

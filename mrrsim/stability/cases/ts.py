@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
@@ -73,6 +73,37 @@ def mf_loop(
 def t1_case(case: Any) -> Any:
     """The same case under the T1 controller (3.102): the plant's sets (spread 0), m′ = 1, n′ = 0."""
     return case.model_copy(update={"spread": 0.0, "m_prime": 1.0, "n_prime": 0.0})
+
+
+class Certified(NamedTuple):
+    """What every Takagi-Sugeno case's ``analyse`` opens with: the loop (3.98)-(3.101), the IT2
+    controller's weights (m′, n′) and the certificates at the case's state box."""
+
+    loop: TsLoop
+    it2: Weights
+    certificates: TsCertificates
+
+
+def certified(case: Any, box: np.ndarray, weighted_loop: Callable[[Any], PolytopicLoop]) -> Certified:
+    """The opening of a Takagi-Sugeno case's analysis: its loop and IT2 weights from the case, and
+    :func:`certify` at the state ``box`` with the case's membership-function loop
+    (``weighted_loop(case)``) and the T1 controller's, the random draws seeded by the case's seed.
+
+    Parameters
+    ----------
+    case
+        A Takagi-Sugeno case (its A, b, F, m′, n′, the thesis's P, seed).
+    box
+        The state box, one row (low, high) per state.
+    weighted_loop
+        The case's loop with its membership functions' weights (:func:`mf_loop`).
+    """
+    loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
+    thesis_P = None if case.thesis_P is None else np.array(case.thesis_P)
+    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
+    rng = np.random.default_rng(case.seed)
+    certificates = certify(loop, it2, thesis_P, box, rng, weighted_loop(case), weighted_loop(t1_case(case)))
+    return Certified(loop, it2, certificates)
 
 
 def check_box(box: np.ndarray, loop: PolytopicLoop) -> np.ndarray:

@@ -34,15 +34,14 @@ from mrrsim.config.stability import TsCase
 from mrrsim.fuzzy import IntervalSet, SectorWeight, tsk5
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.polytopic import PolytopicLoop
-from mrrsim.stability.ts_case import (
+from mrrsim.stability.cases.ts import (
     Runs,
     TsCertificates,
     certificate_lines,
-    certify,
+    certified,
     lyapunov_figure,
     lyapunov_lines,
     mf_loop,
-    t1_case,
 )
 from mrrsim.stability.weights import Weights
 
@@ -212,10 +211,6 @@ def weighted_loop(case: TsCase) -> PolytopicLoop:
 
 
 def analyse(case: TsCase) -> ChuaReport:
-    loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
-    P_t = None if case.thesis_P is None else np.array(case.thesis_P)
-    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
-    rng = np.random.default_rng(case.seed)
-    certificates = certify(loop, it2, P_t, STATE_BOX, rng, weighted_loop(case), weighted_loop(t1_case(case)))
+    loop, it2, certificates = certified(case, STATE_BOX, weighted_loop)
     runs = {"T1": run(loop, case, Weights(), 0.0), "IT2": run(loop, case, it2, case.spread)}
     return ChuaReport(case, certificates, runs)

@@ -12,15 +12,14 @@ from mrrsim.config.stability import PendulumCase
 from mrrsim.stability.mimo import TsLoop
 from mrrsim.stability.pendulum import HALF_PI, Pendulum, Response, memberships, responses, ts_control
 from mrrsim.stability.polytopic import PolytopicLoop
-from mrrsim.stability.ts_case import (
+from mrrsim.stability.cases.ts import (
     Runs,
     TsCertificates,
     certificate_lines,
-    certify,
+    certified,
     lyapunov_figure,
     lyapunov_lines,
     mf_loop,
-    t1_case,
 )
 from mrrsim.stability.weights import Weights
 
@@ -129,11 +128,7 @@ def weighted_loop(case: PendulumCase) -> PolytopicLoop:
 
 
 def analyse(case: PendulumCase) -> PendulumReport:
-    loop = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F))
-    P_t = None if case.thesis_P is None else np.array(case.thesis_P)
-    it2 = Weights(m_prime=case.m_prime, n_prime=case.n_prime)
-    rng = np.random.default_rng(case.seed)
-    certificates = certify(loop, it2, P_t, STATE_BOX, rng, weighted_loop(case), weighted_loop(t1_case(case)))
+    _, it2, certificates = certified(case, STATE_BOX, weighted_loop)
     plant, F = Pendulum(), np.array(case.F)
     controls = {
         "linear": lambda x: F[0] @ x,
