@@ -9,8 +9,9 @@ repeat) in a fresh process with that tree first on PYTHONPATH. The probe uses on
 trees have (``load_experiment``, ``run_suite``, ``robot_model``, ``control_law``,
 ``TrackingController``) and times, medians of ``--inner``: the paper suite, the physics floor (the
 same models in one mujoco.batch.Batch, no controller), their ratio, and one controller tick for
-two joints of PD, IT2 fixed and IT2 varying. Prints the per-tree medians and the median of the
-paired new/old ratios.
+two joints of PD, T1 fixed, IT2 fixed, IT2 varying, IT2 fixed on exact KM, IT2 varying with the
+σ-modification and with the compensator u_e (each branch of the fuzzy tick). Prints the per-tree
+medians, and the median and the range of the paired new/old ratios.
 """
 
 from __future__ import annotations
@@ -55,8 +56,17 @@ for _ in range(inner):
     out["suite"].append(s), out["floor"].append(f), out["suite/floor"].append(s / f)
 ref = reference(config.reference, 2)
 q = ref(0.0)[0] + 0.01
-for name in ("PD", "IT2 fixed", "IT2 varying"):
-    cfg = next(c for c in config.controllers if c.name == name)
+# the branches of the fuzzy tick: T1 fixed, exact KM (type reduction), a robust modification of
+# the adaptation, the compensator u_e; beside the paper's PD, IT2 fixed and IT2 varying
+EXTRA = [
+    {"name": "KM fixed", "type": "fuzzy_fixed", "sets": "it2", "engine": "km"},
+    {"name": "IT2 varying, sigma", "type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9],
+     "robust": {"kind": "sigma", "sigma": 0.5}},
+    {"name": "IT2 varying, u_e", "type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9], "compensator": {}},
+]
+extra = load_experiment(configs_dir() / "paper.yaml", [f"controllers={[{'name': 'PD', 'type': 'pd'}] + EXTRA}"])
+for name in ("PD", "T1 fixed", "IT2 fixed", "IT2 varying", *(e["name"] for e in EXTRA)):
+    cfg = next(c for c in [*config.controllers, *extra.controllers] if c.name == name)
     controller = TrackingController(control_law(cfg, config, 2), ref, settings.control_period)
     def steps():
         controller.reset(q)
@@ -106,12 +116,12 @@ def main() -> None:
             f"repeat {k + 1}: " + ", ".join(f"{n} {rows[n][-1]['suite/floor']:.3f}" for n in ("old", "new")), flush=True
         )
     keys = list(rows["old"][0])
-    print("\n| what | old | new | median of new/old pairs |\n| --- | ---: | ---: | ---: |")
+    print("\n| what | old | new | median of new/old pairs | their range |\n| --- | ---: | ---: | ---: | ---: |")
     for key in keys:
         old, new = (statistics.median(r[key] for r in rows[n]) for n in ("old", "new"))
-        paired = statistics.median(n[key] / o[key] for n, o in zip(rows["new"], rows["old"]))
-        print(f"| {key} | {old:.3f} | {new:.3f} | {paired:.3f} |")
-    print(f"\n{args.repeats} interleaved repeats; target: suite/floor and ticks, new/old ≤ 1.05")
+        pairs = [n[key] / o[key] for n, o in zip(rows["new"], rows["old"])]
+        print(f"| {key} | {old:.3f} | {new:.3f} | {statistics.median(pairs):.3f} | {min(pairs):.3f}–{max(pairs):.3f} |")
+    print(f"\n{args.repeats} interleaved repeats; target: suite/floor and ticks, new/old ≤ 1.03")
 
 
 if __name__ == "__main__":

@@ -32,7 +32,9 @@ import numpy as np
 from mrrsim.control import kernels as ck
 from mrrsim.control.reference import PointToPoint
 from mrrsim.control.tracking import TrackingController
-from mrrsim.fuzzy import engines, kernels as fk
+from mrrsim.control.layout import INDICES
+from mrrsim.fuzzy.engines import ENGINE_CODES
+from mrrsim.fuzzy.membership import kernel_codes
 
 #: Each compiled kernel and its C call (``linear``: the fuzzy tick for engines linear in the rule outputs).
 C_KERNELS = {
@@ -42,24 +44,12 @@ C_KERNELS = {
 }
 
 #: The Python constants the C names, by module: the tracking layout, PD's and the fuzzy law's.
-_INDICES = (
-    "TRACK_JOINTS", "TRACK_COMPONENTS", "TRACK_FRESH", "REF", "RATE_STATE", "RATE", "Q_D", "QD_D", "E", "E_DOT",
-    "QD_EST", "TAU", "Q", "QD_D_ROWS", "PERIOD", "RATE_A", "RATE_B", "RATE_C", "RATE_D", "RATE_SQ", "RATE_SV",
-    "PD_ROWS", "PD_JOINTS", "PD_HEAD", "PD_KP", "PD_KD", "PD_U", "ATOM_WIDTH", "TABLES",
-    "N_ROWS", "N_JOINTS", "N_RULES", "ENGINE", "MINIMUM_TNORM", "N_ATOMS", "ADAPTS", "FOLDED", "LEAKS", "PROJECTS",
-    "DIAGONAL_F", "ROBUST", "ANY_ALGEBRAIC", "ANY_SHARED", "COMPENSATED", "N_FEATURES", "N_CENTRES", "N_PAIRS",
-    "C_LEAKS", "C_PROJECTS", "C_DEAD_ZONE",
-    "KP", "KD", "GAIN", "E_SCALE", "E_DOT_SCALE", "LAMBDA", "ENGINE_P", "ENGINE_P_PRIME", "ATOMS", "A1", "A2",
-    "THETA0", "F_INV", "GRADIENT", "ALGEBRAIC", "SHARED", "SIGMA", "NU", "RADIUS", "DEAD_ZONE", "THETA", "U_PD",
-    "E_N", "E_DOT_N", "F_LOWER", "F_UPPER", "R", "U_FUZZY", "U_E", "CENTRES", "C_GAIN", "C_WIDTH", "C_SIGMA",
-    "C_NU", "C_RADIUS", "C_LAMBDA", "C_DEAD_ZONE_WIDTH", "WEIGHTS",
-)  # fmt: skip
-_CODES = {
-    **{f"ENGINE_{n}": getattr(engines, n) for n in ("T1", "TSK1", "TSK4", "TSK5", "KM", "EKM", "EIASC", "WU_MENDEL")},
-    **{
-        f"MF_{n}": getattr(fk, n) for n in ("TRAPEZOID", "GAUSSIAN", "PLATEAU", "FARTHEST", "BELL", "V_SHAPE", "SECTOR")
-    },
-    "PD_SEGMENTS": len(ck.PD),
+#: Every #define of the C: the workspaces' indices (mrrsim.control.layout), the engines' and the
+#: membership classes' kernel codes, each from where it is declared.
+_DEFINES = {
+    **INDICES,
+    **{f"ENGINE_{name}": code for name, code in ENGINE_CODES.items()},
+    **{f"MF_{name}": code for name, code in kernel_codes().items()},
 }
 _MATH = ("SIN", "COS", "EXP", "SQRT", "POW", "FABS", "RINT")
 
@@ -186,7 +176,7 @@ def _private(precision: str, sizes: dict) -> str:
 
 
 def _source(comment: str, members, runner, limits: np.ndarray, private: str, reference: str) -> str:
-    defines = [f"#define {n} {getattr(ck, n)}" for n in _INDICES] + [f"#define {k} {v}" for k, v in _CODES.items()]
+    defines = [f"#define {name} {value}" for name, value in _DEFINES.items()]
     tables = [_floats("TRACKING0", runner.tracking), _ints("TRACKING_LAYOUT0", runner.tracking_layout)]
     tables.append(_floats("TORQUE_LIMIT", limits))
     for k, m in enumerate(members):

@@ -26,64 +26,28 @@ The NumPy formulations the tests hold these to, within 1e-12, are in ``tests/ora
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numba
 import numpy as np
 
+# Every named index of the workspaces (TRACK_*, REF … QD_D_ROWS, PERIOD … RATE_SV, PD_*, the fuzzy
+# law's header flags N_ROWS … TRAPEZOIDS and its segments KP … SCRATCH, TABLES, ATOM_WIDTH) and the
+# segment names TRACK, PD, FUZZY, FUZZY_FLAGS, declared once in mrrsim.control.layout.
+from mrrsim.control.layout import *  # noqa: F403
 from mrrsim.fuzzy import kernels as fk
-from mrrsim.fuzzy.membership import KERNEL_WIDTH
 
 TRACKED, GIVEN = 0, 1
-ATOM_WIDTH = 1 + KERNEL_WIDTH
-"""Floats per atom in the fuzzy law's ``atoms``: its membership function's code, then its parameters."""
-
-TRACK = ("ref", "state", "rate", "q_d", "qd_d", "e", "e_dot", "qd_est", "tau", "q", "qd_d_rows")
-"""The controller's float segments, after the rate filter's :data:`RATE_COEFFICIENTS`;
-``tracking_layout`` holds B, J, K (reference components; 0: given), fresh, then the offsets.
-``ref`` is the MultiSine's A, ω, φ, A·ω (each (K, J)) and offset (J); ``state`` the rate filter's
-(B, J, 3), ``rate`` its estimate (B, J)."""
-TRACK_ROWS, TRACK_JOINTS, TRACK_COMPONENTS, TRACK_FRESH, TRACK_HEAD = 0, 1, 2, 3, 4
-(REF, RATE_STATE, RATE, Q_D, QD_D, E, E_DOT, QD_EST, TAU, Q, QD_D_ROWS) = range(TRACK_HEAD, TRACK_HEAD + len(TRACK))
-TRACK_FLOATS = 23
-"""tracking's first floats, before the segments: the control period T, then the rate filter's A
-(3 × 3), B, C, D, s_q, s_v (:meth:`mrrsim.control.rate.RateFilter.coefficients`)."""
-PERIOD, RATE_A, RATE_B, RATE_C, RATE_D, RATE_SQ, RATE_SV = 0, 1, 10, 13, 16, 17, 20
-
-PD = ("kp", "kd", "u_pd")
-"""The PD law's float segments, each (rows, J)."""
-PD_ROWS, PD_JOINTS, PD_HEAD = 0, 1, 2
-PD_KP, PD_KD, PD_U = range(PD_HEAD, PD_HEAD + len(PD))
-
-FUZZY = (
-    "kp", "kd", "gain", "e_scale", "e_dot_scale", "lam", "p", "p_prime", "atoms", "a1", "a2", "theta0", "f_inv",
-    "gradient", "algebraic", "shared", "sigma", "nu", "radius", "dead_zone", "theta",
-    "u_pd", "e_n", "e_dot_n", "f_lower", "f_upper", "r", "u_fuzzy", "u_e",
-    "centres", "c_gain", "c_width", "c_sigma", "c_nu", "c_radius", "c_lam", "c_dead_zone", "weights", "scratch",
-)  # fmt: skip
-"""The fuzzy-PD law's float segments: parameters per row (rows, J) or (rows,), each atom's
-membership code and parameters (rows, atoms, :data:`ATOM_WIDTH`), Θ (rows, J, 2M), its parts, then the compensator's (Ŵ (rows, P, J)), and
-scratch for one tick (:func:`scratch_sizes`), so that a tick allocates nothing."""
-FUZZY_FLAGS = (
-    "rows", "joints", "rules", "engine", "minimum", "atoms", "adapts", "folded", "leaks", "projects",
-    "diagonal", "robust", "algebraic", "shared", "compensated", "features", "centres", "pairs", "c_leaks",
-    "c_projects", "c_dead", "trapezoids",
-)  # fmt: skip
-"""The fuzzy law's header in ``layout``, then the offsets of :data:`FUZZY`, then the atoms' inputs
-(atoms), the rules' atoms (inputs × 2 × M: lower, upper) and the batch rows."""
-(
-    N_ROWS, N_JOINTS, N_RULES, ENGINE, MINIMUM_TNORM, N_ATOMS, ADAPTS, FOLDED, LEAKS, PROJECTS, DIAGONAL_F, ROBUST,
-    ANY_ALGEBRAIC, ANY_SHARED, COMPENSATED, N_FEATURES, N_CENTRES, N_PAIRS, C_LEAKS, C_PROJECTS, C_DEAD_ZONE,
-    TRAPEZOIDS,
-) = range(len(FUZZY_FLAGS))  # fmt: skip
-FUZZY_HEAD = len(FUZZY_FLAGS)
-(
-    KP, KD, GAIN, E_SCALE, E_DOT_SCALE, LAMBDA, ENGINE_P, ENGINE_P_PRIME, ATOMS, A1, A2, THETA0, F_INV, GRADIENT, ALGEBRAIC,
-    SHARED, SIGMA, NU, RADIUS, DEAD_ZONE, THETA, U_PD, E_N, E_DOT_N, F_LOWER, F_UPPER, R, U_FUZZY, U_E, CENTRES,
-    C_GAIN, C_WIDTH, C_SIGMA, C_NU, C_RADIUS, C_LAMBDA, C_DEAD_ZONE_WIDTH, WEIGHTS, SCRATCH,
-) = range(FUZZY_HEAD, FUZZY_HEAD + len(FUZZY))  # fmt: skip
-TABLES = FUZZY_HEAD + len(FUZZY)
+"""The kernels' modes: q measured (the controller's own work first), or the errors given."""
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+Law = namedtuple("Law", ["tracking", "tracking_layout", "values", "layout"])
+"""A law's arrays in a tick: the controller's floats and their layout, the law's floats and theirs."""
+Firing = namedtuple("Firing", ["atom_input", "rule_atoms", "mu", "f_lower", "f_upper"])
+"""The firing's tables (each atom's input, each rule's atoms) and its scratch (μ, f̲, f̄)."""
+Adaptation = namedtuple("Adaptation", ["x_big", "r", "seen", "xtr", "work"])
+"""A row's X (J, 2M) and r (J), and the adaptation's scratch: the r it sees (J), X·r (J, 2M), work (3, 2M)."""
 
 
 @_jit
@@ -235,11 +199,11 @@ def _begin(t: float, q, mode: int, tracking, tracking_layout, values, layout):
 
 
 @_jit
-def _fire(
-    b: int, g: int, j: int, tracking, tracking_layout, values, layout, atom_input, rule_atoms, mu, f_lower, f_upper
-) -> bool:
+def _fire(b: int, g: int, j: int, law: Law, firing: Firing) -> bool:
     """Row b's joint j (batch row g): u_PD (4.23), e_n and ė_n clipped to [-1, 1], the rules' firing
-    (f̲, f̄) into ``f_lower``/``f_upper``, all recorded as parts; whether Σf̲ covers the input."""
+    (f̲, f̄) into ``firing``'s ``f_lower``/``f_upper``, all recorded as parts; whether Σf̲ covers the input."""
+    tracking, tracking_layout, values, layout = law
+    atom_input, rule_atoms, mu, f_lower, f_upper = firing
     j_n, m_n, n_atoms = layout[N_JOINTS], layout[N_RULES], layout[N_ATOMS]
     at, own = g * j_n + j, b * j_n + j
     e, e_dot = tracking[tracking_layout[E] + at], tracking[tracking_layout[E_DOT] + at]
@@ -285,12 +249,12 @@ def fuzzy_linear_tick(t: float, q, mode: int, tracking, tracking_layout, values,
     atom_input, rule_atoms, rows, scratch = _begin(t, q, mode, tracking, tracking_layout, values, layout)
     two_m = 2 * m_n
     mu, f_lower, f_upper, phi, _, _, x_big, step, r_row, seen, work, c_work = scratch
+    law, firing = Law(tracking, tracking_layout, values, layout), Firing(atom_input, rule_atoms, mu, f_lower, f_upper)
+    adaptation = Adaptation(x_big, r_row, seen, step, work)
     for b in range(nb):
         g = rows[b]
         for j in range(j_n):
-            if not _fire(
-                b, g, j, tracking, tracking_layout, values, layout, atom_input, rule_atoms, mu, f_lower, f_upper
-            ):
+            if not _fire(b, g, j, law, firing):
                 return 1 + g * j_n + j
             fk.weights(
                 layout[ENGINE], f_lower, f_upper, values[layout[ENGINE_P] + b], values[layout[ENGINE_P_PRIME] + b], phi
@@ -303,7 +267,7 @@ def fuzzy_linear_tick(t: float, q, mode: int, tracking, tracking_layout, values,
         if layout[ADAPTS] != 0:
             for j in range(j_n):
                 values[layout[R] + b * j_n + j] = r_row[j]
-            _adapt(b, j_n, two_m, x_big, r_row, seen, step, work, tracking[PERIOD], values, layout)
+            _adapt(b, law, adaptation)
         theta = layout[THETA] + b * j_n * two_m
         for j in range(j_n):
             y = 0.0
@@ -321,12 +285,11 @@ def fuzzy_reduced_tick(t: float, q, mode: int, tracking, tracking_layout, values
     nb, j_n, m_n = layout[N_ROWS], layout[N_JOINTS], layout[N_RULES]
     atom_input, rule_atoms, rows, scratch = _begin(t, q, mode, tracking, tracking_layout, values, layout)
     mu, f_lower, f_upper, _, y_left, four, _, _, _, _, _, c_work = scratch
+    law, firing = Law(tracking, tracking_layout, values, layout), Firing(atom_input, rule_atoms, mu, f_lower, f_upper)
     for b in range(nb):
         g = rows[b]
         for j in range(j_n):
-            if not _fire(
-                b, g, j, tracking, tracking_layout, values, layout, atom_input, rule_atoms, mu, f_lower, f_upper
-            ):
+            if not _fire(b, g, j, law, firing):
                 return 1 + g * j_n + j
             x0, x1 = values[layout[E_N] + b * j_n + j], values[layout[E_DOT_N] + b * j_n + j]
             for i in range(m_n):
@@ -338,9 +301,12 @@ def fuzzy_reduced_tick(t: float, q, mode: int, tracking, tracking_layout, values
 
 
 @_jit
-def _adapt(b: int, j_n: int, two_m: int, x_big, r, seen, xtr, work, dt: float, values, layout) -> None:
-    """Row b's Θ from its X (J, 2M) and r (J) by its law and robust modifications (fuzzy_pd, robust);
-    ``seen``, ``xtr`` and ``work`` (3, 2M) are scratch."""
+def _adapt(b: int, law: Law, adaptation: Adaptation) -> None:
+    """Row b's Θ from its X (J, 2M) and r (J) by its law and robust modifications (fuzzy_pd, robust),
+    over one control period; ``adaptation``'s ``seen``, ``xtr`` and ``work`` are scratch."""
+    tracking, values, layout = law.tracking, law.values, law.layout
+    x_big, r, seen, xtr, work = adaptation
+    j_n, two_m, dt = layout[N_JOINTS], 2 * layout[N_RULES], tracking[PERIOD]
     robust, folded = layout[ROBUST] != 0, layout[FOLDED] != 0
     for j in range(j_n):
         seen[j] = _dead_zoned(r[j], values[layout[DEAD_ZONE] + b * j_n + j]) if robust else r[j]

@@ -23,8 +23,10 @@ from mrrsim.fuzzy import closed_form, type_reduction, wu_mendel
 from mrrsim.fuzzy.membership import FloatArray
 from mrrsim.registry import Registry
 
-T1, TSK1, TSK4, TSK5, KM, EKM, EIASC, WU_MENDEL = range(8)
-"""The compiled kernels' engine codes (:mod:`mrrsim.fuzzy.kernels`)."""
+ENGINE_CODES = {name: code for code, name in enumerate(("T1", "TSK1", "TSK4", "TSK5", "KM", "EKM", "EIASC", "WU_MENDEL"))}
+"""The compiled kernels' engine codes by name (:mod:`mrrsim.fuzzy.kernels`; the C export's
+``ENGINE_<name>``), declared once."""
+T1, TSK1, TSK4, TSK5, KM, EKM, EIASC, WU_MENDEL = ENGINE_CODES.values()
 
 
 def _mn(params: Mapping[str, FloatArray]) -> tuple[FloatArray, FloatArray]:

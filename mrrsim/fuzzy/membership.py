@@ -34,6 +34,8 @@ class MembershipFunction:
     _fields: ClassVar[tuple[str, ...]] = ()
     #: The class's code in the compiled membership (:func:`mrrsim.fuzzy.kernels.membership`).
     kernel_code: ClassVar[int]
+    #: Its name there: numba's constant in :mod:`mrrsim.fuzzy.kernels` and the C export's ``MF_<name>``.
+    kernel_name: ClassVar[str]
     #: The attributes that kernel reads, in its order (the fields unless a class says otherwise).
     _kernel_fields: ClassVar[tuple[str, ...] | None] = None
 
@@ -161,6 +163,7 @@ class Gaussian(_GaussianProfile):
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("mean", "sigma", "height")
     kernel_code: ClassVar[int] = 1
+    kernel_name: ClassVar[str] = "GAUSSIAN"
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -199,6 +202,7 @@ class Trapezoidal(MembershipFunction):
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d", "height")
     kernel_code: ClassVar[int] = 0
+    kernel_name: ClassVar[str] = "TRAPEZOID"
     _kernel_fields: ClassVar[tuple[str, ...]] = ("_inv_rise", "_rise_offset", "_inv_fall", "_fall_offset", "height")
 
     def __post_init__(self) -> None:
@@ -332,6 +336,7 @@ class SectorWeight(MembershipFunction):
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("inner", "outer", "corner", "low", "high", "shift", "complement", "height")
     kernel_code: ClassVar[int] = 6
+    kernel_name: ClassVar[str] = "SECTOR"
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -413,6 +418,7 @@ class VShape(MembershipFunction):
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("center", "half_width", "height")
     kernel_code: ClassVar[int] = 5
+    kernel_name: ClassVar[str] = "V_SHAPE"
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -467,6 +473,7 @@ class GeneralizedBell(MembershipFunction):
     height: ArrayLike = 1.0
     _fields: ClassVar[tuple[str, ...]] = ("a", "b", "c", "height")
     kernel_code: ClassVar[int] = 4
+    kernel_name: ClassVar[str] = "BELL"
 
     def __post_init__(self) -> None:
         self._init_arrays()
@@ -556,6 +563,7 @@ class GaussianPlateau(_UncertainMeanBound):
     """
 
     kernel_code: ClassVar[int] = 2
+    kernel_name: ClassVar[str] = "PLATEAU"
 
     def _signed_distance(self, x: FloatArray) -> FloatArray:
         return np.minimum(x - self.left_mean, 0.0) + np.maximum(x - self.right_mean, 0.0)
@@ -582,7 +590,23 @@ class GaussianFarthestMean(_UncertainMeanBound):
     """
 
     kernel_code: ClassVar[int] = 3
+    kernel_name: ClassVar[str] = "FARTHEST"
 
     def _signed_distance(self, x: FloatArray) -> FloatArray:
         midpoint = 0.5 * (self.left_mean + self.right_mean)
         return np.where(x < midpoint, x - self.right_mean, x - self.left_mean)
+
+
+def kernel_codes() -> dict[str, int]:
+    """Every membership class's kernel code by its kernel name (``{"TRAPEZOID": 0, …}``): what the
+    numba kernels branch on and the C export defines as ``MF_<name>``; each class keeps its own."""
+    classes, todo = [], [MembershipFunction]
+    while todo:
+        cls = todo.pop()
+        todo += cls.__subclasses__()
+        classes += [cls] if "kernel_code" in vars(cls) else []
+    found = {cls.kernel_name: cls.kernel_code for cls in classes}
+    if len(found) != len(classes) or len(set(found.values())) != len(found):
+        raise ValueError(f"two membership classes share a kernel name or code: {found}")
+    return dict(sorted(found.items(), key=lambda item: item[1]))
+
