@@ -1,9 +1,14 @@
 """The one registry type every extension point uses: name → entry, with a duplicate-name error, a
 listing for error messages, and every registry of the house listed for the contract tests.
 
-A controller type, inference engine, t-norm, recording sink, robot module and stability case are
-each one entry of a :class:`Registry`, registered by one line in the module that defines it: mrrsim's
-own, or a plugin's (:mod:`mrrsim.plugins`), through the same call.
+Every extension point is a :class:`Registry`, and :data:`REGISTRIES` holds each one made, by what
+it holds: an inference engine and a t-norm (:mod:`mrrsim.fuzzy`), a controller type and a rate
+estimator (:mod:`mrrsim.control`), a robot module (:mod:`mrrsim.robot`), a config kind
+(:mod:`mrrsim.config.kinds`), a stability case and a certificate family (:mod:`mrrsim.stability`),
+a recording sink (:mod:`mrrsim.record`) and a tuning sampler (:mod:`mrrsim.tune.samplers`). Each
+entry is registered by one line in the module that defines it: mrrsim's own, or a plugin's
+(:mod:`mrrsim.plugins`), through the same call. The contract tests hold this list to
+:data:`REGISTRIES`.
 """
 
 from __future__ import annotations

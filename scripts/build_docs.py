@@ -11,7 +11,7 @@ from pathlib import Path
 
 from mrrsim.analysis.errata import errata_markdown
 from mrrsim.config import load_experiment
-from mrrsim.config.reference import reference_markdown
+from mrrsim.config.reference_page import reference_markdown
 from mrrsim.experiment.recording import layout_json
 from mrrsim.experiment.suite import plan
 from mrrsim.resources import configs_dir

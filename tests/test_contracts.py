@@ -367,6 +367,10 @@ def test_every_registry_is_one_registry_type_with_its_contract_test():
     from mrrsim.registry import REGISTRIES, Registry
 
     assert set(REGISTRIES) == set(CONTRACTS)
+    import mrrsim.registry
+
+    unnamed = [what for what in REGISTRIES if what not in " ".join(mrrsim.registry.__doc__.split())]
+    assert not unnamed, f"mrrsim/registry.py's docstring does not name the registries {unnamed}"
     sources = "\n".join(p.read_text() for p in Path(__file__).resolve().parent.rglob("test_*.py"))
     for what, test in CONTRACTS.items():
         assert f"def {test}(" in sources, f"the {what} registry's contract test {test} is missing"

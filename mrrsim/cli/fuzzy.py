@@ -103,9 +103,9 @@ class ExportFis(Command):
 
     def run(self, args):
         from mrrsim.config import load_experiment
-        from mrrsim.experiment.rule_export import export_controller, slug
+        from mrrsim.experiment.rule_export import export_controller, file_stem
 
         config = load_experiment(args.config, args.set, args.plugin)
-        path = export_controller(config, args.controller, args.out or f"{slug(args.controller)}.fis")
+        path = export_controller(config, args.controller, args.out or f"{file_stem(args.controller)}.fis")
         print(f"wrote {path}")
         return 0

@@ -14,8 +14,11 @@ from mrrsim.config import ExperimentConfig
 from mrrsim.fuzzy.io import write_system
 
 
-def slug(label: str) -> str:
-    """A controller's name as a file name's part."""
+def file_stem(label: str) -> str:
+    """A controller's name as the stem of a file given to the user (``best-IT2-fixed-tuned.fis``,
+    ``mrrsim export-fis``'s default): its case and dots kept, runs of other characters one ``-``,
+    as the user reads and types it. mrrsim's own recordings and figures are named by
+    :func:`mrrsim.record.slug` (lower case, ``_``), which a viewer's entity paths share."""
     return re.sub(r"[^A-Za-z0-9_.-]+", "-", label).strip("-")
 
 

@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mrrsim.config.sweep import PlotSpec  # noqa: E402
+from mrrsim.record.results import slug  # noqa: E402
 from mrrsim.sweep.table import joint_count  # noqa: E402
 
 LABELS = {
@@ -22,10 +23,6 @@ LABELS = {
     "rms_torque_nm": "RMS torque (N·m)",
     "max_abs_error_deg": "max |e| (deg)",
 }
-
-
-def slug(text: str) -> str:
-    return "".join(c if c.isalnum() else "_" for c in str(text)).strip("_")
 
 
 def _numeric(values: list[Any]) -> bool:

@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, validate
 from mrrsim.config.tune import Condition, Conditions, SamplerConfig, TuneConfig, TunedController
-from mrrsim.experiment.rule_export import slug
+from mrrsim.experiment.rule_export import file_stem
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
 from mrrsim.sweep.execute import execute, robot_model
@@ -140,7 +140,7 @@ class Setup:
         for label, entry in best.items():
             seed = self.base.get("seed", 0)
             document = experiment_document(self.base, Condition(name="best"), seed, [entry], label, worlds[label])
-            out[f"best-{slug(label)}.yaml"] = dict(document, name=f"{self.tune.name}-{slug(label)}")
+            out[f"best-{file_stem(label)}.yaml"] = dict(document, name=f"{self.tune.name}-{file_stem(label)}")
         return out
 
     def held_out_points(self, best: dict[str, dict[str, Any]]) -> list[Point]:

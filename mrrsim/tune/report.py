@@ -12,7 +12,7 @@ import yaml
 
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
 from mrrsim.config import load_experiment
-from mrrsim.experiment.rule_export import export_controller, slug
+from mrrsim.experiment.rule_export import export_controller, file_stem
 from mrrsim.sweep.table import mean_interval, rows
 
 LEVEL = 0.95
@@ -52,7 +52,7 @@ def export_rule_bases(best: Path, labels: list[str], directory: Path) -> tuple[l
     for cfg in config.controllers:
         if cfg.name not in labels or not hasattr(cfg, "sugeno_system"):
             continue
-        path = directory / f"best-{slug(cfg.name)}.fis"
+        path = directory / f"best-{file_stem(cfg.name)}.fis"
         try:
             written.append(export_controller(config, cfg.name, path))
             theta = " (its Θ₀, the consequents before adaptation)" if cfg.adapts else ""
@@ -135,7 +135,7 @@ def write_figures(summaries: list[StudySummary], spaces: dict[str, list[Any]], d
     import matplotlib
 
     matplotlib.use("Agg")  # files only
-    from mrrsim.sweep.plots import slug
+    from mrrsim.record.results import slug
 
     paths = [_convergence(summaries, directory / "convergence.png")]
     for s in summaries:

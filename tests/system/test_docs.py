@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from mrrsim.analysis.errata import errata_markdown
-from mrrsim.config.reference import reference_markdown
+from mrrsim.config.reference_page import reference_markdown
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
