@@ -55,7 +55,8 @@ def _check_sampler(config: SamplerConfig) -> None:
 class Setup:
     """A tuning config resolved against its base experiment (``directory`` holds the tuning
     file): the search spaces, the training and held-out runs, every start validated on every
-    training run, so that a bad key or condition fails before anything runs."""
+    training run and every held-out condition, so that a bad key or condition fails before
+    anything runs."""
 
     def __init__(self, tune: TuneConfig, directory: Path) -> None:
         self.tune = tune
@@ -90,6 +91,8 @@ class Setup:
         for space in self.spaces:
             for c, s in self.training:
                 self.training_point(space.candidate(space.start), c, s, -1, world=space.world(space.start))
+        if self.held_out:  # every held-out condition built now, at the starts: a bad key fails before any run
+            self.held_out_points({space.tuned.tuned_name: space.candidate(space.start) for space in self.spaces})
 
     def fingerprint(self, tuned: TunedController) -> str:
         """What one controller's study searched: the tuning config (less what a resume may change and

@@ -264,16 +264,26 @@ def test_a_bad_search_space_is_an_error_naming_the_key(tmp_path, change, message
         ),
         (lambda t: t["sampler"].update(population=3), "CMA-ES needs a population of at least 4"),
         (lambda t: t.update(held_out=TRAINING), "condition noisy with seed 1 is a training condition"),
+        (  # a held-out condition's typo, found before the study runs (it was found after every evaluation)
+            lambda t: t.update(held_out={"seeds": [7], "conditions": [{"name": "typo", "set": {"sensor.noise_stdd_deg": 0.02}}]}),
+            r"held-out condition typo, seed 7: sensor.noise_stdd_deg: unknown key \(did you mean 'noise_std_deg'\?\)",
+        ),
+        (
+            lambda t: t.update(held_out={"seeds": [7], "conditions": [{"name": "map", "set": {"sensor.noise_std_deg": {"a": 1}}}]}),
+            "held-out condition map, seed 7: sensor.noise_std_deg",
+        ),
         (lambda t: t["training"]["conditions"][0]["set"].update({"tuning.kp": 3}), "sets the world, not the"),
         (lambda t: t.update(effort={"ratio": 1.0, "absolute_nm": 3}), "exactly one of ratio, absolute_nm"),
         (lambda t: t.update(budget=1), "budget"),
     ],
 )
 def test_a_bad_tuning_config_is_an_error_naming_what_is_wrong(tmp_path, edit, message):
+    """Each before anything runs or is written (validate builds the same Setup)."""
     tune = copy.deepcopy(_two_controllers(budget=4))
     edit(tune)
     with pytest.raises(ConfigError, match=message):
         run_tune(_write(tmp_path, tune), out=tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()
 
 
 def test_a_changed_search_is_refused_on_resume(tmp_path):
