@@ -428,8 +428,8 @@ def write_centre(
         if key.split(".")[0] != "robots":
             set_key(document, key, value)
     document["tuning"] = {**document.get("tuning", {}), **plant.gains}
-    for key, value in (tuned or {}).items():
-        set_key(document, key, float(value))
+    for key, value in (tuned or {}).items():  # the protocol's settings, mapped by its space
+        set_key(document, key, value)
     document.update(name=f"paper_{config.name}", robots=names)
     path = directory / f"paper_{config.name}.yaml"
     header = f"# {source.name} on {where}" + (f"; {', '.join(sorted(tuned))} tuned by the protocol" if tuned else "") + "\n"

@@ -36,7 +36,8 @@ class PlantResult:
 
     plant: Plant
     name: str
-    tuned: dict[str, float] | None
+    tuned: dict[str, Any] | None
+    """The protocol's keys and values as its space maps the best candidate (listed, whole, coupled)."""
     mse: dict[str, dict[str, list[float]]] | None
     """robot → controller → MSE per joint; None if the comparison run failed."""
 
@@ -91,12 +92,12 @@ def run_protocol(
     tuned, points = [], []
     for (setup, [study]), name in zip(groups, names):
         best = study.best()
-        values = None if best is None else dict(best.params)
+        values = None if best is None else study.space.settings(best.params)  # not the optimiser's raw numbers
         tuned.append(values)
         if values is not None:
             document = dict(setup.base)
             for key, value in values.items():
-                set_key(document, key, float(value))
+                set_key(document, key, value)
             points.append(point(document, {"phase": "protocol", "plant": name}, f"protocol {name}"))
     records = iter(evaluations.run(points))
     results = []

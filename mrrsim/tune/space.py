@@ -55,6 +55,12 @@ class Space:
         """The experiment keys and values that ``params`` set (the plant, loop or sensor)."""
         return self._settings(params, "experiment")
 
+    def settings(self, params: dict[str, float]) -> dict[str, Any]:
+        """Every key and value that ``params`` (the optimiser's, by parameter key) set, of either
+        scope, through the space's mapping: a listed value for its index, a whole number rounded, a
+        coupled key set from its parameter."""
+        return {**self._settings(params, "controller"), **self._settings(params, "experiment")}
+
 
 def _number(value: float, parameter: Parameter) -> float | int:
     """A sampled value as the key takes it: a whole number, a listed value (sampled as its index), or a float."""
