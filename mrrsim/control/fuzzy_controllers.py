@@ -123,7 +123,7 @@ class ConsequentsConfig(Strict):
 class FuzzyController(ControllerConfig):
     """What the fixed and varying fuzzy-PD controllers share: sets, engine, consequents."""
 
-    sets: Literal["it2", "t1"] = Field(description="IT2 or T1 sets (Fig. 4.1)")
+    sets: Literal["it2", "t1"] = Field(description="IT2 or T1 sets (Fig. 4.1); with a rules_file, the file's type by default")
     engine: str = Field(
         "tsk5",
         description="inference engine of mrrsim.fuzzy.ENGINES (tsk5 = (4.7)); a varying controller needs one linear "
@@ -147,8 +147,8 @@ class FuzzyController(ControllerConfig):
         None,
         description="a MATLAB .fis or IEEE 1855 FML (.xml, .fml) file whose rule base this controller runs instead of "
         "Tables 4.1-4.2 (relative to the config; read into rules_text at load): two inputs on Range [-1 1], e_n and "
-        "ė_n, any sets and number of rules, outputs linear in them without a constant (4.1); sets must say its type; "
-        "engine defaults to its own (t1, or its type reduction)",
+        "ė_n, any sets and number of rules, outputs linear in them without a constant (4.1); sets and engine default to the file's own (t1 for a "
+        "type-1 file; it2 and its type reduction for an interval type-2 one)",
     )
     rules_inputs: tuple[str, str] | None = Field(
         None, description="the rules_file inputs that are e_n and ė_n, by name (default: its first and second)"
@@ -158,10 +158,13 @@ class FuzzyController(ControllerConfig):
     @model_validator(mode="before")
     @classmethod
     def _file_engine(cls, data: Any) -> Any:
-        """With a rules_file and no engine, the file's own engine."""
-        if isinstance(data, dict) and data.get("rules_file") is not None and "engine" not in data:
-            return {**data, "engine": _rules_system(data.get("rules_file"), data.get("rules_text"), None).engine}
-        return data
+        """With a rules_file, what the file says and the entry does not: its engine, and its sets
+        (t1 for a type-1 file, it2 for an interval type-2 one)."""
+        if not isinstance(data, dict) or data.get("rules_file") is None or {"engine", "sets"} <= data.keys():
+            return data
+        system = _rules_system(data.get("rules_file"), data.get("rules_text"), None)
+        own = {"engine": system.engine, "sets": "t1" if system.type_reduction is None else "it2"}
+        return {**own, **data}
 
     @field_validator("engine")
     @classmethod
@@ -206,7 +209,14 @@ class FuzzyController(ControllerConfig):
 
     def _check_rules_file(self) -> None:
         """What the fuzzy-PD law needs of a file's system: e_n and ė_n on [-1, 1], outputs aⁱ₁e_n + aⁱ₂ė_n."""
-        given = {"membership", "consequents"} & self.model_fields_set
+        # what the user wrote: a field set to other than its default (a dump of the entry, as tuning
+        # and best.yaml write it, sets every field, at its default)
+        given = {
+            name
+            for name in ("membership", "consequents")
+            if name in self.model_fields_set
+            and getattr(self, name) != type(self).model_fields[name].get_default(call_default_factory=True)
+        }
         if given:
             raise ValueError(f"rules_file gives the sets and consequents; drop {sorted(given)}")
         system = self.rules_system()

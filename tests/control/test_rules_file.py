@@ -172,3 +172,26 @@ def test_varying_controllers_of_different_rule_counts_run_side_by_side(tmp_path,
     theta0 = read_fis(RULES_FILE).rule_base().consequents.coefficients[:, 1:].T.ravel()
     drift = runs["file"].intervals.theta_drift  # max |Θ − Θ₀| per interval, on the run's own 12 entries
     assert np.all(np.isfinite(drift)) and drift.max() == np.abs(narrow[..., :12] - theta0).max()
+
+
+def test_a_rules_file_controller_needs_only_the_file_its_sets_and_engine_are_the_file_s(tmp_path):
+    """No sets: (or engine:) in the entry: an IT2 file gives it2 and its type reduction, a type-1
+    file (the same base made T1, as test_an_fml_rule_base_runs_too does) t1; a written sets: that
+    contradicts the file is still refused; a dumped entry (every field at its default, as tuning and
+    best.yaml write it) validates again."""
+    (tmp_path / "rules.fis").write_text(RULES_FILE.read_text())
+    text = RULES_FILE.read_text().replace("TypeReductionMethod='karnikmendel'\n", "")
+    text = re.sub(r"\],\[[^\]]*\]", "]", text).replace("'gbellmf',[0.8 2 1]", "'gaussmf',[0.6 1]")
+    (tmp_path / "t1.fis").write_text(text)
+    config = load_experiment(
+        _config(tmp_path, {"name": "it2", "type": "fuzzy_fixed", "rules_file": "rules.fis"},
+                {"name": "t1", "type": "fuzzy_fixed", "rules_file": "t1.fis"})  # fmt: skip
+    )
+    entries = {c.name: c for c in config.controllers}
+    assert (entries["it2"].sets, entries["it2"].engine) == ("it2", "km")
+    assert (entries["t1"].sets, entries["t1"].engine) == ("t1", "t1")
+    dumped = entries["it2"].model_dump(mode="json", by_alias=True, exclude_none=True)
+    assert "consequents" in dumped  # the default, which the user did not write
+    load_experiment(_config(tmp_path, {**dumped, "name": "again"}))
+    with pytest.raises(ConfigError, match=r"drop \['consequents'\]"):  # one the user did write
+        load_experiment(_config(tmp_path, {**dumped, "name": "mine", "consequents": {"a1": [1.0] * 9, "a2": [1.0] * 9}}))
