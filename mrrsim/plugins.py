@@ -83,6 +83,11 @@ def load_plugin(name: str) -> ModuleType:
             module = importlib.import_module(name)
     except PluginError as err:
         raise PluginError(f"plugin {name!r} cannot be imported: {err}") from None
+    except ModuleNotFoundError as err:
+        hint = ""
+        if err.name == name and Path(f"{name}.py").is_file():  # a file in the working directory, named as a module
+            hint = f"; {name}.py is a file here: give it as --plugin {name}.py (or plugins: [{name}.py])"
+        raise PluginError(f"plugin {name!r} cannot be imported: {_one_line(err)}{hint}") from err
     except Exception as err:  # the plugin's own code failed: say what, in one line
         raise PluginError(f"plugin {name!r} cannot be imported: {_one_line(err)}") from err
     if name not in PLUGINS:

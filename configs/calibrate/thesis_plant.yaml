@@ -1,6 +1,6 @@
 # Every plant consistent with the thesis's PD column (issue 33): the plants, and the mappings of the
-# thesis's PD gains, on which our PD reproduces the four PD cells of Tables 4.3/4.4 within 5 %,
-# then the thesis's own protocol (Sec. 4.4.1) on a spread of them.
+# thesis's PD gains, on which our PD reproduces the four PD cells of Tables 4.3/4.4 within ±10 % (the
+# tolerance below, and why not 5 %), then the thesis's own protocol (Sec. 4.4.1) on a spread of them.
 #
 # The world is the thesis's: 60 s, no noise, the (4.51) sine (90 deg, 0.05 Hz), 6.8 kg, both
 # configurations; the rate estimate the plain difference (pinned here). Everything else about the

@@ -41,5 +41,11 @@ class ExportC(Command):
             log = read_log(Path(args.inputs), robot_joints(config, args.robot))
             files.append(write_inputs(log.t, log.q, Path(args.out) / "inputs.csv"))
         print(f"wrote {args.out}: " + ", ".join(p.name for p in files))
-        print(f"build and run the harness: make -C {args.out} harness && {args.out}/harness < {args.out}/inputs.csv")
+        if args.inputs:
+            print(f"build and run the harness: make -C {args.out} harness && {args.out}/harness < {args.out}/inputs.csv")
+        else:  # no inputs.csv was written: say what the harness reads and how to make it
+            print(
+                f"build the harness: make -C {args.out} harness; it reads a line t,q_1,…,q_J per tick on stdin (t in s, q in rad) "
+                f"(--inputs RECORDING writes them from a run's .mcap or .parquet as {args.out}/inputs.csv)"
+            )
         return 0

@@ -34,8 +34,13 @@ print(json.dumps(out))
 
 
 def test_every_help_text_is_the_one_before_the_split():
+    """Every command's --help, byte for byte, in a fresh interpreter. The golden file was written by
+    Python 3.11's argparse, which CI and the README's machine run; another minor version formats
+    help otherwise (3.13 wraps and joins metavars differently), so the test is 3.11's."""
+    if sys.version_info[:2] != (3, 11):
+        pytest.skip(f"the help texts were written by Python 3.11's argparse; this is {sys.version.split()[0]}")
     env = {**os.environ, "COLUMNS": "100"}
-    done = subprocess.run([sys.executable, "-c", _DUMP], capture_output=True, text=True, env=env, check=True)
+    done = subprocess.run([sys.executable, "-P", "-c", _DUMP], capture_output=True, text=True, env=env, check=True)
     now, before = json.loads(done.stdout), json.loads(GOLDEN.read_text())
     assert list(now) == list(before)  # the same commands, in the same order
     for name, text in before.items():
@@ -81,3 +86,16 @@ def test_a_failure_is_one_line_and_its_code(tmp_path, capsys):
     assert capsys.readouterr().err == "mrrsim sweep: give --workers or --scheduler, not both\n"
     assert main(["recover", str(tmp_path / "nothing")]) == 2
     assert capsys.readouterr().err == f"mrrsim recover: {tmp_path / 'nothing'} is not a directory\n"
+
+
+def test_export_c_without_inputs_names_no_file_it_did_not_write(tmp_path, capsys):
+    """Without --inputs no inputs.csv is written, and the printed line says what the harness reads
+    and how to make that file, instead of feeding it the missing file."""
+    from mrrsim.resources import configs_dir
+
+    out = tmp_path / "c"
+    args = ["export-c", str(configs_dir() / "paper.yaml"), "--controller", "IT2 varying", "--robot", "parallel"]
+    assert main([*args, "--out", str(out), "--set", "sensor.rate={kind: lowpass, cutoff_hz: 10.0}"]) == 0
+    printed = capsys.readouterr().out
+    assert not (out / "inputs.csv").exists()
+    assert "inputs.csv" not in printed.replace(f"as {out}/inputs.csv", "") and "--inputs RECORDING" in printed

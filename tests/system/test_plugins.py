@@ -293,3 +293,17 @@ def test_an_engine_or_tnorm_without_a_compiled_kernel_is_refused():
     with pytest.raises(ValueError, match=r"t-norm 'lukasiewicz' has no branch in the compiled firing"):
         TNORMS.register("lukasiewicz", np.maximum)
     assert "mine" not in ENGINES and "lukasiewicz" not in TNORMS
+
+
+def test_a_plugin_file_named_as_a_module_is_answered_with_how_to_name_it(tmp_path, monkeypatch):
+    """--plugin pid_plugin with pid_plugin.py in the working directory: the message says to give
+    the file as pid_plugin.py."""
+    from mrrsim.plugins import PluginError, load_plugin
+
+    (tmp_path / "pid_plugin_here.py").write_text("X = 1\n")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(PluginError, match=r"pid_plugin_here.py is a file here: give it as --plugin pid_plugin_here.py"):
+        load_plugin("pid_plugin_here")
+    with pytest.raises(PluginError) as elsewhere:
+        load_plugin("no_such_plugin_anywhere")
+    assert "is a file here" not in str(elsewhere.value)

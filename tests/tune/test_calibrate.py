@@ -17,6 +17,7 @@ from mrrsim.cli import main
 from mrrsim.config import ConfigError, ExperimentConfig, load_experiment, validate
 from mrrsim.config.tune import Objective, Parameter
 from mrrsim.experiment import run_suite
+from mrrsim.resources import configs_dir
 from mrrsim.tune.calibrate import inside, localised_box, regions, run_calibrate, spread, touching
 from mrrsim.tune.plants import Plant, accepted, ratios_of
 from mrrsim.tune.calibration_report import ORDERINGS, ordering_shares
@@ -266,3 +267,16 @@ def test_a_calibration_config_needs_targets_and_one_controller(tmp_path):
     with pytest.raises(ConfigError, match="a calibration tunes variants of one controller"):
         run_calibrate(path, out=tmp_path / "out", progress=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_a_shipped_calibration_s_header_states_its_own_tolerance():
+    """The header's "within ±N %" is the file's tolerance (it once said 5 % over tolerance: 0.10)."""
+    import re
+
+    for path in sorted((configs_dir() / "calibrate").glob("*.yaml")):
+        data = yaml.safe_load(path.read_text())
+        if "tolerance" not in data:
+            continue
+        header = "".join(line for line in path.read_text().splitlines(keepends=True)[:5] if line.startswith("#"))
+        stated = [float(v) for v in re.findall(r"within ±?(\d+(?:\.\d+)?) %", header)]
+        assert stated and all(v / 100 == data["tolerance"] for v in stated), (path.name, stated, data["tolerance"])
