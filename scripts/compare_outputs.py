@@ -41,13 +41,30 @@ import numpy as np
 #: (results.json's provenance, the MCAP files' ``versions`` record).
 METADATA = {"git_commit", "utc"}
 
-_RUN = "import sys; sys.path.insert(0, sys.argv[1]); from mrrsim.cli import main; sys.exit(main(sys.argv[2:]))"
+#: mrrsim run from a tree's sources: the tree first on sys.path, and on mrrsim's own path too, so that
+#: the packages the install maps (mrrsim.configs, mrrsim.models: the tree's configs/ and models/) are
+#: the tree's. Without a tree, the installed mrrsim.
+_RUN = """import sys
+tree = sys.argv[1]
+if tree:
+    sys.path.insert(0, tree)
+    import mrrsim
+    mrrsim.__path__.append(tree)
+from mrrsim.cli import main
+sys.exit(main(sys.argv[2:]))"""
 
 
-def run_tree(tree: Path, config: str, overrides: list[str], logs: Path) -> Path:
-    """Run the experiment with the tree's own mrrsim; its run directory."""
+def run_tree(tree: Path | None, config: str, overrides: list[str], logs: Path) -> Path:
+    """Run the experiment with the tree's own mrrsim (None: the installed one, on its shipped
+    config of that name); its run directory."""
     sets = [a for kv in ["record.sinks=[mcap,parquet,rerun]", *overrides] for a in ("--set", kv)]
-    command = [sys.executable, "-c", _RUN, str(tree), "run", str(tree / config), "--logs", str(logs)]
+    if tree is None:
+        from mrrsim.resources import configs_dir
+
+        path = configs_dir() / Path(config).relative_to("configs")
+    else:
+        path = tree / config
+    command = [sys.executable, "-P", "-c", _RUN, "" if tree is None else str(tree), "run", str(path), "--logs", str(logs)]
     done = subprocess.run([*command, "--quiet", "--no-figures", *sets], capture_output=True, text=True, cwd=logs.parent)
     if done.returncode != 0:
         raise SystemExit(f"{tree}: mrrsim run failed ({done.returncode}):\n{done.stderr[-3000:]}")

@@ -58,7 +58,8 @@ def bare_path(folder: Path) -> str:
 def run_files(tmp_path: Path, files: list[str], env: dict[str, str]) -> dict[str, tuple[str, str]]:
     """Run test files in a pytest subprocess: each test's outcome (passed, skipped, failed) and message."""
     report = tmp_path / "report.xml"
-    command = [sys.executable, "-m", "pytest", *files, "-n", "0", "-q", "-p", "no:cacheprovider"]
+    # -P: not the checkout's sources ahead of the installed mrrsim (python -m puts the cwd first)
+    command = [sys.executable, "-P", "-m", "pytest", *files, "-n", "0", "-q", "-p", "no:cacheprovider"]
     done = subprocess.run(command + [f"--junitxml={report}"], cwd=ROOT, env=env, capture_output=True, text=True)
     assert report.is_file(), done.stdout[-3000:] + done.stderr[-3000:]
     outcomes = {}
