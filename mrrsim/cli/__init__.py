@@ -9,6 +9,7 @@ class in :data:`COMMANDS` where ``mrrsim --help`` should list it.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Sequence
 
@@ -80,6 +81,25 @@ def _entry_points() -> None:
             warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
+@contextlib.contextmanager
+def _warnings_as_lines():
+    """mrrsim's own warnings (a category defined in mrrsim) shown as ``warning: text`` lines, each
+    once; any other as Python shows it."""
+    import warnings
+
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if category.__module__.startswith("mrrsim."):
+            warn(str(message))
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``mrrsim ARGV``; its exit code. A command's failure (:mod:`mrrsim.cli.errors`) is one
     line on stderr and its exit code.
@@ -97,7 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     unit: Command = args.unit
     try:
-        return unit.run(args)
+        with _warnings_as_lines():
+            return unit.run(args)
     except BaseException as err:
         failure = failure_for(err, unit.failures)
         if failure is None:

@@ -2,7 +2,7 @@
 the ``robot:`` key of a larger config; the standard robots ship in ``configs/robots/``.
 
 An entry of an experiment's ``robots:`` is a standard name, a path, or an inline description. A
-string with a ``/`` or a ``.yaml``, ``.yml``, ``.xml`` or ``.urdf`` suffix is a path, relative to
+string with a ``/`` or a ``.yaml``, ``.yml``, ``.xml``, ``.urdf`` or ``.xacro`` suffix is a path, relative to
 the config that names it; anything else is a standard name. :func:`read_robot_files` reads every
 such file into the config document as it is loaded, so that whatever runs the config later (a Dask
 worker, a resumed sweep, the run's saved ``config.yaml``) sees the same robot.
@@ -23,7 +23,7 @@ from mrrsim.robot import ROBOT, FileRobot, Robot, RobotBuildError, RobotDescript
 from mrrsim.robot.file_robot import checked_document, read_robot_file
 
 STANDARD_ROBOTS = ("parallel", "perpendicular")
-PATH_SUFFIXES = (".yaml", ".yml", ".xml", ".urdf")
+PATH_SUFFIXES = (".yaml", ".yml", ".xml", ".urdf", ".xacro")
 
 
 @functools.cache
@@ -36,7 +36,7 @@ def _standard_name(name: str) -> str:
     if name not in standard_names():
         raise ValueError(
             f"unknown standard robot {name!r}{did_you_mean(name, standard_names())}; expected one of "
-            f"{standard_names()}, or a path (with a / or a .yaml, .xml or .urdf suffix)"
+            f"{standard_names()}, or a path (with a / or a .yaml, .xml, .urdf or .xacro suffix)"
         )
     return name
 
@@ -63,7 +63,7 @@ def robot_document(entry: Any, directory: Path) -> Any:
     returned as is."""
     if isinstance(entry, str) and is_path(entry):
         path = (directory / entry).resolve()
-        if path.suffix.lower() in (".xml", ".urdf"):
+        if path.suffix.lower() in (".xml", ".urdf", ".xacro"):
             return checked_document(read_robot_file(path))
         data = read_yaml(path)
         if isinstance(data, dict) and isinstance(data.get("robot"), dict):
@@ -72,6 +72,8 @@ def robot_document(entry: Any, directory: Path) -> Any:
     if isinstance(entry, dict) and isinstance(entry.get("file"), str):
         if "xml" not in entry:
             entry = {**entry, **read_robot_file((directory / entry["file"]).resolve(), entry.get("name"))}
+            if isinstance(entry.get("package_paths"), dict):  # relative to the robot YAML, as file: is
+                entry["package_paths"] = {k: str((directory / str(v)).resolve()) for k, v in entry["package_paths"].items()}
         return checked_document(entry)
     return entry
 

@@ -4,10 +4,17 @@ The file's text is part of the description (``xml``), read once when the config 
 that every process that builds the robot (Dask workers, a resumed sweep, the run's saved
 ``config.yaml``) builds the same one. ``joints`` lists the controlled joints in control order,
 each with the drive the file may lack (:class:`~mrrsim.robot.drive.DriveParams`: a URDF has no
-actuators and no rotor inertia); left out, it is every joint the file drives, in the order of
-its actuators. Every other joint is ``held`` (removed, so its child body is welded at
-the joint's reference position) or left ``passive`` (free, with the file's damping and friction).
-``payload`` names the body that ``payload_changes`` and ``payload.mass`` act on.
+actuators and no rotor inertia). Left out, it is every joint the file drives, in the order of its
+actuators, or, where the file has no actuators (a URDF never has), every hinge and slide joint
+(URDF revolute, continuous, prismatic) in file order. Every other joint is ``held`` (removed, so
+its child body is welded at the joint's reference position) or left ``passive`` (free, with the
+file's damping and friction). ``payload`` names the body that ``payload_changes`` and
+``payload.mass`` act on.
+
+A joint's torque limit (N·m, joint side) is ``joints.<i>.torque_limit`` where given, else the
+file's (:func:`file_torque_limit`): the joint's ``actuatorfrcrange`` (what MuJoCo reads a URDF's
+``<limit effort>`` into), else its actuator's ``forcerange`` times the gear, else a plain motor's
+``ctrlrange`` times the gear. Meshes are found as :mod:`mrrsim.robot.meshes` says.
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from mrrsim.robot.assembly import RobotBuildError
 from mrrsim.robot.drive import DriveParams, apply_drive
+from mrrsim.robot.meshes import resolve_meshes
 from mrrsim.robot.metadata import read_metadata, write_metadata
 
 _NAME = r"^[A-Za-z][A-Za-z0-9_]*$"
@@ -56,23 +64,56 @@ class FileRobot(BaseModel):
     format: Literal["mjcf", "urdf"] = Field(description="the file's format, from its suffix")
     xml: str = Field(repr=False, description="the file's text, read at load")
     joints: list[FileJoint] = Field(
-        min_length=1, description="controlled joints in order (omitted: every joint the file actuates, in its order)"
+        min_length=1,
+        description="controlled joints in order (omitted: every joint the file actuates, in its order; with no "
+        "actuators in the file, every hinge and slide joint, in file order)",
     )
     other_joints: Literal["held", "passive"] = Field("held", description="joints not listed: held fixed, or passive")
     payload: PayloadBody | None = Field(None, description="the payload's body, for payload.mass and payload_changes")
+    package_paths: dict[str, str] = Field(
+        {},
+        description="ROS package → its folder (relative to the robot YAML), for package:// mesh URIs; "
+        "ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched after it",
+    )
 
 
 def read_robot_file(path: Path, name: str | None = None) -> dict[str, Any]:
-    """The description document of the MJCF (``.xml``) or URDF (``.urdf``) file at ``path``,
-    named ``name`` or after the file."""
+    """The description document of the MJCF (``.xml``), URDF (``.urdf``) or xacro (``.xacro``,
+    expanded by the ``xacro`` package into its URDF) file at ``path``, named ``name`` or after the
+    file."""
     try:
-        text = path.read_text()
+        text = read_xacro(path) if path.suffix.lower() == ".xacro" else path.read_text()
     except OSError as err:
         raise RobotBuildError(f"{path}: cannot read robot file: {err.strerror}") from None
+    stem = path.name.split(".")[0]
     if name is None:
-        name = re.sub(r"\W", "_", path.stem)
+        name = re.sub(r"\W", "_", stem)
         name = name if re.match(_NAME, name) else f"robot_{name}"
-    return {"name": name, "file": str(path), "format": "urdf" if path.suffix.lower() == ".urdf" else "mjcf", "xml": text}
+    urdf = path.suffix.lower() in (".urdf", ".xacro")
+    return {"name": name, "file": str(path), "format": "urdf" if urdf else "mjcf", "xml": text}
+
+
+def read_xacro(path: Path) -> str:
+    """The URDF that xacro (the ``xacro`` package from PyPI, ROS's own, which needs no ROS) makes
+    of ``path``. ``$(find pkg)`` needs ROS's package index: without it, one line says to run xacro
+    in the ROS environment first."""
+    try:
+        import xacro
+    except ImportError:
+        raise RobotBuildError(
+            f"{path}: reading xacro needs the xacro package (pip install xacro), or run it first: xacro {path.name} > {path.stem}"
+        ) from None
+    if not path.is_file():
+        raise FileNotFoundError(2, "No such file or directory", str(path))
+    try:
+        return xacro.process_file(str(path)).toxml()
+    except ImportError as err:  # $(find pkg): ament_index_python, ROS's
+        raise RobotBuildError(
+            f"{path}: xacro needs ROS for $(find …) ({err.name} is missing): run xacro where ROS is, "
+            f"xacro {path.name} > {path.stem}, and give that URDF"
+        ) from None
+    except Exception as err:  # xacro's own errors (XacroException, a bad XML): one line
+        raise RobotBuildError(f"{path}: xacro cannot expand it: {' '.join(str(err).split())}") from None
 
 
 def checked_document(document: dict[str, Any]) -> dict[str, Any]:
@@ -81,9 +122,10 @@ def checked_document(document: dict[str, Any]) -> dict[str, Any]:
     :class:`FileRobot` for other reasons is returned for validation to report."""
     if not document.get("joints") and isinstance(document.get("xml"), str):
         probe = FileRobot.model_construct(**{"format": "mjcf", "file": "", **document})
-        listed = list(_joint_actuators(_spec(probe)))  # in the order of their actuators
+        spec = _spec(probe)
+        listed = list(_joint_actuators(spec)) or [j.name for j in spec.joints if j.type in _CONTROLLABLE]
         if not listed:
-            raise _fail(probe, "no controllable joint: the file has no joint actuators; name the joints to control under joints:")
+            raise _fail(probe, "no controllable joint: the file has no hinge or slide joint (URDF revolute, continuous or prismatic)")
         document = {**document, "joints": [{"name": n} for n in listed]}
     try:
         robot = FileRobot.model_validate(document)
@@ -107,6 +149,7 @@ def _spec(robot: FileRobot) -> mujoco.MjSpec:
         raise _fail(robot, f"MuJoCo cannot read it: {' '.join(str(err).split())}") from None
     if robot.format == "urdf":  # URDF has no <option>: integrate as mrrsim's module robots do
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    resolve_meshes(spec, Path(robot.file), robot.package_paths)
     return spec
 
 
@@ -130,6 +173,51 @@ def _check_joints(robot: FileRobot, spec: mujoco.MjSpec, actuators) -> None:
             raise _fail(robot, f"joints.{i}.name: joint {joint.name!r} has {len(actuators[joint.name])} actuators; mrrsim drives a joint with one")
     if len({j.name for j in robot.joints}) != len(robot.joints):
         raise _fail(robot, "joints: a joint is listed twice")
+
+
+def _limited(flag: mujoco.mjtLimited, bounds: np.ndarray, spec: mujoco.MjSpec) -> bool:
+    """Whether a range is in force: said so, or (MuJoCo's autolimits) given with flag auto."""
+    if flag == mujoco.mjtLimited.mjLIMITED_AUTO:
+        return spec.compiler.autolimits and bounds[0] < bounds[1]
+    return flag == mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def file_torque_limit(spec: mujoco.MjSpec, joint: mujoco.MjsJoint, actuator: mujoco.MjsActuator | None) -> float | None:
+    """The torque limit the file states for ``joint``, N·m at the joint: its ``actuatorfrcrange``
+    (a URDF's ``<limit effort>``), else ``actuator``'s ``forcerange`` × gear, else, for a plain
+    motor (fixed gain 1, no bias), its ``ctrlrange`` × gear; the smallest magnitude of the range.
+    None where the file states none."""
+
+    def magnitude(bounds: np.ndarray) -> float:
+        return float(min(abs(bounds[0]), abs(bounds[1])))
+
+    if _limited(joint.actfrclimited, joint.actfrcrange, spec) and magnitude(joint.actfrcrange) > 0:
+        return magnitude(joint.actfrcrange)
+    if actuator is None:
+        return None
+    gear = abs(float(actuator.gear[0]))
+    if _limited(actuator.forcelimited, actuator.forcerange, spec) and magnitude(actuator.forcerange) > 0:
+        return gear * magnitude(actuator.forcerange)
+    motor = (
+        actuator.gaintype == mujoco.mjtGain.mjGAIN_FIXED
+        and actuator.gainprm[0] == 1.0
+        and actuator.biastype == mujoco.mjtBias.mjBIAS_NONE
+    )
+    if motor and _limited(actuator.ctrllimited, actuator.ctrlrange, spec) and magnitude(actuator.ctrlrange) > 0:
+        return gear * magnitude(actuator.ctrlrange)
+    return None
+
+
+def _no_torque_limit(robot: FileRobot, joint: str) -> RobotBuildError:
+    """The missing limit named, with the key and file it goes in, and a two-line example."""
+    name = Path(robot.file).name
+    joints = ", ".join(f"{{name: {j.name}, torque_limit: 20.0}}" for j in robot.joints)
+    return _fail(
+        robot,
+        f"joint {joint!r} has no torque limit in the file (none of URDF <limit effort>, MJCF actuatorfrcrange, "
+        f"its actuator's forcerange or gear × ctrlrange); give joints.<i>.torque_limit, N·m, in a robot YAML "
+        f"beside the file, run as robots: [that YAML]:\n  file: {name}\n  joints: [{joints}]",
+    )
 
 
 def _payload_per_kg(robot: FileRobot, spec: mujoco.MjSpec) -> tuple[str, np.ndarray] | None:
@@ -198,9 +286,10 @@ def file_spec(robot: FileRobot) -> mujoco.MjSpec:
         actuator = found[0] if found else spec.add_actuator(target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         if not found:
             actuator.name = f"{joint.name}_motor"
-        apply_drive(mjs_joint, actuator, joint)
-        if mjs_joint.actfrclimited == mujoco.mjtLimited.mjLIMITED_FALSE or mjs_joint.actfrcrange[1] <= 0:
-            raise _fail(robot, f"joint {joint.name!r} has no torque limit in the file; give joints.<i>.torque_limit")
+        limit = joint.torque_limit or file_torque_limit(spec, mjs_joint, found[0] if found else None)
+        if limit is None:
+            raise _no_torque_limit(robot, joint.name)
+        apply_drive(mjs_joint, actuator, joint.model_copy(update={"torque_limit": limit}))
     payload = _payload_per_kg(robot, spec)
     write_metadata(spec, [j.name for j in controlled], payload)
     return spec
