@@ -27,13 +27,19 @@ class Identify(Command):
             error(self.name, "needs MuJoCo's system-identification extra: pip install 'mujoco[sysid]'")
             return 2
         from mrrsim.config.kinds import CONFIG_KINDS, load_config, resolve
+        from mrrsim.experiment.build import robot_description
         from mrrsim.identify.run import table
 
         config = load_config(self.name, args.config, (), args.plugin)
         outcome = resolve(CONFIG_KINDS[self.name].driver)(config, Path(args.config).resolve().parent, Path(args.logs))
         print(table(outcome.result))
         print(f"wrote {outcome.directory}: " + ", ".join(p.name for p in outcome.files))
-        print(f"the identified robot: mrrsim run with robots: [{outcome.robot}]")
+        original = robot_description(config.robot).name
+        print(
+            f"the identified robot: {outcome.robot}, named {original}_identified so that it runs beside {original} "
+            f"in one table: mrrsim run EXPERIMENT --set 'robots=[{original}, {outcome.robot}]' ({original} as your "
+            "experiment names it)"
+        )
         return 0
 
 

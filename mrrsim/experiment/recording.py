@@ -22,7 +22,7 @@ from mrrsim.record.files import MiB, write_atomic
 from mrrsim.record.channels import channel_fields
 from mrrsim.record.foxglove_layout import LAYOUT, TORQUE_PARTS, layout
 from mrrsim.record.interrupts import deferred_interrupt
-from mrrsim.robot import link_frames
+from mrrsim.robot import RobotReadout, link_frames
 from mrrsim.sim import Trace
 
 
@@ -167,6 +167,7 @@ class SuiteRecorder:
                     frames=frames,
                     look_target=frames.rest_position(model, 0),
                     extent=float(model.stat.extent),
+                    joints=tuple(j.module for j in RobotReadout.from_model(model).joints),
                 )
                 stem = recording_stem(self.directory, robot, controller)
                 self.recorders[key] = RunRecorder(model, stem, header, self.sinks, self.config.record.pose_decimation)

@@ -4,8 +4,9 @@ joint rates where the log has them.
 Four formats, chosen by the file:
 
 - an mrrsim MCAP recording (``.mcap`` with mrrsim's run metadata): ``q_meas`` and ``tau``;
-- an mrrsim Parquet recording (``.parquet``): the columns ``joint_state.q_meas.joint<j>`` and
-  ``control.tau.joint<j>``;
+- an mrrsim Parquet recording (``.parquet``): the columns ``joint_state.q_meas.<joint>`` and
+  ``control.tau.<joint>``, ``<joint>`` the robot's joint label (``joint<j>`` in recordings made
+  before mrrsim named a file robot's columns by its joints);
 - a CSV (``.csv``) with a header: ``t`` (s), and per joint ``q_<joint>`` (rad), ``tau_<joint>``
   (N·m, joint side) and optionally ``qd_<joint>`` (rad/s), ``<joint>`` being the robot's joint
   label (``joint1``, or the file's joint name);
@@ -97,17 +98,20 @@ def _mrrsim_mcap(path: Path, joints: list[str]) -> JointLog:
 def _parquet(path: Path, joints: list[str]) -> JointLog:
     import pyarrow.parquet as pq
 
-    names = pq.read_schema(path).names
-    width = sum(1 for n in names if n.startswith("joint_state.q_meas.joint"))
+    names = set(pq.read_schema(path).names)
+    width = sum(1 for n in names if n.startswith("joint_state.q_meas.") and n.count(".") == 2)
     _checked_width(str(path), width, joints)
-    wanted = ["joint_state.t"] + [f"{g}.joint{j + 1}" for g in ("joint_state.q_meas", "control.tau") for j in range(width)]
+    labels = joints if all(f"joint_state.q_meas.{j}" in names for j in joints) else [f"joint{j + 1}" for j in range(width)]
+    wanted = ["joint_state.t"] + [f"{g}.{label}" for g in ("joint_state.q_meas", "control.tau") for label in labels]
+    if not set(wanted) <= names:
+        raise LogError(f"{path}: not an mrrsim recording of this robot's joints ({', '.join(joints)})")
     table = pq.read_table(path, columns=wanted)
     column = lambda name: table.column(name).to_numpy()  # noqa: E731
     return JointLog(
         str(path),
         column("joint_state.t"),
-        np.column_stack([column(f"joint_state.q_meas.joint{j + 1}") for j in range(width)]),
-        np.column_stack([column(f"control.tau.joint{j + 1}") for j in range(width)]),
+        np.column_stack([column(f"joint_state.q_meas.{label}") for label in labels]),
+        np.column_stack([column(f"control.tau.{label}") for label in labels]),
     )
 
 

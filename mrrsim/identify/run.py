@@ -106,11 +106,13 @@ def prepare(config: IdentifyConfig, directory: Path) -> tuple[PlantModel, dict[s
 
 
 def check_identify(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
-    """``mrrsim validate``'s check of an identification: its keys on the robot and its recordings
-    there; a summary line."""
+    """``mrrsim validate``'s check of an identification: its keys on the robot, and each recording
+    opened and read as ``identify`` reads it (its format, columns and joints); a summary line."""
     config = load_identify(path, plugins, overrides)
-    _, bounds, paths = prepare(config, Path(path).resolve().parent)
-    return f"{len(bounds)} parameter(s) from {len(paths)} recording(s)", []
+    plant, bounds, paths = prepare(config, Path(path).resolve().parent)
+    logs = [read_log(p, plant.labels, r.topic) for p, r in zip(paths, config.recordings)]  # as identify reads them
+    samples = sum(len(log.t) for log in logs)
+    return f"{len(bounds)} parameter(s) from {len(paths)} recording(s), {samples} samples of joints {', '.join(plant.labels)}", []
 
 
 def identify(config: IdentifyConfig, directory: Path, logs_root: Path) -> IdentifyOutcome:

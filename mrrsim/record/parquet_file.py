@@ -1,9 +1,11 @@
 """One run's trace as a Parquet table (``.parquet``), one row per control tick, one row group per block.
 
 For pandas, polars or DuckDB rather than a viewer. Columns are the channel groups flattened, named
-``<group>.<series>`` for a scalar per tick (``joint_state.t``), ``<group>.<series>.joint<j>`` per
-joint (``control.tau.joint1``) and ``<group>.<series>.joint<j>.<k>`` per joint entry
-(``controller.theta.joint2.4``, ``k`` from 0 as in the Rerun series); float64, SI units
+``<group>.<series>`` for a scalar per tick (``joint_state.t``), ``<group>.<series>.<joint>`` per
+joint (``control.tau.joint1``) and ``<group>.<series>.<joint>.<k>`` per joint entry
+(``controller.theta.joint2.4``, ``k`` from 0 as in the Rerun series), ``<joint>`` the joint's label
+(a module robot's ``joint1``, ``joint2``; a file robot's joint name, ``control.tau.shoulder``: the
+names a CSV log for ``mrrsim identify`` uses); float64, SI units
 (:mod:`mrrsim.record.channels`). The link poses are not written: they follow from ``q``. The file's
 key-value metadata holds the run's records (``run``, ``config``, ``versions``) and, on close,
 ``end``, each as JSON.
@@ -24,8 +26,9 @@ from mrrsim.record.sinks import Block, RunEnd, RunHeader, register_sink
 TIME = "joint_state.t"
 
 
-def columns(groups: Groups) -> dict[str, np.ndarray]:
-    """Column name -> values (T,) of one block's groups."""
+def columns(groups: Groups, joints: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
+    """Column name -> values (T,) of one block's groups, per joint by its label in ``joints``
+    (``joint<j>`` from 1 where none is given)."""
     out = {}
     for group, fields in groups.items():
         for name, values in fields.items():
@@ -33,11 +36,12 @@ def columns(groups: Groups) -> dict[str, np.ndarray]:
                 out[f"{group}.{name}"] = values
                 continue
             for j in range(values.shape[1]):
+                label = joints[j] if joints else f"joint{j + 1}"
                 if values.ndim == 2:
-                    out[f"{group}.{name}.joint{j + 1}"] = values[:, j]
+                    out[f"{group}.{name}.{label}"] = values[:, j]
                 else:
                     for k in range(values.shape[2]):
-                        out[f"{group}.{name}.joint{j + 1}.{k}"] = values[:, j, k]
+                        out[f"{group}.{name}.{label}.{k}"] = values[:, j, k]
     return out
 
 
@@ -49,6 +53,7 @@ class ParquetSink:
         if self.path.exists():
             raise FileExistsError(f"{self.path} exists")
         self.metadata = {name: json.dumps(record, ensure_ascii=False) for name, record in header.metadata.items()}
+        self.joints = header.joints
         self.writer: pq.ParquetWriter | None = None  # opened on the first block, which fixes the columns
         self.closed = False
 
@@ -56,7 +61,7 @@ class ParquetSink:
         return pq.ParquetWriter(self.path, schema.with_metadata(self.metadata), compression="zstd")
 
     def write(self, block: Block) -> None:
-        table = pa.table(columns(block.groups))
+        table = pa.table(columns(block.groups, self.joints))
         if self.writer is None:
             self.writer = self._open(table.schema)
         self.writer.write_table(table)

@@ -38,6 +38,9 @@ class RunHeader:
     """Where a 3D view should look: the first joint at rest, m (world frame)."""
     extent: float
     """Size of the robot, m (MuJoCo's ``model.stat.extent``)."""
+    joints: tuple[str, ...] = ()
+    """The controlled joints' labels in control order (``joint1``, or a file's joint name:
+    :func:`~mrrsim.robot.readout.joint_label`); empty: ``joint<j>`` from 1."""
 
 
 @dataclasses.dataclass(frozen=True)
