@@ -1,4 +1,6 @@
-"""Tracking metrics of Sec. 4.4.2: MSE (4.52) in deg², PIm, torque effort, peak error."""
+"""Tracking metrics of Sec. 4.4.2: MSE (4.52) in deg², PIm, torque effort, peak error; and the
+share of ticks each joint spent at its torque limit (not the thesis's: a comparison of saturated
+controllers compares their limits, so a run past :data:`SATURATED` is marked)."""
 
 from __future__ import annotations
 
@@ -10,6 +12,16 @@ from numpy.typing import NDArray
 from mrrsim.sim import Trace
 
 FloatArray = NDArray[np.float64]
+
+#: The share of the window's ticks at the torque limit above which a run is marked saturated
+#: (the table's †, the console's warning).
+SATURATED = 0.01
+
+
+def at_limit(tau: FloatArray, torque_limit: FloatArray) -> NDArray[np.bool_]:
+    """Which applied torques (T, J), N·m, sit at their joint's limit (J,), N·m (|τ| within 1e-9
+    relative of it: the actuator clips to the limit exactly)."""
+    return np.abs(tau) >= np.asarray(torque_limit) * (1.0 - 1e-9)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -58,6 +70,9 @@ class Metrics:
         Peak |applied torque| per joint, N·m.
     samples
         The ticks in the window.
+    saturation
+        The share (0–1) of the window's ticks at the joint's torque limit, per joint; None where
+        the limits were not given.
     """
 
     mse_deg2: FloatArray
@@ -65,20 +80,29 @@ class Metrics:
     rms_torque: FloatArray
     peak_torque: FloatArray
     samples: int
+    saturation: FloatArray | None = None
+
+    @property
+    def saturated(self) -> bool:
+        """Whether a joint spent more than :data:`SATURATED` of the window at its limit."""
+        return self.saturation is not None and bool(np.any(self.saturation > SATURATED))
 
     def as_dict(self) -> dict[str, list[float] | int]:
         """The metrics as JSON-ready lists, as ``results.json`` holds them (``rms_torque_nm``,
-        ``peak_torque_nm``)."""
-        return {
+        ``peak_torque_nm``, and ``saturation_share`` where known)."""
+        out = {
             "mse_deg2": self.mse_deg2.tolist(),
             "max_abs_error_deg": self.max_abs_error_deg.tolist(),
             "rms_torque_nm": self.rms_torque.tolist(),
             "peak_torque_nm": self.peak_torque.tolist(),
             "samples": self.samples,
         }
+        if self.saturation is not None:
+            out["saturation_share"] = self.saturation.tolist()
+        return out
 
 
-def metrics(trace: Trace, window: Window) -> Metrics:
+def metrics(trace: Trace, window: Window, torque_limit: FloatArray | None = None) -> Metrics:
     """Metrics of ``trace`` over the control ticks inside ``window``.
 
     MSE = Σeᵢ²/n over the n sampled ticks (4.52), with e in degrees: the thesis states no unit,
@@ -90,6 +114,8 @@ def metrics(trace: Trace, window: Window) -> Metrics:
         A run's trace.
     window
         The evaluation window.
+    torque_limit
+        Each joint's torque limit, N·m, for the saturation share; None: not computed.
     """
     keep = window.mask(trace.t)
     if not keep.any():
@@ -102,6 +128,7 @@ def metrics(trace: Trace, window: Window) -> Metrics:
         rms_torque=np.sqrt(np.mean(tau**2, axis=0)),
         peak_torque=np.abs(tau).max(axis=0),
         samples=int(keep.sum()),
+        saturation=None if torque_limit is None else at_limit(tau, torque_limit).mean(axis=0),
     )
 
 

@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 from numpy.typing import NDArray
 
-from mrrsim.analysis.metrics import Metrics, Window
+from mrrsim.analysis.metrics import Metrics, Window, at_limit
 from mrrsim.sim import Trace
 
 FloatArray = NDArray[np.float64]
@@ -87,15 +87,24 @@ class StreamingMetrics:
     """One run's metrics, fed its blocks of ticks as :func:`~mrrsim.sim.simulate` hands them on.
 
     ``interval`` (s) cuts time into [0, I), [I, 2I), …; ``theta0`` is Θ₀, of shape (2M,) or
-    (J, 2M), when the run's controller reports ``theta`` (else None).
+    (J, 2M), when the run's controller reports ``theta`` (else None); ``torque_limit`` (J,), N·m,
+    the joints' limits, for the window's saturation share (None: not counted).
     """
 
-    def __init__(self, n_joints: int, window: Window, interval: float, theta0: FloatArray | None = None) -> None:
+    def __init__(
+        self,
+        n_joints: int,
+        window: Window,
+        interval: float,
+        theta0: FloatArray | None = None,
+        torque_limit: FloatArray | None = None,
+    ) -> None:
         if not interval > 0:
             raise ValueError(f"interval must be > 0 s, got {interval}")
-        self.window, self.interval, self.theta0 = window, interval, theta0
+        self.window, self.interval, self.theta0, self.torque_limit = window, interval, theta0, torque_limit
         self._window = _Sums(n_joints, False)
         self._intervals = _Sums(n_joints, theta0 is not None)
+        self._at_limit = np.zeros(n_joints, dtype=np.int64)
 
     def add(self, trace: Trace) -> None:
         """The run's next ticks."""
@@ -107,6 +116,8 @@ class StreamingMetrics:
         drift = None if theta0 is None else np.abs(trace.controller["theta"][..., : theta0.shape[-1]] - theta0).max(axis=-1)
         inside = np.flatnonzero(self.window.mask(trace.t))
         self._window.add(np.zeros(len(inside), dtype=np.intp), e[inside], tau[inside], None)
+        if self.torque_limit is not None:
+            self._at_limit += at_limit(tau[inside], self.torque_limit).sum(axis=0)
         self._intervals.add(np.floor(trace.t / self.interval + 1e-9).astype(np.intp), e, tau, drift)
 
     def metrics(self) -> Metrics:
@@ -116,7 +127,8 @@ class StreamingMetrics:
             ticks = int(self._intervals.count.sum())
             raise ValueError(f"no samples in the evaluation window {self.window.describe()} (run length {ticks} ticks)")
         n = int(s.count[0])
-        return Metrics(s.e2[0] / n, s.e_max[0], np.sqrt(s.tau2[0] / n), s.tau_max[0], n)
+        saturation = None if self.torque_limit is None else self._at_limit / n
+        return Metrics(s.e2[0] / n, s.e_max[0], np.sqrt(s.tau2[0] / n), s.tau_max[0], n, saturation)
 
     def intervals(self) -> IntervalMetrics:
         s = self._intervals

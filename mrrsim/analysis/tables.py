@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Protocol
 
 
-from mrrsim.analysis.metrics import Metrics, pim
+from mrrsim.analysis.metrics import SATURATED, Metrics, pim
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
 
 
@@ -26,7 +26,9 @@ def results_table(
     results: list[_Result], robot: str, baseline: str, window: str, with_thesis: bool = False
 ) -> str:
     """A Markdown table for one robot: per joint MSE (deg²) and PIm (%), RMS and peak τ (N·m),
-    and, ``with_thesis`` (the run is the thesis's), its MSE (PIm) where it printed one."""
+    and, ``with_thesis`` (the run is the thesis's), its MSE (PIm) where it printed one. A
+    controller that sat at a torque limit on more than :data:`SATURATED` of the window's ticks is
+    marked † and named below the table with each such joint's share."""
     rows = [r for r in results if r.robot == robot]
     base = next((r for r in rows if r.controller == baseline), None)
     base_mse = base.metrics.mse_deg2 if base is not None and base.metrics is not None else None
@@ -44,8 +46,13 @@ def results_table(
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
+    saturated = []
     for r in rows:
         cells = [r.controller]
+        if r.metrics is not None and r.metrics.saturated:
+            cells = [f"{r.controller} †"]
+            shares = ", ".join(f"joint {j + 1} {100 * v:.1f} %" for j, v in enumerate(r.metrics.saturation) if v > SATURATED)
+            saturated.append(f"{r.controller} ({shares})")
         if r.metrics is None:
             cells += [f"failed: {r.failure}"] + [""] * (len(head) - 2)
         else:
@@ -61,6 +68,8 @@ def results_table(
                     for j in range(min(n_joints, len(mse)))
                 ]
         lines.append("| " + " | ".join(cells) + " |")
+    if saturated:
+        lines += ["", f"† at the torque limit on more than {100 * SATURATED:g} % of the window's ticks: " + "; ".join(saturated) + "."]
     return "\n".join(lines)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mrrsim.cli.base import Command, controllers_option, load_experiment, names, overrides_option
+from mrrsim.cli.base import Command, controllers_option, load_experiment, names, overrides_option, warn
 from mrrsim.cli.errors import RUN
 
 
@@ -45,6 +45,9 @@ class Run(Command):
         print(outcome.table)
         for r in outcome.failed:
             print(f"FAILED {r.robot} / {r.controller}: {r.failure}", file=sys.stderr)
+        for r in (r for r in outcome.results if r.metrics is not None and r.metrics.saturated):
+            share = max(r.metrics.saturation)
+            warn(f"{r.robot} / {r.controller} sat at its torque limit on up to {100 * share:.1f} % of the window's ticks (the table's †)")
         made = [f"{len(outcome.figures)} figures"] if outcome.figures else []
         made += [f"{len(outcome.recordings)} recordings"] if outcome.recordings else []
         print(f"\nwrote {outcome.directory}" + (f" ({', '.join(made)})" if made else ""))

@@ -10,6 +10,7 @@ import math
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
 
+import mujoco
 from tqdm import tqdm
 
 from mrrsim.analysis import Metrics, Window
@@ -123,10 +124,17 @@ def plan(config: ExperimentConfig) -> tuple[list[str], list[SuiteBatch]]:
     return labels, batches
 
 
-def streaming_metrics(config: ExperimentConfig, pairs: list[tuple[int, int]], n_joints: int) -> list[StreamingMetrics]:
-    """One :class:`StreamingMetrics` per (robot index, controller index) run, over the config's window and intervals."""
+def streaming_metrics(
+    config: ExperimentConfig, pairs: list[tuple[int, int]], models: list[mujoco.MjModel]
+) -> list[StreamingMetrics]:
+    """One :class:`StreamingMetrics` per (robot index, controller index) run on its model, over the
+    config's window and intervals, counting the ticks at the model's torque limits."""
     window = Window(config.window.start, config.window.end)
-    return [StreamingMetrics(n_joints, window, config.window.interval, config.controllers[c].theta0) for _, c in pairs]
+    readouts = [RobotReadout.from_model(model) for model in models]
+    return [
+        StreamingMetrics(r.n_joints, window, config.window.interval, config.controllers[c].theta0, r.torque_limit)
+        for (_, c), r in zip(pairs, readouts)
+    ]
 
 
 def keep_every(config: ExperimentConfig) -> int:
@@ -173,7 +181,7 @@ def run_batches(
     with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
         for batch in batches:
             bar.set_postfix_str(", ".join(labels[r] for r in batch.robot_indices))
-            streamed = streaming_metrics(config, batch.pairs, RobotReadout.from_model(batch.models[0]).n_joints)
+            streamed = streaming_metrics(config, batch.pairs, batch.models)
             sink = functools.partial(_hand_on, batch, streamed, on_block)
             traces = simulate(
                 batch.models,

@@ -51,7 +51,7 @@ def run_batch(parts: list[Part], threads: int | None = None) -> list[dict[str, A
     planned = runs([(config, robots) for config, (_, _, robots) in zip(configs, parts)], n_joints)
     settings = configs[0].sim
     models = [compiled[p.part][p.robot] for p in planned]
-    streamed = [streaming_metrics(configs[p.part], [(p.robot, p.controller)], n_joints)[0] for p in planned]
+    streamed = [streaming_metrics(configs[p.part], [(p.robot, p.controller)], [m])[0] for p, m in zip(planned, models)]
     traces = simulate(
         models, [p.run for p in planned], settings, threads, on_block=functools.partial(feed, streamed), keep_every=None
     )
