@@ -159,6 +159,7 @@ def test_an_unknown_sink_is_refused_before_anything_is_written(tmp_path):
 RANKS = {
     "resources": 0,
     "frames": 0,
+    "progress": 0,
     "plots": 0,
     "registry": 0,
     "fuzzy": 1,

@@ -7,6 +7,7 @@ import dataclasses
 import functools
 import itertools
 import math
+import sys
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
 
@@ -18,8 +19,10 @@ from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config import load_experiment
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.build import robot_description, robot_model, runs
+from mrrsim.progress import TickCounter, progress_bar
 from mrrsim.robot import RobotReadout
 from mrrsim.sim import Run, Trace, simulate
+from mrrsim.sim.compiled import COLD_MESSAGE, cold_cache
 
 
 @dataclasses.dataclass
@@ -178,7 +181,10 @@ def run_batches(
     """
     settings = config.sim
     labels, batches = plan(config) if planned is None else planned
-    with tqdm(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
+    if progress and cold_cache():
+        tqdm.write(COLD_MESSAGE, file=sys.stderr)
+    with progress_bar(total=settings.n_ticks * len(batches), unit="tick", disable=not progress, desc=config.name) as bar:
+        on_tick = TickCounter(bar)
         for batch in batches:
             bar.set_postfix_str(", ".join(labels[r] for r in batch.robot_indices))
             streamed = streaming_metrics(config, batch.pairs, batch.models)
@@ -188,7 +194,7 @@ def run_batches(
                 batch.runs,
                 settings,
                 config.sim.threads,
-                bar.update,
+                on_tick,
                 sink,
                 block_ticks=block_ticks,
                 keep_every=keep_every(config),

@@ -20,8 +20,8 @@ from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Attachment, Channel, Header, Message, Metadata, Schema
 from mcap.writer import CompressionType, Writer
-from tqdm import tqdm
 
+from mrrsim.progress import progress_bar
 from mrrsim.record.files import replacing
 from mrrsim.record.mcap_stream import McapStream
 
@@ -129,7 +129,7 @@ def recover_run(directory: Path, progress: bool = False) -> list[Recovery]:
     bar); a file with nothing readable in it is left as it is, and says so."""
     paths = sorted(p for p in Path(directory).iterdir() if p.suffix in RECOVERABLE and not p.name.startswith("."))
     out = []
-    for path in tqdm(paths, unit="file", desc="recover", disable=not progress):
+    for path in progress_bar(iterable=paths, unit="file", desc="recover", disable=not progress):
         intact, recover = RECOVERABLE[path.suffix]
         if intact(path):
             out.append(Recovery(path, "intact", False))

@@ -18,9 +18,9 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Sequence
 
-from tqdm import tqdm
 
 from mrrsim.config.kinds import load_config
+from mrrsim.progress import progress_bar
 from mrrsim.sweep.job import start_job
 from mrrsim.config.sweep import SweepConfig
 from mrrsim.sweep.execute import InlineExecutor, execute
@@ -158,7 +158,7 @@ def run_sweep(
     with contextlib.ExitStack() as stack:
         executor, slots, threads = stack.enter_context(executor_for(workers, scheduler, directory / "dask-scratch"))
         bar = stack.enter_context(
-            tqdm(total=len(every), initial=len(every) - len(todo), unit="point", desc=sweep.name, disable=not progress)
+            progress_bar(total=len(every), initial=len(every) - len(todo), unit="point", desc=sweep.name, disable=not progress)
         )
         failed = sum(r is not None and r["status"] == "failed" for r in stored.values())
         bar.set_postfix(failed=failed)

@@ -13,11 +13,11 @@ from pathlib import Path
 from typing import Any
 
 from optuna.trial import TrialState
-from tqdm import tqdm
 
 from mrrsim.config import ConfigError, ExperimentConfig, read_experiment, validate
 from mrrsim.config.tune import Condition, Conditions, SamplerConfig, TuneConfig, TunedController
 from mrrsim.experiment.rule_export import file_stem
+from mrrsim.progress import progress_bar
 from mrrsim.robot import RobotReadout
 from mrrsim.sweep import Point
 from mrrsim.sweep.execute import execute, robot_model
@@ -244,7 +244,7 @@ def tune_groups(
     everything = [s for _, studies in groups for s in studies]
     told = sum(len(s.trials(TrialState.COMPLETE)) for s in everything)
     total = sum(s.budget for s in everything)
-    with tqdm(total=total, initial=told, unit="eval", desc=desc, disable=not progress) as bar:
+    with progress_bar(total=total, initial=told, unit="eval", desc=desc, disable=not progress) as bar:
         pending = {id(s): s.open() for s in everything}
         limits: list[list | None] = [None] * len(groups)
         while True:

@@ -19,9 +19,9 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from optuna.trial import TrialState
-from tqdm import tqdm
 
 from mrrsim.config.kinds import load_config
+from mrrsim.progress import progress_bar
 from mrrsim.sweep.job import start_job
 from mrrsim.config.tune import Objective, TuneConfig
 from mrrsim.sweep.run import executor_for
@@ -191,7 +191,7 @@ def run_tune(
         best = {summary.label: study.space.candidate(summary.best_params) for study, summary in found}
         worlds = {summary.label: study.space.world(summary.best_params) for study, summary in found}
         held = setup.held_out_points(best) if tune.held_out is not None else []
-        with tqdm(total=len(held), unit="run", desc="held-out", disable=not progress or not held) as held_bar:
+        with progress_bar(total=len(held), unit="run", desc="held-out", disable=not progress or not held) as held_bar:
             records = evaluations.run(held, on_point=held_bar.update)
 
     text = fairness(tune, shared)
