@@ -112,24 +112,38 @@ def _inner(annotation: Any, part: Any) -> Any:
     return None
 
 
-def allowed_keys(schema: Any, data: Any, path: tuple[Any, ...]) -> set[str]:
-    """The keys the model at ``path`` (the mapping that holds its last part) takes; empty if unknown."""
+def _model_at(schema: Any, data: Any, path: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The model that holds the last part of ``path`` (a key of it); None if unknown."""
     annotation, node = schema, data
     for part in path[:-1]:
         model = _model_for(annotation, node)
         if model is not None:
             field = next((f for n, f in model.model_fields.items() if (f.alias or n) == part), None)
             if field is None:
-                return set()
+                return None
             annotation = field.annotation
         else:
             annotation = _inner(annotation, part)
         try:
             node = node[part]
         except (KeyError, IndexError, TypeError):
-            return set()
-    model = _model_for(annotation, node)
+            return None
+    return _model_for(annotation, node)
+
+
+def allowed_keys(schema: Any, data: Any, path: tuple[Any, ...]) -> set[str]:
+    """The keys the model at ``path`` (the mapping that holds its last part) takes; empty if unknown."""
+    model = _model_at(schema, data, path)
     return _keys(model) if model is not None else set()
+
+
+def allowed_values(schema: Any, data: Any, path: tuple[Any, ...]) -> list[Any]:
+    """The values key ``path`` may take where its type is a fixed set (a Literal); empty otherwise."""
+    model = _model_at(schema, data, path) if path else None
+    field = None if model is None else next((f for n, f in model.model_fields.items() if (f.alias or n) == path[-1]), None)
+    if field is None:
+        return []
+    return [v for member in _members(field.annotation) if typing.get_origin(member) is typing.Literal for v in typing.get_args(member)]
 
 
 def _node(data: Any, path: tuple[Any, ...]) -> Any:
@@ -143,8 +157,9 @@ def _node(data: Any, path: tuple[Any, ...]) -> Any:
 
 def message(error: dict[str, Any], schema: Any, data: Any, path: tuple[Any, ...]) -> tuple[tuple[Any, ...], str]:
     """The user's key path and pydantic's message for ``error`` found at ``path``: its prefix dropped,
-    a key that a validator's message starts with (``joints.j9: …``) joined to the path, and a "did you
-    mean" for an unknown key (the keys of the model there) or a value outside a fixed set."""
+    a key that a validator's message starts with (``joints.j9: …``) joined to the path, a "did you
+    mean" for an unknown key (the keys of the model there) or a value outside a fixed set, and a
+    missing key's values where it takes one of a fixed set."""
     text = error["msg"]
     for prefix in ("Value error, ", "Assertion failed, "):
         text = text.removeprefix(prefix)
@@ -154,6 +169,8 @@ def message(error: dict[str, Any], schema: Any, data: Any, path: tuple[Any, ...]
         path, text = path + tuple(named.group(1).split(".")), named.group(2)
     if error["type"] == "extra_forbidden" and path:
         text = f"unknown key{did_you_mean(str(path[-1]), allowed_keys(schema, data, path))}"
+    elif error["type"] == "missing" and (values := allowed_values(schema, data, path)):
+        text += f" (one of {', '.join(repr(v) for v in values)})"
     elif error["type"] in ("literal_error", "union_tag_invalid"):
         ctx = error.get("ctx", {})
         given = ctx.get("tag", error.get("input"))

@@ -7,8 +7,10 @@ they use one inference engine and compensators of one size (or none).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
+import re
 from pathlib import Path
 from typing import Any, ClassVar, Literal, Optional, Sequence, Union
 
@@ -41,6 +43,7 @@ from mrrsim.fuzzy import (
 )
 from mrrsim.fuzzy.coverage import first_uncovered
 from mrrsim.fuzzy.io import FuzzyFileError, SugenoSystem, parse_system
+from mrrsim.fuzzy.io.sugeno import REDUCTION_OF
 from mrrsim.fuzzy.macvicar_whelan import A1, A2, TERM_NAMES
 
 Corners = TypeAliasType("Corners", tuple[Optional[float], Optional[float], Optional[float], Optional[float]])
@@ -265,14 +268,20 @@ class FuzzyController(ControllerConfig):
         consequents are Θ₀, the configured ones before any adaptation). An engine MATLAB's format
         cannot express (the m/n and q engines, Nie-Tan, Wu-Mendel) is refused, naming it."""
         system, base = self.rules_system(), self.rule_base(tuning)
-        names = [v.name for v in system.inputs] if system is not None else ["e_n", "e_dot_n"]
-        a = base.consequents.coefficients
-        reach = float(np.max(np.abs(a[:, 1]) + np.abs(a[:, 2])))  # |y| ≤ max(|a1| + |a2|) on [-1, 1]²
-        try:
-            inputs = [(n, (-1.0, 1.0)) for n in names]
-            out = SugenoSystem.from_rule_base(base, self.engine, self.name, inputs, ("u", (-reach, reach)))
-        except FuzzyFileError as err:
-            raise ValueError(f"controllers[{self.name}]: {err}") from None
+        if system is not None and (system.engine == self.engine or (system.type_reduction and self.engine in REDUCTION_OF)):
+            # the file as read (its names, ranges, MFs and methods: no tuning key enters a file's base),
+            # with the controller's type reduction where it chose another
+            out = system if system.engine == self.engine else dataclasses.replace(system, type_reduction=REDUCTION_OF[self.engine])
+        else:
+            names = [v.name for v in system.inputs] if system is not None else ["e_n", "e_dot_n"]
+            a = base.consequents.coefficients
+            reach = float(np.max(np.abs(a[:, 1]) + np.abs(a[:, 2])))  # |y| ≤ max(|a1| + |a2|) on [-1, 1]²
+            try:
+                inputs = [(n, (-1.0, 1.0)) for n in names]
+                name = re.sub(r"\W+", "_", self.name).strip("_") or "controller"  # a MATLAB name: no spaces
+                out = SugenoSystem.from_rule_base(base, self.engine, name, inputs, ("u", (-reach, reach)))
+            except FuzzyFileError as err:
+                raise ValueError(f"controllers[{self.name}]: {err}") from None
         note = (
             f"mrrsim controller {self.name!r} ({self.type}, {self.sets.upper()} sets, engine {self.engine}): "
             f"y(e_n, de_n), e_n = e/e_range clipped to [-1, 1] (e_range_deg = {tuning.e_range_deg}), "

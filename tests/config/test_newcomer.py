@@ -59,7 +59,7 @@ def test_run_names_the_file_and_key_of_an_unknown_robot(tmp_path, capsys):
     assert _errors(capsys, ["run", str(path)]) == [
         f"mrrsim run: {path}: robots.1: unknown standard robot 'paralel' (did you mean 'parallel'?); expected one of "
         "['arm2', 'parallel', 'perpendicular', 'thesis_plant_parallel', 'thesis_plant_perpendicular', 'three_joint'], "
-        "or a path (with a / or a .yaml, .xml or .urdf "
+        "or a path (with a / or a .yaml, .xml, .urdf or .xacro "
         "suffix) (got 'paralel')"
     ]
 
@@ -101,7 +101,7 @@ def test_validate_checks_every_config_kind(tmp_path, capsys):
         path = configs_dir() / name.removeprefix("configs/")
         assert main(["validate", str(path)]) == 0
         assert capsys.readouterr().out == f"{path}: {expected}\n"
-    (tmp_path / "log.csv").write_text("t,q_joint1,q_joint2,tau_joint1,tau_joint2\n0,0,0,0,0\n0.01,0,0,0,0\n")
+    (tmp_path / "log.csv").write_text("t,q_joint1,q_joint2,tau_joint1,tau_joint2\n0,0,0,0,0\n0.01,0,0,0,0\n0.02,0,0,0,0\n")
     identify = _write(
         tmp_path,
         {
@@ -113,7 +113,7 @@ def test_validate_checks_every_config_kind(tmp_path, capsys):
         "identify.yaml",
     )
     assert main(["validate", str(identify)]) == 0
-    assert capsys.readouterr().out == f"{identify}: valid identify config: 2 parameter(s) from 1 recording(s)\n"
+    assert capsys.readouterr().out == f"{identify}: valid identify config: 2 parameter(s) from 1 recording(s), 3 samples of joints joint1, joint2\n"
     (tmp_path / "log.csv").unlink()
     (line,) = _errors(capsys, ["validate", str(identify)])
     assert line == f"mrrsim validate: {tmp_path / 'log.csv'}: no such recording"
@@ -168,3 +168,9 @@ def test_the_tables_heading_gives_the_windows_end_in_seconds(tmp_path, capsys):
     assert main([*argv, "--logs", str(tmp_path), "--robots", "parallel", "--controllers", "PD"]) == 0
     out = capsys.readouterr().out
     assert "**parallel**: MSE over t ∈ [0, 0.2) s; PIm against PD." in out and "thesis joint" not in out
+
+
+def test_a_missing_key_that_takes_one_of_a_fixed_set_lists_them(tmp_path, capsys):
+    path = _write(tmp_path, _paper(controllers=[{"name": "PD", "type": "pd"}, {"name": "X", "type": "fuzzy_fixed"}]))
+    (line,) = _errors(capsys, ["validate", str(path)])
+    assert line == f"mrrsim validate: {path}: controllers.1.sets: Field required (one of 'it2', 't1')"

@@ -228,3 +228,41 @@ def test_a_smooth_lower_mf_with_a_lag_is_refused():
     text = (DATA / "hand_type2.fis").read_text().replace("[0.7 -0.6],[0.6 0]", "[0.7 -0.6],[0.6 0.2]")
     with pytest.raises(FuzzyFileError, match=r"sample:\d+: .*lower gaussmf with lag > 0 is not representable"):
         parse_fis(text, "sample")
+
+
+def _read_export_read(path: Path, tmp_path: Path) -> tuple[SugenoSystem, SugenoSystem]:
+    read = read_fis(path)
+    return read, read_fis(write_fis(read, tmp_path / path.name, comment="round trip"))
+
+
+@pytest.mark.parametrize("name", ["linear_tip_calculator", "heart_disease_risk", "cubic_approximator"])
+def test_fuzzylite_s_examples_read_written_and_read_again_are_the_same_system(tmp_path, name):
+    """Every name (system, variables, MFs), range, parameter, rule and method as fuzzylite wrote it."""
+    path = fuzzylite_examples("takagi-sugeno/octave") / f"{name}.fis"
+    read, again = _read_export_read(path, tmp_path)
+    assert again == read
+    text = path.read_text()  # the names as the file spells them, not renumbered
+    assert f"Name='{read.name}'" in text and all(f"'{mf.name}':" in text for mf in read.output.mfs)
+
+
+def test_export_fis_of_a_rules_file_controller_writes_the_file_s_own_system(tmp_path):
+    """mrrsim export-fis of examples/fuzzy/'s controller: its MF names (not r1, r2, …), system name
+    and output range as the file has them, so that reading the export gives the file's system."""
+    from mrrsim.cli import main
+
+    examples = Path(__file__).parents[2] / "examples" / "fuzzy"
+    read, again = _read_export_read(examples / "controller_it2.fis", tmp_path)
+    assert again == read
+    out = tmp_path / "mine.fis"
+    assert main(["export-fis", str(examples / "rules_file.yaml"), "--controller", "mine", "--out", str(out)]) == 0
+    assert read_fis(out) == read
+    assert [mf.name for mf in read.output.mfs] != [f"r{i + 1}" for i in range(len(read.output.mfs))]  # the check can fail
+
+
+def test_export_fis_of_a_built_in_controller_names_it_without_spaces(tmp_path):
+    from mrrsim.cli import main
+    from mrrsim.resources import configs_dir
+
+    out = tmp_path / "t1.fis"
+    assert main(["export-fis", str(configs_dir() / "paper.yaml"), "--controller", "T1 fixed", "--out", str(out), "--set", "controllers.1.engine=t1"]) == 0
+    assert "Name='T1_fixed'" in out.read_text() and read_fis(out).name == "T1_fixed"

@@ -52,6 +52,8 @@ class FuzzyFileError(ValueError):
 
 #: MATLAB's type-reduction names → mrrsim's engine; iasc computes KM's exact end points.
 TYPE_REDUCTION = {"karnikmendel": "km", "ekm": "ekm", "iasc": "km", "eiasc": "eiasc"}
+#: mrrsim's IT2 engines → the type reduction a file writes for each.
+REDUCTION_OF = {"km": "karnikmendel", "ekm": "ekm", "eiasc": "eiasc"}
 #: MATLAB's AND methods → mrrsim's t-norms.
 AND_METHODS = {"prod": "product", "min": "minimum"}
 #: Parameters per input MF type.
@@ -259,8 +261,7 @@ class SugenoSystem:
         """
         if rule_base.rows is not None or rule_base.consequents.is_interval:
             raise FuzzyFileError(f"{name}: a row-stacked base or interval consequents have no .fis form")
-        reductions = {"km": "karnikmendel", "ekm": "ekm", "eiasc": "eiasc"}
-        if engine != "t1" and engine not in reductions:
+        if engine != "t1" and engine not in REDUCTION_OF:
             raise FuzzyFileError(
                 f"{name}: engine {engine!r} has no .fis form: MATLAB's Sugeno systems are the T1 weighted average "
                 "(wtaver) and, for interval type 2, the type reductions karnikmendel, ekm, iasc and eiasc"
@@ -290,7 +291,7 @@ class SugenoSystem:
             Variable(output[0], tuple(map(float, output[1])), outputs),
             rules,
             and_method=tnorms[rule_base.tnorm],
-            type_reduction=None if engine == "t1" else reductions[engine],
+            type_reduction=None if engine == "t1" else REDUCTION_OF[engine],
         )
 
 
