@@ -13,8 +13,7 @@ from typing import Any, ClassVar, Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from mrrsim.control import ControlLaw, ControllerConfig, ControllerRow, register_controller
-from mrrsim.control.schema import PerJoint, per_joint
+from mrrsim.control import ControlLaw, ControllerConfig, ControllerRow, PerJoint, per_joint, register_controller
 
 
 class PIDController(ControllerConfig):

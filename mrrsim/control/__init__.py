@@ -24,7 +24,7 @@ from mrrsim.control.registry import (
     register_controller,
     validate_controller,
 )
-from mrrsim.control.schema import ControllerConfig, TuningConfig
+from mrrsim.control.schema import ControllerConfig, PerJoint, TuningConfig, per_joint
 from mrrsim.control.stack import Stack
 from mrrsim.control.rate import RATE_ESTIMATORS, RateFilter, rate_filter
 from mrrsim.control.reference import MultiSine, PointToPoint, Reference, sine
@@ -38,6 +38,7 @@ __all__ = [
     "ControllerConfig",
     "ControllerRow",
     "ControllerType",
+    "PerJoint",
     "CustomController",
     "FixedFuzzyController",
     "FuzzyPD",
@@ -59,6 +60,7 @@ __all__ = [
     "VaryingFuzzyController",
     "Workspace",
     "controller_type",
+    "per_joint",
     "register_controller",
     "sine",
     "validate_controller",

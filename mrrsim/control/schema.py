@@ -15,6 +15,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
 PerJoint = Union[float, list[float]]
+"""A config value given once for all joints (a number) or once per joint (a list, in control
+order): the type of ``tuning.kp`` and of a plugin's per-joint keys; :func:`per_joint` reads it."""
 
 
 class Strict(BaseModel):
@@ -26,7 +28,17 @@ class Strict(BaseModel):
 
 
 def per_joint(value: PerJoint, n_joints: int, key: str) -> np.ndarray:
-    """A config value given once for all joints or once per joint, as an (n_joints,) array."""
+    """A config value given once for all joints or once per joint, as an (n_joints,) array.
+
+    Parameters
+    ----------
+    value
+        The value, in the key's unit: a number for all joints, or a list of ``n_joints``.
+    n_joints
+        J, the robot's controlled joints.
+    key
+        The key's name, for the error when a list has another length.
+    """
     array = (
         np.broadcast_to(np.asarray(value, dtype=float), (n_joints,))
         if np.ndim(value) == 0

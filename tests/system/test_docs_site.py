@@ -10,6 +10,7 @@ pytest-xdist workers through a lock file.
 from __future__ import annotations
 
 import fcntl
+import itertools
 import os
 import re
 import shlex
@@ -206,6 +207,27 @@ def test_every_shown_command_is_run_or_marked_with_a_reason():
         else:
             assert FRAGMENT.fullmatch(marker) and language == "python", f"{where}: unknown marker {marker}"
     assert not_run <= MAX_NOT_RUN, f"{not_run} commands are not run (at most {MAX_NOT_RUN})"
+
+
+#: Each page's python fragments, in page order: (page, the fragments joined as one script).
+FRAGMENTS = [
+    (page, "\n\n".join(text for _, language, text, marker in blocks_of if language == "python" and marker and FRAGMENT.fullmatch(marker)))
+    for page, blocks_of in itertools.groupby(shown(), key=lambda block: block[0].split(":")[0])
+]
+FRAGMENTS = [(page, script) for page, script in FRAGMENTS if script]
+
+
+def test_every_page_has_its_fragments_checked():
+    """The selection below is not empty: the controller page's three fragments are in it."""
+    assert any(page.endswith("writing-a-controller.md") and script.count("from mrrsim.control import") == 3 for page, script in FRAGMENTS)
+
+
+@pytest.mark.parametrize(("page", "script"), FRAGMENTS, ids=[page for page, _ in FRAGMENTS])
+def test_a_page_s_fragments_run_as_shown_in_page_order(page, script, tmp_path):
+    """A page's python fragments, pasted in order into one script as a reader would, imports
+    included, run: nothing they use comes from outside what they show."""
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=environment(), capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, f"{page}: {done.stderr[-3000:]}"
 
 
 @pytest.fixture(scope="module")
