@@ -37,6 +37,25 @@ def _pooled(loop: PolytopicLoop, degree: int) -> bool:
     return solve(polya_lmis(loop, whole_simplex(loop), degree), loop.order).feasible
 
 
+def _refused(certificate) -> bool:
+    """A real infeasibility: the solver solved the margin problem to optimality and its best
+    margin is ≤ 0, so no common P exists; a solver failure (no answer either way) is not one."""
+    return (
+        certificate.status == "infeasible"
+        and certificate.solver_status == cp.OPTIMAL
+        and min(certificate.margins.values()) <= 1e-9
+    )
+
+
+def _family_refused(result) -> bool:
+    """Every level of a family refused by a real infeasibility (see :func:`_refused`)."""
+    return all(a.status == "infeasible" and _refused(a.certificate) for a in result.attempts)
+
+
+def _pooled_refused(loop: PolytopicLoop, degree: int, solver: str = "CLARABEL") -> bool:
+    return _refused(solve(polya_lmis(loop, whole_simplex(loop), degree), loop.order, solver=solver))
+
+
 def _by_hand(loop: PolytopicLoop, sets: list[list[tuple[float, tuple[int, int]]]]) -> bool:
     """−(HᵀP + PH) ≻ 0 written out with cvxpy for H = Σ weight·C_ij of each listed set."""
     P, t = cp.Variable((2, 2), symmetric=True), cp.Variable()
@@ -109,7 +128,7 @@ def test_the_benchmark_boundary_per_degree(degree):
     assert not _by_hand(tanaka_wang(2.0, outside), _binomial(degree))
     lower = [d for d in BENCHMARK if d < degree]
     if lower:  # the previous degree's boundary lies below this one's inside point
-        assert not _pooled(tanaka_wang(2.0, inside), lower[-1])
+        assert _pooled_refused(tanaka_wang(2.0, inside), lower[-1])
     assert gridded_common_P(tanaka_wang(2.0, outside))  # Pólya's boundary is inside the exact one
     loop = tanaka_wang(8.0, inside)  # a is immaterial here: the gains place the same poles
     result = solve(polya_lmis(loop, whole_simplex(loop), degree), 2)
@@ -123,7 +142,16 @@ def test_the_benchmark_boundary_per_degree(degree):
 def test_beyond_the_brute_force_bound_no_degree_certifies():
     loop = tanaka_wang(2.0, 4.6)
     assert not gridded_common_P(loop)
-    assert not any(_pooled(loop, d) for d in (0, 2, 8))
+    assert all(_pooled_refused(loop, d) for d in (0, 2, 8))  # each a real infeasibility
+
+
+def test_a_solver_failure_is_not_taken_for_an_infeasibility():
+    """The negative tests' check can fail: a solver that does not run gives no verdict, which
+    _refused does not count as a refusal (a bare "not feasible" would)."""
+    loop = tanaka_wang(2.0, 4.6)
+    failed = solve(polya_lmis(loop, whole_simplex(loop), 0), loop.order, solver="NO_SUCH_SOLVER")
+    assert not failed.feasible and failed.status.startswith("solver failure")
+    assert not _pooled_refused(loop, 0, solver="NO_SUCH_SOLVER") and _pooled_refused(loop, 0)
 
 
 # --- loops that no family may certify --------------------------------------------------------
@@ -165,6 +193,8 @@ def test_no_family_certifies_a_loop_unstable_at_a_weight_it_reaches(name):
             assert extent < unstable.min(), (loop.name, extent, unstable.min())
         else:
             assert not result.certified, (loop.name, result.result(loop))
+            for attempt in result.attempts:  # each level refused by a real infeasibility, not a solver failure
+                assert attempt.status == "infeasible" and _refused(attempt.certificate), (loop.name, attempt.status)
 
 
 def test_the_sampled_check_catches_a_perturbed_p():
@@ -286,7 +316,7 @@ def test_t1_controller_loops_are_certified_by_polya_on_one_bank_though_no_vertex
         assert len({f.bank for f in loop.factors}) == 1
         box = check_box(module.STATE_BOX, loop)
         states = np.random.default_rng(0).uniform(*box.T, size=(10_000, len(box)))
-        assert not run_family(loop, "vertex", states).certified
+        assert _family_refused(run_family(loop, "vertex", states))
         polya = run_family(loop, "polya", states)
         assert polya.certified and polya.final.level.degree == 0, polya.result(loop)
         ts, P = TsLoop(np.array(case.A), np.array(case.b), np.array(case.F)), polya.P
@@ -325,7 +355,7 @@ def test_a_regional_certificate_holds_its_trajectories_where_no_global_one_exist
     assert 1.5 < first_unstable < loop.premise_box[0, 1]
     states = np.random.default_rng(0).uniform([-2.8, -3.0], [2.8, 3.0], (20_000, 2))
     for name in ("vertex", "polya", "polya-mf"):
-        assert not run_family(loop, name, states).certified, name
+        assert _family_refused(run_family(loop, name, states)), name
     result = run_family(loop, "regional", states)
     assert result.certified and result.final.level.reach < 1, result.result(loop)
     P, c = result.P, result.final.region

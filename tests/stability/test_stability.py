@@ -372,7 +372,8 @@ def test_case_b_reproduces_table_3_2_qualitatively():
     assert all(b.rise < a.rise for a, b in zip(t1, it2))
     assert linear[0].rise == pytest.approx(1.72, abs=0.05)  # the thesis's linear rise time
     assert report.certificates.reduced.feasible and report.certificates.thesis_P_reduced.feasible
-    assert not report.certificates.vertex.feasible
+    vertex = report.certificates.vertex  # refused by a real infeasibility: solved, best margin ≤ 0
+    assert vertex.status == "infeasible" and vertex.solver_status == "optimal" and min(vertex.margins.values()) <= 0
     # Fig. 3.7's "all x₁(0) in (0, π/2)" on the 24-angle sweep: T1, nonlinear and IT2 settle from
     # every angle; the linear loop from none at or past Table 3.2's unstable 0.873 rad.
     angles = sweep_angles(case)
