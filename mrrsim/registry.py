@@ -34,7 +34,7 @@ PLUGIN_HOWTO = (
 def did_you_mean(word: str, options: Iterable[str]) -> str:
     """`` (did you mean 'x'?)`` for the option closest to ``word`` (difflib's ratio ≥ 0.6), or else
     one that ``word`` begins (``gear`` → ``gear_ratio``); else ``""``."""
-    options = sorted(options)
+    options = sorted(o for o in options if o != word)  # never the word itself, from a list that was not its own
     close = difflib.get_close_matches(word, options, n=1) or [o for o in options if word and o.startswith(word)][:1]
     return f" (did you mean {close[0]!r}?)" if close else ""
 

@@ -171,7 +171,7 @@ for _name, _kind in {
         "mrrsim.tune.run:run_tune", prepare=f"{_HERE}.tune:tuned_subset", saved="tune.yaml", folder="tune",
     ),
     "calibrate": ConfigKind(
-        "a calibration", ("tolerance",), 20, f"{_HERE}.calibrate:CalibrateConfig",
+        "a calibration", ("tolerance", "protocol", "sample"), 20, f"{_HERE}.calibrate:CalibrateConfig",
         "mrrsim.tune.calibrate:check_calibrate", "mrrsim.tune.calibrate:run_calibrate", saved="calibrate.yaml",
         folder="calibrate",
     ),

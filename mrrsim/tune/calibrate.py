@@ -53,7 +53,7 @@ from mrrsim.sweep.store import PointStore
 from mrrsim.tune.calibration_report import calibration_report, write_set_figures
 from mrrsim.tune.engine import Evaluations, Setup, open_controller_study, open_studies, tune_groups
 from mrrsim.tune.plants import Plant, VariantMap, accepted, ratios_of
-from mrrsim.tune.protocol import run_protocol
+from mrrsim.tune.protocol import check_protocol, run_protocol
 from mrrsim.tune.space import Space
 from mrrsim.tune.study import JOURNAL, ControllerStudy
 
@@ -76,10 +76,18 @@ def load_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Seq
     return load_config("calibrate", path, overrides, plugins)
 
 
+def _setup(config: CalibrateConfig, directory: Path) -> Setup:
+    """Every variant's start on every training run, and the protocol's tuning on its experiment,
+    built before anything runs (:func:`~mrrsim.tune.protocol.check_protocol`)."""
+    setup = Setup(config, directory)
+    check_protocol(config, directory)
+    return setup
+
+
 def check_calibrate(path: str | Path, overrides: Sequence[str] = (), plugins: Sequence[str] = ()) -> tuple[str, list[str]]:
     """``mrrsim validate``'s check: every variant's start validated; a summary line."""
     config = load_calibrate(path, overrides, plugins)
-    Setup(config, Path(path).parent)
+    _setup(config, Path(path).parent)
     protocol = config.protocol
     return (
         f"{len(config.controllers)} variant(s), budget {config.budget} each, then up to {config.sample.rounds} "
@@ -280,7 +288,7 @@ def run_calibrate(
     """
 
     path = Path(path)
-    job = start_job("calibrate", path, overrides, plugins, out, lambda config: Setup(config, path.parent))
+    job = start_job("calibrate", path, overrides, plugins, out, lambda config: _setup(config, path.parent))
     config, directory, setup = job.config, job.directory, job.prepared
     journal = directory / JOURNAL
     with executor_for(workers, scheduler, directory / "dask-scratch") as (executor, slots, threads):

@@ -55,6 +55,31 @@ class ProtocolOutcome:
     files: list[Path]
 
 
+def protocol_tune(config: CalibrateConfig, name: str, experiment: Path) -> TuneConfig:
+    """The protocol's tuning of its controller (its space, objective, effort, budget, sampler) on
+    the experiment file ``experiment``."""
+    protocol = config.protocol
+    return TuneConfig(
+        name=name,
+        base=str(experiment),
+        controllers=[TunedController(name=protocol.tuned, label=f"{protocol.tuned} tuned", space=protocol.space)],
+        objective=protocol.objective,
+        effort=protocol.effort,
+        budget=protocol.budget,
+        sampler=protocol.sampler,
+        batch_points=config.batch_points,
+    )
+
+
+def check_protocol(config: CalibrateConfig, config_dir: Path) -> None:
+    """The protocol's tuning built on its own experiment (before any plant is known), so that a bad
+    key of its space, objective or experiment fails before the calibration's first evaluation, not
+    after its localise and map phases; nothing without a protocol."""
+    if config.protocol is not None:
+        experiment = (config_dir / config.protocol.experiment).resolve()
+        Setup(protocol_tune(config, f"{config.name}-protocol", experiment), experiment.parent)
+
+
 def run_protocol(
     config: CalibrateConfig,
     config_dir: Path,
@@ -74,17 +99,7 @@ def run_protocol(
         document = dict(plant_document(plant, base), name=f"{config.name}-{name}")
         path = folder / f"{name}.yaml"
         path.write_text(yaml.safe_dump(document, sort_keys=False, allow_unicode=True))
-        tune = TuneConfig(
-            name=f"{config.name}-{name}",
-            base=str(path.resolve()),
-            controllers=[TunedController(name=protocol.tuned, label=f"{protocol.tuned} tuned", space=protocol.space)],
-            objective=protocol.objective,
-            effort=protocol.effort,
-            budget=protocol.budget,
-            sampler=protocol.sampler,
-            batch_points=config.batch_points,
-        )
-        setup = Setup(tune, folder)
+        setup = Setup(protocol_tune(config, f"{config.name}-{name}", path.resolve()), folder)
         groups.append((setup, open_studies(setup, directory / JOURNAL, False)))
         names.append(name)
     tune_groups(groups, evaluations, progress, f"protocol {config.name}")

@@ -64,3 +64,15 @@ def test_a_kind_is_one_entry_and_its_marks_must_be_its_own():
     finally:
         CONFIG_KINDS._entries.pop("benchmark_test")
     assert "greedy" not in CONFIG_KINDS
+
+
+def test_a_calibration_without_its_tolerance_is_told_by_its_protocol_or_sample():
+    """tolerance has a default, so a calibration may leave it out: protocol: and sample: are
+    calibrate's too (it was read as a tuning study, whose message then suggested 'protocol' for
+    protocol)."""
+    from mrrsim.config.kinds import config_kind
+    from mrrsim.registry import did_you_mean
+
+    assert config_kind({"name": "c", "base": "b.yaml", "budget": 4, "protocol": {}}) == "calibrate"
+    assert config_kind({"name": "c", "base": "b.yaml", "budget": 4, "sample": {}}) == "calibrate"
+    assert did_you_mean("protocol", ["protocol"]) == "" and did_you_mean("protocl", ["protocol"]) == " (did you mean 'protocol'?)"

@@ -280,3 +280,29 @@ def test_a_shipped_calibration_s_header_states_its_own_tolerance():
         header = "".join(line for line in path.read_text().splitlines(keepends=True)[:5] if line.startswith("#"))
         stated = [float(v) for v in re.findall(r"within ±?(\d+(?:\.\d+)?) %", header)]
         assert stated and all(v / 100 == data["tolerance"] for v in stated), (path.name, stated, data["tolerance"])
+
+
+@pytest.mark.parametrize(
+    "protocol, message",
+    [
+        ({"tuned": "IT2 fixd"}, "IT2 fixd"),
+        ({"space": [{"key": "tuning.mm", "low": 0.3, "high": 0.6}]}, "tuning.mm"),
+    ],
+)
+def test_a_bad_protocol_fails_before_the_first_evaluation(tmp_path, capsys, protocol, message):
+    """The protocol's tuning is built on its experiment at the start (and by validate): a typo in it
+    used to fail only after the localise and map phases had run."""
+    base = {**BASE, "controllers": [{"name": "PD", "type": "pd"}, {"name": "IT2 fixed", "type": "fuzzy_fixed", "sets": "it2"}]}
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
+    config = {"name": "c", "base": "base.yaml", "budget": 4,
+              "controllers": [{"name": "PD", "space": [{"key": "tuning.kp", "low": 30, "high": 300}]}],
+              "objective": {"targets": [{"robot": "parallel", "joint": 1, "value": 1.0}]},
+              "protocol": {"plants": 1, "experiment": "base.yaml", "tuned": "IT2 fixed", "budget": 2,
+                           "space": [{"key": "tuning.m", "low": 0.3, "high": 0.6}], **protocol}}  # fmt: skip
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(config))
+    assert main(["validate", str(path)]) == 2
+    assert message in capsys.readouterr().err
+    with pytest.raises(ConfigError, match=message):
+        run_calibrate(path, out=tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()
