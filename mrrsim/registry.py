@@ -95,7 +95,7 @@ class Registry(Mapping[str, T], Generic[T]):
         """
         try:
             return self._entries[name]
-        except KeyError:
+        except (KeyError, TypeError):  # TypeError: a list or mapping where a name belongs
             raise ValueError(
                 f"unknown {self.what} {name!r}{did_you_mean(str(name), self._entries)}; registered: {self.listing()}; "
                 f"{plugins_loaded()}"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -63,13 +65,22 @@ def validate(data: Any, schema: type[M] | TypeAdapter, source: str, prefix: tupl
     except ValidationError as err:
         lines = []
         root = schema._type if isinstance(schema, TypeAdapter) else schema
-        for e, path in relevant(err.errors(), data):
+        found = [(e, *message(e, root, data, path)) for e, path in relevant(err.errors(), data)]
+        # a misspelt key is one mistake, not two: its "unknown key (did you mean 'k'?)" stands for
+        # the "k: Field required" beside it
+        meant = {
+            path[:-1] + (m.group(1),)
+            for e, path, text in found
+            if e["type"] == "extra_forbidden" and (m := re.search(r"did you mean '([^']+)'", text))
+        }
+        for e, path, text in found:
+            if e["type"] == "missing" and path in meant:
+                continue
             shown = repr(e["input"])
             # A whole section (or document) as input says nothing the message does not: leave it out.
             got = (
                 "" if e["type"] == "missing" or isinstance(e["input"], dict) or len(shown) > 200 else f" (got {shown})"
             )
-            path, text = message(e, root, data, path)
             line = f"{source}: {_key(prefix + path)}: {text}{got}"
             if line not in lines:  # two members of a union can say the same
                 lines.append(line)
