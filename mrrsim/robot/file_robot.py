@@ -107,13 +107,14 @@ def read_xacro(path: Path) -> str:
         raise FileNotFoundError(2, "No such file or directory", str(path))
     try:
         return xacro.process_file(str(path)).toxml()
-    except ImportError as err:  # $(find pkg): ament_index_python, ROS's
-        raise RobotBuildError(
-            f"{path}: xacro needs ROS for $(find …) ({err.name} is missing): run xacro where ROS is, "
-            f"xacro {path.name} > {path.stem}, and give that URDF"
-        ) from None
     except Exception as err:  # xacro's own errors (XacroException, a bad XML): one line
-        raise RobotBuildError(f"{path}: xacro cannot expand it: {' '.join(str(err).split())}") from None
+        text = " ".join(str(err).split())
+        if "ament_index_python" in text:  # $(find pkg) asks ROS's package index
+            raise RobotBuildError(
+                f"{path}: xacro needs ROS for $(find …): run xacro where ROS is, xacro {path.name} > {path.stem}, "
+                "and give that URDF"
+            ) from None
+        raise RobotBuildError(f"{path}: xacro cannot expand it: {text}") from None
 
 
 def checked_document(document: dict[str, Any]) -> dict[str, Any]:

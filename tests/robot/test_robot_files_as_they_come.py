@@ -206,3 +206,12 @@ def test_without_xacro_a_xacro_robot_says_how_to_read_it(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "xacro", None)  # import xacro raises ImportError, as on a machine without it
     with pytest.raises(ConfigError, match=r"needs the xacro package \(pip install xacro\), or run it first: xacro myarm\.urdf\.xacro > myarm\.urdf"):
         _load(tmp_path, "myarm.urdf.xacro")
+
+
+def test_a_xacro_that_finds_a_ros_package_says_to_run_xacro_where_ros_is(tmp_path):
+    (tmp_path / "myarm.urdf.xacro").write_text(
+        '<robot name="a" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+        '<xacro:include filename="$(find myarm_description)/urdf/parts.xacro"/><link name="base"/></robot>'
+    )
+    with pytest.raises(ConfigError, match=r"xacro needs ROS for \$\(find …\): run xacro where ROS is, xacro myarm\.urdf\.xacro > myarm\.urdf"):
+        _load(tmp_path, "myarm.urdf.xacro")
