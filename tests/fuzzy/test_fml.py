@@ -105,3 +105,37 @@ def test_a_file_s_format_comes_from_its_suffix(tmp_path):
     path.write_text("{}")
     with pytest.raises(FuzzyFileError, match="is .fis \\(MATLAB\\) or .xml/.fml"):
         read_system(path)
+
+
+JFML_PENDULUM = DATA / "jfml" / "GeneratedInvertedPendulumExampleOUT_TSK.xml"
+
+
+def test_a_file_jfml_wrote_reads_as_its_text_says():
+    """JFML's own inverted-pendulum TSK output (tests/data/fuzzy/jfml/README.md): its 19 AND rules
+    over both inputs with MIN, seven terms per input, five order-0 outputs."""
+    system = read_fml(JFML_PENDULUM)
+    assert system.name == "invertedPendulum - TSK" and system.and_method == "min"
+    assert [v.name for v in system.inputs] == ["Angle", "ChangeAngle"]
+    assert all(v.range == (0.0, 255.0) and len(v.mfs) == 7 for v in system.inputs)
+    assert [mf.name for mf in system.output.mfs] == ["very negative", "negative", "zero", "positive", "very positive"]
+    assert len(system.rules) == 19
+
+
+@pytest.mark.parametrize(
+    "angle, change, expected",
+    [
+        (128.0, 128.0, 128.0),  # only rule 10 (zero, zero) fires, at 1: Force = zero's 128
+        (108.0, 128.0, 108.0),  # rules 5 (negative, zero) and 10 (zero, zero) at 0.5 each: (88 + 128) / 2
+        # Angle 98: negative 0.75, zero 0.25, "very negative or negative" 0.75; ChangeAngle 118:
+        # negative 0.25, zero 0.75, "very negative or negative" 0.25. MIN: rule 1 0.25 (→ 48), rule 5
+        # 0.75 (→ 88), rule 9 0.25 (→ 88), rule 10 0.25 (→ 128): (12 + 66 + 22 + 32) / 1.5 = 88.
+        (98.0, 118.0, 88.0),
+    ],
+)
+def test_a_file_jfml_wrote_evaluates_as_a_hand_calculates_it(angle, change, expected):
+    assert read_fml(JFML_PENDULUM).evaluate([angle, change]) == pytest.approx(expected, rel=1e-14)
+
+
+def test_a_file_jfml_wrote_evaluates_in_fuzzylite_as_in_mrrsim(tmp_path):
+    system = read_fml(JFML_PENDULUM)
+    agrees_with_fuzzylite(system, random_inputs(system, 10_000, 9), tmp_path)

@@ -1,7 +1,7 @@
 """scripts/fuzz_inputs.py at CI size: mutants of valid inputs to identify, calibrate (through
 validate), export-c, export-fis, fis and tune each end with exit 0 or a one-message refusal, never
-a traceback or a hang. The full size (100 mutants a target) is ``python scripts/fuzz_inputs.py``;
-its counts are in the closing note of the issue that added it and in docs/guide/performance.md."""
+a traceback or a hang. The full size (100 mutants a target) is ``python scripts/fuzz_inputs.py``
+(docs/getting-started.md gives its counts)."""
 
 from __future__ import annotations
 

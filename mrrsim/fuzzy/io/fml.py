@@ -13,8 +13,10 @@ constant first, then one coefficient per input in the knowledge base's order: JF
 Shapes read, with their MATLAB equivalents in :class:`SugenoSystem`: ``triangularShape`` (a, b,
 c) → trimf, ``trapezoidShape`` (a, b, c, d) → trapmf, ``gaussianShape`` (c, σ) → gaussmf,
 ``leftLinearShape`` (a, b) → a left shoulder trapmf [-inf -inf a b], ``rightLinearShape`` (a, b) →
-trapmf [a b inf inf]. Refused, each by a :class:`FuzzyFileError` naming the element: other
-shapes (FML has no generalized bell or two-sided Gaussian, so a system with gbellmf or gauss2mf
+trapmf [a b inf inf]; a ``trapezoidShape`` whose edge is vertical at its variable's domain edge
+(a = b = ``domainleft``, c = d = ``domainright``, as JFML writes a shoulder) is that shoulder,
+which is the same membership on the domain. Refused, each by a :class:`FuzzyFileError` naming
+the element: other shapes (FML has no generalized bell or two-sided Gaussian, so a system with gbellmf or gauss2mf
 cannot be written either), ``complement="true"`` terms, clause modifiers, rules that are not
 ``connector="and"`` of weight 1 over every input, a ``combination`` other than ``WA``, Mamdani and
 Tsukamoto rule bases, and type 2: IEEE 1855-2016 defines no type-2 sets, and no documented
@@ -65,7 +67,19 @@ def _float(element: ET.Element, attribute: str, where: str) -> float:
         raise FuzzyFileError(f"{where}: {attribute}={value!r} is not a number") from None
 
 
-def _term(element: ET.Element, where: str) -> Membership:
+def _domain_edges(params: tuple[float, ...], domain: tuple[float, float]) -> tuple[float, ...]:
+    """A trapezoid's vertical edge at its variable's domain edge (a = b = domainleft, or c = d =
+    domainright, as JFML writes a shoulder) as that shoulder: on the domain, where FML defines the
+    variable, its membership is the shoulder's (1 from the edge on). Anything else is left as given."""
+    a, b, c, d = params
+    if a == b == domain[0]:
+        a = b = -math.inf
+    if c == d == domain[1]:
+        c = d = math.inf
+    return (a, b, c, d)
+
+
+def _term(element: ET.Element, where: str, domain: tuple[float, float]) -> Membership:
     name = element.get("name", "")
     where = f"{where} <fuzzyTerm name={name!r}>"
     if element.get("complement", "false").lower() != "false":
@@ -77,7 +91,8 @@ def _term(element: ET.Element, where: str) -> Membership:
         raise FuzzyFileError(f"{where}: shape <{shape}> is not supported (mrrsim reads {', '.join(_SHAPES)})")
     count, kind, convert = _SHAPES[shape]
     params = tuple(_float(element[0], f"param{k}", where) for k in range(1, count + 1))
-    mf = Membership(name, kind, tuple(convert(params)))
+    converted = tuple(convert(params))
+    mf = Membership(name, kind, _domain_edges(converted, domain) if shape == "trapezoidShape" else converted)
     try:
         input_set(mf)
     except ValueError as err:
@@ -178,8 +193,9 @@ def parse_fml(text: str, source: str = "<fml>") -> SugenoSystem:
         if element.get("type") == "input":
             if _local(element.tag) != "fuzzyVariable":
                 raise FuzzyFileError(f"{where}: an input is a <fuzzyVariable>")
-            terms = tuple(_term(t, where) for t in _children(element, "fuzzyTerm"))
-            inputs.append(Variable(element.get("name", ""), _domain(element, where), terms))
+            domain = _domain(element, where)
+            terms = tuple(_term(t, where, domain) for t in _children(element, "fuzzyTerm"))
+            inputs.append(Variable(element.get("name", ""), domain, terms))
         elif _local(element.tag) == "tskVariable":
             outputs.append(element)
         else:
