@@ -1,5 +1,5 @@
 """Bad input across the newer commands: mutants of valid inputs fed to mrrsim's CLI, each of which
-must end with exit 0, or a non-zero exit and one line on stderr: no traceback, no hang.
+must end with exit 0, or a non-zero exit with one message on stderr: no traceback, no hang.
 
 python scripts/fuzz_inputs.py [--mutants 100] [--seed 0] [--timeout 30] [--only identify,fis,...]
 
@@ -14,14 +14,14 @@ Targets, each from a valid seed (written into a scratch folder):
 - ``tune``: a tuning YAML, its budget held at 3 evaluations of a 0.2 s experiment (a mutant may
   change anything else).
 
-A refusal is judged by :func:`refusal_problem`: one ``mrrsim COMMAND: …`` line, which a config
-error with several wrong keys continues with one line per key (each naming its file and key), and
-never a traceback. A YAML mutant (one to three mutations) deletes a key, puts a value of another kind in its place (a string, a negative, a
-huge number, NaN, a list, a mapping, null, a boolean), misspells a key, or duplicates a list
-entry; a text mutant deletes, duplicates or truncates a line, or puts garbage, NaN or a huge
-number in place of a number. Each mutant runs ``mrrsim.cli.main`` in this process (no
-interpreter start per mutant) under an alarm of ``--timeout`` s. Prints the counts per target
-and every offending mutant; exits 1 if there is one.
+A YAML mutant (one to three mutations) deletes a key, puts a value of another kind in its place (a
+string, a negative, a huge number, NaN, a list, a mapping, null, a boolean), misspells a key, or
+duplicates a list entry; a text mutant deletes, duplicates or truncates a line, or puts garbage,
+NaN or a huge number in place of a number. Each mutant runs ``mrrsim.cli.main`` in this process (no
+interpreter start per mutant) under an alarm of ``--timeout`` s. A refusal is judged by
+:func:`refusal_problem`: one ``mrrsim COMMAND: …`` line, which a config error with several wrong
+keys continues with one line per key (each naming its file and key), and never a traceback. Prints
+the counts per target and every offending mutant; exits 1 if there is one.
 """
 
 from __future__ import annotations
