@@ -124,10 +124,10 @@ def test_run_with_a_bad_robot_file_prints_one_line_and_makes_no_run_directory(tm
 
 
 def test_shipped_robot_files_are_package_data():
-    """CI installs without -e: the example URDF and its robot YAML ship inside the package."""
-    package = resources.files("mrrsim")
-    assert (package / "models" / "arm2.urdf").is_file()
-    assert (package / "configs" / "robots" / "arm2.yaml").is_file()
+    """CI installs without -e: the example URDF and its robot YAML ship inside the package
+    (mrrsim.models and mrrsim.configs, which an editable install maps to the checkout's folders)."""
+    assert (resources.files("mrrsim.models") / "arm2.urdf").is_file()
+    assert (resources.files("mrrsim.configs") / "robots" / "arm2.yaml").is_file()
     import tomllib
     from pathlib import Path
 
