@@ -45,6 +45,9 @@ ROOT = Path(__file__).resolve().parents[2]
 RUN_SECONDS, MID = 4.0, 2.0
 #: Playback speed and wall time of a reference: 1 % of real time for 2 s reaches 20 ms on.
 SLOW, PLAY_S = 0.01, 2.0
+#: How far past its start a reference's playback may have run, s of run time: 0.02 s as planned, a
+#: loaded machine's browser once 0.105 s (the seek goes to the time read off the bar, whatever it is).
+NEAR = 0.25
 #: The 3D panel's own buttons (top right, px from the panel's corner), left out of its measures.
 TOOLBAR = 64
 TF = "/tf"
@@ -310,7 +313,7 @@ def test_lichtblick_draws_the_arm_at_every_seek_lists_the_topics_and_plots_the_r
         start_only = app.seek("start_only.mcap", middle.time, "lichtblick_start_only_mid.png")
         browser.close()
 
-    assert 0 < start.time <= 0.1 and MID < middle.time <= MID + 0.1, (start.time, middle.time)
+    assert 0 < start.time <= NEAR and MID < middle.time <= MID + NEAR, (start.time, middle.time)
     for view in (start, middle, *seeks):
         bad = [m for m in view.console if m.startswith("error") or re.search(r"schema|pars(e|ing)", m, re.I)]
         assert not bad, bad
