@@ -112,13 +112,18 @@ def _inner(annotation: Any, part: Any) -> Any:
     return None
 
 
+def _field(model: type[BaseModel], key: Any) -> Any:
+    """The field of ``model`` the user writes as ``key`` (its alias, else its name); None if none."""
+    return next((f for n, f in model.model_fields.items() if (f.alias or n) == key), None)
+
+
 def _model_at(schema: Any, data: Any, path: tuple[Any, ...]) -> type[BaseModel] | None:
     """The model that holds the last part of ``path`` (a key of it); None if unknown."""
     annotation, node = schema, data
     for part in path[:-1]:
         model = _model_for(annotation, node)
         if model is not None:
-            field = next((f for n, f in model.model_fields.items() if (f.alias or n) == part), None)
+            field = _field(model, part)
             if field is None:
                 return None
             annotation = field.annotation
@@ -140,7 +145,7 @@ def allowed_keys(schema: Any, data: Any, path: tuple[Any, ...]) -> set[str]:
 def allowed_values(schema: Any, data: Any, path: tuple[Any, ...]) -> list[Any]:
     """The values key ``path`` may take where its type is a fixed set (a Literal); empty otherwise."""
     model = _model_at(schema, data, path) if path else None
-    field = None if model is None else next((f for n, f in model.model_fields.items() if (f.alias or n) == path[-1]), None)
+    field = None if model is None else _field(model, path[-1])
     if field is None:
         return []
     return [v for member in _members(field.annotation) if typing.get_origin(member) is typing.Literal for v in typing.get_args(member)]
