@@ -79,10 +79,10 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=20.0)
     args = parser.parse_args()
     arm = shutil.which("arm-none-eabi-gcc")
-    paper = load_experiment(configs_dir() / "paper.yaml", [RATE, f"sim.duration={args.duration}"])
+    paper = load_experiment(configs_dir() / "paper_handtuned.yaml", [RATE, f"sim.duration={args.duration}"])
     entries = [c.model_dump(mode="json", by_alias=True, exclude_none=True) for c in paper.controllers] + [EXTRA]
     config = load_experiment(
-        configs_dir() / "paper.yaml", [RATE, f"sim.duration={args.duration}", f"controllers={entries}"]
+        configs_dir() / "paper_handtuned.yaml", [RATE, f"sim.duration={args.duration}", f"controllers={entries}"]
     )
     results = run_suite(config, progress=False)
     work = Path(tempfile.mkdtemp())
@@ -169,7 +169,7 @@ def _float_cost(config, entries, results, work: Path) -> None:
                 "params": {"library": str(directory / "lib.so")},
             }
             loop = load_experiment(
-                configs_dir() / "paper.yaml",
+                configs_dir() / "paper_handtuned.yaml",
                 [
                     RATE,
                     f"sim.duration={config.sim.duration}",

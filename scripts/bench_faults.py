@@ -29,7 +29,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
-    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={args.duration}"])
     with tempfile.TemporaryDirectory() as scratch:
         started = time.perf_counter()
         outcome = run(config, Path(scratch) / "logs", figures=False, progress=False)

@@ -3,7 +3,7 @@ two joints, and the kernels' first-call compile time.
 
     python scripts/bench_loop.py [--repeats 7] [--duration 60]
 
-1. The paper suite (configs/paper.yaml: 2 configurations × 5 controllers, 1 ms physics,
+1. The paper suite (configs/paper_handtuned.yaml: 2 configurations × 5 controllers, 1 ms physics,
    100 Hz control), recording off, against
    - the suite recording every channel at the control rate, as ``mrrsim run`` does
      by default (one MCAP and one Rerun .rrd per run, link poses every tick), into a temporary
@@ -65,7 +65,7 @@ from mrrsim.control import TrackingController
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import control_law, reference
 from mrrsim.resources import configs_dir
-config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.05"])
+config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=0.05"])
 ref = reference(config.reference, 2)
 print(f"imports (mrrsim, numba) {time.perf_counter() - t0:.3f}")
 it2 = next(c for c in config.controllers if c.name == "IT2 varying")
@@ -134,7 +134,7 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
     args = parser.parse_args()
 
-    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={args.duration}"])
     settings = config.sim
     models = [robot_model(r) for r in config.robots]
     n_runs = len(config.controllers)
@@ -248,7 +248,7 @@ def main() -> None:
     print(f"{'engine':<10} {'tick (µs)':>10}")
     for engine in ("tsk5", "km"):
         only = load_experiment(
-            configs_dir() / "paper.yaml",
+            configs_dir() / "paper_handtuned.yaml",
             [
                 f"sim.duration={args.duration}",
                 "robots=[parallel]",

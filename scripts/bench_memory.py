@@ -25,7 +25,7 @@ from mrrsim.config import load_experiment
 from mrrsim.experiment import run
 from mrrsim.resources import configs_dir
 duration, logs, record = float(sys.argv[1]), Path(sys.argv[2]), sys.argv[3] == "1"
-config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={duration}"])
+config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={duration}"])
 outcome = run(config, logs, record=record, figures=True, progress=False)
 size = sum(p.stat().st_size for p in outcome.directory.rglob("*") if p.is_file())
 print(json.dumps({"peak_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "bytes": size}))

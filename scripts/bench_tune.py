@@ -35,7 +35,7 @@ from mrrsim.tune.study import JOURNAL, storage
 
 def _config(directory: Path, duration: float, budget: int) -> Path:
     document = yaml.safe_load((configs_dir() / "tune" / "paper.yaml").read_text())
-    document["base"] = str(configs_dir() / "paper.yaml")
+    document["base"] = str(configs_dir() / "paper_handtuned.yaml")
     document["set"] = {**document.get("set", {}), "sim.duration": duration}
     document["budget"] = budget
     document["held_out"] = {"seeds": [101, 102], "conditions": [document["held_out"]["conditions"][0]]}

@@ -7,7 +7,8 @@ so that both see the same machine load.
 Each repeat runs :data:`PROBE` once per tree (old first, then new, alternating the order every
 repeat) in a fresh process with that tree first on PYTHONPATH. The probe uses only what both
 trees have (``load_experiment``, ``run_suite``, ``robot_model``, ``control_law``,
-``TrackingController``) and times, medians of ``--inner``: the paper suite, the physics floor (the
+``TrackingController``) and times, medians of ``--inner``: the hand-tuned paper suite
+(configs/paper_handtuned.yaml; in a tree from before it, its paper.yaml), the physics floor (the
 same models in one mujoco.batch.Batch, no controller), their ratio, and one controller tick for
 two joints of PD, T1 fixed, IT2 fixed, IT2 varying, IT2 fixed on exact KM, IT2 varying with the
 σ-modification and with the compensator u_e (each branch of the fuzzy tick). Prints the per-tree
@@ -34,7 +35,10 @@ from mrrsim.experiment.build import control_law, reference, robot_model
 from mrrsim.resources import configs_dir
 
 duration, inner, ticks = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])
-config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={duration}"])
+suite = configs_dir() / "paper_handtuned.yaml"
+if not suite.exists():  # a tree from before issue 52, whose paper.yaml was the hand-tuned suite
+    suite = configs_dir() / "paper.yaml"
+config = load_experiment(suite, [f"sim.duration={duration}"])
 settings, n = config.sim, len(config.controllers)
 models = [robot_model(r) for r in config.robots]
 
@@ -64,7 +68,7 @@ EXTRA = [
      "robust": {"kind": "sigma", "sigma": 0.5}},
     {"name": "IT2 varying, u_e", "type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9], "compensator": {}},
 ]
-extra = load_experiment(configs_dir() / "paper.yaml", [f"controllers={[{'name': 'PD', 'type': 'pd'}] + EXTRA}"])
+extra = load_experiment(suite, [f"controllers={[{'name': 'PD', 'type': 'pd'}] + EXTRA}"])
 for name in ("PD", "T1 fixed", "IT2 fixed", "IT2 varying", *(e["name"] for e in EXTRA)):
     cfg = next(c for c in [*config.controllers, *extra.controllers] if c.name == name)
     controller = TrackingController(control_law(cfg, config, 2), ref, settings.control_period)
@@ -82,7 +86,7 @@ def own_data(tree: Path) -> None:
     """Make ``tree``'s sources find their own configs and models. ``mrrsim.resources`` asks for
     the packages ``mrrsim.configs`` and ``mrrsim.models``, which an editable install of another
     checkout maps to that checkout's folders; links inside the tree's ``mrrsim/`` come first on
-    PYTHONPATH, so each tree runs its own paper.yaml."""
+    PYTHONPATH, so each tree runs its own hand-tuned suite."""
     for name in ("configs", "models"):
         link = tree.resolve() / "mrrsim" / name
         if not link.exists():

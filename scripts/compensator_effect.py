@@ -67,7 +67,7 @@ def condition(assignments: dict, duration: float) -> ExperimentConfig:
     """The paper suite with ``assignments`` and a compensated copy of each fuzzy controller."""
     inside_robots = {k: v for k, v in assignments.items() if k.startswith("robots.")}
     before = {k: v for k, v in assignments.items() if k not in inside_robots}
-    data = resolved_base(configs_dir() / "paper.yaml", {"sim.duration": duration, **before})
+    data = resolved_base(configs_dir() / "paper_handtuned.yaml", {"sim.duration": duration, **before})
     for key, value in inside_robots.items():  # reach the standard robots' modules, written out
         set_key(data, key, value)
     controllers = []

@@ -59,7 +59,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     args = parser.parse_args()
-    config = load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={args.duration}"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={args.duration}"])
     spent: collections.Counter = collections.Counter()
     for cls, name in PARTS:
         timed(spent, cls, name)

@@ -1,14 +1,14 @@
-"""Refresh the golden MSE file of the CI regression, on purpose.
+"""Refresh a golden MSE file of the CI regression, on purpose.
 
-    python scripts/update_golden.py                    # the MSEs and their tolerances
+    python scripts/update_golden.py                    # paper.json: the main job's MSEs and tolerances
     python scripts/update_golden.py --tolerances-only  # keep the MSEs, measure the tolerances again
-    python scripts/update_golden.py --file paper_short_lowpass.json  # another golden file
+    python scripts/update_golden.py --file paper_handtuned_short.json  # another golden file
 
-Runs configs/paper.yaml over one period (mrrsim.experiment.regression) with the file's overrides
-(``GOLDENS``), and once more per rounding probe (Kp and Kd one ulp up and down) to measure each
-cell's tolerance, then rewrites tests/experiment/golden/FILE (default paper_short.json, what the
-config runs), printing what moved. Commit the new file with a message that says why the numbers
-changed.
+Runs the file's config with its overrides (``GOLDENS`` in mrrsim.experiment.regression: the main
+job, configs/paper.yaml; or the hand-tuned suite over one period), and once more per rounding probe
+(the config's Kp and Kd one ulp up and down) to measure each cell's tolerance, then rewrites
+tests/experiment/golden/FILE, printing what moved. Commit the new file with a message that says why
+the numbers changed.
 """
 
 from __future__ import annotations
@@ -32,17 +32,17 @@ DIRECTORY = Path(__file__).resolve().parent.parent / "tests" / "experiment" / "g
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tolerances-only", action="store_true", help="keep the golden MSEs; measure the tolerances")
-    parser.add_argument("--file", choices=list(GOLDENS), default="paper_short.json", help="the golden file")
+    parser.add_argument("--file", choices=list(GOLDENS), default="paper.json", help="the golden file")
     args = parser.parse_args()
-    path, overrides = DIRECTORY / args.file, GOLDENS[args.file]
-    mse = current_mse(overrides)
-    rtol = tolerances(mse, overrides)
+    path, golden = DIRECTORY / args.file, GOLDENS[args.file]
+    mse = current_mse(golden)
+    rtol = tolerances(mse, golden)
     if path.exists():
-        golden, _ = read_golden(path)
-        print(diff_table(differences(mse, golden, rtol)))
+        committed, _ = read_golden(path)
+        print(diff_table(differences(mse, committed, rtol)))
         if args.tolerances_only:
-            mse = golden
-    write_golden(path, mse, rtol, overrides)
+            mse = committed
+    write_golden(path, mse, rtol, golden)
     print(f"wrote {path}")
 
 

@@ -128,7 +128,7 @@ def test_every_recording_sink_writes_every_tick_that_its_formats_reader_reads_ba
     """Contract: a sink named in record.sinks gets one file per run, named by its suffix, written in
     blocks that end mid-run (37 ticks); after close, the format's own reader finds every tick's time,
     exactly, and a second close changes nothing."""
-    config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.5", f"record.sinks=[{name}]"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=0.5", f"record.sinks=[{name}]"])
     recorder = SuiteRecorder(tmp_path, config)
     results = run_suite(config, progress=False, on_block=recorder, block_ticks=37)
     recorder.close(complete=True)
@@ -147,12 +147,12 @@ def test_an_unknown_sink_is_refused_before_anything_is_written(tmp_path):
     from mrrsim.config import ConfigError
     from mrrsim.experiment import run
 
-    config = load_experiment(configs_dir() / "paper.yaml", ["record.sinks=[mcap,hdf5]"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["record.sinks=[mcap,hdf5]"])
     with pytest.raises(ConfigError, match=r"unknown recording sink 'hdf5'; registered: mcap, parquet, rerun"):
         run(config, logs=tmp_path, progress=False)
     assert not list(tmp_path.iterdir())
     with pytest.raises(ConfigError, match="each sink at most once"):
-        load_experiment(configs_dir() / "paper.yaml", ["record.sinks=[mcap,mcap]"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["record.sinks=[mcap,mcap]"])
 
 
 #: docs/architecture.md's ranks: a layer imports only layers of a lower rank.
@@ -343,7 +343,7 @@ def test_every_rate_estimator_is_stable_and_recovers_a_constant_rate(name):
     assert max(abs(np.linalg.eigvals(rate.a))) < 1
     if entry.model_based:
         experiment = load_experiment(
-            configs_dir() / "paper.yaml", ["sim.duration=2", "robots=[parallel]", f"sensor.rate={entry.example}"]
+            configs_dir() / "paper_handtuned.yaml", ["sim.duration=2", "robots=[parallel]", f"sensor.rate={entry.example}"]
         )
         for result in run_suite(experiment, progress=False):
             after = result.trace.t >= 1.0

@@ -15,7 +15,7 @@
 #   free:       Kp and Kd each free.
 # One Kp and one Kd for both joints, as the thesis prints one.
 name: thesis_plant
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 set:
   controllers: [{name: PD, type: pd}]
   sensor.rate: {kind: difference}

@@ -2,13 +2,13 @@
 # calibrated plant (configs/calibrate/thesis_plant.yaml's protocol writes each plant's keys and its
 # Kp, Kd into this and tunes m and n of IT2 fixed). What the thesis leaves open is fixed here:
 #   - the rate estimate is the plain difference of the encoder angle (the thesis's DSP), pinned here
-#     so that a change of configs/paper.yaml's estimator does not move the study;
+#     so that a change of configs/paper_handtuned.yaml's estimator does not move the study;
 #   - no robust modification of the adaptive law (the thesis has none), no noise, 60 s;
 #   - the normalisation e_n = e / 2 deg, edot_n = edot / (10 deg/s) and K_u = 10 N*m per unit of fuzzy
-#     output are configs/paper.yaml's; m and n are tuned per plant, so K_u only sets their unit;
+#     output are configs/paper_handtuned.yaml's; m and n are tuned per plant, so K_u only sets their unit;
 #   - Lambda and F in those normalised units: F = 10 I, as printed (F_ii = 10); Lambda is the thesis's
 #     Lambda_IT2 = diag(0.001, 0.0019) and Lambda_T1 = diag(0.0005, 0.0004) times 1000, as in
-#     configs/paper.yaml (r = edot_n + Lambda e_n; the thesis's own units of e are unknown);
+#     configs/paper_handtuned.yaml (r = edot_n + Lambda e_n; the thesis's own units of e are unknown);
 #   - the IT2 footprint is fixed at the default half-width 0.2 on the normalised universe (Fig. 4.1 is
 #     figure-only), for every plant.
 name: thesis-protocol

@@ -1,9 +1,12 @@
-# The perpendicular robot with the plant of thesis_plant: the accepted plant nearest the centre of the set (variant per-sample, box 2 trial 46); PD MSE / target: parallel j1 0.916, parallel j2 0.930, perpendicular j1 0.967, perpendicular j2 0.937.
+# The perpendicular robot with the plant of thesis_plant: the accepted plant nearest the centre of
+# the set (variant per-sample, box 2 trial 46), rounded to 4 significant digits; PD MSE / target
+# before rounding: parallel j1 0.916, parallel j2 0.930, perpendicular j1 0.967, perpendicular j2
+# 0.937.
 # Configuration 2 of Sec. 4.4 (Fig. 4.9): joint 1 vertical, joint 2 horizontal, so gravity
 # loads joint 2 (consistent with its larger errors in Table 4.4). Joint 2 is mounted on the
 # end of link 1 turned -90° about the link's axis: its axis then points along +y at q1 = 0,
 # and link 2 swings in the vertical x-z plane.
-name: thesis_plant_perpendicular
+name: perpendicular
 modules:
   - {name: base, module: base}
   - {name: joint1, module: joint}
@@ -13,10 +16,10 @@ modules:
   - {name: payload, module: payload}
 joints:
   joint1:
-    friction: 32.64633174019221
-    damping: 3.9698122056285916
-    armature: 0.014359856749101412
+    armature: 0.01436
+    damping: 3.97
+    friction: 32.65
   joint2:
-    friction: 13.456485423966974
-    damping: 12.335280676160208
-    armature: 0.49530805937636496
+    armature: 0.4953
+    damping: 12.34
+    friction: 13.46

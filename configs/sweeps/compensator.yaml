@@ -6,7 +6,7 @@
 # and 0.5 Hz every controller, PD included, leaves it); 30 s per run, the adaptation's start
 # included in the MSE.
 name: compensator
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 set:
   sim.duration: 30.0
   reference.amplitude_deg: 45.0

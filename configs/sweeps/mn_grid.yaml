@@ -3,7 +3,7 @@
 # period of the paper's reference (20 s of the 90 deg, 0.05 Hz sine). PD runs beside it as the
 # PIm baseline. The paper's tuning is m = 0.45, n = 0.55.
 name: mn_grid
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 set:
   robots: [parallel]
   sim.duration: 20.0

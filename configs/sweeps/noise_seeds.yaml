@@ -4,7 +4,7 @@
 # (a cheap sensor's, about 110 counts of the 409600-count encoder) spreads the runs enough to
 # rank them; at 0.01 deg every seed gives the same ordering.
 name: noise_seeds
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 set:
   sensor.noise_std_deg: 0.1
 axes:

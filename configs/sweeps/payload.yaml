@@ -3,7 +3,7 @@
 # 6.8 kg only; this is its claim that the varying-parameter controller copes with changing,
 # unknown dynamics, checked across the load.
 name: payload
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 axes:
   - {key: robots.*.modules.payload.params.mass, label: payload_kg, linspace: {start: 0.0, stop: 10.0, num: 11}}
 plots:

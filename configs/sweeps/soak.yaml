@@ -5,7 +5,7 @@
 # and <= PD's, max |Theta - Theta_0| in the last interval <= 1.05x the interval before
 # (mrrsim.analysis.soak).
 name: soak
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 set:
   sim.duration: 3600.0
   window.interval: 300.0

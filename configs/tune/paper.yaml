@@ -1,5 +1,5 @@
 # The thesis's question, asked fairly: does IT2 beat T1, fixed and varying, when every controller
-# is tuned as well as the others? The five controllers of Sec. 4.4 (configs/paper.yaml), each tuned
+# is tuned as well as the others? The five controllers of Sec. 4.4 (configs/paper_handtuned.yaml, the invented robot), each tuned
 # by CMA-ES with the same budget, sampler and seed, on both robots at once (one parameter set per
 # controller, as the thesis uses one), under Sec. 4.4.1's comparable-effort rule: on each joint of
 # each robot, in each training run, the RMS torque at most 1.05 x the hand-tuned PD's.
@@ -17,7 +17,7 @@
 # ranked the fuzzy controllers differently (docs/guide/tuning.md); on the 2-core machine with
 # --workers 2, 120 took 10 min and going on to 300 took 15 min more.
 name: paper
-base: ../paper.yaml
+base: ../paper_handtuned.yaml
 controllers:
   - name: PD
     space:

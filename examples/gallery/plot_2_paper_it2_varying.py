@@ -4,9 +4,10 @@ The paper's IT2 varying controller on one robot
 
 Sec. 4.4's experiment for one cell of Table 4.3: the parallel configuration, the 90° sine at
 0.05 Hz (4.51) for 60 s, under the PD baseline and the PD + IT2 TSK controller whose consequents
-adapt, (4.7) with the gradient reading of (4.50). The config is the paper suite's
-(``configs/paper.yaml``), cut to one robot and one controller; the baseline always runs, since
-PIm is measured against it.
+adapt, (4.7) with the gradient reading of (4.50). The config is the main job's
+(``configs/paper.yaml``: the thesis's robot, calibrated to its PD column, under the thesis's
+protocol), cut to one robot and one controller; the baseline always runs, since PIm is measured
+against it.
 """
 
 import matplotlib.pyplot as plt

@@ -71,11 +71,11 @@ def build(rows: Sequence[ControllerRow], n_joints: int) -> SlidingModeLaw:
 register_controller("smc", SlidingModeController, build, stack_key=lambda row: ())
 
 # %%
-# The paper suite's robots, reference and shared tuning (Kp = 150, Kd = 15), with PD against the
-# new type at two switching gains, for 20 s.
+# The hand-tuned suite's robots, reference and shared tuning (``configs/paper_handtuned.yaml``: the
+# invented robot, Kp = 150, Kd = 15), with PD against the new type at two switching gains, for 20 s.
 
 controllers = "[{name: PD, type: pd}, {name: SMC 2, type: smc, switching_gain: 2}, {name: SMC 8, type: smc, switching_gain: 8}]"
-config = load_experiment(configs_dir() / "paper.yaml", [f"controllers={controllers}", "sim.duration=20"])
+config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"controllers={controllers}", "sim.duration=20"])
 results = run_suite(config, progress=False)
 
 baseline = {r.robot: r.metrics.mse_deg2 for r in results if r.controller == "PD"}

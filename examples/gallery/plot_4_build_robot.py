@@ -56,11 +56,12 @@ ax.set_box_aspect(np.ptp(points, axis=0) + 0.2)
 
 # %%
 # The robot runs like a shipped one: an experiment's ``robots:`` takes the description inline
-# (or a YAML, MJCF or URDF file). PD and the IT2 fixed controller of the paper suite, 20 s of
+# (or a YAML, MJCF or URDF file). PD and the IT2 fixed controller of the hand-tuned suite
+# (``configs/paper_handtuned.yaml``, whose gains were chosen for a robot of these modules), 20 s of
 # the 90° sine.
 
 config = load_experiment(
-    configs_dir() / "paper.yaml",
+    configs_dir() / "paper_handtuned.yaml",
     [f"robots=[{description}]", "sim.duration=20"],
     controllers=["IT2 fixed"],
 )

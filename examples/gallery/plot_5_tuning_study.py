@@ -8,7 +8,8 @@ on. Here a small one: PD and IT2 fixed on the parallel robot, 10 s runs at 0.01Â
 noise, 25 evaluations each (the hand-tuned start and four CMA-ES generations of six), each
 candidate's RMS torque held within 1.05Ã— the hand-tuned PD's on every joint. The shipped study,
 ``configs/tune/paper.yaml``, is the same with the five controllers of Sec. 4.4, both robots,
-60 s runs and 300 evaluations.
+60 s runs and 300 evaluations. Both start from the hand-tuned suite (``configs/paper_handtuned.yaml``,
+the invented robot).
 """
 
 import tempfile
@@ -23,7 +24,7 @@ from mrrsim.tune import run_tune
 
 study = {
     "name": "small",
-    "base": str(configs_dir() / "paper.yaml"),
+    "base": str(configs_dir() / "paper_handtuned.yaml"),
     "set": {"robots": ["parallel"], "sim.duration": 10.0},
     "controllers": [
         {"name": "PD", "space": [

@@ -125,7 +125,8 @@ class SensorConfig(_Strict):
         default_factory=DifferenceRate,
         description="the rate estimator, by kind (mrrsim.control.RATE_ESTIMATORS): difference; lowpass with "
         "cutoff_hz; kalman with model and process_std; observer with disturbance and process_std "
-        "(configs/paper.yaml: the observer with its disturbance state)",
+        "(configs/paper.yaml: the thesis's difference; configs/paper_handtuned.yaml, for long noisy runs: the observer with "
+        "its disturbance state)",
     )
 
     @model_validator(mode="before")

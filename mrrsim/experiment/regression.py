@@ -1,9 +1,10 @@
-"""The CI regression on MSE: configs/paper.yaml over one period of its reference, against
-committed golden files (tests/experiment/golden/, :data:`GOLDENS`), refreshed on purpose by
-scripts/update_golden.py."""
+"""The CI regression on MSE: the main job (configs/paper.yaml) and the hand-tuned suite
+(configs/paper_handtuned.yaml, one period of its reference) against committed golden files
+(tests/experiment/golden/, :data:`GOLDENS`), refreshed on purpose by scripts/update_golden.py."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -13,37 +14,62 @@ from mrrsim.config import load_experiment
 from mrrsim.experiment.suite import run_suite
 from mrrsim.resources import configs_dir
 
-#: One period of the 0.05 Hz reference: all ten runs of the paper suite, short.
-OVERRIDES = ["sim.duration=20"]
-#: Each cell's tolerance is its measured rounding sensitivity times SAFETY, and at least FLOOR.
+#: Each cell's tolerance is its measured rounding sensitivity times SAFETY, and at least its golden
+#: file's floor (FLOOR unless :attr:`Golden.floor` says otherwise).
 #: The sensitivity is the largest relative move of that MSE when Kp or Kd moves one ulp up or down
-#: (:data:`ROUNDING_PROBES`): runs are bit-identical on one machine, and a one-ulp difference (another
+#: (:func:`rounding_probes`): runs are bit-identical on one machine, and a one-ulp difference (another
 #: CPU's rounding) can flip an encoder count, which moves a cell whose dead zone switches adaptation
-#: on and off at a threshold far more than the others (perpendicular T1 varying joint 2: 0.35 %).
+#: on and off at a threshold far more than the others (the hand-tuned suite's perpendicular T1
+#: varying joint 2: 0.35 %).
 SAFETY = 4.0
 FLOOR = 1e-4
-#: The paper's Kp = 150 and Kd = 15, each one ulp up and one ulp down.
-ROUNDING_PROBES = [
-    f"tuning.{key}={value!r}"
-    for key, base in (("kp", 150.0), ("kd", 15.0))
-    for value in (math.nextafter(base, math.inf), math.nextafter(base, -math.inf))
-]
 
 Cells = dict[str, dict[str, list[float]]]
 
-#: The golden files (in tests/experiment/golden/) and the overrides of configs/paper.yaml each
-#: holds: ``paper_short.json`` what the config runs; ``paper_short_lowpass.json`` the rate
-#: estimator it ran before the observer (the backward difference through the 10 Hz low-pass),
-#: its file unchanged since then.
-GOLDENS: dict[str, list[str]] = {
-    "paper_short.json": [],
-    "paper_short_lowpass.json": ["sensor.rate={kind: lowpass, cutoff_hz: 10.0}"],
+
+@dataclasses.dataclass(frozen=True)
+class Golden:
+    """What a golden file holds: the MSEs of ``config`` (in configs/) run with ``overrides``, each
+    within max(``floor``, SAFETY × its rounding sensitivity)."""
+
+    config: str
+    overrides: tuple[str, ...] = ()
+    about: str = ""
+    floor: float = FLOOR
+
+
+#: The golden files (in tests/experiment/golden/): ``paper.json`` the main job, configs/paper.yaml
+#: on the thesis's plant, over its full 60 s window (the README's table is held to it). Its floor is
+#: 1e-5: with no dead zone and no noise its cells move at most 5.1e-10 under the rounding probes,
+#: while Kd, m and the rate range × 1.005 each move a cell by only 2.2–3.5e-5 (friction and a high Kp
+#: dominate this plant), under the 1e-4 floor;
+#: ``paper_handtuned_short.json`` the hand-tuned suite on the invented robot over one period of its
+#: reference; ``paper_handtuned_short_lowpass.json`` the same with the rate estimator it ran before
+#: the observer (the backward difference through the 10 Hz low-pass), its numbers unchanged since.
+GOLDENS: dict[str, Golden] = {
+    "paper.json": Golden("paper.yaml", (), "the main job", floor=1e-5),
+    "paper_handtuned_short.json": Golden("paper_handtuned.yaml", ("sim.duration=20",), "one period of the reference"),
+    "paper_handtuned_short_lowpass.json": Golden(
+        "paper_handtuned.yaml",
+        ("sim.duration=20", "sensor.rate={kind: lowpass, cutoff_hz: 10.0}"),
+        "one period, the former 10 Hz low-pass rate estimate",
+    ),
 }
 
 
-def current_mse(overrides: Sequence[str] = ()) -> Cells:
-    """robot -> controller -> MSE per joint (deg²) of the short paper suite, with ``overrides``."""
-    config = load_experiment(configs_dir() / "paper.yaml", [*OVERRIDES, *overrides])
+def rounding_probes(golden: Golden) -> list[str]:
+    """The config's Kp and Kd, each one ulp up and one ulp down, as overrides."""
+    tuning = load_experiment(configs_dir() / golden.config, list(golden.overrides)).tuning
+    return [
+        f"tuning.{key}={value!r}"
+        for key, base in (("kp", tuning.kp), ("kd", tuning.kd))
+        for value in (math.nextafter(base, math.inf), math.nextafter(base, -math.inf))
+    ]
+
+
+def current_mse(golden: Golden, overrides: Sequence[str] = ()) -> Cells:
+    """robot -> controller -> MSE per joint (deg²) of ``golden``'s suite, with ``overrides`` too."""
+    config = load_experiment(configs_dir() / golden.config, [*golden.overrides, *overrides])
     out: Cells = {}
     for r in run_suite(config, progress=False):
         if r.metrics is None:
@@ -52,14 +78,14 @@ def current_mse(overrides: Sequence[str] = ()) -> Cells:
     return out
 
 
-def tolerances(mse: Cells, overrides: Sequence[str] = ()) -> Cells:
-    """Each cell's relative tolerance: max(FLOOR, SAFETY × its largest relative move under
-    :data:`ROUNDING_PROBES`), from one short suite with ``overrides`` per probe."""
-    moved = [current_mse([*overrides, probe]) for probe in ROUNDING_PROBES]
+def tolerances(mse: Cells, golden: Golden) -> Cells:
+    """Each cell's relative tolerance: max(its floor, SAFETY × its largest relative move under
+    :func:`rounding_probes`), from one suite of ``golden`` per probe."""
+    moved = [current_mse(golden, [probe]) for probe in rounding_probes(golden)]
     return {
         robot: {
             name: [
-                max(FLOOR, SAFETY * max(abs(p[robot][name][j] - v) / abs(v) for p in moved))
+                max(golden.floor, SAFETY * max(abs(p[robot][name][j] - v) / abs(v) for p in moved))
                 for j, v in enumerate(values)
             ]
             for name, values in controllers.items()
@@ -107,14 +133,14 @@ def read_golden(path: Path) -> tuple[Cells, Cells]:
     return doc["mse_deg2"], doc["rtol"]
 
 
-def write_golden(path: Path, mse: Cells, rtol: Cells, overrides: Sequence[str] = ()) -> None:
+def write_golden(path: Path, mse: Cells, rtol: Cells, golden: Golden) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
-        "about": "MSE (deg²) of configs/paper.yaml with "
-        + ", ".join([*OVERRIDES, *overrides])
-        + "; refresh with scripts/update_golden.py",
-        "tolerance": f"per cell, relative: max({FLOOR:g}, {SAFETY:g} x the largest relative move of that MSE over "
-        f"the short suite run with {', '.join(ROUNDING_PROBES)} (Kp and Kd one ulp up and down))",
+        "about": f"MSE (deg²) of configs/{golden.config}"
+        + (f" with {', '.join(golden.overrides)}" if golden.overrides else "")
+        + f" ({golden.about}); refresh with scripts/update_golden.py",
+        "tolerance": f"per cell, relative: max({golden.floor:g}, {SAFETY:g} x the largest relative move of that MSE over "
+        f"the suite run with {', '.join(rounding_probes(golden))} (Kp and Kd one ulp up and down))",
         "rtol": rtol,
         "mse_deg2": mse,
     }

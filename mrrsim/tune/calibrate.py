@@ -31,28 +31,23 @@ import csv
 import dataclasses
 import json
 import math
-import re
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-import yaml
 from optuna.trial import TrialState
 from scipy.cluster.hierarchy import fcluster, linkage
 
 from mrrsim.config.kinds import load_config
 from mrrsim.sweep.job import start_job
-from mrrsim.config import ConfigError, read_yaml
 from mrrsim.config.calibrate import CalibrateConfig
-from mrrsim.config.overrides import set_key
-from mrrsim.config.robot import is_path
 from mrrsim.config.tune import Parameter, TunedController
-from mrrsim.resources import configs_dir
 from mrrsim.sweep.run import executor_for
 from mrrsim.sweep.store import PointStore
 from mrrsim.tune.calibration_report import calibration_report, write_set_figures
+from mrrsim.tune.centre import write_centre
 from mrrsim.tune.engine import Evaluations, Setup, open_controller_study, open_studies, tune_groups
-from mrrsim.tune.plants import Plant, VariantMap, accepted, ratios_of
+from mrrsim.tune.plants import Plant, VariantMap, accepted, ratios_of, spread
 from mrrsim.tune.protocol import check_protocol, run_protocol
 from mrrsim.tune.space import Space
 from mrrsim.tune.study import JOURNAL, ControllerStudy
@@ -187,37 +182,6 @@ def unit_coordinates(params: list[dict[str, float]], box: list[Parameter]) -> np
         low, high = _u(p, p.low), _u(p, p.high)
         columns.append([(_u(p, v[p.key]) - low) / (high - low) for v in params])
     return np.asarray(columns, dtype=float).T
-
-
-def features(plant: Plant, keys: list[str]) -> list[float]:
-    """A plant's coordinates shared by every variant: its experiment keys and gains, in log (all positive
-    but a delay), by ``keys``."""
-    values = {**plant.world, **{f"tuning.{k}": v for k, v in plant.gains.items()}}
-    out = []
-    for key in keys:
-        value = values[key]
-        value = float(np.mean(value)) if isinstance(value, list) else float(value)
-        out.append(math.log(value) if value > 0 and "delay" not in key else value)
-    return out
-
-
-def spread(plants: list[Plant], count: int) -> tuple[Plant | None, list[Plant]]:
-    """(the plant nearest the centre of ``plants``, ``count`` of them chosen by farthest-point sampling
-    from it) in the plants' shared coordinates, each scaled to [0, 1] over the set."""
-    if not plants:
-        return None, []
-    keys = sorted(set.intersection(*(set(plant.world) | {f"tuning.{k}" for k in plant.gains} for plant in plants)))
-    x = np.asarray([features(p, keys) for p in plants], dtype=float)
-    span = np.ptp(x, axis=0)
-    x = (x - x.min(axis=0)) / np.where(span > 0, span, 1.0)
-    centre = int(np.argmin(((x - x.mean(axis=0)) ** 2).sum(axis=1)))
-    chosen = [centre]
-    distance = ((x - x[centre]) ** 2).sum(axis=1)
-    while len(chosen) < min(count, len(plants)):
-        nxt = int(np.argmax(distance))
-        chosen.append(nxt)
-        distance = np.minimum(distance, ((x - x[nxt]) ** 2).sum(axis=1))
-    return plants[centre], [plants[i] for i in chosen]
 
 
 def _study(
@@ -403,43 +367,3 @@ def _write_plants(plants: list[Plant], path: Path) -> list[Path]:
             writer.writerow([p.variant, p.phase, p.number, *values, *[ratios.get(t, "") for t in targets], p.accepted])
     return [path]
 
-
-def write_centre(
-    config: CalibrateConfig, config_dir: Path, plant: Plant, tuned: dict[str, float] | None, directory: Path
-) -> list[Path]:
-    """The plant nearest the centre as files to ship: ``robots/<name>_<robot>.yaml`` per robot of
-    the experiment (its file with the plant's joint keys), and ``paper_<name>.yaml``, the protocol's
-    experiment (else the calibration's base) on those robots with the plant's loop keys, its gains
-    and the protocol's ``tuned`` values."""
-    source = (config_dir / (config.protocol.experiment if config.protocol else config.base)).resolve()
-    document = read_yaml(source)
-    (directory / "robots").mkdir(parents=True, exist_ok=True)
-    joints: dict[str, dict[str, Any]] = {}
-    for key, value in plant.world.items():
-        parts = key.split(".")
-        if parts[:3] == ["robots", "*", "joints"] and len(parts) == 5:
-            joints.setdefault(parts[3], {})[parts[4]] = value
-    ratios = ", ".join(f"{k} {v:.3f}" for k, v in (plant.ratios or {}).items())
-    where = f"{config.name}: the accepted plant nearest the centre of the set (variant {plant.variant}, {plant.phase} trial {plant.number}); PD MSE / target: {ratios}"
-    files, names = [], []
-    for robot in document.get("robots", []):
-        if not isinstance(robot, str) or is_path(robot):
-            raise ConfigError(f"{source}: robots: the centre's robot files are written for standard robots, got {robot!r}")
-        name = f"{config.name}_{robot}"
-        text = re.sub(r"^name: .*$", f"name: {name}", (configs_dir() / "robots" / f"{robot}.yaml").read_text(), 1, re.M)
-        body = yaml.safe_dump({"joints": joints}, sort_keys=False) if joints else ""
-        path = directory / "robots" / f"{name}.yaml"
-        path.write_text(f"# The {robot} robot with the plant of {where}.\n" + text + body)
-        files.append(path)
-        names.append(f"robots/{name}.yaml")  # relative to the experiment, here and once shipped in configs/
-    for key, value in plant.world.items():
-        if key.split(".")[0] != "robots":
-            set_key(document, key, value)
-    document["tuning"] = {**document.get("tuning", {}), **plant.gains}
-    for key, value in (tuned or {}).items():  # the protocol's settings, mapped by its space
-        set_key(document, key, value)
-    document.update(name=f"paper_{config.name}", robots=names)
-    path = directory / f"paper_{config.name}.yaml"
-    header = f"# {source.name} on {where}" + (f"; {', '.join(sorted(tuned))} tuned by the protocol" if tuned else "") + "\n"
-    path.write_text(header + yaml.safe_dump(document, sort_keys=False, allow_unicode=True))
-    return [path, *files]

@@ -5,6 +5,8 @@ calibration, its report and its protocol share."""
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 from typing import Any
 
 import numpy as np
@@ -44,6 +46,12 @@ class VariantMap:
     regions: int
 
 
+def plant_id(plant: Plant) -> str:
+    """The plant's name in file names and the protocol's ``results.csv``: variant-phase-trial, each
+    run of other characters one ``-``."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "-", f"{plant.variant}-{plant.phase}-{plant.number}")
+
+
 def accepted(ratios: dict[str, float] | None, tolerance: float) -> bool:
     """Every target met within ± ``tolerance``, relative."""
     return ratios is not None and all(1.0 - tolerance <= r <= 1.0 + tolerance for r in ratios.values())
@@ -64,3 +72,34 @@ def plant_document(plant: Plant, base: dict[str, Any]) -> dict[str, Any]:
     document = experiment_document(base, Condition(name="plant"), seed, base["controllers"], baseline, plant.world)
     document["tuning"] = {**document.get("tuning", {}), **plant.gains}
     return document
+
+
+def features(plant: Plant, keys: list[str]) -> list[float]:
+    """A plant's coordinates shared by every variant: its experiment keys and gains, in log (all positive
+    but a delay), by ``keys``."""
+    values = {**plant.world, **{f"tuning.{k}": v for k, v in plant.gains.items()}}
+    out = []
+    for key in keys:
+        value = values[key]
+        value = float(np.mean(value)) if isinstance(value, list) else float(value)
+        out.append(math.log(value) if value > 0 and "delay" not in key else value)
+    return out
+
+
+def spread(plants: list[Plant], count: int) -> tuple[Plant | None, list[Plant]]:
+    """(the plant nearest the centre of ``plants``, ``count`` of them chosen by farthest-point sampling
+    from it) in the plants' shared coordinates, each scaled to [0, 1] over the set."""
+    if not plants:
+        return None, []
+    keys = sorted(set.intersection(*(set(plant.world) | {f"tuning.{k}" for k in plant.gains} for plant in plants)))
+    x = np.asarray([features(p, keys) for p in plants], dtype=float)
+    span = np.ptp(x, axis=0)
+    x = (x - x.min(axis=0)) / np.where(span > 0, span, 1.0)
+    centre = int(np.argmin(((x - x.mean(axis=0)) ** 2).sum(axis=1)))
+    chosen = [centre]
+    distance = ((x - x[centre]) ** 2).sum(axis=1)
+    while len(chosen) < min(count, len(plants)):
+        nxt = int(np.argmax(distance))
+        chosen.append(nxt)
+        distance = np.minimum(distance, ((x - x[nxt]) ** 2).sum(axis=1))
+    return plants[centre], [plants[i] for i in chosen]

@@ -11,7 +11,6 @@ m and n, as the thesis defines them).
 from __future__ import annotations
 
 import dataclasses
-import re
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +22,7 @@ from mrrsim.config.overrides import set_key
 from mrrsim.config.tune import TuneConfig, TunedController
 from mrrsim.sweep.points import resolved_base
 from mrrsim.tune.engine import Evaluations, Setup, open_studies, tune_groups
-from mrrsim.tune.plants import Plant, plant_document
+from mrrsim.tune.plants import Plant, plant_document, plant_id
 from mrrsim.tune.score import record_failure
 from mrrsim.tune.space import point
 from mrrsim.tune.study import JOURNAL
@@ -95,7 +94,7 @@ def run_protocol(
     folder.mkdir(parents=True, exist_ok=True)
     groups, names = [], []
     for plant in chosen:  # named by the plant, so that a resume with more plants keeps each one's study
-        name = re.sub(r"[^A-Za-z0-9_.-]+", "-", f"{plant.variant}-{plant.phase}-{plant.number}")
+        name = plant_id(plant)
         document = dict(plant_document(plant, base), name=f"{config.name}-{name}")
         path = folder / f"{name}.yaml"
         path.write_text(yaml.safe_dump(document, sort_keys=False, allow_unicode=True))

@@ -26,7 +26,7 @@ def _config(tmp_path, limit: float | None):
     robot["name"] = "weak"
     if limit is not None:
         robot["joints"] = {"joint1": {"torque_limit": limit}}
-    document = yaml.safe_load((configs_dir() / "paper.yaml").read_text())
+    document = yaml.safe_load((configs_dir() / "paper_handtuned.yaml").read_text())
     document.update(robots=[robot], controllers=document["controllers"][:2])  # PD and T1 fixed
     document["sim"]["duration"] = 3.0
     path = tmp_path / "weak.yaml"
@@ -63,7 +63,7 @@ def test_a_run_below_its_limit_has_no_mark(tmp_path, capsys):
 
 def test_the_streamed_share_is_the_whole_trace_s():
     """results.json's share comes from the streamed metrics; the whole trace's metrics agree."""
-    config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=1", "robots=[parallel]", "controllers=[{name: PD, type: pd}]", "baseline=PD"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=1", "robots=[parallel]", "controllers=[{name: PD, type: pd}]", "baseline=PD"])
     (result,) = run_suite(config, progress=False)
     peak = float(np.abs(result.trace.tau[:, 0]).max())
     limit = np.array([peak, 1e3])  # joint 1's limit at its own peak: the peak ticks count

@@ -57,14 +57,14 @@ def _soak(*overrides: str) -> dict:
     varying) on the perpendicular robot under 0.1° encoder noise, with the paper's tuning and
     robust law unless ``overrides`` say otherwise, and the former 10 Hz low-pass rate estimate,
     whose noise (about 5°/s at 0.1°, against the observer's 0.5) shows the drift within minutes."""
-    paper = load_experiment(configs_dir() / "paper.yaml")
+    paper = load_experiment(configs_dir() / "paper_handtuned.yaml")
     kept = [
         c.model_dump(mode="json", by_alias=True, exclude_none=True)
         for c in paper.controllers
         if c.adapts or c.name == "PD"
     ]
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         [
             "sim.duration=240",
             "window.interval=60",

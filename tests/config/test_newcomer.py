@@ -15,7 +15,8 @@ from mrrsim.experiment.thesis_world import thesis_robots
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
+MAIN = configs_dir() / "paper.yaml"  # the main job, on the thesis's plant
 
 
 def _write(tmp_path, document: dict, name: str = "exp.yaml"):
@@ -92,7 +93,9 @@ def test_set_reaches_a_standard_robots_plant_parameters(key, capsys):
 
 def test_validate_checks_every_config_kind(tmp_path, capsys):
     shipped = {
-        "configs/paper.yaml": "valid experiment config: 2 robot(s) × 5 controller(s), 60 s at 100 Hz control, 1 ms physics",
+        "configs/paper.yaml": "valid experiment config: 2 robot(s) × 5 controller(s), 60 s at 200 Hz control, 1 ms physics",
+        "configs/paper_handtuned.yaml": "valid experiment config: 2 robot(s) × 5 controller(s), 60 s at 100 Hz control, 1 ms "
+        "physics",
         "configs/sweeps/payload.yaml": "valid sweep config: 11 points over 1 axis(es)",
         "configs/stability/case_a.yaml": "valid stability config: stability case case_a of kind siso",
         "configs/robustness/example_1a.yaml": "valid robustness config: FunctionExample example_1a",
@@ -156,18 +159,22 @@ def test_robots_and_controllers_choose_a_subset_by_label(tmp_path, capsys):
 
 
 def test_the_thesis_columns_only_where_the_run_is_the_thesiss():
-    assert thesis_robots(load_experiment(PAPER)) == {"parallel", "perpendicular"}
-    assert thesis_robots(load_experiment(PAPER, ["sim.threads=1", "tuning.kp=120"])) == {"parallel", "perpendicular"}
+    """The main job's robots are the thesis's; the hand-tuned suite (another world, the invented
+    robot) and a standard robot swapped in (the invented one, labelled as the thesis's) are not."""
+    assert thesis_robots(load_experiment(MAIN)) == {"parallel", "perpendicular"}
+    assert thesis_robots(load_experiment(MAIN, ["sim.threads=1", "tuning.kp=120"])) == {"parallel", "perpendicular"}
     for changed in ("sim.duration=20", "sensor.noise_std_deg=0.01", "reference.frequency_hz=0.2", "window.start=5"):
-        assert thesis_robots(load_experiment(PAPER, [changed])) == frozenset(), changed
-    assert thesis_robots(load_experiment(PAPER, ["robots.0.payload.mass=3"])) == {"perpendicular"}
+        assert thesis_robots(load_experiment(MAIN, [changed])) == frozenset(), changed
+    assert thesis_robots(load_experiment(MAIN, ["robots.0.payload.mass=3"])) == {"perpendicular"}
+    assert thesis_robots(load_experiment(MAIN, ["robots=[parallel, perpendicular]"])) == frozenset()
+    assert thesis_robots(load_experiment(PAPER)) == frozenset()
 
 
 def test_the_tables_heading_gives_the_windows_end_in_seconds(tmp_path, capsys):
     argv = ["run", str(PAPER), "--set", "sim.duration=0.2", "--no-record", "--no-figures", "--quiet"]
     assert main([*argv, "--logs", str(tmp_path), "--robots", "parallel", "--controllers", "PD"]) == 0
     out = capsys.readouterr().out
-    assert "**parallel**: MSE over t ∈ [0, 0.2) s; PIm against PD." in out and "thesis joint" not in out
+    assert "**parallel**: MSE over t ∈ [0, 0.2) s; PIm against PD." in out and "Beside Table" not in out
 
 
 def test_a_missing_key_that_takes_one_of_a_fixed_set_lists_them(tmp_path, capsys):

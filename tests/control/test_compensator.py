@@ -143,7 +143,7 @@ def test_basis_fits_f2_along_a_simulated_run_below_the_bound():
     is not small (max 8–17 N·m), fitted offline by least squares. 2 centres per joint do not reach
     the bound, so the bound separates a basis that covers q₂ … q_J from one that does not."""
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         [
             "robots=[parallel, perpendicular, three_joint]",
             "sim.duration=10",
@@ -158,7 +158,7 @@ def test_basis_fits_f2_along_a_simulated_run_below_the_bound():
         assert fit.relative < EPSILON_BOUND, fit
     few = fit_compensator(
         load_experiment(
-            configs_dir() / "paper.yaml",
+            configs_dir() / "paper_handtuned.yaml",
             [
                 "robots=[perpendicular]",
                 "sim.duration=10",
@@ -211,7 +211,7 @@ def test_compensator_lowers_the_error_where_coriolis_is_large_and_is_recorded(tm
     recorded /control holds u_e as the trace has it, τ = u_PD + u_Fuzzy + u_e, and the effort figure
     that draws u_e is drawn again the same from the recordings alone."""
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         [
             "robots=[perpendicular]",
             "sim.duration=20",
@@ -242,7 +242,7 @@ def test_compensator_lowers_the_error_where_coriolis_is_large_and_is_recorded(tm
 
 def test_tracking_controller_hands_the_state_to_a_compensated_law():
     """The law sees the measured q, the estimated q̇ and the reference's q̇_d: one tick by hand."""
-    config = load_experiment(configs_dir() / "paper.yaml", ["robots=[parallel]"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["robots=[parallel]"])
     entry = VaryingFuzzyController.model_validate(
         {"name": "V", "type": "fuzzy_varying", "sets": "it2", "lambda": 1.0, "compensator": {"gain": 2.0}}
     )
@@ -272,7 +272,7 @@ def test_a_tuner_can_vary_the_compensator():
     from mrrsim.tune.space import resolve_space
 
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         ["controllers=[{name: PD, type: pd}, {name: IT2, type: fuzzy_fixed, sets: it2, compensator: {}}]"],
     )
     tuned = TunedController(

@@ -34,7 +34,7 @@ from mrrsim.fuzzy.macvicar_whelan import FOU_HALF_WIDTH
 from mrrsim.plugins import load_plugin
 from mrrsim.resources import configs_dir
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 load_plugin(str(Path(__file__).resolve().parents[2] / "examples" / "plugins" / "pid_controller.py"))
 TUNING = TuningConfig(kp=150.0, kd=15.0, fuzzy_gain=10.0, e_range_deg=2.0, e_dot_range_deg_s=10.0, m=0.45, n=0.55)
 

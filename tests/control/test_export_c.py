@@ -74,7 +74,7 @@ def named(**content) -> list[str]:
 def _config():
     entries = _entries()
     return load_experiment(
-        configs_dir() / "paper.yaml", OVERRIDES + [f"controllers={[{'name': 'PD', 'type': 'pd'}] + entries}"]
+        configs_dir() / "paper_handtuned.yaml", OVERRIDES + [f"controllers={[{'name': 'PD', 'type': 'pd'}] + entries}"]
     )
 
 
@@ -159,7 +159,7 @@ def test_every_controller_s_c_export_computes_the_recorded_commands_tick_by_tick
 def test_a_law_without_a_c_export_is_refused_by_name():
     """A user's NumPy law has no kernel, so no C; the simulator's model-based observer neither."""
     custom = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         OVERRIDES
         + [
             "controllers=[{name: PD, type: pd}, {name: mine, type: custom, path: 'custom_laws:Scaled', params: {gain: 2.0}}]"
@@ -168,7 +168,7 @@ def test_a_law_without_a_c_export_is_refused_by_name():
     with pytest.raises(ExportError, match="the law Scaled has no C export"):
         c_sources(*exported_controller(custom, "mine", "parallel"), "x")
     with pytest.raises(ExportError, match="model-based observer"):
-        exported_controller(load_experiment(configs_dir() / "paper.yaml"), "PD", "parallel")
+        exported_controller(load_experiment(configs_dir() / "paper_handtuned.yaml"), "PD", "parallel")
 
 
 @pytest.mark.parametrize("name", ["IT2 varying", "T1 fixed", "PD"])
@@ -180,13 +180,13 @@ def test_the_c_controller_in_the_loop_gives_the_run_s_mses(name, tmp_path):
     compiler = cc()
     overrides = OVERRIDES[1:] + ["sim.duration=5"]
     for robot in ("parallel", "perpendicular"):
-        config = load_experiment(configs_dir() / "paper.yaml", overrides + [f"robots=[{robot}]", "baseline=PD"])
+        config = load_experiment(configs_dir() / "paper_handtuned.yaml", overrides + [f"robots=[{robot}]", "baseline=PD"])
         entry = next(c for c in config.controllers if c.name == name).model_dump(
             mode="json", by_alias=True, exclude_none=True
         )
         entry["name"] = "under test"
         directory = tmp_path / robot
-        export_c(config, "paper.yaml", name, robot, directory)
+        export_c(config, "paper_handtuned.yaml", name, robot, directory)
         library_build = [compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-o", "libcontroller.so", "controller.c", "-lm"]
         subprocess.run(library_build, cwd=directory, check=True, capture_output=True)  # the Makefile's rule
         library = {"name": "under test", "type": "custom", "path": "mrrsim.control.c_law:ExportedC",
@@ -194,7 +194,7 @@ def test_the_c_controller_in_the_loop_gives_the_run_s_mses(name, tmp_path):
         runs = {}
         for label, controller in (("compiled", entry), ("c", library)):
             with_it = load_experiment(
-                configs_dir() / "paper.yaml",
+                configs_dir() / "paper_handtuned.yaml",
                 overrides
                 + [f"robots=[{robot}]", f"controllers={[{'name': 'PD', 'type': 'pd'}, controller]}", "baseline=PD"],
             )
@@ -253,7 +253,7 @@ def test_export_c_from_the_command_line_with_a_run_s_recording(tmp_path, mrrsim_
     overrides += ["--set", "robots=[parallel]", "--set", "record.sinks=[parquet]", "--controllers", "IT2 varying"]
     run = mrrsim_cli(
         "run",
-        str(configs_dir() / "paper.yaml"),
+        str(configs_dir() / "paper_handtuned.yaml"),
         *overrides,
         "--logs",
         str(tmp_path / "logs"),
@@ -264,7 +264,7 @@ def test_export_c_from_the_command_line_with_a_run_s_recording(tmp_path, mrrsim_
     (recording,) = (tmp_path / "logs").rglob("parallel__it2_varying.parquet")
     out = tmp_path / "c"
     export = mrrsim_cli(
-        "export-c", str(configs_dir() / "paper.yaml"), "--controller", "IT2 varying", "--robot", "parallel",
+        "export-c", str(configs_dir() / "paper_handtuned.yaml"), "--controller", "IT2 varying", "--robot", "parallel",
         "--out", str(out), "--inputs", str(recording), *overrides[:4],
     )  # fmt: skip
     assert export.returncode == 0, export.stderr
@@ -283,7 +283,7 @@ def test_a_point_to_point_reference_runs_in_the_c_controller(tmp_path):
     commands of a noisy closed-loop move equal the recorded ones within 1e-12 of their scale."""
     cc()
     move = "reference={kind: point_to_point, start_deg: 0, goal_deg: [30, -20], move_duration: 1.0, start_time: 0.3}"
-    config = load_experiment(configs_dir() / "paper.yaml", OVERRIDES + [move])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", OVERRIDES + [move])
     for k, result in enumerate(r for r in run_suite(config, progress=False) if r.robot == "parallel"):
         directory = tmp_path / f"run{k}"
         directory.mkdir()

@@ -38,7 +38,7 @@ from mrrsim.resources import configs_dir
 from law_entries import ROBUST, VARYING, fixed_entries
 from oracles.laws import RateOracle, oracle
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 RULES_FILE = Path(__file__).parents[2] / "examples" / "fuzzy" / "controller_it2.fis"
 PERIOD = 0.01
 

@@ -39,7 +39,7 @@ def test_each_group_s_indices_run_on_from_its_header():
 def test_the_c_export_defines_every_index_and_code_from_where_it_is_declared():
     """The generated controller.c #defines each layout index, engine code and membership code with
     its value, and no other index name."""
-    config = load_experiment(configs_dir() / "paper.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: 10.0}"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: 10.0}"])
     source = c_sources(*exported_controller(config, "IT2 varying", "parallel"), "x")["controller.c"]
     defined = dict(re.findall(r"^#define (\w+) (-?\d+)$", source, flags=re.M))
     expected = {**layout.INDICES, **{f"ENGINE_{k}": v for k, v in ENGINE_CODES.items()},

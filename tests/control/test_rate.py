@@ -131,10 +131,10 @@ def test_a_bad_rate_entry_names_its_key():
     with pytest.raises(ValidationError, match="process_std"):
         KalmanRate.model_validate({"kind": "kalman"})
     with pytest.raises(ConfigError, match=r"sensor.rate.*cutoff_hz.*greater than 0"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: -1}"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: -1}"])
     with pytest.raises(ConfigError, match=r"sensor.rate.disturbance: .*'none' or 'acceleration'"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate.disturbance=torque"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate.disturbance=torque"])
     with pytest.raises(ConfigError, match=r"sensor.rate.process_std: .*greater than 0"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate.process_std=0"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate.process_std=0"])
     with pytest.raises(ConfigError, match=r"rate_filter_hz is replaced by sensor.rate: write rate: \{kind: lowpass"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate_filter_hz=5"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate_filter_hz=5"])

@@ -166,7 +166,7 @@ SIGMA_MC = math.hypot(math.radians(0.01), 2 * math.pi / 409600 / math.sqrt(12))
 )
 def test_an_unsized_dead_zone_is_sized_from_each_runs_sensor(rate, noise_filter):
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         [
             "sensor.noise_std_deg=0.01",
             f"sensor.rate={rate}",
@@ -202,12 +202,12 @@ def test_sigma_modification_with_a_dead_zone_step_by_hand():
 def test_a_controller_takes_each_modification_at_most_once():
     with pytest.raises(ConfigError, match="each modification at most once"):
         load_experiment(
-            configs_dir() / "paper.yaml", ["controllers.2.robust=[{kind: sigma, sigma: 1}, {kind: sigma, sigma: 2}]"]
+            configs_dir() / "paper_handtuned.yaml", ["controllers.2.robust=[{kind: sigma, sigma: 1}, {kind: sigma, sigma: 2}]"]
         )
 
 
 def test_a_paper_controller_built_alone_sizes_its_dead_zone_from_the_config():
     """control_law (one controller, no run planned) takes the config's sensing too."""
-    config = load_experiment(configs_dir() / "paper.yaml")
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml")
     law = control_law(next(c for c in config.controllers if c.name == "IT2 varying"), config, 2)
     assert law.dead_zone.shape == (1, 2) and np.all(law.dead_zone > 0) and np.all(law.sigma == 0.03)

@@ -16,13 +16,13 @@ from mrrsim.resources import configs_dir
 @pytest.mark.parametrize("duration", ["1e308", "1e7", "inf"])
 def test_a_duration_past_the_cap_is_refused_naming_the_key(duration):
     with pytest.raises(ConfigError, match=r"sim\.duration"):
-        load_experiment(configs_dir() / "paper.yaml", [f"sim.duration={duration}"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={duration}"])
 
 
 def test_the_cap_counts_physics_steps():
-    assert load_experiment(configs_dir() / "paper.yaml", ["sim.duration=1e6"]).sim.duration == 1e6  # 10⁹ steps
+    assert load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=1e6"]).sim.duration == 1e6  # 10⁹ steps
     with pytest.raises(ConfigError, match="physics steps"):
-        load_experiment(configs_dir() / "paper.yaml", ["sim.duration=1e6", "sim.physics_dt=0.0005"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=1e6", "sim.physics_dt=0.0005"])
 
 
 @pytest.mark.parametrize(
@@ -55,4 +55,4 @@ def test_reference_peaks_in_chunks_equal_sampling_every_tick(ref, chunk):
 
 def test_a_rate_filter_at_or_above_nyquist_is_refused():
     with pytest.raises(ConfigError, match=r"sensor.rate.cutoff_hz = 50 Hz is not below .* Nyquist"):
-        load_experiment(configs_dir() / "paper.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: 50}"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", ["sensor.rate={kind: lowpass, cutoff_hz: 50}"])

@@ -14,7 +14,7 @@ from mrrsim.experiment import run_suite
 from mrrsim.resources import configs_dir
 from mrrsim.sim import Trace
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 
 
 def _config(tmp_path, **changes):

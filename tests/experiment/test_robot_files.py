@@ -14,7 +14,7 @@ from mrrsim.config import ConfigError, load_experiment
 from mrrsim.experiment import run_suite
 from mrrsim.resources import configs_dir, models_dir
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 SHORT = [
     "sim.duration=3",
     "sensor.noise_std_deg=0.01",

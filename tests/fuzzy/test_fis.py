@@ -264,5 +264,5 @@ def test_export_fis_of_a_built_in_controller_names_it_without_spaces(tmp_path):
     from mrrsim.resources import configs_dir
 
     out = tmp_path / "t1.fis"
-    assert main(["export-fis", str(configs_dir() / "paper.yaml"), "--controller", "T1 fixed", "--out", str(out), "--set", "controllers.1.engine=t1"]) == 0
+    assert main(["export-fis", str(configs_dir() / "paper_handtuned.yaml"), "--controller", "T1 fixed", "--out", str(out), "--set", "controllers.1.engine=t1"]) == 0
     assert "Name='T1_fixed'" in out.read_text() and read_fis(out).name == "T1_fixed"

@@ -43,7 +43,7 @@ EXCITE = {"kind": "multisine", "components": [
 
 
 def _config(plant: dict, seed: int, reference=EXCITE, duration=2.0, noise=0.01) -> ExperimentConfig:
-    data = yaml.safe_load((configs_dir() / "paper.yaml").read_text())
+    data = yaml.safe_load((configs_dir() / "paper_handtuned.yaml").read_text())
     data.update(robots=["parallel"], seed=seed, reference=reference, controllers=[{"name": "PD", "type": "pd"}])
     data["sim"]["duration"] = duration
     data["sensor"].update(noise_std_deg=noise, rate={"kind": "difference"})  # 409600 counts/rev: quantised too
@@ -171,7 +171,7 @@ def test_identify_command_writes_the_identified_robot_that_run_takes_by_path(tmp
     for name in ("parameters.md", "results.json", "identified.yaml", "fit.png", "report.html", "config.yaml"):
         assert (out / name).is_file(), name
     assert "| joints.joint1.friction | N·m | 2 |" in (out / "parameters.md").read_text()
-    data = yaml.safe_load((configs_dir() / "paper.yaml").read_text())
+    data = yaml.safe_load((configs_dir() / "paper_handtuned.yaml").read_text())
     data["robots"] = [str(out / "identified.yaml")]
     (tmp_path / "exp.yaml").write_text(yaml.safe_dump(data))
     robot = load_experiment(tmp_path / "exp.yaml").robots[0]

@@ -29,7 +29,7 @@ from mrrsim.record.reader import read_run
 from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 TESTS = Path(__file__).resolve().parents[1]
 TRACE_FIELDS = ("t", "q", "qd", "q_meas", "q_d", "qd_d", "tau", "tau_cmd", "tau_d")
 #: The law's parts each paper controller reports: PD only its own, fixed fuzzy no Θ, varying all.

@@ -54,7 +54,7 @@ def test_the_loop_equals_the_loop_written_out_run_by_run(rate, delay):
         'payload_changes=[{"time": 0.5, "mass": 4.0}]',
         f"controllers={json.dumps(CONTROLLERS)}",
     ]
-    config = load_experiment(configs_dir() / "paper.yaml", overrides)
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", overrides)
     (batch,) = plan(config)[1]
     traces = simulate(batch.models, batch.runs, config.sim)
     (fresh,) = plan(config)[1]  # the same runs built again: fresh controllers and generators
@@ -80,7 +80,7 @@ def test_an_observed_run_that_diverges_stops_alone_and_leaves_the_others_bit_for
     kept = CONTROLLERS[:2]
     unstable = {"name": "unstable", "type": "custom", "path": "custom_laws:Unstable"}
     with_it, without = (
-        load_experiment(configs_dir() / "paper.yaml", [*base, f"controllers={json.dumps(c)}", "baseline=PD"])
+        load_experiment(configs_dir() / "paper_handtuned.yaml", [*base, f"controllers={json.dumps(c)}", "baseline=PD"])
         for c in (kept + [unstable], kept)
     )
     (batch,) = plan(with_it)[1]

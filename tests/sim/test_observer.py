@@ -26,14 +26,14 @@ from mrrsim.resources import configs_dir
 from mrrsim.robot import RobotReadout
 from mrrsim.sim.observer import RateObserver
 
-OBSERVER = {"kind": "observer", "disturbance": "acceleration", "process_std": 3.0}  # configs/paper.yaml's
+OBSERVER = {"kind": "observer", "disturbance": "acceleration", "process_std": 3.0}  # configs/paper_handtuned.yaml's
 WITHOUT_DISTURBANCE = {"kind": "observer", "process_std": 0.03}
 
 
 def _suite(rate: dict, *extra: str, duration: float = 6.0):
     """The paper suite on the parallel robot with estimator ``rate``."""
     config = load_experiment(
-        configs_dir() / "paper.yaml",
+        configs_dir() / "paper_handtuned.yaml",
         [
             f"sim.duration={duration}",
             "robots=[parallel]",

@@ -215,7 +215,7 @@ def test_stability_command_prints_table_3_1_and_writes_plots(tmp_path, mrrsim_cl
     assert main(["stability", str(configs_dir() / "stability" / "case_a.yaml"), "--set", "b=[0.7]"]) == 2
     bad = capsys.readouterr().err
     assert "b has 1 gains for 2 plant rules" in bad and "Traceback" not in bad
-    assert main(["stability", str(configs_dir() / "paper.yaml")]) == 2
+    assert main(["stability", str(configs_dir() / "paper_handtuned.yaml")]) == 2
     assert "is not a stability case" in capsys.readouterr().err
 
 
@@ -564,7 +564,7 @@ def test_dynamics_bounds_hold_at_random_poses_and_match_the_model():
 
 
 def test_uub_command_reports_both_robots(mrrsim_cli):
-    out = mrrsim_cli("stability", "--uub", str(configs_dir() / "paper.yaml"))
+    out = mrrsim_cli("stability", "--uub", str(configs_dir() / "paper_handtuned.yaml"))
     assert out.returncode == 0, out.stderr
     assert "| parallel |" in out.stdout and "| perpendicular |" in out.stdout and "A (4.47)" in out.stdout
 

@@ -18,7 +18,7 @@ from mrrsim.resources import configs_dir
 from mrrsim.sweep import points, run_sweep
 from mrrsim.sweep.run import load_sweep
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 SHORT = {
     "sim.duration": 0.6,
     "controllers": [

@@ -48,7 +48,7 @@ def chromium() -> str:
 def short_run(tmp_path: Path, robot: str, duration: float) -> Path:
     """The paper's IT2 varying controller on one standard robot for ``duration`` s, recorded by
     the installed ``mrrsim run``; its run directory."""
-    config = yaml.safe_load((configs_dir() / "paper.yaml").read_text())
+    config = yaml.safe_load((configs_dir() / "paper_handtuned.yaml").read_text())
     config["robots"] = [robot]
     config["controllers"] = [c for c in config["controllers"] if c["name"] == "IT2 varying"]
     config["baseline"] = "IT2 varying"

@@ -94,7 +94,7 @@ def test_export_c_without_inputs_names_no_file_it_did_not_write(tmp_path, capsys
     from mrrsim.resources import configs_dir
 
     out = tmp_path / "c"
-    args = ["export-c", str(configs_dir() / "paper.yaml"), "--controller", "IT2 varying", "--robot", "parallel"]
+    args = ["export-c", str(configs_dir() / "paper_handtuned.yaml"), "--controller", "IT2 varying", "--robot", "parallel"]
     assert main([*args, "--out", str(out), "--set", "sensor.rate={kind: lowpass, cutoff_hz: 10.0}"]) == 0
     printed = capsys.readouterr().out
     assert not (out / "inputs.csv").exists()

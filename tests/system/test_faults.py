@@ -33,7 +33,7 @@ from mrrsim.record.channels import channel_fields
 from mrrsim.robot import build, link_frames
 from mrrsim.experiment.build import robot_description
 
-PAPER = configs_dir() / "paper.yaml"
+PAPER = configs_dir() / "paper_handtuned.yaml"
 MRRSIM = Path(sys.executable).with_name("mrrsim")
 TWO = "controllers=[{name: PD, type: pd}, {name: IT2 varying, type: fuzzy_varying, sets: it2, lambda: [1.0, 1.9]}]"
 ONE_ROBOT = ["--set", "robots=[parallel]", "--set", TWO]

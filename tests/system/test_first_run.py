@@ -27,7 +27,7 @@ def _cold(**env: str) -> str:
 
 def test_an_empty_numba_cache_is_cold_and_a_used_one_warm(tmp_path):
     assert _cold(NUMBA_CACHE_DIR=str(tmp_path / "empty")) == "True"
-    config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.05", "robots=[parallel]"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=0.05", "robots=[parallel]"])
     run_suite(config, progress=False)  # compiles into (or loads from) this process's cache
     assert _cold() == "False"  # the same cache, as the next run finds it
 
@@ -36,7 +36,7 @@ def test_a_cold_cache_is_said_before_the_first_tick(monkeypatch, capsys):
     import mrrsim.experiment.suite as suite
 
     monkeypatch.setattr(suite, "cold_cache", lambda: True)
-    config = load_experiment(configs_dir() / "paper.yaml", ["sim.duration=0.05", "robots=[parallel]"])
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", ["sim.duration=0.05", "robots=[parallel]"])
     run_suite(config, progress=True)
     err = capsys.readouterr().err
     assert err.startswith(COLD_MESSAGE + "\n") and "tick" in err[len(COLD_MESSAGE) :]
