@@ -1,10 +1,14 @@
 """The thesis's printed results, for side-by-side tables: Tables 4.3 and 4.4 (MSE, PIm %).
 
 Keyed by configuration (``parallel`` = configuration 1, ``perpendicular`` = configuration 2)
-and controller name as ``configs/paper.yaml`` names them; values per joint.
+and controller name as ``configs/paper.yaml`` names them; values per joint. :data:`TABLE_OF` names
+each configuration's table.
 """
 
 from __future__ import annotations
+
+TABLE_OF = {"parallel": "4.3", "perpendicular": "4.4"}
+"""The thesis's table of each configuration."""
 
 PRINTED_4_3_4_4: dict[str, dict[str, tuple[tuple[str, str], tuple[str, str]]]] = {
     "parallel": {  # Table 4.3: MSE per joint, PIm % per joint ("–" for PD)

@@ -11,9 +11,11 @@ import numpy as np
 from pydantic import ValidationError
 
 from mrrsim.analysis import Metrics, Window, pim
+from mrrsim.analysis.beside_thesis import cells, claims
 from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
+from mrrsim.experiment.thesis_world import thesis_robots
 from mrrsim.sim import Trace
 from mrrsim.record import provenance, slug
 from mrrsim.record.reader import read_run
@@ -31,8 +33,14 @@ def results_document(
     A suite that has not finished (a checkpoint, an interruption) passes ``complete=False`` and,
     for each (robot, controller) without a result, what to say of it (``failure``: why it did not
     finish; ``partial``: its metrics so far); those runs appear as failed. ``provenance_record``
-    defaults to :func:`~mrrsim.record.provenance` now."""
-    return {
+    defaults to :func:`~mrrsim.record.provenance` now.
+
+    Where the run is the thesis's (:func:`~mrrsim.experiment.thesis_world.thesis_robots`), each run
+    of a thesis's robot carries ``thesis``: per joint the printed MSE, ours ÷ it, the predicted
+    range and whether ours is inside it; and ``claims`` marks the thesis's claims per cell
+    (:mod:`mrrsim.analysis.beside_thesis`)."""
+    own = thesis_robots(config)
+    document = {
         "name": config.name,
         "complete": complete,
         "window_s": [config.window.start, config.window.end],
@@ -41,6 +49,15 @@ def results_document(
         "provenance": provenance(config.seed) if provenance_record is None else provenance_record,
         "runs": run_entries(config, results, unfinished),
     }
+    if own:
+        mse = {(r.robot, r.controller): [float(v) for v in r.metrics.mse_deg2] for r in results if r.metrics is not None}
+        for entry in document["runs"]:
+            found = [c for c in cells(mse, entry["robot"]) if c.controller == entry["controller"]] if entry["robot"] in own else []
+            if found:
+                entry["thesis"] = {key: [c.as_dict()[key] for c in found] for key in found[0].as_dict()}
+        labels = [robot for robot in robot_labels(config) if robot in own]
+        document["claims"] = claims(mse, labels)
+    return document
 
 
 def run_entries(

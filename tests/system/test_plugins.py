@@ -53,7 +53,7 @@ def test_the_pid_example_runs_from_the_cli_through_its_plugins_entry(mrrsim_cli,
         "--quiet", "--logs", str(tmp_path),
     )  # fmt: skip
     assert out.returncode == 0, out.stderr
-    assert "| PID |" in out.stdout and "thesis joint" not in out.stdout
+    assert "| PID |" in out.stdout and "Beside Table" not in out.stdout
     runs = _results(tmp_path)
     pd, pid_run = runs["parallel", "PD"], runs["parallel", "PID"]
     assert all(p < 0.5 * d for p, d in zip(pid_run["mse_deg2"], pd["mse_deg2"]))
