@@ -1,7 +1,7 @@
 # Sweep (a): the m x n tuning of the IT2 fixed-parameter controller (4.7) that the thesis did by
 # hand (Sec. 4.4.1), on a 20 x 20 grid, on the parallel robot with its 6.8 kg payload, over one
 # period of the paper's reference (20 s of the 90 deg, 0.05 Hz sine). PD runs beside it as the
-# PIm baseline. The paper's tuning is m = 0.45, n = 0.55.
+# PIm baseline. The hand-tuned suite's m = 0.45, n = 0.55 (configs/paper_handtuned.yaml).
 name: mn_grid
 base: ../paper_handtuned.yaml
 set:

@@ -1,6 +1,6 @@
-# Sweep (c): the paper suite under Gaussian noise on the measured angles for 20 seeds:
-# confidence intervals on the ordering of Tables 4.3 and 4.4 (summary.md) and the MSE
-# distributions per controller. The thesis gives no noise level; 0.1 deg standard deviation
+# Sweep (c): the hand-tuned paper suite (the invented robot) under Gaussian noise on the measured
+# angles for 20 seeds: confidence intervals on the ordering of Tables 4.3 and 4.4 (summary.md) and
+# the MSE distributions per controller. The thesis gives no noise level; 0.1 deg standard deviation
 # (a cheap sensor's, about 110 counts of the 409600-count encoder) spreads the runs enough to
 # rank them; at 0.01 deg every seed gives the same ordering.
 name: noise_seeds

@@ -1,7 +1,7 @@
 # Sweep (b): payload mass 0-10 kg on both configurations x the five controllers of Tables
-# 4.3-4.4, the paper suite otherwise unchanged (60 s, tuning for 6.8 kg). The thesis tested
-# 6.8 kg only; this is its claim that the varying-parameter controller copes with changing,
-# unknown dynamics, checked across the load.
+# 4.3-4.4, the hand-tuned paper suite (the invented robot) otherwise unchanged (60 s, tuning for
+# 6.8 kg). The thesis tested 6.8 kg only; this is its claim that the varying-parameter controller
+# copes with changing, unknown dynamics, checked across the load.
 name: payload
 base: ../paper_handtuned.yaml
 axes:

@@ -1,8 +1,9 @@
 # The thesis's question, asked fairly: does IT2 beat T1, fixed and varying, when every controller
-# is tuned as well as the others? The five controllers of Sec. 4.4 (configs/paper_handtuned.yaml, the invented robot), each tuned
-# by CMA-ES with the same budget, sampler and seed, on both robots at once (one parameter set per
-# controller, as the thesis uses one), under Sec. 4.4.1's comparable-effort rule: on each joint of
-# each robot, in each training run, the RMS torque at most 1.05 x the hand-tuned PD's.
+# is tuned as well as the others? The five controllers of Sec. 4.4 on the invented robot
+# (configs/paper_handtuned.yaml, where these numbers were made), each tuned by CMA-ES with the same
+# budget, sampler and seed, on both robots at once (one parameter set per controller, as the thesis
+# uses one), under Sec. 4.4.1's comparable-effort rule: on each joint of each robot, in each
+# training run, the RMS torque at most 1.05 x the hand-tuned PD's.
 #
 # Spaces: every controller tunes its PD gains per joint (perpendicular joint 2 carries ~25 N*m of
 # gravity that the hand-tuned Kp = 150 meets with a steady error); the fuzzy ones also K_u and the

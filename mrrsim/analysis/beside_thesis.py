@@ -13,7 +13,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import functools
-from typing import Callable, Mapping
+from typing import Any, Callable, Iterable, Mapping
 
 from mrrsim.analysis.thesis import TABLES_4_3_4_4
 from mrrsim.resources import configs_dir
@@ -27,11 +27,16 @@ FUZZY = (T1_FIXED, T1_VARYING, IT2_FIXED, IT2_VARYING)
 
 
 @functools.cache
+def _protocol_rows() -> tuple[dict[str, str], ...]:
+    with (configs_dir().joinpath(*PROTOCOL_RESULTS)).open(newline="") as f:
+        return tuple(csv.DictReader(f))
+
+
+@functools.cache
 def predicted_ranges() -> dict[str, dict[str, list[tuple[float, float]]]]:
     """robot → controller → per joint (min, max) MSE (deg²) over the protocol's plants but the
     first (the centre)."""
-    with (configs_dir().joinpath(*PROTOCOL_RESULTS)).open(newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = _protocol_rows()
     centre = rows[0]["plant"]
     values: dict[str, dict[str, dict[int, list[float]]]] = {}
     for row in rows:
@@ -46,9 +51,7 @@ def predicted_ranges() -> dict[str, dict[str, list[tuple[float, float]]]]:
 
 def plants_in_range() -> int:
     """How many plants the predicted ranges span."""
-    with (configs_dir().joinpath(*PROTOCOL_RESULTS)).open(newline="") as f:
-        plants = list(dict.fromkeys(row["plant"] for row in csv.DictReader(f)))
-    return len(plants) - 1
+    return len({row["plant"] for row in _protocol_rows()}) - 1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,6 +86,11 @@ class Cell:
 
 MSE = Mapping[tuple[str, str], list[float]]
 """(robot, controller) → MSE per joint (deg²) of the runs that finished."""
+
+
+def finished_mse(results: Iterable[Any]) -> dict[tuple[str, str], list[float]]:
+    """:data:`MSE` of run results (``robot``, ``controller``, ``metrics``: None for a run that failed)."""
+    return {(r.robot, r.controller): [float(v) for v in r.metrics.mse_deg2] for r in results if r.metrics is not None}
 
 
 def cells(mse: MSE, robot: str) -> list[Cell]:

@@ -9,7 +9,7 @@ from typing import Protocol
 
 
 from mrrsim.analysis.metrics import SATURATED, Metrics, pim
-from mrrsim.analysis.beside_thesis import cells, claims, plants_in_range
+from mrrsim.analysis.beside_thesis import cells, claims, finished_mse, plants_in_range
 from mrrsim.analysis.thesis import TABLE_OF, TABLES_4_3_4_4
 
 
@@ -70,15 +70,11 @@ def results_table(
     return "\n".join(lines)
 
 
-def _mse(results: list[_Result]) -> dict[tuple[str, str], list[float]]:
-    return {(r.robot, r.controller): [float(v) for v in r.metrics.mse_deg2] for r in results if r.metrics is not None}
-
-
 def beside_table(results: list[_Result], robot: str, baseline: str) -> str:
     """Each of ``robot``'s cells that the thesis printed: the thesis's MSE (PIm), ours, ours ÷ the
     thesis's, the calibration's predicted range and whether ours lies in it
     (:mod:`mrrsim.analysis.beside_thesis`)."""
-    mse = _mse(results)
+    mse = finished_mse(results)
     base = mse.get((robot, baseline))
     printed = TABLES_4_3_4_4.get(robot, {})
     lines = [
@@ -103,7 +99,7 @@ def beside_table(results: list[_Result], robot: str, baseline: str) -> str:
 def claims_table(results: list[_Result], robots: list[str]) -> str:
     """The thesis's claims (:data:`~mrrsim.analysis.beside_thesis.CLAIMS`), each marked holds or
     fails on every cell of ``robots``' runs (every claim holds on every cell of the thesis's own)."""
-    marks = claims(_mse(results), robots)
+    marks = claims(finished_mse(results), robots)
     labels = list(next(iter(marks.values()), {}))
     lines = [
         "The thesis's claims on this run, per cell (MSE; each holds on every cell of Tables 4.3/4.4):",

@@ -12,7 +12,8 @@ registry (:data:`RATE_ESTIMATORS`), chosen by ``sensor.rate`` in a config:
 
 - ``difference``: (q_k − q_{k−1})/T, the thesis's choice and ``configs/paper.yaml``'s;
 - ``lowpass``: the difference through the exact discretisation of 1/(τs + 1), τ = 1/(2π·cutoff):
-  y_k = y_{k−1} + α(d_k − y_{k−1}), α = 1 − exp(−T/τ) (10 Hz was ``configs/paper_handtuned.yaml``'s before the observer);
+  y_k = y_{k−1} + α(d_k − y_{k−1}), α = 1 − exp(−T/τ) (10 Hz was ``configs/paper_handtuned.yaml``'s
+  before the observer);
 - ``kalman``: the steady-state Kalman filter of a constant-velocity (α–β) or constant-acceleration
   (α–β–γ) model of each joint, its process noise piecewise constant over a tick (Bar-Shalom, Li &
   Kirubarajan, *Estimation with Applications to Tracking and Navigation*, 2001, §6.3.2–6.3.3), its
@@ -20,7 +21,8 @@ registry (:data:`RATE_ESTIMATORS`), chosen by ``sensor.rate`` in a config:
 - ``observer``: the robot's own model predicts each tick, the encoder corrects it with a Kalman
   filter's gains, optionally with a held unmodelled acceleration as a third state (the loop's
   :mod:`mrrsim.sim.observer`; the kernel passes its estimate through, and its answer to noise
-  is its correction filter's: :attr:`RateFilter.noise`). ``configs/paper_handtuned.yaml``'s choice for long noisy runs.
+  is its correction filter's: :attr:`RateFilter.noise`). ``configs/paper_handtuned.yaml``'s choice
+  for long noisy runs.
 
 :meth:`RateFilter.noise_gain`, :meth:`RateFilter.delay` and :meth:`RateFilter.ramp_lag` give
 each estimator's noise and lag in closed form.

@@ -11,7 +11,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from mrrsim.analysis import Metrics, Window, pim
-from mrrsim.analysis.beside_thesis import cells, claims
+from mrrsim.analysis.beside_thesis import cells, claims, finished_mse
 from mrrsim.analysis.streaming import IntervalMetrics, StreamingMetrics
 from mrrsim.config.experiment import ExperimentConfig
 from mrrsim.experiment.suite import RunResult, robot_labels
@@ -50,7 +50,7 @@ def results_document(
         "runs": run_entries(config, results, unfinished),
     }
     if own:
-        mse = {(r.robot, r.controller): [float(v) for v in r.metrics.mse_deg2] for r in results if r.metrics is not None}
+        mse = finished_mse(results)
         for entry in document["runs"]:
             found = [c for c in cells(mse, entry["robot"]) if c.controller == entry["controller"]] if entry["robot"] in own else []
             if found:

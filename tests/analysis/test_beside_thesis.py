@@ -9,8 +9,12 @@ import dataclasses
 
 import numpy as np
 
+from mrrsim.analysis import Metrics
 from mrrsim.analysis.beside_thesis import cells, claims, plants_in_range, predicted_ranges, thesis_claims
 from mrrsim.analysis.tables import all_tables
+from mrrsim.config import load_experiment
+from mrrsim.experiment.report import results_document
+from mrrsim.experiment.suite import RunResult
 from mrrsim.resources import configs_dir
 
 CENTRE = "per-sample-box-2-46"  # the shipped plant (configs/calibrate/thesis_plant/README.md)
@@ -91,3 +95,22 @@ def test_the_table_puts_each_cell_beside_the_thesis_s():
     outside = cells({("parallel", "PD"): [3.0, 0.3]}, "parallel")
     assert [c.inside for c in outside] == [False, True]
     assert "Beside Table" not in all_tables(results, "PD", "t ∈ [0, 60) s")
+
+
+def test_results_json_carries_each_cell_s_ratio_and_the_claims_only_for_the_thesis_s_run():
+    """results.json of the main job's config: the thesis's MSE, ours ÷ it, the range and inside per
+    joint, and the claims; a hand-tuned run (another world) has neither."""
+    def run(robot, controller, mse):
+        two = np.ones(2)
+        return RunResult(robot, controller, None, Metrics(np.array(mse), two, two, two, 10), None, None)
+
+    results = [run("parallel", "PD", [1.1432, 0.3091]), run("parallel", "IT2 fixed", [0.7505, 0.3])]
+    document = results_document(load_experiment(configs_dir() / "paper.yaml"), results, provenance_record={})
+    pd, it2 = document["runs"]
+    assert pd["thesis"]["thesis_mse_deg2"] == [1.2478, 0.3323]
+    assert pd["thesis"]["ratio"] == [1.1432 / 1.2478, 0.3091 / 0.3323]
+    assert pd["thesis"]["predicted_mse_deg2"][0] == [1.13405, 1.29812] and pd["thesis"]["inside"] == [True, True]
+    assert it2["thesis"]["inside"] == [True, True] and it2["thesis"]["ratio"][1] == 0.3 / 0.1851
+    assert document["claims"]["IT2 fixed beats T1 fixed"] == {"parallel j1": None, "parallel j2": None}
+    handtuned = results_document(load_experiment(configs_dir() / "paper_handtuned.yaml"), results, provenance_record={})
+    assert "claims" not in handtuned and all("thesis" not in r for r in handtuned["runs"])
