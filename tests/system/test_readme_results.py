@@ -84,3 +84,12 @@ def test_every_cell_of_the_golden_run_is_inside_its_predicted_range():
     pd = [golden[robot]["PD"][j] / float(PRINTED_4_3_4_4[robot]["PD"][0][j]) for robot in golden for j in range(2)]
     assert all(0.9 <= r <= 1.1 for r in pd), pd  # the calibration's tolerance, after rounding the plant
     assert "within 0.64–1.27 of the thesis's" in (ROOT / "README.md").read_text().replace("\n", " ")
+
+
+def test_the_readme_s_margin_of_t1_varying_over_it2_varying_on_joint_1_is_the_golden_run_s():
+    """"On joint 1 IT2 varying loses to T1 varying by 0.07 % in both configurations"."""
+    golden = _golden()
+    margins = {robot: (rows["IT2 varying"][0] / rows["T1 varying"][0] - 1) * 100 for robot, rows in golden.items()}
+    assert [f"{m:.2f}" for m in margins.values()] == ["0.07", "0.07"], margins
+    assert "IT2 varying loses to T1 varying by 0.07 %" in (ROOT / "README.md").read_text().replace("\n  ", " ")
+
