@@ -113,7 +113,8 @@ def claims_table(results: list[_Result], robots: list[str]) -> str:
 
 
 def all_tables(results: list[_Result], baseline: str, window: str, thesis: frozenset[str] = frozenset()) -> str:
-    """Every robot's table; the robots in ``thesis`` with the thesis's columns."""
+    """Every robot's table; the robots in ``thesis`` with their cells beside the thesis's, and then
+    the thesis's claims on those robots."""
     robots = list(dict.fromkeys(r.robot for r in results))
     tables = [results_table(results, robot, baseline, window, robot in thesis) for robot in robots]
     own = [robot for robot in robots if robot in thesis]

@@ -51,11 +51,15 @@ def results_document(
     }
     if own:
         mse = finished_mse(results)
-        for entry in document["runs"]:
-            found = [c for c in cells(mse, entry["robot"]) if c.controller == entry["controller"]] if entry["robot"] in own else []
-            if found:
-                entry["thesis"] = {key: [c.as_dict()[key] for c in found] for key in found[0].as_dict()}
         labels = [robot for robot in robot_labels(config) if robot in own]
+        beside: dict[tuple[str, str], list] = {}
+        for robot in labels:
+            for cell in cells(mse, robot):
+                beside.setdefault((robot, cell.controller), []).append(cell.as_dict())
+        for entry in document["runs"]:
+            found = beside.get((entry["robot"], entry["controller"]))
+            if found:
+                entry["thesis"] = {key: [c[key] for c in found] for key in found[0]}
         document["claims"] = claims(mse, labels)
     return document
 

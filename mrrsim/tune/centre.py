@@ -120,12 +120,19 @@ def _cell(text: str) -> Any:
 
 
 def read_plants(path: Path) -> list[Plant]:
-    """The plants of a calibration's ``plants.csv`` (or its accepted rows, ``accepted_plants.csv``)."""
+    """The plants of a calibration's ``plants.csv`` (or its accepted rows, ``accepted_plants.csv``), read
+    as :func:`mrrsim.tune.calibrate._write_plants` writes them: every column not named below is an
+    experiment key of the plant."""
     with path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     plants = []
+    fixed = {"variant", "phase", "trial", "accepted"}
     for row in rows:
-        world = {k: _cell(v) for k, v in row.items() if k.split(".")[0] in ("robots", "sim", "sensor") and v != ""}
+        world = {
+            k: _cell(v)
+            for k, v in row.items()
+            if k not in fixed and not k.startswith(("tuning.", "ratio ")) and v != ""
+        }
         gains = {k.split(".", 1)[1]: _cell(v) for k, v in row.items() if k.startswith("tuning.") and v != ""}
         ratios = {k.split(" ", 1)[1]: float(v) for k, v in row.items() if k.startswith("ratio ") and v != ""}
         plants.append(

@@ -62,11 +62,24 @@ def test_the_readme_table_is_the_golden_run_rounded_as_printed():
             assert text == expected, (label, name)
     labels = marks[0][1:]
     assert labels == ["parallel j1", "parallel j2", "perpendicular j1", "perpendicular j2"]
-    mse = {(robot, name): values for robot, rows_ in golden.items() for name, values in rows_.items()}
-    computed = claims(mse, ["parallel", "perpendicular"])
-    assert [row[0] for row in marks[1:]] == list(computed)
+    def holds(claim: str, m: dict[str, float]) -> bool:  # the claims written out here, on one cell's MSEs
+        fuzzy = ["T1 fixed", "T1 varying", "IT2 fixed", "IT2 varying"]
+        return {
+            "every fuzzy controller beats PD": all(m[c] < m["PD"] for c in fuzzy),
+            "varying beats fixed (T1 and IT2)": m["T1 varying"] < m["T1 fixed"] and m["IT2 varying"] < m["IT2 fixed"],
+            "IT2 fixed beats T1 fixed": m["IT2 fixed"] < m["T1 fixed"],
+            "IT2 varying beats T1 varying": m["IT2 varying"] < m["T1 varying"],
+            "IT2 varying is the best of the five": min(m, key=m.get) == "IT2 varying",
+        }[claim]
+
+    assert [row[0] for row in marks[1:]] == list(claims({}, []))  # every claim the tables mark, in their order
     for row in marks[1:]:
-        assert row[1:] == ["holds" if computed[row[0]][label] else "**fails**" for label in labels], row[0]
+        expected = []
+        for label in labels:
+            robot, joint = label.split(" j")
+            cell = {name: values[int(joint) - 1] for name, values in golden[robot].items()}
+            expected.append("holds" if holds(row[0], cell) else "**fails**")
+        assert row[1:] == expected, row[0]
 
 
 def test_every_cell_of_the_golden_run_is_inside_its_predicted_range():
