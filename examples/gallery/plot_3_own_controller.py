@@ -4,14 +4,15 @@ A controller of your own, against PD
 
 A new controller type is a config model, a builder and one registration line, here all in this
 file (:doc:`../writing-a-controller` gives the contract in full). The law is a PD plus a
-boundary-layer sliding-mode term on s = ė + λe:
+sliding-mode term on s = ė + λe smoothed by a tanh (mrrsim's own ``sliding_mode`` uses a saturated
+boundary layer; this one is the user's, under a name of its own):
 
     τ = Kp·e + Kd·ė + K_s·tanh(s/φ)
 
 per joint, in N·m, with e = q_d − q (rad). Kp and Kd come from the experiment's shared
 ``tuning`` block, as Sec. 4.4.1's rule asks of every controller; K_s, λ and φ are the type's own
-keys. Saved as a file, the same code is a plugin: ``plugins: [smc.py]`` in a config, or
-``--plugin smc.py`` on the command line.
+keys. Saved as a file, the same code is a plugin: ``plugins: [tanh_smc.py]`` in a config, or
+``--plugin tanh_smc.py`` on the command line.
 """
 
 from typing import Literal, Sequence
@@ -31,7 +32,7 @@ from mrrsim.resources import configs_dir
 class SlidingModeController(ControllerConfig):
     """PD + K_s·tanh(s/φ), s = ė + λe: the tuning block's Kp and Kd, and a switching term of its own."""
 
-    type: Literal["smc"]
+    type: Literal["tanh_smc"]
     switching_gain: float = Field(gt=0, description="K_s, N·m")
     slope: float = Field(5.0, gt=0, description="λ of s = ė + λe, 1/s")
     boundary_layer_deg_s: float = Field(2.0, gt=0, description="φ, the boundary layer's half-width on s, deg/s")
@@ -68,13 +69,13 @@ def build(rows: Sequence[ControllerRow], n_joints: int) -> SlidingModeLaw:
     )
 
 
-register_controller("smc", SlidingModeController, build, stack_key=lambda row: ())
+register_controller("tanh_smc", SlidingModeController, build, stack_key=lambda row: ())
 
 # %%
 # The hand-tuned suite's robots, reference and shared tuning (``configs/paper_handtuned.yaml``: the
 # invented robot, Kp = 150, Kd = 15), with PD against the new type at two switching gains, for 20 s.
 
-controllers = "[{name: PD, type: pd}, {name: SMC 2, type: smc, switching_gain: 2}, {name: SMC 8, type: smc, switching_gain: 8}]"
+controllers = "[{name: PD, type: pd}, {name: SMC 2, type: tanh_smc, switching_gain: 2}, {name: SMC 8, type: tanh_smc, switching_gain: 8}]"
 config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"controllers={controllers}", "sim.duration=20"])
 results = run_suite(config, progress=False)
 

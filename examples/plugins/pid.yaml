@@ -9,5 +9,5 @@ reference: {kind: sine, amplitude_deg: 90.0, frequency_hz: 0.05}
 tuning: {kp: 150.0, kd: 15.0, m: 0.45, n: 0.55, fuzzy_gain: 10.0, e_range_deg: 2.0, e_dot_range_deg_s: 10.0}
 controllers:
   - {name: PD, type: pd}
-  - {name: PID, type: pid, ki: 300.0}
+  - {name: PID, type: numpy_pid, ki: 300.0}
   - {name: IT2 fixed, type: fuzzy_fixed, sets: it2}

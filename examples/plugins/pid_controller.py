@@ -1,5 +1,9 @@
 """A PID controller type, added to mrrsim by a plugin: the worked example of docs/writing-a-controller.md.
 
+mrrsim has a compiled PID of its own (``type: pid``, :mod:`mrrsim.control.pid`); this one is the
+same idea written as a user writes a law, in NumPy, under a name of its own (``numpy_pid``), with
+its integral clamped in deg·s rather than in N·m.
+
 τ = Kp·e + Ki·∫e dt + Kd·ė per joint, with e = q_d − q (rad) and ė its rate (rad/s). Kp and Kd come
 from the experiment's shared ``tuning`` block (Sec. 4.4.1's rule: every controller the same Kp and
 Kd); Ki and the integral's clamp are this type's own keys. Load it with ``plugins: [pid_controller.py]``
@@ -19,14 +23,14 @@ from mrrsim.control import ControlLaw, ControllerConfig, ControllerRow, PerJoint
 class PIDController(ControllerConfig):
     """PID: the tuning block's Kp and Kd, and an integral term of its own, clamped against windup."""
 
-    type: Literal["pid"]
+    type: Literal["numpy_pid"]
     ki: PerJoint = Field(description="integral gain Ki, N·m/(rad·s); once for all joints or one per joint")
     integral_limit_deg_s: float = Field(
         5.0, gt=0, description="|∫e dt| is held within this per joint (anti-windup), deg·s"
     )
 
     tuning_keys: ClassVar[frozenset[str]] = frozenset({"kp", "kd"})
-    example: ClassVar[dict[str, Any]] = {"name": "PID", "type": "pid", "ki": 100.0}
+    example: ClassVar[dict[str, Any]] = {"name": "PID", "type": "numpy_pid", "ki": 100.0}
 
 
 class PID(ControlLaw):
@@ -70,4 +74,4 @@ def build(rows: Sequence[ControllerRow], n_joints: int) -> PID:
     return PID(*gains(rows, n_joints))
 
 
-register_controller("pid", PIDController, build, stack_key=lambda row: ())
+register_controller("numpy_pid", PIDController, build, stack_key=lambda row: ())

@@ -87,7 +87,8 @@ def read_robot_entry(entry: Any, directory: Path, where: str) -> Any:
 
 
 def read_robot_files(data: Any, directory: Path, source: str) -> Any:
-    """``data`` (an experiment document) with each ``robots:`` entry's files read in, in place.
+    """``data`` (an experiment document) with each ``robots:`` entry's files read in, and each
+    controller's ``model.robot``, in place.
 
     Parameters
     ----------
@@ -102,6 +103,12 @@ def read_robot_files(data: Any, directory: Path, source: str) -> Any:
     if isinstance(robots, list):
         for i, entry in enumerate(robots):
             robots[i] = read_robot_entry(entry, directory, f"{source}: robots.{i}")
+    controllers = data.get("controllers") if isinstance(data, dict) else None
+    for i, entry in enumerate(controllers if isinstance(controllers, list) else []):  # a model-based one's robot
+        model = entry.get("model") if isinstance(entry, dict) else None
+        if isinstance(model, dict) and model.get("robot") is not None:
+            where = f"{source}: controllers.{i}.model.robot"
+            model["robot"] = read_robot_entry(model["robot"], directory, where)
     return data
 
 

@@ -1,6 +1,8 @@
 """Controllers: references, rate estimates, batch-first control laws, the RBF compensator u_e,
-and the registry of controller types (PD, fixed and varying fuzzy PD, a user's law) that
-experiment configs name.
+and the registry of controller types (PD, fixed and varying fuzzy PD, the joint-space baselines:
+PID, PD with gravity or friction feedforward, computed torque, sliding mode; a user's law) that
+experiment configs name. A law that needs the robot's model names its terms
+(:mod:`mrrsim.control.model_terms`), and the loop supplies them.
 
 Each law mrrsim ships is written once, as its compiled kernel (:mod:`mrrsim.control.kernels`);
 its class packs its parameters and state into a public workspace. Pure numerics and their config
@@ -15,6 +17,12 @@ from mrrsim.control.pd import PD, PDController
 from mrrsim.control.fuzzy_pd import FuzzyPD
 from mrrsim.control.fuzzy_controllers import FixedFuzzyController, MembershipConfig, VaryingFuzzyController
 from mrrsim.control.custom import CustomController
+from mrrsim.control.baseline import JointLaw
+from mrrsim.control.pid import PIDController
+from mrrsim.control.pd_model import PDFrictionController, PDGravityController
+from mrrsim.control.computed_torque import ComputedTorqueController
+from mrrsim.control.sliding_mode import SlidingModeController
+from mrrsim.control.model_terms import TERMS, ControllerModel, ModelScale
 from mrrsim.control.compensator import CompensatorConfig, RBFBasis, RBFCompensator
 from mrrsim.control.registry import (
     CONTROLLERS,
@@ -33,6 +41,15 @@ from mrrsim.control.tracking import TrackingController
 __all__ = [
     "CONTROLLERS",
     "CompensatorConfig",
+    "ComputedTorqueController",
+    "ControllerModel",
+    "JointLaw",
+    "ModelScale",
+    "PDFrictionController",
+    "PDGravityController",
+    "PIDController",
+    "SlidingModeController",
+    "TERMS",
     "PD",
     "ControlLaw",
     "ControllerConfig",

@@ -30,6 +30,7 @@ from typing import Sequence
 import numpy as np
 
 from mrrsim.control import kernels as ck
+from mrrsim.control.baseline import KINDS
 from mrrsim.control.reference import PointToPoint
 from mrrsim.control.tracking import TrackingController
 from mrrsim.control.layout import INDICES
@@ -39,6 +40,7 @@ from mrrsim.fuzzy.membership import kernel_codes
 #: Each compiled kernel and its C call (``linear``: the fuzzy tick for engines linear in the rule outputs).
 C_KERNELS = {
     ck.pd_tick: "pd_tick(t, q, c->tracking, c->tracking_layout, c->values{k}, LAYOUT{k})",
+    ck.joint_tick: "joint_tick(t, q, c->tracking, c->tracking_layout, c->values{k}, LAYOUT{k})",
     ck.fuzzy_linear_tick: "fuzzy_tick(t, q, c->tracking, c->tracking_layout, c->values{k}, LAYOUT{k}, 1)",
     ck.fuzzy_reduced_tick: "fuzzy_tick(t, q, c->tracking, c->tracking_layout, c->values{k}, LAYOUT{k}, 0)",
 }
@@ -51,7 +53,9 @@ _DEFINES = {
     **{f"ENGINE_{name}": code for name, code in ENGINE_CODES.items()},
     **{f"MF_{name}": code for name, code in kernel_codes().items()},
 }
-_MATH = ("SIN", "COS", "EXP", "SQRT", "POW", "FABS", "RINT")
+_MATH = ("SIN", "COS", "EXP", "SQRT", "POW", "FABS", "RINT", "TANH")
+#: The fuzzy kernels, whose layouts carry the rule base's sizes.
+_FUZZY = (ck.fuzzy_linear_tick, ck.fuzzy_reduced_tick)
 
 
 class ExportError(ValueError):
@@ -98,21 +102,29 @@ def c_sources(
     if missing:
         law = missing[0].law if missing[0].kernel is None else missing[0].kernel
         raise ExportError(f"the law {getattr(law, '__name__', type(law).__name__)} has no C export")
+    if runner.needs:
+        member = next(m for m in members if m.needs)
+        codes = {code: name for name, (code, _) in KINDS.items()}
+        name = codes[int(member.layout[ck.JL_KIND])] if member.kernel is ck.joint_tick else "user's"
+        raise ExportError(
+            f"the {name} law needs the robot's model ({', '.join(sorted(runner.needs))}), which the C export does "
+            "not carry: export a model-free law (PD, PID, sliding mode without uses_model, the fuzzy laws)"
+        )
     joints = runner.n_joints
     limits = np.broadcast_to(np.asarray(torque_limit, dtype=float), (joints,))
     sizes = {"MAX_JOINTS": joints, "MAX_RULES": 1, "MAX_ATOMS": 1, "MAX_PAIRS": 1, "MAX_FEATURES": 1}
     for m in members:
-        if m.kernel is not ck.pd_tick:
+        if m.kernel in _FUZZY:
             for key, flag in (("MAX_RULES", ck.N_RULES), ("MAX_ATOMS", ck.N_ATOMS)):
                 sizes[key] = max(sizes[key], int(m.layout[flag]))
             sizes["MAX_PAIRS"] = max(sizes["MAX_PAIRS"], int(m.layout[ck.N_PAIRS]))
             sizes["MAX_FEATURES"] = max(sizes["MAX_FEATURES"], int(m.layout[ck.N_FEATURES]))
     law = members[0]
-    fuzzy = law.kernel is not ck.pd_tick
-    theta = 2 * int(law.layout[ck.N_RULES]) if fuzzy and law.layout[ck.ADAPTS] else 0
+    theta = 2 * int(law.layout[ck.N_RULES]) if law.kernel in _FUZZY and law.layout[ck.ADAPTS] else 0
     header = _header(comment, precision, joints, sizes, [m.values.size for m in members], runner, theta)
     reference = _point_to_point(controller.reference) if given else ""
-    source = _source(comment, members, runner, limits, _private(precision, sizes), reference) + _parts(fuzzy, theta)
+    source = _source(comment, members, runner, limits, _private(precision, sizes), reference)
+    source += _parts(law.kernel, theta)
     return {"controller.h": header, "controller.c": source, "harness.c": HARNESS, "Makefile": MAKEFILE}
 
 
@@ -200,7 +212,7 @@ def _source(comment: str, members, runner, limits: np.ndarray, private: str, ref
 {kernels}
 {reference}
 void mrrsim_reset(mrrsim_controller *c) {{
-    (void)pd_tick; (void)fuzzy_tick;  /* each export calls the kernels its law has */
+    (void)pd_tick; (void)joint_tick; (void)fuzzy_tick;  /* each export calls the kernels its law has */
     for (idx i = 0; i < {runner.tracking.size}; i++) c->tracking[i] = TRACKING0[i];
     for (idx i = 0; i < {runner.tracking_layout.size}; i++) c->tracking_layout[i] = TRACKING_LAYOUT0[i];
 {copies}
@@ -246,7 +258,7 @@ def write_inputs(t: np.ndarray, q: np.ndarray, path: Path) -> Path:
 
 def _point_to_point(reference: PointToPoint) -> str:
     """The minimum-jerk reference (:class:`~mrrsim.control.reference.PointToPoint`) in C, its start,
-    goal, duration and t0 baked in: q_d and q̇_d into the controller's floats before the kernels
+    goal, duration and t0 baked in: q_d, q̇_d and q̈_d into the controller's floats before the kernels
     run, as the Runner writes them in Python (its operations in NumPy's order)."""
     return f"""{_floats("P2P_START", reference.start)}
 {_floats("P2P_GOAL", reference.goal)}
@@ -256,19 +268,24 @@ static void point_to_point(real_t t, real_t *tracking, const idx *tl) {{
     int inside = s > 0 && s < 1;
     real_t shape = POW(s, 3.0) * (10 - 15 * s + 6 * (s * s));
     real_t rate = inside ? 30 * (s * s) * ((1 - s) * (1 - s)) / {_literal(reference.duration)} : 0.0;
+    real_t acceleration = inside ? 60 * s * (1 - s) * (1 - 2 * s) / {_literal(reference.duration ** 2)} : 0.0;
     for (idx j = 0; j < MRRSIM_JOINTS; j++) {{
         real_t delta = P2P_GOAL[j] - P2P_START[j];
         tracking[tl[Q_D] + j] = P2P_START[j] + delta * shape;
         tracking[tl[QD_D] + j] = delta * rate;
+        tracking[tl[QDD_D] + j] = delta * acceleration;
     }}
 }}
 """
 
 
-def _parts(fuzzy: bool, theta: int) -> str:
-    """mrrsim_parts for a one-row law: PD's u_PD, or the fuzzy law's u_PD, u_fuzzy, u_e and Θ."""
-    if not fuzzy:
+def _parts(kernel, theta: int) -> str:
+    """mrrsim_parts for a one-row law: PD's u_PD, a joint-space baseline's u_PD, or the fuzzy law's
+    u_PD, u_fuzzy, u_e and Θ."""
+    if kernel is ck.pd_tick:
         body = "u_pd[j] = c->values0[LAYOUT0[PD_U] + j]; u_fuzzy[j] = 0.0; u_e[j] = 0.0;"
+    elif kernel is ck.joint_tick:
+        body = "u_pd[j] = c->values0[LAYOUT0[JL_U_PD] + j]; u_fuzzy[j] = 0.0; u_e[j] = 0.0;"
     else:
         body = (
             "u_pd[j] = c->values0[LAYOUT0[U_PD] + j]; u_fuzzy[j] = c->values0[LAYOUT0[U_FUZZY] + j]; "

@@ -31,9 +31,9 @@ from collections import namedtuple
 import numba
 import numpy as np
 
-# Every named index of the workspaces (TRACK_*, REF … QD_D_ROWS, PERIOD … RATE_SV, PD_*, the fuzzy
+# Every named index of the workspaces (TRACK_*, REF … FRICTION, PERIOD … RATE_SV, PD_*, JL_*, KIND_*, the fuzzy
 # law's header flags N_ROWS … TRAPEZOIDS and its segments KP … SCRATCH, TABLES, ATOM_WIDTH) and the
-# segment names TRACK, PD, FUZZY, FUZZY_FLAGS, declared once in mrrsim.control.layout.
+# segment names TRACK, PD, JOINT, FUZZY, FUZZY_FLAGS, declared once in mrrsim.control.layout.
 from mrrsim.control.layout import *  # noqa: F403
 from mrrsim.fuzzy import kernels as fk
 
@@ -106,20 +106,25 @@ def track(t: float, q, mode: int, tracking, tracking_layout, rows) -> None:
         return
     j_n, k_n = tracking_layout[TRACK_JOINTS], tracking_layout[TRACK_COMPONENTS]
     ref_at, qd_at, qdd_at = tracking_layout[REF], tracking_layout[Q_D], tracking_layout[QD_D]
-    if k_n > 0:  # a MultiSine: offset + Σ A sin(ωt + φ), Σ Aω cos(ωt + φ)
+    acc_at = tracking_layout[QDD_D]
+    if k_n > 0:  # a MultiSine: offset + Σ A sin(ωt + φ), Σ Aω cos(ωt + φ), −Σ Aω·ω sin(ωt + φ)
         size = k_n * j_n
         for j in range(j_n):
-            s = c = 0.0
+            s = c = a = 0.0
             for k in range(k_n):
                 at = k * j_n + j
                 arg = tracking[ref_at + size + at] * t + tracking[ref_at + 2 * size + at]
+                sin_arg = math.sin(arg)
                 if k == 0:
-                    s, c = tracking[ref_at + at] * math.sin(arg), tracking[ref_at + 3 * size + at] * math.cos(arg)
+                    s, c = tracking[ref_at + at] * sin_arg, tracking[ref_at + 3 * size + at] * math.cos(arg)
+                    a = -(tracking[ref_at + 3 * size + at] * tracking[ref_at + size + at]) * sin_arg
                 else:
-                    s += tracking[ref_at + at] * math.sin(arg)
+                    s += tracking[ref_at + at] * sin_arg
                     c += tracking[ref_at + 3 * size + at] * math.cos(arg)
+                    a -= (tracking[ref_at + 3 * size + at] * tracking[ref_at + size + at]) * sin_arg
             tracking[qd_at + j] = tracking[ref_at + 4 * size + j] + s
             tracking[qdd_at + j] = c
+            tracking[acc_at + j] = a
     fresh = tracking_layout[TRACK_FRESH] != 0
     state_at, rate_at, e_at, ed_at, est_at = (
         tracking_layout[RATE_STATE],
@@ -128,7 +133,7 @@ def track(t: float, q, mode: int, tracking, tracking_layout, rows) -> None:
         tracking_layout[E_DOT],
         tracking_layout[QD_EST],
     )
-    q_at, qddr_at = tracking_layout[Q], tracking_layout[QD_D_ROWS]
+    q_at, qddr_at, accr_at = tracking_layout[Q], tracking_layout[QD_D_ROWS], tracking_layout[QDD_D_ROWS]
     for g in rows:
         for j in range(j_n):
             at = g * j_n + j
@@ -156,6 +161,7 @@ def track(t: float, q, mode: int, tracking, tracking_layout, rows) -> None:
             tracking[ed_at + at] = tracking[qdd_at + j] - tracking[rate_at + at]
             tracking[q_at + at] = qm
             tracking[qddr_at + at] = tracking[qdd_at + j]
+            tracking[accr_at + at] = tracking[acc_at + j]
 
 
 @_jit
@@ -172,6 +178,85 @@ def pd_tick(t: float, q, mode: int, tracking, tracking_layout, values, layout) -
             u = values[layout[PD_KP] + own] * tracking[e_at + at] + values[layout[PD_KD] + own] * tracking[ed_at + at]
             values[layout[PD_U] + own] = u
             tracking[tau_at + at] = u
+    return 0
+
+
+@_jit
+def _friction(r: int, g: int, j: int, tracking, tracking_layout, values, layout) -> float:
+    """The friction model's torque F_c·tanh(v/v₀) + b·v at row r's joint j (batch row g), v the
+    reference's q̇_d or the estimate q̂̇ as the law's flag says; 0 without the friction flag."""
+    if layout[JL_FRICTION] == 0:
+        return 0.0
+    j_n = layout[JL_JOINTS]
+    at = g * j_n + j
+    estimate = layout[JL_FRICTION_ESTIMATE] != 0
+    v = tracking[tracking_layout[QD_EST if estimate else QD_D_ROWS] + at]
+    coulomb, viscous = tracking[tracking_layout[FRICTION] + 2 * at], tracking[tracking_layout[FRICTION] + 2 * at + 1]
+    return coulomb * math.tanh(v / values[layout[JL_SMOOTHING] + r * j_n + j]) + viscous * v
+
+
+@_jit
+def _mass_times(g: int, j: int, j_n: int, tracking, tracking_layout, vector, at: int) -> float:
+    """Row j of M(q̂)·v for batch row g, v = vector[at : at + J]."""
+    base, total = tracking_layout[MASS] + (g * j_n + j) * j_n, 0.0
+    for k in range(j_n):
+        total += tracking[base + k] * vector[at + k]
+    return total
+
+
+@_jit
+def joint_tick(t: float, q, mode: int, tracking, tracking_layout, values, layout) -> int:
+    """The joint-space baselines (:mod:`mrrsim.control.baseline`) for the law's rows, τ = u_pd + u_i +
+    u_s + u_model: PID with a clamped integral; PD with g(q̂) and the friction model added; computed
+    torque M(q̂)(q̈_d + Kd·ė + Kp·e) + c + g (+ friction); a sliding mode on s = ė + λe with the
+    boundary layer φ, K·sat(s/φ) added to a PD, or acting through the model,
+    M(q̂)(q̈_d + λė + K·sat(s/φ)) + c + g (+ friction) + PD."""
+    nb, j_n, kind = layout[JL_ROWS], layout[JL_JOINTS], layout[JL_KIND]
+    rows = layout[JL_HEAD + len(JOINT) : JL_HEAD + len(JOINT) + nb]
+    track(t, q, mode, tracking, tracking_layout, rows)
+    e_at, ed_at, tau_at, acc_at = tracking_layout[E], tracking_layout[E_DOT], tracking_layout[TAU], tracking_layout[QDD_D_ROWS]
+    inertial, dt, scratch = layout[JL_INERTIAL] != 0, tracking[PERIOD], layout[JL_SCRATCH]
+    for r in range(nb):
+        g = rows[r]
+        for j in range(j_n):  # the per-joint terms; an inertial law's acceleration into the scratch
+            at, own = g * j_n + j, r * j_n + j
+            e, e_dot = tracking[e_at + at], tracking[ed_at + at]
+            u_pd = values[layout[JL_KP] + own] * e + values[layout[JL_KD] + own] * e_dot
+            u_i = u_s = s = 0.0
+            if kind == KIND_PID:  # ∫e dt held within |Ki·∫e| ≤ the bound (anti-windup)
+                bound = values[layout[JL_I_LIMIT] + own] / values[layout[JL_KI] + own]
+                integral = max(min(values[layout[JL_INTEGRAL] + own] + e * dt, bound), -bound)
+                values[layout[JL_INTEGRAL] + own] = integral
+                u_i = values[layout[JL_KI] + own] * integral
+            if kind == KIND_SLIDING_MODE:
+                s = e_dot + values[layout[JL_SLOPE] + own] * e
+                u_s = values[layout[JL_SWITCHING] + own] * max(min(s / values[layout[JL_LAYER] + own], 1.0), -1.0)
+            friction = _friction(r, g, j, tracking, tracking_layout, values, layout)
+            u_model = friction
+            if layout[JL_GRAVITY] != 0:
+                u_model += tracking[tracking_layout[GRAVITY] + at]
+            if kind == KIND_COMPUTED_TORQUE:  # the PD acts on the acceleration: scratch = PD, then q̈_d
+                values[scratch + j], values[scratch + j_n + j] = u_pd, tracking[acc_at + at]
+            elif inertial:  # the sliding mode through the model: scratch = K·sat, then q̈_d + λė
+                values[scratch + j] = u_s
+                values[scratch + j_n + j] = tracking[acc_at + at] + values[layout[JL_SLOPE] + own] * e_dot
+            values[layout[JL_U_PD] + own], values[layout[JL_U_I] + own] = u_pd, u_i
+            values[layout[JL_U_S] + own], values[layout[JL_U_MODEL] + own], values[layout[JL_S] + own] = u_s, u_model, s
+        if inertial:
+            for j in range(j_n):
+                own = r * j_n + j
+                feedforward = _mass_times(g, j, j_n, tracking, tracking_layout, values, scratch + j_n)
+                through = _mass_times(g, j, j_n, tracking, tracking_layout, values, scratch)
+                values[layout[JL_U_MODEL] + own] += feedforward + tracking[tracking_layout[BIAS] + g * j_n + j]
+                if kind == KIND_COMPUTED_TORQUE:
+                    values[layout[JL_U_PD] + own] = through
+                else:
+                    values[layout[JL_U_S] + own] = through
+        for j in range(j_n):
+            own = r * j_n + j
+            tracking[tau_at + g * j_n + j] = (
+                values[layout[JL_U_PD] + own] + values[layout[JL_U_I] + own]
+            ) + (values[layout[JL_U_S] + own] + values[layout[JL_U_MODEL] + own])
     return 0
 
 

@@ -22,12 +22,20 @@ Parts = dict[str, FloatArray]
 
 
 class JointState(NamedTuple):
-    """What a law that ``reads_state`` gets beside the errors, each (B, J): the measured angles q
-    (rad), their estimated rates q̇ (rad/s) and the reference's rates q̇_d (rad/s)."""
+    """What a law that ``reads_state`` gets beside the errors, each with leading (B, J): the measured
+    angles q (rad), their estimated rates q̇ (rad/s), the reference's rates q̇_d (rad/s) and
+    accelerations q̈_d (rad/s²), and the robot's model terms at (q, q̇) that a law asks for
+    (:mod:`mrrsim.control.model_terms`): g(q) and c(q, q̇) + g(q) (N·m), M(q) (B, J, J; kg·m²) and the
+    friction model's Coulomb (N·m) and viscous (N·m·s/rad) coefficients (B, J, 2); None where not given."""
 
     q: FloatArray
     qd: FloatArray
     qd_d: FloatArray
+    qdd_d: FloatArray | None = None
+    gravity: FloatArray | None = None
+    bias: FloatArray | None = None
+    mass: FloatArray | None = None
+    friction: FloatArray | None = None
 
     def rows(self, rows: slice | np.ndarray) -> JointState:
         """The state of batch rows ``rows``.
@@ -37,7 +45,7 @@ class JointState(NamedTuple):
         rows
             The rows, a slice or an index array.
         """
-        return JointState(self.q[rows], self.qd[rows], self.qd_d[rows])
+        return JointState(*(None if value is None else value[rows] for value in self))
 
 
 class ControlLaw:
@@ -45,6 +53,9 @@ class ControlLaw:
 
     reads_state: bool = False
     """Whether the law is called with ``state=JointState(...)`` besides the errors."""
+    model_terms: frozenset[str] = frozenset()
+    """The robot's model terms the law needs at each tick (:data:`mrrsim.control.model_terms.TERMS`),
+    which the loop computes; a law that needs any also ``reads_state``."""
 
     def reset(self, batch: int, n_joints: int) -> None:
         """Prepare for ``batch`` runs of ``n_joints`` joints, restoring any initial state.

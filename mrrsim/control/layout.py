@@ -6,7 +6,7 @@ Each group below is a header of named scalars, then named segments whose offsets
 given sizes. From these tables come :data:`INDICES`, every index by name: the numba kernels' module
 constants (``from mrrsim.control.layout import *``), the C export's ``#define``\\s and its index list
 (:mod:`mrrsim.control.export_c`), and the segment names the laws pack (:data:`TRACK`, :data:`PD`,
-:data:`FUZZY`). Nothing is numbered by hand.
+:data:`JOINT`, :data:`FUZZY`). Nothing is numbered by hand.
 
 numba's cache keys a kernel on its own file: after editing this one, clear the cache
 (``find mrrsim -name '*.nbi' -delete``) or touch ``kernels.py``.
@@ -21,10 +21,15 @@ from mrrsim.fuzzy.membership import KERNEL_WIDTH
 TRACK_HEADER = ("TRACK_ROWS", "TRACK_JOINTS", "TRACK_COMPONENTS", "TRACK_FRESH")
 #: The controller's float segments, (index, segment): ``ref`` the MultiSine's A, ω, φ, A·ω (each
 #: (K, J)) and offset (J); ``state`` the rate filter's (B, J, 3), ``rate`` its estimate (B, J); per
-#: batch row q_d, q̇_d, e, ė, q̇_est, τ, and the q and q̇_d a state-reading law sees.
+#: batch row q_d, q̇_d, e, ė, q̇_est, τ, and the q and q̇_d a state-reading law sees; the reference's
+#: q̈_d (J) and per batch row (B, J); the robot's model terms at the tick's estimate (q, q̇_est) that the loop fills for a law
+#: that asks (:mod:`mrrsim.control.model_terms`): g(q̂) and c(q̂, q̂̇) + g(q̂) (B, J), M(q̂) (B, J, J),
+#: and the friction model's Coulomb and viscous coefficients (B, J, 2).
 TRACK_SEGMENTS = (
     ("REF", "ref"), ("RATE_STATE", "state"), ("RATE", "rate"), ("Q_D", "q_d"), ("QD_D", "qd_d"), ("E", "e"),
     ("E_DOT", "e_dot"), ("QD_EST", "qd_est"), ("TAU", "tau"), ("Q", "q"), ("QD_D_ROWS", "qd_d_rows"),
+    ("QDD_D", "qdd_d"), ("QDD_D_ROWS", "qdd_d_rows"), ("GRAVITY", "gravity"), ("BIAS", "bias"), ("MASS", "mass"),
+    ("FRICTION", "friction"),
 )  # fmt: skip
 #: ``tracking``'s first floats, before the segments, (index, floats): the control period T, then the
 #: rate filter's A (3 × 3), B, C, D, s_q, s_v (:meth:`mrrsim.control.rate.RateFilter.coefficients`).
@@ -33,6 +38,25 @@ TRACK_LEAD = (("PERIOD", 1), ("RATE_A", 9), ("RATE_B", 3), ("RATE_C", 3), ("RATE
 #: The PD law's header: rows, joints; then its segments, each (rows, J).
 PD_HEADER = ("PD_ROWS", "PD_JOINTS")
 PD_SEGMENTS = (("PD_KP", "kp"), ("PD_KD", "kd"), ("PD_U", "u_pd"))
+
+#: The joint-space baselines' law (:mod:`mrrsim.control.baseline`): its header, (index, flag): rows,
+#: joints, which law (:data:`JOINT_KINDS`), whether g(q̂) and the friction model are added, whether the
+#: friction's velocity is the estimate (else the reference's q̇_d), whether a sliding mode acts
+#: through M(q̂); then the offsets of :data:`JOINT_SEGMENTS`, then the batch rows.
+JOINT_HEADER = (
+    ("JL_ROWS", "rows"), ("JL_JOINTS", "joints"), ("JL_KIND", "kind"), ("JL_GRAVITY", "gravity"),
+    ("JL_FRICTION", "friction"), ("JL_FRICTION_ESTIMATE", "estimate"), ("JL_INERTIAL", "inertial"),
+)  # fmt: skip
+#: Its float segments, each (rows, J) but the scratch (2J): gains, the integral's bound and state, the
+#: sliding surface's slope, gain and boundary layer, the Coulomb term's smoothing velocity, the parts.
+JOINT_SEGMENTS = (
+    ("JL_KP", "kp"), ("JL_KD", "kd"), ("JL_KI", "ki"), ("JL_I_LIMIT", "i_limit"), ("JL_INTEGRAL", "integral"),
+    ("JL_SLOPE", "slope"), ("JL_SWITCHING", "switching"), ("JL_LAYER", "layer"), ("JL_SMOOTHING", "smoothing"),
+    ("JL_U_PD", "u_pd"), ("JL_U_I", "u_i"), ("JL_U_S", "u_s"), ("JL_U_MODEL", "u_model"), ("JL_S", "s"),
+    ("JL_SCRATCH", "scratch"),
+)  # fmt: skip
+#: The joint-space laws, in the order of their codes (``JL_KIND``).
+JOINT_KINDS = ("KIND_PID", "KIND_PD_MODEL", "KIND_COMPUTED_TORQUE", "KIND_SLIDING_MODE")
 
 #: The fuzzy law's header in ``layout``, (index, flag) as the law's ``flags`` name them; then the
 #: offsets of :data:`FUZZY_SEGMENTS`, then the tables: the atoms' inputs (atoms), the rules' atoms
@@ -94,6 +118,10 @@ INDICES: dict[str, int] = _once(
     _run(PD_HEADER),
     {"PD_HEAD": len(PD_HEADER), "PD_SEGMENTS": len(PD_SEGMENTS)},
     _run([i for i, _ in PD_SEGMENTS], len(PD_HEADER)),
+    _run([i for i, _ in JOINT_HEADER]),
+    {"JL_HEAD": len(JOINT_HEADER), "JL_SEGMENTS": len(JOINT_SEGMENTS)},
+    _run([i for i, _ in JOINT_SEGMENTS], len(JOINT_HEADER)),
+    _run(JOINT_KINDS),
     _run([i for i, _ in FUZZY_HEADER]),
     {"FUZZY_HEAD": len(FUZZY_HEADER), "TABLES": len(FUZZY_HEADER) + len(FUZZY_SEGMENTS)},
     _run([i for i, _ in FUZZY_SEGMENTS], len(FUZZY_HEADER)),
@@ -105,10 +133,14 @@ TRACK = tuple(segment for _, segment in TRACK_SEGMENTS)
 """The controller's float segments, in order, as the runner packs them."""
 PD = tuple(segment for _, segment in PD_SEGMENTS)
 """The PD law's float segments, in order."""
+JOINT = tuple(segment for _, segment in JOINT_SEGMENTS)
+"""The joint-space baselines' float segments, in order."""
+JOINT_FLAGS = tuple(flag for _, flag in JOINT_HEADER)
+"""The joint-space baselines' header flags, in order."""
 FUZZY = tuple(segment for _, segment in FUZZY_SEGMENTS)
 """The fuzzy-PD law's float segments, in order."""
 FUZZY_FLAGS = tuple(flag for _, flag in FUZZY_HEADER)
 """The fuzzy law's header flags, in order, as the law packs them."""
 
 globals().update(INDICES)
-__all__ = [*INDICES, "TRACK", "PD", "FUZZY", "FUZZY_FLAGS"]
+__all__ = [*INDICES, "TRACK", "PD", "JOINT", "JOINT_FLAGS", "FUZZY", "FUZZY_FLAGS"]

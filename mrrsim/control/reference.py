@@ -1,7 +1,7 @@
 """Reference trajectories q_d(t) with their rates q̇_d(t), in radians, one column per joint.
 
 Each is a pure function of time: ``reference(t)`` returns ``(q_d, q̇_d)`` of shape (J,) for a
-scalar t (or (..., J) for an array of times).
+scalar t (or (..., J) for an array of times), and ``reference.acceleration(t)`` q̈_d.
 """
 
 from __future__ import annotations
@@ -21,6 +21,17 @@ class Reference:
 
     def __call__(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
         raise NotImplementedError
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """q̈_d(t), rad/s², (J,) for a scalar t (or (..., J)): what computed torque and a model-based
+        sliding mode feed forward. A reference of one's own that those laws run implements it.
+
+        Parameters
+        ----------
+        t
+            The time, s.
+        """
+        raise NotImplementedError(f"the reference {type(self).__name__} gives no acceleration q̈_d")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,6 +74,17 @@ class MultiSine(Reference):
         return self.offset + np.add.reduce(self.amplitude * np.sin(arg), axis=-2), np.add.reduce(
             self.rate_amplitude * np.cos(arg), axis=-2
         )
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """q̈_d = −Σₖ Aₖωₖ² sin(ωₖt + φₖ), rad/s².
+
+        Parameters
+        ----------
+        t
+            The time, s.
+        """
+        arg = self.omega * np.asarray(t, dtype=float)[..., None, None] + self.phase
+        return -np.add.reduce(self.rate_amplitude * self.omega * np.sin(arg), axis=-2)
 
 
 def sine(amplitude: ArrayLike, frequency: ArrayLike, n_joints: int) -> MultiSine:
@@ -118,3 +140,15 @@ class PointToPoint(Reference):
         rate = np.where(inside, 30 * s**2 * (1 - s) ** 2 / self.duration, 0.0)
         delta = self.goal - self.start
         return self.start + delta * shape, delta * rate
+
+    def acceleration(self, t: ArrayLike) -> FloatArray:
+        """q̈_d = (goal − start)·60s(1 − s)(1 − 2s)/duration² inside the move, 0 outside, rad/s².
+
+        Parameters
+        ----------
+        t
+            The time, s.
+        """
+        s = np.clip((np.asarray(t, dtype=float) - self.t0) / self.duration, 0.0, 1.0)[..., None]
+        inside = (s > 0) & (s < 1)
+        return (self.goal - self.start) * np.where(inside, 60 * s * (1 - s) * (1 - 2 * s) / self.duration**2, 0.0)

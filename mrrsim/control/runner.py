@@ -14,12 +14,13 @@ in another module: after editing :mod:`mrrsim.fuzzy.kernels`, delete the caches
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 
 import numpy as np
 
 from mrrsim.control import kernels as ck
 from mrrsim.control.laws import ControlLaw, FloatArray, JointState, Parts
+from mrrsim.control.model_terms import TERMS
 from mrrsim.control.rate import STATES, RateFilter
 from mrrsim.control.reference import MultiSine, Reference
 from mrrsim.control.workspace import Member, Workspace
@@ -29,7 +30,9 @@ from mrrsim.fuzzy.coverage import require_coverage
 def members_of(law: ControlLaw, batch: int) -> list[Member]:
     """The members that compute ``law`` (reset for ``batch`` rows): its kernels, or the law itself."""
     kernels = getattr(law, "kernels", None)
-    return kernels() if kernels is not None else [Member(np.arange(batch), law=law)]
+    if kernels is not None:
+        return kernels()
+    return [Member(np.arange(batch), law=law, needs=getattr(law, "model_terms", frozenset()))]
 
 
 class Runner:
@@ -55,8 +58,10 @@ class Runner:
         self.batch, self.n_joints, self.members, self.reference = batch, n_joints, members, reference
         sine = isinstance(reference, MultiSine)
         rows = (batch, n_joints)
-        values = {name: np.zeros(rows) for name in ("e", "e_dot", "qd_est", "tau", "q", "qd_d_rows")}
-        values["q_d"], values["qd_d"] = np.zeros(n_joints), np.zeros(n_joints)
+        per_row = ("e", "e_dot", "qd_est", "tau", "q", "qd_d_rows", "qdd_d_rows", "gravity", "bias")
+        values = {name: np.zeros(rows) for name in per_row}
+        values["q_d"], values["qd_d"], values["qdd_d"] = np.zeros(n_joints), np.zeros(n_joints), np.zeros(n_joints)
+        values["mass"], values["friction"] = np.zeros((*rows, n_joints)), np.zeros((*rows, 2))
         if sine:
             r = reference
             values["ref"] = np.concatenate([r.amplitude, r.omega, r.phase, r.rate_amplitude, r.offset[None]])
@@ -69,7 +74,7 @@ class Runner:
         components = reference.amplitude.shape[0] if sine else 0
         head = {ck.TRACK_ROWS: batch, ck.TRACK_JOINTS: n_joints, ck.TRACK_COMPONENTS: components, ck.TRACK_FRESH: fresh}
         self.tracking_layout = np.array([head[k] for k in range(ck.TRACK_HEAD)] + list(space.offsets), dtype=np.int64)
-        self._given = None if sine else (space.view("q_d"), space.view("qd_d"))
+        self._given = None if sine else (space.view("q_d"), space.view("qd_d"), space.view("qdd_d"))
         self.workspaces = [self.tracking, *(m.values for m in members if m.kernel is not None)]
         """Every flat array the reported series are views of (the record gathers from them)."""
         self.tau = space.view("tau")
@@ -78,7 +83,15 @@ class Runner:
             "qd_d": space.view("qd_d")[None],
             **{k: space.view(k) for k in ("e", "e_dot", "qd_est", "tau")},
         }
-        self._state = tuple(space.view(k) for k in ("q", "qd_est", "qd_d_rows"))
+        self._state = tuple(space.view(k) for k in ("q", "qd_est", "qd_d_rows", "qdd_d_rows", *TERMS))
+        self.needs: frozenset[str] = frozenset().union(*(m.needs for m in members))
+        """The model terms the members need each tick (:mod:`mrrsim.control.model_terms`)."""
+        self.model_rows = np.flatnonzero(np.isin(np.arange(batch), [r for m in members if m.needs for r in m.rows]))
+        """The batch rows whose laws need them."""
+        self.terms: Parts = {name: space.view(name) for name in TERMS}
+        """The model terms' buffers over the batch (the loop writes the :attr:`model_rows`)."""
+        self.model: Callable[[FloatArray, FloatArray], None] | None = None
+        self._all = np.arange(batch, dtype=np.int64)
         self._rate_input = space.view("state")[..., 0] if rate is not None else None
         whole = len(members) == 1 and members[0].slice == slice(0, batch)
         self.parts: Parts = _Single(members[0]) if whole else StackedParts(batch, members)
@@ -92,9 +105,20 @@ class Runner:
             self._rate_input[:] = rate
         if self._given is not None and mode == ck.TRACKED:
             self._given[0][:], self._given[1][:] = self.reference(t)
+            if self.needs:
+                self._given[2][:] = self.reference.acceleration(t)
         if not q.flags.c_contiguous:
             q = np.ascontiguousarray(q)
         tracking, layout = self.tracking, self.tracking_layout
+        if self.needs and mode == ck.TRACKED:  # the estimate first, then the model terms there, then the laws
+            if self.model is None:
+                raise RuntimeError(
+                    f"the law needs the robot's model terms ({', '.join(sorted(self.needs))}) and nothing supplies "
+                    "them: the simulator does, or TrackingController.supply(model)"
+                )
+            ck.track(t, q, mode, tracking, layout, self._all)
+            self.model(self._state[0], self._state[1])
+            mode = ck.GIVEN
         for m in self.members:
             if m.kernel is None:
                 self._python(m, t, q, mode)
@@ -113,7 +137,8 @@ class Runner:
         own["e"][:], own["e_dot"][:] = e, e_dot
         if state is not None:
             for buffer, value in zip(self._state, state):
-                buffer[:] = value
+                if value is not None:
+                    buffer[:] = value
         self.tracking[ck.PERIOD] = dt
         return self.step(0.0, self._state[0], ck.GIVEN), self.parts
 

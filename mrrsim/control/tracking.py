@@ -101,6 +101,26 @@ class TrackingController:
         return tau[0].copy() if self._single else tau.copy()
 
     @property
+    def model_terms(self) -> frozenset[str]:
+        """The robot's model terms the law needs each tick (:mod:`mrrsim.control.model_terms`), once reset."""
+        return frozenset() if self.runner is None else self.runner.needs
+
+    def supply(self, model) -> None:
+        """Hand the controller what computes its law's model terms, after each :meth:`reset`:
+        ``model(q, qd)`` is called each tick with the estimate (the measured angles and the rate
+        estimate, (B, J)) and writes the terms of the rows that need them (:attr:`Runner.model_rows`)
+        into :attr:`Runner.terms`. The loop's layer supplies one (:mod:`mrrsim.sim.model_terms`).
+
+        Parameters
+        ----------
+        model
+            ``model(q, qd) -> None``, writing the runner's terms.
+        """
+        if self.runner is None:
+            raise RuntimeError("call reset() before supply()")
+        self.runner.model = model
+
+    @property
     def last(self) -> Parts:
         """What the controller saw and computed at the last :meth:`step`: its own series and the law's parts."""
         return {**self.own, **self.parts}

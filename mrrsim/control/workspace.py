@@ -52,7 +52,8 @@ class Workspace:
 class Member:
     """One law's rows of a batch: its kernel with its ``values`` and ``layout`` and the parts it
     reports (views of ``values``), or, for a law with no kernel (a user's NumPy law), the law itself,
-    called with the errors of its rows."""
+    called with the errors of its rows; ``needs``, the model terms its rows need each tick
+    (:mod:`mrrsim.control.model_terms`)."""
 
     def __init__(
         self,
@@ -62,8 +63,9 @@ class Member:
         layout: np.ndarray | None = None,
         parts: Parts | None = None,
         law: ControlLaw | None = None,
+        needs: frozenset[str] = frozenset(),
     ) -> None:
-        self.kernel, self.values, self.layout, self.law = kernel, values, layout, law
+        self.kernel, self.values, self.layout, self.law, self.needs = kernel, values, layout, law, frozenset(needs)
         self.parts: Parts = {} if parts is None else parts
         self.rows = np.asarray(rows, dtype=np.int64)
         self.slice = as_slice(self.rows)

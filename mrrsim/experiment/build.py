@@ -32,8 +32,10 @@ from mrrsim.control import (
 from mrrsim.control import Reference as ReferenceTrajectory
 from mrrsim.control.schema import Sensing, per_joint
 from mrrsim.control.rate import RATE_ESTIMATORS, rate_filter
-from mrrsim.robot import ROBOT, FileRobot, RobotDescription, build
+from mrrsim.control.model_terms import needs_of
+from mrrsim.robot import ROBOT, FileRobot, RobotDescription, RobotReadout, build
 from mrrsim.sim import Encoder, Run
+from mrrsim.sim.model_terms import scaled_model
 
 log = logging.getLogger(__name__)
 
@@ -94,6 +96,21 @@ def sensing(config: ExperimentConfig) -> Sensing:
         sensor.resolution(),
         rate_filter(sensor.rate, config.sim.control_period, sensor.measurement_std()),
     )
+
+
+def controller_model(config: ExperimentConfig, cfg: Controller, robot: int, n_joints: int) -> mujoco.MjModel | None:
+    """The robot model that controller ``cfg`` holds on robot ``robot`` of ``config``: its ``model:``
+    robot (the plant's own by default, as it starts) with its factors; None if its law needs none."""
+    if not needs_of(cfg):
+        return None
+    item = config.robots[robot] if cfg.model.robot is None else cfg.model.robot
+    if isinstance(item, dict):
+        item = ROBOT.validate_python(item)
+    model = scaled_model(robot_model(item), cfg.model.scale)
+    joints = RobotReadout.from_model(model).n_joints
+    if joints != n_joints:
+        raise ValueError(f"controllers[{cfg.name}].model: its robot has {joints} controlled joints, the plant {n_joints}")
+    return model
 
 
 def observer_gains(config: ExperimentConfig) -> tuple[float, float, float] | None:
@@ -179,7 +196,8 @@ def runs(parts: Sequence[tuple[ExperimentConfig, list[int]]], n_joints: int) -> 
             noise = sensing(config).noise_std
             encoder = Encoder(config.sensor.encoder_counts_per_rev, noise, np.random.default_rng(sensor_seed))
             events = tuple(config.disturbances), tuple(config.payload_changes)
-            gains = observer_gains(config)
-            run = Run(controller, encoder, np.random.default_rng(disturbance_seed), *events, observer_gains=gains)
+            gains, model = observer_gains(config), controller_model(config, config.controllers[c], r, n_joints)
+            rng = np.random.default_rng(disturbance_seed)
+            run = Run(controller, encoder, rng, *events, observer_gains=gains, control_model=model)
             out.append(PlannedRun(run, p, r, c))
     return out

@@ -45,6 +45,7 @@ from mrrsim.sim.buffers import BlockStream, KeptTraces, TraceBuffers
 from mrrsim.sim.events import PlantEvents
 from mrrsim.sim.groups import ControllerGroups
 from mrrsim.sim.health import HealthCheck
+from mrrsim.sim.model_terms import supply
 from mrrsim.sim.observer import RateObserver
 from mrrsim.sim.sensors import Encoder
 from mrrsim.sim.trace import Trace
@@ -72,6 +73,9 @@ class Run:
     observer_gains: tuple[float, float, float] | None = None
     """(L_q, L_v, L_a): the run's rate comes from a model-based observer (:mod:`mrrsim.sim.observer`)
     on a copy of its model, corrected with these gains; None: the controller estimates it."""
+    control_model: mujoco.MjModel | None = None
+    """The robot model the run's controller holds, for a law that needs model terms
+    (:mod:`mrrsim.sim.model_terms`); None: its law needs none."""
 
 
 def simulate(
@@ -200,6 +204,7 @@ class _Loop:
                 observed, n, gains, self.period, qpos[n:], qvel[n:], ctrl[n:], self.qadr, self.dadr
             )
         self.groups.reset(self.q, self.observer)
+        self.model_terms = supply(self.groups, runs)
         self.actuator = Actuator(settings.delay_ticks, n, robot, ctrl[:n], act)
         self.events = PlantEvents(runs, self.batch, models, copies, robot, qfrc[:n], self.dadr)
         self.health = HealthCheck(settings, robot)

@@ -29,10 +29,11 @@ from mrrsim.control import (
 )
 from mrrsim.control.schema import TuningConfig
 from mrrsim.experiment import run_suite
-from mrrsim.experiment.build import runs
+from mrrsim.experiment.build import robot_model, runs
 from mrrsim.fuzzy.macvicar_whelan import FOU_HALF_WIDTH
 from mrrsim.plugins import load_plugin
 from mrrsim.resources import configs_dir
+from mrrsim.sim.model_terms import ModelTerms
 
 PAPER = configs_dir() / "paper_handtuned.yaml"
 load_plugin(str(Path(__file__).resolve().parents[2] / "examples" / "plugins" / "pid_controller.py"))
@@ -40,10 +41,14 @@ TUNING = TuningConfig(kp=150.0, kd=15.0, fuzzy_gain=10.0, e_range_deg=2.0, e_dot
 
 
 def _run(law, ticks=4, batch=1):
-    """Torques of a few open-loop ticks of a TrackingController on slowly ramped angles."""
+    """Torques of a few open-loop ticks of a TrackingController on slowly ramped angles; a law that
+    needs model terms gets them from MuJoCo on the perpendicular robot (mrrsim.sim.model_terms)."""
     controller = TrackingController(law, sine(np.pi / 2, 0.05, 2), period=0.01)
     q = np.random.default_rng(3).uniform(-0.05, 0.05, (batch, 2))
     controller.reset(q)
+    if controller.model_terms:
+        runner, model = controller.runner, robot_model("perpendicular")
+        controller.supply(ModelTerms([model] * runner.model_rows.size, runner.model_rows, runner.terms, runner.needs))
     return np.array([controller.step(0.01 * k, q + 0.001 * k) for k in range(1, ticks + 1)])
 
 

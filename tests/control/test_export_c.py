@@ -14,6 +14,7 @@ import pytest
 
 from mrrsim.config import load_experiment
 from mrrsim.control import CONTROLLERS
+from mrrsim.control.model_terms import needs_of
 from mrrsim.control.export_c import ExportError, c_sources, write_inputs
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.c_export import export_c, exported_controller
@@ -33,8 +34,9 @@ OVERRIDES = ["sim.duration=2", "sensor.noise_std_deg=0.05", "sensor.rate={kind: 
 
 def _entries() -> list[dict]:
     """Every engine fixed; the adaptive laws, each robust modification, shared Θ, a full F, the
-    compensator, a rules_file base; every type mrrsim registers, by its own example (a type a
-    plugin registers, as other tests do, is a user's: it may be a Python law without C)."""
+    compensator, a rules_file base; every model-free type mrrsim registers, by its own example (a
+    type a plugin registers, as other tests do, is a user's: it may be a Python law without C; a
+    model-based one is refused, :func:`test_a_model_based_law_is_refused_by_name`)."""
     fixed, varying, robust = fixed_entries(with_t1=True), VARYING, ROBUST
     entries = fixed + [varying, {**varying, "sets": "t1"}, {**varying, "law": "algebraic"}]
     entries += [{**varying, "robust": r} for r in robust] + [{**varying, "robust": robust, "shared_theta": True}]
@@ -48,8 +50,18 @@ def _entries() -> list[dict]:
     shipped = [
         kind for kind in CONTROLLERS.values() if kind.build.__module__.startswith("mrrsim.")
     ]  # not a test's plugin
-    entries += [{k: v for k, v in kind.config.example.items() if k != "name"} for kind in shipped]
+    examples = [kind.config.model_validate(kind.config.example) for kind in shipped]
+    entries += [example.model_dump(exclude={"name"}, exclude_defaults=True) | {"type": example.type}
+                for example in examples if not needs_of(example)]  # fmt: skip
     return [{"name": f"c{i}", **entry} for i, entry in enumerate(entries)]
+
+
+def model_based() -> list[dict]:
+    """Every model-based type mrrsim registers, by its own example, never none."""
+    kinds = [kind for kind in CONTROLLERS.values() if kind.build.__module__.startswith("mrrsim.")]
+    entries = [kind.config.example for kind in kinds if needs_of(kind.config.model_validate(kind.config.example))]
+    assert len(entries) >= 3
+    return entries
 
 
 def make() -> str:
@@ -154,6 +166,16 @@ def test_every_controller_s_c_export_computes_the_recorded_commands_tick_by_tick
             scale = np.abs(value).max()
             wrong = np.flatnonzero(np.any((np.abs(ours - value) > 1e-12 * scale).reshape(len(value), -1), axis=1))
             assert wrong.size == 0, f"{result.controller} on {result.robot}: {part} first differs at tick {wrong[0]}"
+
+
+@pytest.mark.parametrize("entry", model_based(), ids=lambda entry: entry["type"])
+def test_a_model_based_law_is_refused_by_name(entry):
+    """A law that needs the robot's model terms (which the C export does not carry) is refused with
+    its law's name and the terms; the model-free types export (the test above)."""
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", OVERRIDES + [f"controllers={[entry]}", f"baseline={entry['name']}"])
+    law = "pd_model" if entry["type"].startswith("pd_") else entry["type"]
+    with pytest.raises(ExportError, match=rf"the {law} law needs the robot's model \(.*\), which the C export"):
+        c_sources(*exported_controller(config, entry["name"], "parallel"), "x")
 
 
 def test_a_law_without_a_c_export_is_refused_by_name():

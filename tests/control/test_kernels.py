@@ -66,6 +66,7 @@ def _entries() -> dict[str, list[dict]]:
     fixed, varying, robust = fixed_entries(with_t1=False), VARYING, ROBUST
     return {
         "pd": [{"type": "pd"}, {"type": "pd", "tuning": {"kp": [200.0, 100.0]}}],
+        "joint-space baselines": BASELINES,
         "fixed, every engine": fixed,
         "t1 engine": [{"type": "fuzzy_fixed", "sets": "t1", "engine": "t1"}],
         "varying, t1 and it2 sets": [varying, {**varying, "sets": "t1"}],
@@ -133,6 +134,28 @@ def _law(entries: list[dict], n_joints: int = 2):
     return stacked_law(rows, n_joints)[0]
 
 
+#: Every joint-space baseline and option (mrrsim.control.baseline), two rows of some.
+BASELINES = [
+    {"type": "pid", "ki": 900.0, "integral_limit": 3.0}, {"type": "pid", "ki": [400.0, 90.0], "integral_limit": [1.0, 20.0]},
+    {"type": "pd_gravity"}, {"type": "pd_friction"}, {"type": "pd_friction", "gravity": True, "friction_velocity": "estimate"},
+    {"type": "computed_torque", "bandwidth_hz": 4.0}, {"type": "computed_torque", "bandwidth_hz": 2.0, "friction": False},
+    {"type": "sliding_mode", "slope": 8.0, "switching_gain": 15.0, "boundary_layer_deg_s": 3.0},
+    {"type": "sliding_mode", "slope": 8.0, "switching_gain": 300.0, "boundary_layer_deg_s": 2.0, "uses_model": True,
+     "friction": True, "friction_smoothing_deg_s": 0.5},
+]  # fmt: skip
+
+
+def model_state(k: int, q, qd, qd_d) -> JointState:
+    """The state at tick k with model terms drawn for it (the kernels take them as inputs): q̈_d,
+    g, c + g, an M positive definite and friction coefficients ≥ 0, each (B, J), (B, J, J) or (B, J, 2)."""
+    rng = np.random.default_rng(k)
+    b, j = q.shape
+    root = rng.normal(size=(b, j, j))
+    mass = root @ root.transpose(0, 2, 1) + np.eye(j)
+    return JointState(q, qd, qd_d, rng.normal(size=(b, j)), 10 * rng.normal(size=(b, j)), 10 * rng.normal(size=(b, j)),
+                      mass, np.abs(rng.normal(5.0, 2.0, size=(b, j, 2))))  # fmt: skip
+
+
 def _agree(expected, value, what: str) -> None:
     """Within 1e-12 of the oracle's scale, NaN where NaN."""
     a, b = np.asarray(expected), np.asarray(value)
@@ -148,7 +171,7 @@ def _against_oracle(make, recorded, rows: int) -> None:
     law.reset(batch, 2)
     expected = oracle(law, batch, 2)
     for k in range(e.shape[0]):
-        state = JointState(q[k], qd[k], qd_d[k]) if law.reads_state else None
+        state = model_state(k, q[k], qd[k], qd_d[k]) if law.reads_state else None
         tau, parts = expected(e[k], e_dot[k], PERIOD, state)
         tau_k, parts_k = law(e[k], e_dot[k], PERIOD, state=state)
         _agree(tau, tau_k, f"tau at tick {k}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mrrsim.control import FuzzyPD, JointState, Stack
+from mrrsim.control import FuzzyPD, JointLaw, Stack
 from mrrsim.control.pd import PD
 
 
@@ -135,10 +135,56 @@ class FuzzyPDOracle:
         self.theta = np.where(self.algebraic, step, moved)
 
 
+class JointLawOracle:
+    """The joint-space baselines (mrrsim.control.baseline), from their equations: PID with the
+    integral clamped at |Ki·∫e| ≤ its bound; PD + g + F_c·tanh(v/v₀) + b·v; computed torque
+    M(q̈_d + Kd·ė + Kp·e) + c + g (+ friction); sliding mode Kp·e + Kd·ė + K·sat(s/φ), or through the
+    model M(q̈_d + λė + K·sat(s/φ)) + c + g (+ friction) + Kp·e + Kd·ė."""
+
+    def __init__(self, law: JointLaw, batch: int, n_joints: int) -> None:
+        self.kind, self.flags = law.kind, law.flags
+        self.p = {k: np.broadcast_to(v if v.ndim == 2 else v.reshape((1,) * (2 - v.ndim) + v.shape), (batch, n_joints))
+                  for k, v in law.params.items()}  # fmt: skip
+        self.integral = np.zeros((batch, n_joints))
+        self.reads_state = law.reads_state
+
+    def __call__(self, e, e_dot, dt, state=None):
+        p, flags = self.p, self.flags
+        mass_times = lambda v: np.einsum("bjk,bk->bj", state.mass, v)  # noqa: E731
+        u_pd = p["kp"] * e + p["kd"] * e_dot
+        u_model = np.zeros_like(e)
+        if flags["friction"]:
+            v = state.qd if flags["estimate"] else state.qd_d
+            u_model = state.friction[..., 0] * np.tanh(v / p["smoothing"]) + state.friction[..., 1] * v
+        if flags["gravity"]:
+            u_model = u_model + state.gravity
+        if self.kind == "pid":
+            bound = p["i_limit"] / p["ki"]
+            self.integral = np.clip(self.integral + e * dt, -bound, bound)
+            u_i = p["ki"] * self.integral
+            return u_pd + u_i, {"u_pd": u_pd, "u_i": u_i}
+        if self.kind == "pd_model":
+            return u_pd + u_model, {"u_pd": u_pd, "u_model": u_model}
+        if self.kind == "computed_torque":
+            u_pd, u_model = mass_times(u_pd), u_model + mass_times(state.qdd_d) + state.bias
+            return u_pd + u_model, {"u_pd": u_pd, "u_model": u_model}
+        s = e_dot + p["slope"] * e
+        u_s = p["switching"] * np.clip(s / p["layer"], -1.0, 1.0)
+        parts = {"u_pd": u_pd, "s": s}
+        if flags["inertial"]:
+            u_s = mass_times(u_s)
+            u_model = u_model + mass_times(state.qdd_d + p["slope"] * e_dot) + state.bias
+            parts["u_model"] = u_model
+        return u_pd + u_s + u_model, {**parts, "u_s": u_s}
+
+
 def oracle(law, batch: int, n_joints: int):
-    """The NumPy oracle of a law mrrsim built (reset for ``batch`` rows): PD, FuzzyPD, or a Stack of them."""
+    """The NumPy oracle of a law mrrsim built (reset for ``batch`` rows): PD, a joint-space baseline,
+    FuzzyPD, or a Stack of them."""
     if isinstance(law, Stack):
         return StackOracle(law, n_joints)
+    if isinstance(law, JointLaw):
+        return JointLawOracle(law, batch, n_joints)
     return PDOracle(law) if isinstance(law, PD) else FuzzyPDOracle(law, batch, n_joints)
 
 
@@ -152,7 +198,7 @@ class StackOracle:
     def __call__(self, e, e_dot, dt, state=None):
         tau, parts = np.empty_like(e), {}
         for law, rows in self.members:
-            sub = None if state is None else JointState(*(s[rows] for s in state))
+            sub = None if state is None else state.rows(rows)
             tau[rows], own = law(e[rows], e_dot[rows], dt, sub)
             for key, value in own.items():
                 parts.setdefault(key, np.full((e.shape[0],) + np.shape(value)[1:], np.nan))[rows] = value

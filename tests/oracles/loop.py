@@ -4,6 +4,7 @@ Each run has an MjData of its own, and an observed run a second one for its obse
 Every control tick reads the run's joints, rounds them to the encoder's counts and adds noise drawn
 per reading (J numbers) from the encoder's generator, corrects the observer, calls the run's
 controller with its group's rows stacked in run order (as the loop groups runs that share one),
+gives a controller whose law needs the robot's model terms its own (:class:`ModelOracle`),
 applies the command of ``delay`` ticks before, saturated, with the disturbance τ_d as applied joint
 forces, loads the observer's copy with its estimate and the same motor commands, and steps every
 MjData T/dt times. It shares no code with ``mrrsim.sim``: the controllers, the robot's readout and
@@ -42,6 +43,30 @@ def _disturbance(run, n_joints: int, t: float) -> np.ndarray:
     return tau
 
 
+class ModelOracle:
+    """A controller's model terms, row by row with MjData and mj_forward on the run's own
+    ``control_model``: M by mj_fullM, c + g as qfrc_bias, g as qfrc_bias at zero velocity, and the
+    friction coefficients from dof_frictionloss and dof_damping (mrrsim.control.model_terms)."""
+
+    def __init__(self, runner, models, qadr, dadr) -> None:
+        self.runner, self.models, self.qadr, self.dadr = runner, models, qadr, dadr
+        self.data = [mujoco.MjData(m) for m in models]
+        for b, m in zip(runner.model_rows, models):
+            runner.terms["friction"][b] = np.stack([m.dof_frictionloss[dadr], m.dof_damping[dadr]], axis=-1)
+
+    def __call__(self, q, qd) -> None:
+        terms, dadr = self.runner.terms, self.dadr
+        for b, model, data in zip(self.runner.model_rows, self.models, self.data):
+            full = np.zeros((model.nv, model.nv))
+            data.qpos[self.qadr], data.qvel[dadr] = q[b], qd[b]
+            mujoco.mj_forward(model, data)
+            mujoco.mj_fullM(model, data, full)
+            terms["mass"][b], terms["bias"][b] = full[np.ix_(dadr, dadr)], data.qfrc_bias[dadr]
+            data.qvel[dadr] = 0.0
+            mujoco.mj_forward(model, data)
+            terms["gravity"][b] = data.qfrc_bias[dadr]
+
+
 def closed_loop(models, runs, settings) -> list[dict[str, np.ndarray]]:
     """Simulate ``runs`` (one model each) for ``settings``; per run its q, q̇, q_meas, commanded and
     applied τ, τ_d (ticks, J), and the observer's q̂̇ where it is observed."""
@@ -68,6 +93,9 @@ def closed_loop(models, runs, settings) -> list[dict[str, np.ndarray]]:
             plants[i].qpos[qadr], plants[i].qvel[dadr] = q0, qd0
             mujoco.mj_forward(models[i], plants[i])
         controller.reset(np.stack([_reading(runs[i].encoder, plants[i].qpos[qadr]) for i in rows]))
+        if controller.model_terms:
+            own = [runs[rows[b]].control_model for b in controller.runner.model_rows]
+            controller.supply(ModelOracle(controller.runner, own, qadr, dadr))
         for i in set(rows) & set(copies):
             hat[i]["qd"] = np.broadcast_to(qd0, n_joints).astype(float)
 

@@ -1,5 +1,6 @@
 """simulate against the loop written out run by run (tests/oracles/loop.py): bit for bit, on every
-shipped controller type and rate estimator, with encoder noise, delay, disturbances and a payload change."""
+shipped controller type and rate estimator, with encoder noise, delay, disturbances and a payload change
+(which the model-based controllers' models, the plant's as it starts or another robot scaled, do not see)."""
 
 from __future__ import annotations
 
@@ -29,7 +30,12 @@ CONTROLLERS = [
     },
     {"name": "IT2 varying + u_e", "type": "fuzzy_varying", "sets": "it2", "lambda": [1.0, 1.9], "compensator": {}},
     {"name": "user", "type": "custom", "path": "custom_laws:Scaled", "params": {"gain": 300.0}},
-]
+    {"name": "PID", "type": "pid", "ki": 500.0, "integral_limit": 5.0},
+    {"name": "PD+FG", "type": "pd_friction", "gravity": True, "model": {"scale": {"friction": 0.8}}},
+    {"name": "CT", "type": "computed_torque", "bandwidth_hz": 3.0, "friction_velocity": "estimate"},
+    {"name": "SMC", "type": "sliding_mode", "slope": 5.0, "switching_gain": 50.0, "boundary_layer_deg_s": 5.0,
+     "uses_model": True, "model": {"robot": "perpendicular", "scale": {"mass": 1.2}}},
+]  # fmt: skip
 DISTURBANCES = [
     {"kind": "step", "joint": 1, "magnitude": 5.0, "start": 0.3},
     {"kind": "sine", "joint": 2, "magnitude": 2.0, "frequency_hz": 1.0},

@@ -210,24 +210,31 @@ static real_t reduced(int code, const real_t *f_lower, const real_t *f_upper, co
 
 static void track(real_t t, const real_t *q, real_t *tracking, const idx *tl, const idx *rows, idx nb) {
     idx j_n = tl[TRACK_JOINTS], k_n = tl[TRACK_COMPONENTS];
-    idx ref_at = tl[REF], qd_at = tl[Q_D], qdd_at = tl[QD_D];
+    idx ref_at = tl[REF], qd_at = tl[Q_D], qdd_at = tl[QD_D], acc_at = tl[QDD_D];
     if (k_n > 0) {
         idx size = k_n * j_n;
         for (idx j = 0; j < j_n; j++) {
-            real_t s = 0.0, c = 0.0;
+            real_t s = 0.0, c = 0.0, a = 0.0;
             for (idx k = 0; k < k_n; k++) {
                 idx at = k * j_n + j;
                 real_t arg = tracking[ref_at + size + at] * t + tracking[ref_at + 2 * size + at];
-                if (k == 0) { s = tracking[ref_at + at] * SIN(arg); c = tracking[ref_at + 3 * size + at] * COS(arg); }
-                else { s += tracking[ref_at + at] * SIN(arg); c += tracking[ref_at + 3 * size + at] * COS(arg); }
+                real_t sin_arg = SIN(arg);
+                if (k == 0) {
+                    s = tracking[ref_at + at] * sin_arg; c = tracking[ref_at + 3 * size + at] * COS(arg);
+                    a = -(tracking[ref_at + 3 * size + at] * tracking[ref_at + size + at]) * sin_arg;
+                } else {
+                    s += tracking[ref_at + at] * sin_arg; c += tracking[ref_at + 3 * size + at] * COS(arg);
+                    a -= (tracking[ref_at + 3 * size + at] * tracking[ref_at + size + at]) * sin_arg;
+                }
             }
             tracking[qd_at + j] = tracking[ref_at + 4 * size + j] + s;
             tracking[qdd_at + j] = c;
+            tracking[acc_at + j] = a;
         }
     }
     int fresh = tl[TRACK_FRESH] != 0;
     idx state_at = tl[RATE_STATE], rate_at = tl[RATE], e_at = tl[E], ed_at = tl[E_DOT], est_at = tl[QD_EST];
-    idx q_at = tl[Q], qddr_at = tl[QD_D_ROWS];
+    idx q_at = tl[Q], qddr_at = tl[QD_D_ROWS], accr_at = tl[QDD_D_ROWS];
     for (idx r = 0; r < nb; r++) {
         idx g = rows[r];
         for (idx j = 0; j < j_n; j++) {
@@ -250,6 +257,7 @@ static void track(real_t t, const real_t *q, real_t *tracking, const idx *tl, co
             tracking[ed_at + at] = tracking[qdd_at + j] - tracking[rate_at + at];
             tracking[q_at + at] = qm;
             tracking[qddr_at + at] = tracking[qdd_at + j];
+            tracking[accr_at + at] = tracking[acc_at + j];
         }
     }
 }
@@ -268,6 +276,78 @@ static int pd_tick(real_t t, const real_t *q, real_t *tracking, const idx *tl, r
             real_t u = values[layout[PD_KP] + own] * tracking[e_at + at] + values[layout[PD_KD] + own] * tracking[ed_at + at];
             values[layout[PD_U] + own] = u;
             tracking[tau_at + at] = u;
+        }
+    }
+    return 0;
+}
+
+/* ---- the joint-space baselines (control/kernels.py: joint_tick) --------------------------------- */
+
+static real_t friction_of(idx r, idx g, idx j, const real_t *tracking, const idx *tl, const real_t *values,
+                          const idx *layout) {
+    if (layout[JL_FRICTION] == 0) return 0.0;
+    idx j_n = layout[JL_JOINTS], at = g * j_n + j;
+    real_t v = tracking[tl[layout[JL_FRICTION_ESTIMATE] != 0 ? QD_EST : QD_D_ROWS] + at];
+    real_t coulomb = tracking[tl[FRICTION] + 2 * at], viscous = tracking[tl[FRICTION] + 2 * at + 1];
+    return coulomb * TANH(v / values[layout[JL_SMOOTHING] + r * j_n + j]) + viscous * v;
+}
+
+static real_t mass_times(idx g, idx j, idx j_n, const real_t *tracking, const idx *tl, const real_t *vector) {
+    idx base = tl[MASS] + (g * j_n + j) * j_n;
+    real_t total = 0.0;
+    for (idx k = 0; k < j_n; k++) total += tracking[base + k] * vector[k];
+    return total;
+}
+
+static int joint_tick(real_t t, const real_t *q, real_t *tracking, const idx *tl, real_t *values, const idx *layout) {
+    idx nb = layout[JL_ROWS], j_n = layout[JL_JOINTS], kind = layout[JL_KIND];
+    const idx *rows = layout + JL_HEAD + JL_SEGMENTS;
+    track(t, q, tracking, tl, rows, nb);
+    idx e_at = tl[E], ed_at = tl[E_DOT], tau_at = tl[TAU], acc_at = tl[QDD_D_ROWS], scratch = layout[JL_SCRATCH];
+    int inertial = layout[JL_INERTIAL] != 0;
+    real_t dt = tracking[PERIOD];
+    for (idx r = 0; r < nb; r++) {
+        idx g = rows[r];
+        for (idx j = 0; j < j_n; j++) {
+            idx at = g * j_n + j, own = r * j_n + j;
+            real_t e = tracking[e_at + at], e_dot = tracking[ed_at + at];
+            real_t u_pd = values[layout[JL_KP] + own] * e + values[layout[JL_KD] + own] * e_dot;
+            real_t u_i = 0.0, u_s = 0.0, s = 0.0;
+            if (kind == KIND_PID) {
+                real_t bound = values[layout[JL_I_LIMIT] + own] / values[layout[JL_KI] + own];
+                real_t integral = max_of(min_of(values[layout[JL_INTEGRAL] + own] + e * dt, bound), -bound);
+                values[layout[JL_INTEGRAL] + own] = integral;
+                u_i = values[layout[JL_KI] + own] * integral;
+            }
+            if (kind == KIND_SLIDING_MODE) {
+                s = e_dot + values[layout[JL_SLOPE] + own] * e;
+                u_s = values[layout[JL_SWITCHING] + own] * max_of(min_of(s / values[layout[JL_LAYER] + own], 1.0), -1.0);
+            }
+            real_t u_model = friction_of(r, g, j, tracking, tl, values, layout);
+            if (layout[JL_GRAVITY] != 0) u_model += tracking[tl[GRAVITY] + at];
+            if (kind == KIND_COMPUTED_TORQUE) {
+                values[scratch + j] = u_pd; values[scratch + j_n + j] = tracking[acc_at + at];
+            } else if (inertial) {
+                values[scratch + j] = u_s;
+                values[scratch + j_n + j] = tracking[acc_at + at] + values[layout[JL_SLOPE] + own] * e_dot;
+            }
+            values[layout[JL_U_PD] + own] = u_pd; values[layout[JL_U_I] + own] = u_i;
+            values[layout[JL_U_S] + own] = u_s; values[layout[JL_U_MODEL] + own] = u_model; values[layout[JL_S] + own] = s;
+        }
+        if (inertial) {
+            for (idx j = 0; j < j_n; j++) {
+                idx own = r * j_n + j;
+                real_t feedforward = mass_times(g, j, j_n, tracking, tl, values + scratch + j_n);
+                real_t through = mass_times(g, j, j_n, tracking, tl, values + scratch);
+                values[layout[JL_U_MODEL] + own] += feedforward + tracking[tl[BIAS] + g * j_n + j];
+                if (kind == KIND_COMPUTED_TORQUE) values[layout[JL_U_PD] + own] = through;
+                else values[layout[JL_U_S] + own] = through;
+            }
+        }
+        for (idx j = 0; j < j_n; j++) {
+            idx own = r * j_n + j;
+            tracking[tau_at + g * j_n + j] = (values[layout[JL_U_PD] + own] + values[layout[JL_U_I] + own])
+                                             + (values[layout[JL_U_S] + own] + values[layout[JL_U_MODEL] + own]);
         }
     }
     return 0;
