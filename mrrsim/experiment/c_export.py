@@ -13,6 +13,7 @@ import mrrsim
 from mrrsim.config import ExperimentConfig
 from mrrsim.control import TrackingController
 from mrrsim.control.export_c import ExportError, c_sources
+from mrrsim.control.model_terms import needs_of
 from mrrsim.control.rate import RATE_ESTIMATORS
 from mrrsim.experiment.build import control_law, reference, robot_model, sensing
 from mrrsim.experiment.suite import robot_labels
@@ -37,6 +38,11 @@ def exported_controller(config: ExperimentConfig, name: str, robot: str) -> tupl
     cfg = next((c for c in config.controllers if c.name == name), None)
     if cfg is None:
         raise ExportError(f"no controller {name!r}; the config has {[c.name for c in config.controllers]}")
+    if needs_of(cfg):
+        raise ExportError(
+            f"controller {name!r} ({cfg.type}) needs the robot's model ({', '.join(sorted(needs_of(cfg)))}), which "
+            "the C export does not carry; export a model-free controller"
+        )
     if RATE_ESTIMATORS.resolve(config.sensor.rate.kind).model_based:
         raise ExportError(
             f"sensor.rate {config.sensor.rate.kind!r} is the simulator's model-based observer, which the C "

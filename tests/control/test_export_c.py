@@ -6,6 +6,7 @@ MSEs; and it cross-compiles for a Cortex-M4."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 from pathlib import Path
 
@@ -13,10 +14,12 @@ import numpy as np
 import pytest
 
 from mrrsim.config import load_experiment
-from mrrsim.control import CONTROLLERS
+from mrrsim.control import CONTROLLERS, TrackingController, controller_type, sine
+from mrrsim.control import kernels as ck
 from mrrsim.control.model_terms import needs_of
 from mrrsim.control.export_c import ExportError, c_sources, write_inputs
 from mrrsim.experiment import run_suite
+from mrrsim.experiment.build import controller_row
 from mrrsim.experiment.c_export import export_c, exported_controller
 from mrrsim.resources import configs_dir
 from law_entries import ROBUST, VARYING, fixed_entries
@@ -170,12 +173,65 @@ def test_every_controller_s_c_export_computes_the_recorded_commands_tick_by_tick
 
 @pytest.mark.parametrize("entry", model_based(), ids=lambda entry: entry["type"])
 def test_a_model_based_law_is_refused_by_name(entry):
-    """A law that needs the robot's model terms (which the C export does not carry) is refused with
-    its law's name and the terms; the model-free types export (the test above)."""
-    config = load_experiment(configs_dir() / "paper_handtuned.yaml", OVERRIDES + [f"controllers={[entry]}", f"baseline={entry['name']}"])
-    law = "pd_model" if entry["type"].startswith("pd_") else entry["type"]
-    with pytest.raises(ExportError, match=rf"the {law} law needs the robot's model \(.*\), which the C export"):
-        c_sources(*exported_controller(config, entry["name"], "parallel"), "x")
+    """A controller whose law needs the robot's model terms (which the C export does not carry) is
+    refused in one line naming it, its type and the terms; its law handed to c_sources directly, by
+    the law's name; the model-free types export (the test above)."""
+    overrides = OVERRIDES + [f"controllers={[entry]}", f"baseline={entry['name']}"]
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", overrides)
+    line = rf"controller '{re.escape(entry['name'])}' \({entry['type']}\) needs the robot's model \(.*\), which the C export"
+    with pytest.raises(ExportError, match=line):
+        exported_controller(config, entry["name"], "parallel")
+    cfg = config.controllers[0]
+    law = controller_type(cfg.type).build([controller_row(config, cfg, 2)], 2)
+    controller = TrackingController(law, sine(1.0, 0.05, 2), 0.005)
+    controller.reset(np.zeros(2))
+    name = "pd_model" if entry["type"].startswith("pd_") else entry["type"]
+    with pytest.raises(ExportError, match=rf"the {name} law needs the robot's model \(.*\), which the C export"):
+        c_sources(controller, [80.0, 80.0], "x")
+
+
+QDD_HARNESS = """#include <stdio.h>
+#include "controller.h"
+int main(void) {{
+    mrrsim_controller c; mrrsim_real q[MRRSIM_JOINTS] = {{0}}, tau[MRRSIM_JOINTS]; double t;
+    mrrsim_init(&c);
+    while (scanf(" %lf", &t) == 1) {{
+        mrrsim_step(&c, (mrrsim_real)t, q, tau);
+        for (int j = 0; j < MRRSIM_JOINTS; j++) printf("%s%.17g", j ? "," : "", (double)c.tracking[c.tracking_layout[{at}] + j]);
+        printf("\\n");
+    }}
+    return 0;
+}}
+"""
+
+
+@pytest.mark.parametrize(
+    "reference, closed",
+    [
+        ("{kind: multisine, components: [{amplitude_deg: 30, frequency_hz: 0.5, phase_deg: 10}, "
+         "{amplitude_deg: 5, frequency_hz: 2.0}]}",
+         lambda t: -np.radians(30) * np.pi**2 * np.sin(np.pi * t + np.radians(10))
+         - np.radians(5) * (4 * np.pi) ** 2 * np.sin(4 * np.pi * t)),
+        ("{kind: point_to_point, start_deg: 0, goal_deg: 30, move_duration: 1.5, start_time: 0.2}",
+         lambda t: np.radians(30) * 60 * (s := np.clip((t - 0.2) / 1.5, 0, 1)) * (1 - s) * (1 - 2 * s) / 1.5**2),
+    ],
+    ids=["multi-sine", "minimum jerk"],
+)  # fmt: skip
+def test_the_c_reference_gives_the_acceleration_s_closed_form(reference, closed, tmp_path):
+    """The C export's reference code writes q̈_d beside q_d and q̇_d (the MultiSine in the kernels,
+    the minimum-jerk move in its own function): read from the exported controller's floats after each
+    tick, it is the closed form (written here by hand) within 1e-12 rad/s² on both joints."""
+    cc()
+    config = load_experiment(configs_dir() / "paper_handtuned.yaml", OVERRIDES + [f"reference={reference}"])
+    files = c_sources(*exported_controller(config, "PD", "parallel"), "q̈_d")
+    files["harness.c"] = QDD_HARNESS.format(at=ck.QDD_D)
+    harness = _harness(tmp_path, files)
+    t = np.linspace(0.0, 2.0, 81)
+    times = "\n".join(repr(float(x)) for x in t)
+    out = subprocess.run([str(harness)], input=times, capture_output=True, text=True, check=True)
+    got = np.loadtxt(out.stdout.splitlines(), delimiter=",")
+    np.testing.assert_allclose(got, np.stack([closed(t)] * 2, axis=1), rtol=1e-12, atol=1e-12)
+    assert np.abs(got).max() > 1.0
 
 
 def test_a_law_without_a_c_export_is_refused_by_name():
