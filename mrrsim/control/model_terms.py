@@ -35,7 +35,7 @@ class ModelScale(Strict):
     """Factors on the controller's model, each 1 for the model as it is."""
 
     mass: float = Field(1.0, gt=0, description="every body's mass and inertia ×")
-    armature: float = Field(1.0, ge=0, description="every joint's armature (reflected rotor inertia) ×")
+    armature: float = Field(1.0, ge=0, description="every joint's armature and its motor rotor's inertia ×")
     friction: float = Field(1.0, ge=0, description="every joint's Coulomb friction level ×")
     damping: float = Field(1.0, ge=0, description="every joint's viscous damping ×")
 

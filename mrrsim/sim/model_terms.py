@@ -28,8 +28,8 @@ FloatArray = NDArray[np.float64]
 
 
 def scaled_model(model: mujoco.MjModel, scale: ModelScale) -> mujoco.MjModel:
-    """A copy of ``model`` with the factors of ``scale`` on its bodies' mass and inertia and its
-    joints' armature, Coulomb friction (``frictionloss``) and damping.
+    """A copy of ``model`` with the factors of ``scale`` on its bodies' mass and inertia, its joints'
+    and motor rotors' armature, its joints' Coulomb friction (``frictionloss``) and damping.
 
     Parameters
     ----------
@@ -42,6 +42,7 @@ def scaled_model(model: mujoco.MjModel, scale: ModelScale) -> mujoco.MjModel:
     out.body_mass[:] = model.body_mass * scale.mass
     out.body_inertia[:] = model.body_inertia * scale.mass
     out.dof_armature[:] = model.dof_armature * scale.armature
+    out.actuator_armature[:] = model.actuator_armature * scale.armature
     out.dof_frictionloss[:] = model.dof_frictionloss * scale.friction
     out.dof_damping[:] = model.dof_damping * scale.damping
     return out
