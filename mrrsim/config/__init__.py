@@ -33,7 +33,10 @@ __all__ = [
 def read_experiment(path: str | Path, plugins: Sequence[str] = ()) -> Any:
     """The config document at ``path``, its plugins (and the ``--plugin`` names ``plugins``) loaded
     (:func:`read_plugins`), its robot files and controllers' rule files read in
-    (:func:`read_robot_files`, :func:`read_rules_files`).
+    (:func:`read_robot_files`, :func:`read_rules_files`). A document with ``extends: other.yaml`` (a
+    path relative to it) is that experiment read the same way, each top-level key the document
+    gives replacing the other's whole: so the baselines suite runs the main job's plant, loop and
+    tuning without a copy of their numbers.
 
     Parameters
     ----------
@@ -42,9 +45,22 @@ def read_experiment(path: str | Path, plugins: Sequence[str] = ()) -> Any:
     plugins
         ``--plugin`` names loaded besides the config's own.
     """
-    directory = Path(path).resolve().parent
-    data = read_robot_files(read_plugins(read_yaml(path), directory, str(path), plugins), directory, str(path))
-    return read_rules_files(data, directory, str(path))
+    return _read(Path(path), plugins, ())
+
+
+def _read(path: Path, plugins: Sequence[str], seen: tuple[Path, ...]) -> Any:
+    """:func:`read_experiment` of ``path``, which the files ``seen`` extend (a circle is an error)."""
+    directory = path.resolve().parent
+    data = read_yaml(path)
+    extends = data.pop("extends", None) if isinstance(data, dict) else None
+    data = read_robot_files(read_plugins(data, directory, str(path), plugins), directory, str(path))
+    data = read_rules_files(data, directory, str(path))
+    if extends is None:
+        return data
+    base = (directory / str(extends)).resolve()
+    if base in (*seen, path.resolve()):
+        raise ConfigError(f"{path}: extends: {extends} extends this file again")
+    return {**_read(base, plugins, (*seen, path.resolve())), **data}
 
 
 def read_with_overrides(

@@ -113,6 +113,9 @@ def reference_markdown() -> str:
         "",
         "Generated from the pydantic models by `python scripts/build_docs.py`; do not edit by hand.",
         "Units are SI unless a field's name says otherwise (`_deg`, `_deg_s`, `_hz`). Unknown keys are errors.",
+        "An experiment config may start from another: `extends: other.yaml` (relative to it) takes that",
+        "experiment, and each top-level key the config gives replaces the other's whole",
+        "(`configs/baselines.yaml` extends `configs/paper.yaml`).",
         "",
     ]
     for cls in seen:

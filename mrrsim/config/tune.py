@@ -10,6 +10,7 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
+from mrrsim.control.model_terms import ModelScale
 from mrrsim.control.schema import Strict as _Strict
 from mrrsim.config.overrides import select
 from mrrsim.config.plugins import Pluggable
@@ -136,10 +137,16 @@ class TunedController(_Strict):
 
 
 class Condition(_Strict):
-    """A named set of experiment keys applied to the base (noise, payload, reference, duration)."""
+    """A named set of experiment keys applied to the base (noise, payload, reference, duration), and
+    how wrong the model-based controllers' models are in it."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted experiment keys and values")
+    model_scale: ModelScale | None = Field(
+        None,
+        description="factors on the model every model-based controller holds (on top of its own model.scale): a "
+        "model that is wrong in this condition while the plant is as the base says; null: as configured",
+    )
 
     @model_validator(mode="after")
     def _world_only(self) -> Condition:

@@ -11,6 +11,8 @@ from typing import Any
 from mrrsim.config import ConfigError, ExperimentConfig, validate
 from mrrsim.config.overrides import set_key
 from mrrsim.config.tune import CONTROLLER_KEYS, Condition, Parameter, TunedController
+from mrrsim.control import validate_controller
+from mrrsim.control.model_terms import ModelScale, needs_of
 from mrrsim.sweep import Point
 from mrrsim.sweep.points import config_key
 
@@ -206,8 +208,23 @@ def experiment_document(
         set_key(data, key, value, "space: ")
     for key, value in condition.set.items():
         set_key(data, key, value, f"condition {condition.name}: ")
+    if condition.model_scale is not None:
+        controllers = [wrong_model(entry, condition.model_scale) for entry in controllers]
     data.update(seed=seed, controllers=controllers, baseline=baseline)
     return data
+
+
+def wrong_model(entry: dict[str, Any], scale: ModelScale) -> dict[str, Any]:
+    """A controller entry (a document) whose model, if its law needs one, is scaled by ``scale`` on
+    top of its own ``model.scale``; any other entry as it is."""
+    if not needs_of(validate_controller(entry)):
+        return entry
+    entry = copy.deepcopy(entry)
+    model = entry.setdefault("model", {}) or {}
+    entry["model"] = model
+    own = dict(model.get("scale") or {})
+    model["scale"] = {key: own.get(key, 1.0) * factor for key, factor in scale.model_dump().items()}
+    return entry
 
 
 def point(document: dict[str, Any], values: dict[str, Any], source: str) -> Point:
