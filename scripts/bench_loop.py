@@ -21,7 +21,12 @@ two joints, and the kernels' first-call compile time.
    controller of the suite, the IT2 fixed controller with every type-reducing engine; the IT2
    controllers without and with the compensator u_e for two and three joints, interleaved; then
    TSK5 and KM inside the loop (the parallel robot simulated with that one controller).
-3. The kernels' first call in a fresh process: with an empty numba cache (the compile,
+3. The baselines on the thesis's plant (configs/baselines.yaml), one type at a time, five copies on
+   both robots (ten runs, the paper suite's batch):
+   the loop's wall, the time its model terms took in MuJoCo (mrrsim.sim.model_terms: the Batch's
+   forward and the copies in and out), the wall less that time, and each ÷ the same runs' physics
+   replayed open loop; PD beside them. Target: the wall less the model terms ≤ 1.10 × the replay.
+4. The kernels' first call in a fresh process: with an empty numba cache (the compile,
    as in a fresh clone) and with the cache that run left (the load).
 Medians over repeats; the suites, the recorded suite, the floor and the replay are interleaved in
 each repeat, and each ratio is the median of the per-repeat ratios.
@@ -50,10 +55,14 @@ from mrrsim.experiment import run_suite
 from mrrsim.experiment.recording import SuiteRecorder
 from mrrsim.experiment.build import control_law, observer_gains, reference, robot_model
 from mrrsim.control import CompensatorConfig, TrackingController
+from mrrsim.control.model_terms import needs_of
 from mrrsim.resources import configs_dir
 from mrrsim.sim import loop
+from mrrsim.sim.model_terms import ModelTerms
 
 ENGINES = ("km", "ekm", "eiasc", "wu_mendel")
+#: Copies of each baseline in section 3: as many runs as the paper suite's.
+COPIES = 5
 
 #: Run in a fresh process: the first reset-and-step of a controller for each kernel, and a short
 #: suite for the loop's own kernels; seconds per line.
@@ -115,6 +124,43 @@ def physics_inside(fn: Callable[[], None]) -> tuple[float, float]:
         loop.Batch = original
 
 
+def model_term_costs(repeats: int, duration: float) -> None:
+    """Section 3: per baseline type, the loop's wall, its model terms' MuJoCo time, and both ÷ the replay."""
+    spent = [0.0]
+    original = ModelTerms.__call__
+
+    def timed_terms(self, q, qd):
+        start = time.perf_counter()
+        original(self, q, qd)
+        spent[0] += time.perf_counter() - start
+
+    base = load_experiment(configs_dir() / "baselines.yaml", [f"sim.duration={duration}"])
+    print(f"\nthe baselines on the thesis's plant (configs/baselines.yaml), one type × {COPIES} on both robots, {duration:g} s, "
+          f"{base.sim.control_period * 1e3:g} ms control (medians of {repeats} interleaved repeats, spread min-max)")  # fmt: skip
+    print(f"{'controller':<10} {'terms':<22} {'wall (s)':>8} {'terms (s)':>9} {'÷ replay':>17} {'less terms ÷ replay':>20}")
+    ModelTerms.__call__ = timed_terms
+    try:
+        for cfg in (c for c in base.controllers if c.name == "PD" or c.type not in ("pd", "fuzzy_fixed", "fuzzy_varying")):
+            copies = [cfg.model_copy(update={"name": f"{cfg.name} {k}"}) for k in range(COPIES)]
+            only = base.model_copy(update={"controllers": copies, "baseline": copies[0].name})
+            traces = [r.trace for r in run_suite(only, progress=False)]
+            plants = [robot_model(r) for r in only.robots]
+            replay = open_loop(plants, traces, [], only.sim, only.sim.threads)
+            rows = []
+            for _ in range(repeats):
+                spent[0] = 0.0
+                wall = median_time(lambda: run_suite(only, progress=False), 1)
+                rows.append((wall, spent[0], median_time(replay, 1)))
+            wall, terms = statistics.median(r[0] for r in rows), statistics.median(r[1] for r in rows)
+            ratio = [r[0] / r[2] for r in rows]
+            less = [(r[0] - r[1]) / r[2] for r in rows]
+            spread = lambda v: f"{statistics.median(v):.2f} ({min(v):.2f}-{max(v):.2f})"  # noqa: E731
+            needs = ", ".join(sorted(needs_of(cfg))) or "none"
+            print(f"{cfg.name:<10} {needs:<22} {wall:8.2f} {terms:9.2f} {spread(ratio):>17} {spread(less):>20}")
+    finally:
+        ModelTerms.__call__ = original
+
+
 def first_calls() -> list[tuple[str, float, float]]:
     """(what, cold s, cached s): FIRST_CALLS in a fresh process with an empty numba cache, then again."""
     with tempfile.TemporaryDirectory() as cache:
@@ -132,7 +178,12 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run")
     parser.add_argument("--ticks", type=int, default=3000, help="controller ticks per latency repeat")
+    parser.add_argument("--only-baselines", action="store_true", help="section 3 alone")
     args = parser.parse_args()
+    if args.only_baselines:
+        print(machine())
+        model_term_costs(args.repeats, args.duration)
+        return
 
     config = load_experiment(configs_dir() / "paper_handtuned.yaml", [f"sim.duration={args.duration}"])
     settings = config.sim
@@ -258,6 +309,8 @@ def main() -> None:
         )
         wall = median_time(lambda: run_suite(only, progress=False), args.repeats)
         print(f"{engine:<10} {wall / settings.n_ticks * 1e6:10.1f}")
+
+    model_term_costs(args.repeats, args.duration)
 
     print("\nfirst call in a fresh process (s): an empty numba cache (the compile), then the cache it left (the load)")
     print(f"{'what':<44} {'cold':>7} {'cached':>7}")
