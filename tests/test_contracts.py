@@ -85,7 +85,7 @@ def test_every_stability_case_has_a_shipped_config_and_the_case_interface(kind):
 
 
 def _is_experiment(data) -> bool:
-    return isinstance(data, dict) and "controllers" in data and "tuning" in data
+    return isinstance(data, dict) and "controllers" in data and ("tuning" in data or "extends" in data)
 
 
 @pytest.mark.parametrize("path", CONFIGS)
