@@ -144,7 +144,7 @@ def model_term_costs(repeats: int, duration: float) -> None:
             copies = [cfg.model_copy(update={"name": f"{cfg.name} {k}"}) for k in range(COPIES)]
             only = base.model_copy(update={"controllers": copies, "baseline": copies[0].name})
             traces = [r.trace for r in run_suite(only, progress=False)]
-            plants = [robot_model(r) for r in only.robots]
+            plants = [robot_model(r) for r in only.robots for _ in copies]  # in the results' order
             replay = open_loop(plants, traces, [], only.sim, only.sim.threads)
             rows = []
             for _ in range(repeats):

@@ -204,7 +204,7 @@ class _Loop:
                 observed, n, gains, self.period, qpos[n:], qvel[n:], ctrl[n:], self.qadr, self.dadr
             )
         self.groups.reset(self.q, self.observer)
-        self.model_terms = supply(self.groups, runs)
+        self.model_terms = supply(self.groups, runs)  # one thread: for a few small models a pool costs more than it saves
         self.actuator = Actuator(settings.delay_ticks, n, robot, ctrl[:n], act)
         self.events = PlantEvents(runs, self.batch, models, copies, robot, qfrc[:n], self.dadr)
         self.health = HealthCheck(settings, robot)

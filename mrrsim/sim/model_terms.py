@@ -22,6 +22,7 @@ from mujoco.batch import Batch
 from numpy.typing import NDArray
 
 from mrrsim.control.model_terms import ModelScale
+from mrrsim.control.workspace import as_slice
 from mrrsim.robot import RobotReadout
 
 FloatArray = NDArray[np.float64]
@@ -48,6 +49,23 @@ def scaled_model(model: mujoco.MjModel, scale: ModelScale) -> mujoco.MjModel:
     return out
 
 
+#: What the terms do not depend on, switched off in the supplier's own copies of the models (the
+#: collision search, the constraints, the passive forces, the sensors, the actuators): M and
+#: qfrc_bias come out bit for bit as with them, about a fifth sooner.
+_UNUSED = (
+    mujoco.mjtDisableBit.mjDSBL_CONTACT, mujoco.mjtDisableBit.mjDSBL_CONSTRAINT, mujoco.mjtDisableBit.mjDSBL_SENSOR,
+    mujoco.mjtDisableBit.mjDSBL_ACTUATION, mujoco.mjtDisableBit.mjDSBL_SPRING, mujoco.mjtDisableBit.mjDSBL_DAMPER,
+)  # fmt: skip
+
+
+def _lean(model: mujoco.MjModel) -> mujoco.MjModel:
+    """A copy of ``model`` that computes only what the terms need (:data:`_UNUSED` off)."""
+    out = copy.copy(model)
+    for flag in _UNUSED:
+        out.opt.disableflags |= flag
+    return out
+
+
 def dense_mass_index(model: mujoco.MjModel, dofs: NDArray[np.intp]) -> NDArray[np.intp]:
     """Where each entry (i, j) of M over ``dofs`` lies in MjData's sparse ``M`` (its lower triangle,
     rows by ``M_rowadr``/``M_colind``), (J, J); -1 where the two dofs share no entry (M is 0 there)."""
@@ -68,26 +86,31 @@ class ModelTerms:
     own), written into ``terms`` (the runner's buffers, :attr:`mrrsim.control.runner.Runner.terms`)
     when called with the estimate (q, q̇), each (B, J). :attr:`seconds` is the time spent in MuJoCo."""
 
-    def __init__(self, models: list[mujoco.MjModel], rows: NDArray[np.intp], terms: dict, needs: frozenset[str]):
-        self.rows, self.terms, self.needs, self.seconds = np.asarray(rows, dtype=np.intp), terms, needs, 0.0
+    def __init__(
+        self, models: list[mujoco.MjModel], rows: NDArray[np.intp], terms: dict, needs: frozenset[str], nthread: int = 1
+    ):
+        self.rows, self.terms, self.needs, self.seconds = as_slice(np.asarray(rows, dtype=np.intp)), terms, needs, 0.0
         readout = RobotReadout.from_model(models[0])
-        self.qadr, self.dadr = np.asarray(readout.qpos_adr), np.asarray(readout.dof_adr)
+        self.qadr, self.dadr = as_slice(np.asarray(readout.qpos_adr)), as_slice(np.asarray(readout.dof_adr))
         self.dynamic = bool(needs & {"mass", "bias"})
         self.gravity = "gravity" in needs
-        n = len(self.rows)
-        sims = models * (int(self.dynamic) + int(self.gravity))
-        self.batch = Batch(models[0], max(len(sims), 1), nthread=1)
+        n = len(models)
+        sims = [_lean(m) for m in models] * (int(self.dynamic) + int(self.gravity))
+        self.batch = Batch(models[0], max(len(sims), 1), nthread=nthread)
         if sims:
             self.batch.set_models(sims)
         self.qpos, self.qvel = self.batch.bind("qpos"), self.batch.bind("qvel")
         self.mass, self.bias = self.batch.bind("M"), self.batch.bind("qfrc_bias")
-        self.index = dense_mass_index(models[0], self.dadr)
+        index = dense_mass_index(models[0], np.arange(models[0].nv)[self.dadr])
+        self.full = bool(np.all(index >= 0))  # every entry of M over the joints is stored (a chain's are)
+        self.index, self.mask = np.maximum(index, 0).ravel(), (index >= 0).astype(float)
+        self.shape = (n, *index.shape)
         self.at_rest = slice(n if self.dynamic else 0, len(sims))  # the gravity simulations
         self.moving = slice(0, n if self.dynamic else 0)
         self.stage = mujoco.mjtStage.mjSTAGE_VEL if needs & {"bias", "gravity"} else mujoco.mjtStage.mjSTAGE_POS
         if "friction" in needs:
             friction = terms["friction"]
-            for b, m in zip(self.rows, models):
+            for b, m in zip(np.arange(friction.shape[0])[self.rows], models):
                 friction[b, :, 0], friction[b, :, 1] = m.dof_frictionloss[self.dadr], m.dof_damping[self.dadr]
 
     def __call__(self, q: FloatArray, qd: FloatArray) -> None:
@@ -107,16 +130,17 @@ class ModelTerms:
         if "bias" in self.needs:
             self.terms["bias"][rows] = self.bias[self.moving][:, dadr]
         if "mass" in self.needs:
-            full = self.mass[self.moving][:, np.maximum(self.index, 0)]
-            self.terms["mass"][rows] = np.where(self.index >= 0, full, 0.0)
+            dense = self.mass[self.moving].take(self.index, axis=1).reshape(self.shape)
+            self.terms["mass"][rows] = dense if self.full else dense * self.mask
         if self.gravity:
             self.terms["gravity"][rows] = self.bias[self.at_rest][:, dadr]
         self.seconds += time.perf_counter() - start
 
 
-def supply(groups, runs) -> list[ModelTerms]:
+def supply(groups, runs, nthread: int = 1) -> list[ModelTerms]:
     """Give every controller of ``groups`` (:class:`~mrrsim.sim.groups.ControllerGroups`, reset) whose
-    law needs model terms a :class:`ModelTerms` over its runs' ``control_model``; the providers made."""
+    law needs model terms a :class:`ModelTerms` over its runs' ``control_model`` (its Batch on
+    ``nthread`` threads); the providers made."""
     made = []
     for controller, members in zip(groups.controllers, groups.members):
         runner = controller.runner
@@ -129,7 +153,8 @@ def supply(groups, runs) -> list[ModelTerms]:
                 f"run {missing[0]}: its law needs the robot's model ({', '.join(sorted(runner.needs))}) and the run "
                 "holds no control_model"
             )
-        provider = ModelTerms([runs[i].control_model for i in indices], runner.model_rows, runner.terms, runner.needs)
+        models = [runs[i].control_model for i in indices]
+        provider = ModelTerms(models, runner.model_rows, runner.terms, runner.needs, nthread)
         controller.supply(provider)
         made.append(provider)
     return made
