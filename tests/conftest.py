@@ -16,16 +16,22 @@ import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import pytest  # noqa: E402
+from cli_runner import in_process  # noqa: E402
 from required_tools import in_ci  # noqa: E402
 
 
 @pytest.fixture
 def mrrsim_cli():
-    """Run the installed ``mrrsim`` console script, as a user would (not ``python -m``, which
-    would import the checkout's sources instead of the installed package)."""
+    """Run ``mrrsim ARGS`` as a user would, through the console script's entry point: in this
+    process (a subprocess pays 2.5 s of imports a call; ``cli_runner.in_process``), or, with
+    ``process=True``, the installed console script itself in a subprocess (not ``python -m``,
+    which would import the checkout's sources instead of the installed package), for what only a
+    fresh process shows (an environment, a signal, the interpreter's exit)."""
     script = Path(sys.executable).with_name("mrrsim")
 
-    def run(*args: str) -> subprocess.CompletedProcess:
+    def run(*args: str, process: bool = False) -> subprocess.CompletedProcess:
+        if not process:
+            return in_process(args)
         return subprocess.run([str(script), *args], capture_output=True, text=True, check=False)
 
     return run

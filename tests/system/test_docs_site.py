@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pytest
 from browser_tools import SHOTS, VIEWPORT, chromium
+from cli_runner import in_process
 from range_server import RangeServer
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -240,12 +241,22 @@ def workdir(tmp_path_factory) -> Path:
     return path
 
 
+#: A command the shell would pass to mrrsim as its words alone: no pipe, redirection, list or expansion.
+PLAIN_MRRSIM = re.compile(r"mrrsim [^|&;<>$`*?()]*")
+
+
 @pytest.mark.parametrize(("where", "language", "text"), TO_RUN, ids=[where for where, *_ in TO_RUN])
-def test_a_shown_command_runs(where, language, text, workdir):
-    """Every unmarked block, as shown: a console block's commands through the shell, in turn, and
-    a python block as a script, each in a directory holding configs/ and examples/."""
+def test_a_shown_command_runs(where, language, text, workdir, monkeypatch):
+    """Every unmarked block, as shown: a console block's commands in turn, and a python block as a
+    script, each in a directory holding configs/ and examples/. A plain ``mrrsim …`` command (its
+    words as the shell splits them, nothing else for the shell to do) runs through the console
+    script's entry point in this process (tests/cli_runner.py); any other through the shell."""
     steps = [["bash", "-c", command] for command in commands(text)] if language == "console" else [[sys.executable, "-c", text]]
     assert steps, f"{where}: a console block without a $ command"
+    monkeypatch.setenv("MPLBACKEND", "Agg")
     for step in steps:
-        done = subprocess.run(step, cwd=workdir, env=environment(), capture_output=True, text=True, timeout=300)
+        if step[0] == "bash" and PLAIN_MRRSIM.fullmatch(step[-1]):
+            done = in_process(shlex.split(step[-1])[1:], cwd=workdir)
+        else:
+            done = subprocess.run(step, cwd=workdir, env=environment(), capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, f"{where}: {step[-1][:200]}\n{done.stderr[-3000:]}"

@@ -161,12 +161,12 @@ def test_a_plugin_reaches_dask_workers_and_a_resumed_sweep_without_the_flag(tmp_
     (built,) = _reset_log(log).values()  # both points in one lock-step batch: one law of 4 rows
     assert built["shape"] == (4, 2) and built["process"].startswith("Dask_Worker"), built  # on the worker
     next(iter((out / "points").glob("*.json"))).unlink()
-    resumed = mrrsim_cli("sweep", str(sweep), "--out", str(out), "--quiet")
+    resumed = mrrsim_cli("sweep", str(sweep), "--out", str(out), "--quiet", process=True)  # no plugin loaded yet
     assert resumed.returncode == 0, resumed.stderr
     assert "2 points: 1 run, 1 already stored, 0 failed" in resumed.stdout
     assert check_resets(log) == 2  # on the worker one law of both points' PIDs, then one for the resumed point
     assert sorted(law["shape"] for law in _reset_log(log).values()) == [(2, 2), (4, 2)]
-    bare = mrrsim_cli("sweep", str(sweep), "--out", str(tmp_path / "fresh"), "--quiet")
+    bare = mrrsim_cli("sweep", str(sweep), "--out", str(tmp_path / "fresh"), "--quiet", process=True)
     assert bare.returncode == 2 and "unknown controller type 'counting_pid'" in bare.stderr
 
 
