@@ -250,13 +250,16 @@ def test_a_shown_command_runs(where, language, text, workdir, monkeypatch):
     """Every unmarked block, as shown: a console block's commands in turn, and a python block as a
     script, each in a directory holding configs/ and examples/. A plain ``mrrsim …`` command (its
     words as the shell splits them, nothing else for the shell to do) runs through the console
-    script's entry point in this process (tests/cli_runner.py); any other through the shell."""
+    script's entry point in this process (tests/cli_runner.py), and again through the shell if it
+    fails there; any other through the shell."""
     steps = [["bash", "-c", command] for command in commands(text)] if language == "console" else [[sys.executable, "-c", text]]
     assert steps, f"{where}: a console block without a $ command"
     monkeypatch.setenv("MPLBACKEND", "Agg")
     for step in steps:
+        done = None
         if step[0] == "bash" and PLAIN_MRRSIM.fullmatch(step[-1]):
             done = in_process(shlex.split(step[-1])[1:], cwd=workdir)
-        else:
+        if done is None or done.returncode != 0:  # the shell's verdict: a plugin of the same name as one
+            # an earlier test imported from elsewhere fails in this process, not in a fresh one
             done = subprocess.run(step, cwd=workdir, env=environment(), capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, f"{where}: {step[-1][:200]}\n{done.stderr[-3000:]}"
