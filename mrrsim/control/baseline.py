@@ -23,7 +23,7 @@ estimate``); tanh(v/v₀) smooths the Coulomb term's sign over |v| ≲ v₀ (``f
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,7 +31,9 @@ from pydantic import Field
 
 from mrrsim.control import kernels as ck
 from mrrsim.control.model_terms import ModelBasedConfig
+from mrrsim.control.registry import ControllerRow
 from mrrsim.control.runner import KernelLaw
+from mrrsim.control.schema import per_joint
 from mrrsim.control.workspace import Member, Workspace, broadcast_rows
 
 #: Each law's code and the parts it reports.
@@ -125,9 +127,35 @@ class FrictionFeedforward(ModelBasedConfig):
         1.0, gt=0, description="v₀ of the Coulomb term's tanh(v/v₀), which smooths its sign near v = 0, deg/s"
     )
 
-    def friction_keys(self) -> dict:
-        """The law's friction arguments: the smoothing in rad/s and which velocity."""
-        return {
-            "smoothing": np.radians(self.friction_smoothing_deg_s),
-            "friction_estimate": self.friction_velocity == "estimate",
-        }
+
+
+def gains(rows: Sequence[ControllerRow], n_joints: int, key: str, where: str = "entry") -> np.ndarray:
+    """Per-joint value ``key`` of every row, (rows, J): from the row's tuning (``where`` "tuning") or
+    its entry.
+
+    Parameters
+    ----------
+    rows
+        The controller rows.
+    n_joints
+        J.
+    key
+        The key.
+    where
+        "tuning" or "entry".
+    """
+    if where == "tuning":
+        return np.array([per_joint(getattr(t, key), n_joints, c.tuning_key(key)) for c, t in rows])
+    return np.array([per_joint(getattr(c, key), n_joints, f"controllers[{c.name}].{key}") for c, _ in rows])
+
+
+def pd_gains(rows: Sequence[ControllerRow], n_joints: int) -> tuple[np.ndarray, np.ndarray]:
+    """The tuning block's Kp and Kd of every row, each (rows, J)."""
+    return gains(rows, n_joints, "kp", "tuning"), gains(rows, n_joints, "kd", "tuning")
+
+
+def friction_args(rows: Sequence[ControllerRow], n_joints: int) -> dict[str, Any]:
+    """The law's friction arguments for rows of a :class:`FrictionFeedforward` type that stack (they
+    share the velocity's source): v₀ per row and joint in rad/s, and whether v is the estimate."""
+    smoothing = np.radians([[c.friction_smoothing_deg_s] * n_joints for c, _ in rows])
+    return {"smoothing": smoothing, "friction_estimate": rows[0].config.friction_velocity == "estimate"}

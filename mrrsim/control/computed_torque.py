@@ -9,7 +9,7 @@ from typing import Any, ClassVar, Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from mrrsim.control.baseline import FrictionFeedforward, JointLaw
+from mrrsim.control.baseline import FrictionFeedforward, JointLaw, friction_args
 from mrrsim.control.registry import ControllerRow, register_controller
 
 
@@ -38,10 +38,7 @@ class ComputedTorqueController(FrictionFeedforward):
 def build_computed_torque(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw:
     """One computed-torque law whose row b is ``rows[b]``."""
     kp, kd = (np.repeat(np.array([c.gains() for c, _ in rows])[:, k, None], n_joints, axis=1) for k in (0, 1))
-    first = rows[0].config
-    smoothing = [[c.friction_keys()["smoothing"]] * n_joints for c, _ in rows]
-    return JointLaw("computed_torque", kp, kd, smoothing=smoothing, friction=first.friction,
-                    friction_estimate=first.friction_keys()["friction_estimate"])  # fmt: skip
+    return JointLaw("computed_torque", kp, kd, friction=rows[0].config.friction, **friction_args(rows, n_joints))
 
 
 register_controller(

@@ -21,7 +21,7 @@ a real controller's model is never exact, which is what ``model.scale`` (or anot
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 from pydantic import Field
 
@@ -58,12 +58,10 @@ class ModelBasedConfig(ControllerConfig):
         default_factory=ControllerModel, description="the robot model the controller holds (default: the plant's own)"
     )
 
-    needs: ClassVar[frozenset[str]] = frozenset()
-
     @property
     def model_terms(self) -> frozenset[str]:
-        """The model terms this entry's law needs (:data:`TERMS`)."""
-        return self.needs
+        """The model terms this entry's law needs (:data:`TERMS`); each type says which."""
+        return frozenset()
 
 
 def needs_of(config: Any) -> frozenset[str]:

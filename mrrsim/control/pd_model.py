@@ -7,9 +7,8 @@ from typing import Any, ClassVar, Literal, Sequence
 
 from pydantic import Field
 
-from mrrsim.control.baseline import FrictionFeedforward, JointLaw
+from mrrsim.control.baseline import FrictionFeedforward, JointLaw, friction_args, pd_gains
 from mrrsim.control.model_terms import ModelBasedConfig
-from mrrsim.control.pid import each
 from mrrsim.control.registry import ControllerRow, register_controller
 
 
@@ -20,7 +19,10 @@ class PDGravityController(ModelBasedConfig):
 
     tuning_keys: ClassVar[frozenset[str]] = frozenset({"kp", "kd"})
     example: ClassVar[dict[str, Any]] = {"name": "PD+G", "type": "pd_gravity"}
-    needs: ClassVar[frozenset[str]] = frozenset({"gravity"})
+
+    @property
+    def model_terms(self) -> frozenset[str]:
+        return frozenset({"gravity"})
 
 
 class PDFrictionController(FrictionFeedforward):
@@ -39,18 +41,13 @@ class PDFrictionController(FrictionFeedforward):
 
 def build_pd_gravity(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw:
     """One PD + gravity law whose row b is ``rows[b]``."""
-    kp, kd = each(rows, n_joints, "kp", "tuning"), each(rows, n_joints, "kd", "tuning")
-    return JointLaw("pd_model", kp, kd, gravity=True)
+    return JointLaw("pd_model", *pd_gains(rows, n_joints), gravity=True)
 
 
 def build_pd_friction(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw:
     """One PD + friction law whose row b is ``rows[b]`` (rows that stack share gravity and the velocity's source)."""
-    kp, kd = each(rows, n_joints, "kp", "tuning"), each(rows, n_joints, "kd", "tuning")
-    first = rows[0].config
-    smoothing = [[c.friction_keys()["smoothing"]] * n_joints for c, _ in rows]
-    estimate = first.friction_keys()["friction_estimate"]
-    return JointLaw("pd_model", kp, kd, smoothing=smoothing, gravity=first.gravity, friction=True,
-                    friction_estimate=estimate)  # fmt: skip
+    gravity = rows[0].config.gravity
+    return JointLaw("pd_model", *pd_gains(rows, n_joints), gravity=gravity, friction=True, **friction_args(rows, n_joints))
 
 
 register_controller("pd_gravity", PDGravityController, build_pd_gravity, stack_key=lambda row: ())

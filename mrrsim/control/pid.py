@@ -7,9 +7,9 @@ from typing import Any, ClassVar, Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from mrrsim.control.baseline import JointLaw
+from mrrsim.control.baseline import JointLaw, gains, pd_gains
 from mrrsim.control.registry import ControllerRow, register_controller
-from mrrsim.control.schema import ControllerConfig, PerJoint, per_joint
+from mrrsim.control.schema import ControllerConfig, PerJoint
 
 
 class PIDController(ControllerConfig):
@@ -25,32 +25,12 @@ class PIDController(ControllerConfig):
     example: ClassVar[dict[str, Any]] = {"name": "PID", "type": "pid", "ki": 2000.0, "integral_limit": 20.0}
 
 
-def each(rows: Sequence[ControllerRow], n_joints: int, key: str, where: str = "entry") -> np.ndarray:
-    """Per-joint value ``key`` of every row, (rows, J): from the row's tuning (``where`` "tuning") or its entry.
-
-    Parameters
-    ----------
-    rows
-        The controller rows.
-    n_joints
-        J.
-    key
-        The key.
-    where
-        "tuning" or "entry".
-    """
-    if where == "tuning":
-        return np.array([per_joint(getattr(t, key), n_joints, c.tuning_key(key)) for c, t in rows])
-    return np.array([per_joint(getattr(c, key), n_joints, f"controllers[{c.name}].{key}") for c, _ in rows])
-
-
 def build_pid(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw:
     """One PID law whose row b is ``rows[b]``."""
-    ki, limit = each(rows, n_joints, "ki"), each(rows, n_joints, "integral_limit")
+    ki, limit = gains(rows, n_joints, "ki"), gains(rows, n_joints, "integral_limit")
     if np.any(ki <= 0) or np.any(limit < 0):
         raise ValueError(f"controllers[{rows[0].config.name}]: a PID needs ki > 0 and integral_limit >= 0")
-    kp, kd = each(rows, n_joints, "kp", "tuning"), each(rows, n_joints, "kd", "tuning")
-    return JointLaw("pid", kp, kd, ki=ki, integral_limit=limit)
+    return JointLaw("pid", *pd_gains(rows, n_joints), ki=ki, integral_limit=limit)
 
 
 register_controller("pid", PIDController, build_pid, stack_key=lambda row: ())

@@ -9,8 +9,7 @@ from typing import Any, ClassVar, Literal, Sequence
 import numpy as np
 from pydantic import Field
 
-from mrrsim.control.baseline import FrictionFeedforward, JointLaw
-from mrrsim.control.pid import each
+from mrrsim.control.baseline import FrictionFeedforward, JointLaw, friction_args, pd_gains
 from mrrsim.control.registry import ControllerRow, register_controller
 
 
@@ -39,7 +38,6 @@ class SlidingModeController(FrictionFeedforward):
 
 def build_sliding_mode(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw:
     """One sliding-mode law whose row b is ``rows[b]`` (rows that stack share ``uses_model`` and friction)."""
-    kp, kd = each(rows, n_joints, "kp", "tuning"), each(rows, n_joints, "kd", "tuning")
     first = rows[0].config
     if first.friction and not first.uses_model:
         raise ValueError(f"controllers[{first.name}].friction: the friction feedforward needs uses_model: true")
@@ -48,10 +46,9 @@ def build_sliding_mode(rows: Sequence[ControllerRow], n_joints: int) -> JointLaw
         return np.array([[value_of(c)] * n_joints for c, _ in rows], dtype=float)
 
     return JointLaw(
-        "sliding_mode", kp, kd, slope=per(lambda c: c.slope), switching=per(lambda c: c.switching_gain),
-        layer=per(lambda c: math.radians(c.boundary_layer_deg_s)),
-        smoothing=per(lambda c: c.friction_keys()["smoothing"]), inertial=first.uses_model, friction=first.friction,
-        friction_estimate=first.friction_keys()["friction_estimate"],
+        "sliding_mode", *pd_gains(rows, n_joints), slope=per(lambda c: c.slope),
+        switching=per(lambda c: c.switching_gain), layer=per(lambda c: math.radians(c.boundary_layer_deg_s)),
+        inertial=first.uses_model, friction=first.friction, **friction_args(rows, n_joints),
     )  # fmt: skip
 
 

@@ -219,12 +219,10 @@ def wrong_model(entry: dict[str, Any], scale: ModelScale) -> dict[str, Any]:
     top of its own ``model.scale``; any other entry as it is."""
     if not needs_of(validate_controller(entry)):
         return entry
-    entry = copy.deepcopy(entry)
-    model = entry.setdefault("model", {}) or {}
-    entry["model"] = model
-    own = dict(model.get("scale") or {})
+    model = dict(entry.get("model") or {})
+    own = model.get("scale") or {}
     model["scale"] = {key: own.get(key, 1.0) * factor for key, factor in scale.model_dump().items()}
-    return entry
+    return {**entry, "model": model}
 
 
 def point(document: dict[str, Any], values: dict[str, Any], source: str) -> Point:

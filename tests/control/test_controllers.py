@@ -28,6 +28,7 @@ from mrrsim.control import (
     validate_controller,
 )
 from mrrsim.control.schema import TuningConfig
+from mrrsim.control.model_terms import needs_of
 from mrrsim.experiment import run_suite
 from mrrsim.experiment.build import robot_model, runs
 from mrrsim.fuzzy.macvicar_whelan import FOU_HALF_WIDTH
@@ -62,7 +63,9 @@ def test_every_controller_type_validates_builds_runs_and_stacks(name):
     cfg = validate_controller(dict(kind.config.example))
     assert type(cfg) is kind.config and cfg.type == name
     assert validate_controller(cfg.model_dump(mode="json", by_alias=True)) == cfg
-    tau = _run(kind.build([ControllerRow(cfg, cfg.tuned(TUNING))], 2))
+    law = kind.build([ControllerRow(cfg, cfg.tuned(TUNING))], 2)
+    assert law.model_terms == needs_of(cfg)  # the entry says what its law asks the loop for
+    tau = _run(law)
     assert tau.shape == (4, 1, 2) and np.all(np.isfinite(tau))
     if kind.stack_key is None:
         return
